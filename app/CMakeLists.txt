@@ -1,0 +1,2 @@
+# Thin executables over the layers.
+add_subdirectory(pipescan)

@@ -1,0 +1,23 @@
+#pragma once
+// The table of pipescan subcommands: each add_* function declares its options on a CLI11
+// subcommand and returns the function that runs it (exit status: 0 success, 1 input problems, 2 usage).
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <vector>
+
+namespace pipescan::app {
+
+struct Command {
+  CLI::App* cli = nullptr;
+  std::function<int()> run;
+};
+
+Command add_info_command(CLI::App& app);
+Command add_fan_command(CLI::App& app);
+Command add_simulate_command(CLI::App& app);
+
+inline std::vector<Command> all_commands(CLI::App& app) {
+  return {add_info_command(app), add_fan_command(app), add_simulate_command(app)};
+}
+
+}  // namespace pipescan::app

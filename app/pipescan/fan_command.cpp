@@ -1,0 +1,79 @@
+// pipescan fan LOG --out PNG: the Ping360 polar image of one turn (or sector) of a log.
+#include <QGuiApplication>
+#include <QImage>
+#include <cmath>
+#include <iostream>
+#include <numbers>
+
+#include "commands.h"
+#include "headless_gui.h"
+#include "pipescan/io/ping_protocol/ping360_units.h"
+#include "pipescan/io/pingviewer/log_reader.h"
+#include "pipescan/viz/sonar_fan.h"
+
+namespace pipescan::app {
+
+Command add_fan_command(CLI::App& app) {
+  struct Args {
+    std::string log, out;
+    double from_s = 0.0;
+    int pings = 400;
+    double speed_of_sound_m_s = io::ping::kDefaultSpeedOfSound_m_s;
+    viz::SonarFanOptions fan;
+    std::string colour_map = "ocean";
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cli = app.add_subcommand("fan", "Draw the Ping360 polar image (fan) of a log's profiles as a PNG.");
+  cli->add_option("log", args->log, "Ping Viewer .bin log of a Ping360")->required()->check(CLI::ExistingFile);
+  cli->add_option("--out", args->out, "PNG file to write")->required();
+  cli->add_option("--from", args->from_s, "Start at this elapsed time (s)")->capture_default_str();
+  cli->add_option("--pings", args->pings, "Profiles to draw (400 = a full turn at 1-gradian steps)")->capture_default_str();
+  cli->add_option("--max-range", args->fan.max_range_m, "Range at the image edge (m); 0 = the profiles' range")
+      ->capture_default_str();
+  cli->add_option("--size", args->fan.size_px, "Image size (px)")->capture_default_str();
+  cli->add_option("--zero-hour", args->fan.zero_clock_hour, "Clock hour where head angle 0 is drawn")
+      ->capture_default_str();
+  cli->add_option("--colour-map", args->colour_map, "ocean, viridis or gray")->capture_default_str();
+  cli->add_option("--speed-of-sound", args->speed_of_sound_m_s, "m/s (not in the log)")->capture_default_str();
+  auto run = [args]() {
+    if (!viz::parse(args->colour_map, args->fan.colour_map)) {
+      std::cerr << "pipescan fan: --colour-map " << args->colour_map << ": not one of ocean, viridis, gray\n";
+      return 2;
+    }
+    auto reader = io::pingviewer::LogReader::open(args->log);
+    if (!reader) {
+      std::cerr << "pipescan fan: " << io::to_string(reader.error()) << "\n";
+      return 1;
+    }
+    const auto gui = make_headless_gui();
+    viz::SonarFan fan(args->fan);
+    int drawn = 0;
+    std::optional<int> last_angle;
+    while (auto item = (*reader)->next()) {
+      if (!*item || drawn >= args->pings) continue;
+      const auto* m = std::get_if<io::ping::Ping360DeviceData>(&(*item)->message);
+      if (!m || (*item)->t_s < args->from_s || io::ping::ping360_profile_problem(m->number_of_samples, m->data.size())) {
+        continue;
+      }
+      // The sector a profile fills is the head step since the previous one (1 gradian if unknown).
+      const int step = last_angle ? std::max(1, std::abs(m->angle - *last_angle) % 200) : 1;
+      last_angle = m->angle;
+      fan.add_profile(io::ping::to_sonar_profile(*m, (*item)->t_s, args->speed_of_sound_m_s),
+                      io::ping::grad_to_rad(step));
+      ++drawn;
+    }
+    if (drawn == 0) {
+      std::cerr << "pipescan fan: " << args->log << ": no Ping360 profile after " << args->from_s << " s\n";
+      return 1;
+    }
+    if (!fan.render().save(QString::fromStdString(args->out), "PNG")) {
+      std::cerr << "pipescan fan: cannot write " << args->out << "\n";
+      return 1;
+    }
+    std::cout << "wrote " << args->out << " (" << drawn << " profiles, range " << fan.max_range_m() << " m)\n";
+    return 0;
+  };
+  return {cli, run};
+}
+
+}  // namespace pipescan::app

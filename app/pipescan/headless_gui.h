@@ -1,0 +1,19 @@
+#pragma once
+// Commands that draw need a QGuiApplication (fonts, image I/O) but never a display: this makes one
+// on Qt's offscreen platform unless the caller chose a platform.
+#include <QGuiApplication>
+#include <cstdlib>
+#include <memory>
+
+namespace pipescan::app {
+
+inline std::unique_ptr<QGuiApplication> make_headless_gui() {
+  static int argc = 1;
+  static char name[] = "pipescan";
+  static char* argv[] = {name, nullptr};
+  if (QGuiApplication::instance()) return nullptr;
+  if (!std::getenv("QT_QPA_PLATFORM")) setenv("QT_QPA_PLATFORM", "offscreen", 0);
+  return std::make_unique<QGuiApplication>(argc, argv);
+}
+
+}  // namespace pipescan::app

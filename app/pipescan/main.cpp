@@ -1,0 +1,30 @@
+// pipescan: the command-line front end. Each subcommand lives in its own <name>_command.cpp and is
+// registered here; errors are caught once per command and printed as one line.
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"pipescan: in-pipe inspection from Ping360 and Ping1D sonar logs"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "pipescan 0.1.0");
+  const std::vector<pipescan::app::Command> commands = pipescan::app::all_commands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  for (const auto& command : commands) {
+    if (command.cli->parsed()) {
+      try {
+        return command.run();
+      } catch (const std::exception& e) {
+        std::cerr << "pipescan " << command.cli->get_name() << ": " << e.what() << "\n";
+        return 2;
+      }
+    }
+  }
+  return 2;
+}

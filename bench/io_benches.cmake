@@ -1,0 +1,1 @@
+pipescan_add_bench(log_reading LIBS pipescan::io)

@@ -1,0 +1,106 @@
+#pragma once
+// The whole centre estimator per update, in the two variants sim2d compares. Paper: two-point centre ->
+// sigma^2(theta) -> Kalman filter (random walk), weights from R (paper: "Geometric Centers...",
+// "Adaptive Measurement Covariance...", "Uncertainty-Aware Control Scaling"). Ours: every wall point
+// (Ping360 and, when present, Ping1D) into a motion-compensated sweep circle fit; the fit (else the
+// two-point centre with its propagated covariance) into a filter that also takes the robot's own motion;
+// weights from the filter's posterior. Frames as in mounting.h. Allocation-free per update, not thread-safe.
+#include <Eigen/Core>
+#include <optional>
+#include <string_view>
+
+#include "pipescan/core/centre/beam_covariance.h"
+#include "pipescan/core/centre/centre_filter.h"
+#include "pipescan/core/centre/sweep_circle_fit.h"
+#include "pipescan/core/centre/two_point_centre.h"
+
+namespace pipescan::core {
+
+enum class CentreMethod { Paper, Ours };
+
+std::string_view to_string(CentreMethod method);
+
+struct CentreEstimatorOptions {
+  CentreMethod method = CentreMethod::Paper;
+  TwoPointCentreOptions two_point;
+  BeamCovarianceOptions covariance;
+  CentreFilterOptions filter;
+  SweepCircleFitOptions circle_fit;  // Ours only
+  // Ours: consecutive fits share most of their points, so a fit is not an independent measurement. Its
+  // covariance is multiplied by (points in the fit) / (points added this update), capped at this, so
+  // one window's worth of fits counts about once. Lower trusts the fit more (faster, noisier). >= 1.
+  double fit_covariance_inflation = 40.0;
+  // Ours: pass the robot's displacement (from SectionPose differences) to the filter's prediction.
+  bool use_motion = true;
+  // Ours: when Step 4 could not decide by the inside test with a margin (the other candidate within
+  // ambiguity_margin_m of the wall, or both/neither inside), the two candidates are a mixture: add
+  // (1 - p) d d^T to R, p the chosen one's probability under the filter's prediction (0.5 without
+  // one), d the distance between the candidates. Stops a coin-flip first reading steering into the wall.
+  bool ambiguity_aware = false;
+  double ambiguity_margin_m = 0.05;  // >= 0
+  // Which variance drives the controller weights: false = the measurement's R (paper), true = the
+  // filter's posterior P (ours: P says how well the centre is known, R only how good this one ping was).
+  bool weights_from_posterior = false;
+};
+
+// Empty when valid; otherwise one "CentreEstimatorOptions::field = value: rule" per broken rule
+// (nested structs' messages included, prefixed by the member name).
+std::vector<std::string> validate(const CentreEstimatorOptions& options);
+
+// The tuned settings of each variant for a pipe of radius_m (docs/centre-estimation.md, "Parameters").
+CentreEstimatorOptions paper_estimator_options(double radius_m = 0.23);
+CentreEstimatorOptions ours_estimator_options(double radius_m = 0.23);
+
+struct CentreEstimatorInput {
+  std::optional<Eigen::Vector2d> down_wall_body_m;   // latest Ping1D wall point (mounting.h)
+  std::optional<Eigen::Vector2d> sweep_wall_body_m;  // new Ping360 wall point, if one came
+  // Ours: the robot's pose in the level section frame now (depth change, lateral dead reckoning, roll).
+  // Without it ours runs with no motion compensation. Ignored by Paper.
+  std::optional<SectionPose> pose;
+};
+
+enum class CentreSource { None, TwoPoint, CircleFit };
+
+std::string_view to_string(CentreSource source);
+
+struct CentreEstimatorOutput {
+  CentreEstimate estimate;  // the filter's estimate after this update
+  CentreSource source = CentreSource::None;
+  TwoPointCentre two_point;                      // status NonFinite when no pair was given
+  CircleFit circle_fit;                          // status TooFewPoints for Paper
+  std::optional<CentreMeasurement> measurement;  // what the filter was given
+  // (sigma_x^2, sigma_z^2) for the controller's weights (see weights_from_posterior), m^2.
+  Eigen::Vector2d control_variance_m2 = Eigen::Vector2d::Constant(1.0);
+};
+
+struct CentreEstimatorState {
+  CentreFilterState filter;
+  SweepCircleFitState circle_fit;
+  std::optional<SectionPose> last_pose;
+  Eigen::Vector2d last_measurement_variance_m2 = Eigen::Vector2d::Constant(1.0);
+};
+
+class CentreEstimator {
+ public:
+  // Throws std::invalid_argument when validate(options) is not empty.
+  explicit CentreEstimator(const CentreEstimatorOptions& options);
+
+  void reset();
+  CentreEstimatorOutput update(const CentreEstimatorInput& input, double dt_s);
+
+  CentreEstimatorState state() const;
+  void restore(const CentreEstimatorState& state);
+  const CentreEstimatorOptions& options() const { return options_; }
+
+ private:
+  void add_ambiguity(const TwoPointCentre& solution, const std::optional<Eigen::Vector2d>& prior,
+                     CentreMeasurement& measurement) const;
+
+  CentreEstimatorOptions options_;
+  CentreFilter filter_;
+  SweepCircleFitter fitter_;
+  std::optional<SectionPose> last_pose_;
+  Eigen::Vector2d last_measurement_variance_m2_ = Eigen::Vector2d::Constant(1.0);
+};
+
+}  // namespace pipescan::core

@@ -1,0 +1,139 @@
+#pragma once
+// Robust circle fit over recent wall points (ours; the paper uses two). In: wall points in the body
+// cross-section frame (m; x starboard, z up) with the robot's level-frame pose at capture (depth change,
+// lateral dead reckoning, roll; pitch/yaw ignored). Out: centre in the current body frame, radius,
+// covariance (mirror ambiguity included), status. MSAC (2-point samples with known r, 3 without) ->
+// Taubin -> Gauss-Newton on the geometric distance (fixed r when known). Ping1D points may join (point-
+// level fusion). Fixed-capacity ring, no allocation after construction, deterministic, not thread-safe.
+#include <Eigen/Core>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace pipescan::core {
+
+// The robot's pose when a point was captured, in a level cross-section frame fixed to the pipe's
+// section (x lateral, z up, m): position from the caller's depth change (z = -depth) and any lateral
+// dead reckoning; roll (rad, positive = starboard down) from the IMU. Only differences matter.
+struct SectionPose {
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
+  double roll_rad = 0.0;
+};
+
+// A body-frame vector at `pose` -> level frame, and back (roll about the forward axis).
+Eigen::Vector2d body_to_level(const Eigen::Vector2d& body_m, double roll_rad);
+Eigen::Vector2d level_to_body(const Eigen::Vector2d& level_m, double roll_rad);
+
+struct SweepCircleFitOptions {
+  static constexpr std::size_t kMaxPoints = 128;
+  // Known pipe radius, m; nullopt fits the radius too (slower, needs a wider arc). > 0.
+  std::optional<double> radius_m = 0.23;
+  // Newest points used per fit. 80 = one full Ping360 sweep at 9 deg (40 pings) plus as many Ping1D
+  // returns. Longer windows average more noise but carry more motion-compensation error. 3..kMaxPoints.
+  std::size_t window_points = 80;
+  // Fewest inliers for a fit; 3 gives a centre from two sweep points and a Ping1D point. >= 3.
+  std::size_t min_inliers = 3;
+  // A point is an inlier when | ||q - c|| - r | is below this, m. The paper's simulated noise
+  // (U(+-0.04) per coordinate) moves a point radially by up to 0.057 m; 0.06 keeps all honest points.
+  // Lower rejects more multipath and more good points. > 0.
+  double inlier_threshold_m = 0.06;
+  // Random minimal samples drawn by MSAC; below this many possible pairs (or triples) all are tried.
+  // More find the consensus more surely with many outliers (30 % outliers: 32 is ample). >= 1.
+  int consensus_iterations = 48;
+  // Gauss-Newton iterations on the geometric distance; it stops earlier on a step below 1e-7 m. >= 1.
+  int refine_iterations = 8;
+  // The fit must put the robot inside the circle with this margin, m (the paper's inside test):
+  // rejects the mirror solution of a short arc. Negative allows the robot just outside (noise).
+  double inside_margin_m = -0.02;
+  // Fewer than this arc (deg) covered by the inliers around the centre: status SmallArc (centre kept but
+  // its covariance says how little the arc constrains it). (0, 360].
+  double min_arc_deg = 30.0;
+  // Lower bound on the per-point residual sd used in the covariance, m (few points can fit "too well"). >= 0.
+  double residual_sigma_floor_m = 0.01;
+  // Seed of the sample generator; the fit is a pure function of the buffer and the seed.
+  std::uint64_t seed = 0x5eed;
+};
+
+// Empty when valid; otherwise one "SweepCircleFitOptions::field = value: rule" per broken rule.
+std::vector<std::string> validate(const SweepCircleFitOptions& options);
+
+enum class CircleFitStatus {
+  Ok,
+  TooFewPoints,  // fewer than min_inliers points, or inliers, in the window
+  SmallArc,      // fitted, but the inliers span less than min_arc_deg
+  Degenerate,    // no sample gave a circle containing the robot (colinear points, all outliers)
+};
+
+std::string_view to_string(CircleFitStatus status);
+
+struct CircleFit {
+  CircleFitStatus status = CircleFitStatus::TooFewPoints;
+  Eigen::Vector2d centre_body_m = Eigen::Vector2d::Zero();      // in the body frame at `now`
+  double radius_m = 0.0;                                        // the known radius, or the fitted one
+  Eigen::Matrix2d covariance_m2 = Eigen::Matrix2d::Identity();  // of centre_body_m
+  std::size_t points = 0;                                       // points in the window
+  std::size_t inliers = 0;  // points within inlier_threshold_m of the final circle
+  double rms_m = 0.0;       // of the inliers' geometric residuals
+  double arc_deg = 0.0;     // angular span of the inliers seen from the centre
+  // Probability that the mirror image of the centre across the inliers' principal line is the true
+  // one (short arcs cannot tell the two apart; the inside test only can when the robot is off the
+  // chord): exp(-RSS/2 sigma^2) likelihoods of both. covariance_m2 includes (this) * d d^T, d the
+  // distance between the two, so an ambiguous fit is not trusted. 0 = unambiguous.
+  double mirror_probability = 0.0;
+  int iterations = 0;  // Gauss-Newton iterations done
+
+  bool usable() const { return status == CircleFitStatus::Ok; }
+};
+
+// Everything the fitter remembers (a plain value, no heap): state() and restore() for playback seeks.
+struct SweepCircleFitState {
+  struct Sample {
+    Eigen::Vector2d level_m = Eigen::Vector2d::Zero();  // wall point in the level frame
+  };
+  std::array<Sample, SweepCircleFitOptions::kMaxPoints> ring{};
+  std::size_t head = 0;   // next slot to write
+  std::size_t count = 0;  // valid samples (<= kMaxPoints)
+  std::uint64_t added = 0;
+};
+
+class SweepCircleFitter {
+ public:
+  // Throws std::invalid_argument when validate(options) is not empty.
+  explicit SweepCircleFitter(const SweepCircleFitOptions& options = {});
+
+  void reset();
+  // Store a wall point measured in the body frame at `pose`. Non-finite points are ignored (false).
+  bool add(const Eigen::Vector2d& wall_body_m, const SectionPose& pose);
+  // Fit over the newest window_points samples; the centre comes back in the body frame at `now`.
+  // prior_centre_body_m (e.g. the filter's prediction) breaks ties between equally good consensus sets.
+  CircleFit fit(const SectionPose& now,
+                const std::optional<Eigen::Vector2d>& prior_centre_body_m = std::nullopt);
+
+  std::size_t size() const { return state_.count; }
+  SweepCircleFitState state() const { return state_; }
+  void restore(const SweepCircleFitState& state) { state_ = state; }
+  const SweepCircleFitOptions& options() const { return options_; }
+
+ private:
+  SweepCircleFitOptions options_;
+  SweepCircleFitState state_;
+  // Scratch (sized once): the window's points in the level frame, and inlier flags.
+  std::array<Eigen::Vector2d, SweepCircleFitOptions::kMaxPoints> points_{};
+  std::array<bool, SweepCircleFitOptions::kMaxPoints> inlier_{};
+  std::array<double, SweepCircleFitOptions::kMaxPoints> angles_{};
+};
+
+// Taubin's algebraic circle fit (G. Taubin 1991; Newton form after N. Chernov). nullopt when the
+// points are colinear or fewer than 3. Returns (centre, radius). Exposed for tests and tools.
+struct AlgebraicCircle {
+  Eigen::Vector2d centre_m = Eigen::Vector2d::Zero();
+  double radius_m = 0.0;
+};
+std::optional<AlgebraicCircle> taubin_circle_fit(const Eigen::Vector2d* points_m, const bool* use,
+                                                 std::size_t count);
+
+}  // namespace pipescan::core

@@ -1,0 +1,86 @@
+#pragma once
+// One profile in, one wall range out: the selected detector (paper, cwt, threshold, strongest),
+// the bin mapping, then the scalar Kalman filter over successive pings (paper: "Sonar Range
+// Estimation", steps 1-5). Invalid pings (NoReturn, BadProfile) skip the filter, as released.
+// Not thread-safe; no allocation per profile up to capacity_samples (diagnostics count growths).
+// Reads no clock. Differs from the paper only where options say so (mapping, detector).
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "pipescan/core/sonar/bin_mapping.h"
+#include "pipescan/core/sonar/cwt_detector.h"
+#include "pipescan/core/sonar/paper_detector.h"
+#include "pipescan/core/sonar/range_detection.h"
+#include "pipescan/core/sonar/range_filter.h"
+#include "pipescan/core/sonar/sonar_profile.h"
+#include "pipescan/core/sonar/strongest_detector.h"
+#include "pipescan/core/sonar/threshold_detector.h"
+
+namespace pipescan::core {
+
+enum class Detector { Paper, Cwt, Threshold, Strongest };
+
+std::string_view to_string(Detector detector);  // "paper", "cwt", "threshold", "strongest"
+std::optional<Detector> parse_detector(std::string_view name);
+
+struct RangeExtractorOptions {
+  // Which detector finds the wall. paper = the released code (find_peaks on the edge response);
+  // cwt = the paper text's Du et al. 2006 wavelet detector; threshold and strongest are baselines.
+  Detector detector = Detector::Paper;
+  // Where an edge-response peak puts the wall (paper and cwt only). published = the paper's
+  // b* = n0 + k* + (L - 1), about 7 bins past the edge; edge_centre = the rising edge itself.
+  BinMapping mapping = BinMapping::Published;
+  PaperDetectorOptions paper;  // also the edge stages of cwt
+  CwtDetectorOptions cwt;
+  ThresholdDetectorOptions threshold;
+  StrongestDetectorOptions strongest;
+  RangeFilterOptions filter;
+  // Run the Kalman filter (released: yes). Off gives the raw per-ping ranges in `filtered_range_m`.
+  bool filter_enabled = true;
+};
+
+std::vector<std::string> validate(const RangeExtractorOptions& options);  // empty = valid
+
+struct RangeEstimate {
+  RangeDetection detection;                // this ping's raw detection
+  std::optional<double> filtered_range_m;  // after the filter; empty when the ping had no range
+};
+
+struct RangeExtractorDiagnostics {
+  std::size_t profiles = 0;
+  std::size_t ok = 0;
+  std::size_t no_return = 0;
+  std::size_t bad_profile = 0;
+  std::size_t capacity_samples = 0;  // longest profile the buffers hold without growing
+  std::size_t buffer_growths = 0;    // reallocations because a longer profile came
+};
+
+class RangeExtractor {
+ public:
+  static constexpr std::size_t kDefaultCapacitySamples = 2048;
+
+  // Throws std::invalid_argument listing every broken rule of validate(options).
+  explicit RangeExtractor(const RangeExtractorOptions& options = {},
+                          std::size_t capacity_samples = kDefaultCapacitySamples);
+
+  RangeEstimate process(const SonarProfile& profile);
+
+  void reset();  // the filter back to its initial state; counters kept
+  RangeFilterState filter_state() const { return filter_.state(); }
+  void restore_filter(const RangeFilterState& state) { filter_.restore(state); }
+
+  const RangeExtractorOptions& options() const { return options_; }
+  RangeExtractorDiagnostics diagnostics() const;
+
+ private:
+  RangeExtractorOptions options_;
+  std::variant<PaperDetector, CwtDetector, ThresholdDetector, StrongestDetector> detector_;
+  RangeFilter filter_;
+  RangeExtractorDiagnostics diagnostics_;
+};
+
+}  // namespace pipescan::core

@@ -1,0 +1,208 @@
+#include "pipescan/core/centre/centre_estimator.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace pipescan::core {
+
+namespace {
+
+void append(std::vector<std::string>& errors, const std::vector<std::string>& nested, const char* member) {
+  for (const auto& e : nested) errors.push_back(std::string("CentreEstimatorOptions::") + member + ": " + e);
+}
+
+std::string join(const std::vector<std::string>& errors) {
+  std::string all;
+  for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
+  return all;
+}
+
+const CentreEstimatorOptions& checked(const CentreEstimatorOptions& options) {
+  const auto errors = validate(options);
+  if (!errors.empty()) throw std::invalid_argument(join(errors));
+  return options;
+}
+
+}  // namespace
+
+std::string_view to_string(CentreMethod method) {
+  switch (method) {
+    case CentreMethod::Paper:
+      return "paper";
+    case CentreMethod::Ours:
+      return "ours";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(CentreSource source) {
+  switch (source) {
+    case CentreSource::None:
+      return "none";
+    case CentreSource::TwoPoint:
+      return "two_point";
+    case CentreSource::CircleFit:
+      return "circle_fit";
+  }
+  return "unknown";
+}
+
+std::vector<std::string> validate(const CentreEstimatorOptions& options) {
+  std::vector<std::string> errors;
+  append(errors, validate(options.two_point), "two_point");
+  append(errors, validate(options.covariance), "covariance");
+  append(errors, validate(options.filter), "filter");
+  if (options.method == CentreMethod::Ours) append(errors, validate(options.circle_fit), "circle_fit");
+  if (!(std::isfinite(options.ambiguity_margin_m) && options.ambiguity_margin_m >= 0.0)) {
+    std::ostringstream out;
+    out << "CentreEstimatorOptions::ambiguity_margin_m = " << options.ambiguity_margin_m << ": must be >= 0";
+    errors.push_back(out.str());
+  }
+  if (!(std::isfinite(options.fit_covariance_inflation) && options.fit_covariance_inflation >= 1.0)) {
+    std::ostringstream out;
+    out << "CentreEstimatorOptions::fit_covariance_inflation = " << options.fit_covariance_inflation
+        << ": must be finite and >= 1";
+    errors.push_back(out.str());
+  }
+  return errors;
+}
+
+CentreEstimatorOptions paper_estimator_options(double radius_m) {
+  CentreEstimatorOptions o;
+  o.method = CentreMethod::Paper;
+  o.two_point.radius_m = radius_m;
+  o.covariance.model = CovarianceModel::PaperMixture;
+  o.filter.model = MotionModel::RandomWalk;
+  // The paper describes no gate; one would also lock the paper's filter out of its own transients.
+  o.filter.gate_nis = 0.0;
+  o.use_motion = false;
+  o.weights_from_posterior = false;
+  return o;
+}
+
+CentreEstimatorOptions ours_estimator_options(double radius_m) {
+  CentreEstimatorOptions o;
+  o.method = CentreMethod::Ours;
+  o.two_point.radius_m = radius_m;
+  o.covariance.model = CovarianceModel::Propagated;
+  o.filter.model = MotionModel::RandomWalk;
+  o.filter.process_noise = 0.03;  // sim2d sweep: 0.003..0.03 within 0.4 steps, 0.03 fastest
+  o.circle_fit.radius_m = radius_m;
+  o.use_motion = true;
+  o.ambiguity_aware = true;
+  o.weights_from_posterior = true;
+  return o;
+}
+
+CentreEstimator::CentreEstimator(const CentreEstimatorOptions& options)
+    : options_(checked(options)), filter_(options.filter), fitter_(options.circle_fit) {
+  reset();
+}
+
+void CentreEstimator::reset() {
+  filter_.reset();
+  fitter_.reset();
+  last_pose_.reset();
+  last_measurement_variance_m2_ = Eigen::Vector2d::Constant(options_.covariance.max_variance_m2);
+}
+
+CentreEstimatorState CentreEstimator::state() const {
+  return CentreEstimatorState{filter_.state(), fitter_.state(), last_pose_, last_measurement_variance_m2_};
+}
+
+void CentreEstimator::restore(const CentreEstimatorState& state) {
+  filter_.restore(state.filter);
+  fitter_.restore(state.circle_fit);
+  last_pose_ = state.last_pose;
+  last_measurement_variance_m2_ = state.last_measurement_variance_m2;
+}
+
+void CentreEstimator::add_ambiguity(const TwoPointCentre& solution,
+                                    const std::optional<Eigen::Vector2d>& prior,
+                                    CentreMeasurement& measurement) const {
+  const double r = options_.two_point.radius_m;
+  const Eigen::Vector2d& chosen = solution.candidates_body_m[solution.selected_index];
+  const Eigen::Vector2d& other = solution.candidates_body_m[1 - solution.selected_index];
+  if (solution.selection == CentreSelection::InsideTest && other.norm() > r + options_.ambiguity_margin_m)
+    return;
+  double p_chosen = 0.5;
+  if (prior.has_value()) {
+    const Eigen::Matrix2d s = filter_.estimate().covariance_m2 + measurement.covariance_m2;
+    const Eigen::LLT<Eigen::Matrix2d> llt(s);
+    if (llt.info() == Eigen::Success) {
+      const Eigen::Vector2d e_chosen = chosen - *prior;
+      const Eigen::Vector2d e_other = other - *prior;
+      // p = 1 / (1 + exp(-(m_other - m_chosen) / 2)) with m the squared Mahalanobis distances.
+      const double diff = std::clamp(
+          0.5 * (e_other.dot(llt.solve(e_other)) - e_chosen.dot(llt.solve(e_chosen))), -700.0, 700.0);
+      p_chosen = 1.0 / (1.0 + std::exp(-diff));
+    }
+  }
+  const Eigen::Vector2d d = other - chosen;
+  measurement.covariance_m2 += (1.0 - p_chosen) * (d * d.transpose());
+}
+
+CentreEstimatorOutput CentreEstimator::update(const CentreEstimatorInput& input, double dt_s) {
+  CentreEstimatorOutput out;
+  const bool ours = options_.method == CentreMethod::Ours;
+  const double radius = options_.two_point.radius_m;
+
+  // The robot's displacement since the last update, in the body frame now.
+  std::optional<Eigen::Vector2d> displacement;
+  if (ours && input.pose.has_value()) {
+    if (options_.use_motion && last_pose_.has_value()) {
+      displacement = level_to_body(input.pose->position_m - last_pose_->position_m, input.pose->roll_rad);
+    }
+    last_pose_ = input.pose;
+  }
+  const std::optional<Eigen::Vector2d> prior = filter_.predicted_centre(dt_s, displacement);
+
+  if (input.down_wall_body_m && input.sweep_wall_body_m) {
+    out.two_point =
+        solve_two_point_centre(*input.down_wall_body_m, *input.sweep_wall_body_m, options_.two_point, prior);
+    if (out.two_point.ok()) {
+      out.measurement =
+          CentreMeasurement{*out.two_point.centre_body_m,
+                            two_point_covariance(out.two_point, *input.down_wall_body_m,
+                                                 *input.sweep_wall_body_m, radius, options_.covariance)};
+      out.source = CentreSource::TwoPoint;
+      if (options_.ambiguity_aware) add_ambiguity(out.two_point, prior, *out.measurement);
+    }
+  }
+
+  if (ours) {
+    const SectionPose pose = input.pose.value_or(SectionPose{});
+    if (input.sweep_wall_body_m) fitter_.add(*input.sweep_wall_body_m, pose);
+    if (input.down_wall_body_m) fitter_.add(*input.down_wall_body_m, pose);
+    out.circle_fit = fitter_.fit(pose, prior.has_value() ? prior : out.two_point.centre_body_m);
+    if (out.circle_fit.usable()) {
+      // Count each window once: a fit over n points of which `added` are new shares n - added with the last.
+      const double added = (input.sweep_wall_body_m ? 1.0 : 0.0) + (input.down_wall_body_m ? 1.0 : 0.0);
+      const double inflation = std::clamp(static_cast<double>(out.circle_fit.points) / std::max(added, 1.0),
+                                          1.0, options_.fit_covariance_inflation);
+      Eigen::Matrix2d cov = inflation * out.circle_fit.covariance_m2;
+      cov.diagonal().array() += options_.covariance.floor_m2;
+      out.measurement = CentreMeasurement{out.circle_fit.centre_body_m, cov};
+      out.source = CentreSource::CircleFit;
+    }
+  }
+
+  out.estimate = filter_.update(out.measurement, dt_s, displacement);
+  if (out.estimate.update == CentreUpdate::InvalidInput) {
+    // A measurement the filter refused counts as none for the weights.
+    out.source = CentreSource::None;
+  } else if (out.measurement) {
+    last_measurement_variance_m2_ = out.measurement->covariance_m2.diagonal();
+  }
+  out.control_variance_m2 =
+      options_.weights_from_posterior
+          ? (out.estimate.initialised ? Eigen::Vector2d(out.estimate.covariance_m2.diagonal())
+                                      : Eigen::Vector2d::Constant(options_.filter.max_variance_m2))
+          : last_measurement_variance_m2_;
+  return out;
+}
+
+}  // namespace pipescan::core

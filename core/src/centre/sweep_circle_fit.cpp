@@ -1,0 +1,435 @@
+#include "pipescan/core/centre/sweep_circle_fit.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace pipescan::core {
+
+namespace {
+
+template <class T>
+void add_error(std::vector<std::string>& errors, const char* field, T value, const char* rule) {
+  std::ostringstream out;
+  out << "SweepCircleFitOptions::" << field << " = " << value << ": " << rule;
+  errors.push_back(out.str());
+}
+
+std::string join(const std::vector<std::string>& errors) {
+  std::string all;
+  for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
+  return all;
+}
+
+// splitmix64: tiny, seedable, identical on every platform (std distributions are not).
+std::uint64_t next_random(std::uint64_t& s) {
+  std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+std::size_t random_index(std::uint64_t& s, std::size_t n) {
+  return static_cast<std::size_t>(next_random(s) % n);
+}
+
+// Chords this much longer than 2r still give a (clamped) sample: noise, as in two_point_centre.
+constexpr double kChordExcessTolerance_m = 0.1;
+// Gauss-Newton stops when the centre moves less than this (m): far below any sonar resolution.
+constexpr double kStepTolerance_m = 1e-7;
+
+struct Circle {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double radius = 0.0;
+};
+
+// MSAC cost sum min(rho^2, t^2) with rho ~ (d^2 - r^2) / (2 r), the algebraic distance: within 1 %
+// of the geometric one for |rho| < 0.02 r, and no square root in the sample loop.
+double truncated_cost(const Eigen::Vector2d* q, std::size_t n, const Circle& c, double threshold) {
+  const double t2 = threshold * threshold;
+  const double r2 = c.radius * c.radius;
+  const double inv_2r = 0.5 / c.radius;
+  double cost = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double rho = ((q[i] - c.centre).squaredNorm() - r2) * inv_2r;
+    cost += std::min(rho * rho, t2);
+  }
+  return cost;
+}
+
+std::optional<Circle> circumcircle(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                   const Eigen::Vector2d& c) {
+  const Eigen::Vector2d ab = b - a;
+  const Eigen::Vector2d ac = c - a;
+  const double det = 2.0 * (ab.x() * ac.y() - ab.y() * ac.x());
+  const double scale = ab.squaredNorm() * ac.squaredNorm();
+  if (!(std::abs(det) > 1e-9 * std::sqrt(scale)) || scale == 0.0) return std::nullopt;
+  const double ab2 = ab.squaredNorm();
+  const double ac2 = ac.squaredNorm();
+  const Eigen::Vector2d rel((ac.y() * ab2 - ab.y() * ac2) / det, (ab.x() * ac2 - ac.x() * ab2) / det);
+  return Circle{a + rel, rel.norm()};
+}
+
+// Gauss-Newton on rho_i = ||q_i - c|| - r over the flagged points; r fixed when fixed_radius.
+int refine(const Eigen::Vector2d* q, const bool* use, std::size_t n, bool fixed_radius, int iterations,
+           Circle& circle) {
+  int done = 0;
+  for (; done < iterations; ++done) {
+    Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!use[i]) continue;
+      const Eigen::Vector2d diff = q[i] - circle.centre;
+      const double dist = diff.norm();
+      if (dist == 0.0) continue;
+      const Eigen::Vector3d j(-diff.x() / dist, -diff.y() / dist, -1.0);
+      const double rho = dist - circle.radius;
+      jtj += j * j.transpose();
+      jtr += j * rho;
+    }
+    Eigen::Vector3d step = Eigen::Vector3d::Zero();
+    if (fixed_radius) {
+      const Eigen::Matrix2d a = jtj.topLeftCorner<2, 2>();
+      if (!(a.determinant() > 1e-12 * (a.trace() * a.trace() + 1e-30))) break;
+      step.head<2>() = -a.ldlt().solve(jtr.head<2>());
+    } else {
+      if (!(std::abs(jtj.determinant()) > 1e-14)) break;
+      step = -jtj.ldlt().solve(jtr);
+    }
+    if (!step.allFinite()) break;
+    circle.centre += step.head<2>();
+    circle.radius += step.z();
+    if (step.norm() < kStepTolerance_m) {
+      ++done;
+      break;
+    }
+  }
+  return done;
+}
+
+}  // namespace
+
+Eigen::Vector2d body_to_level(const Eigen::Vector2d& body_m, double roll_rad) {
+  const double c = std::cos(roll_rad);
+  const double s = std::sin(roll_rad);
+  return {c * body_m.x() + s * body_m.y(), -s * body_m.x() + c * body_m.y()};
+}
+
+Eigen::Vector2d level_to_body(const Eigen::Vector2d& level_m, double roll_rad) {
+  return body_to_level(level_m, -roll_rad);
+}
+
+std::string_view to_string(CircleFitStatus status) {
+  switch (status) {
+    case CircleFitStatus::Ok:
+      return "ok";
+    case CircleFitStatus::TooFewPoints:
+      return "too_few_points";
+    case CircleFitStatus::SmallArc:
+      return "small_arc";
+    case CircleFitStatus::Degenerate:
+      return "degenerate";
+  }
+  return "unknown";
+}
+
+std::vector<std::string> validate(const SweepCircleFitOptions& options) {
+  std::vector<std::string> errors;
+  if (options.radius_m.has_value() && !(std::isfinite(*options.radius_m) && *options.radius_m > 0.0))
+    add_error(errors, "radius_m", *options.radius_m, "must be finite and > 0 (or unset)");
+  if (options.window_points < 3 || options.window_points > SweepCircleFitOptions::kMaxPoints)
+    add_error(errors, "window_points", options.window_points, "must be in [3, 128]");
+  if (options.min_inliers < 3) add_error(errors, "min_inliers", options.min_inliers, "must be >= 3");
+  if (!(std::isfinite(options.inlier_threshold_m) && options.inlier_threshold_m > 0.0))
+    add_error(errors, "inlier_threshold_m", options.inlier_threshold_m, "must be finite and > 0");
+  if (options.consensus_iterations < 1)
+    add_error(errors, "consensus_iterations", options.consensus_iterations, "must be >= 1");
+  if (options.refine_iterations < 1)
+    add_error(errors, "refine_iterations", options.refine_iterations, "must be >= 1");
+  if (!std::isfinite(options.inside_margin_m))
+    add_error(errors, "inside_margin_m", options.inside_margin_m, "must be finite");
+  if (!(options.min_arc_deg > 0.0 && options.min_arc_deg <= 360.0))
+    add_error(errors, "min_arc_deg", options.min_arc_deg, "must be in (0, 360]");
+  if (!(std::isfinite(options.residual_sigma_floor_m) && options.residual_sigma_floor_m >= 0.0))
+    add_error(errors, "residual_sigma_floor_m", options.residual_sigma_floor_m, "must be finite and >= 0");
+  return errors;
+}
+
+std::optional<AlgebraicCircle> taubin_circle_fit(const Eigen::Vector2d* points_m, const bool* use,
+                                                 std::size_t count) {
+  std::size_t n = 0;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < count; ++i) {
+    if (use != nullptr && !use[i]) continue;
+    mean += points_m[i];
+    ++n;
+  }
+  if (n < 3) return std::nullopt;
+  mean /= static_cast<double>(n);
+  double mxx = 0, myy = 0, mxy = 0, mxz = 0, myz = 0, mzz = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (use != nullptr && !use[i]) continue;
+    const double xi = points_m[i].x() - mean.x();
+    const double yi = points_m[i].y() - mean.y();
+    const double zi = xi * xi + yi * yi;
+    mxy += xi * yi;
+    mxx += xi * xi;
+    myy += yi * yi;
+    mxz += xi * zi;
+    myz += yi * zi;
+    mzz += zi * zi;
+  }
+  const double inv_n = 1.0 / static_cast<double>(n);
+  mxx *= inv_n;
+  myy *= inv_n;
+  mxy *= inv_n;
+  mxz *= inv_n;
+  myz *= inv_n;
+  mzz *= inv_n;
+  // Characteristic polynomial of Taubin's generalised eigenproblem; Newton from x = 0 finds the root
+  // that gives the fit (Chernov, "Circular and Linear Regression", 2010, Taubin-Newton).
+  const double mz = mxx + myy;
+  const double cov_xy = mxx * myy - mxy * mxy;
+  const double var_z = mzz - mz * mz;
+  const double a3 = 4.0 * mz;
+  const double a2 = -3.0 * mz * mz - mzz;
+  const double a1 = var_z * mz + 4.0 * cov_xy * mz - mxz * mxz - myz * myz;
+  const double a0 = mxz * (mxz * myy - myz * mxy) + myz * (myz * mxx - mxz * mxy) - var_z * cov_xy;
+  double x = 0.0;
+  double y = a0;
+  for (int iter = 0; iter < 99; ++iter) {
+    const double dy = a1 + x * (2.0 * a2 + 3.0 * a3 * x);
+    if (dy == 0.0) break;
+    const double x_new = x - y / dy;
+    if (x_new == x || !std::isfinite(x_new)) break;
+    const double y_new = a0 + x_new * (a1 + x_new * (a2 + x_new * a3));
+    if (std::abs(y_new) >= std::abs(y)) break;
+    x = x_new;
+    y = y_new;
+  }
+  const double det = x * x - x * mz + cov_xy;
+  if (!(std::abs(det) > 1e-30) || !std::isfinite(det)) return std::nullopt;
+  const double cx = (mxz * (myy - x) - myz * mxy) / det / 2.0;
+  const double cy = (myz * (mxx - x) - mxz * mxy) / det / 2.0;
+  const double r2 = cx * cx + cy * cy + mz;
+  if (!(r2 > 0.0) || !std::isfinite(cx) || !std::isfinite(cy)) return std::nullopt;
+  return AlgebraicCircle{Eigen::Vector2d(cx, cy) + mean, std::sqrt(r2)};
+}
+
+SweepCircleFitter::SweepCircleFitter(const SweepCircleFitOptions& options) : options_(options) {
+  const auto errors = validate(options);
+  if (!errors.empty()) throw std::invalid_argument(join(errors));
+}
+
+void SweepCircleFitter::reset() { state_ = SweepCircleFitState{}; }
+
+bool SweepCircleFitter::add(const Eigen::Vector2d& wall_body_m, const SectionPose& pose) {
+  if (!wall_body_m.allFinite() || !pose.position_m.allFinite() || !std::isfinite(pose.roll_rad)) return false;
+  state_.ring[state_.head].level_m = pose.position_m + body_to_level(wall_body_m, pose.roll_rad);
+  state_.head = (state_.head + 1) % SweepCircleFitOptions::kMaxPoints;
+  state_.count = std::min(state_.count + 1, SweepCircleFitOptions::kMaxPoints);
+  ++state_.added;
+  return true;
+}
+
+CircleFit SweepCircleFitter::fit(const SectionPose& now,
+                                 const std::optional<Eigen::Vector2d>& prior_centre_body_m) {
+  CircleFit out;
+  const std::size_t n = std::min(state_.count, options_.window_points);
+  out.points = n;
+  if (n < options_.min_inliers || !now.position_m.allFinite() || !std::isfinite(now.roll_rad)) return out;
+  constexpr std::size_t kCap = SweepCircleFitOptions::kMaxPoints;
+  for (std::size_t k = 0; k < n; ++k) points_[k] = state_.ring[(state_.head + kCap - 1 - k) % kCap].level_m;
+
+  const bool fixed_radius = options_.radius_m.has_value();
+  const double r_known = fixed_radius ? *options_.radius_m : 0.0;
+  const double thr = options_.inlier_threshold_m;
+  const Eigen::Vector2d robot = now.position_m;
+  const std::optional<Eigen::Vector2d> prior =
+      prior_centre_body_m.has_value() && prior_centre_body_m->allFinite()
+          ? std::optional<Eigen::Vector2d>(robot + body_to_level(*prior_centre_body_m, now.roll_rad))
+          : std::nullopt;
+  auto inside = [&](const Circle& c) {
+    return (c.centre - robot).norm() < c.radius - options_.inside_margin_m;
+  };
+
+  // --- Sample consensus (MSAC: truncated quadratic cost).
+  Circle best;
+  double best_cost = std::numeric_limits<double>::infinity();
+  double best_prior_dist = std::numeric_limits<double>::infinity();
+  auto consider = [&](const Circle& c) {
+    if (!inside(c)) return;
+    const double cost = truncated_cost(points_.data(), n, c, thr);
+    const double prior_dist = prior ? (c.centre - *prior).squaredNorm() : 0.0;
+    if (cost < best_cost - 1e-12 || (cost <= best_cost + 1e-12 && prior_dist < best_prior_dist)) {
+      best = c;
+      best_cost = cost;
+      best_prior_dist = prior_dist;
+    }
+  };
+  auto try_pair = [&](std::size_t i, std::size_t j) {
+    const Eigen::Vector2d half = 0.5 * (points_[j] - points_[i]);
+    const double a = half.norm();
+    if (a == 0.0 || a > r_known + 0.5 * kChordExcessTolerance_m) return;
+    const double b = a >= r_known ? 0.0 : std::sqrt(r_known * r_known - a * a);
+    const Eigen::Vector2d normal(half.y() / a, -half.x() / a);
+    const Eigen::Vector2d mid = points_[i] + half;
+    consider(Circle{mid + b * normal, r_known});
+    consider(Circle{mid - b * normal, r_known});
+  };
+  auto try_triple = [&](std::size_t i, std::size_t j, std::size_t k) {
+    if (const auto c = circumcircle(points_[i], points_[j], points_[k])) consider(*c);
+  };
+  const auto iterations = static_cast<std::size_t>(options_.consensus_iterations);
+  std::uint64_t rng = options_.seed ^ (state_.added * 0x9e3779b97f4a7c15ULL);
+  if (fixed_radius) {
+    if (n * (n - 1) / 2 <= iterations) {
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = i + 1; j < n; ++j) try_pair(i, j);
+    } else {
+      for (std::size_t it = 0; it < iterations; ++it) {
+        const std::size_t i = random_index(rng, n);
+        const std::size_t j = (i + 1 + random_index(rng, n - 1)) % n;
+        try_pair(i, j);
+      }
+    }
+  } else {
+    if (n * (n - 1) * (n - 2) / 6 <= iterations) {
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = i + 1; j < n; ++j)
+          for (std::size_t k = j + 1; k < n; ++k) try_triple(i, j, k);
+    } else {
+      for (std::size_t it = 0; it < iterations; ++it) {
+        const std::size_t i = random_index(rng, n);
+        const std::size_t j = (i + 1 + random_index(rng, n - 1)) % n;
+        std::size_t k = random_index(rng, n);
+        if (k == i || k == j) k = (std::max(i, j) + 1) % n;
+        if (k == i || k == j) continue;
+        try_triple(i, j, k);
+      }
+    }
+  }
+  if (!std::isfinite(best_cost)) {
+    out.status = CircleFitStatus::Degenerate;
+    return out;
+  }
+
+  auto select_inliers = [&](const Circle& c) {
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      inlier_[i] = std::abs((points_[i] - c.centre).norm() - c.radius) < thr;
+      count += inlier_[i] ? 1 : 0;
+    }
+    return count;
+  };
+
+  // --- Algebraic fit on the consensus set: the start when it beats the sample (it averages all inliers).
+  select_inliers(best);
+  Circle start = best;
+  if (const auto algebraic = taubin_circle_fit(points_.data(), inlier_.data(), n)) {
+    Circle taubin{algebraic->centre_m, fixed_radius ? r_known : algebraic->radius_m};
+    if (inside(taubin) && truncated_cost(points_.data(), n, taubin, thr) < best_cost) start = taubin;
+  }
+
+  // --- Geometric refinement, inliers re-selected once around the refined circle.
+  Circle circle = start;
+  out.iterations =
+      refine(points_.data(), inlier_.data(), n, fixed_radius, options_.refine_iterations, circle);
+  std::size_t inliers = select_inliers(circle);
+  if (inliers >= options_.min_inliers) {
+    out.iterations +=
+        refine(points_.data(), inlier_.data(), n, fixed_radius, options_.refine_iterations, circle);
+    inliers = select_inliers(circle);
+  }
+  if (!circle.centre.allFinite() || !std::isfinite(circle.radius) || !(circle.radius > 0.0) ||
+      !inside(circle)) {
+    out.status = CircleFitStatus::Degenerate;
+    return out;
+  }
+  out.inliers = inliers;
+  if (inliers < options_.min_inliers) {
+    out.status = CircleFitStatus::TooFewPoints;
+    return out;
+  }
+
+  // --- Residuals, arc and covariance sigma^2 (J^T J)^-1 (the centre block).
+  Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
+  double rss = 0.0;
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!inlier_[i]) continue;
+    const Eigen::Vector2d diff = points_[i] - circle.centre;
+    const double dist = diff.norm();
+    const double rho = dist - circle.radius;
+    rss += rho * rho;
+    const Eigen::Vector3d j(-diff.x() / dist, -diff.y() / dist, -1.0);
+    jtj += j * j.transpose();
+    angles_[m++] = std::atan2(diff.x(), diff.y());
+  }
+  const std::size_t params = fixed_radius ? 2 : 3;
+  out.rms_m = std::sqrt(rss / static_cast<double>(m));
+  std::sort(angles_.begin(), angles_.begin() + static_cast<std::ptrdiff_t>(m));
+  double max_gap = angles_[0] + 2.0 * std::numbers::pi - angles_[m - 1];
+  for (std::size_t i = 1; i < m; ++i) max_gap = std::max(max_gap, angles_[i] - angles_[i - 1]);
+  out.arc_deg = (2.0 * std::numbers::pi - max_gap) * 180.0 / std::numbers::pi;
+
+  const double dof = m > params ? static_cast<double>(m - params) : 1.0;
+  const double sigma = std::max(std::sqrt(rss / dof), options_.residual_sigma_floor_m);
+  Eigen::Matrix2d cov_level;
+  if (fixed_radius) {
+    cov_level = jtj.topLeftCorner<2, 2>().inverse();
+  } else {
+    cov_level = jtj.inverse().topLeftCorner<2, 2>();
+  }
+  cov_level *= sigma * sigma;
+  if (!cov_level.allFinite() || !(cov_level(0, 0) > 0.0) || !(cov_level(1, 1) > 0.0)) {
+    out.status = CircleFitStatus::Degenerate;
+    return out;
+  }
+  // --- Mirror ambiguity: reflect the centre across the inliers' principal line; if the mirror circle
+  // also holds the robot and fits nearly as well, the covariance must cover both (mixture MSE).
+  {
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (std::size_t i = 0; i < n; ++i)
+      if (inlier_[i]) mean += points_[i];
+    mean /= static_cast<double>(m);
+    Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+    for (std::size_t i = 0; i < n; ++i)
+      if (inlier_[i]) scatter += (points_[i] - mean) * (points_[i] - mean).transpose();
+    // Principal direction of a symmetric 2x2 in closed form.
+    const double angle = 0.5 * std::atan2(2.0 * scatter(0, 1), scatter(0, 0) - scatter(1, 1));
+    const Eigen::Vector2d axis(std::cos(angle), std::sin(angle));
+    const Eigen::Vector2d v = circle.centre - mean;
+    Circle mirror{mean + 2.0 * v.dot(axis) * axis - v, circle.radius};
+    // A wide arc puts the inliers' mean near the centre, and its mirror on top of it: one hypothesis.
+    if (inside(mirror) && (mirror.centre - circle.centre).norm() > thr) {
+      double rss_mirror = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!inlier_[i]) continue;
+        const double rho = (points_[i] - mirror.centre).norm() - mirror.radius;
+        rss_mirror += rho * rho;
+      }
+      const double log_ratio = std::min((rss_mirror - rss) / (2.0 * sigma * sigma), 700.0);
+      out.mirror_probability = 1.0 / (1.0 + std::exp(log_ratio));
+      const Eigen::Vector2d d = mirror.centre - circle.centre;
+      cov_level += out.mirror_probability * (d * d.transpose());
+    }
+  }
+
+  // To the body frame at `now`: body = R^T level, so C_body = R^T C R with R the roll rotation.
+  Eigen::Matrix2d rot;
+  rot.col(0) = body_to_level(Eigen::Vector2d::UnitX(), now.roll_rad);
+  rot.col(1) = body_to_level(Eigen::Vector2d::UnitY(), now.roll_rad);
+  out.centre_body_m = level_to_body(circle.centre - robot, now.roll_rad);
+  out.radius_m = circle.radius;
+  out.covariance_m2 = rot.transpose() * cov_level * rot;
+  out.status = out.arc_deg < options_.min_arc_deg ? CircleFitStatus::SmallArc : CircleFitStatus::Ok;
+  return out;
+}
+
+}  // namespace pipescan::core

@@ -1,0 +1,112 @@
+#include "pipescan/core/sonar/range_extractor.h"
+
+#include "sonar/options_check.h"
+
+namespace pipescan::core {
+
+std::string_view to_string(Detector detector) {
+  switch (detector) {
+    case Detector::Paper:
+      return "paper";
+    case Detector::Cwt:
+      return "cwt";
+    case Detector::Threshold:
+      return "threshold";
+    case Detector::Strongest:
+      return "strongest";
+  }
+  return "unknown";
+}
+
+std::optional<Detector> parse_detector(std::string_view name) {
+  for (Detector d : {Detector::Paper, Detector::Cwt, Detector::Threshold, Detector::Strongest}) {
+    if (name == to_string(d)) return d;
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> validate(const RangeExtractorOptions& o) {
+  detail::OptionsCheck check("RangeExtractorOptions");
+  // Every sub-struct is checked, not only the selected detector's: a config is valid as a whole.
+  check.add(validate(o.paper));
+  check.add(validate(o.cwt));
+  check.add(validate(o.threshold));
+  check.add(validate(o.strongest));
+  check.add(validate(o.filter));
+  return check.messages();
+}
+
+namespace {
+
+std::variant<PaperDetector, CwtDetector, ThresholdDetector, StrongestDetector> make_detector(
+    const RangeExtractorOptions& o, std::size_t capacity) {
+  switch (o.detector) {
+    case Detector::Cwt:
+      return CwtDetector(o.cwt, o.paper, capacity);
+    case Detector::Threshold:
+      return ThresholdDetector(o.threshold);
+    case Detector::Strongest:
+      return StrongestDetector(o.strongest);
+    case Detector::Paper:
+      break;
+  }
+  return PaperDetector(o.paper, capacity);
+}
+
+const RangeExtractorOptions& checked(const RangeExtractorOptions& o) {
+  detail::throw_if_invalid(validate(o));
+  return o;
+}
+
+}  // namespace
+
+RangeExtractor::RangeExtractor(const RangeExtractorOptions& options, std::size_t capacity_samples)
+    : options_(checked(options)),
+      detector_(make_detector(options_, capacity_samples)),
+      filter_(options_.filter) {}
+
+RangeEstimate RangeExtractor::process(const SonarProfile& profile) {
+  RangeEstimate out;
+  const BinMapping mapping = options_.mapping;
+  out.detection = std::visit(
+      [&](auto& d) -> RangeDetection {
+        if constexpr (requires { d.detect(profile, mapping); }) {
+          return d.detect(profile, mapping);
+        } else {
+          return d.detect(profile);
+        }
+      },
+      detector_);
+  ++diagnostics_.profiles;
+  switch (out.detection.status) {
+    case RangeStatus::Ok:
+      ++diagnostics_.ok;
+      break;
+    case RangeStatus::NoReturn:
+      ++diagnostics_.no_return;
+      break;
+    case RangeStatus::BadProfile:
+      ++diagnostics_.bad_profile;
+      break;
+  }
+  out.filtered_range_m =
+      options_.filter_enabled ? filter_.update(out.detection.range_m) : out.detection.range_m;
+  return out;
+}
+
+void RangeExtractor::reset() { filter_.reset(); }
+
+RangeExtractorDiagnostics RangeExtractor::diagnostics() const {
+  RangeExtractorDiagnostics out = diagnostics_;
+  std::visit(
+      [&](const auto& d) {
+        if constexpr (requires { d.diagnostics().buffer_growths; }) {
+          out.capacity_samples = d.diagnostics().capacity_samples;
+          out.buffer_growths = d.diagnostics().buffer_growths;
+        }
+      },
+      detector_);
+  return out;
+}
+
+}  // namespace pipescan::core

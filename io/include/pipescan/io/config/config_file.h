@@ -1,0 +1,69 @@
+#pragma once
+// The project's one config format: TOML, one [section] per stage, keys = the Options field names.
+// ConfigFile::load parses a file; section("ranges.paper") gives typed reads into an Options struct.
+// Every problem (wrong type, unknown key, out-of-range value reported by a validator) is collected
+// as "file:line: section.key = value: rule", so a user fixes a config in one pass.
+// Not thread-safe; cheap to copy (shared parsed document).
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pipescan/io/io_error.h"
+
+namespace pipescan::io {
+
+class ConfigSection;
+
+class ConfigFile {
+ public:
+  // Parses a TOML file; a syntax error comes back with its line in IoError::offset.
+  static Result<ConfigFile> load(const std::filesystem::path& file);
+  static Result<ConfigFile> parse(std::string_view text, const std::filesystem::path& name = "<config>");
+  // An empty config: every section reads nothing and keeps the defaults.
+  ConfigFile();
+  ~ConfigFile();
+  ConfigFile(const ConfigFile&);
+  ConfigFile& operator=(const ConfigFile&);
+
+  // The table at a dotted path ("ranges.paper"); an absent table reads as empty.
+  ConfigSection section(std::string_view dotted_name) const;
+  bool has_section(std::string_view dotted_name) const;
+  const std::filesystem::path& file() const;
+
+  struct Impl;
+
+ private:
+  std::shared_ptr<const Impl> impl_;
+};
+
+class ConfigSection {
+ public:
+  // Each read leaves `value` unchanged when the key is absent, and records an error when the
+  // key holds the wrong type. Integers read into double; doubles never read into int.
+  void read(std::string_view key, double& value);
+  void read(std::string_view key, int& value);
+  void read(std::string_view key, bool& value);
+  void read(std::string_view key, std::string& value);
+  void read(std::string_view key, std::vector<double>& value);
+  // For enums: reads a string and hands it to parse, which returns false if it is not a known name.
+  void read_enum(std::string_view key, const std::function<bool(std::string_view)>& parse);
+  // Adds validator messages ("Struct::field = v: rule") with this section's location.
+  void add_errors(const std::vector<std::string>& messages);
+  // Problems so far, plus one per key in the table that no read asked for (a typo guard).
+  std::vector<std::string> errors() const;
+  const std::string& name() const { return name_; }
+
+ private:
+  friend class ConfigFile;
+  ConfigSection(std::shared_ptr<const ConfigFile::Impl> impl, std::string name);
+  std::string where(std::string_view key) const;
+  std::shared_ptr<const ConfigFile::Impl> impl_;
+  std::string name_;
+  std::vector<std::string> read_keys_;
+  std::vector<std::string> errors_;
+};
+
+}  // namespace pipescan::io

@@ -1,0 +1,62 @@
+#pragma once
+// MAVLink's checksum, CRC-16/MCRF4XX ("X.25" in MAVLink's naming): reflected polynomial 0x1021,
+// initial value 0xFFFF, no final XOR; check value 0x6F91 for ASCII "123456789". A frame's CRC covers
+// the header after the magic, the payload as sent, then the message's CRC_EXTRA byte.
+// CRC_EXTRA itself is this CRC over the message name and its base fields, folded to 8 bits
+// (live-control.md §1.3); crc_extra() recomputes it so tests can check every table entry.
+// Pure functions, constexpr where possible, thread-safe.
+#include <cstdint>
+#include <span>
+#include <string_view>
+
+namespace pipescan::io::mavlink {
+
+inline constexpr std::uint16_t kCrcInit = 0xFFFF;
+
+// Folds one byte into crc (the C library's crc_accumulate).
+constexpr std::uint16_t crc_accumulate(std::uint8_t byte, std::uint16_t crc) {
+  std::uint8_t t = static_cast<std::uint8_t>(byte ^ (crc & 0xFF));
+  t = static_cast<std::uint8_t>(t ^ (t << 4));
+  return static_cast<std::uint16_t>((crc >> 8) ^ (t << 8) ^ (t << 3) ^ (t >> 4));
+}
+
+constexpr std::uint16_t crc_accumulate(std::span<const std::uint8_t> bytes, std::uint16_t crc) {
+  for (const std::uint8_t b : bytes) crc = crc_accumulate(b, crc);
+  return crc;
+}
+
+constexpr std::uint16_t crc_accumulate(std::string_view text, std::uint16_t crc) {
+  for (const char c : text) crc = crc_accumulate(static_cast<std::uint8_t>(c), crc);
+  return crc;
+}
+
+// CRC-16/MCRF4XX of bytes from the initial value.
+constexpr std::uint16_t crc16_mcrf4xx(std::span<const std::uint8_t> bytes) {
+  return crc_accumulate(bytes, kCrcInit);
+}
+
+// One base field as it enters CRC_EXTRA: the C type name ("uint8_t", "float", "char"; the XML's
+// "uint8_t_mavlink_version" is spelled "uint8_t") and the wire name; array_length 0 for a scalar.
+struct CrcField {
+  std::string_view type_name;
+  std::string_view name;
+  std::size_t array_length = 0;
+};
+
+// CRC_EXTRA of a message from its name and its base fields in wire order (extensions excluded):
+// CRC over "NAME ", then per field "type " "name " and, for an array, one byte of its length;
+// result folded as low XOR high.
+constexpr std::uint8_t crc_extra(std::string_view message_name, std::span<const CrcField> base_fields_wire_order) {
+  std::uint16_t crc = crc_accumulate(message_name, kCrcInit);
+  crc = crc_accumulate(std::uint8_t{' '}, crc);
+  for (const CrcField& f : base_fields_wire_order) {
+    crc = crc_accumulate(f.type_name, crc);
+    crc = crc_accumulate(std::uint8_t{' '}, crc);
+    crc = crc_accumulate(f.name, crc);
+    crc = crc_accumulate(std::uint8_t{' '}, crc);
+    if (f.array_length > 0) crc = crc_accumulate(static_cast<std::uint8_t>(f.array_length), crc);
+  }
+  return static_cast<std::uint8_t>((crc & 0xFF) ^ (crc >> 8));
+}
+
+}  // namespace pipescan::io::mavlink

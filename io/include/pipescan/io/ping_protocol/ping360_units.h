@@ -1,0 +1,37 @@
+#pragma once
+// The one place where Ping360 device units become SI: gradians to radians, 25 ns sample-period
+// ticks to seconds, microseconds to seconds, kHz to Hz. The speed of sound is not in any Ping360
+// message or log: it comes from a setting (Ping Viewer's default 1500 m/s) and travels with the
+// profile. A device_data whose number_of_samples disagrees with its data length is reported,
+// not guessed at. Pure functions, thread-safe.
+#include <optional>
+#include <string>
+
+#include "pipescan/core/sonar/sonar_profile.h"
+#include "pipescan/io/ping_protocol/messages.h"
+
+namespace pipescan::io::ping {
+
+inline constexpr double kPing360GradPerTurn = 400.0;
+inline constexpr double kSamplePeriodTick_s = 25e-9;
+inline constexpr double kDefaultSpeedOfSound_m_s = 1500.0;
+
+double grad_to_rad(double angle_grad);
+double rad_to_grad(double angle_rad);
+double sample_period_s(std::uint16_t sample_period_ticks);
+
+// Implied one-way range of a ping: number_of_samples * sample_period * c / 2 (m).
+double ping360_range_m(std::uint16_t number_of_samples, std::uint16_t sample_period_ticks,
+                       double speed_of_sound_m_s = kDefaultSpeedOfSound_m_s);
+
+// Why a device_data cannot be a profile ("number_of_samples = 1200 but data_length = 1198"), or
+// nullopt when it can. An empty data array (a "move only" reply) is not a profile either.
+std::optional<std::string> ping360_profile_problem(std::uint16_t number_of_samples, std::size_t data_length);
+
+// The profile view of a device_data (intensity borrows m.data).
+core::SonarProfile to_sonar_profile(const Ping360DeviceData& m, double t_s,
+                                    double speed_of_sound_m_s = kDefaultSpeedOfSound_m_s);
+core::SonarProfile to_sonar_profile(const Ping360AutoDeviceData& m, double t_s,
+                                    double speed_of_sound_m_s = kDefaultSpeedOfSound_m_s);
+
+}  // namespace pipescan::io::ping

@@ -1,0 +1,74 @@
+#include "pipescan/io/config/range_options_file.h"
+
+namespace pipescan::io {
+
+namespace {
+
+void collect(const ConfigSection& section, std::vector<std::string>& errors) {
+  const std::vector<std::string> e = section.errors();
+  errors.insert(errors.end(), e.begin(), e.end());
+}
+
+}  // namespace
+
+std::vector<std::string> read_range_options(const ConfigFile& file, core::RangeExtractorOptions& options) {
+  std::vector<std::string> errors;
+
+  ConfigSection top = file.section("ranges");
+  top.read_enum("detector", [&](std::string_view name) {
+    const auto d = core::parse_detector(name);
+    if (d) options.detector = *d;
+    return d.has_value();
+  });
+  top.read_enum("mapping", [&](std::string_view name) {
+    const auto m = core::parse_bin_mapping(name);
+    if (m) options.mapping = *m;
+    return m.has_value();
+  });
+  top.read("filter_enabled", options.filter_enabled);
+  collect(top, errors);
+
+  ConfigSection paper = file.section("ranges.paper");
+  paper.read("first_bin", options.paper.first_bin);
+  paper.read("gaussian_sigma_bins", options.paper.gaussian_sigma_bins);
+  paper.read("gaussian_truncate", options.paper.gaussian_truncate);
+  paper.read("edge_window_bins", options.paper.edge_window_bins);
+  paper.read("edge_threshold", options.paper.edge_threshold);
+  paper.add_errors(core::validate(options.paper));
+  collect(paper, errors);
+
+  ConfigSection cwt = file.section("ranges.cwt");
+  cwt.read("widths_bins", options.cwt.widths_bins);
+  cwt.read("max_distance_factor", options.cwt.max_distance_factor);
+  cwt.read("gap_threshold", options.cwt.gap_threshold);
+  cwt.read("min_length", options.cwt.min_length);
+  cwt.read("min_snr", options.cwt.min_snr);
+  cwt.read("noise_percentile", options.cwt.noise_percentile);
+  cwt.read("window_size_bins", options.cwt.window_size_bins);
+  cwt.add_errors(core::validate(options.cwt));
+  collect(cwt, errors);
+
+  ConfigSection threshold = file.section("ranges.threshold");
+  threshold.read("threshold", options.threshold.threshold);
+  threshold.read("min_range_m", options.threshold.min_range_m);
+  threshold.add_errors(core::validate(options.threshold));
+  collect(threshold, errors);
+
+  ConfigSection strongest = file.section("ranges.strongest");
+  strongest.read("min_range_m", options.strongest.min_range_m);
+  strongest.read("min_intensity", options.strongest.min_intensity);
+  strongest.add_errors(core::validate(options.strongest));
+  collect(strongest, errors);
+
+  ConfigSection filter = file.section("ranges.filter");
+  filter.read("measurement_variance_m2", options.filter.measurement_variance_m2);
+  filter.read("process_variance_m2", options.filter.process_variance_m2);
+  filter.read("initial_range_m", options.filter.initial_range_m);
+  filter.read("initial_variance_m2", options.filter.initial_variance_m2);
+  filter.add_errors(core::validate(options.filter));
+  collect(filter, errors);
+
+  return errors;
+}
+
+}  // namespace pipescan::io

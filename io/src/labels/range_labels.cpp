@@ -1,0 +1,114 @@
+#include "pipescan/io/labels/range_labels.h"
+
+#include <charconv>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace pipescan::io {
+namespace {
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cell;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cell.push_back('"');
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cell.push_back(c);
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      cells.push_back(cell);
+      cell.clear();
+    } else if (c != '\r') {
+      cell.push_back(c);
+    }
+  }
+  cells.push_back(cell);
+  return cells;
+}
+
+std::string quote(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+template <class T>
+bool parse_number(const std::string& text, T& value) {
+  const char* end = text.data() + text.size();
+  auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  return ec == std::errc() && ptr == end;
+}
+
+}  // namespace
+
+Result<std::vector<RangeLabel>> read_range_labels(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) return tl::unexpected(IoError{file, 0, std::nullopt, "labels", "cannot open the file"});
+  const char* required[] = {"log", "ping_index", "time_s", "angle_grad", "range_m", "labeler"};
+  std::map<std::string, std::size_t> column;
+  std::vector<RangeLabel> labels;
+  std::string line;
+  std::size_t line_no = 0;
+  auto fail = [&](const std::string& field, const std::string& what) {
+    return tl::unexpected(IoError{file, line_no, std::nullopt, "labels line " + std::to_string(line_no) + ": " + field, what});
+  };
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty() || line[0] == '#') continue;
+    const auto cells = split_csv(line);
+    if (column.empty()) {
+      for (std::size_t i = 0; i < cells.size(); ++i) column[cells[i]] = i;
+      for (const char* name : required) {
+        if (!column.count(name)) return fail(name, "the header row has no such column");
+      }
+      continue;
+    }
+    auto cell = [&](const char* name) -> const std::string& {
+      static const std::string empty;
+      const std::size_t i = column[name];
+      return i < cells.size() ? cells[i] : empty;
+    };
+    RangeLabel label;
+    label.log = cell("log");
+    label.labeler = cell("labeler");
+    if (!parse_number(cell("ping_index"), label.ping_index)) return fail("ping_index", "\"" + cell("ping_index") + "\" is not a count");
+    if (!parse_number(cell("time_s"), label.time_s)) return fail("time_s", "\"" + cell("time_s") + "\" is not a number");
+    if (!parse_number(cell("angle_grad"), label.angle_grad)) return fail("angle_grad", "\"" + cell("angle_grad") + "\" is not a number");
+    if (!cell("range_m").empty()) {
+      double r = 0.0;
+      if (!parse_number(cell("range_m"), r) || !(r >= 0.0)) return fail("range_m", "\"" + cell("range_m") + "\" is not a range");
+      label.range_m = r;
+    }
+    labels.push_back(std::move(label));
+  }
+  if (column.empty()) return fail("header", "no header row");
+  return labels;
+}
+
+Result<void> write_range_labels(const std::filesystem::path& file, const std::vector<RangeLabel>& labels) {
+  std::ofstream out(file);
+  if (!out) return tl::unexpected(IoError{file, 0, std::nullopt, "labels", "cannot create the file"});
+  out << "log,ping_index,time_s,angle_grad,range_m,labeler\n";
+  out.precision(9);
+  for (const RangeLabel& l : labels) {
+    out << quote(l.log) << ',' << l.ping_index << ',' << l.time_s << ',' << l.angle_grad << ',';
+    if (l.range_m) out << *l.range_m;
+    out << ',' << quote(l.labeler) << '\n';
+  }
+  out.flush();
+  if (!out) return tl::unexpected(IoError{file, 0, std::nullopt, "labels", "write failed"});
+  return {};
+}
+
+}  // namespace pipescan::io

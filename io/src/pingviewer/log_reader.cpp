@@ -1,0 +1,423 @@
+#include "pipescan/io/pingviewer/log_reader.h"
+
+#include <algorithm>
+#include <cstring>
+#include <deque>
+#include <fstream>
+
+#include "pipescan/io/ping_protocol/stream_parser.h"
+#include "qdatastream.h"
+
+namespace pipescan::io::pingviewer {
+namespace {
+
+using detail::read_u32_be;
+
+// A record time is "hh:mm:ss.zzz": 12 UTF-16 code units, 24 bytes. Accept a little more or less so
+// that a differently formatted writer is still read, but nothing that is clearly not a time.
+constexpr std::uint32_t kMinTimeBytes = 2;
+constexpr std::uint32_t kMaxTimeBytes = 64;
+constexpr std::size_t kMaxHeaderString = 4096;  // bytes; real header strings are < 100
+
+bool is_time_char(char32_t c) { return c == U':' || c == U'.' || detail::unicode_digit_value(c).has_value(); }
+
+// The UTF-16BE time string of a record, or nullopt if these bytes cannot be one.
+std::optional<std::u32string> time_text(std::span<const std::uint8_t> bytes) {
+  const std::u32string text = detail::utf8_to_u32(detail::utf16be_to_utf8(bytes));
+  if (text.empty() || !std::all_of(text.begin(), text.end(), is_time_char)) return std::nullopt;
+  return text;
+}
+
+bool plausible_time_length(std::uint32_t length) {
+  return length % 2 == 0 && length >= kMinTimeBytes && length <= kMaxTimeBytes;
+}
+
+}  // namespace
+
+struct LogReader::Impl {
+  std::filesystem::path file;
+  LogReaderOptions options;
+  std::ifstream in;
+  std::span<const std::uint8_t> memory;
+  bool from_memory = false;
+  std::uint64_t source_pos = 0;  // next byte to take from the source
+
+  std::vector<std::uint8_t> win;  // a window of the file
+  std::size_t win_pos = 0;        // first unconsumed byte of win
+  std::uint64_t win_offset = 0;   // file offset of win[0]
+
+  LogHeader header;
+  LogReaderStats stats;
+  ping::StreamParser parser;
+  bool parser_finished = false;
+
+  enum class State { RecordStart, Data, Done };
+  State state = State::RecordStart;
+  std::uint64_t data_remaining = 0;
+  std::size_t record_index = 0;
+  double record_t_s = 0.0;
+
+  struct RecordSpan {
+    std::uint64_t stream_start = 0, stream_end = 0, file_data_offset = 0;
+    std::size_t index = 0;
+    double t_s = 0.0;
+  };
+  std::deque<RecordSpan> spans;  // records whose bytes the parser may still name
+
+  std::uint64_t offset() const { return win_offset + win_pos; }
+
+  // Makes at least n unconsumed bytes available if the file has them; returns how many are.
+  std::size_t ensure(std::size_t n) {
+    std::size_t avail = win.size() - win_pos;
+    if (avail >= n) return avail;
+    if (win_pos > 0) {
+      std::memmove(win.data(), win.data() + win_pos, avail);
+      win.resize(avail);
+      win_offset += win_pos;
+      win_pos = 0;
+    }
+    const std::size_t want = std::max(options.chunk_size, n - avail);
+    const std::size_t old = win.size();
+    win.resize(old + want);
+    std::size_t got = 0;
+    if (from_memory) {
+      got = static_cast<std::size_t>(std::min<std::uint64_t>(want, memory.size() - source_pos));
+      std::memcpy(win.data() + old, memory.data() + source_pos, got);
+    } else {
+      in.read(reinterpret_cast<char*>(win.data() + old), static_cast<std::streamsize>(want));
+      got = static_cast<std::size_t>(in.gcount());
+    }
+    source_pos += got;
+    win.resize(old + got);
+    return win.size() - win_pos;
+  }
+
+  IoError error(std::uint64_t at, std::string field, std::string what) const {
+    return IoError{file, at, record_index, std::move(field), std::move(what)};
+  }
+
+  const RecordSpan* span_of(std::uint64_t stream_offset) const {
+    for (auto it = spans.rbegin(); it != spans.rend(); ++it) {
+      if (it->stream_start <= stream_offset) return &*it;
+    }
+    return spans.empty() ? nullptr : &spans.front();
+  }
+  std::uint64_t file_offset_of(std::uint64_t stream_offset) const {
+    const RecordSpan* s = span_of(stream_offset);
+    return s ? s->file_data_offset + (stream_offset - s->stream_start) : offset();
+  }
+
+  Result<void> read_header() {
+    stats.file_size = from_memory ? memory.size() : stats.file_size;
+    const std::size_t avail = ensure(4);
+    if (avail == 0) return tl::unexpected(error(0, "pingviewer.header", "empty file"));
+    const std::string magic16 = detail::utf8_to_utf16be(kMagic);
+    const std::size_t magic_bytes = 4 + magic16.size();
+    ensure(magic_bytes);
+    const std::uint8_t* p = win.data() + win_pos;
+    const std::size_t have = win.size() - win_pos;
+    if (have >= 4 && read_u32_be(p) == magic16.size()) {
+      if (have < magic_bytes || std::memcmp(p + 4, magic16.data(), magic16.size()) != 0) {
+        return tl::unexpected(error(4, "pingviewer.header.magic", "not \"PingViewer sensor log file\""));
+      }
+      win_pos += magic_bytes;
+      return read_v1_fields();
+    }
+    if (recognises({p, have})) {
+      header = LogHeader{};
+      header.present = false;
+      header.sensor_type = SensorType::Unknown;
+      return {};
+    }
+    char first[64];
+    std::snprintf(first, sizeof first, "%02x %02x %02x %02x", p[0], have > 1 ? p[1] : 0, have > 2 ? p[2] : 0,
+                  have > 3 ? p[3] : 0);
+    return tl::unexpected(error(0, "pingviewer.header",
+                                std::string("not a Ping Viewer log: starts ") + first +
+                                    ", neither the header string nor a record time"));
+  }
+
+  Result<std::uint32_t> read_u32(const char* field) {
+    if (ensure(4) < 4) return tl::unexpected(error(offset(), field, "file ends inside the header"));
+    const std::uint32_t v = read_u32_be(win.data() + win_pos);
+    win_pos += 4;
+    return v;
+  }
+
+  Result<std::string> read_string(const char* field) {
+    auto length = read_u32(field);
+    if (!length) return tl::unexpected(length.error());
+    if (*length == detail::kNullLength) return std::string();
+    if (*length > kMaxHeaderString || *length % 2 != 0) {
+      return tl::unexpected(error(offset() - 4, field, "string length " + std::to_string(*length) + " is not plausible"));
+    }
+    if (ensure(*length) < *length) return tl::unexpected(error(offset(), field, "file ends inside the header"));
+    std::string text = detail::utf16be_to_utf8({win.data() + win_pos, *length});
+    win_pos += *length;
+    return text;
+  }
+
+  Result<void> read_v1_fields() {
+    header = LogHeader{};
+    const std::uint64_t version_at = offset();
+    auto version = read_u32("pingviewer.header.version");
+    if (!version) return tl::unexpected(version.error());
+    if (*version != kVersion) {
+      return tl::unexpected(error(version_at, "pingviewer.header.version",
+                                  "= " + std::to_string(*version) + ", this reader knows version 1"));
+    }
+    header.version = *version;
+    std::string* strings[] = {&header.build_hash, &header.build_date, &header.tag, &header.os_name,
+                              &header.os_version};
+    const char* names[] = {"pingviewer.header.build_hash", "pingviewer.header.build_date", "pingviewer.header.tag",
+                           "pingviewer.header.os_name", "pingviewer.header.os_version"};
+    for (int i = 0; i < 5; ++i) {
+      auto s = read_string(names[i]);
+      if (!s) return tl::unexpected(s.error());
+      *strings[i] = std::move(*s);
+    }
+    auto family = read_u32("pingviewer.header.sensor_family");
+    if (!family) return tl::unexpected(family.error());
+    auto type = read_u32("pingviewer.header.sensor_type");
+    if (!type) return tl::unexpected(type.error());
+    header.sensor_family = static_cast<std::int32_t>(*family);
+    header.sensor_type = *type <= 3 ? static_cast<SensorType>(*type) : SensorType::Unknown;
+    header.size_bytes = offset();
+    return {};
+  }
+
+  // Looks for the next plausible record start after a damaged one; returns false at the end.
+  bool resync(std::uint64_t damaged_at, std::optional<IoError>& problem, const std::string& why) {
+    const std::uint64_t from = damaged_at;
+    win_pos = static_cast<std::size_t>(damaged_at - win_offset) + 1;
+    for (;;) {
+      const std::size_t avail = ensure(4 + kMaxTimeBytes + 4);
+      if (avail < 8) break;
+      const std::uint8_t* p = win.data() + win_pos;
+      const std::uint32_t length = read_u32_be(p);
+      if (plausible_time_length(length) && avail >= 4 + length + 4 && time_text({p + 4, length}) &&
+          detail::parse_elapsed(*time_text({p + 4, length}))) {
+        const std::uint32_t data = read_u32_be(p + 4 + length);
+        if (data <= options.max_record_size && data <= remaining_after(offset() + 8 + length)) {
+          problem = error(from, "pingviewer.record", why + "; skipped " + std::to_string(offset() - from) +
+                                                          " bytes to the next record at " + std::to_string(offset()));
+          return true;
+        }
+      }
+      ++win_pos;
+    }
+    problem = error(from, "pingviewer.record", why + "; no further record found");
+    win_pos = win.size();
+    return false;
+  }
+
+  std::uint64_t remaining_after(std::uint64_t at) const { return at >= stats.file_size ? 0 : stats.file_size - at; }
+
+  // One step through the file: a record's header, or a piece of its data into the parser.
+  std::optional<IoError> advance() {
+    if (state == State::Data) {
+      const std::size_t avail = ensure(1);
+      if (avail == 0) {
+        state = State::Done;
+        return error(offset(), "pingviewer.record.data", "file ends " + std::to_string(data_remaining) +
+                                                             " bytes before the end of the record");
+      }
+      const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(avail, data_remaining));
+      parser.feed({win.data() + win_pos, n});
+      win_pos += n;
+      data_remaining -= n;
+      stats.stream_bytes += n;
+      if (data_remaining == 0) state = State::RecordStart;
+      return std::nullopt;
+    }
+    const std::uint64_t start = offset();
+    const std::size_t avail = ensure(4);
+    if (avail == 0) {
+      state = State::Done;
+      return std::nullopt;
+    }
+    if (avail < 4) {
+      state = State::Done;
+      win_pos = win.size();
+      return error(start, "pingviewer.record.time", "file ends " + std::to_string(avail) + " bytes into a record");
+    }
+    const std::uint32_t length = read_u32_be(win.data() + win_pos);
+    const bool empty_time = length == 0 || length == detail::kNullLength;
+    std::optional<IoError> problem;
+    if (!empty_time && !plausible_time_length(length)) {
+      if (!resync(start, problem, "time length " + std::to_string(length) + " is not a record time")) {
+        state = State::Done;
+      }
+      return problem;
+    }
+    const std::uint32_t time_bytes = empty_time ? 0 : length;
+    const std::size_t have = ensure(4 + time_bytes + 4);
+    if (have < 4 + time_bytes + 4) {
+      state = State::Done;
+      win_pos = win.size();
+      return error(start, "pingviewer.record", "truncated record: file ends " + std::to_string(have) +
+                                                   " bytes into the record's header");
+    }
+    const std::uint8_t* p = win.data() + win_pos;
+    if (empty_time) {
+      problem = error(start, "pingviewer.record.time", "empty time string (Ping Viewer stops replay here)");
+    } else {
+      const auto text = time_text({p + 4, time_bytes});
+      const auto t = text ? detail::parse_elapsed(*text) : std::nullopt;
+      if (!text) {
+        if (!resync(start, problem, "record time holds characters that are not a time")) state = State::Done;
+        return problem;
+      }
+      if (t) {
+        record_t_s = *t;
+      } else {
+        problem = error(start + 4, "pingviewer.record.time", "not hh:mm:ss.zzz; keeping the previous time");
+      }
+    }
+    std::uint32_t data_length = read_u32_be(p + 4 + time_bytes);
+    if (data_length == detail::kNullLength) data_length = 0;
+    const std::uint64_t data_at = start + 8 + time_bytes;
+    // Ping Viewer logs only what a read returned, so a record always holds bytes. An empty time
+    // with no data is what a run of 00 or FF sample bytes looks like after a misaligned record
+    // length: taking it as a record would walk the run 8 bytes at a time and then take the next
+    // sample bytes as a data length. Resynchronise instead.
+    if (empty_time && data_length == 0) {
+      problem.reset();
+      if (!resync(start, problem, "empty time and no data is not a record")) state = State::Done;
+      return problem;
+    }
+    if (data_length > options.max_record_size) {
+      if (!resync(start, problem,
+                  "data length " + std::to_string(data_length) + " exceeds " + std::to_string(options.max_record_size))) {
+        state = State::Done;
+      }
+      return problem;
+    }
+    win_pos += 8 + time_bytes;
+    const std::uint64_t left = remaining_after(data_at);
+    spans.push_back({parser.stream_end(), parser.stream_end() + data_length, data_at, record_index, record_t_s});
+    if (!stats.first_t_s) stats.first_t_s = record_t_s;
+    stats.last_t_s = std::max(stats.last_t_s.value_or(record_t_s), record_t_s);
+    stats.records++;
+    const std::size_t this_record = record_index;
+    record_index++;
+    data_remaining = data_length;
+    state = data_remaining > 0 ? State::Data : State::RecordStart;
+    if (data_length > left) {
+      data_remaining = left;
+      state = left > 0 ? State::Data : State::Done;
+      problem = error(start, "pingviewer.record.data",
+                      "truncated record: " + std::to_string(data_length) + " bytes claimed, " + std::to_string(left) +
+                          " left in the file");
+      problem->record = this_record;
+      if (left == 0) state = State::Done;
+    }
+    return problem;
+  }
+
+  Result<LogMessage> convert_frame(const ping::FrameView& frame) {
+    stats.frames_by_id[frame.message_id]++;
+    const RecordSpan* last = span_of(frame.offset + frame.size() - 1);
+    LogMessage message;
+    message.frame = frame;
+    message.file_offset = file_offset_of(frame.offset);
+    message.record = last ? last->index : 0;
+    message.t_s = last ? last->t_s : 0.0;
+    auto decoded = ping::decode(frame);
+    if (!decoded) {
+      stats.decode_failures++;
+      stats.problems++;
+      IoError e = decoded.error();
+      e.file = file;
+      // e.offset is a stream offset; map it on its own, since a frame may span records.
+      e.offset = file_offset_of(e.offset);
+      e.record = message.record;
+      return tl::unexpected(e);
+    }
+    message.message = *decoded;
+    return message;
+  }
+
+  IoError convert_problem(const ping::StreamProblem& problem) {
+    stats.problems++;
+    if (problem.kind == ping::StreamProblem::Kind::Checksum) stats.checksum_failures++;
+    stats.bytes_skipped += problem.length;
+    const RecordSpan* s = span_of(problem.offset);
+    static constexpr const char* kFields[] = {"ping.frame.checksum", "ping.frame.payload_length", "ping.stream",
+                                              "ping.frame"};
+    return IoError{file, file_offset_of(problem.offset), s ? std::optional<std::size_t>(s->index) : std::nullopt,
+                   kFields[static_cast<int>(problem.kind)], problem.what};
+  }
+
+  std::optional<Result<LogMessage>> next() {
+    for (;;) {
+      const std::uint64_t oldest = parser.oldest_pending_offset();
+      while (spans.size() > 1 && spans[1].stream_start <= oldest) spans.pop_front();
+      if (auto event = parser.next()) {
+        if (event->frame) return convert_frame(*event->frame);
+        return tl::unexpected(convert_problem(*event->problem));
+      }
+      if (state == State::Done) {
+        if (!parser_finished) {
+          parser.finish();
+          parser_finished = true;
+          continue;
+        }
+        return std::nullopt;
+      }
+      if (auto problem = advance()) {
+        stats.problems++;
+        return tl::unexpected(*problem);
+      }
+    }
+  }
+};
+
+LogReader::LogReader(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+LogReader::~LogReader() = default;
+
+bool LogReader::recognises(std::span<const std::uint8_t> head) {
+  if (head.size() < 4) return false;
+  const std::string magic16 = detail::utf8_to_utf16be(kMagic);
+  const std::uint32_t length = read_u32_be(head.data());
+  if (length == magic16.size() && head.size() >= 4 + magic16.size()) {
+    return std::memcmp(head.data() + 4, magic16.data(), magic16.size()) == 0;
+  }
+  // Headerless: the file opens with a record time.
+  if (!plausible_time_length(length) || head.size() < 4 + length) return false;
+  const auto text = time_text(head.subspan(4, length));
+  return text && detail::parse_elapsed(*text).has_value();
+}
+
+Result<std::unique_ptr<LogReader>> LogReader::open(const std::filesystem::path& file, const LogReaderOptions& options) {
+  auto impl = std::make_unique<Impl>();
+  impl->file = file;
+  impl->options = options;
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(file, ec);
+  if (ec) return tl::unexpected(IoError{file, 0, std::nullopt, "file", ec.message()});
+  impl->in.open(file, std::ios::binary);
+  if (!impl->in) return tl::unexpected(IoError{file, 0, std::nullopt, "file", "cannot open for reading"});
+  impl->stats.file_size = size;
+  if (auto ok = impl->read_header(); !ok) return tl::unexpected(ok.error());
+  return std::unique_ptr<LogReader>(new LogReader(std::move(impl)));
+}
+
+Result<std::unique_ptr<LogReader>> LogReader::open_memory(std::span<const std::uint8_t> bytes,
+                                                         const std::filesystem::path& name,
+                                                         const LogReaderOptions& options) {
+  auto impl = std::make_unique<Impl>();
+  impl->file = name;
+  impl->options = options;
+  impl->memory = bytes;
+  impl->from_memory = true;
+  impl->stats.file_size = bytes.size();
+  if (auto ok = impl->read_header(); !ok) return tl::unexpected(ok.error());
+  return std::unique_ptr<LogReader>(new LogReader(std::move(impl)));
+}
+
+const LogHeader& LogReader::header() const { return impl_->header; }
+std::optional<Result<LogMessage>> LogReader::next() { return impl_->next(); }
+const LogReaderStats& LogReader::stats() const { return impl_->stats; }
+
+}  // namespace pipescan::io::pingviewer

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (clang, ASan + UBSan) and runs each for SECONDS, starting from a copy
+# of its seed corpus in fuzz/corpus/<target>/ (the copy grows; the committed corpus does not).
+# Exits non-zero if a fuzzer finds a crash, a leak, UB or a broken invariant; the reproducer is
+# left under the printed work directory.
+#   scripts/run_fuzzers.sh 60          # one minute each
+#   BUILD_DIR=build-fuzz JOBS=1 scripts/run_fuzzers.sh 600
+set -euo pipefail
+seconds=${1:?usage: scripts/run_fuzzers.sh SECONDS}
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${BUILD_DIR:-$root/build-fuzz}
+jobs=${JOBS:-1}
+targets=(stream_parser log_reader)
+
+CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DPIPESCAN_FUZZ=ON -DPIPESCAN_TESTS=OFF -DPIPESCAN_BENCH=OFF >/dev/null
+ninja -C "$build" -j "$jobs" "${targets[@]/#/fuzz_}"
+
+work=$(mktemp -d "${TMPDIR:-/tmp}/pipescan-fuzz.XXXXXX")
+status=0
+for t in "${targets[@]}"; do
+  mkdir -p "$work/$t/corpus" "$work/$t/artifacts"
+  cp "$root/fuzz/corpus/$t/"* "$work/$t/corpus/"
+  echo "== fuzz_$t for ${seconds}s (work dir $work/$t)"
+  if ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    "$build/fuzz/fuzz_$t" -max_total_time="$seconds" -print_final_stats=1 -artifact_prefix="$work/$t/artifacts/" \
+    "$work/$t/corpus" >"$work/$t/log.txt" 2>&1; then
+    grep -E "^(#[0-9]+ +DONE|stat::number_of_executed_units|stat::peak_rss_mb)" "$work/$t/log.txt" || true
+    grep -Eo "cov: [0-9]+ ft: [0-9]+ corp: [0-9]+/[0-9]+[a-zA-Z]*" "$work/$t/log.txt" | tail -1 || true
+  else
+    echo "fuzz_$t FAILED; last lines of $work/$t/log.txt:" >&2
+    tail -40 "$work/$t/log.txt" >&2
+    ls -l "$work/$t/artifacts/" >&2 || true
+    status=1
+  fi
+done
+if [ "$status" -eq 0 ]; then rm -rf "$work"; fi
+exit "$status"

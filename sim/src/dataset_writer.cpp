@@ -1,0 +1,190 @@
+#include "pipescan/sim/dataset_writer.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <variant>
+
+#include "detail/option_text.h"
+#include "pipescan/io/ping_protocol/messages.h"
+#include "pipescan/io/pingviewer/log_writer.h"
+#include "pipescan/sim/simulation_config.h"
+
+namespace pipescan::sim {
+
+namespace {
+
+// Device ids and identities as the real sensors send them (research/ping-formats.md §1-2): every
+// real Ping360 frame carries src 2 and device_information [2, 67, 3, 1, 1, 0]. No Ping1D log is
+// public; we use src 1 and a Ping1D revision 1, firmware 3.29.0.
+constexpr std::uint8_t kPing360SrcId = 2;
+constexpr std::uint8_t kPing1dSrcId = 1;
+constexpr io::ping::DeviceInformation kPing360Info{2, 67, 3, 1, 1, 0};
+constexpr io::ping::DeviceInformation kPing1dInfo{1, 1, 3, 29, 0, 0};
+// Ping Viewer's Ping1D session asks for speed_of_sound now and then; once a second here.
+constexpr double kSpeedOfSoundInterval_s = 1.0;
+// CSV digits: 1 um, 1 urad, 1 us.
+constexpr int kDecimals = 6;
+
+std::string num(double v) { return detail::format_fixed(v, kDecimals); }
+std::string opt(const std::optional<double>& v) { return v ? num(*v) : std::string(); }
+
+io::IoError write_error(const std::filesystem::path& file, const std::string& what) {
+  io::IoError e;
+  e.file = file;
+  e.field = "sim.dataset";
+  e.what = what;
+  return e;
+}
+
+io::Result<void> write_text(const std::filesystem::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  if (!out) return tl::unexpected(write_error(file, "cannot create the file"));
+  out.write(text.data(), static_cast<std::streamsize>(text.size()));
+  out.close();
+  if (!out) return tl::unexpected(write_error(file, "write failed"));
+  return {};
+}
+
+void append_pose(std::string& row, const VehiclePose& p) {
+  for (double v : {p.position_world_m.x(), p.position_world_m.y(), p.position_world_m.z(), p.roll_rad,
+                   p.pitch_rad, p.yaw_rad})
+    row += "," + num(v);
+}
+
+}  // namespace
+
+io::pingviewer::LogHeader simulator_log_header(io::pingviewer::SensorType sensor) {
+  io::pingviewer::LogHeader h;
+  h.build_hash = "pipescan";
+  h.build_date = "1970-01-01T00:00:00+00:00";  // fixed: the files must not depend on the build
+  h.tag = "pipescan-sim";
+  h.os_name = "pipescan simulator";
+  h.os_version = "1";
+  h.sensor_family = 1;
+  h.sensor_type = sensor;
+  return h;
+}
+
+io::Result<DatasetSummary> write_dataset(const SimulationOptions& options,
+                                         const std::filesystem::path& out_dir) {
+  Simulation sim(options);  // throws on invalid options
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) return tl::unexpected(write_error(out_dir, "cannot create the folder: " + ec.message()));
+
+  DatasetSummary summary;
+  const auto path = [&](const char* name) {
+    summary.files.push_back(out_dir / name);
+    return summary.files.back();
+  };
+  using io::pingviewer::LogWriter;
+  using io::pingviewer::SensorType;
+  auto ping360_log = LogWriter::create(path("ping360.bin"), simulator_log_header(SensorType::Ping360));
+  if (!ping360_log) return tl::unexpected(ping360_log.error());
+  auto ping1d_log = LogWriter::create(path("ping1d.bin"), simulator_log_header(SensorType::Ping1D));
+  if (!ping1d_log) return tl::unexpected(ping1d_log.error());
+
+  std::vector<std::uint8_t> frame;
+  frame.reserve(2048);
+  auto record = [&](LogWriter& log, double t_s, const io::ping::Message& m, std::uint8_t src) {
+    frame.clear();
+    io::ping::append_encoded(frame, m, src, 0);
+    return log.write_record(t_s, frame);
+  };
+  if (auto ok = record(*ping360_log, 0.0, kPing360Info, kPing360SrcId); !ok)
+    return tl::unexpected(ok.error());
+  if (auto ok = record(*ping1d_log, 0.0, kPing1dInfo, kPing1dSrcId); !ok) return tl::unexpected(ok.error());
+  const auto device_c_mm_s =
+      static_cast<std::uint32_t>(std::lround(options.ping1d.device_speed_of_sound_m_s * 1000.0));
+  double next_speed_of_sound_s = 0.0;
+
+  std::string pings =
+      "index,time_s,angle_grad,wall_range_m,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,e_x_m,e_z_m,"
+      "beam_clock_rad,incidence_rad,dropout,interference\n";
+  std::string ping1d =
+      "index,time_s,range_m,distance_mm,confidence,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,"
+      "e_x_m,e_z_m\n";
+  std::string nav =
+      "index,time_s,depth_m,pressure_pa,roll_rad,pitch_rad,yaw_rad,gyro_x_rad_s,gyro_y_rad_s,"
+      "gyro_z_rad_s,true_depth_m,true_roll_rad,true_pitch_rad,true_yaw_rad,true_gyro_x_rad_s,"
+      "true_gyro_y_rad_s,true_gyro_z_rad_s,x_m,y_m,z_m\n";
+
+  while (auto event = sim.next()) {
+    if (const auto* p = std::get_if<Ping360Event>(&*event)) {
+      if (auto ok = record(*ping360_log, p->t_s, p->device, kPing360SrcId); !ok)
+        return tl::unexpected(ok.error());
+      std::string row = std::to_string(p->index) + "," + num(p->t_s) + "," + std::to_string(p->device.angle) +
+                        "," + opt(p->truth.wall_range_m);
+      append_pose(row, p->pose);
+      row += "," + num(p->centre_body_m.x()) + "," + num(p->centre_body_m.y()) + "," +
+             num(p->truth.beam_body_clock_rad) + "," + opt(p->truth.incidence_rad) + "," +
+             (p->truth.dropout ? "1" : "0") + "," + (p->truth.interference ? "1" : "0") + "\n";
+      pings += row;
+      ++summary.ping360_pings;
+    } else if (const auto* r = std::get_if<Ping1dEvent>(&*event)) {
+      if (r->t_s >= next_speed_of_sound_s) {
+        if (auto ok = record(*ping1d_log, r->t_s, io::ping::Ping1dSpeedOfSound{device_c_mm_s}, kPing1dSrcId);
+            !ok)
+          return tl::unexpected(ok.error());
+        next_speed_of_sound_s += kSpeedOfSoundInterval_s;
+      }
+      if (auto ok = record(*ping1d_log, r->t_s, r->device, kPing1dSrcId); !ok)
+        return tl::unexpected(ok.error());
+      const Eigen::Vector2d e = centre_offset_body_m(sim.pipe(), r->pose);
+      std::string row = std::to_string(r->index) + "," + num(r->t_s) + "," + opt(r->truth.range_m) + "," +
+                        std::to_string(r->device.distance.distance) + "," +
+                        std::to_string(r->device.distance.confidence);
+      append_pose(row, r->pose);
+      row += "," + num(e.x()) + "," + num(e.y()) + "\n";
+      ping1d += row;
+      ++summary.ping1d_readings;
+    } else if (const auto* n = std::get_if<NavEvent>(&*event)) {
+      const NavSample& s = n->sample;
+      std::string row = std::to_string(n->index);
+      for (double v : {n->t_s, s.depth_m, s.pressure_pa, s.roll_rad, s.pitch_rad, s.yaw_rad,
+                       s.gyro_frd_rad_s.x(), s.gyro_frd_rad_s.y(), s.gyro_frd_rad_s.z(), s.true_depth_m,
+                       n->pose.roll_rad, n->pose.pitch_rad, n->pose.yaw_rad, n->pose.rates_frd_rad_s.x(),
+                       n->pose.rates_frd_rad_s.y(), n->pose.rates_frd_rad_s.z(), n->pose.position_world_m.x(),
+                       n->pose.position_world_m.y(), n->pose.position_world_m.z()})
+        row += "," + num(v);
+      nav += row + "\n";
+      ++summary.nav_samples;
+    }
+  }
+  if (auto ok = ping360_log->close(); !ok) return tl::unexpected(ok.error());
+  if (auto ok = ping1d_log->close(); !ok) return tl::unexpected(ok.error());
+
+  std::string defects_csv = "type,start_m,end_m,magnitude,clock_h\n";
+  nlohmann::ordered_json defects = nlohmann::ordered_json::array();
+  for (const Defect& d : sim.pipe().defects()) {
+    defects_csv += to_string(d.type) + "," + num(d.start_m) + "," + num(d.end_m) + "," + num(d.magnitude) +
+                   "," + opt(d.clock_h) + "\n";
+    nlohmann::ordered_json j;
+    j["type"] = to_string(d.type);
+    j["start_m"] = d.start_m;
+    j["end_m"] = d.end_m;
+    j["magnitude"] = d.magnitude;
+    j["magnitude_unit"] = d.type == DefectType::Constriction ? "fraction of radius"
+                          : d.type == DefectType::Ellipse    ? "major/minor axis ratio"
+                                                             : "m";
+    j["clock_h"] = d.clock_h ? nlohmann::ordered_json(*d.clock_h) : nlohmann::ordered_json(nullptr);
+    defects.push_back(j);
+  }
+  nlohmann::ordered_json defects_root;
+  defects_root["pipe_radius_m"] = options.pipe.radius_m;
+  defects_root["pipe_length_m"] = options.pipe.length_m;
+  defects_root["defects"] = defects;
+
+  const std::pair<const char*, std::string> texts[] = {{"truth_pings.csv", pings},
+                                                       {"truth_ping1d.csv", ping1d},
+                                                       {"truth_nav.csv", nav},
+                                                       {"defects.csv", defects_csv},
+                                                       {"defects.json", defects_root.dump(2) + "\n"},
+                                                       {"scenario.json", to_json(options)}};
+  for (const auto& [name, text] : texts)
+    if (auto ok = write_text(path(name), text); !ok) return tl::unexpected(ok.error());
+  return summary;
+}
+
+}  // namespace pipescan::sim

@@ -1,0 +1,147 @@
+// `pipescan info`, run as a process: JSON output on a real recording (counts and problems with
+// offsets, against scripts/independent_log_count.py), exit status 0 for readable logs and non-zero
+// with a one-line reason for a file that is not a log, and --help.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+const std::filesystem::path kData = std::filesystem::path(PIPESCAN_SHARED_DIR) / "datasets" / "public";
+
+struct Process {
+  int status = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+Process run(const std::string& args) {
+  static int n = 0;
+  const auto err_path = std::filesystem::temp_directory_path() /
+                        ("pipescan_info_test_" + std::to_string(::getpid()) + "_" + std::to_string(n++) + ".err");
+  const std::string command = quote(PIPESCAN_EXE) + " " + args + " 2>" + quote(err_path.string());
+  Process r;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buffer;
+  std::size_t got = 0;
+  while ((got = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), got);
+  const int status = ::pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(err_path);
+  r.err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  std::filesystem::remove(err_path);
+  return r;
+}
+
+TEST(InfoCommand, JsonOnARealRecordingWithChecksumFailures) {
+  const auto log = kData / "robosub-ros" / "10meterdata.bin";
+  ASSERT_TRUE(std::filesystem::is_regular_file(log)) << log << " is missing: the real recordings are required";
+  const Process r = run("info --json " + quote(log.string()));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto all = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(all.is_array());
+  ASSERT_EQ(all.size(), 1u);
+  const auto& j = all[0];
+  EXPECT_EQ(j["counts"], (nlohmann::json{{"4", 22}, {"2300", 1153}}));
+  EXPECT_EQ(j["message_names"]["2300"], "ping360.device_data");
+  EXPECT_EQ(j["checksum_failures"], 4);
+  EXPECT_EQ(j["file_size"], std::filesystem::file_size(log));
+  EXPECT_EQ(j["header"]["build_hash"], "36168c2");
+  EXPECT_EQ(j["header"]["sensor_type"], "Ping360");
+  EXPECT_EQ(j["ping360"]["angle_steps_grad"], (nlohmann::json{{"0", 4}, {"1", 1148}}));
+  EXPECT_EQ(j["ping360"]["samples"], (nlohmann::json{{"1200", 1153}}));
+  ASSERT_EQ(j["problems"].size(), 4u);
+  EXPECT_EQ(j["problems_total"], 4);
+  // Each problem names a file offset where the damaged frame starts: 'B' 'R', id 2300 (0x08fc).
+  std::ifstream in(log, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const auto& p : j["problems"]) {
+    EXPECT_EQ(p["field"], "ping.frame.checksum");
+    EXPECT_TRUE(p.contains("record"));
+    EXPECT_NE(p["what"].template get<std::string>().find("checksum"), std::string::npos);
+    const auto offset = p["offset"].template get<std::size_t>();
+    ASSERT_LT(offset + 6, bytes.size());
+    EXPECT_EQ(bytes.substr(offset, 2), "BR");
+    EXPECT_EQ(static_cast<unsigned char>(bytes[offset + 4]), 0xfc);
+    EXPECT_EQ(static_cast<unsigned char>(bytes[offset + 5]), 0x08);
+  }
+}
+
+TEST(InfoCommand, JsonOnARecordingWithAPersianNameAndATruncatedLastRecord) {
+  const auto log = kData / "Ping-Reader" / "۲۰۲۴۰۸۱۴-۱۰۳۷۰۷۷۵۵.bin";
+  ASSERT_TRUE(std::filesystem::is_regular_file(log)) << log << " is missing: the real recordings are required";
+  const Process r = run("info --json " + quote(log.string()));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out).at(0);
+  EXPECT_EQ(j["counts"], (nlohmann::json{{"4", 22}, {"2300", 378}}));
+  EXPECT_EQ(j["start_time_local"], "2024-08-14T10:37:07.755");
+  EXPECT_EQ(j["ping360"]["samples"], (nlohmann::json{{"666", 3}, {"1200", 375}}));
+  bool truncated = false;
+  for (const auto& p : j["problems"]) {
+    if (p["field"] == "pingviewer.record.data") {
+      truncated = true;
+      EXPECT_EQ(p["offset"], std::filesystem::file_size(log) - 32);  // the last record's 32-byte head
+    }
+  }
+  EXPECT_TRUE(truncated);
+}
+
+TEST(InfoCommand, TextOutputForSeveralFiles) {
+  const auto a = kData / "Ping-Reader" / "۲۰۲۴۰۸۱۴-۰۹۴۲۵۳۱۶۲.bin";
+  const auto b = kData / "robosub-ros" / "SampleTylerData.bin";
+  const Process r = run("info " + quote(a.string()) + " " + quote(b.string()));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("ping360.device_data [2300]: 145;"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ping360.device_data [2300]: 505;"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("checksum failures 3"), std::string::npos) << r.out;
+}
+
+TEST(InfoCommand, NonLogFileFailsWithAOneLineReason) {
+  const auto path = std::filesystem::temp_directory_path() / ("pipescan_info_not_a_log_" + std::to_string(::getpid()));
+  std::ofstream(path) << "this is not a sonar log\n";
+  const Process r = run("info " + quote(path.string()));
+  EXPECT_NE(r.status, 0);
+  ASSERT_FALSE(r.err.empty());
+  EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "not one line: " << r.err;
+  EXPECT_NE(r.err.find(path.filename().string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not a Ping Viewer log"), std::string::npos) << r.err;
+
+  // With --json the failure is also an entry of the array, and the status still non-zero.
+  const Process j = run("info --json " + quote(path.string()));
+  EXPECT_NE(j.status, 0);
+  const auto all = nlohmann::json::parse(j.out);
+  ASSERT_EQ(all.size(), 1u);
+  EXPECT_TRUE(all[0].contains("error"));
+  std::filesystem::remove(path);
+}
+
+TEST(InfoCommand, MissingFileIsAUsageError) {
+  const Process r = run("info /nonexistent/pipescan/none.bin");
+  EXPECT_NE(r.status, 0);
+  EXPECT_FALSE(r.err.empty());
+}
+
+TEST(InfoCommand, HelpWorks) {
+  const Process top = run("--help");
+  EXPECT_EQ(top.status, 0);
+  EXPECT_NE(top.out.find("info"), std::string::npos) << top.out;
+  const Process info = run("info --help");
+  EXPECT_EQ(info.status, 0);
+  EXPECT_NE(info.out.find("--json"), std::string::npos) << info.out;
+}
+
+}  // namespace

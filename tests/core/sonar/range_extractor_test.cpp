@@ -1,0 +1,100 @@
+// RangeExtractor: detector selection by name, mapping, filtering across pings.
+#include "pipescan/core/sonar/range_extractor.h"
+
+#include <gtest/gtest.h>
+
+#include "synthetic_profiles.h"
+
+namespace pipescan::core {
+namespace {
+
+using testing::generate_profile;
+using testing::make_profile;
+
+std::vector<std::uint8_t> step(std::size_t at) {
+  std::vector<std::uint8_t> v(666, 10);
+  for (std::size_t i = at; i < v.size(); ++i) v[i] = 210;
+  return v;
+}
+
+TEST(RangeExtractor, DetectorNamesRoundTrip) {
+  for (Detector d : {Detector::Paper, Detector::Cwt, Detector::Threshold, Detector::Strongest}) {
+    EXPECT_EQ(parse_detector(to_string(d)), d);
+  }
+  EXPECT_EQ(to_string(Detector::Cwt), "cwt");
+  EXPECT_FALSE(parse_detector("kalman"));
+}
+
+TEST(RangeExtractor, EveryDetectorFindsACleanWall) {
+  const auto samples = step(300);
+  for (Detector d : {Detector::Paper, Detector::Cwt, Detector::Threshold, Detector::Strongest}) {
+    RangeExtractorOptions o;
+    o.detector = d;
+    o.mapping = BinMapping::EdgeCentre;
+    o.filter_enabled = false;
+    RangeExtractor extractor(o);
+    const RangeEstimate e = extractor.process(make_profile(samples));
+    ASSERT_TRUE(e.detection.ok()) << to_string(d);
+    EXPECT_NEAR(*e.detection.bin, 300.0, 2.0) << to_string(d);
+    EXPECT_EQ(e.filtered_range_m, e.detection.range_m);
+  }
+}
+
+TEST(RangeExtractor, FilterSmoothsAndSkipsInvalidPings) {
+  RangeExtractor extractor;
+  const auto wall = step(300);
+  const SonarProfile p = make_profile(wall);
+  const RangeEstimate first = extractor.process(p);
+  ASSERT_TRUE(first.detection.ok());
+  EXPECT_DOUBLE_EQ(*first.filtered_range_m, *first.detection.range_m / 6.0);
+  const RangeFilterState before = extractor.filter_state();
+  const std::vector<std::uint8_t> zeros(666, 0);
+  const RangeEstimate bad = extractor.process(make_profile(zeros));
+  EXPECT_EQ(bad.detection.status, RangeStatus::BadProfile);
+  EXPECT_FALSE(bad.filtered_range_m);
+  EXPECT_EQ(extractor.filter_state(), before);
+  const auto d = extractor.diagnostics();
+  EXPECT_EQ(d.profiles, 2u);
+  EXPECT_EQ(d.ok, 1u);
+  EXPECT_EQ(d.bad_profile, 1u);
+}
+
+TEST(RangeExtractor, RestoreFilterReplaysASeek) {
+  RangeExtractor extractor;
+  std::vector<std::vector<std::uint8_t>> pings;
+  for (std::uint64_t s = 0; s < 20; ++s) pings.push_back(generate_profile("echo", s, 666));
+  for (std::size_t i = 0; i < 10; ++i) extractor.process(make_profile(pings[i]));
+  const RangeFilterState seek = extractor.filter_state();
+  std::vector<std::optional<double>> first;
+  for (std::size_t i = 10; i < 20; ++i)
+    first.push_back(extractor.process(make_profile(pings[i])).filtered_range_m);
+  extractor.restore_filter(seek);
+  for (std::size_t i = 10; i < 20; ++i) {
+    EXPECT_EQ(extractor.process(make_profile(pings[i])).filtered_range_m, first[i - 10]) << i;
+  }
+}
+
+TEST(RangeExtractor, NoGrowthForProfilesWithinCapacity) {
+  RangeExtractorOptions o;
+  for (Detector d : {Detector::Paper, Detector::Cwt}) {
+    o.detector = d;
+    RangeExtractor extractor(o, 1200);
+    for (std::uint64_t s = 0; s < 40; ++s) extractor.process(make_profile(generate_profile("echo", s, 1200)));
+    EXPECT_EQ(extractor.diagnostics().buffer_growths, 0u) << to_string(d);
+    EXPECT_EQ(extractor.diagnostics().capacity_samples, 1200u) << to_string(d);
+  }
+}
+
+TEST(RangeExtractor, InvalidOptionsListEveryProblem) {
+  RangeExtractorOptions o;
+  o.paper.edge_threshold = -1.0;
+  o.filter.initial_variance_m2 = 0.0;
+  const auto errors = validate(o);
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_EQ(errors[0], "PaperDetectorOptions::edge_threshold = -1: > 0");
+  EXPECT_EQ(errors[1], "RangeFilterOptions::initial_variance_m2 = 0: > 0");
+  EXPECT_THROW(RangeExtractor{o}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pipescan::core
