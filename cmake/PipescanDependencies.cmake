@@ -13,3 +13,7 @@ if(PIPESCAN_BENCH)
 endif()
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui)  # qt6-base-dev: QPainter, QImage, QPdfWriter (headless)
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc)  # libopencv-dev: colour maps, polar warps
+# libpcl-dev: point clouds and PLY. VTK is not needed for PLY and its CMake config breaks in a
+# project without MPI (../shared/research/build-notes.md, pitfall 3).
+set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
+find_package(PCL 1.13 REQUIRED QUIET COMPONENTS common io)

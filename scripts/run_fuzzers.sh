@@ -10,9 +10,9 @@ seconds=${1:?usage: scripts/run_fuzzers.sh SECONDS}
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD_DIR:-$root/build-fuzz}
 jobs=${JOBS:-1}
-targets=(stream_parser log_reader)
+targets=(stream_parser log_reader mavlink_parser)
 
-CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja \
   -DPIPESCAN_FUZZ=ON -DPIPESCAN_TESTS=OFF -DPIPESCAN_BENCH=OFF >/dev/null
 ninja -C "$build" -j "$jobs" "${targets[@]/#/fuzz_}"
 

@@ -17,10 +17,10 @@ cmake --build build/ci-release -j "$jobs"
 
 echo "== Sanitizer build (Clang, ASan + UBSan) and tests"
 CC=clang CXX=clang++ cmake -S . -B build/ci-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DPIPESCAN_WERROR=ON -DPIPESCAN_SANITIZE=ON -DPIPESCAN_BENCH=OFF -DPIPESCAN_FUZZ=ON
+  -DPIPESCAN_WERROR=ON -DPIPESCAN_SANITIZE=ON -DPIPESCAN_BENCH=OFF
 cmake --build build/ci-asan -j "$jobs"
 (cd build/ci-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --no-tests=error --output-on-failure -j "$jobs")
 
 echo "== Fuzzers"
-bash scripts/run_fuzzers.sh "${PIPESCAN_FUZZ_SECONDS:-60}" build/ci-asan
+BUILD_DIR=build/ci-fuzz JOBS="$jobs" bash scripts/run_fuzzers.sh "${PIPESCAN_FUZZ_SECONDS:-60}"

@@ -15,9 +15,18 @@ struct Command {
 Command add_info_command(CLI::App& app);
 Command add_fan_command(CLI::App& app);
 Command add_simulate_command(CLI::App& app);
+Command add_sim2d_command(CLI::App& app);
+Command add_ranges_command(CLI::App& app);
+Command add_evaluate_command(CLI::App& app);
+Command add_track_command(CLI::App& app);
+Command add_inspect_command(CLI::App& app);
+Command add_report_command(CLI::App& app);
 
 inline std::vector<Command> all_commands(CLI::App& app) {
-  return {add_info_command(app), add_fan_command(app), add_simulate_command(app)};
+  return {add_info_command(app), add_fan_command(app), add_simulate_command(app),
+          add_sim2d_command(app), add_ranges_command(app), add_evaluate_command(app),
+          add_track_command(app), add_inspect_command(app),
+          add_report_command(app)};
 }
 
 }  // namespace pipescan::app

@@ -1,4 +1,6 @@
 // pipescan info LOG...: what each Ping Viewer log holds, as text or JSON.
+#include <filesystem>
+#include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -6,7 +8,10 @@
 #include "commands.h"
 #include "pipescan/io/ping_protocol/messages.h"
 #include "pipescan/io/ping_protocol/ping360_units.h"
+#include "pipescan/io/mavlink/tlog_summary.h"
+#include "pipescan/io/pingviewer/log_reader.h"
 #include "pipescan/io/pingviewer/log_summary.h"
+#include "pipescan/io/session/session_folder.h"
 
 namespace pipescan::app {
 namespace {
@@ -156,6 +161,58 @@ void print_text(std::ostream& out, const LogSummary& s, std::size_t max_problems
   if (s.problems_total > max_problems) out << "    ... " << (s.problems_total - max_problems) << " more (use --json)\n";
 }
 
+json tlog_json(const io::mavlink::TlogSummary& s) {
+  json counts = json::object(), names = json::object();
+  for (const auto& [id, m] : s.messages) {
+    counts[std::to_string(id)] = m.count;
+    names[std::to_string(id)] = m.name;
+  }
+  json j{{"file", s.file.string()},     {"format", "MAVLink telemetry log (.tlog)"},
+         {"counts", counts},            {"message_names", names},
+         {"duration_s", s.duration_s},  {"problems_total", s.problems_total},
+         {"depth_samples", s.depth_samples}, {"attitude_samples", s.attitude_samples}};
+  if (s.first_t_s) j["first_unix_s"] = *s.first_t_s;
+  if (s.last_t_s) j["last_unix_s"] = *s.last_t_s;
+  if (s.depth_min_m) j["depth_min_m"] = *s.depth_min_m;
+  if (s.depth_max_m) j["depth_max_m"] = *s.depth_max_m;
+  json sources = json::array();
+  for (const auto& [ids, n] : s.sources) sources.push_back({{"sysid", ids.first}, {"compid", ids.second}, {"frames", n}});
+  j["sources"] = sources;
+  json problems = json::array();
+  for (const auto& e : s.problems) problems.push_back(problem_json(e));
+  j["problems"] = problems;
+  return j;
+}
+
+void print_tlog_text(std::ostream& out, const io::mavlink::TlogSummary& s, std::size_t max_problems) {
+  out << s.file.string() << "\n";
+  out << "  format      MAVLink telemetry log (.tlog)\n";
+  out << "  duration    " << s.duration_s << " s";
+  if (s.first_t_s) out << " from Unix time " << std::fixed << std::setprecision(3) << *s.first_t_s << std::defaultfloat;
+  out << "\n  messages   ";
+  for (const auto& [id, m] : s.messages) out << " " << m.name << " [" << id << "]: " << m.count << ";";
+  out << "\n";
+  if (s.depth_samples > 0) {
+    out << "  depth       " << s.depth_samples << " samples, " << *s.depth_min_m << ".." << *s.depth_max_m << " m\n";
+  }
+  out << "  problems    " << s.problems_total << "\n";
+  for (std::size_t i = 0; i < s.problems.size() && i < max_problems; ++i) {
+    out << "    " << io::to_string(s.problems[i]) << "\n";
+  }
+}
+
+json session_json(const io::Session& s) {
+  json j{{"folder", s.folder.string()}, {"format", "pipescan session folder"}, {"described", s.described},
+         {"pipe_id", s.metadata.pipe_id}, {"material", s.metadata.material}, {"date", s.metadata.date},
+         {"location", s.metadata.location}, {"counts", json::object()}, {"problems", json::array()}};
+  if (s.metadata.nominal_diameter_m) j["nominal_diameter_m"] = *s.metadata.nominal_diameter_m;
+  if (s.ping360) j["ping360"] = s.ping360->string();
+  if (s.ping1d) j["ping1d"] = s.ping1d->string();
+  if (s.telemetry) j["telemetry"] = s.telemetry->string();
+  j["warnings"] = s.warnings;
+  return j;
+}
+
 }  // namespace
 
 Command add_info_command(CLI::App& app) {
@@ -168,10 +225,11 @@ Command add_info_command(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cli = app.add_subcommand(
       "info",
-      "Summarise Ping Viewer sensor logs (.bin): header, message counts, duration, Ping360 angles and settings,\n"
-      "Ping1D readings, and every parse problem with its byte offset. Exit status 0 when every file was\n"
-      "readable, 1 when one was not (with a one-line reason).");
-  cli->add_option("logs", args->logs, "Ping Viewer .bin logs")->required()->check(CLI::ExistingFile);
+      "Summarise recordings: Ping Viewer sensor logs (.bin: header, message counts, duration, Ping360 angles and\n"
+      "settings, Ping1D readings), MAVLink telemetry logs (.tlog) and session folders (each of their files), with\n"
+      "every parse problem and its byte offset. Files are recognised by content, not by extension. Exit status\n"
+      "0 when every input was readable, 1 when one was not (with a one-line reason).");
+  cli->add_option("logs", args->logs, "Ping Viewer logs, .tlog files or session folders")->required()->check(CLI::ExistingPath);
   cli->add_flag("--json", args->json, "Print a JSON array, one object per file");
   cli->add_option("--speed-of-sound", args->speed_of_sound_m_s,
                   "Speed of sound (m/s) for the implied Ping360 range; it is not in the log")
@@ -184,21 +242,55 @@ Command add_info_command(CLI::App& app) {
     json all = json::array();
     io::pingviewer::LogSummaryOptions options;
     options.speed_of_sound_m_s = args->speed_of_sound_m_s;
-    for (const auto& log : args->logs) {
-      auto summary = io::pingviewer::summarize_log(log, options);
-      if (!summary) {
-        std::cerr << "pipescan info: " << log << ": " << io::to_string(summary.error()) << "\n";
-        if (args->json) {
-          all.push_back({{"file", log}, {"error", io::to_string(summary.error())}, {"counts", json::object()},
-                         {"problems", json::array({problem_json(summary.error())})}});
-        }
-        status = 1;
-        continue;
+    auto fail = [&](const std::string& input, const io::IoError& error) {
+      std::cerr << "pipescan info: " << input << ": " << io::to_string(error) << "\n";
+      if (args->json) {
+        all.push_back({{"file", input}, {"error", io::to_string(error)}, {"counts", json::object()},
+                       {"problems", json::array({problem_json(error)})}});
       }
+      status = 1;
+    };
+    // One file, by content: a Ping Viewer log, a .tlog, or neither.
+    auto one_file = [&](const std::string& log) {
+      if (io::recording_kind(log) == io::RecordingKind::Tlog) {
+        auto summary = io::mavlink::summarize_tlog(log);
+        if (!summary) return fail(log, summary.error());
+        if (args->json) {
+          all.push_back(tlog_json(*summary));
+        } else {
+          print_tlog_text(std::cout, *summary, args->max_problems);
+        }
+        return;
+      }
+      auto summary = io::pingviewer::summarize_log(log, options);
+      if (!summary) return fail(log, summary.error());
       if (args->json) {
         all.push_back(summary_json(*summary, args->speed_of_sound_m_s));
       } else {
         print_text(std::cout, *summary, args->max_problems);
+      }
+    };
+    for (const auto& input : args->logs) {
+      if (!std::filesystem::is_directory(input)) {
+        one_file(input);
+        continue;
+      }
+      auto session = io::read_session(input);
+      if (!session) {
+        fail(input, session.error());
+        continue;
+      }
+      if (args->json) {
+        all.push_back(session_json(*session));
+      } else {
+        std::cout << session->folder.string() << "\n  session     "
+                  << (session->described ? "described by session.toml" : "found by content (no session.toml)");
+        if (!session->metadata.pipe_id.empty()) std::cout << ", pipe " << session->metadata.pipe_id;
+        std::cout << "\n";
+        for (const auto& w : session->warnings) std::cout << "  warning     " << w << "\n";
+      }
+      for (const auto& file : {session->ping360, session->ping1d, session->telemetry}) {
+        if (file) one_file(file->string());
       }
     }
     if (args->json) std::cout << all.dump(2) << "\n";

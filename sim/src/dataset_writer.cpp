@@ -1,11 +1,17 @@
 #include "pipescan/sim/dataset_writer.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <variant>
 
 #include "detail/option_text.h"
+#include "pipescan/io/mavlink/messages.h"
+#include "pipescan/io/mavlink/telemetry_units.h"
+#include "pipescan/io/mavlink/tlog_record.h"
+#include "pipescan/io/mavlink/tlog_writer.h"
 #include "pipescan/io/ping_protocol/messages.h"
 #include "pipescan/io/pingviewer/log_writer.h"
 #include "pipescan/sim/simulation_config.h"
@@ -25,6 +31,16 @@ constexpr io::ping::DeviceInformation kPing1dInfo{1, 1, 3, 29, 0, 0};
 constexpr double kSpeedOfSoundInterval_s = 1.0;
 // CSV digits: 1 um, 1 urad, 1 us.
 constexpr int kDecimals = 6;
+// telemetry.tlog: ArduSub's vehicle ids (sysid 1, the autopilot compid 1, which TelemetryConverter
+// listens to by default) and one HEARTBEAT a second, as the autopilot sends it.
+constexpr std::uint8_t kVehicleSysId = 1;
+constexpr double kHeartbeatInterval_s = 1.0;
+constexpr double kMilliGPerG = 1000.0;
+constexpr double kMradPerRad = 1000.0;
+
+std::int16_t to_int16(double v) {
+  return static_cast<std::int16_t>(std::clamp(std::lround(v), -32768L, 32767L));
+}
 
 std::string num(double v) { return detail::format_fixed(v, kDecimals); }
 std::string opt(const std::optional<double>& v) { return v ? num(*v) : std::string(); }
@@ -50,6 +66,74 @@ void append_pose(std::string& row, const VehiclePose& p) {
   for (double v : {p.position_world_m.x(), p.position_world_m.y(), p.position_world_m.z(), p.roll_rad,
                    p.pitch_rad, p.yaw_rad})
     row += "," + num(v);
+}
+
+// The three messages ArduSub streams that the timeline uses, for one nav sample: SCALED_PRESSURE2
+// (the Bar30, hPa), ATTITUDE (rad, NED) and RAW_IMU (ArduPilot's scaled mG and mrad/s, FRD; the
+// accelerometer gets gravity only, the simulator has no accelerations).
+io::Result<void> write_nav_telemetry(io::mavlink::TlogWriter& tlog, std::uint8_t& seq,
+                                     std::uint64_t timestamp_us, double t_s, const NavSample& s) {
+  namespace mav = io::mavlink;
+  const auto boot_ms = static_cast<std::uint32_t>(std::lround(t_s * 1000.0));
+  auto header = [&]() {
+    mav::FrameHeader h;
+    h.seq = seq++;
+    h.sysid = kVehicleSysId;
+    h.compid = mav::mav_component::kAutopilot1;
+    return h;
+  };
+  mav::ScaledPressure2 pressure;
+  pressure.time_boot_ms = boot_ms;
+  pressure.press_abs = static_cast<float>(s.pressure_pa / mav::kPaPerHpa);
+  pressure.temperature = 1850;  // 18.5 degC: a plausible Bar30 water temperature
+  if (auto ok = tlog.write(timestamp_us, pressure, header()); !ok) return ok;
+  mav::Attitude attitude;
+  attitude.time_boot_ms = boot_ms;
+  attitude.roll = static_cast<float>(s.roll_rad);
+  attitude.pitch = static_cast<float>(s.pitch_rad);
+  attitude.yaw = static_cast<float>(s.yaw_rad);
+  attitude.rollspeed = static_cast<float>(s.gyro_frd_rad_s.x());
+  attitude.pitchspeed = static_cast<float>(s.gyro_frd_rad_s.y());
+  attitude.yawspeed = static_cast<float>(s.gyro_frd_rad_s.z());
+  if (auto ok = tlog.write(timestamp_us, attitude, header()); !ok) return ok;
+  mav::RawImu imu;
+  imu.time_usec = static_cast<std::uint64_t>(boot_ms) * 1000U;
+  // Specific force at rest in FRD: -g expressed in the body, (sin p, -sin r cos p, -cos r cos p) g.
+  imu.xacc = to_int16(kMilliGPerG * std::sin(s.pitch_rad));
+  imu.yacc = to_int16(-kMilliGPerG * std::sin(s.roll_rad) * std::cos(s.pitch_rad));
+  imu.zacc = to_int16(-kMilliGPerG * std::cos(s.roll_rad) * std::cos(s.pitch_rad));
+  imu.xgyro = to_int16(kMradPerRad * s.gyro_frd_rad_s.x());
+  imu.ygyro = to_int16(kMradPerRad * s.gyro_frd_rad_s.y());
+  imu.zgyro = to_int16(kMradPerRad * s.gyro_frd_rad_s.z());
+  return tlog.write(timestamp_us, imu, header());
+}
+
+io::Result<void> write_heartbeat(io::mavlink::TlogWriter& tlog, std::uint8_t& seq, std::uint64_t timestamp_us) {
+  namespace mav = io::mavlink;
+  mav::Heartbeat hb;
+  hb.type = mav::mav_type::kSubmarine;
+  hb.autopilot = mav::mav_autopilot::kArdupilotmega;
+  hb.base_mode = mav::mav_mode_flag::kCustomModeEnabled | mav::mav_mode_flag::kStabilizeEnabled |
+                 mav::mav_mode_flag::kSafetyArmed;
+  hb.custom_mode = mav::sub_mode::kAltHold;
+  hb.system_status = mav::mav_state::kActive;
+  mav::FrameHeader h;
+  h.seq = seq++;
+  h.sysid = kVehicleSysId;
+  h.compid = mav::mav_component::kAutopilot1;
+  return tlog.write(timestamp_us, hb, h);
+}
+
+// scenario.json: the options (to_json) plus where the recording sits on the Unix clock.
+std::string scenario_json(const SimulationOptions& options) {
+  auto root = nlohmann::ordered_json::parse(to_json(options));
+  nlohmann::ordered_json recording;
+  recording["start_unix_s"] = kRecordingStartUnix_s;
+  recording["start_utc"] = kRecordingStartUtc;
+  recording["ping_viewer_logs"] = "record times are seconds since start_unix_s";
+  recording["telemetry"] = "telemetry.tlog: Unix time in us = (start_unix_s + t_s) * 1e6";
+  root["recording"] = recording;
+  return root.dump(2) + "\n";
 }
 
 }  // namespace
@@ -84,6 +168,10 @@ io::Result<DatasetSummary> write_dataset(const SimulationOptions& options,
   if (!ping360_log) return tl::unexpected(ping360_log.error());
   auto ping1d_log = LogWriter::create(path("ping1d.bin"), simulator_log_header(SensorType::Ping1D));
   if (!ping1d_log) return tl::unexpected(ping1d_log.error());
+  auto tlog = io::mavlink::TlogWriter::create(path("telemetry.tlog"));
+  if (!tlog) return tl::unexpected(tlog.error());
+  std::uint8_t tlog_seq = 0;
+  double next_heartbeat_s = 0.0;
 
   std::vector<std::uint8_t> frame;
   frame.reserve(2048);
@@ -150,10 +238,18 @@ io::Result<DatasetSummary> write_dataset(const SimulationOptions& options,
         row += "," + num(v);
       nav += row + "\n";
       ++summary.nav_samples;
+      const std::uint64_t stamp_us = io::mavlink::tlog_timestamp_us(kRecordingStartUnix_s + n->t_s);
+      if (n->t_s >= next_heartbeat_s) {
+        if (auto ok = write_heartbeat(*tlog, tlog_seq, stamp_us); !ok) return tl::unexpected(ok.error());
+        next_heartbeat_s += kHeartbeatInterval_s;
+      }
+      if (auto ok = write_nav_telemetry(*tlog, tlog_seq, stamp_us, n->t_s, s); !ok)
+        return tl::unexpected(ok.error());
     }
   }
   if (auto ok = ping360_log->close(); !ok) return tl::unexpected(ok.error());
   if (auto ok = ping1d_log->close(); !ok) return tl::unexpected(ok.error());
+  if (auto ok = tlog->close(); !ok) return tl::unexpected(ok.error());
 
   std::string defects_csv = "type,start_m,end_m,magnitude,clock_h\n";
   nlohmann::ordered_json defects = nlohmann::ordered_json::array();
@@ -181,7 +277,7 @@ io::Result<DatasetSummary> write_dataset(const SimulationOptions& options,
                                                        {"truth_nav.csv", nav},
                                                        {"defects.csv", defects_csv},
                                                        {"defects.json", defects_root.dump(2) + "\n"},
-                                                       {"scenario.json", to_json(options)}};
+                                                       {"scenario.json", scenario_json(options)}};
   for (const auto& [name, text] : texts)
     if (auto ok = write_text(path(name), text); !ok) return tl::unexpected(ok.error());
   return summary;

@@ -237,9 +237,9 @@ Ping360Truth Ping360Model::render(const PipeModel& pipe, const VehiclePose& pose
   auto specular = [&](double incidence) {
     return o.specular_weight * std::exp(-std::pow(incidence / o.specular_width_rad, 2));
   };
+  // Lambert's law (mu cos^2 in intensity) is cos in amplitude; the specular lobe is an amplitude law.
   auto backscatter = [&](double incidence) {
-    const double ci = std::cos(incidence);
-    return o.lambert_weight * ci * ci + specular(incidence);
+    return o.lambert_weight * std::max(0.0, std::cos(incidence)) + specular(incidence);
   };
   if (!truth.dropout) {
     for (const Ray& ray : rays_) {

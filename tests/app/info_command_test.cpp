@@ -12,40 +12,16 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "pipescan_process.h"
+
 namespace {
+
+using pipescan::test::Process;
+using pipescan::test::quote;
 
 const std::filesystem::path kData = std::filesystem::path(PIPESCAN_SHARED_DIR) / "datasets" / "public";
 
-struct Process {
-  int status = -1;
-  std::string out;  // stdout
-  std::string err;  // stderr
-};
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-Process run(const std::string& args) {
-  static int n = 0;
-  const auto err_path = std::filesystem::temp_directory_path() /
-                        ("pipescan_info_test_" + std::to_string(::getpid()) + "_" + std::to_string(n++) + ".err");
-  const std::string command = quote(PIPESCAN_EXE) + " " + args + " 2>" + quote(err_path.string());
-  Process r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer;
-  std::size_t got = 0;
-  while ((got = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), got);
-  const int status = ::pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_path);
-  r.err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  std::filesystem::remove(err_path);
-  return r;
-}
+Process run(const std::string& args) { return pipescan::test::run_pipescan(args); }
 
 TEST(InfoCommand, JsonOnARealRecordingWithChecksumFailures) {
   const auto log = kData / "robosub-ros" / "10meterdata.bin";

@@ -61,6 +61,13 @@ std::vector<std::string> validate(const CentreEstimatorOptions& options) {
     out << "CentreEstimatorOptions::ambiguity_margin_m = " << options.ambiguity_margin_m << ": must be >= 0";
     errors.push_back(out.str());
   }
+  if (options.radius_check_fraction.has_value() &&
+      !(*options.radius_check_fraction > 0.0 && *options.radius_check_fraction < 1.0)) {
+    std::ostringstream out;
+    out << "CentreEstimatorOptions::radius_check_fraction = " << *options.radius_check_fraction
+        << ": must be in (0, 1) (or unset)";
+    errors.push_back(out.str());
+  }
   if (!(std::isfinite(options.fit_covariance_inflation) && options.fit_covariance_inflation >= 1.0)) {
     std::ostringstream out;
     out << "CentreEstimatorOptions::fit_covariance_inflation = " << options.fit_covariance_inflation
@@ -107,10 +114,14 @@ void CentreEstimator::reset() {
   fitter_.reset();
   last_pose_.reset();
   last_measurement_variance_m2_ = Eigen::Vector2d::Constant(options_.covariance.max_variance_m2);
+  time_s_ = 0.0;
 }
 
+void CentreEstimator::forget_points() { fitter_.reset(); }
+
 CentreEstimatorState CentreEstimator::state() const {
-  return CentreEstimatorState{filter_.state(), fitter_.state(), last_pose_, last_measurement_variance_m2_};
+  return CentreEstimatorState{filter_.state(), fitter_.state(), last_pose_, last_measurement_variance_m2_,
+                              time_s_};
 }
 
 void CentreEstimator::restore(const CentreEstimatorState& state) {
@@ -118,6 +129,7 @@ void CentreEstimator::restore(const CentreEstimatorState& state) {
   fitter_.restore(state.circle_fit);
   last_pose_ = state.last_pose;
   last_measurement_variance_m2_ = state.last_measurement_variance_m2;
+  time_s_ = state.time_s;
 }
 
 void CentreEstimator::add_ambiguity(const TwoPointCentre& solution,
@@ -149,6 +161,7 @@ CentreEstimatorOutput CentreEstimator::update(const CentreEstimatorInput& input,
   CentreEstimatorOutput out;
   const bool ours = options_.method == CentreMethod::Ours;
   const double radius = options_.two_point.radius_m;
+  if (std::isfinite(dt_s) && dt_s > 0.0) time_s_ += dt_s;
 
   // The robot's displacement since the last update, in the body frame now.
   std::optional<Eigen::Vector2d> displacement;
@@ -175,12 +188,18 @@ CentreEstimatorOutput CentreEstimator::update(const CentreEstimatorInput& input,
 
   if (ours) {
     const SectionPose pose = input.pose.value_or(SectionPose{});
-    if (input.sweep_wall_body_m) fitter_.add(*input.sweep_wall_body_m, pose);
-    if (input.down_wall_body_m) fitter_.add(*input.down_wall_body_m, pose);
-    out.circle_fit = fitter_.fit(pose, prior.has_value() ? prior : out.two_point.centre_body_m);
-    if (out.circle_fit.usable()) {
+    if (input.sweep_wall_body_m) fitter_.add(*input.sweep_wall_body_m, pose, time_s_);
+    if (input.down_wall_body_m && input.down_is_new) fitter_.add(*input.down_wall_body_m, pose, time_s_);
+    out.circle_fit = fitter_.fit(pose, prior.has_value() ? prior : out.two_point.centre_body_m, time_s_);
+    if (options_.radius_check_fraction && out.circle_fit.median_distance_m > 0.0 &&
+        std::abs(out.circle_fit.median_distance_m - radius) > *options_.radius_check_fraction * radius) {
+      out.radius_contradicted = true;
+      out.measurement.reset();
+      out.source = CentreSource::None;
+    } else if (out.circle_fit.usable()) {
       // Count each window once: a fit over n points of which `added` are new shares n - added with the last.
-      const double added = (input.sweep_wall_body_m ? 1.0 : 0.0) + (input.down_wall_body_m ? 1.0 : 0.0);
+      const double added = (input.sweep_wall_body_m ? 1.0 : 0.0) +
+                           (input.down_wall_body_m && input.down_is_new ? 1.0 : 0.0);
       const double inflation = std::clamp(static_cast<double>(out.circle_fit.points) / std::max(added, 1.0),
                                           1.0, options_.fit_covariance_inflation);
       Eigen::Matrix2d cov = inflation * out.circle_fit.covariance_m2;
@@ -190,7 +209,18 @@ CentreEstimatorOutput CentreEstimator::update(const CentreEstimatorInput& input,
     }
   }
 
+  // The pair, kept for a second update after the fit when fuse_two_point_with_fit says so.
+  std::optional<CentreMeasurement> pair;
+  if (ours && options_.fuse_two_point_with_fit && out.source == CentreSource::CircleFit && out.two_point.ok())
+    pair = CentreMeasurement{*out.two_point.centre_body_m,
+                             two_point_covariance(out.two_point, *input.down_wall_body_m, *input.sweep_wall_body_m,
+                                                  radius, options_.covariance)};
   out.estimate = filter_.update(out.measurement, dt_s, displacement);
+  if (pair && out.estimate.update != CentreUpdate::InvalidInput) {
+    if (options_.ambiguity_aware) add_ambiguity(out.two_point, out.estimate.centre_body_m, *pair);
+    const CentreEstimate second = filter_.update(pair, 0.0);
+    if (second.update != CentreUpdate::InvalidInput) out.estimate = second;
+  }
   if (out.estimate.update == CentreUpdate::InvalidInput) {
     // A measurement the filter refused counts as none for the weights.
     out.source = CentreSource::None;

@@ -112,6 +112,75 @@ int refine(const Eigen::Vector2d* q, const bool* use, std::size_t n, bool fixed_
   return done;
 }
 
+// Gauss-Newton with drift: rho_i = ||q_i - c - v tau_i|| - r, parameters (c, v) and r unless fixed,
+// the prior lambda |v|^2 (lambda = (sigma_point / sigma_v)^2). Returns the normal matrix of the last
+// iteration (parameters c_x, c_z, v_x, v_z, r), for the covariance.
+Eigen::Matrix<double, 5, 5> refine_drift(const Eigen::Vector2d* q, const double* tau, const bool* use,
+                                         std::size_t n, bool fixed_radius, int iterations,
+                                         const Eigen::Vector2d& lambda, Circle& circle, Eigen::Vector2d& v) {
+  using Mat5 = Eigen::Matrix<double, 5, 5>;
+  using Vec5 = Eigen::Matrix<double, 5, 1>;
+  Mat5 jtj = Mat5::Zero();
+  for (int it = 0; it < iterations; ++it) {
+    jtj.setZero();
+    Vec5 jtr = Vec5::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!use[i]) continue;
+      const Eigen::Vector2d diff = q[i] - circle.centre - v * tau[i];
+      const double dist = diff.norm();
+      if (dist == 0.0) continue;
+      const Eigen::Vector2d u = diff / dist;
+      Vec5 j;
+      j << -u.x(), -u.y(), -u.x() * tau[i], -u.y() * tau[i], -1.0;
+      jtj += j * j.transpose();
+      jtr += j * (dist - circle.radius);
+    }
+    jtj(2, 2) += lambda.x();
+    jtj(3, 3) += lambda.y();
+    jtr(2) += lambda.x() * v.x();
+    jtr(3) += lambda.y() * v.y();
+    const int k = fixed_radius ? 4 : 5;
+    const Eigen::MatrixXd a = jtj.topLeftCorner(k, k);
+    Eigen::LDLT<Eigen::MatrixXd> ldlt(a);
+    if (ldlt.info() != Eigen::Success) break;
+    const Eigen::VectorXd step = -ldlt.solve(jtr.head(k));
+    if (!step.allFinite()) break;
+    circle.centre += step.head<2>();
+    v += step.segment<2>(2);
+    if (!fixed_radius) circle.radius += step(4);
+    if (step.norm() < kStepTolerance_m) break;
+  }
+  return jtj;
+}
+
+// The wall's distance from c all around: the median over 45-degree sectors (at least 4 occupied) of each
+// sector's median distance, so a cluster (the Ping1D's points, all below) counts as one sector. 0 if
+// fewer sectors hold points. keys: scratch of n values (sorted in place).
+double sector_median_distance(const Eigen::Vector2d* q, std::size_t n, const Eigen::Vector2d& c, double* keys) {
+  constexpr int kSectors = 8;
+  constexpr double kKeyStride = 1000.0;  // distances (m) stay far below it
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d d = q[i] - c;
+    double a = std::atan2(d.x(), d.y());
+    if (a < 0.0) a += 2.0 * std::numbers::pi;
+    const int sector = std::min(kSectors - 1, static_cast<int>(a / (2.0 * std::numbers::pi / kSectors)));
+    keys[i] = sector * kKeyStride + std::min(d.norm(), kKeyStride / 2.0);
+  }
+  std::sort(keys, keys + n);
+  std::array<double, kSectors> medians{};
+  int sectors = 0;
+  for (std::size_t begin = 0; begin < n;) {
+    const double sector = std::floor(keys[begin] / kKeyStride);
+    std::size_t end = begin;
+    while (end < n && std::floor(keys[end] / kKeyStride) == sector) ++end;
+    medians[static_cast<std::size_t>(sectors++)] = keys[begin + (end - begin) / 2] - sector * kKeyStride;
+    begin = end;
+  }
+  if (sectors < kSectors / 2) return 0.0;
+  std::sort(medians.begin(), medians.begin() + sectors);
+  return medians[static_cast<std::size_t>(sectors / 2)];
+}
+
 }  // namespace
 
 Eigen::Vector2d body_to_level(const Eigen::Vector2d& body_m, double roll_rad) {
@@ -157,6 +226,12 @@ std::vector<std::string> validate(const SweepCircleFitOptions& options) {
     add_error(errors, "min_arc_deg", options.min_arc_deg, "must be in (0, 360]");
   if (!(std::isfinite(options.residual_sigma_floor_m) && options.residual_sigma_floor_m >= 0.0))
     add_error(errors, "residual_sigma_floor_m", options.residual_sigma_floor_m, "must be finite and >= 0");
+  if (options.max_age_s.has_value() && !(std::isfinite(*options.max_age_s) && *options.max_age_s > 0.0))
+    add_error(errors, "max_age_s", *options.max_age_s, "must be finite and > 0 (or unset)");
+  if (!(std::isfinite(options.drift_prior_sd_m_s) && options.drift_prior_sd_m_s > 0.0))
+    add_error(errors, "drift_prior_sd_m_s", options.drift_prior_sd_m_s, "must be finite and > 0");
+  if (!(std::isfinite(options.vertical_drift_prior_sd_m_s) && options.vertical_drift_prior_sd_m_s > 0.0))
+    add_error(errors, "vertical_drift_prior_sd_m_s", options.vertical_drift_prior_sd_m_s, "must be finite and > 0");
   return errors;
 }
 
@@ -228,9 +303,12 @@ SweepCircleFitter::SweepCircleFitter(const SweepCircleFitOptions& options) : opt
 
 void SweepCircleFitter::reset() { state_ = SweepCircleFitState{}; }
 
-bool SweepCircleFitter::add(const Eigen::Vector2d& wall_body_m, const SectionPose& pose) {
-  if (!wall_body_m.allFinite() || !pose.position_m.allFinite() || !std::isfinite(pose.roll_rad)) return false;
+bool SweepCircleFitter::add(const Eigen::Vector2d& wall_body_m, const SectionPose& pose, double t_s) {
+  if (!wall_body_m.allFinite() || !pose.position_m.allFinite() || !std::isfinite(pose.roll_rad) ||
+      !std::isfinite(t_s))
+    return false;
   state_.ring[state_.head].level_m = pose.position_m + body_to_level(wall_body_m, pose.roll_rad);
+  state_.ring[state_.head].t_s = t_s;
   state_.head = (state_.head + 1) % SweepCircleFitOptions::kMaxPoints;
   state_.count = std::min(state_.count + 1, SweepCircleFitOptions::kMaxPoints);
   ++state_.added;
@@ -238,13 +316,18 @@ bool SweepCircleFitter::add(const Eigen::Vector2d& wall_body_m, const SectionPos
 }
 
 CircleFit SweepCircleFitter::fit(const SectionPose& now,
-                                 const std::optional<Eigen::Vector2d>& prior_centre_body_m) {
+                                 const std::optional<Eigen::Vector2d>& prior_centre_body_m, double now_s) {
   CircleFit out;
-  const std::size_t n = std::min(state_.count, options_.window_points);
+  constexpr std::size_t kCap = SweepCircleFitOptions::kMaxPoints;
+  std::size_t n = 0;
+  for (const std::size_t limit = std::min(state_.count, options_.window_points); n < limit; ++n) {
+    const auto& sample = state_.ring[(state_.head + kCap - 1 - n) % kCap];
+    if (options_.max_age_s && now_s - sample.t_s > *options_.max_age_s) break;
+    points_[n] = sample.level_m;
+    tau_[n] = sample.t_s - now_s;
+  }
   out.points = n;
   if (n < options_.min_inliers || !now.position_m.allFinite() || !std::isfinite(now.roll_rad)) return out;
-  constexpr std::size_t kCap = SweepCircleFitOptions::kMaxPoints;
-  for (std::size_t k = 0; k < n; ++k) points_[k] = state_.ring[(state_.head + kCap - 1 - k) % kCap].level_m;
 
   const bool fixed_radius = options_.radius_m.has_value();
   const double r_known = fixed_radius ? *options_.radius_m : 0.0;
@@ -314,8 +397,17 @@ CircleFit SweepCircleFitter::fit(const SectionPose& now,
       }
     }
   }
+  // When the fixed-radius fit fails on a full window, the radius itself may be wrong: report the
+  // median distance from an algebraic free-radius fit of all points, for the caller's radius check.
+  auto fallback_median = [&]() {
+    if (n < options_.window_points) return;
+    const auto algebraic = taubin_circle_fit(points_.data(), nullptr, n);
+    if (!algebraic) return;
+    out.median_distance_m = sector_median_distance(points_.data(), n, algebraic->centre_m, angles_.data());
+  };
   if (!std::isfinite(best_cost)) {
     out.status = CircleFitStatus::Degenerate;
+    fallback_median();
     return out;
   }
 
@@ -346,6 +438,23 @@ CircleFit SweepCircleFitter::fit(const SectionPose& now,
         refine(points_.data(), inlier_.data(), n, fixed_radius, options_.refine_iterations, circle);
     inliers = select_inliers(circle);
   }
+  // --- Drift: refit with a moving centre, then work on the points moved to `now` (q_i - v tau_i).
+  Eigen::Vector2d drift = Eigen::Vector2d::Zero();
+  Eigen::Matrix<double, 5, 5> drift_normal = Eigen::Matrix<double, 5, 5>::Zero();
+  const double floor = std::max(options_.residual_sigma_floor_m, 1e-4);
+  const Eigen::Vector2d lambda((floor / options_.drift_prior_sd_m_s) * (floor / options_.drift_prior_sd_m_s),
+                               (floor / options_.vertical_drift_prior_sd_m_s) *
+                                   (floor / options_.vertical_drift_prior_sd_m_s));
+  if (options_.estimate_drift && inliers >= options_.min_inliers && circle.centre.allFinite()) {
+    std::copy(points_.begin(), points_.begin() + static_cast<std::ptrdiff_t>(n), raw_.begin());
+    for (int pass = 0; pass < 2; ++pass) {
+      drift_normal = refine_drift(raw_.data(), tau_.data(), inlier_.data(), n, fixed_radius,
+                                  options_.refine_iterations, lambda, circle, drift);
+      for (std::size_t i = 0; i < n; ++i) points_[i] = raw_[i] - drift * tau_[i];
+      inliers = select_inliers(circle);
+      if (inliers < options_.min_inliers) break;
+    }
+  }
   if (!circle.centre.allFinite() || !std::isfinite(circle.radius) || !(circle.radius > 0.0) ||
       !inside(circle)) {
     out.status = CircleFitStatus::Degenerate;
@@ -354,6 +463,7 @@ CircleFit SweepCircleFitter::fit(const SectionPose& now,
   out.inliers = inliers;
   if (inliers < options_.min_inliers) {
     out.status = CircleFitStatus::TooFewPoints;
+    fallback_median();
     return out;
   }
 
@@ -381,7 +491,12 @@ CircleFit SweepCircleFitter::fit(const SectionPose& now,
   const double dof = m > params ? static_cast<double>(m - params) : 1.0;
   const double sigma = std::max(std::sqrt(rss / dof), options_.residual_sigma_floor_m);
   Eigen::Matrix2d cov_level;
-  if (fixed_radius) {
+  if (options_.estimate_drift) {
+    // The centre's marginal under the drift: the normal matrix rescaled from the prior's floor sigma.
+    const int k = fixed_radius ? 4 : 5;
+    const Eigen::MatrixXd a = drift_normal.topLeftCorner(k, k);
+    cov_level = a.inverse().topLeftCorner<2, 2>();
+  } else if (fixed_radius) {
     cov_level = jtj.topLeftCorner<2, 2>().inverse();
   } else {
     cov_level = jtj.inverse().topLeftCorner<2, 2>();
@@ -428,6 +543,8 @@ CircleFit SweepCircleFitter::fit(const SectionPose& now,
   out.centre_body_m = level_to_body(circle.centre - robot, now.roll_rad);
   out.radius_m = circle.radius;
   out.covariance_m2 = rot.transpose() * cov_level * rot;
+  out.drift_m_s = level_to_body(drift, now.roll_rad);
+  out.median_distance_m = sector_median_distance(points_.data(), n, circle.centre, angles_.data());
   out.status = out.arc_deg < options_.min_arc_deg ? CircleFitStatus::SmallArc : CircleFitStatus::Ok;
   return out;
 }

@@ -14,15 +14,26 @@ std::string_view to_string(Detector detector) {
       return "threshold";
     case Detector::Strongest:
       return "strongest";
+    case Detector::FirstReturn:
+      return "first_return";
   }
   return "unknown";
 }
 
 std::optional<Detector> parse_detector(std::string_view name) {
-  for (Detector d : {Detector::Paper, Detector::Cwt, Detector::Threshold, Detector::Strongest}) {
+  for (Detector d : kAllDetectors) {
     if (name == to_string(d)) return d;
   }
   return std::nullopt;
+}
+
+RangeExtractorOptions published_pipeline_options() {
+  RangeExtractorOptions o;
+  o.detector = Detector::Paper;
+  o.mapping = BinMapping::Published;
+  o.filter_enabled = true;
+  o.filter = RangeFilterOptions{};
+  return o;
 }
 
 std::vector<std::string> validate(const RangeExtractorOptions& o) {
@@ -32,13 +43,14 @@ std::vector<std::string> validate(const RangeExtractorOptions& o) {
   check.add(validate(o.cwt));
   check.add(validate(o.threshold));
   check.add(validate(o.strongest));
+  check.add(validate(o.first_return));
   check.add(validate(o.filter));
   return check.messages();
 }
 
 namespace {
 
-std::variant<PaperDetector, CwtDetector, ThresholdDetector, StrongestDetector> make_detector(
+std::variant<PaperDetector, CwtDetector, ThresholdDetector, StrongestDetector, FirstReturnDetector> make_detector(
     const RangeExtractorOptions& o, std::size_t capacity) {
   switch (o.detector) {
     case Detector::Cwt:
@@ -47,6 +59,8 @@ std::variant<PaperDetector, CwtDetector, ThresholdDetector, StrongestDetector> m
       return ThresholdDetector(o.threshold);
     case Detector::Strongest:
       return StrongestDetector(o.strongest);
+    case Detector::FirstReturn:
+      return FirstReturnDetector(o.first_return, capacity);
     case Detector::Paper:
       break;
   }
@@ -94,7 +108,10 @@ RangeEstimate RangeExtractor::process(const SonarProfile& profile) {
   return out;
 }
 
-void RangeExtractor::reset() { filter_.reset(); }
+void RangeExtractor::reset() {
+  filter_.reset();
+  if (auto* d = std::get_if<FirstReturnDetector>(&detector_)) d->reset();
+}
 
 RangeExtractorDiagnostics RangeExtractor::diagnostics() const {
   RangeExtractorDiagnostics out = diagnostics_;

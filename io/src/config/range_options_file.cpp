@@ -60,6 +60,35 @@ std::vector<std::string> read_range_options(const ConfigFile& file, core::RangeE
   strongest.add_errors(core::validate(options.strongest));
   collect(strongest, errors);
 
+  ConfigSection first_return = file.section("ranges.first_return");
+  auto& f = options.first_return;
+  first_return.read("min_range_m", f.min_range_m);
+  first_return.read("ring_down_level", f.ring_down_level);
+  first_return.read("guard_bins", f.guard_bins);
+  first_return.read("smoothing_bins", f.smoothing_bins);
+  first_return.read("background_bins", f.background_bins);
+  first_return.read("gap_bins", f.gap_bins);
+  first_return.read("noise_floor_counts", f.noise_floor_counts);
+  first_return.read("min_width_bins", f.min_width_bins);
+  first_return.read("acquire_threshold", f.acquire_threshold);
+  first_return.read("candidate_threshold", f.candidate_threshold);
+  first_return.read("gated_threshold", f.gated_threshold);
+  first_return.read("strong_threshold", f.strong_threshold);
+  first_return.read("edge_fraction", f.edge_fraction);
+  first_return.read("peak_window_bins", f.peak_window_bins);
+  first_return.read("track", f.track);
+  first_return.read("gate_m", f.gate_m);
+  first_return.read("gate_growth_m", f.gate_growth_m);
+  first_return.read("max_track_age", f.max_track_age);
+  first_return.read("max_gap_s", f.max_gap_s);
+  first_return.read("multipath_tolerance_m", f.multipath_tolerance_m);
+  first_return.read("far_noise_sigmas", f.far_noise_sigmas);
+  first_return.read("ring_down_trend", f.ring_down_trend);
+  first_return.read("max_slope_m_per_rad", f.max_slope_m_per_rad);
+  first_return.read("max_slope_span_rad", f.max_slope_span_rad);
+  first_return.add_errors(core::validate(f));
+  collect(first_return, errors);
+
   ConfigSection filter = file.section("ranges.filter");
   filter.read("measurement_variance_m2", options.filter.measurement_variance_m2);
   filter.read("process_variance_m2", options.filter.process_variance_m2);

@@ -15,8 +15,8 @@ std::size_t trimmed_length(std::span<const std::uint8_t> payload) {
   return payload.empty() ? 0 : n;
 }
 
-std::uint16_t frame_crc(std::span<const std::uint8_t> header_after_magic, std::span<const std::uint8_t> payload,
-                        std::uint8_t crc_extra) {
+std::uint16_t frame_crc(std::span<const std::uint8_t> header_after_magic,
+                        std::span<const std::uint8_t> payload, std::uint8_t crc_extra) {
   std::uint16_t crc = crc_accumulate(header_after_magic, kCrcInit);
   crc = crc_accumulate(payload, crc);
   return crc_accumulate(crc_extra, crc);
@@ -34,15 +34,15 @@ void append_frame(std::vector<std::uint8_t>& out, const FrameHeader& header, std
   const std::size_t start = out.size();
   if (header.version == Version::V1) {
     if (msgid > 0xFF) {
-      throw std::invalid_argument("mavlink::append_frame: msgid " + std::to_string(msgid) + " does not fit a v1 frame");
+      throw std::invalid_argument("mavlink::append_frame: msgid " + std::to_string(msgid) +
+                                  " does not fit a v1 frame");
     }
     if (header.signature) throw std::invalid_argument("mavlink::append_frame: v1 frames cannot be signed");
     const auto sent = payload.first(base_length);
-    out.insert(out.end(), {kMagicV1, static_cast<std::uint8_t>(sent.size()), header.seq, header.sysid, header.compid,
-                           static_cast<std::uint8_t>(msgid)});
+    out.insert(out.end(), {kMagicV1, static_cast<std::uint8_t>(sent.size()), header.seq, header.sysid,
+                           header.compid, static_cast<std::uint8_t>(msgid)});
     out.insert(out.end(), sent.begin(), sent.end());
-    const std::uint16_t crc =
-        frame_crc({out.data() + start + 1, kHeaderSizeV1 - 1}, sent, crc_extra);
+    const std::uint16_t crc = frame_crc({out.data() + start + 1, kHeaderSizeV1 - 1}, sent, crc_extra);
     out.push_back(static_cast<std::uint8_t>(crc & 0xFF));
     out.push_back(static_cast<std::uint8_t>(crc >> 8));
     return;
@@ -52,9 +52,10 @@ void append_frame(std::vector<std::uint8_t>& out, const FrameHeader& header, std
   }
   const auto sent = payload.first(trimmed_length(payload));
   const std::uint8_t incompat = header.signature ? kIncompatSigned : 0;
-  out.insert(out.end(), {kMagicV2, static_cast<std::uint8_t>(sent.size()), incompat, header.compat_flags, header.seq,
-                         header.sysid, header.compid, static_cast<std::uint8_t>(msgid & 0xFF),
-                         static_cast<std::uint8_t>((msgid >> 8) & 0xFF), static_cast<std::uint8_t>(msgid >> 16)});
+  out.insert(out.end(),
+             {kMagicV2, static_cast<std::uint8_t>(sent.size()), incompat, header.compat_flags, header.seq,
+              header.sysid, header.compid, static_cast<std::uint8_t>(msgid & 0xFF),
+              static_cast<std::uint8_t>((msgid >> 8) & 0xFF), static_cast<std::uint8_t>(msgid >> 16)});
   out.insert(out.end(), sent.begin(), sent.end());
   const std::uint16_t crc = frame_crc({out.data() + start + 1, kHeaderSizeV2 - 1}, sent, crc_extra);
   out.push_back(static_cast<std::uint8_t>(crc & 0xFF));

@@ -21,7 +21,8 @@ FrameCheck need_more_or_truncated(std::size_t have, std::size_t need, bool at_en
   c.outcome = FrameCheck::Outcome::Failed;
   c.kind = StreamProblem::Kind::TruncatedTail;
   c.what = "stream ends " + std::to_string(have) + " bytes into a " +
-           (claimed > 0 ? std::to_string(claimed) + "-byte frame" : "frame header (" + std::to_string(need) + " bytes)");
+           (claimed > 0 ? std::to_string(claimed) + "-byte frame"
+                        : "frame header (" + std::to_string(need) + " bytes)");
   return c;
 }
 
@@ -42,7 +43,8 @@ void sort_by_msgid(std::vector<CrcExtraEntry>& entries) {
 }
 
 std::optional<CrcExtraEntry> CrcLookup::find(std::uint32_t msgid) const {
-  if (const MessageInfo* info = find_message(msgid)) return CrcExtraEntry{msgid, info->crc_extra, info->min_length};
+  if (const MessageInfo* info = find_message(msgid))
+    return CrcExtraEntry{msgid, info->crc_extra, info->min_length};
   const auto it = std::lower_bound(additional_.begin(), additional_.end(), msgid,
                                    [](const CrcExtraEntry& e, std::uint32_t id) { return e.msgid < id; });
   if (it != additional_.end() && it->msgid == msgid) return *it;
@@ -62,7 +64,8 @@ FrameCheck check_frame(std::span<const std::uint8_t> bytes, bool at_end, const C
     f.incompat_flags = bytes[2];
     if ((f.incompat_flags & ~kSupportedIncompatFlags) != 0) {
       char text[64];
-      std::snprintf(text, sizeof text, "incompat_flags 0x%02x has bits other than 0x01 (signed)", f.incompat_flags);
+      std::snprintf(text, sizeof text, "incompat_flags 0x%02x has bits other than 0x01 (signed)",
+                    f.incompat_flags);
       return failed(StreamProblem::Kind::IncompatFlags, text, 0);
     }
   }
@@ -84,8 +87,8 @@ FrameCheck check_frame(std::span<const std::uint8_t> bytes, bool at_end, const C
   const auto known = lookup.find(f.msgid);
   if (!v2 && known && known->min_length != 0 && len != known->min_length) {
     return failed(StreamProblem::Kind::Length,
-                  "v1 frame of " + message_name(f.msgid) + " has len " + std::to_string(len) + ", its base length is " +
-                      std::to_string(known->min_length),
+                  "v1 frame of " + message_name(f.msgid) + " has len " + std::to_string(len) +
+                      ", its base length is " + std::to_string(known->min_length),
                   total);
   }
   if (have < total) return need_more_or_truncated(have, header_size, at_end, total);
@@ -98,7 +101,8 @@ FrameCheck check_frame(std::span<const std::uint8_t> bytes, bool at_end, const C
     if (actual != f.checksum) {
       return failed(StreamProblem::Kind::Crc,
                     "CRC " + hex16(f.checksum) + " in the frame, " + hex16(actual) + " computed (" +
-                        (v2 ? "v2" : "v1") + " " + message_name(f.msgid) + ", " + std::to_string(total) + " bytes)",
+                        (v2 ? "v2" : "v1") + " " + message_name(f.msgid) + ", " + std::to_string(total) +
+                        " bytes)",
                     total);
     }
     f.crc_checked = true;

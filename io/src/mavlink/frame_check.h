@@ -30,10 +30,10 @@ class CrcLookup {
 struct FrameCheck {
   enum class Outcome { Frame, NeedMore, Failed };
   Outcome outcome = Outcome::NeedMore;
-  FrameView frame;  // Frame: every field but offset
+  FrameView frame;                                          // Frame: every field but offset
   StreamProblem::Kind kind = StreamProblem::Kind::Garbage;  // Failed
   std::string what;                                         // Failed
-  std::size_t claimed_size = 0;  // frame size the header claims, once known
+  std::size_t claimed_size = 0;                             // frame size the header claims, once known
 };
 
 // bytes run from a magic byte to the end of the data available; at_end: nothing will follow them.

@@ -12,7 +12,8 @@ namespace {
 // Wire order of every message, written once: the same visit() drives decode, encode and the
 // field description that CRC_EXTRA is recomputed from. v(name, field) handles a scalar or a
 // std::array; v.extensions() marks where the extension fields begin.
-template <class V> void visit(V& v, Heartbeat& m) {
+template <class V>
+void visit(V& v, Heartbeat& m) {
   v("custom_mode", m.custom_mode);
   v("type", m.type);
   v("autopilot", m.autopilot);
@@ -20,7 +21,8 @@ template <class V> void visit(V& v, Heartbeat& m) {
   v("system_status", m.system_status);
   v("mavlink_version", m.mavlink_version);  // XML type uint8_t_mavlink_version, "uint8_t" for CRC_EXTRA
 }
-template <class V> void visit(V& v, SysStatus& m) {
+template <class V>
+void visit(V& v, SysStatus& m) {
   v("onboard_control_sensors_present", m.onboard_control_sensors_present);
   v("onboard_control_sensors_enabled", m.onboard_control_sensors_enabled);
   v("onboard_control_sensors_health", m.onboard_control_sensors_health);
@@ -39,12 +41,14 @@ template <class V> void visit(V& v, SysStatus& m) {
   v("onboard_control_sensors_enabled_extended", m.onboard_control_sensors_enabled_extended);
   v("onboard_control_sensors_health_extended", m.onboard_control_sensors_health_extended);
 }
-template <class V> void visit(V& v, SetMode& m) {
+template <class V>
+void visit(V& v, SetMode& m) {
   v("custom_mode", m.custom_mode);
   v("target_system", m.target_system);
   v("base_mode", m.base_mode);
 }
-template <class V> void visit(V& v, RawImu& m) {
+template <class V>
+void visit(V& v, RawImu& m) {
   v("time_usec", m.time_usec);
   v("xacc", m.xacc);
   v("yacc", m.yacc);
@@ -59,7 +63,8 @@ template <class V> void visit(V& v, RawImu& m) {
   v("id", m.id);
   v("temperature", m.temperature);
 }
-template <class V> void visit(V& v, ScaledPressure& m) {
+template <class V>
+void visit(V& v, ScaledPressure& m) {
   v("time_boot_ms", m.time_boot_ms);
   v("press_abs", m.press_abs);
   v("press_diff", m.press_diff);
@@ -67,9 +72,16 @@ template <class V> void visit(V& v, ScaledPressure& m) {
   v.extensions();
   v("temperature_press_diff", m.temperature_press_diff);
 }
-template <class V> void visit(V& v, ScaledPressure2& m) { visit(v, static_cast<ScaledPressure&>(m)); }
-template <class V> void visit(V& v, ScaledPressure3& m) { visit(v, static_cast<ScaledPressure&>(m)); }
-template <class V> void visit(V& v, Attitude& m) {
+template <class V>
+void visit(V& v, ScaledPressure2& m) {
+  visit(v, static_cast<ScaledPressure&>(m));
+}
+template <class V>
+void visit(V& v, ScaledPressure3& m) {
+  visit(v, static_cast<ScaledPressure&>(m));
+}
+template <class V>
+void visit(V& v, Attitude& m) {
   v("time_boot_ms", m.time_boot_ms);
   v("roll", m.roll);
   v("pitch", m.pitch);
@@ -78,7 +90,8 @@ template <class V> void visit(V& v, Attitude& m) {
   v("pitchspeed", m.pitchspeed);
   v("yawspeed", m.yawspeed);
 }
-template <class V> void visit(V& v, ManualControl& m) {
+template <class V>
+void visit(V& v, ManualControl& m) {
   v("x", m.x);
   v("y", m.y);
   v("z", m.z);
@@ -97,7 +110,8 @@ template <class V> void visit(V& v, ManualControl& m) {
   v("aux5", m.aux5);
   v("aux6", m.aux6);
 }
-template <class V> void visit(V& v, RcChannelsOverride& m) {
+template <class V>
+void visit(V& v, RcChannelsOverride& m) {
   v("chan1_raw", m.chan1_raw);
   v("chan2_raw", m.chan2_raw);
   v("chan3_raw", m.chan3_raw);
@@ -120,7 +134,8 @@ template <class V> void visit(V& v, RcChannelsOverride& m) {
   v("chan17_raw", m.chan17_raw);
   v("chan18_raw", m.chan18_raw);
 }
-template <class V> void visit(V& v, VfrHud& m) {
+template <class V>
+void visit(V& v, VfrHud& m) {
   v("airspeed", m.airspeed);
   v("groundspeed", m.groundspeed);
   v("alt", m.alt);
@@ -128,7 +143,8 @@ template <class V> void visit(V& v, VfrHud& m) {
   v("heading", m.heading);
   v("throttle", m.throttle);
 }
-template <class V> void visit(V& v, CommandLong& m) {
+template <class V>
+void visit(V& v, CommandLong& m) {
   v("param1", m.param1);
   v("param2", m.param2);
   v("param3", m.param3);
@@ -141,7 +157,8 @@ template <class V> void visit(V& v, CommandLong& m) {
   v("target_component", m.target_component);
   v("confirmation", m.confirmation);
 }
-template <class V> void visit(V& v, CommandAck& m) {
+template <class V>
+void visit(V& v, CommandAck& m) {
   v("command", m.command);
   v("result", m.result);
   v.extensions();
@@ -150,7 +167,8 @@ template <class V> void visit(V& v, CommandAck& m) {
   v("target_system", m.target_system);
   v("target_component", m.target_component);
 }
-template <class V> void visit(V& v, ScaledImu2& m) {
+template <class V>
+void visit(V& v, ScaledImu2& m) {
   v("time_boot_ms", m.time_boot_ms);
   v("xacc", m.xacc);
   v("yacc", m.yacc);
@@ -164,7 +182,8 @@ template <class V> void visit(V& v, ScaledImu2& m) {
   v.extensions();
   v("temperature", m.temperature);
 }
-template <class V> void visit(V& v, Statustext& m) {
+template <class V>
+void visit(V& v, Statustext& m) {
   v("severity", m.severity);
   v("text", m.text);
   v.extensions();
@@ -172,9 +191,13 @@ template <class V> void visit(V& v, Statustext& m) {
   v("chunk_seq", m.chunk_seq);
 }
 
-template <class T> struct Info;
-#define PIPESCAN_MAVLINK_INFO(Type, Id) \
-  template <> struct Info<Type> { static constexpr std::uint32_t id = Id; };
+template <class T>
+struct Info;
+#define PIPESCAN_MAVLINK_INFO(Type, Id)     \
+  template <>                               \
+  struct Info<Type> {                       \
+    static constexpr std::uint32_t id = Id; \
+  };
 PIPESCAN_MAVLINK_INFO(Heartbeat, msgid::kHeartbeat)
 PIPESCAN_MAVLINK_INFO(SysStatus, msgid::kSysStatus)
 PIPESCAN_MAVLINK_INFO(SetMode, msgid::kSetMode)
@@ -206,7 +229,8 @@ constexpr MessageInfo kMessages[] = {
     {msgid::kScaledPressure, "SCALED_PRESSURE", 115, 14, 16, true},
     {msgid::kAttitude, "ATTITUDE", 39, 28, 28, true},
     {msgid::kLocalPositionNed, "LOCAL_POSITION_NED", 185, 28, 28, false},
-    {33, "GLOBAL_POSITION_INT", 104, 28, 28, false},  // CRC_EXTRA not in §1.7: recomputed (crc_test.cpp)
+    // CRC_EXTRA not in §1.7: recomputed from the XML fields (crc_test.cpp).
+    {msgid::kGlobalPositionInt, "GLOBAL_POSITION_INT", 104, 28, 28, false},
     {msgid::kRequestDataStream, "REQUEST_DATA_STREAM", 148, 6, 6, false},
     {msgid::kManualControl, "MANUAL_CONTROL", 243, 11, 30, true},
     {msgid::kRcChannelsOverride, "RC_CHANNELS_OVERRIDE", 124, 18, 38, true},
@@ -224,36 +248,58 @@ constexpr MessageInfo kMessages[] = {
     {msgid::kStatustext, "STATUSTEXT", 83, 51, 54, true},
 };
 
-template <class T> constexpr std::string_view type_name() {
-  if constexpr (std::is_same_v<T, char>) return "char";
-  else if constexpr (std::is_same_v<T, float>) return "float";
-  else if constexpr (std::is_same_v<T, double>) return "double";
-  else if constexpr (std::is_same_v<T, std::uint8_t>) return "uint8_t";
-  else if constexpr (std::is_same_v<T, std::int8_t>) return "int8_t";
-  else if constexpr (std::is_same_v<T, std::uint16_t>) return "uint16_t";
-  else if constexpr (std::is_same_v<T, std::int16_t>) return "int16_t";
-  else if constexpr (std::is_same_v<T, std::uint32_t>) return "uint32_t";
-  else if constexpr (std::is_same_v<T, std::int32_t>) return "int32_t";
-  else if constexpr (std::is_same_v<T, std::uint64_t>) return "uint64_t";
-  else if constexpr (std::is_same_v<T, std::int64_t>) return "int64_t";
-  else static_assert(sizeof(T) == 0, "not a MAVLink wire type");
+template <class T>
+constexpr std::string_view type_name() {
+  if constexpr (std::is_same_v<T, char>)
+    return "char";
+  else if constexpr (std::is_same_v<T, float>)
+    return "float";
+  else if constexpr (std::is_same_v<T, double>)
+    return "double";
+  else if constexpr (std::is_same_v<T, std::uint8_t>)
+    return "uint8_t";
+  else if constexpr (std::is_same_v<T, std::int8_t>)
+    return "int8_t";
+  else if constexpr (std::is_same_v<T, std::uint16_t>)
+    return "uint16_t";
+  else if constexpr (std::is_same_v<T, std::int16_t>)
+    return "int16_t";
+  else if constexpr (std::is_same_v<T, std::uint32_t>)
+    return "uint32_t";
+  else if constexpr (std::is_same_v<T, std::int32_t>)
+    return "int32_t";
+  else if constexpr (std::is_same_v<T, std::uint64_t>)
+    return "uint64_t";
+  else if constexpr (std::is_same_v<T, std::int64_t>)
+    return "int64_t";
+  else
+    static_assert(sizeof(T) == 0, "not a MAVLink wire type");
 }
 
 // The unsigned integer of a wire scalar's bits.
-template <class T> auto to_bits(T value) {
-  if constexpr (std::is_same_v<T, float>) return std::bit_cast<std::uint32_t>(value);
-  else if constexpr (std::is_same_v<T, double>) return std::bit_cast<std::uint64_t>(value);
-  else return static_cast<std::make_unsigned_t<T>>(value);
+template <class T>
+auto to_bits(T value) {
+  if constexpr (std::is_same_v<T, float>)
+    return std::bit_cast<std::uint32_t>(value);
+  else if constexpr (std::is_same_v<T, double>)
+    return std::bit_cast<std::uint64_t>(value);
+  else
+    return static_cast<std::make_unsigned_t<T>>(value);
 }
-template <class T, class U> T from_bits(U bits) {
-  if constexpr (std::is_floating_point_v<T>) return std::bit_cast<T>(bits);
-  else return static_cast<T>(bits);
+template <class T, class U>
+T from_bits(U bits) {
+  if constexpr (std::is_floating_point_v<T>)
+    return std::bit_cast<T>(bits);
+  else
+    return static_cast<T>(bits);
 }
-template <class T> using BitsOf = decltype(to_bits(T{}));
+template <class T>
+using BitsOf = decltype(to_bits(T{}));
 
 class Writer {
  public:
-  template <class T> void operator()(const char*, const T& value) {
+  template <class T>
+  void operator()(const char*, const T& value) {
     if constexpr (requires { value.size(); }) {
       for (const auto& element : value) put(element);
     } else {
@@ -265,7 +311,8 @@ class Writer {
   std::size_t base_length() const { return base_.value_or(size_); }
 
  private:
-  template <class T> void put(T value) {
+  template <class T>
+  void put(T value) {
     auto bits = to_bits(value);
     for (std::size_t i = 0; i < sizeof(T); ++i) buffer_[size_++] = static_cast<std::uint8_t>(bits >> (8 * i));
   }
@@ -280,7 +327,8 @@ class Reader {
     const std::size_t n = std::min(payload.size(), buffer_.size());
     std::memcpy(buffer_.data(), payload.data(), n);  // the rest stays zero: v2 zero-extension
   }
-  template <class T> void operator()(const char*, T& value) {
+  template <class T>
+  void operator()(const char*, T& value) {
     if constexpr (requires { value.size(); }) {
       for (auto& element : value) element = get<std::remove_reference_t<decltype(element)>>();
     } else {
@@ -290,9 +338,11 @@ class Reader {
   void extensions() {}
 
  private:
-  template <class T> T get() {
+  template <class T>
+  T get() {
     BitsOf<T> bits = 0;
-    for (std::size_t i = 0; i < sizeof(T); ++i) bits = static_cast<BitsOf<T>>(bits | (BitsOf<T>{buffer_[pos_++]} << (8 * i)));
+    for (std::size_t i = 0; i < sizeof(T); ++i)
+      bits = static_cast<BitsOf<T>>(bits | (BitsOf<T>{buffer_[pos_++]} << (8 * i)));
     return from_bits<T>(bits);
   }
   std::array<std::uint8_t, kMaxPayloadSize> buffer_{};
@@ -301,7 +351,8 @@ class Reader {
 
 class Describer {
  public:
-  template <class T> void operator()(const char* name, const T& value) {
+  template <class T>
+  void operator()(const char* name, const T& value) {
     WireField f;
     f.name = name;
     f.offset = offset_;
@@ -326,11 +377,13 @@ class Describer {
   bool extension_ = false;
 };
 
-template <class T> constexpr bool kDecoded = !std::is_same_v<T, UnknownMessage>;
+template <class T>
+constexpr bool kDecoded = !std::is_same_v<T, UnknownMessage>;
 
 // Calls f with a default-constructed message of type msgid; false if none. (Plain recursion: clang
 // 14 crashes on the equivalent fold over a templated lambda.)
-template <std::size_t I = 0, class F> bool with_type(std::uint32_t id, F&& f) {
+template <std::size_t I = 0, class F>
+bool with_type(std::uint32_t id, F&& f) {
   if constexpr (I == std::variant_size_v<Message>) {
     return false;
   } else {
@@ -375,8 +428,10 @@ std::uint32_t message_id(const Message& message) {
   return std::visit(
       [](const auto& m) -> std::uint32_t {
         using T = std::decay_t<decltype(m)>;
-        if constexpr (kDecoded<T>) return Info<T>::id;
-        else return m.msgid;
+        if constexpr (kDecoded<T>)
+          return Info<T>::id;
+        else
+          return m.msgid;
       },
       message);
 }
@@ -389,7 +444,8 @@ std::vector<WireField> wire_fields(std::uint32_t id) {
 
 Message decode(const FrameView& frame) {
   const MessageInfo* info = find_message(frame.msgid);
-  if (!frame.crc_checked || info == nullptr || !info->decoded) return UnknownMessage{frame.msgid, frame.payload};
+  if (!frame.crc_checked || info == nullptr || !info->decoded)
+    return UnknownMessage{frame.msgid, frame.payload};
   Message out = UnknownMessage{frame.msgid, frame.payload};
   with_type(frame.msgid, [&](auto& m) {
     Reader r(frame.payload);
@@ -426,7 +482,8 @@ void append_encoded(std::vector<std::uint8_t>& out, const Message& message, cons
           const MessageInfo* info = find_message(Info<T>::id);
           append_frame(out, header, Info<T>::id, info->crc_extra, w.bytes(), w.base_length());
         } else {
-          throw std::invalid_argument("mavlink::append_encoded: UnknownMessage (msgid " + std::to_string(m.msgid) +
+          throw std::invalid_argument("mavlink::append_encoded: UnknownMessage (msgid " +
+                                      std::to_string(m.msgid) +
                                       ") has no CRC_EXTRA; frame it with append_frame()");
         }
       },

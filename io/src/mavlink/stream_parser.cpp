@@ -9,12 +9,18 @@ namespace pipescan::io::mavlink {
 
 const char* to_string(StreamProblem::Kind kind) {
   switch (kind) {
-    case StreamProblem::Kind::Crc: return "crc";
-    case StreamProblem::Kind::Length: return "length";
-    case StreamProblem::Kind::IncompatFlags: return "incompat_flags";
-    case StreamProblem::Kind::UnknownId: return "unknown_id";
-    case StreamProblem::Kind::Garbage: return "garbage";
-    case StreamProblem::Kind::TruncatedTail: return "truncated_tail";
+    case StreamProblem::Kind::Crc:
+      return "crc";
+    case StreamProblem::Kind::Length:
+      return "length";
+    case StreamProblem::Kind::IncompatFlags:
+      return "incompat_flags";
+    case StreamProblem::Kind::UnknownId:
+      return "unknown_id";
+    case StreamProblem::Kind::Garbage:
+      return "garbage";
+    case StreamProblem::Kind::TruncatedTail:
+      return "truncated_tail";
   }
   return "?";
 }
@@ -64,7 +70,8 @@ std::optional<StreamEvent> StreamParser::next() {
     StreamProblem problem = run_problem_.value_or(StreamProblem{StreamProblem::Kind::Garbage, 0, 0, ""});
     problem.offset = *garbage_start_;
     problem.length = end - *garbage_start_;
-    problem.what += (problem.what.empty() ? "" : "; ") + std::to_string(problem.length) + " bytes skipped " + until;
+    problem.what +=
+        (problem.what.empty() ? "" : "; ") + std::to_string(problem.length) + " bytes skipped " + until;
     stats_.bytes_skipped += problem.length;
     garbage_start_.reset();
     run_problem_.reset();
@@ -94,14 +101,26 @@ std::optional<StreamEvent> StreamParser::next() {
     if (check.outcome == detail::FrameCheck::Outcome::NeedMore) return std::nullopt;
     if (check.outcome == detail::FrameCheck::Outcome::Failed) {
       switch (check.kind) {
-        case StreamProblem::Kind::Crc: stats_.crc_failures++; break;
-        case StreamProblem::Kind::Length: stats_.length_failures++; break;
-        case StreamProblem::Kind::IncompatFlags: stats_.incompat_failures++; break;
-        case StreamProblem::Kind::UnknownId: stats_.unknown_id_rejects++; break;
-        case StreamProblem::Kind::TruncatedTail: stats_.truncated_tail++; break;
-        case StreamProblem::Kind::Garbage: break;
+        case StreamProblem::Kind::Crc:
+          stats_.crc_failures++;
+          break;
+        case StreamProblem::Kind::Length:
+          stats_.length_failures++;
+          break;
+        case StreamProblem::Kind::IncompatFlags:
+          stats_.incompat_failures++;
+          break;
+        case StreamProblem::Kind::UnknownId:
+          stats_.unknown_id_rejects++;
+          break;
+        case StreamProblem::Kind::TruncatedTail:
+          stats_.truncated_tail++;
+          break;
+        case StreamProblem::Kind::Garbage:
+          break;
       }
-      if (!run_problem_) run_problem_ = StreamProblem{check.kind, base_offset_ + pos_, check.claimed_size, check.what};
+      if (!run_problem_)
+        run_problem_ = StreamProblem{check.kind, base_offset_ + pos_, check.claimed_size, check.what};
       skip_one();  // rescan from the byte after the failed magic
       continue;
     }

@@ -18,8 +18,8 @@ constexpr Range kSurfacePressureRange{50e3, 120e3};
 
 void check_range(std::vector<std::string>& problems, const char* field, double value, Range r) {
   if (!(value >= r.lo && value <= r.hi)) {
-    problems.push_back(std::string("TelemetryUnitsOptions::") + field + " = " + std::to_string(value) + ": must be in " +
-                       std::to_string(r.lo) + ".." + std::to_string(r.hi));
+    problems.push_back(std::string("TelemetryUnitsOptions::") + field + " = " + std::to_string(value) +
+                       ": must be in " + std::to_string(r.lo) + ".." + std::to_string(r.hi));
   }
 }
 
@@ -36,17 +36,21 @@ Eigen::Vector3d accel_of(const Imu& m) {
 
 std::string_view to_string(DepthSource source) {
   switch (source) {
-    case DepthSource::ScaledPressure: return "scaled_pressure";
-    case DepthSource::ScaledPressure2: return "scaled_pressure2";
-    case DepthSource::ScaledPressure3: return "scaled_pressure3";
-    case DepthSource::VfrHudAlt: return "vfr_hud_alt";
+    case DepthSource::ScaledPressure:
+      return "scaled_pressure";
+    case DepthSource::ScaledPressure2:
+      return "scaled_pressure2";
+    case DepthSource::ScaledPressure3:
+      return "scaled_pressure3";
+    case DepthSource::VfrHudAlt:
+      return "vfr_hud_alt";
   }
   return "?";
 }
 
 std::optional<DepthSource> parse_depth_source(std::string_view text) {
-  for (const DepthSource s : {DepthSource::ScaledPressure, DepthSource::ScaledPressure2, DepthSource::ScaledPressure3,
-                              DepthSource::VfrHudAlt}) {
+  for (const DepthSource s : {DepthSource::ScaledPressure, DepthSource::ScaledPressure2,
+                              DepthSource::ScaledPressure3, DepthSource::VfrHudAlt}) {
     if (text == to_string(s)) return s;
   }
   return std::nullopt;

@@ -18,12 +18,18 @@ constexpr std::size_t kMinChunk = 512;
 
 const char* field_of(StreamProblem::Kind kind) {
   switch (kind) {
-    case StreamProblem::Kind::Crc: return "mavlink.frame.checksum";
-    case StreamProblem::Kind::Length: return "mavlink.frame.len";
-    case StreamProblem::Kind::IncompatFlags: return "mavlink.frame.incompat_flags";
-    case StreamProblem::Kind::UnknownId: return "mavlink.frame.msgid";
-    case StreamProblem::Kind::Garbage: return "tlog.record";
-    case StreamProblem::Kind::TruncatedTail: return "tlog.record";
+    case StreamProblem::Kind::Crc:
+      return "mavlink.frame.checksum";
+    case StreamProblem::Kind::Length:
+      return "mavlink.frame.len";
+    case StreamProblem::Kind::IncompatFlags:
+      return "mavlink.frame.incompat_flags";
+    case StreamProblem::Kind::UnknownId:
+      return "mavlink.frame.msgid";
+    case StreamProblem::Kind::Garbage:
+      return "tlog.record";
+    case StreamProblem::Kind::TruncatedTail:
+      return "tlog.record";
   }
   return "tlog.record";
 }
@@ -39,11 +45,12 @@ std::string hex_offset(std::uint64_t offset) {
 std::vector<std::string> validate(const TlogReaderOptions& options) {
   std::vector<std::string> problems;
   if (options.chunk_size < kMinChunk) {
-    problems.push_back("TlogReaderOptions::chunk_size = " + std::to_string(options.chunk_size) + ": must be >= 512");
+    problems.push_back("TlogReaderOptions::chunk_size = " + std::to_string(options.chunk_size) +
+                       ": must be >= 512");
   }
   if (!(options.resync_time_window_s > 0.0)) {
-    problems.push_back("TlogReaderOptions::resync_time_window_s = " + std::to_string(options.resync_time_window_s) +
-                       ": must be > 0");
+    problems.push_back("TlogReaderOptions::resync_time_window_s = " +
+                       std::to_string(options.resync_time_window_s) + ": must be > 0");
   }
   return problems;
 }
@@ -115,9 +122,9 @@ struct TlogReader::Impl {
       return c;
     }
     const detail::CrcLookup lookup(options.additional_crc_extras);
-    detail::FrameCheck c = detail::check_frame({p + kTlogTimestampSize, avail - kTlogTimestampSize},
-                                               source_exhausted(), lookup, kTlogTimestampSize,
-                                               options.accept_unknown_ids);
+    detail::FrameCheck c =
+        detail::check_frame({p + kTlogTimestampSize, avail - kTlogTimestampSize}, source_exhausted(), lookup,
+                            kTlogTimestampSize, options.accept_unknown_ids);
     if (c.outcome == detail::FrameCheck::Outcome::Failed && c.kind == StreamProblem::Kind::TruncatedTail) {
       c.what = "file ends " + std::to_string(avail) + " bytes into a record (" + c.what + ")";
     }
@@ -126,18 +133,31 @@ struct TlogReader::Impl {
 
   bool plausible_time(std::uint64_t timestamp_us) const {
     if (!last_good_timestamp_us) return true;
-    const double d_s = std::abs(static_cast<double>(timestamp_us) - static_cast<double>(*last_good_timestamp_us)) * 1e-6;
+    const double d_s =
+        std::abs(static_cast<double>(timestamp_us) - static_cast<double>(*last_good_timestamp_us)) * 1e-6;
     return d_s <= options.resync_time_window_s;
   }
 
   void count_failure(StreamProblem::Kind kind) {
     switch (kind) {
-      case StreamProblem::Kind::Crc: stats.crc_failures++; break;
-      case StreamProblem::Kind::Length: stats.length_failures++; break;
-      case StreamProblem::Kind::IncompatFlags: stats.incompat_failures++; break;
-      case StreamProblem::Kind::UnknownId: stats.unknown_id_rejects++; break;
-      case StreamProblem::Kind::Garbage: stats.bad_frame_start++; break;
-      case StreamProblem::Kind::TruncatedTail: stats.truncated++; break;
+      case StreamProblem::Kind::Crc:
+        stats.crc_failures++;
+        break;
+      case StreamProblem::Kind::Length:
+        stats.length_failures++;
+        break;
+      case StreamProblem::Kind::IncompatFlags:
+        stats.incompat_failures++;
+        break;
+      case StreamProblem::Kind::UnknownId:
+        stats.unknown_id_rejects++;
+        break;
+      case StreamProblem::Kind::Garbage:
+        stats.bad_frame_start++;
+        break;
+      case StreamProblem::Kind::TruncatedTail:
+        stats.truncated++;
+        break;
     }
   }
 
@@ -176,8 +196,9 @@ struct TlogReader::Impl {
     const std::uint64_t skipped = offset() - failed_at;
     stats.bytes_skipped += skipped;
     stats.problems++;
-    std::string what = failure.what + "; " + std::to_string(skipped) + " bytes skipped " +
-                       (done ? std::string("to the end of the file") : "to the next record at " + hex_offset(offset()));
+    std::string what =
+        failure.what + "; " + std::to_string(skipped) + " bytes skipped " +
+        (done ? std::string("to the end of the file") : "to the next record at " + hex_offset(offset()));
     return IoError{file, failed_at, stats.records, field_of(failure.kind), std::move(what)};
   }
 
@@ -192,7 +213,8 @@ struct TlogReader::Impl {
     const detail::FrameCheck check = check_here(avail);
     if (check.outcome != detail::FrameCheck::Outcome::Frame) {
       detail::FrameCheck failure = check;
-      if (failure.outcome == detail::FrameCheck::Outcome::NeedMore) {  // cannot happen: kLookahead covers a record
+      if (failure.outcome ==
+          detail::FrameCheck::Outcome::NeedMore) {  // cannot happen: kLookahead covers a record
         failure.kind = StreamProblem::Kind::TruncatedTail;
         failure.what = "record undecidable";
       }
@@ -233,7 +255,8 @@ TlogReader::~TlogReader() = default;
 bool TlogReader::recognises(std::span<const std::uint8_t> head) {
   if (head.size() < kTlogTimestampSize + 1 || !is_magic(head[kTlogTimestampSize])) return false;
   const detail::CrcLookup lookup({});
-  const auto c = detail::check_frame(head.subspan(kTlogTimestampSize), false, lookup, kTlogTimestampSize, true);
+  const auto c =
+      detail::check_frame(head.subspan(kTlogTimestampSize), false, lookup, kTlogTimestampSize, true);
   return c.outcome != detail::FrameCheck::Outcome::Failed;
 }
 

@@ -15,7 +15,8 @@ void append_tlog_record(std::vector<std::uint8_t>& out, std::uint64_t timestamp_
 }
 
 std::uint64_t tlog_timestamp_us(double t_s) {
-  if (!std::isfinite(t_s) || t_s < 0.0) throw std::invalid_argument("mavlink::tlog_timestamp_us: t_s must be >= 0");
+  if (!std::isfinite(t_s) || t_s < 0.0)
+    throw std::invalid_argument("mavlink::tlog_timestamp_us: t_s must be >= 0");
   return static_cast<std::uint64_t>(std::llround(t_s * 1e6));
 }
 

@@ -29,8 +29,9 @@ Result<TlogSummary> summarize_tlog(const std::filesystem::path& file, const Tlog
     if (!s.first_t_s) s.first_t_s = r.t_s;
     s.last_t_s = r.t_s;
     if (const auto* hb = std::get_if<Heartbeat>(&r.message)) {
-      const bool from_source = (!options.units.source_sysid || r.frame.sysid == *options.units.source_sysid) &&
-                               (!options.units.source_compid || r.frame.compid == *options.units.source_compid);
+      const bool from_source =
+          (!options.units.source_sysid || r.frame.sysid == *options.units.source_sysid) &&
+          (!options.units.source_compid || r.frame.compid == *options.units.source_compid);
       if (from_source && hb->autopilot != mav_autopilot::kInvalid) s.vehicle_heartbeat = *hb;
     } else if (const auto* text = std::get_if<Statustext>(&r.message)) {
       s.statustexts_total++;

@@ -23,7 +23,8 @@ Result<TlogWriter> TlogWriter::create(const std::filesystem::path& file) {
   auto impl = std::make_unique<Impl>();
   impl->file = file;
   impl->out.open(file, std::ios::binary | std::ios::trunc);
-  if (!impl->out) return tl::unexpected(IoError{file, 0, std::nullopt, "tlog.create", "cannot create the file"});
+  if (!impl->out)
+    return tl::unexpected(IoError{file, 0, std::nullopt, "tlog.create", "cannot create the file"});
   impl->scratch.reserve(kTlogRecordMax);
   return TlogWriter(std::move(impl));
 }
@@ -32,14 +33,16 @@ Result<void> TlogWriter::write_frame(std::uint64_t timestamp_us, std::span<const
   Impl& s = *impl_;
   s.scratch.clear();
   append_tlog_record(s.scratch, timestamp_us, frame);
-  s.out.write(reinterpret_cast<const char*>(s.scratch.data()), static_cast<std::streamsize>(s.scratch.size()));
+  s.out.write(reinterpret_cast<const char*>(s.scratch.data()),
+              static_cast<std::streamsize>(s.scratch.size()));
   if (!s.out) return tl::unexpected(IoError{s.file, s.offset, s.records, "tlog.write", "write failed"});
   s.offset += s.scratch.size();
   s.records++;
   return {};
 }
 
-Result<void> TlogWriter::write(std::uint64_t timestamp_us, const Message& message, const FrameHeader& header) {
+Result<void> TlogWriter::write(std::uint64_t timestamp_us, const Message& message,
+                               const FrameHeader& header) {
   std::vector<std::uint8_t> frame;
   frame.reserve(kMaxFrameSize);
   append_encoded(frame, message, header);
@@ -52,7 +55,8 @@ Result<void> TlogWriter::close() {
   s.out.flush();
   const bool ok = static_cast<bool>(s.out);
   s.out.close();
-  if (!ok || !s.out) return tl::unexpected(IoError{s.file, s.offset, std::nullopt, "tlog.close", "flush failed"});
+  if (!ok || !s.out)
+    return tl::unexpected(IoError{s.file, s.offset, std::nullopt, "tlog.close", "flush failed"});
   return {};
 }
 

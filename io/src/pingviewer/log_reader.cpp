@@ -50,6 +50,7 @@ struct LogReader::Impl {
   LogReaderStats stats;
   ping::StreamParser parser;
   bool parser_finished = false;
+  bool header_done = false;  // past the header: errors name a record
 
   enum class State { RecordStart, Data, Done };
   State state = State::RecordStart;
@@ -82,7 +83,7 @@ struct LogReader::Impl {
     std::size_t got = 0;
     if (from_memory) {
       got = static_cast<std::size_t>(std::min<std::uint64_t>(want, memory.size() - source_pos));
-      std::memcpy(win.data() + old, memory.data() + source_pos, got);
+      if (got > 0) std::memcpy(win.data() + old, memory.data() + source_pos, got);  // data() may be null
     } else {
       in.read(reinterpret_cast<char*>(win.data() + old), static_cast<std::streamsize>(want));
       got = static_cast<std::size_t>(in.gcount());
@@ -93,7 +94,8 @@ struct LogReader::Impl {
   }
 
   IoError error(std::uint64_t at, std::string field, std::string what) const {
-    return IoError{file, at, record_index, std::move(field), std::move(what)};
+    return IoError{file, at, header_done ? std::optional<std::size_t>(record_index) : std::nullopt, std::move(field),
+                   std::move(what)};
   }
 
   const RecordSpan* span_of(std::uint64_t stream_offset) const {
@@ -242,15 +244,21 @@ struct LogReader::Impl {
       return error(start, "pingviewer.record.time", "file ends " + std::to_string(avail) + " bytes into a record");
     }
     const std::uint32_t length = read_u32_be(win.data() + win_pos);
-    const bool empty_time = length == 0 || length == detail::kNullLength;
     std::optional<IoError> problem;
-    if (!empty_time && !plausible_time_length(length)) {
+    // Ping Viewer never writes an empty time (it ends replay at one), and after a misaligned record
+    // length an empty time is what a run of 00 or FF sample bytes looks like: taking it as a record
+    // would swallow whatever its "data length" claims. It is damage: resynchronise.
+    if (length == 0 || length == detail::kNullLength) {
+      if (!resync(start, problem, "empty time string is not a record")) state = State::Done;
+      return problem;
+    }
+    if (!plausible_time_length(length)) {
       if (!resync(start, problem, "time length " + std::to_string(length) + " is not a record time")) {
         state = State::Done;
       }
       return problem;
     }
-    const std::uint32_t time_bytes = empty_time ? 0 : length;
+    const std::uint32_t time_bytes = length;
     const std::size_t have = ensure(4 + time_bytes + 4);
     if (have < 4 + time_bytes + 4) {
       state = State::Done;
@@ -259,9 +267,7 @@ struct LogReader::Impl {
                                                    " bytes into the record's header");
     }
     const std::uint8_t* p = win.data() + win_pos;
-    if (empty_time) {
-      problem = error(start, "pingviewer.record.time", "empty time string (Ping Viewer stops replay here)");
-    } else {
+    {
       const auto text = time_text({p + 4, time_bytes});
       const auto t = text ? detail::parse_elapsed(*text) : std::nullopt;
       if (!text) {
@@ -277,15 +283,6 @@ struct LogReader::Impl {
     std::uint32_t data_length = read_u32_be(p + 4 + time_bytes);
     if (data_length == detail::kNullLength) data_length = 0;
     const std::uint64_t data_at = start + 8 + time_bytes;
-    // Ping Viewer logs only what a read returned, so a record always holds bytes. An empty time
-    // with no data is what a run of 00 or FF sample bytes looks like after a misaligned record
-    // length: taking it as a record would walk the run 8 bytes at a time and then take the next
-    // sample bytes as a data length. Resynchronise instead.
-    if (empty_time && data_length == 0) {
-      problem.reset();
-      if (!resync(start, problem, "empty time and no data is not a record")) state = State::Done;
-      return problem;
-    }
     if (data_length > options.max_record_size) {
       if (!resync(start, problem,
                   "data length " + std::to_string(data_length) + " exceeds " + std::to_string(options.max_record_size))) {
@@ -400,6 +397,7 @@ Result<std::unique_ptr<LogReader>> LogReader::open(const std::filesystem::path& 
   if (!impl->in) return tl::unexpected(IoError{file, 0, std::nullopt, "file", "cannot open for reading"});
   impl->stats.file_size = size;
   if (auto ok = impl->read_header(); !ok) return tl::unexpected(ok.error());
+  impl->header_done = true;
   return std::unique_ptr<LogReader>(new LogReader(std::move(impl)));
 }
 
@@ -413,6 +411,7 @@ Result<std::unique_ptr<LogReader>> LogReader::open_memory(std::span<const std::u
   impl->from_memory = true;
   impl->stats.file_size = bytes.size();
   if (auto ok = impl->read_header(); !ok) return tl::unexpected(ok.error());
+  impl->header_done = true;
   return std::unique_ptr<LogReader>(new LogReader(std::move(impl)));
 }
 

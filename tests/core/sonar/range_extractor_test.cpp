@@ -18,16 +18,17 @@ std::vector<std::uint8_t> step(std::size_t at) {
 }
 
 TEST(RangeExtractor, DetectorNamesRoundTrip) {
-  for (Detector d : {Detector::Paper, Detector::Cwt, Detector::Threshold, Detector::Strongest}) {
+  for (Detector d : kAllDetectors) {
     EXPECT_EQ(parse_detector(to_string(d)), d);
   }
   EXPECT_EQ(to_string(Detector::Cwt), "cwt");
+  EXPECT_EQ(to_string(Detector::FirstReturn), "first_return");
   EXPECT_FALSE(parse_detector("kalman"));
 }
 
 TEST(RangeExtractor, EveryDetectorFindsACleanWall) {
   const auto samples = step(300);
-  for (Detector d : {Detector::Paper, Detector::Cwt, Detector::Threshold, Detector::Strongest}) {
+  for (Detector d : kAllDetectors) {
     RangeExtractorOptions o;
     o.detector = d;
     o.mapping = BinMapping::EdgeCentre;
@@ -40,8 +41,21 @@ TEST(RangeExtractor, EveryDetectorFindsACleanWall) {
   }
 }
 
+TEST(RangeExtractor, DefaultsAreFirstReturnWithoutFilterAndThePublishedPipelineIsThePaper) {
+  const RangeExtractorOptions o;
+  EXPECT_EQ(o.detector, Detector::FirstReturn);
+  EXPECT_EQ(o.mapping, BinMapping::EdgeCentre);
+  EXPECT_FALSE(o.filter_enabled);
+  const RangeExtractorOptions paper = published_pipeline_options();
+  EXPECT_EQ(paper.detector, Detector::Paper);
+  EXPECT_EQ(paper.mapping, BinMapping::Published);
+  EXPECT_TRUE(paper.filter_enabled);
+  EXPECT_EQ(paper.filter.measurement_variance_m2, 5.0);
+  EXPECT_EQ(paper.paper.edge_threshold, 150.0);
+}
+
 TEST(RangeExtractor, FilterSmoothsAndSkipsInvalidPings) {
-  RangeExtractor extractor;
+  RangeExtractor extractor(published_pipeline_options());
   const auto wall = step(300);
   const SonarProfile p = make_profile(wall);
   const RangeEstimate first = extractor.process(p);
@@ -60,7 +74,7 @@ TEST(RangeExtractor, FilterSmoothsAndSkipsInvalidPings) {
 }
 
 TEST(RangeExtractor, RestoreFilterReplaysASeek) {
-  RangeExtractor extractor;
+  RangeExtractor extractor(published_pipeline_options());
   std::vector<std::vector<std::uint8_t>> pings;
   for (std::uint64_t s = 0; s < 20; ++s) pings.push_back(generate_profile("echo", s, 666));
   for (std::size_t i = 0; i < 10; ++i) extractor.process(make_profile(pings[i]));
@@ -76,7 +90,7 @@ TEST(RangeExtractor, RestoreFilterReplaysASeek) {
 
 TEST(RangeExtractor, NoGrowthForProfilesWithinCapacity) {
   RangeExtractorOptions o;
-  for (Detector d : {Detector::Paper, Detector::Cwt}) {
+  for (Detector d : {Detector::Paper, Detector::Cwt, Detector::FirstReturn}) {
     o.detector = d;
     RangeExtractor extractor(o, 1200);
     for (std::uint64_t s = 0; s < 40; ++s) extractor.process(make_profile(generate_profile("echo", s, 1200)));

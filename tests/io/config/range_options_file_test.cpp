@@ -14,11 +14,14 @@ core::RangeExtractorOptions read(std::string_view text, std::vector<std::string>
   return options;
 }
 
-TEST(RangeOptionsFile, EmptyConfigKeepsThePaperDefaults) {
+TEST(RangeOptionsFile, EmptyConfigKeepsTheDefaults) {
   core::RangeExtractorOptions options;
   EXPECT_TRUE(read_range_options(ConfigFile(), options).empty());
-  EXPECT_EQ(options.detector, core::Detector::Paper);
-  EXPECT_EQ(options.mapping, core::BinMapping::Published);
+  // The defaults: first_return with the edge_centre mapping (--method paper selects the published one).
+  EXPECT_EQ(options.detector, core::Detector::FirstReturn);
+  EXPECT_EQ(options.mapping, core::BinMapping::EdgeCentre);
+  EXPECT_EQ(options.first_return.acquire_threshold, 4.0);
+  EXPECT_EQ(options.first_return.multipath_tolerance_m, 0.01);
   EXPECT_EQ(options.paper.first_bin, 20);
   EXPECT_EQ(options.filter.measurement_variance_m2, 5.0);
 }
@@ -44,6 +47,11 @@ threshold = 180
 min_range_m = 0.05
 [ranges.strongest]
 min_intensity = 30
+[ranges.first_return]
+acquire_threshold = 5.0
+gate_m = 0.03
+track = false
+multipath_tolerance_m = 0.0
 [ranges.filter]
 measurement_variance_m2 = 2.0
 initial_range_m = 0.23
@@ -65,6 +73,10 @@ initial_range_m = 0.23
   EXPECT_EQ(o.strongest.min_intensity, 30);
   EXPECT_EQ(o.filter.measurement_variance_m2, 2.0);
   EXPECT_EQ(o.filter.initial_range_m, 0.23);
+  EXPECT_EQ(o.first_return.acquire_threshold, 5.0);
+  EXPECT_EQ(o.first_return.gate_m, 0.03);
+  EXPECT_FALSE(o.first_return.track);
+  EXPECT_EQ(o.first_return.multipath_tolerance_m, 0.0);
 }
 
 TEST(RangeOptionsFile, ReportsUnknownNamesKeysTypesAndRules) {

@@ -83,11 +83,19 @@ TEST(MavlinkMessages, V2DropsTrailingZeroExtensionsAndDecodeRestoresThem) {
 TEST(MavlinkMessages, TruncationRoundTripsForEveryMessageWithZeroTails) {
   // Each message with only its first field set: most of the payload is trailing zeros.
   StreamParser parser;
-  const Message samples[] = {Heartbeat{7, 0, 0, 0, 0, 0}, SysStatus{.onboard_control_sensors_present = 3},
-                             SetMode{1, 0, 0}, RawImu{.time_usec = 99}, ScaledPressure{.time_boot_ms = 5},
-                             Attitude{.time_boot_ms = 1}, ManualControl{.x = 1}, RcChannelsOverride{.chan1_raw = 1500},
-                             VfrHud{.airspeed = 1.5F}, CommandLong{.param1 = 2.0F}, CommandAck{.command = 11},
-                             ScaledImu2{.time_boot_ms = 3}, Statustext{.severity = 2}};
+  const Message samples[] = {Heartbeat{7, 0, 0, 0, 0, 0},
+                             SysStatus{.onboard_control_sensors_present = 3},
+                             SetMode{1, 0, 0},
+                             RawImu{.time_usec = 99},
+                             ScaledPressure{.time_boot_ms = 5},
+                             Attitude{.time_boot_ms = 1},
+                             ManualControl{.x = 1},
+                             RcChannelsOverride{.chan1_raw = 1500},
+                             VfrHud{.airspeed = 1.5F},
+                             CommandLong{.param1 = 2.0F},
+                             CommandAck{.command = 11},
+                             ScaledImu2{.time_boot_ms = 3},
+                             Statustext{.severity = 2}};
   for (const Message& m : samples) {
     const auto bytes = encode(m);
     const FrameView f = parse_one(bytes, parser);
@@ -107,8 +115,8 @@ TEST(MavlinkMessages, V1AndV2OfTheSameMessageCarryTheSameBaseFields) {
   const auto b1 = encode(ack, v1);
   const auto b2 = encode(ack);
   EXPECT_EQ(b1[0], kMagicV1);
-  EXPECT_EQ(b1[1], 3);   // base only, no extensions in v1
-  EXPECT_EQ(b2[1], 9);   // up to target_system; target_component 0 trimmed
+  EXPECT_EQ(b1[1], 3);  // base only, no extensions in v1
+  EXPECT_EQ(b2[1], 9);  // up to target_system; target_component 0 trimmed
   StreamParser parser;
   const auto d1 = std::get<CommandAck>(decode(parse_one(b1, parser)));
   const auto d2 = std::get<CommandAck>(decode(parse_one(b2, parser)));
@@ -118,7 +126,8 @@ TEST(MavlinkMessages, V1AndV2OfTheSameMessageCarryTheSameBaseFields) {
   base_only.target_system = 0;
   EXPECT_EQ(d1, base_only);
   // The payload bytes shared by both are identical.
-  EXPECT_TRUE(std::equal(b1.begin() + kHeaderSizeV1, b1.begin() + kHeaderSizeV1 + 3, b2.begin() + kHeaderSizeV2));
+  EXPECT_TRUE(
+      std::equal(b1.begin() + kHeaderSizeV1, b1.begin() + kHeaderSizeV1 + 3, b2.begin() + kHeaderSizeV2));
 }
 
 TEST(MavlinkMessages, V1OfTheSameVectorContentAsV2) {

@@ -32,13 +32,16 @@ struct ParseRun {
 };
 
 // Feeds bytes in chunks of chunk bytes (0 = all at once), then finishes and drains.
-ParseRun parse_all(std::span<const std::uint8_t> bytes, std::size_t chunk = 0, const StreamParserOptions& options = {}) {
+ParseRun parse_all(std::span<const std::uint8_t> bytes, std::size_t chunk = 0,
+                   const StreamParserOptions& options = {}) {
   StreamParser parser(options);
   ParseRun r;
   auto drain = [&] {
     while (auto e = parser.next()) {
       if (e->frame) {
-        r.frames.push_back({e->frame->offset, {e->frame->bytes.begin(), e->frame->bytes.end()}, e->frame->crc_checked,
+        r.frames.push_back({e->frame->offset,
+                            {e->frame->bytes.begin(), e->frame->bytes.end()},
+                            e->frame->crc_checked,
                             e->frame->msgid});
       } else {
         r.problems.push_back(*e->problem);
@@ -102,7 +105,8 @@ TEST(MavlinkStreamParser, ChunkBoundariesAnywhereChangeNothing) {
     auto drain = [&] {
       while (auto e = parser.next()) {
         ASSERT_TRUE(e->frame) << "split " << split;
-        got.push_back({e->frame->offset, {e->frame->bytes.begin(), e->frame->bytes.end()}, true, e->frame->msgid});
+        got.push_back(
+            {e->frame->offset, {e->frame->bytes.begin(), e->frame->bytes.end()}, true, e->frame->msgid});
       }
     };
     parser.feed(std::span(stream).first(split));
@@ -147,7 +151,8 @@ TEST(MavlinkStreamParser, SignedFramesArePassedOverWhole) {
   // Signature bytes that look like frame starts must not be taken for frames.
   const auto a = signed_copy(vectors[8], kMagicV2);
   const auto b = signed_copy(vectors[1], kMagicV1);
-  for (const auto* f : {&a, &vectors[0].bytes, &b, &vectors[9].bytes}) stream.insert(stream.end(), f->begin(), f->end());
+  for (const auto* f : {&a, &vectors[0].bytes, &b, &vectors[9].bytes})
+    stream.insert(stream.end(), f->begin(), f->end());
   for (std::size_t chunk : {0, 1, 5}) {
     const ParseRun r = parse_all(stream, chunk);
     ASSERT_EQ(r.frames.size(), 4U);
@@ -241,7 +246,8 @@ TEST(MavlinkStreamParser, UnknownIdCanNeverSwallowACheckedFrame) {
   const auto b = section_1_9_vectors()[0].bytes;  // 21 bytes
   // The stray header (10 bytes, msgid 50000) claims 12 + len bytes: len = a.size() - 2 makes its end
   // land on b's magic, so only the check for frames inside it can refuse it.
-  std::vector<std::uint8_t> stream = {kMagicV2, static_cast<std::uint8_t>(a.size() - 2), 0, 0, 0, 9, 9, 0x50, 0xC3, 0x00};
+  std::vector<std::uint8_t> stream = {
+      kMagicV2, static_cast<std::uint8_t>(a.size() - 2), 0, 0, 0, 9, 9, 0x50, 0xC3, 0x00};
   stream.insert(stream.end(), a.begin(), a.end());
   stream.insert(stream.end(), b.begin(), b.end());
   const ParseRun r = parse_all(stream);

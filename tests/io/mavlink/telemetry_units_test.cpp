@@ -30,7 +30,8 @@ TEST(TelemetryUnits, DepthFromPressureMatchesHandComputedValues) {
   // 10 000 Pa over one atmosphere: 10000 / (997 * 9.80665) = 1.022784566677962 m (fresh water).
   EXPECT_NEAR(depth_from_pressure_m(111325.0, 101325.0, 997.0, 9.80665), 1.022784566677962, 1e-12);
   // ArduSub's own rule, 9800 Pa/m: 10000 / 9800 = 1.0204081632653061 m.
-  EXPECT_NEAR(depth_from_pressure_m(111325.0, 101325.0, 9800.0 / 9.80665, 9.80665), 1.0204081632653061, 1e-12);
+  EXPECT_NEAR(depth_from_pressure_m(111325.0, 101325.0, 9800.0 / 9.80665, 9.80665), 1.0204081632653061,
+              1e-12);
   // Sea water, 1025 kg/m^3: 0.9948450858321252 m.
   EXPECT_NEAR(depth_from_pressure_m(111325.0, 101325.0, 1025.0, 9.80665), 0.9948450858321252, 1e-12);
   // Above the surface reads negative.
@@ -123,7 +124,7 @@ TEST(TelemetryUnits, AttitudeInRadiansAndRadiansPerSecond) {
 TEST(TelemetryUnits, ImuRatesFromMilliradiansAndAccelFromMilliG) {
   TelemetryConverter c;
   RawImu raw;
-  raw.xgyro = 100;   // mrad/s
+  raw.xgyro = 100;  // mrad/s
   raw.ygyro = -50;
   raw.zgyro = 1;
   raw.zacc = -1000;  // mG: level and at rest
@@ -174,14 +175,15 @@ TEST(TelemetryUnits, ValidateNamesEachBrokenField) {
   o.surface_pressure_pa = 1013.25;  // hPa by mistake
   const auto problems = validate(o);
   ASSERT_EQ(problems.size(), 3U);
-  EXPECT_NE(problems[0].find("TelemetryUnitsOptions::fluid_density_kg_m3 = 0"), std::string::npos) << problems[0];
+  EXPECT_NE(problems[0].find("TelemetryUnitsOptions::fluid_density_kg_m3 = 0"), std::string::npos)
+      << problems[0];
   EXPECT_NE(problems[2].find("surface_pressure_pa"), std::string::npos);
   EXPECT_THROW(TelemetryConverter{o}, std::invalid_argument);
 }
 
 TEST(TelemetryUnits, DepthSourceNamesRoundTrip) {
-  for (const DepthSource s : {DepthSource::ScaledPressure, DepthSource::ScaledPressure2, DepthSource::ScaledPressure3,
-                              DepthSource::VfrHudAlt}) {
+  for (const DepthSource s : {DepthSource::ScaledPressure, DepthSource::ScaledPressure2,
+                              DepthSource::ScaledPressure3, DepthSource::VfrHudAlt}) {
     EXPECT_EQ(parse_depth_source(to_string(s)), s);
   }
   EXPECT_FALSE(parse_depth_source("bar30"));

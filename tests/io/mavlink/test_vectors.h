@@ -16,7 +16,9 @@ namespace pipescan::io::mavlink::testing {
 inline std::vector<std::uint8_t> hex(std::string_view text) {
   std::vector<std::uint8_t> out;
   std::size_t i = 0;
-  auto nibble = [](char c) { return std::isdigit(static_cast<unsigned char>(c)) ? c - '0' : std::toupper(c) - 'A' + 10; };
+  auto nibble = [](char c) {
+    return std::isdigit(static_cast<unsigned char>(c)) ? c - '0' : std::toupper(c) - 'A' + 10;
+  };
   while (i < text.size()) {
     if (text[i] == ' ') {
       ++i;
@@ -117,14 +119,16 @@ inline std::vector<Vector> section_1_9_vectors() {
   hello.set_text("Hello");
 
   return {
-      {"heartbeat_gcs", gcs(0), gcs_heartbeat, hex("FD 09 00 00 00 FF BE 00 00 00 00 00 00 00 06 08 00 04 03 3D 48")},
+      {"heartbeat_gcs", gcs(0), gcs_heartbeat,
+       hex("FD 09 00 00 00 FF BE 00 00 00 00 00 00 00 06 08 00 04 03 3D 48")},
       {"heartbeat_ardusub", vehicle(1), sub_heartbeat,
        hex("FD 09 00 00 01 01 01 00 00 00 02 00 00 00 0C 03 D1 04 03 75 DC")},
       {"manual_control_neutral", gcs(2), neutral,
        hex("FD 0B 00 00 02 FF BE 45 00 00 00 00 00 00 F4 01 00 00 00 00 01 7A 4A")},
       {"manual_control_moving", gcs(3), moving,
        hex("FD 0B 00 00 03 FF BE 45 00 00 2C 01 38 FF 58 02 64 00 00 00 01 DA 11")},
-      {"command_long_arm", gcs(4), arm, hex("FD 20 00 00 04 FF BE 4C 00 00 00 00 80 3F 24x00 90 01 01 01 37 6D")},
+      {"command_long_arm", gcs(4), arm,
+       hex("FD 20 00 00 04 FF BE 4C 00 00 00 00 80 3F 24x00 90 01 01 01 37 6D")},
       {"command_long_do_set_mode", gcs(5), set_mode_cmd,
        hex("FD 20 00 00 05 FF BE 4C 00 00 00 00 80 3F 00 00 00 40 20x00 B0 00 01 01 E1 9C")},
       {"set_mode_manual", gcs(6), set_mode, hex("FD 06 00 00 06 FF BE 0B 00 00 13 00 00 00 01 01 F9 FA")},
@@ -137,7 +141,8 @@ inline std::vector<Vector> section_1_9_vectors() {
       {"vfr_hud", vehicle(10), hud,
        hex("FD 11 00 00 0A 01 01 4A 00 00 00 00 00 00 00 00 00 00 B6 F3 9D BF 00 00 00 00 5A F2 75")},
       {"statustext_hello", vehicle(11), hello, hex("FD 06 00 00 0B 01 01 FD 00 00 06 48 65 6C 6C 6F B8 33")},
-      {"heartbeat_v1", gcs(12, Version::V1), gcs_heartbeat, hex("FE 09 0C FF BE 00 00 00 00 00 06 08 00 04 03 93 3D")},
+      {"heartbeat_v1", gcs(12, Version::V1), gcs_heartbeat,
+       hex("FE 09 0C FF BE 00 00 00 00 00 06 08 00 04 03 93 3D")},
       {"manual_control_v1", gcs(13, Version::V1), neutral,
        hex("FE 0B 0D FF BE 45 00 00 00 00 F4 01 00 00 00 00 01 DF E9")},
   };

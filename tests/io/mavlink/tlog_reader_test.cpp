@@ -61,7 +61,8 @@ Read read_all(std::span<const std::uint8_t> bytes, const TlogReaderOptions& opti
     if (*item) {
       const TlogRecord& rec = **item;
       EXPECT_EQ(rec.frame.offset, rec.file_offset + kTlogTimestampSize);
-      r.records.push_back({rec.file_offset, rec.timestamp_us, {rec.frame.bytes.begin(), rec.frame.bytes.end()}});
+      r.records.push_back(
+          {rec.file_offset, rec.timestamp_us, {rec.frame.bytes.begin(), rec.frame.bytes.end()}});
     } else {
       r.errors.push_back(item->error());
     }
@@ -147,13 +148,15 @@ TEST(TlogReader, TruncationAtEveryOffsetKeepsAllWholeRecordsPlusOneError) {
       if (e.file_offset + kTlogTimestampSize + e.frame.size() <= cut) whole.push_back(e);
     }
     EXPECT_EQ(r.records, whole) << "cut " << cut;
-    const bool at_boundary = whole.empty() ? false
-                                           : whole.back().file_offset + kTlogTimestampSize + whole.back().frame.size() == cut;
+    const bool at_boundary =
+        whole.empty() ? false
+                      : whole.back().file_offset + kTlogTimestampSize + whole.back().frame.size() == cut;
     if (at_boundary) {
       EXPECT_TRUE(r.errors.empty()) << "cut " << cut;
     } else {
       ASSERT_EQ(r.errors.size(), 1U) << "cut " << cut;
-      const std::uint64_t tail_start = whole.empty() ? 0 : whole.back().file_offset + kTlogTimestampSize + whole.back().frame.size();
+      const std::uint64_t tail_start =
+          whole.empty() ? 0 : whole.back().file_offset + kTlogTimestampSize + whole.back().frame.size();
       EXPECT_EQ(r.errors[0].offset, tail_start) << "cut " << cut;
       EXPECT_EQ(r.errors[0].file, "test.tlog");
       EXPECT_EQ(r.stats.bytes_skipped, cut - tail_start) << "cut " << cut;
@@ -202,7 +205,8 @@ TEST(TlogReader, GarbageBetweenRecordsIsSkippedWithItsOffset) {
   std::vector<Expected> expected;
   auto bytes = vector_tlog(&expected);
   const std::size_t at = expected[5].file_offset;
-  const std::vector<std::uint8_t> garbage = {0xFD, 0x01, 0x02, 0xFE, 0x33, 0x00, 0xFD, 0xFD, 0x10, 0x20, 0x30};
+  const std::vector<std::uint8_t> garbage = {0xFD, 0x01, 0x02, 0xFE, 0x33, 0x00,
+                                             0xFD, 0xFD, 0x10, 0x20, 0x30};
   bytes.insert(bytes.begin() + static_cast<std::ptrdiff_t>(at), garbage.begin(), garbage.end());
   const Read r = read_all(bytes);
   ASSERT_EQ(r.records.size(), expected.size());
@@ -232,7 +236,8 @@ TEST(TlogReader, ResyncRefusesCandidatesWithImplausibleTimestamps) {
   // resync candidate, and its timestamp is too far from record 2's to be believed.
   bytes[expected[3].file_offset + kTlogTimestampSize + 3] ^= 0xFF;
   const std::uint64_t far = kT0_us + 10ULL * 86400 * 1000000;
-  for (int k = 0; k < 8; ++k) bytes[expected[4].file_offset + k] = static_cast<std::uint8_t>(far >> (8 * (7 - k)));
+  for (int k = 0; k < 8; ++k)
+    bytes[expected[4].file_offset + k] = static_cast<std::uint8_t>(far >> (8 * (7 - k)));
   const Read r = read_all(bytes);
   // Records 3 (damaged) and 4 (implausible time after damage) are skipped; 5 onwards come back.
   ASSERT_EQ(r.errors.size(), 1U);

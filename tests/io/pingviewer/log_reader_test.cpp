@@ -662,7 +662,8 @@ TEST(LogReaderConformance, DataLengthPastTheEndIsATruncatedRecord) {
 
 TEST(LogReaderConformance, NullAndEmptyStrings) {
   // A null QString in the header is an empty string; a null QByteArray an empty record; an empty
-  // time is reported (Ping Viewer stops replaying there) and its record keeps the previous time.
+  // time is damage (Ping Viewer never writes one and stops replaying there): reported at its offset,
+  // and the reader looks for the next plausible record (here there is none).
   Bytes bytes;
   append_qstring(bytes, kMagic);
   for (std::uint32_t v : {1u, 0xFFFFFFFFu, 0xFFFFFFFFu, 0u, 0xFFFFFFFFu, 0xFFFFFFFFu, 1u, 2u}) {
@@ -684,11 +685,12 @@ TEST(LogReaderConformance, NullAndEmptyStrings) {
   EXPECT_EQ((*reader)->header().build_hash, "");
   EXPECT_EQ((*reader)->header().sensor_type, SensorType::Ping360);
   const Read r = drain(**reader);
-  ASSERT_EQ(r.messages.size(), 2u);
-  EXPECT_NEAR(r.messages[1].t_s, 0.6, 1e-9);
+  ASSERT_EQ(r.messages.size(), 1u);
+  EXPECT_NEAR(r.messages[0].t_s, 0.5, 1e-9);
   ASSERT_EQ(r.errors.size(), 1u);
   EXPECT_EQ(r.errors[0].offset, empty_time_at);
-  EXPECT_EQ((*reader)->stats().records, 3u);
+  EXPECT_NE(r.errors[0].what.find("empty time"), std::string::npos);
+  EXPECT_EQ((*reader)->stats().records, 2u);
 }
 
 TEST(LogReaderConformance, AbsurdHeaderStringLength) {

@@ -269,9 +269,9 @@ TEST_P(RealRecording, RandomCorruptionLosesOnlyFramesNearTheDamage) {
   const Bytes clean = read_file(path);
   const Layout layout(clean);
   // Real records hold <= 1224 bytes. A misaligned read (after a cut or an insert inside a record)
-  // can land on sample bytes that look like an empty-time record with a data length of up to
-  // max_record_size, which the reader accepts (known limitation, reported): a 16 KiB limit keeps the
-  // damage window of such an op small enough for the check to mean something.
+  // can land on bytes that pass for a record header with a data length of up to max_record_size
+  // before the reader resyncs: a 16 KiB limit keeps the damage window of such an op small enough for
+  // the check to mean something.
   LogReaderOptions options;
   options.max_record_size = 16 * 1024;
 

@@ -70,10 +70,12 @@ struct Ping360Options {
   double spreading_exponent = 1.5;
   // Absorption, two-way path (dB/m one way). ~0.2 dB/m at 750 kHz in fresh water.
   double absorption_db_per_m = 0.2;
-  // Backscatter law: lambert_weight * cos^2(incidence) + specular_weight * exp(-(incidence/width)^2).
-  // A rough fabric or concrete wall is mostly Lambertian; a smooth plastic pipe is specular.
-  double lambert_weight = 0.6;
-  double specular_weight = 0.4;
+  // Backscatter law, as an echo *amplitude*: lambert_weight * cos(incidence) (Lambert's law is
+  // mu cos^2 in intensity, so cos in amplitude) + specular_weight * exp(-(incidence/width)^2).
+  // A rough fabric, concrete or corrugated wall is mostly diffuse (the default: 0.8 / 0.2, 1.0 at
+  // normal incidence); a smooth plastic pipe is specular (specular_close: 0.15 / 1.0).
+  double lambert_weight = 0.8;
+  double specular_weight = 0.2;
   double specular_width_rad = 0.15;
   // Receiver impulse response (Gaussian sigma, s); widens the echo beyond the pulse length.
   double receiver_sigma_s = 2.5e-6;

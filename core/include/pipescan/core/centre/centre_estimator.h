@@ -41,6 +41,13 @@ struct CentreEstimatorOptions {
   // Which variance drives the controller weights: false = the measurement's R (paper), true = the
   // filter's posterior P (ours: P says how well the centre is known, R only how good this one ping was).
   bool weights_from_posterior = false;
+  // Ours: withhold the fit and the two-point centre when the window's points contradict the radius:
+  // their median distance from the fitted centre differs from it by more than this fraction (a wrong
+  // --radius, a collapsed section). nullopt: no check (sim2d). (0, 1).
+  std::optional<double> radius_check_fraction;
+  // Ours: when both exist, fuse the two-point centre (propagated covariance) right after the fit, not
+  // only when the fit is unusable. The fit is robust but averages its window; the pair is instantaneous.
+  bool fuse_two_point_with_fit = false;
 };
 
 // Empty when valid; otherwise one "CentreEstimatorOptions::field = value: rule" per broken rule
@@ -57,6 +64,9 @@ struct CentreEstimatorInput {
   // Ours: the robot's pose in the level section frame now (depth change, lateral dead reckoning, roll).
   // Without it ours runs with no motion compensation. Ignored by Paper.
   std::optional<SectionPose> pose;
+  // Ours: false when down_wall_body_m is a reading already given before (a slower Ping1D): it pairs for
+  // the two-point centre but does not enter the fit again.
+  bool down_is_new = true;
 };
 
 enum class CentreSource { None, TwoPoint, CircleFit };
@@ -71,6 +81,7 @@ struct CentreEstimatorOutput {
   std::optional<CentreMeasurement> measurement;  // what the filter was given
   // (sigma_x^2, sigma_z^2) for the controller's weights (see weights_from_posterior), m^2.
   Eigen::Vector2d control_variance_m2 = Eigen::Vector2d::Constant(1.0);
+  bool radius_contradicted = false;  // see radius_check_fraction; nothing was fused
 };
 
 struct CentreEstimatorState {
@@ -78,6 +89,7 @@ struct CentreEstimatorState {
   SweepCircleFitState circle_fit;
   std::optional<SectionPose> last_pose;
   Eigen::Vector2d last_measurement_variance_m2 = Eigen::Vector2d::Constant(1.0);
+  double time_s = 0.0;
 };
 
 class CentreEstimator {
@@ -86,6 +98,8 @@ class CentreEstimator {
   explicit CentreEstimator(const CentreEstimatorOptions& options);
 
   void reset();
+  // Ours: drop the fit's points (after a gap they describe another place); the filter keeps its state.
+  void forget_points();
   CentreEstimatorOutput update(const CentreEstimatorInput& input, double dt_s);
 
   CentreEstimatorState state() const;
@@ -101,6 +115,7 @@ class CentreEstimator {
   SweepCircleFitter fitter_;
   std::optional<SectionPose> last_pose_;
   Eigen::Vector2d last_measurement_variance_m2_ = Eigen::Vector2d::Constant(1.0);
+  double time_s_ = 0.0;  // sum of dt_s: the fitter's clock
 };
 
 }  // namespace pipescan::core

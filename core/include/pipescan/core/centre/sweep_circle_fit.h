@@ -1,10 +1,11 @@
 #pragma once
 // Robust circle fit over recent wall points (ours; the paper uses two). In: wall points in the body
 // cross-section frame (m; x starboard, z up) with the robot's level-frame pose at capture (depth change,
-// lateral dead reckoning, roll; pitch/yaw ignored). Out: centre in the current body frame, radius,
-// covariance (mirror ambiguity included), status. MSAC (2-point samples with known r, 3 without) ->
-// Taubin -> Gauss-Newton on the geometric distance (fixed r when known). Ping1D points may join (point-
-// level fusion). Fixed-capacity ring, no allocation after construction, deterministic, not thread-safe.
+// lateral dead reckoning, roll; pitch/yaw ignored) and time. Out: centre in the current body frame,
+// radius, covariance (mirror ambiguity included), status. MSAC (2-point samples with known r, 3 without)
+// -> Taubin -> Gauss-Newton on the geometric distance (fixed r when known), optionally with a constant
+// relative drift of the centre over the window (ours on logs: no lateral odometry). Ping1D points may
+// join (point-level fusion). Fixed-capacity ring, no allocation after construction, not thread-safe.
 #include <Eigen/Core>
 #include <array>
 #include <cstddef>
@@ -56,6 +57,21 @@ struct SweepCircleFitOptions {
   double residual_sigma_floor_m = 0.01;
   // Seed of the sample generator; the fit is a pure function of the buffer and the seed.
   std::uint64_t seed = 0x5eed;
+  // Points older than this (s, by the times given to add() and fit()) leave the window; nullopt keeps
+  // window_points whatever their age (sim2d, where time is steps). > 0.
+  std::optional<double> max_age_s;
+  // Fit a constant velocity of the centre relative to the pose frame over the window as well: the
+  // centre at a point's time is c + v (t - now). What pose differences do not explain (no lateral
+  // odometry on logs, a bend moving the axis, a depth sensor lag) would otherwise lag the fit by half
+  // the window. Costs noise; the prior below keeps short arcs well posed.
+  bool estimate_drift = false;
+  // Prior sd of that drift, m/s: BlueROV2 sway and the axis of a bend at 0.3 m/s forward speed stay
+  // well below 0.1 m/s. Lower trusts the pose more. > 0.
+  double drift_prior_sd_m_s = 0.1;
+  // The same for the vertical drift. With depth in the pose only the pipe's own slope is left (0.5 %
+  // at 0.3 m/s: 1.5 mm/s), so track sets 0.01 when telemetry is given; without depth the vertical
+  // wander of the vehicle is drift too (0.1). > 0.
+  double vertical_drift_prior_sd_m_s = 0.1;
 };
 
 // Empty when valid; otherwise one "SweepCircleFitOptions::field = value: rule" per broken rule.
@@ -79,6 +95,13 @@ struct CircleFit {
   std::size_t inliers = 0;  // points within inlier_threshold_m of the final circle
   double rms_m = 0.0;       // of the inliers' geometric residuals
   double arc_deg = 0.0;     // angular span of the inliers seen from the centre
+  // Distance of the wall all around from the centre, m: the median over 45-degree sectors of each
+  // sector's median distance of the window's (motion-corrected) points, so the Ping1D's cluster below
+  // counts once. With the radius fixed it says whether the points agree with it (a wrong radius, a
+  // collapsed pipe). When the fixed-radius fit fails on a full window, taken about a free algebraic fit.
+  // 0 when unknown (fewer than 4 sectors hold points).
+  double median_distance_m = 0.0;
+  Eigen::Vector2d drift_m_s = Eigen::Vector2d::Zero();  // estimate_drift: centre velocity (body frame)
   // Probability that the mirror image of the centre across the inliers' principal line is the true
   // one (short arcs cannot tell the two apart; the inside test only can when the robot is off the
   // chord): exp(-RSS/2 sigma^2) likelihoods of both. covariance_m2 includes (this) * d d^T, d the
@@ -93,6 +116,7 @@ struct CircleFit {
 struct SweepCircleFitState {
   struct Sample {
     Eigen::Vector2d level_m = Eigen::Vector2d::Zero();  // wall point in the level frame
+    double t_s = 0.0;                                   // capture time (add()'s t_s)
   };
   std::array<Sample, SweepCircleFitOptions::kMaxPoints> ring{};
   std::size_t head = 0;   // next slot to write
@@ -106,12 +130,13 @@ class SweepCircleFitter {
   explicit SweepCircleFitter(const SweepCircleFitOptions& options = {});
 
   void reset();
-  // Store a wall point measured in the body frame at `pose`. Non-finite points are ignored (false).
-  bool add(const Eigen::Vector2d& wall_body_m, const SectionPose& pose);
-  // Fit over the newest window_points samples; the centre comes back in the body frame at `now`.
-  // prior_centre_body_m (e.g. the filter's prediction) breaks ties between equally good consensus sets.
+  // Store a wall point measured in the body frame at `pose` at t_s. Non-finite points are ignored (false).
+  bool add(const Eigen::Vector2d& wall_body_m, const SectionPose& pose, double t_s = 0.0);
+  // Fit over the newest window_points samples (no older than max_age_s before now_s); the centre comes
+  // back in the body frame at `now`. prior_centre_body_m (e.g. the filter's prediction) breaks ties
+  // between equally good consensus sets.
   CircleFit fit(const SectionPose& now,
-                const std::optional<Eigen::Vector2d>& prior_centre_body_m = std::nullopt);
+                const std::optional<Eigen::Vector2d>& prior_centre_body_m = std::nullopt, double now_s = 0.0);
 
   std::size_t size() const { return state_.count; }
   SweepCircleFitState state() const { return state_; }
@@ -125,6 +150,8 @@ class SweepCircleFitter {
   std::array<Eigen::Vector2d, SweepCircleFitOptions::kMaxPoints> points_{};
   std::array<bool, SweepCircleFitOptions::kMaxPoints> inlier_{};
   std::array<double, SweepCircleFitOptions::kMaxPoints> angles_{};
+  std::array<double, SweepCircleFitOptions::kMaxPoints> tau_{};  // t_i - now (s), <= 0
+  std::array<Eigen::Vector2d, SweepCircleFitOptions::kMaxPoints> raw_{};  // before drift correction
 };
 
 // Taubin's algebraic circle fit (G. Taubin 1991; Newton form after N. Chernov). nullopt when the

@@ -13,6 +13,7 @@
 
 #include "pipescan/core/sonar/bin_mapping.h"
 #include "pipescan/core/sonar/cwt_detector.h"
+#include "pipescan/core/sonar/first_return_detector.h"
 #include "pipescan/core/sonar/paper_detector.h"
 #include "pipescan/core/sonar/range_detection.h"
 #include "pipescan/core/sonar/range_filter.h"
@@ -22,26 +23,42 @@
 
 namespace pipescan::core {
 
-enum class Detector { Paper, Cwt, Threshold, Strongest };
+enum class Detector { Paper, Cwt, Threshold, Strongest, FirstReturn };
 
-std::string_view to_string(Detector detector);  // "paper", "cwt", "threshold", "strongest"
+inline constexpr Detector kAllDetectors[] = {Detector::Paper, Detector::Cwt, Detector::Threshold,
+                                             Detector::Strongest, Detector::FirstReturn};
+
+// "paper", "cwt", "threshold", "strongest", "first_return"
+std::string_view to_string(Detector detector);
 std::optional<Detector> parse_detector(std::string_view name);
 
 struct RangeExtractorOptions {
-  // Which detector finds the wall. paper = the released code (find_peaks on the edge response);
-  // cwt = the paper text's Du et al. 2006 wavelet detector; threshold and strongest are baselines.
-  Detector detector = Detector::Paper;
+  // Which detector finds the wall. first_return (ours, the default: the most accurate on every
+  // simulated case, docs/range-extraction.md) = first return above a noise-adaptive threshold with a
+  // sub-bin rising edge and a track over pings; paper = the released code (find_peaks on the edge
+  // response); cwt = the paper text's Du et al. 2006 wavelet detector; threshold and strongest are
+  // baselines.
+  Detector detector = Detector::FirstReturn;
   // Where an edge-response peak puts the wall (paper and cwt only). published = the paper's
-  // b* = n0 + k* + (L - 1), about 7 bins past the edge; edge_centre = the rising edge itself.
-  BinMapping mapping = BinMapping::Published;
+  // b* = n0 + k* + (L - 1), about 7 bins past the edge; edge_centre (default) = the rising edge
+  // itself. published_pipeline_options() restores the paper's.
+  BinMapping mapping = BinMapping::EdgeCentre;
   PaperDetectorOptions paper;  // also the edge stages of cwt
   CwtDetectorOptions cwt;
   ThresholdDetectorOptions threshold;
   StrongestDetectorOptions strongest;
+  FirstReturnDetectorOptions first_return;
   RangeFilterOptions filter;
-  // Run the Kalman filter (released: yes). Off gives the raw per-ping ranges in `filtered_range_m`.
-  bool filter_enabled = true;
+  // Run the Kalman filter over successive pings. Default off: the released filter is one filter
+  // for all beam angles with a per-ping gain of 0.36, so in an off-centre pipe it drags each range
+  // toward the previous angles' (+12 to +16 mm RMSE on the clean simulated cases). The published
+  // pipeline (published_pipeline_options()) turns it on. Off: `filtered_range_m` = the raw range.
+  bool filter_enabled = false;
 };
+
+// The paper's pipeline exactly as released: detector paper, published mapping, Kalman filter on
+// with the released R, Q, x0, P0 (what `pipescan ranges --method paper` runs).
+RangeExtractorOptions published_pipeline_options();
 
 std::vector<std::string> validate(const RangeExtractorOptions& options);  // empty = valid
 
@@ -69,7 +86,7 @@ class RangeExtractor {
 
   RangeEstimate process(const SonarProfile& profile);
 
-  void reset();  // the filter back to its initial state; counters kept
+  void reset();  // the filter (and first_return's track) back to the initial state; counters kept
   RangeFilterState filter_state() const { return filter_.state(); }
   void restore_filter(const RangeFilterState& state) { filter_.restore(state); }
 
@@ -78,7 +95,7 @@ class RangeExtractor {
 
  private:
   RangeExtractorOptions options_;
-  std::variant<PaperDetector, CwtDetector, ThresholdDetector, StrongestDetector> detector_;
+  std::variant<PaperDetector, CwtDetector, ThresholdDetector, StrongestDetector, FirstReturnDetector> detector_;
   RangeFilter filter_;
   RangeExtractorDiagnostics diagnostics_;
 };

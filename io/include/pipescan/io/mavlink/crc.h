@@ -46,7 +46,8 @@ struct CrcField {
 // CRC_EXTRA of a message from its name and its base fields in wire order (extensions excluded):
 // CRC over "NAME ", then per field "type " "name " and, for an array, one byte of its length;
 // result folded as low XOR high.
-constexpr std::uint8_t crc_extra(std::string_view message_name, std::span<const CrcField> base_fields_wire_order) {
+constexpr std::uint8_t crc_extra(std::string_view message_name,
+                                 std::span<const CrcField> base_fields_wire_order) {
   std::uint16_t crc = crc_accumulate(message_name, kCrcInit);
   crc = crc_accumulate(std::uint8_t{' '}, crc);
   for (const CrcField& f : base_fields_wire_order) {

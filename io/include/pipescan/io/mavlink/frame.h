@@ -1,12 +1,10 @@
 #pragma once
-// MAVLink v1 and v2 frames (live-control.md §1.1-1.5), little-endian:
-//   v1: 0xFE | len | seq | sysid | compid | msgid(8)            | payload | crc(2)
-//   v2: 0xFD | len | incompat | compat | seq | sysid | compid | msgid(24) | payload | crc(2) | [signature(13)]
-// v1 always carries the message's full base payload; v2 drops trailing zero bytes (never below one
-// byte) and a receiver zero-extends. A signed v2 frame (incompat bit 0x01) carries 13 more bytes that
-// pipescan passes over without verifying (no key handling: ArduSub accepts unsigned frames unless
-// signing is set up). Pure functions, thread-safe; append_frame throws std::invalid_argument on a
-// caller's mistake (a v1 msgid above 255, a payload over 255 bytes).
+// MAVLink frames (live-control.md §1.1-1.5), little-endian:
+//   v1: FE len seq sysid compid msgid(8) payload crc(2);  v2: FD len incompat compat seq sysid compid
+//   msgid(24) payload crc(2) [signature(13)]. v1 carries the full base payload; v2 drops trailing zero
+// bytes (never below one) and receivers zero-extend. Signed v2 frames (incompat 0x01) are passed over,
+// never verified (no key; ArduSub accepts unsigned frames). Pure, thread-safe; append_frame throws
+// std::invalid_argument on a caller's mistake.
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -25,7 +23,8 @@ inline constexpr std::uint8_t kIncompatSigned = 0x01;
 // Incompat bits this side understands; a frame with any other bit set must be dropped (§1.1).
 inline constexpr std::uint8_t kSupportedIncompatFlags = kIncompatSigned;
 inline constexpr std::size_t kMaxPayloadSize = 255;
-inline constexpr std::size_t kMaxFrameSize = kHeaderSizeV2 + kMaxPayloadSize + kChecksumSize + kSignatureSize;  // 280
+inline constexpr std::size_t kMaxFrameSize =
+    kHeaderSizeV2 + kMaxPayloadSize + kChecksumSize + kSignatureSize;  // 280
 
 enum class Version : std::uint8_t { V1 = 1, V2 = 2 };
 
@@ -46,8 +45,8 @@ struct FrameView {
   // True when the CRC was checked with the message's CRC_EXTRA; false for an id this side does
   // not know (its CRC cannot be checked, see stream_parser.h).
   bool crc_checked = false;
-  std::uint64_t offset = 0;                 // stream or file offset of the magic byte
-  std::span<const std::uint8_t> bytes;      // the whole frame, magic to signature
+  std::uint64_t offset = 0;             // stream or file offset of the magic byte
+  std::span<const std::uint8_t> bytes;  // the whole frame, magic to signature
 
   bool is_signed() const { return (incompat_flags & kIncompatSigned) != 0; }
   std::size_t size() const { return bytes.size(); }
@@ -69,8 +68,8 @@ struct FrameHeader {
 std::size_t trimmed_length(std::span<const std::uint8_t> payload);
 
 // Bytes covered by the CRC before CRC_EXTRA: header after the magic, then the payload as sent.
-std::uint16_t frame_crc(std::span<const std::uint8_t> header_after_magic, std::span<const std::uint8_t> payload,
-                        std::uint8_t crc_extra);
+std::uint16_t frame_crc(std::span<const std::uint8_t> header_after_magic,
+                        std::span<const std::uint8_t> payload, std::uint8_t crc_extra);
 
 // Appends one frame. payload is the message's full serialized payload (base fields, then
 // extensions); the first base_length bytes are the base part. v1 sends exactly the base part; v2

@@ -1,11 +1,9 @@
 #pragma once
-// MAVLink messages pipescan speaks, in MAVLink units with the wire's own field names; members are
-// declared in wire order (base fields sorted by type size, then extensions in XML order), which is
-// the order one visit() per message gives for encode, decode and the CRC_EXTRA recomputation.
-// Ids, CRC_EXTRA and lengths: live-control.md §1.7 (mavlink/mavlink@de1e078a, c_library_v2@7e16bc08);
-// tests recompute every CRC_EXTRA and length from the fields. Decoding zero-extends a short (trimmed)
-// payload and ignores bytes past the known extensions, so it cannot fail; a frame whose id is not
-// decoded here, or whose CRC was not checked, decodes to UnknownMessage. Thread-safe, no globals.
+// MAVLink messages pipescan speaks, in MAVLink units with the wire's field names; members are in wire
+// order (base fields by type size, then extensions), the order one visit() per message gives for
+// encode, decode and CRC_EXTRA. Ids, CRC_EXTRA, lengths: live-control.md §1.7, recomputed in tests.
+// Decoding zero-extends a trimmed payload and ignores unknown trailing bytes, so it cannot fail; an id
+// not decoded here, or a frame whose CRC was not checked, decodes to UnknownMessage. Thread-safe.
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -30,6 +28,7 @@ inline constexpr std::uint32_t kRawImu = 27;
 inline constexpr std::uint32_t kScaledPressure = 29;
 inline constexpr std::uint32_t kAttitude = 30;
 inline constexpr std::uint32_t kLocalPositionNed = 32;
+inline constexpr std::uint32_t kGlobalPositionInt = 33;
 inline constexpr std::uint32_t kRequestDataStream = 66;
 inline constexpr std::uint32_t kManualControl = 69;
 inline constexpr std::uint32_t kRcChannelsOverride = 70;
@@ -48,24 +47,28 @@ inline constexpr std::uint32_t kStatustext = 253;
 }  // namespace msgid
 
 // Enum values used by pipescan (§1.8).
-namespace mav_type { inline constexpr std::uint8_t kGcs = 6, kSubmarine = 12, kOnboardController = 18; }
-namespace mav_autopilot { inline constexpr std::uint8_t kArdupilotmega = 3, kInvalid = 8; }
+namespace mav_type {
+inline constexpr std::uint8_t kGcs = 6, kSubmarine = 12, kOnboardController = 18;
+}
+namespace mav_autopilot {
+inline constexpr std::uint8_t kArdupilotmega = 3, kInvalid = 8;
+}
 namespace mav_mode_flag {
 inline constexpr std::uint8_t kCustomModeEnabled = 0x01, kTestEnabled = 0x02, kAutoEnabled = 0x04,
                               kGuidedEnabled = 0x08, kStabilizeEnabled = 0x10, kHilEnabled = 0x20,
                               kManualInputEnabled = 0x40, kSafetyArmed = 0x80;
 }
 namespace mav_state {
-inline constexpr std::uint8_t kUninit = 0, kBoot = 1, kCalibrating = 2, kStandby = 3, kActive = 4, kCritical = 5,
-                              kEmergency = 6, kPoweroff = 7;
+inline constexpr std::uint8_t kUninit = 0, kBoot = 1, kCalibrating = 2, kStandby = 3, kActive = 4,
+                              kCritical = 5, kEmergency = 6, kPoweroff = 7;
 }
 namespace mav_result {
-inline constexpr std::uint8_t kAccepted = 0, kTemporarilyRejected = 1, kDenied = 2, kUnsupported = 3, kFailed = 4,
-                              kInProgress = 5, kCancelled = 6;
+inline constexpr std::uint8_t kAccepted = 0, kTemporarilyRejected = 1, kDenied = 2, kUnsupported = 3,
+                              kFailed = 4, kInProgress = 5, kCancelled = 6;
 }
 namespace mav_severity {
-inline constexpr std::uint8_t kEmergency = 0, kAlert = 1, kCritical = 2, kError = 3, kWarning = 4, kNotice = 5,
-                              kInfo = 6, kDebug = 7;
+inline constexpr std::uint8_t kEmergency = 0, kAlert = 1, kCritical = 2, kError = 3, kWarning = 4,
+                              kNotice = 5, kInfo = 6, kDebug = 7;
 }
 namespace mav_cmd {
 inline constexpr std::uint16_t kDoSetMode = 176, kComponentArmDisarm = 400, kSetMessageInterval = 511,
@@ -75,9 +78,11 @@ namespace sub_mode {  // ArduSub custom_mode (ardupilotmega.xml SUB_MODE)
 inline constexpr std::uint32_t kStabilize = 0, kAcro = 1, kAltHold = 2, kAuto = 3, kGuided = 4, kCircle = 7,
                                kSurface = 9, kPoshold = 16, kManual = 19, kMotorDetect = 20, kSurftrak = 21;
 }
-namespace mav_component { inline constexpr std::uint8_t kAutopilot1 = 1, kMissionplanner = 190, kOnboardComputer = 191; }
+namespace mav_component {
+inline constexpr std::uint8_t kAutopilot1 = 1, kMissionplanner = 190, kOnboardComputer = 191;
+}
 
-struct Heartbeat {  // 0
+struct Heartbeat {                   // 0
   std::uint32_t custom_mode = 0;     // autopilot-specific (ArduSub: SUB_MODE)
   std::uint8_t type = 0;             // MAV_TYPE
   std::uint8_t autopilot = 0;        // MAV_AUTOPILOT
@@ -91,16 +96,16 @@ struct SysStatus {  // 1
   std::uint32_t onboard_control_sensors_present = 0;
   std::uint32_t onboard_control_sensors_enabled = 0;
   std::uint32_t onboard_control_sensors_health = 0;
-  std::uint16_t load = 0;              // d%: 1000 = 100 % of the main loop
-  std::uint16_t voltage_battery = 0;   // mV; UINT16_MAX = unknown
-  std::int16_t current_battery = 0;    // cA; -1 = unknown
-  std::uint16_t drop_rate_comm = 0;    // c%
+  std::uint16_t load = 0;             // d%: 1000 = 100 % of the main loop
+  std::uint16_t voltage_battery = 0;  // mV; UINT16_MAX = unknown
+  std::int16_t current_battery = 0;   // cA; -1 = unknown
+  std::uint16_t drop_rate_comm = 0;   // c%
   std::uint16_t errors_comm = 0;
   std::uint16_t errors_count1 = 0;
   std::uint16_t errors_count2 = 0;
   std::uint16_t errors_count3 = 0;
   std::uint16_t errors_count4 = 0;
-  std::int8_t battery_remaining = 0;   // %; -1 = unknown
+  std::int8_t battery_remaining = 0;  // %; -1 = unknown
   // extensions
   std::uint32_t onboard_control_sensors_present_extended = 0;
   std::uint32_t onboard_control_sensors_enabled_extended = 0;
@@ -115,22 +120,22 @@ struct SetMode {  // 11
 
   bool operator==(const SetMode&) const = default;
 };
-struct RawImu {  // 27; ArduPilot sends scaled values here: mG, mrad/s, mgauss (§2.7)
+struct RawImu {                 // 27; ArduPilot sends scaled values here: mG, mrad/s, mgauss (§2.7)
   std::uint64_t time_usec = 0;  // us since boot or Unix epoch
   std::int16_t xacc = 0, yacc = 0, zacc = 0;
   std::int16_t xgyro = 0, ygyro = 0, zgyro = 0;
   std::int16_t xmag = 0, ymag = 0, zmag = 0;
   // extensions
-  std::uint8_t id = 0;             // IMU instance
-  std::int16_t temperature = 0;    // cdegC; 0 = unknown (send 1 for 0 degC)
+  std::uint8_t id = 0;           // IMU instance
+  std::int16_t temperature = 0;  // cdegC; 0 = unknown (send 1 for 0 degC)
 
   bool operator==(const RawImu&) const = default;
 };
 struct ScaledPressure {  // 29 (also the layout of 137 and 143)
   std::uint32_t time_boot_ms = 0;
-  float press_abs = 0.0F;            // hPa
-  float press_diff = 0.0F;           // hPa
-  std::int16_t temperature = 0;      // cdegC
+  float press_abs = 0.0F;        // hPa
+  float press_diff = 0.0F;       // hPa
+  std::int16_t temperature = 0;  // cdegC
   // extensions
   std::int16_t temperature_press_diff = 0;  // cdegC; 0 = unknown
 
@@ -146,16 +151,16 @@ struct ScaledPressure3 : ScaledPressure {
 };
 struct Attitude {  // 30: NED, yaw from north
   std::uint32_t time_boot_ms = 0;
-  float roll = 0.0F, pitch = 0.0F, yaw = 0.0F;                   // rad
-  float rollspeed = 0.0F, pitchspeed = 0.0F, yawspeed = 0.0F;    // rad/s
+  float roll = 0.0F, pitch = 0.0F, yaw = 0.0F;                 // rad
+  float rollspeed = 0.0F, pitchspeed = 0.0F, yawspeed = 0.0F;  // rad/s
 
   bool operator==(const Attitude&) const = default;
 };
 struct ManualControl {  // 69; ArduSub semantics in live-control.md §2.4
-  std::int16_t x = 0;  // -1000..1000 forward
-  std::int16_t y = 0;  // -1000..1000 right
-  std::int16_t z = 0;  // ArduSub: 0..1000, 500 = neutral
-  std::int16_t r = 0;  // -1000..1000 yaw right
+  std::int16_t x = 0;   // -1000..1000 forward
+  std::int16_t y = 0;   // -1000..1000 right
+  std::int16_t z = 0;   // ArduSub: 0..1000, 500 = neutral
+  std::int16_t r = 0;   // -1000..1000 yaw right
   std::uint16_t buttons = 0;
   std::uint8_t target = 0;
   // extensions
@@ -177,18 +182,19 @@ struct RcChannelsOverride {  // 70: us; 0 = release, UINT16_MAX = ignore (ch1-8)
 
   bool operator==(const RcChannelsOverride&) const = default;
 };
-struct VfrHud {  // 74
-  float airspeed = 0.0F;     // m/s
-  float groundspeed = 0.0F;  // m/s
-  float alt = 0.0F;          // m above MSL (ArduSub: -depth when the EKF origin is at the surface)
-  float climb = 0.0F;        // m/s up
-  std::int16_t heading = 0;  // deg 0..360
+struct VfrHud {                // 74
+  float airspeed = 0.0F;       // m/s
+  float groundspeed = 0.0F;    // m/s
+  float alt = 0.0F;            // m above MSL (ArduSub: -depth when the EKF origin is at the surface)
+  float climb = 0.0F;          // m/s up
+  std::int16_t heading = 0;    // deg 0..360
   std::uint16_t throttle = 0;  // %
 
   bool operator==(const VfrHud&) const = default;
 };
 struct CommandLong {  // 76
-  float param1 = 0.0F, param2 = 0.0F, param3 = 0.0F, param4 = 0.0F, param5 = 0.0F, param6 = 0.0F, param7 = 0.0F;
+  float param1 = 0.0F, param2 = 0.0F, param3 = 0.0F, param4 = 0.0F, param5 = 0.0F, param6 = 0.0F,
+        param7 = 0.0F;
   std::uint16_t command = 0;  // MAV_CMD
   std::uint8_t target_system = 0;
   std::uint8_t target_component = 0;
@@ -217,11 +223,11 @@ struct ScaledImu2 {  // 116: second IMU
 
   bool operator==(const ScaledImu2&) const = default;
 };
-struct Statustext {  // 253
-  std::uint8_t severity = 0;       // MAV_SEVERITY
-  std::array<char, 50> text{};     // NUL-padded, not necessarily NUL-terminated
+struct Statustext {             // 253
+  std::uint8_t severity = 0;    // MAV_SEVERITY
+  std::array<char, 50> text{};  // NUL-padded, not necessarily NUL-terminated
   // extensions
-  std::uint16_t id = 0;            // groups chunks of one long message; 0 = single
+  std::uint16_t id = 0;  // groups chunks of one long message; 0 = single
   std::uint8_t chunk_seq = 0;
 
   // The text up to the first NUL (at most 50 characters).
@@ -241,14 +247,14 @@ struct UnknownMessage {
   }
 };
 
-using Message = std::variant<Heartbeat, SysStatus, SetMode, RawImu, ScaledPressure, ScaledPressure2, ScaledPressure3,
-                             Attitude, ManualControl, RcChannelsOverride, VfrHud, CommandLong, CommandAck, ScaledImu2,
-                             Statustext, UnknownMessage>;
+using Message = std::variant<Heartbeat, SysStatus, SetMode, RawImu, ScaledPressure, ScaledPressure2,
+                             ScaledPressure3, Attitude, ManualControl, RcChannelsOverride, VfrHud,
+                             CommandLong, CommandAck, ScaledImu2, Statustext, UnknownMessage>;
 
 // What the framing needs to know of a message id.
 struct MessageInfo {
   std::uint32_t msgid = 0;
-  std::string_view name;      // "ATTITUDE"
+  std::string_view name;  // "ATTITUDE"
   std::uint8_t crc_extra = 0;
   std::uint8_t min_length = 0;  // base payload = v1 length
   std::uint8_t max_length = 0;  // with extensions
@@ -268,9 +274,9 @@ std::uint32_t message_id(const Message& message);
 // One field as laid out on the wire (for CRC_EXTRA recomputation, dumps and docs).
 struct WireField {
   std::string_view name;
-  std::string_view type_name;   // C type: "uint8_t" ... "double", "char"
-  std::size_t offset = 0;       // in the untrimmed payload
-  std::size_t size = 0;         // bytes, element size times array length
+  std::string_view type_name;    // C type: "uint8_t" ... "double", "char"
+  std::size_t offset = 0;        // in the untrimmed payload
+  std::size_t size = 0;          // bytes, element size times array length
   std::size_t array_length = 0;  // 0 for a scalar
   bool extension = false;
 };

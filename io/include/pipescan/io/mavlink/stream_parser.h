@@ -1,17 +1,10 @@
 #pragma once
-// Finds MAVLink v1 and v2 frames in a byte stream delivered in arbitrary chunks (serial reads, UDP
-// datagrams holding several frames, a file). feed() appends bytes; next() yields frames and problems
-// in stream order until it needs more; finish() marks the end.
-// A candidate starts at 0xFD or 0xFE. It fails on a bad CRC, an unknown incompat flag, a v1 length
-// other than the message's base length, or a cut-off tail; the parser then rescans from the byte
-// after the failed magic, so an intact frame right behind or inside a damaged one is never lost.
-// Each damaged region comes out once, with its offset, named after its first failed candidate.
-// Unknown ids: without CRC_EXTRA the CRC cannot be checked. Such a frame is delivered (counted,
-// crc_checked = false) only when the byte right after it is a magic byte (or the stream ends
-// there) and no CRC-checked frame starts inside it; otherwise it is a failed candidate and
-// rescanned. So a real frame of another dialect in a clean stream passes whole, and a stray 0xFD
-// in garbage can never swallow a CRC-checked frame behind it (it may yield one bogus unknown frame).
-// Memory: one frame plus the last chunk. Not thread-safe; allocation-free once warm.
+// Finds MAVLink v1/v2 frames in a byte stream fed in arbitrary chunks; next() yields frames and
+// problems in stream order. A failed candidate (bad CRC, unknown incompat flag, v1 length other than
+// the base length, cut-off tail) is rescanned from the byte after its magic, so no intact frame behind
+// it is lost; each damaged region is reported once with its offset. Unknown ids (CRC not checkable):
+// delivered unchecked only if a magic byte follows and no CRC-checked frame starts inside
+// (docs/telemetry.md). Memory: one frame plus the last chunk. Not thread-safe; allocation-free once warm.
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -41,19 +34,19 @@ struct StreamParserOptions {
 
 struct StreamParserStats {
   std::uint64_t bytes_in = 0;
-  std::uint64_t frames = 0;             // frames delivered: CRC-checked plus unknown-id
-  std::uint64_t frame_bytes = 0;        // bytes of delivered frames
+  std::uint64_t frames = 0;       // frames delivered: CRC-checked plus unknown-id
+  std::uint64_t frame_bytes = 0;  // bytes of delivered frames
   std::uint64_t frames_v1 = 0;
   std::uint64_t frames_v2 = 0;
-  std::uint64_t signed_frames = 0;      // v2 frames with a signature (passed over, not verified)
-  std::uint64_t unknown_id_frames = 0;  // delivered without a CRC check
-  std::uint64_t crc_failures = 0;       // candidates whose CRC did not match
-  std::uint64_t length_failures = 0;    // v1 candidates whose length is not the base length
-  std::uint64_t incompat_failures = 0;  // v2 candidates with incompat bits we do not understand
-  std::uint64_t unknown_id_rejects = 0; // unknown-id candidates not followed by a magic byte
-  std::uint64_t truncated_tail = 0;     // candidate cut off by the end of the stream
-  std::uint64_t bytes_skipped = 0;      // bytes that belonged to no delivered frame
-  std::uint64_t seq_lost = 0;           // frames missing by seq, per (sysid, compid) of CRC-checked frames
+  std::uint64_t signed_frames = 0;       // v2 frames with a signature (passed over, not verified)
+  std::uint64_t unknown_id_frames = 0;   // delivered without a CRC check
+  std::uint64_t crc_failures = 0;        // candidates whose CRC did not match
+  std::uint64_t length_failures = 0;     // v1 candidates whose length is not the base length
+  std::uint64_t incompat_failures = 0;   // v2 candidates with incompat bits we do not understand
+  std::uint64_t unknown_id_rejects = 0;  // unknown-id candidates not followed by a magic byte
+  std::uint64_t truncated_tail = 0;      // candidate cut off by the end of the stream
+  std::uint64_t bytes_skipped = 0;       // bytes that belonged to no delivered frame
+  std::uint64_t seq_lost = 0;            // frames missing by seq, per (sysid, compid) of CRC-checked frames
   // After finish() and draining next(): bytes_in == frame_bytes + bytes_skipped.
 };
 
@@ -86,7 +79,9 @@ class StreamParser {
   // Stream offset of the next byte feed() will append.
   std::uint64_t stream_end() const { return base_offset_ + buffer_.size(); }
   // Oldest stream offset a future event can still name.
-  std::uint64_t oldest_pending_offset() const { return garbage_start_ ? *garbage_start_ : base_offset_ + pos_; }
+  std::uint64_t oldest_pending_offset() const {
+    return garbage_start_ ? *garbage_start_ : base_offset_ + pos_;
+  }
   void reset();
 
  private:

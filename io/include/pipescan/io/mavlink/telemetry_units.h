@@ -1,18 +1,16 @@
 #pragma once
-// MAVLink telemetry converted to SI at the io edge: depth (m, positive down) from a pressure message
-// or VFR_HUD.alt, attitude (rad) and body rates (rad/s) from ATTITUDE, gyro (rad/s) and accel (m/s^2)
-// from RAW_IMU / SCALED_IMU2, temperatures (degC). Depth = (p - p_surface) / (rho g); ArduSub itself
-// uses (p_ground - p) / (9800 Pa/m * BARO_SPEC_GRAV), i.e. rho g = 9800 Pa/m in fresh water
-// (live-control.md §2.6): our default rho g = 997 * 9.80665 = 9777 Pa/m reads 0.23 % deeper; set
-// fluid_density_kg_m3 = 999.32 to match the vehicle's own depth. TelemetryConverter is not
-// thread-safe (it remembers the first pressure sample); the free functions are pure.
+// MAVLink telemetry in SI at the io edge: depth (m, down) = (p - p_surface) / (rho g) from a pressure
+// message (or -VFR_HUD.alt), attitude (rad, NED) and body rates (rad/s) from ATTITUDE, gyro (rad/s) and
+// accel (m/s^2) from RAW_IMU / SCALED_IMU2. ArduSub itself uses rho g = 9800 Pa/m x BARO_SPEC_GRAV
+// (live-control.md §2.6); our default 997 kg/m^3 x g reads 0.23 % deeper (999.32 matches ArduSub).
+// Free functions are pure; TelemetryConverter remembers the first pressure sample and is not
+// thread-safe. Bad options throw std::invalid_argument.
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "pipescan/core/nav/nav_sample.h"
 #include "pipescan/io/mavlink/frame.h"
@@ -66,8 +64,8 @@ constexpr double mrad_s_to_rad_s(double rate_mrad_s) { return rate_mrad_s * 1e-3
 constexpr double milli_g_to_m_s2(double accel_mg) { return accel_mg * 1e-3 * kStandardGravity_m_s2; }
 constexpr double cdeg_c_to_deg_c(double temperature_cdeg_c) { return temperature_cdeg_c * 1e-2; }
 // (p - p_surface) / (rho g): metres below the surface, negative above it.
-constexpr double depth_from_pressure_m(double pressure_pa, double surface_pressure_pa, double fluid_density_kg_m3,
-                                       double gravity_m_s2) {
+constexpr double depth_from_pressure_m(double pressure_pa, double surface_pressure_pa,
+                                       double fluid_density_kg_m3, double gravity_m_s2) {
   return (pressure_pa - surface_pressure_pa) / (fluid_density_kg_m3 * gravity_m_s2);
 }
 
@@ -79,17 +77,17 @@ struct AttitudeSample {
 
 // What one telemetry message says, in SI. Only the parts its message carries are set.
 struct TelemetrySample {
-  double t_s = 0.0;                      // the caller's clock (a tlog: seconds since the Unix epoch)
-  std::uint32_t msgid = 0;               // the message behind the sample
+  double t_s = 0.0;         // the caller's clock (a tlog: seconds since the Unix epoch)
+  std::uint32_t msgid = 0;  // the message behind the sample
   std::uint8_t sysid = 0, compid = 0;
-  std::optional<double> time_boot_s;     // the autopilot's clock (time_boot_ms), when carried
-  std::optional<double> depth_m;         // positive down
-  std::optional<double> pressure_pa;     // absolute pressure behind depth_m
+  std::optional<double> time_boot_s;  // the autopilot's clock (time_boot_ms), when carried
+  std::optional<double> depth_m;      // positive down
+  std::optional<double> pressure_pa;  // absolute pressure behind depth_m
   std::optional<double> temperature_deg_c;
   std::optional<AttitudeSample> attitude;
-  std::optional<Eigen::Vector3d> gyro_body_rad_s;   // RAW_IMU (IMU 0) or SCALED_IMU2 (IMU 1)
-  std::optional<Eigen::Vector3d> accel_body_m_s2;   // specific force, ~(0, 0, -9.8) at rest
-  std::optional<int> imu_instance;                  // 0 or 1 with gyro/accel
+  std::optional<Eigen::Vector3d> gyro_body_rad_s;  // RAW_IMU (IMU 0) or SCALED_IMU2 (IMU 1)
+  std::optional<Eigen::Vector3d> accel_body_m_s2;  // specific force, ~(0, 0, -9.8) at rest
+  std::optional<int> imu_instance;                 // 0 or 1 with gyro/accel
 };
 
 // The core-facing part: depth, attitude, body rates (ATTITUDE's rates, else the gyro's).

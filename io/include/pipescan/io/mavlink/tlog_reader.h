@@ -1,11 +1,9 @@
 #pragma once
-// Streams a MAVLink telemetry log (.tlog, as MAVProxy, QGroundControl and pymavlink write it): records
-// of an 8-byte big-endian timestamp (us since the Unix epoch) followed by one whole MAVLink v1 or v2
-// frame, signature included; no file header. Memory stays bounded by one read chunk plus one record.
-// Damage (a bad CRC, an impossible length, a byte at +8 that is no frame start, a cut-off tail)
-// comes out as one IoError per damaged region naming the file offset of the failed record; the
-// reader rescans from the byte after it for the next record (timestamp, then a frame that passes the
-// same checks as stream_parser.h, unknown ids included) and goes on. Not thread-safe.
+// Streams a MAVLink telemetry log (.tlog: records of an 8-byte big-endian Unix timestamp in us, then
+// one whole v1/v2 frame; MAVProxy, QGroundControl, pymavlink) in bounded memory (a read window).
+// Damage (bad CRC, impossible length, no frame start at +8, cut-off tail) gives one IoError per damaged
+// region at the failed record's file offset; the reader rescans from the byte after it for a record
+// that passes the stream parser's checks and has a plausible timestamp, and goes on. Not thread-safe.
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -48,18 +46,18 @@ struct TlogRecord {
 
 struct TlogReaderStats {
   std::uint64_t file_size = 0;
-  std::uint64_t records = 0;        // delivered
-  std::uint64_t record_bytes = 0;   // bytes of delivered records (timestamps included)
+  std::uint64_t records = 0;       // delivered
+  std::uint64_t record_bytes = 0;  // bytes of delivered records (timestamps included)
   std::map<std::uint32_t, std::uint64_t> frames_by_id;
   std::uint64_t frames_v1 = 0, frames_v2 = 0, signed_frames = 0;
   std::uint64_t unknown_id_frames = 0;  // delivered without a CRC check
   std::uint64_t crc_failures = 0, length_failures = 0, incompat_failures = 0, unknown_id_rejects = 0;
-  std::uint64_t bad_frame_start = 0;    // records whose byte at +8 is neither 0xFD nor 0xFE
-  std::uint64_t truncated = 0;          // a record cut off by the end of the file
-  std::uint64_t bytes_skipped = 0;      // bytes in no delivered record
-  std::uint64_t problems = 0;           // IoErrors returned
-  std::uint64_t seq_lost = 0;           // frames missing by seq per (sysid, compid)
-  std::uint64_t time_backwards = 0;     // records stamped earlier than the record before
+  std::uint64_t bad_frame_start = 0;  // records whose byte at +8 is neither 0xFD nor 0xFE
+  std::uint64_t truncated = 0;        // a record cut off by the end of the file
+  std::uint64_t bytes_skipped = 0;    // bytes in no delivered record
+  std::uint64_t problems = 0;         // IoErrors returned
+  std::uint64_t seq_lost = 0;         // frames missing by seq per (sysid, compid)
+  std::uint64_t time_backwards = 0;   // records stamped earlier than the record before
   std::optional<std::uint64_t> first_timestamp_us, last_timestamp_us;  // of delivered records, file order
   // At the end: file_size == record_bytes + bytes_skipped.
 };

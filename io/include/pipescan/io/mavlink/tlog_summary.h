@@ -20,9 +20,9 @@ namespace pipescan::io::mavlink {
 
 struct TlogSummaryOptions {
   TlogReaderOptions reader;
-  TelemetryUnitsOptions units;       // depth source, density, surface pressure for the depth range
-  std::size_t max_problems = 1000;   // problems kept in full (all are counted)
-  std::size_t max_statustexts = 200; // STATUSTEXT lines kept (all are counted)
+  TelemetryUnitsOptions units;        // depth source, density, surface pressure for the depth range
+  std::size_t max_problems = 1000;    // problems kept in full (all are counted)
+  std::size_t max_statustexts = 200;  // STATUSTEXT lines kept (all are counted)
 };
 
 struct TlogMessageCount {
@@ -39,7 +39,7 @@ struct TlogStatustext {
 struct TlogSummary {
   std::filesystem::path file;
   TlogReaderStats stats;
-  std::map<std::uint32_t, TlogMessageCount> messages;                  // by msgid
+  std::map<std::uint32_t, TlogMessageCount> messages;                      // by msgid
   std::map<std::pair<std::uint8_t, std::uint8_t>, std::uint64_t> sources;  // (sysid, compid) -> frames
   std::optional<double> first_t_s, last_t_s;  // Unix seconds of the first and last record (file order)
   double duration_s = 0.0;                    // last - first
@@ -54,7 +54,7 @@ struct TlogSummary {
   std::optional<double> surface_pressure_pa;  // used for the depths
   std::uint64_t attitude_samples = 0;
   std::uint64_t statustexts_total = 0;
-  std::vector<TlogStatustext> statustexts;    // first max_statustexts
+  std::vector<TlogStatustext> statustexts;  // first max_statustexts
 };
 
 // Reads the whole file. Fails only when the file cannot be opened or the options are invalid;

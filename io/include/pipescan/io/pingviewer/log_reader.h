@@ -22,8 +22,9 @@ namespace pipescan::io::pingviewer {
 struct LogReaderOptions {
   // Bytes read from the file at a time: the memory bound.
   std::size_t chunk_size = 1 << 16;
-  // A record longer than this is taken as a corrupt length word (real records are <= a few KiB).
-  std::uint32_t max_record_size = 1 << 20;
+  // A record longer than this is taken as a corrupt length word. A record is what one read of the
+  // serial port or UDP socket returned: real ones are <= 1224 bytes, and a UDP datagram is < 64 KiB.
+  std::uint32_t max_record_size = 1 << 16;
 };
 
 struct LogMessage {

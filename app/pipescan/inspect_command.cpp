@@ -1,0 +1,76 @@
+// pipescan inspect LOG|SESSION --out DIR: cross-sections, metrics, defects and the wall as PLY.
+#include <iostream>
+
+#include "commands.h"
+#include "inspection_cli.h"
+#include "pipescan/io/session/session_folder.h"
+#include "pipescan/reports/inspection_files.h"
+
+namespace pipescan::app {
+
+Command add_inspect_command(CLI::App& app) {
+  struct Args {
+    std::vector<std::string> inputs;
+    std::string out;
+    bool ascii = false;
+    InspectionArgs inspection;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* cli = app.add_subcommand(
+      "inspect",
+      "Cross-sections along the pipe, their metrics (diameters, ovality, out-of-roundness, deflection, area loss),\n"
+      "the defects (constrictions, elliptical deformations, inward bulges, in NASSCO PACP terms) and the wall as\n"
+      "PLY. Writes sections.csv, defects.csv, defects.json, summary.json, cloud.ply and mesh.ply into --out.\n"
+      "Inputs: Ping Viewer logs (a Ping360 log and optionally a Ping1D log) or one session folder.");
+  cli->add_option("inputs", args->inputs, "Ping Viewer logs, or a session folder")->required()->check(CLI::ExistingPath);
+  cli->add_option("--out", args->out, "Folder for the outputs")->required();
+  cli->add_flag("--ply-ascii", args->ascii, "Write ASCII PLY (default binary)");
+  add_inspection_options(*cli, args->inspection);
+  auto run = [args]() {
+    const std::string who = "pipescan inspect: ";
+    auto options = inspection_options(args->inspection, "inspect");
+    if (!options) return 2;
+    io::Session session;
+    if (args->inputs.size() == 1 && std::filesystem::is_directory(args->inputs[0])) {
+      auto s = io::read_session(args->inputs[0]);
+      if (!s) {
+        std::cerr << who << io::to_string(s.error()) << "\n";
+        return 1;
+      }
+      session = *s;
+    } else {
+      session.folder = std::filesystem::current_path();
+      for (const auto& input : args->inputs) {
+        switch (io::recording_kind(input)) {
+          case io::RecordingKind::Ping360Log: session.ping360 = input; break;
+          case io::RecordingKind::Ping1dLog: session.ping1d = input; break;
+          case io::RecordingKind::Tlog: session.telemetry = input; break;
+          default: std::cerr << who << input << ": not a Ping Viewer log or .tlog\n"; return 1;
+        }
+      }
+    }
+    reports::apply_session(session, *options, args->inspection.radius_m.has_value());
+    auto result = reports::analyse_inspection(session, *options);
+    if (!result) {
+      std::cerr << who << io::to_string(result.error()) << "\n";
+      return 1;
+    }
+    result->id = session.ping360 ? session.ping360->stem().string() : "inspection";
+    for (const auto& w : result->warnings) std::cerr << who << w << "\n";
+    if (auto ok = reports::write_inspection_files(args->out, *result,
+                                                  args->ascii ? io::PlyEncoding::Ascii : io::PlyEncoding::Binary);
+        !ok) {
+      std::cerr << who << io::to_string(ok.error()) << "\n";
+      return 1;
+    }
+    std::size_t reliable = 0;
+    for (const auto& s : result->sections) reliable += s.fit.reliable();
+    std::cout << "wrote " << args->out << ": " << result->sections.size() << " sections (" << reliable
+              << " reliable), " << result->defects.size() << " defects, length " << result->length_m() << " m, base "
+              << result->base.diameter_m << " m\n";
+    return 0;
+  };
+  return {cli, run};
+}
+
+}  // namespace pipescan::app

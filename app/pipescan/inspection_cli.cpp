@@ -1,0 +1,111 @@
+#include "inspection_cli.h"
+
+#include <iostream>
+
+#include "pipescan/io/config/config_file.h"
+#include "pipescan/io/config/range_options_file.h"
+
+namespace pipescan::app {
+namespace {
+
+std::optional<Eigen::Vector3d> parse_xyz(const std::string& text) {
+  double x = 0, y = 0, z = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &x, &y, &z, &tail) != 3) return std::nullopt;
+  return Eigen::Vector3d(x, y, z);
+}
+
+}  // namespace
+
+void add_inspection_options(CLI::App& cli, InspectionArgs& a) {
+  cli.add_option("--radius", a.radius_m, "Nominal pipe radius (m); default: the session's diameter / 2, else 0.23");
+  cli.add_option("--estimator", a.estimator, "Centre estimator: ours (default, the most accurate) or paper")
+      ->check(CLI::IsMember({"ours", "paper"}));
+  cli.add_option("--ping360-zero", a.ping360_zero, "Clock hour of Ping360 head angle 0 seen from behind (default 12)");
+  cli.add_flag("--ping360-ccw", a.ping360_ccw, "Ping360 head angles grow counter-clockwise seen from behind");
+  cli.add_option("--ping360-offset", a.ping360_offset, "Ping360 position X,Y,Z in the body frame (m)");
+  cli.add_option("--ping1d-offset", a.ping1d_offset, "Ping1D position X,Y,Z in the body frame (m)");
+  cli.add_option("--telemetry", a.telemetry, "MAVLink .tlog with depth and attitude")->check(CLI::ExistingFile);
+  cli.add_option("--ping1d", a.ping1d, "Ping1D Ping Viewer log")->check(CLI::ExistingFile);
+  cli.add_option("--telemetry-offset", a.telemetry_offset_s, "Seconds added to the telemetry's Unix times");
+  cli.add_option("--start-time", a.start_time, "Unix time or UTC ISO 8601 time of the Ping360 log's start");
+  cli.add_option("--ping1d-time-offset", a.ping1d_time_offset_s, "Seconds added to the Ping1D log's times");
+  cli.add_option("--speed-of-sound", a.speed_of_sound_m_s, "Speed of sound in the water (m/s)")
+      ->capture_default_str()
+      ->check(CLI::Range(1000.0, 2000.0));
+  cli.add_option("--station", a.station, "Station source: constant_speed, known_length, odometer or truth")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"constant_speed", "known_length", "odometer", "truth"}));
+  cli.add_option("--speed", a.speed_m_s, "constant_speed: forward speed (m/s) from the first ping")->capture_default_str();
+  cli.add_option("--length", a.length_m, "known_length: pipe length (m) between --entry and --exit");
+  cli.add_option("--entry", a.entry_s, "known_length: entry time (s on the Ping360 log's clock)");
+  cli.add_option("--exit", a.exit_s, "known_length: exit time (s)");
+  cli.add_option("--station-table", a.station_table,
+                 "odometer: CSV of t_s,distance_m; truth: the simulator's truth_pings.csv (time_s, y_m)")
+      ->check(CLI::ExistingFile);
+  cli.add_option("--config", a.config, "TOML config with [ranges...] sections (docs/formats.md)")->check(CLI::ExistingFile);
+}
+
+std::optional<reports::InspectionOptions> inspection_options(const InspectionArgs& a, const std::string& command) {
+  const std::string who = "pipescan " + command + ": ";
+  reports::InspectionOptions o;
+  if (a.radius_m) o.radius_m = *a.radius_m;
+  o.estimator = a.estimator;
+  if (!a.config.empty()) {
+    auto file = io::ConfigFile::load(a.config);
+    if (!file) {
+      std::cerr << who << io::to_string(file.error()) << "\n";
+      return std::nullopt;
+    }
+    const auto errors = io::read_range_options(*file, o.ranges);
+    for (const auto& e : errors) std::cerr << who << e << "\n";
+    if (!errors.empty()) return std::nullopt;
+  }
+  auto& m = o.tracker.mounting;
+  if (a.ping360_zero) m.ping360.zero_clock_hour = *a.ping360_zero;
+  m.ping360.counter_clockwise = a.ping360_ccw;
+  for (const auto& [text, x, y, z, name] :
+       {std::tuple{a.ping360_offset, &m.ping360.x_m, &m.ping360.y_m, &m.ping360.z_m, "--ping360-offset"},
+        std::tuple{a.ping1d_offset, &m.ping1d.x_m, &m.ping1d.y_m, &m.ping1d.z_m, "--ping1d-offset"}}) {
+    if (text.empty()) continue;
+    const auto p = parse_xyz(text);
+    if (!p) {
+      std::cerr << who << name << " " << text << ": expected X,Y,Z in metres\n";
+      return std::nullopt;
+    }
+    *x = p->x(), *y = p->y(), *z = p->z();
+  }
+  if (!a.telemetry.empty()) o.timeline.telemetry = a.telemetry;
+  if (!a.ping1d.empty()) o.timeline.ping1d = a.ping1d;
+  o.timeline.telemetry_offset_s = a.telemetry_offset_s;
+  o.timeline.ping1d_time_offset_s = a.ping1d_time_offset_s;
+  o.timeline.speed_of_sound_m_s = a.speed_of_sound_m_s;
+  if (!a.start_time.empty()) {
+    o.timeline.start_time_unix_s = reports::parse_start_time(a.start_time);
+    if (!o.timeline.start_time_unix_s) {
+      std::cerr << who << "--start-time " << a.start_time << ": expected Unix seconds or an ISO 8601 UTC time\n";
+      return std::nullopt;
+    }
+  }
+  core::parse(a.station, o.station.kind);
+  o.station.speed_m_s = a.speed_m_s;
+  if (o.station.kind == core::StationSourceKind::KnownLength) {
+    if (!a.length_m || !a.entry_s || !a.exit_s) {
+      std::cerr << who << "--station known_length needs --length, --entry and --exit\n";
+      return std::nullopt;
+    }
+    o.station.length_m = *a.length_m;
+    o.station.entry_time_s = *a.entry_s;
+    o.station.exit_time_s = *a.exit_s;
+  }
+  if (o.station.kind == core::StationSourceKind::Odometer || o.station.kind == core::StationSourceKind::Truth) {
+    if (a.station_table.empty()) {
+      std::cerr << who << "--station " << a.station << " needs --station-table FILE\n";
+      return std::nullopt;
+    }
+    o.station.table = a.station_table;
+  }
+  return o;
+}
+
+}  // namespace pipescan::app

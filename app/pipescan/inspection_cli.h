@@ -1,0 +1,35 @@
+#pragma once
+// The options `inspect` and `report` share (pipe radius, sensor mounting, clocks, station source,
+// config file), declared once on a CLI11 subcommand and turned into reports::InspectionOptions.
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "pipescan/reports/inspection_analysis.h"
+
+namespace pipescan::app {
+
+struct InspectionArgs {
+  std::optional<double> radius_m;
+  std::string estimator = "ours";
+  std::optional<double> ping360_zero;
+  bool ping360_ccw = false;
+  std::string ping360_offset, ping1d_offset;  // "X,Y,Z"
+  std::string telemetry, ping1d, start_time;
+  std::optional<double> telemetry_offset_s, ping1d_time_offset_s;
+  double speed_of_sound_m_s = 1500.0;
+  std::string station = "constant_speed";
+  double speed_m_s = 0.25;
+  std::optional<double> length_m, entry_s, exit_s;
+  std::string station_table;
+  std::string config;
+};
+
+// Declares the shared options on cli; the values land in *args.
+void add_inspection_options(CLI::App& cli, InspectionArgs& args);
+
+// Options for one inspection; errors are printed as "pipescan <cmd>: ..." lines and give nullopt.
+std::optional<reports::InspectionOptions> inspection_options(const InspectionArgs& args, const std::string& command);
+
+}  // namespace pipescan::app

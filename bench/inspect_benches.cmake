@@ -1,0 +1,2 @@
+# Inspection maths (issue 5): sections per second.
+pipescan_add_bench(section_fit LIBS pipescan::core)

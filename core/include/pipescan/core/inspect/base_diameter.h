@@ -1,0 +1,61 @@
+#pragma once
+// The base diameter sections are compared with (deflection, area loss, radial deviation): the mean
+// D_mean and area of clean sections so far (FDOT's "representative diameter" of a defect-free barrel),
+// or the nominal diameter until enough clean sections were seen (or always, if so configured).
+// In: SectionFit values in station order. Out: a SectionBase naming its source. Allocation-free,
+// deterministic, not thread-safe. A traversal that starts inside a defect and has no nominal
+// diameter gets a wrong provisional base until clean pipe follows: give the nominal when known.
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pipescan/core/inspect/section_fit.h"
+
+namespace pipescan::core {
+
+struct BaseDiameterOptions {
+  // Design inner diameter, m; used until min_clean_sections clean sections exist (and always when
+  // use_clean_sections is false). nullopt: the first clean sections seed a provisional base. > 0.
+  std::optional<double> nominal_diameter_m;
+  // true: D_base = mean D_mean of clean sections once there are enough (ASTM F1216 / FDOT practice:
+  // measure the pipe as it is, so a liner 2 % under nominal is not a 2 % constriction everywhere).
+  bool use_clean_sections = true;
+  // Clean sections needed before their mean replaces the nominal. 10 sections at a quarter-turn stride
+  // and 0.1 m/s is about 0.7 m of pipe. >= 1.
+  std::size_t min_clean_sections = 10;
+  // A reliable section is clean when its ovality is below this (%), ... >= 0.
+  double max_ovality_pct = 2.0;
+  // ... its D_mean is within this of the current base (%), ... >= 0.
+  double max_diameter_deviation_pct = 2.5;
+  // ... and no two neighbouring points are further inside its own shape than this fraction of D. >= 0.
+  double max_inward_fraction = 0.015;
+  // Bins of the sections' polygons (SectionFitOptions::bins): the nominal area uses the same polygon.
+  std::size_t bins = 72;
+};
+
+std::vector<std::string> validate(const BaseDiameterOptions& options);  // empty = valid
+
+// Area of the regular polygon with `bins` vertices on a circle of diameter_m: the section-area
+// convention applied to a perfect circle (0.13 % under pi r^2 at 72 bins).
+double polygon_area_m2(double diameter_m, std::size_t bins);
+
+class BaseDiameterTracker {
+ public:
+  explicit BaseDiameterTracker(const BaseDiameterOptions& options = {});  // throws std::invalid_argument
+  void reset();
+  // The base to use now.
+  SectionBase current() const;
+  // Offer a fitted section; true when it counted as clean.
+  bool add(const SectionFit& fit);
+  std::size_t clean_sections() const { return clean_; }
+  const BaseDiameterOptions& options() const { return options_; }
+
+ private:
+  BaseDiameterOptions options_;
+  std::size_t clean_ = 0;
+  double sum_diameter_m_ = 0.0;
+  double sum_area_m2_ = 0.0;
+};
+
+}  // namespace pipescan::core

@@ -1,0 +1,115 @@
+#pragma once
+// Defects along the pipe from fitted sections (section_fit.h, base applied), one section in at a
+// time in station order: constriction (area loss, or deflection of a round section, beyond a threshold
+// over a minimum length), elliptical deformation (PACP DFE: ovality with two symmetric opposite lobes)
+// and a local inward bulge / dent (PACP DFBI). Neighbours of one type are merged; a defect is emitted
+// when it closes (or at finish()). Unreliable sections neither extend nor break a defect. Thresholds
+// and grades: DefectDetectorOptions, docs/inspection.md. Allocation-free per update, not thread-safe.
+#include <array>
+#include <cstddef>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pipescan/core/inspect/section_fit.h"
+
+namespace pipescan::core {
+
+enum class DefectKind { Constriction, Elliptical, InwardBulge };
+constexpr std::size_t kDefectKinds = 3;
+
+std::string_view to_string(DefectKind kind);  // "constriction", "deformation_elliptical", "deformation_inward_bulge"
+// PACP code: DFE (deformed flexible, elliptical), DFBI (bulging, inverse curvature), MSC (shape/size
+// change: PACP has no deformation code for a round, uniform reduction; see docs/inspection.md).
+std::string_view pacp_code(DefectKind kind);
+// The metric max_value holds: "area_loss_pct", "ovality_pct", "local_deflection_pct".
+std::string_view value_name(DefectKind kind);
+
+struct DefectDetectorOptions {
+  // Constriction: area loss (%) at or above which a section is constricted. 5 % of area is a 2.5 %
+  // diameter loss, ~6 sigma of a 40-point section's D_mean noise at 3 mm range noise. > 0.
+  double constriction_area_loss_pct = 5.0;
+  // ... or deflection (%) of a round section (ovality below elliptical_ovality_pct): the 5 %
+  // mandrel rule of flexible-pipe acceptance. > 0.
+  double constriction_deflection_pct = 5.0;
+  // Shortest constriction reported (m, between the first and last flagged section): shorter runs are
+  // one noisy window. Sections come every quarter turn (0.07 m at 0.1 m/s, 9 deg, 15 Hz). >= 0.
+  double constriction_min_length_m = 0.2;
+  // Elliptical deformation: ASTM F1216 ovality (%) at or above which a section is oval. Noise alone
+  // gives ~0.5 % at 3 mm range noise over 40 points. > 0.
+  double elliptical_ovality_pct = 3.0;
+  // Shortest elliptical deformation reported (m). >= 0.
+  double elliptical_min_length_m = 0.3;
+  // The two minor-axis lobes must agree: |inward depth at one end - at the other| <= this fraction of
+  // their mean (or 3 residual sigmas if larger). A one-sided push (a dent) is not an ellipse. (0, 2].
+  double elliptical_lobe_asymmetry = 0.6;
+  // Inward bulge: two neighbouring wall points at least this far inside the section's own fitted shape,
+  // as % of D_base (2 % of 0.46 m = 9 mm). > 0.
+  double inward_min_depth_pct = 2.0;
+  // ... and at least this many residual sigmas of the section (noise-adaptive: a noisier sonar needs a
+  // deeper dent to be sure). >= 0.
+  double inward_noise_sigmas = 4.0;
+  // Flagged sections of one type closer than this (m) belong to one defect. >= 0.
+  double merge_gap_m = 0.3;
+  // Severity grade 1..5 from max_value (%): grade g+2 from grade_limits_pct[g]. Ours, PACP-like
+  // (PACP publishes no deformation-% grade table): < 5 -> 1, 5-10 -> 2, 10-20 -> 3, 20-30 -> 4, >= 30 -> 5.
+  // Increasing.
+  std::array<double, 4> grade_limits_pct = {5.0, 10.0, 20.0, 30.0};
+};
+
+std::vector<std::string> validate(const DefectDetectorOptions& options);  // empty = valid
+
+struct Defect {
+  DefectKind kind = DefectKind::Constriction;
+  double start_m = 0.0;       // station of the first flagged section (dent: first flagged point pair)
+  double end_m = 0.0;         // station of the last
+  double max_station_m = 0.0; // where max_value was seen
+  double max_value = 0.0;     // in value_name(kind)
+  int clock = 12;             // 1..12: largest inward deviation (constriction), minor axis (DFE), dent centre
+  int clock_opposite = 0;     // DFE: the other minor-axis end; 0 otherwise
+  int severity = 1;           // 1..5 from grade_limits_pct
+  double max_deflection_pct = 0.0;  // over the defect's sections, for every kind
+  double max_area_loss_pct = 0.0;
+  std::size_t sections = 0;   // flagged sections merged into it
+};
+
+// The rule each kind followed, for output headers.
+std::string describe_rules(const DefectDetectorOptions& options);
+
+// What one section looked like to the detector (for sections.csv or debugging).
+struct SectionVerdict {
+  bool constricted = false;
+  bool elliptical = false;
+  bool inward_bulge = false;
+};
+
+class DefectDetector {
+ public:
+  explicit DefectDetector(const DefectDetectorOptions& options = {});  // throws std::invalid_argument
+  void reset();
+  // One section in (station order). Returns the defects that closed with it (at most kDefectKinds),
+  // valid until the next call. verdict, if given, receives this section's per-rule flags.
+  std::span<const Defect> update(const SectionFit& fit, SectionVerdict* verdict = nullptr);
+  // Close every open defect (end of traversal).
+  std::span<const Defect> finish();
+  // The rules applied to one section, without state.
+  SectionVerdict judge(const SectionFit& fit) const;
+  int grade(double value_pct) const;
+  const DefectDetectorOptions& options() const { return options_; }
+
+ private:
+  struct Run {
+    bool open = false;
+    Defect defect;
+    double last_station_m = 0.0;
+  };
+  void extend(DefectKind kind, const SectionFit& fit);
+  void close(DefectKind kind);
+  DefectDetectorOptions options_;
+  std::array<Run, kDefectKinds> runs_{};
+  std::array<Defect, kDefectKinds> closed_{};
+  std::size_t closed_count_ = 0;
+};
+
+}  // namespace pipescan::core

@@ -1,0 +1,185 @@
+#pragma once
+// Shape of one cross-section (Section from section_builder.h, pipe frame: x starboard, z up, m).
+// Fits: a robust circle (Tukey-weighted IRLS on the geometric distance, started at the track centre
+// and the median radius) and an ellipse (Fitzgibbon's direct least squares in Halir and Flusser's
+// numerically stable form, IRLS-weighted on radial residuals). Then the radial profile per angle bin
+// about the fitted centre and the trade's metrics (conventions in section_conventions(), docs/inspection.md).
+// Failure: flags + reasons, metrics left at 0, never NaN. Allocation-free per section, not thread-safe.
+#include <Eigen/Core>
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "pipescan/core/inspect/section_builder.h"
+
+namespace pipescan::core {
+
+struct SectionFitOptions {
+  static constexpr std::size_t kMaxBins = 360;
+  // Angle bins of the resampled radial profile, bin 0 centred on 12 o'clock, clockwise seen looking
+  // down the pipe. 72 = 5 deg, finer than the Ping360's usual 9 deg step (bins between points are
+  // interpolated). Multiple of 4 (so 3, 6, 9 and 12 o'clock are bin centres), 8..kMaxBins.
+  std::size_t bins = 72;
+  // Nominal (design) inner diameter, m: the D_nominal of out-of-roundness, the fallback base
+  // diameter and the reference of the radius check. nullopt: the base diameter stands in. > 0.
+  std::optional<double> nominal_diameter_m;
+  // RadiusMismatch when the fitted radius differs from nominal/2 by more than this fraction: the
+  // configured pipe (or the centre track built on it) does not match the points. 0.4 keeps 30 %
+  // constrictions reliable. > 0.
+  double max_radius_error_fraction = 0.4;
+  // Tukey biweight constant in units of the residual scale (1.4826 MAD): 4.685 is 95 % efficient
+  // on Gaussian noise. Lower rejects more of a dent's edge, and more good points. > 0.
+  double tukey_c = 4.685;
+  // Floor of the residual scale, m: a near-perfect set (synthetic, or a quantised 1.5 mm range step)
+  // would otherwise call every point beyond a millimetre an outlier. > 0.
+  double residual_scale_floor_m = 0.002;
+  // Points farther than this fraction of the radius from the circle are gross outliers before the
+  // ellipse fit (multipath at twice the range, spikes). Must exceed the largest ovality to keep:
+  // 0.45 holds a 40 % oval. (0, 1].
+  double gross_outlier_fraction = 0.45;
+  // IRLS iterations of each fit; both converge in 3-6 on real shapes. 1..50.
+  int iterations = 8;
+  // Points (neighbours in angle) that must all lie inside the section's shape for the inward (dent)
+  // measure; 3 = 18 deg at a 9 deg step, narrower than any dent worth a flag, and two consecutive
+  // spikes (a burst of interference) cannot make one. 1..16.
+  std::size_t inward_support_points = 3;
+  // HighResidual when the robust residual scale of the points about the fitted shape exceeds this
+  // fraction of the radius: the points do not describe a wall (garbage ranges, a lost centre track).
+  // A Ping360 wall at 2 cm RMSE (the paper's real-pipe figure) is 0.09 of 0.23 m. > 0.
+  double max_residual_fraction = 0.12;
+  // Remove the noise bias of the ellipse's axis difference (E[(a-b)^2] grows by 16 sigma^2 / N): at
+  // 3 mm noise and 40 points a round pipe otherwise reads 0.4 % ovality on average. D_min and D_max
+  // keep their mean (a + b). false reports the raw axes.
+  bool debias_axes = true;
+  // TooManyOutliers when fewer than this fraction of the points carry weight in the final fit. (0, 1].
+  double min_inlier_fraction = 0.6;
+};
+
+std::vector<std::string> validate(const SectionFitOptions& options);  // empty = valid
+
+struct FittedCircle {
+  Eigen::Vector2d centre_m = Eigen::Vector2d::Zero();
+  double radius_m = 0.0;
+};
+
+struct FittedEllipse {
+  Eigen::Vector2d centre_m = Eigen::Vector2d::Zero();
+  double semi_major_m = 0.0;
+  double semi_minor_m = 0.0;
+  double major_clock_rad = 0.0;  // clock direction of the major axis, [0, pi)
+  // Distance from the centre to the ellipse along a clock direction (m).
+  double radius_at(double clock_rad) const;
+};
+
+// Fitzgibbon, Pilu & Fisher (1999) direct least-squares ellipse, Halir & Flusser (1998) stable
+// solution, with optional per-point weights (nullptr = 1). Coordinates are centred and scaled first.
+// nullopt: fewer than 6 weighted points or no elliptical solution. Allocation-free.
+std::optional<FittedEllipse> fit_ellipse_direct(const Eigen::Vector2d* points_m, const double* weights,
+                                                std::size_t count);
+
+// The base the section is compared with: mean of clean sections, or the nominal diameter.
+enum class BaseSource { None, Nominal, CleanSections, Provisional };
+std::string_view to_string(BaseSource source);  // "none", "nominal", "clean_sections", "provisional"
+
+struct SectionBase {
+  double diameter_m = 0.0;  // D_base
+  double area_m2 = 0.0;     // A_base (same polygon convention as the section's area)
+  BaseSource source = BaseSource::None;
+};
+
+struct SectionFit {
+  // Identity, copied from the Section.
+  std::size_t index = 0;
+  double station_m = 0.0, station_start_m = 0.0, station_end_m = 0.0;
+  double t_start_s = 0.0, t_end_s = 0.0;
+  std::size_t points = 0;
+  // Builder's and fit's flags; reliable() when none.
+  SectionFlags flags = 0;
+  bool reliable() const { return flags == 0; }
+  std::string reasons() const { return reasons_string(flags); }
+  bool fitted = false;  // false: not fitted (builder flags), everything below stays 0
+
+  FittedCircle circle;
+  double circle_rms_m = 0.0;  // weighted rms of the circle's geometric residuals
+  // Radius change per metre of station over the window (m/m): the helix through a ramp. Points are
+  // moved to the section's station by it before the ellipse and the profile.
+  double taper = 0.0;
+  bool ellipse_ok = false;
+  FittedEllipse ellipse;
+  double ellipse_rms_m = 0.0;     // weighted rms of the radial residuals to the ellipse
+  double residual_sigma_m = 0.0;  // robust scale (1.4826 MAD) of those residuals: the noise level
+  std::size_t inliers = 0;        // points with weight > 0 in the final fit
+
+  // Radial profile about the fitted centre (the ellipse's, else the circle's): bin k at clock
+  // k * 2 pi / bins, radius interpolated between the neighbouring points in angle.
+  std::size_t bins = 0;
+  std::array<double, SectionFitOptions::kMaxBins> radius_m{};
+  std::array<double, SectionFitOptions::kMaxBins> bin_station_m{};      // station where bin k was seen
+  std::array<double, SectionFitOptions::kMaxBins> local_deviation_m{};  // radius - ellipse (circle) radius
+  std::array<double, SectionFitOptions::kMaxBins> deviation_m{};        // radius - D_base / 2 (apply_base)
+
+  // Shape (base-independent).
+  double d_mean_m = 0.0;           // 2 x mean radius over the bins
+  double d_min_m = 0.0;            // ellipse minor axis 2b, noise-debiased (caliper if no ellipse)
+  double d_max_m = 0.0;            // ellipse major axis 2a, noise-debiased (caliper if no ellipse)
+  double d_min_caliper_m = 0.0;    // min over opposite-bin sums r_k + r_(k + bins/2)
+  double d_max_caliper_m = 0.0;
+  double d_horizontal_m = 0.0;     // 3 + 9 o'clock (mean of 3 bins around each)
+  double d_vertical_m = 0.0;       // 12 + 6 o'clock
+  double ovality_pct = 0.0;        // ASTM F1216 X1.1 q
+  double area_m2 = 0.0;            // shoelace over the bins' polygon
+  double minor_axis_clock_rad = 0.0;
+  // Largest local inward deviation that inward_support_points angular neighbours agree on (m, >= 0), where and
+  // at what station: the dent measure (a single-ping spike cannot make it).
+  double inward_depth_m = 0.0;
+  double inward_clock_rad = 0.0;
+  double inward_station_m = 0.0;
+
+  // Base-relative (apply_base).
+  SectionBase base;
+  double d_nominal_m = 0.0;          // D_nominal used by out-of-roundness (the base if no nominal)
+  double out_of_roundness_pct = 0.0; // ISO 3162 / DNV-OS-F101
+  double deflection_pct = 0.0;       // 100 (D_base - D_min) / D_base
+  double area_loss_pct = 0.0;        // 100 (A_base - A) / A_base
+  double max_inward_deviation_m = 0.0;  // -min_k deviation_m (>= 0 when some bin is inside the base circle)
+  double max_inward_clock_rad = 0.0;
+};
+
+// (field, convention) pairs for output headers: every metric's definition and standard.
+std::span<const std::pair<std::string_view, std::string_view>> section_conventions();
+
+// Fill the base-relative fields from a base (and the nominal diameter, if any). Cheap: a report can
+// re-apply the final clean-section base to stored fits. A base with diameter 0 leaves them 0.
+void apply_base(SectionFit& fit, const SectionBase& base, std::optional<double> nominal_diameter_m);
+
+class SectionFitter {
+ public:
+  explicit SectionFitter(const SectionFitOptions& options = {});  // throws std::invalid_argument
+  // Fit one section and apply `base`. Sections the builder flagged TooFewPoints, CoverageGap,
+  // CentreTrackGap or TimeGap are not fitted (fitted = false, reasons kept).
+  SectionFit fit(const Section& section, const SectionBase& base);
+  const SectionFitOptions& options() const { return options_; }
+
+ private:
+  SectionFitOptions options_;
+  std::array<Eigen::Vector2d, SectionBuilderOptions::kMaxPings> xy_{};
+  std::array<double, SectionBuilderOptions::kMaxPings> weight_{};
+  std::array<double, SectionBuilderOptions::kMaxPings> residual_{};
+  std::array<double, SectionBuilderOptions::kMaxPings> scratch_{};
+  std::array<double, SectionBuilderOptions::kMaxPings> angle_{};
+  std::array<std::size_t, SectionBuilderOptions::kMaxPings> order_{};
+  std::array<bool, SectionBuilderOptions::kMaxPings> keep_{};
+  std::array<bool, SectionBuilderOptions::kMaxPings> keep_profile_{};
+  std::array<Eigen::Vector2d, SectionBuilderOptions::kMaxPings> raw_{};
+  std::array<double, SectionBuilderOptions::kMaxPings> ds_{};
+  std::array<double, SectionBuilderOptions::kMaxPings> ds_perp_{};
+};
+
+// Clock hour 1..12 of a clock angle (0 rad = 12 o'clock, pi/2 = 3 o'clock), rounded to the nearest hour.
+int clock_hour(double clock_rad);
+
+}  // namespace pipescan::core

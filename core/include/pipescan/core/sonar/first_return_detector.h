@@ -1,0 +1,198 @@
+#pragma once
+// Ours: the first wall return, found on the raw intensity with a noise-adaptive threshold and
+// refined to a sub-bin rising edge, with the previous pings as a track that gates weak returns.
+//
+// Per profile x (N samples, range step dr):
+//   1. Adaptive start: past the transducer's saturated ring-down (the first samples reach 250; the
+//      search starts where x first falls below ring_down_level after that, + guard_bins), and never
+//      nearer than min_range_m.
+//   2. y = x * box(smoothing_bins): a filter about one pulse long.
+//   3. Local noise floor: mean mu[i] and standard deviation sd[i] of y over the background_bins
+//      that end gap_bins before i (a trailing CFAR window; the ring-down tail decays, so the window
+//      only ever over-estimates the floor). z[i] = (y[i] - mu[i]) / (sd[i] + noise_floor_counts).
+//   4. Onset: the first i where z stays above the threshold for min_width_bins samples: the first
+//      return, not the strongest, so multipath copies (double bounce at 2r, far-wall bounce) that
+//      follow it are never taken for the wall.
+//   5. Edge: p = max of y in [i, i + peak_window_bins); the rising edge is where y crosses
+//      mu + edge_fraction (p - mu), linearly interpolated between the two samples around it. That
+//      is the echo onset (half-peak of the rise), not the peak or past it.
+//   6. Track (track = true). Candidates are the returns with z >= candidate_threshold, first
+//      first. After a range r_prev, the next ping takes, in this order: a candidate nearer than the
+//      gate with z >= acquire_threshold that the previous ping also had within gate_m (the track
+//      sat on a multipath copy, or the wall came closer: the first return wins); else the
+//      strongest return inside r_prev +/- (gate_m + gate_growth_m * age) with the low
+//      gated_threshold (a faint wall continuing the track); else a candidate beyond the gate with
+//      z >= strong_threshold that the previous ping also had (a jump: a bend, a new wall). A return
+//      seen in one ping only is never taken over the track: interference spikes land at random
+//      ranges. The age counts pings since a return of candidate strength; past max_track_age (or
+//      after max_gap_s without pings) the track is dropped. Without a track, the first candidate
+//      with z >= acquire_threshold, or one the previous ping also had, is taken.
+//   3b. Profile-wide floor: a candidate's peak y must also reach median + far_noise_sigmas * (1.4826
+//      MAD + noise_floor_counts) of the raw far half of the profile (robust: late multipath and
+//      the wall itself do not move the median of ~N/2 noise samples).
+//      With ring_down_trend, mu[i] is the window's least-squares line extrapolated to i when it
+//      falls (the ring-down tail), and sd[i] the residual spread widened for the extrapolation.
+//   7. Multipath: whatever step 6 chose, if the same profile holds a return of candidate strength at
+//      1/2 or 1/3 of its range (+/- multipath_tolerance_m), the chosen one is the wall-vehicle-wall
+//      copy of that nearer return, which is taken instead (the copy cannot exist without it).
+// Ok: range = edge bin * dr, confidence = peak z / (2 acquire_threshold) clipped to [0, 1].
+// NoReturn when nothing passes. BadProfile per ProfileFault. Not thread-safe (owns scratch and the
+// track); allocation-free per profile up to capacity_samples.
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pipescan/core/sonar/range_detection.h"
+#include "pipescan/core/sonar/sonar_profile.h"
+
+namespace pipescan::core {
+
+struct FirstReturnDetectorOptions {
+  // Never look nearer than this (m). 0.03 m = the paper's n0 at 1.5 mm/bin. >= 0.
+  double min_range_m = 0.03;
+  // The saturated ring-down ends where the intensity first falls below this (counts, 1..255).
+  int ring_down_level = 200;
+  // Samples skipped after the ring-down's end (its last, still steep, tail). >= 0.
+  int guard_bins = 5;
+  // Box filter length (samples): about one transmit pulse plus the receiver response. 1..63.
+  int smoothing_bins = 3;
+  // Trailing window for the local noise floor (samples). Longer: steadier floor, slower to follow
+  // the ring-down tail. 4..255.
+  int background_bins = 24;
+  // Samples between that window and the tested sample, so a rising edge does not raise its own
+  // floor. 0..63.
+  int gap_bins = 3;
+  // Added to the window's standard deviation (counts): keeps z finite over all-zero floors. > 0.
+  double noise_floor_counts = 2.0;
+  // Consecutive samples of z above the threshold for an onset. 1 (the smoothing already spans a
+  // pulse); 2 rejects more speckle and misses short faint echoes. 1..63.
+  int min_width_bins = 1;
+  // z a return needs when there is no track. Lower finds fainter walls and more speckle. > 0.
+  double acquire_threshold = 4.0;
+  // z of a candidate return: acquired without a track when the previous ping had a candidate within
+  // gate_m of it; inside the gate, a return this strong keeps the track alive. (0, acquire_threshold].
+  double candidate_threshold = 2.5;
+  // z a return needs inside the track gate (a few cm: few noise samples compete). <= acquire_threshold.
+  double gated_threshold = 1.0;
+  // Peak z for a jump beyond the gate while a track exists (seen in two pings). >= acquire_threshold.
+  double strong_threshold = 8.0;
+  // Where on the rise the edge is put: 0.5 = half peak (the echo onset for a symmetric pulse). (0, 1).
+  double edge_fraction = 0.5;
+  // Samples after the onset searched for the echo's peak. 1..255.
+  int peak_window_bins = 8;
+  // Use the previous pings (the gate). false: every ping on its own with acquire_threshold.
+  bool track = true;
+  // Gate half-width (m) right after a ping with a range, and its growth per ping without one (m). > 0, >= 0.
+  double gate_m = 0.02;
+  double gate_growth_m = 0.01;
+  // Pings without a candidate-strength return in the gate after which the track is dropped (a
+  // track living on weak returns alone would wander off on noise). >= 0.
+  int max_track_age = 12;
+  // Seconds between pings after which the track is dropped (a seek, a paused log). > 0.
+  double max_gap_s = 1.0;
+  // Double-bounce check: a return at range r whose profile also holds a return of z >=
+  // candidate_threshold at r / 2 (or r / 3) within multipath_tolerance_m is the wall-vehicle-wall
+  // copy (it arrives at exactly twice, three times the first return's range); the nearer return is
+  // the wall. 0 disables. >= 0.
+  double multipath_tolerance_m = 0.01;
+  // Profile-wide noise floor: a candidate (not a return inside the track gate, where few noise
+  // samples compete) must also reach median + far_noise_sigmas * (1.4826 MAD + noise_floor_counts)
+  // of the raw samples in the profile's far half (past a pipe wall: noise and late multipath, which
+  // the median and MAD ignore), wherever that median is not above the local floor (mu + sd; a far
+  // half full of returns says nothing about the noise). Rejects the local-window false alarms of a
+  // noisy floor that the trailing window alone lets through. 0 disables. >= 0.
+  double far_noise_sigmas = 3.0;
+  // The trailing window's floor is a least-squares line extrapolated to the tested sample when it
+  // falls (the ring-down tail), and its spread includes the extrapolation's; false: the window's
+  // mean and standard deviation (which lag a decaying floor by slope * (background_bins / 2 +
+  // gap_bins) counts: 10-20 counts at a 0.2-0.25 m wall at 1 m range, as much as a weak echo).
+  bool ring_down_trend = true;
+  // Gate centre: the last confirmed range carried on along the scan with the slope dr/d(head
+  // angle) between the last two confirmed ranges (both of acquire_threshold strength; averaged
+  // with the slope before), when they are at most max_slope_span_rad apart;
+  // the slope is clipped to +/- max_slope_m_per_rad (a vehicle e off the axis of a round pipe gives
+  // |dr/dphi| <= e). 0 = no slope (the gate stays on the last range). >= 0 each.
+  double max_slope_m_per_rad = 0.0;
+  double max_slope_span_rad = 0.5;
+};
+
+std::vector<std::string> validate(const FirstReturnDetectorOptions& options);  // empty = valid
+
+struct FirstReturnDetectorDiagnostics {
+  std::size_t capacity_samples = 0;  // longest profile the buffers hold without growing
+  std::size_t buffer_growths = 0;    // reallocations because a longer profile came
+  std::size_t gated = 0;             // ranges found inside the track gate
+  std::size_t acquired = 0;          // ranges found with no track
+  std::size_t jumps = 0;             // strong returns taken outside the gate
+  std::size_t multipath = 0;         // double/triple-bounce copies replaced by their first return
+};
+
+class FirstReturnDetector {
+ public:
+  static constexpr std::size_t kDefaultCapacitySamples = 2048;
+
+  // Throws std::invalid_argument when validate(options) is not empty.
+  explicit FirstReturnDetector(const FirstReturnDetectorOptions& options = {},
+                               std::size_t capacity_samples = kDefaultCapacitySamples);
+
+  // One profile in, one detection out; updates the track. Allocates only for a profile longer than
+  // any before (diagnostics().buffer_growths).
+  RangeDetection detect(const SonarProfile& profile);
+  // Forgets the track (a new log, a seek).
+  void reset();
+
+  // Fewest samples a profile needs.
+  std::size_t min_samples() const;
+  const FirstReturnDetectorOptions& options() const { return options_; }
+  const FirstReturnDetectorDiagnostics& diagnostics() const { return diagnostics_; }
+
+ private:
+  struct Onset {
+    double edge_bin = 0.0;
+    double peak_z = 0.0;
+  };
+  void prepare(const SonarProfile& profile);
+  struct Floor {
+    double mean, sd;  // the floor expected at a sample and its spread (sd + noise_floor_counts)
+  };
+  // The local floor at sample i from the trailing window (trend-compensated with ring_down_trend).
+  Floor floor_at(std::size_t i) const;
+  static constexpr std::size_t kMaxCandidates = 8;
+  // Returns of z >= candidate_threshold, first first, each past the previous one's peak window.
+  std::size_t collect_candidates(std::array<Onset, kMaxCandidates>& out) const;
+  // The previous ping had a candidate within gate_m of range_m.
+  bool seen_before(double range_m) const;
+  // First sample from..to whose z stays above threshold for min_width_bins samples.
+  std::optional<Onset> first_onset(std::size_t from, std::size_t to, double threshold) const;
+  // The sample of largest z in from..to, if above threshold.
+  std::optional<Onset> strongest_in(std::size_t from, std::size_t to, double threshold) const;
+  // The return at 1/2 or 1/3 of edge_bin (double/triple bounce check), if there is one.
+  std::optional<Onset> first_return_of_copy(double edge_bin) const;
+  // Where y crosses floor + edge_fraction (y[peak] - floor) going back from peak (not below lowest).
+  double rising_edge(std::size_t peak, std::size_t lowest, double floor) const;
+
+  FirstReturnDetectorOptions options_;
+  FirstReturnDetectorDiagnostics diagnostics_;
+  std::vector<double> smoothed_;  // y
+  std::vector<double> sum_;       // prefix sums of y
+  std::vector<double> sum_sq_;    // prefix sums of y^2
+  std::vector<double> sum_ky_;    // prefix sums of i * y
+  std::size_t n_ = 0;             // samples of the current profile
+  std::size_t start_ = 0;         // first sample searched
+  double tolerance_bins_ = 0.0;   // multipath_tolerance_m in samples of the current profile
+  double far_level_ = 0.0;        // profile-wide noise level a candidate's peak must reach (counts)
+  double far_median_ = 0.0;       // median of the far half (counts)
+
+  std::optional<double> track_m_;    // last confirmed range (m)
+  double track_angle_rad_ = 0.0;      // its head angle
+  double slope_m_per_rad_ = 0.0;      // dr / d(head angle) between the last two confirmed ranges
+  bool track_strong_ = false;         // the last confirmed return reached acquire_threshold
+  int track_age_ = 0;
+  std::array<double, 8> previous_m_{};  // the previous ping's candidates (m)
+  std::size_t previous_count_ = 0;
+  std::optional<double> last_t_s_;
+};
+
+}  // namespace pipescan::core

@@ -1,0 +1,207 @@
+#include "pipescan/core/centre/centre_tracker.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "pipescan/core/centre/beam_covariance.h"
+
+namespace pipescan::core {
+
+namespace {
+
+template <class T>
+void add_error(std::vector<std::string>& errors, const char* field, T value, const char* rule) {
+  std::ostringstream out;
+  out << "CentreTrackerOptions::" << field << " = " << value << ": " << rule;
+  errors.push_back(out.str());
+}
+
+const CentreTrackerOptions& checked(const CentreTrackerOptions& options) {
+  const auto errors = validate(options);
+  if (!errors.empty()) {
+    std::string all;
+    for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
+    throw std::invalid_argument(all);
+  }
+  return options;
+}
+
+constexpr std::pair<TrackFlag, const char*> kFlagNames[] = {
+    {TrackFlag::Uninitialised, "uninitialised"},
+    {TrackFlag::Predicted, "predicted"},
+    {TrackFlag::Stale, "stale"},
+    {TrackFlag::Gap, "gap"},
+    {TrackFlag::NoRange, "no_range"},
+    {TrackFlag::NoTelemetry, "no_telemetry"},
+    {TrackFlag::NavHeld, "nav_held"},
+    {TrackFlag::Ping1dZeroConfidence, "ping1d_zero_confidence"},
+    {TrackFlag::Ping1dStale, "ping1d_stale"},
+    {TrackFlag::RadiusContradicted, "radius_contradicted"},
+};
+
+std::string at_time(double t_s) {
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "t = %.3f s: ", t_s);
+  return buffer;
+}
+
+}  // namespace
+
+CentreEstimatorOptions ours_tracking_options(double radius_m) {
+  CentreEstimatorOptions o = ours_estimator_options(radius_m);
+  // Measured on the simulator's logs (docs/centre-estimation.md, "Tracking on logs"): with a Ping1D
+  // every ping adds two points, so 120 keeps about 1.5 sweeps of the Ping360; 6 s caps the window
+  // without one (a linear drift does not hold much longer: the vehicle's sway has 4-20 s periods).
+  o.circle_fit.window_points = 120;
+  o.circle_fit.estimate_drift = true;
+  o.circle_fit.max_age_s = 6.0;
+  return o;
+}
+
+std::vector<std::string> validate(const CentreTrackerOptions& options) {
+  std::vector<std::string> errors;
+  for (const auto& e : validate(options.estimator)) errors.push_back("CentreTrackerOptions::estimator: " + e);
+  for (const auto& e : validate(options.mounting)) errors.push_back("CentreTrackerOptions::mounting: " + e);
+  if (!(std::isfinite(options.gap_s) && options.gap_s > 0.0)) add_error(errors, "gap_s", options.gap_s, "must be > 0");
+  if (!(std::isfinite(options.ping1d_max_age_s) && options.ping1d_max_age_s > 0.0))
+    add_error(errors, "ping1d_max_age_s", options.ping1d_max_age_s, "must be > 0");
+  if (options.ping1d_min_confidence_pct < 0 || options.ping1d_min_confidence_pct > 100)
+    add_error(errors, "ping1d_min_confidence_pct", options.ping1d_min_confidence_pct, "must be in [0, 100]");
+  if (!(options.radius_tolerance_fraction > 0.0 && options.radius_tolerance_fraction < 1.0))
+    add_error(errors, "radius_tolerance_fraction", options.radius_tolerance_fraction, "must be in (0, 1)");
+  if (!(std::isfinite(options.stale_after_s) && options.stale_after_s > 0.0))
+    add_error(errors, "stale_after_s", options.stale_after_s, "must be > 0");
+  return errors;
+}
+
+std::string to_string(std::uint32_t flags) {
+  std::string out;
+  for (const auto& [flag, name] : kFlagNames) {
+    if ((flags & bit(flag)) == 0) continue;
+    if (!out.empty()) out += '|';
+    out += name;
+  }
+  return out;
+}
+
+CentreTracker::CentreTracker(const CentreTrackerOptions& options)
+    : options_(checked(options)), estimator_([&] {
+        CentreEstimatorOptions e = options.estimator;
+        if (e.method == CentreMethod::Ours) e.radius_check_fraction = options.radius_tolerance_fraction;
+        return e;
+      }()) {}
+
+void CentreTracker::reset() {
+  estimator_.reset();
+  last_ping_t_s_.reset();
+  last_fused_t_s_.reset();
+  ping1d_.reset();
+  good_ping1d_.reset();
+  last_depth_m_.reset();
+  first_depth_m_.reset();
+  last_roll_rad_ = 0.0;
+  last_flags_ = 0;
+}
+
+void CentreTracker::add_ping1d(double t_s, double distance_m, int confidence_pct) {
+  if (!std::isfinite(t_s) || !std::isfinite(distance_m)) return;
+  ping1d_ = Ping1d{t_s, distance_m, confidence_pct, false};
+  if (confidence_pct >= options_.ping1d_min_confidence_pct && confidence_pct > 0 && distance_m > 0.0)
+    good_ping1d_ = ping1d_;
+}
+
+void CentreTracker::episode(std::uint32_t flags, TrackFlag flag, double t_s, const char* start, const char* end,
+                            std::vector<std::string>& warnings) {
+  const bool now = (flags & bit(flag)) != 0;
+  const bool before = (last_flags_ & bit(flag)) != 0;
+  if (now && !before) warnings.push_back(at_time(t_s) + start);
+  if (!now && before && end != nullptr) warnings.push_back(at_time(t_s) + end);
+}
+
+TrackRow CentreTracker::add_ping360(double t_s, double head_angle_rad, const std::optional<double>& range_m,
+                                    const TrackNav& nav) {
+  TrackRow row;
+  row.t_s = t_s;
+  std::uint32_t flags = 0;
+  double dt_s = 0.0;
+  if (last_ping_t_s_) {
+    dt_s = std::max(0.0, t_s - *last_ping_t_s_);
+    if (dt_s > options_.gap_s) {
+      flags |= bit(TrackFlag::Gap);
+      estimator_.forget_points();
+      char buffer[96];
+      std::snprintf(buffer, sizeof buffer, "no Ping360 ping for %.2f s: fit restarted, last centre held", dt_s);
+      row.warnings.push_back(at_time(t_s) + buffer);
+    }
+  }
+  last_ping_t_s_ = t_s;
+
+  // Pose: depth and roll from telemetry; a drop-out holds the last values so the pose never jumps.
+  if (nav.depth_m) {
+    last_depth_m_ = nav.depth_m;
+    if (!first_depth_m_) first_depth_m_ = nav.depth_m;
+  }
+  if (nav.roll_rad) last_roll_rad_ = *nav.roll_rad;
+  if (!nav.depth_m || !nav.roll_rad) flags |= bit(TrackFlag::NoTelemetry);
+  if (nav.held) flags |= bit(TrackFlag::NavHeld);
+  SectionPose pose;
+  pose.position_m = Eigen::Vector2d(0.0, last_depth_m_ ? *first_depth_m_ - *last_depth_m_ : 0.0);
+  pose.roll_rad = last_roll_rad_;
+
+  CentreEstimatorInput input;
+  input.pose = pose;
+  if (range_m) {
+    input.sweep_wall_body_m = ping360_wall_point(options_.mounting.ping360, head_angle_rad, *range_m);
+  } else {
+    flags |= bit(TrackFlag::NoRange);
+  }
+  if (ping1d_) {
+    if (ping1d_->confidence_pct < options_.ping1d_min_confidence_pct || ping1d_->confidence_pct == 0)
+      flags |= bit(TrackFlag::Ping1dZeroConfidence);
+    if (good_ping1d_ && t_s - good_ping1d_->t_s <= options_.ping1d_max_age_s) {
+      input.down_wall_body_m = ping1d_wall_point(options_.mounting.ping1d, good_ping1d_->distance_m);
+      input.down_is_new = !good_ping1d_->used;
+      good_ping1d_->used = true;
+    } else {
+      flags |= bit(TrackFlag::Ping1dStale);  // readings come, but none usable within ping1d_max_age_s
+    }
+  }
+
+  row.output = estimator_.update(input, dt_s);
+  const CentreEstimate& e = row.output.estimate;
+  const bool fused = e.update == CentreUpdate::Fused || e.update == CentreUpdate::Initialised ||
+                     e.update == CentreUpdate::Reacquired;
+  if (fused) last_fused_t_s_ = t_s;
+  if (!e.initialised) flags |= bit(TrackFlag::Uninitialised);
+  if (e.initialised && !fused) flags |= bit(TrackFlag::Predicted);
+  if (e.initialised && (!last_fused_t_s_ || t_s - *last_fused_t_s_ > options_.stale_after_s))
+    flags |= bit(TrackFlag::Stale);
+  if (row.output.radius_contradicted) flags |= bit(TrackFlag::RadiusContradicted);
+  row.weights = Eigen::Vector2d(confidence_weight(row.output.control_variance_m2.x()),
+                                confidence_weight(row.output.control_variance_m2.y()));
+
+  episode(flags, TrackFlag::NoTelemetry, t_s, "depth or attitude missing: no motion compensation",
+          "telemetry back", row.warnings);
+  episode(flags, TrackFlag::Ping1dZeroConfidence, t_s, "Ping1D confidence below the minimum: Ping1D not used",
+          "Ping1D confidence back", row.warnings);
+  episode(flags, TrackFlag::Ping1dStale, t_s, "no recent Ping1D reading", "Ping1D readings back", row.warnings);
+  if ((flags & bit(TrackFlag::RadiusContradicted)) && !(last_flags_ & bit(TrackFlag::RadiusContradicted))) {
+    char buffer[160];
+    std::snprintf(buffer, sizeof buffer,
+                  "the wall points contradict the radius (median distance %.3f m, radius %.3f m): last centre "
+                  "held",
+                  row.output.circle_fit.median_distance_m, options_.estimator.two_point.radius_m);
+    row.warnings.push_back(at_time(t_s) + buffer);
+  }
+  if (!(flags & bit(TrackFlag::RadiusContradicted)) && (last_flags_ & bit(TrackFlag::RadiusContradicted)))
+    row.warnings.push_back(at_time(t_s) + "the wall points fit the radius again");
+  episode(flags, TrackFlag::Stale, t_s, "no centre measurement for a while: estimate held, variance growing",
+          "tracking again", row.warnings);
+  row.flags = flags;
+  last_flags_ = flags;
+  return row;
+}
+
+}  // namespace pipescan::core

@@ -1,0 +1,84 @@
+#include "pipescan/core/inspect/base_diameter.h"
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace pipescan::core {
+
+namespace {
+template <class T>
+void add_error(std::vector<std::string>& errors, const char* field, T value, const char* rule) {
+  std::ostringstream out;
+  out << "BaseDiameterOptions::" << field << " = " << value << ": " << rule;
+  errors.push_back(out.str());
+}
+}  // namespace
+
+std::vector<std::string> validate(const BaseDiameterOptions& o) {
+  std::vector<std::string> e;
+  if (o.nominal_diameter_m && !(*o.nominal_diameter_m > 0.0))
+    add_error(e, "nominal_diameter_m", *o.nominal_diameter_m, "must be > 0");
+  if (!o.use_clean_sections && !o.nominal_diameter_m)
+    add_error(e, "use_clean_sections", "false", "needs nominal_diameter_m");
+  if (o.min_clean_sections < 1) add_error(e, "min_clean_sections", o.min_clean_sections, "must be >= 1");
+  if (!(o.max_ovality_pct >= 0.0)) add_error(e, "max_ovality_pct", o.max_ovality_pct, "must be >= 0");
+  if (!(o.max_diameter_deviation_pct >= 0.0))
+    add_error(e, "max_diameter_deviation_pct", o.max_diameter_deviation_pct, "must be >= 0");
+  if (!(o.max_inward_fraction >= 0.0)) add_error(e, "max_inward_fraction", o.max_inward_fraction, "must be >= 0");
+  if (!(o.bins >= 8 && o.bins <= SectionFitOptions::kMaxBins)) add_error(e, "bins", o.bins, "must be in [8, 360]");
+  return e;
+}
+
+double polygon_area_m2(double diameter_m, std::size_t bins) {
+  const double r = 0.5 * diameter_m;
+  const double n = static_cast<double>(bins);
+  return 0.5 * n * r * r * std::sin(2.0 * std::numbers::pi / n);
+}
+
+BaseDiameterTracker::BaseDiameterTracker(const BaseDiameterOptions& options) : options_(options) {
+  const auto errors = validate(options_);
+  if (!errors.empty()) {
+    std::string all;
+    for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
+    throw std::invalid_argument(all);
+  }
+}
+
+void BaseDiameterTracker::reset() {
+  clean_ = 0;
+  sum_diameter_m_ = sum_area_m2_ = 0.0;
+}
+
+SectionBase BaseDiameterTracker::current() const {
+  const bool enough = clean_ >= options_.min_clean_sections;
+  if (options_.use_clean_sections && enough) {
+    const double n = static_cast<double>(clean_);
+    return {sum_diameter_m_ / n, sum_area_m2_ / n, BaseSource::CleanSections};
+  }
+  if (options_.nominal_diameter_m)
+    return {*options_.nominal_diameter_m, polygon_area_m2(*options_.nominal_diameter_m, options_.bins),
+            BaseSource::Nominal};
+  if (clean_ > 0) {
+    const double n = static_cast<double>(clean_);
+    return {sum_diameter_m_ / n, sum_area_m2_ / n, BaseSource::Provisional};
+  }
+  return {};
+}
+
+bool BaseDiameterTracker::add(const SectionFit& fit) {
+  if (!fit.reliable() || !fit.fitted || !(fit.d_mean_m > 0.0)) return false;
+  if (fit.ovality_pct > options_.max_ovality_pct) return false;
+  if (fit.inward_depth_m > options_.max_inward_fraction * fit.d_mean_m) return false;
+  const SectionBase base = current();
+  if (base.diameter_m > 0.0 &&
+      std::abs(fit.d_mean_m / base.diameter_m - 1.0) * 100.0 > options_.max_diameter_deviation_pct)
+    return false;
+  ++clean_;
+  sum_diameter_m_ += fit.d_mean_m;
+  sum_area_m2_ += fit.area_m2;
+  return true;
+}
+
+}  // namespace pipescan::core

@@ -1,0 +1,230 @@
+#include "pipescan/core/inspect/defect_detector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace pipescan::core {
+
+namespace {
+template <class T>
+void add_error(std::vector<std::string>& errors, const char* field, T value, const char* rule) {
+  std::ostringstream out;
+  out << "DefectDetectorOptions::" << field << " = " << value << ": " << rule;
+  errors.push_back(out.str());
+}
+
+std::size_t slot(DefectKind kind) { return static_cast<std::size_t>(kind); }
+
+// Mean profile radius over the 3 bins around a clock angle.
+double radius_around(const SectionFit& f, double clock_rad) {
+  const double n = static_cast<double>(f.bins);
+  const auto k = static_cast<std::ptrdiff_t>(std::lround(clock_rad / (2.0 * std::numbers::pi) * n));
+  const auto bins = static_cast<std::ptrdiff_t>(f.bins);
+  double sum = 0.0;
+  for (std::ptrdiff_t d = -1; d <= 1; ++d) sum += f.radius_m[static_cast<std::size_t>(((k + d) % bins + bins) % bins)];
+  return sum / 3.0;
+}
+
+int opposite_hour(int h) { return (h + 5) % 12 + 1; }
+}  // namespace
+
+std::string_view to_string(DefectKind kind) {
+  switch (kind) {
+    case DefectKind::Constriction: return "constriction";
+    case DefectKind::Elliptical: return "deformation_elliptical";
+    case DefectKind::InwardBulge: return "deformation_inward_bulge";
+  }
+  return "unknown";
+}
+
+std::string_view pacp_code(DefectKind kind) {
+  switch (kind) {
+    case DefectKind::Constriction: return "MSC";
+    case DefectKind::Elliptical: return "DFE";
+    case DefectKind::InwardBulge: return "DFBI";
+  }
+  return "";
+}
+
+std::string_view value_name(DefectKind kind) {
+  switch (kind) {
+    case DefectKind::Constriction: return "area_loss_pct";
+    case DefectKind::Elliptical: return "ovality_pct";
+    case DefectKind::InwardBulge: return "local_deflection_pct";
+  }
+  return "";
+}
+
+std::vector<std::string> validate(const DefectDetectorOptions& o) {
+  std::vector<std::string> e;
+  if (!(o.constriction_area_loss_pct > 0.0))
+    add_error(e, "constriction_area_loss_pct", o.constriction_area_loss_pct, "must be > 0");
+  if (!(o.constriction_deflection_pct > 0.0))
+    add_error(e, "constriction_deflection_pct", o.constriction_deflection_pct, "must be > 0");
+  if (!(o.constriction_min_length_m >= 0.0))
+    add_error(e, "constriction_min_length_m", o.constriction_min_length_m, "must be >= 0");
+  if (!(o.elliptical_ovality_pct > 0.0)) add_error(e, "elliptical_ovality_pct", o.elliptical_ovality_pct, "must be > 0");
+  if (!(o.elliptical_min_length_m >= 0.0))
+    add_error(e, "elliptical_min_length_m", o.elliptical_min_length_m, "must be >= 0");
+  if (!(o.elliptical_lobe_asymmetry > 0.0 && o.elliptical_lobe_asymmetry <= 2.0))
+    add_error(e, "elliptical_lobe_asymmetry", o.elliptical_lobe_asymmetry, "must be in (0, 2]");
+  if (!(o.inward_min_depth_pct > 0.0)) add_error(e, "inward_min_depth_pct", o.inward_min_depth_pct, "must be > 0");
+  if (!(o.inward_noise_sigmas >= 0.0)) add_error(e, "inward_noise_sigmas", o.inward_noise_sigmas, "must be >= 0");
+  if (!(o.merge_gap_m >= 0.0)) add_error(e, "merge_gap_m", o.merge_gap_m, "must be >= 0");
+  for (std::size_t i = 1; i < o.grade_limits_pct.size(); ++i)
+    if (!(o.grade_limits_pct[i] > o.grade_limits_pct[i - 1]))
+      add_error(e, "grade_limits_pct", o.grade_limits_pct[i], "must be increasing");
+  return e;
+}
+
+std::string describe_rules(const DefectDetectorOptions& o) {
+  std::ostringstream out;
+  out << "constriction (MSC): area_loss_pct >= " << o.constriction_area_loss_pct << " or (deflection_pct >= "
+      << o.constriction_deflection_pct << " and ovality_pct < " << o.elliptical_ovality_pct << "), length >= "
+      << o.constriction_min_length_m << " m; deformation_elliptical (DFE): ovality_pct >= "
+      << o.elliptical_ovality_pct << " with symmetric minor-axis lobes, length >= " << o.elliptical_min_length_m
+      << " m; deformation_inward_bulge (DFBI): two neighbouring points inside the section's shape by >= max("
+      << o.inward_min_depth_pct << " % of D_base, " << o.inward_noise_sigmas << " sigma); merged within "
+      << o.merge_gap_m << " m; severity 1..5 at " << o.grade_limits_pct[0] << "/" << o.grade_limits_pct[1] << "/"
+      << o.grade_limits_pct[2] << "/" << o.grade_limits_pct[3] << " %";
+  return out.str();
+}
+
+DefectDetector::DefectDetector(const DefectDetectorOptions& options) : options_(options) {
+  const auto errors = validate(options_);
+  if (!errors.empty()) {
+    std::string all;
+    for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
+    throw std::invalid_argument(all);
+  }
+}
+
+void DefectDetector::reset() {
+  runs_ = {};
+  closed_count_ = 0;
+}
+
+int DefectDetector::grade(double value_pct) const {
+  int g = 1;
+  for (double limit : options_.grade_limits_pct)
+    if (value_pct >= limit) ++g;
+  return g;
+}
+
+SectionVerdict DefectDetector::judge(const SectionFit& f) const {
+  SectionVerdict v;
+  if (!f.reliable() || !f.fitted) return v;
+  const double d_ref = f.base.diameter_m > 0.0 ? f.base.diameter_m : f.d_mean_m;
+  const double inward_threshold =
+      std::max(options_.inward_min_depth_pct / 100.0 * d_ref, options_.inward_noise_sigmas * f.residual_sigma_m);
+  v.inward_bulge = f.inward_depth_m >= inward_threshold;
+
+  if (f.ellipse_ok && f.ovality_pct >= options_.elliptical_ovality_pct) {
+    const double r_mean = 0.5 * f.d_mean_m;
+    const double d1 = r_mean - radius_around(f, f.minor_axis_clock_rad);
+    const double d2 = r_mean - radius_around(f, f.minor_axis_clock_rad + std::numbers::pi);
+    const double mean = 0.5 * (d1 + d2);
+    const double tolerance = std::max(options_.elliptical_lobe_asymmetry * mean, 3.0 * f.residual_sigma_m);
+    v.elliptical = d1 > 0.0 && d2 > 0.0 && std::abs(d1 - d2) <= tolerance;
+  }
+
+  if (f.base.diameter_m > 0.0) {
+    bool area = f.area_loss_pct >= options_.constriction_area_loss_pct;
+    if (area && v.inward_bulge) {
+      // A dent removes area too; it is a constriction only if the section as a whole shrank: the
+      // loss of a circle of the median profile radius must pass as well.
+      std::array<double, SectionFitOptions::kMaxBins> r = f.radius_m;
+      const auto mid = r.begin() + static_cast<std::ptrdiff_t>(f.bins / 2);
+      std::nth_element(r.begin(), mid, r.begin() + static_cast<std::ptrdiff_t>(f.bins));
+      const double ratio = 2.0 * *mid / f.base.diameter_m;
+      area = 100.0 * (1.0 - ratio * ratio) >= options_.constriction_area_loss_pct;
+    }
+    const bool round_deflection = f.deflection_pct >= options_.constriction_deflection_pct &&
+                                  f.ovality_pct < options_.elliptical_ovality_pct && !v.inward_bulge;
+    v.constricted = area || round_deflection;
+  }
+  return v;
+}
+
+void DefectDetector::extend(DefectKind kind, const SectionFit& f) {
+  Run& run = runs_[slot(kind)];
+  const double station = kind == DefectKind::InwardBulge ? f.inward_station_m : f.station_m;
+  if (run.open && std::abs(station - run.last_station_m) > options_.merge_gap_m) close(kind);
+  double value = 0.0;
+  int clock = 12, opposite = 0;
+  switch (kind) {
+    case DefectKind::Constriction:
+      value = f.area_loss_pct;
+      clock = clock_hour(f.max_inward_clock_rad);
+      break;
+    case DefectKind::Elliptical:
+      value = f.ovality_pct;
+      clock = clock_hour(f.minor_axis_clock_rad);
+      opposite = opposite_hour(clock);
+      break;
+    case DefectKind::InwardBulge:
+      value = 100.0 * f.inward_depth_m / (f.base.diameter_m > 0.0 ? f.base.diameter_m : f.d_mean_m);
+      clock = clock_hour(f.inward_clock_rad);
+      break;
+  }
+  Defect& d = run.defect;
+  if (!run.open) {
+    run.open = true;
+    d = Defect{};
+    d.kind = kind;
+    d.start_m = d.end_m = station;
+    d.max_value = -1.0;
+  }
+  d.start_m = std::min(d.start_m, station);
+  d.end_m = std::max(d.end_m, station);
+  ++d.sections;
+  d.max_deflection_pct = std::max(d.max_deflection_pct, f.deflection_pct);
+  d.max_area_loss_pct = std::max(d.max_area_loss_pct, f.area_loss_pct);
+  if (value > d.max_value) {
+    d.max_value = value;
+    d.max_station_m = station;
+    d.clock = clock;
+    d.clock_opposite = opposite;
+  }
+  run.last_station_m = station;
+}
+
+void DefectDetector::close(DefectKind kind) {
+  Run& run = runs_[slot(kind)];
+  if (!run.open) return;
+  run.open = false;
+  Defect d = run.defect;
+  const double min_length = kind == DefectKind::Constriction ? options_.constriction_min_length_m
+                            : kind == DefectKind::Elliptical ? options_.elliptical_min_length_m
+                                                             : 0.0;
+  if (d.end_m - d.start_m < min_length) return;
+  d.severity = grade(d.max_value);
+  if (closed_count_ < closed_.size()) closed_[closed_count_++] = d;
+}
+
+std::span<const Defect> DefectDetector::update(const SectionFit& fit, SectionVerdict* verdict) {
+  closed_count_ = 0;
+  const SectionVerdict v = judge(fit);
+  if (verdict) *verdict = v;
+  const bool flagged[kDefectKinds] = {v.constricted, v.elliptical, v.inward_bulge};
+  for (std::size_t k = 0; k < kDefectKinds; ++k) {
+    const auto kind = static_cast<DefectKind>(k);
+    if (flagged[k]) {
+      extend(kind, fit);
+    } else if (runs_[k].open && std::abs(fit.station_m - runs_[k].last_station_m) > options_.merge_gap_m) {
+      close(kind);
+    }
+  }
+  return {closed_.data(), closed_count_};
+}
+
+std::span<const Defect> DefectDetector::finish() {
+  closed_count_ = 0;
+  for (std::size_t k = 0; k < kDefectKinds; ++k) close(static_cast<DefectKind>(k));
+  return {closed_.data(), closed_count_};
+}
+
+}  // namespace pipescan::core

@@ -1,0 +1,563 @@
+#include "pipescan/core/inspect/section_fit.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+namespace pipescan::core {
+
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+// 1.4826 MAD is the standard deviation of Gaussian noise.
+constexpr double kMadToSigma = 1.4826;
+// Ridge on the taper g (m/m), as if the window spanned 1 cm of station: keeps g defined when the
+// vehicle hovers, and negligible once it moves a few centimetres per turn.
+constexpr double kTaperRidge_m2 = 1e-4;
+// A taper is applied when it exceeds this many of its standard errors (3: 0.3 % of straight, round
+// sections get one by chance).
+constexpr double kTaperSignificance = 3.0;
+
+template <class T>
+void add_error(std::vector<std::string>& errors, const char* field, T value, const char* rule) {
+  std::ostringstream out;
+  out << "SectionFitOptions::" << field << " = " << value << ": " << rule;
+  errors.push_back(out.str());
+}
+
+double clock_of(const Eigen::Vector2d& d) {
+  double a = std::atan2(d.x(), d.y());
+  if (a < 0.0) a += kTwoPi;
+  return a;
+}
+
+// Median of values[0..n) using scratch (n entries); n > 0.
+double median(const double* values, std::size_t n, double* scratch) {
+  std::copy(values, values + n, scratch);
+  std::nth_element(scratch, scratch + n / 2, scratch + n);
+  double m = scratch[n / 2];
+  if (n % 2 == 0) m = 0.5 * (m + *std::max_element(scratch, scratch + n / 2));
+  return m;
+}
+
+// Robust scale 1.4826 MAD of residuals with weight > 0 (all when none has), floored.
+double robust_scale(const double* r, const double* w, std::size_t n, double* scratch, double floor_m) {
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!w || w[i] > 0.0) scratch[m++] = r[i];
+  if (m == 0) return floor_m;
+  std::nth_element(scratch, scratch + m / 2, scratch + m);
+  const double med = scratch[m / 2];
+  for (std::size_t i = 0; i < m; ++i) scratch[i] = std::abs(scratch[i] - med);
+  std::nth_element(scratch, scratch + m / 2, scratch + m);
+  return std::max(kMadToSigma * scratch[m / 2], floor_m);
+}
+
+double tukey(double r, double c_scale) {
+  const double u = r / c_scale;
+  if (std::abs(u) >= 1.0) return 0.0;
+  const double v = 1.0 - u * u;
+  return v * v;
+}
+
+constexpr std::pair<std::string_view, std::string_view> kConventions[] = {
+    {"station_m", "mean station of the section's wall points (StationSource named in the output)"},
+    {"d_mean_m", "2 x mean of the radial profile over equal angle bins about the fitted centre"},
+    {"d_min_m", "minor axis 2b of the direct least-squares ellipse (Fitzgibbon/Halir-Flusser); opposite-bin caliper if no ellipse"},
+    {"d_max_m", "major axis 2a of the same ellipse; opposite-bin caliper if no ellipse"},
+    {"d_min_caliper_m", "min over k of r_k + r_(k + bins/2) (through the fitted centre)"},
+    {"d_horizontal_m", "r(3 o'clock) + r(9 o'clock), each the mean of 3 bins"},
+    {"d_vertical_m", "r(12 o'clock) + r(6 o'clock), each the mean of 3 bins"},
+    {"ovality_pct", "ASTM F1216 X1.1: q = 100 max(D_mean - D_min, D_max - D_mean) / D_mean"},
+    {"out_of_roundness_pct", "ISO 3162 / DNV-OS-F101: 100 (D_max - D_min) / D_nominal"},
+    {"deflection_pct", "100 (D_base - D_min) / D_base (flexible-pipe deflection; D_base in base_source)"},
+    {"area_m2", "shoelace area of the radial-profile polygon: 1/2 sum r_k r_(k+1) sin(2 pi / bins)"},
+    {"area_loss_pct", "100 (A_base - A) / A_base, A_base the same polygon area of the base (PACP % area lost)"},
+    {"deviation_m", "r_k - D_base / 2 per bin, signed, negative = inward; bin 0 at 12 o'clock, clockwise looking down the pipe"},
+    {"local_deviation_m", "r_k - ellipse radius at the bin's clock angle (the section's own shape removed)"},
+    {"clock", "clock hour 1..12 looking down the pipe (direction of travel), 12 = up, 3 = starboard"},
+};
+}  // namespace
+
+std::vector<std::string> validate(const SectionFitOptions& o) {
+  std::vector<std::string> e;
+  if (!(o.bins >= 8 && o.bins <= SectionFitOptions::kMaxBins && o.bins % 4 == 0))
+    add_error(e, "bins", o.bins, "must be a multiple of 4 in [8, kMaxBins]");
+  if (o.nominal_diameter_m && !(*o.nominal_diameter_m > 0.0))
+    add_error(e, "nominal_diameter_m", *o.nominal_diameter_m, "must be > 0");
+  if (!(o.max_radius_error_fraction > 0.0))
+    add_error(e, "max_radius_error_fraction", o.max_radius_error_fraction, "must be > 0");
+  if (!(o.tukey_c > 0.0)) add_error(e, "tukey_c", o.tukey_c, "must be > 0");
+  if (!(o.residual_scale_floor_m > 0.0)) add_error(e, "residual_scale_floor_m", o.residual_scale_floor_m, "must be > 0");
+  if (!(o.gross_outlier_fraction > 0.0 && o.gross_outlier_fraction <= 1.0))
+    add_error(e, "gross_outlier_fraction", o.gross_outlier_fraction, "must be in (0, 1]");
+  if (!(o.iterations >= 1 && o.iterations <= 50)) add_error(e, "iterations", o.iterations, "must be in [1, 50]");
+  if (!(o.inward_support_points >= 1 && o.inward_support_points <= 16))
+    add_error(e, "inward_support_points", o.inward_support_points, "must be in [1, 16]");
+  if (!(o.max_residual_fraction > 0.0)) add_error(e, "max_residual_fraction", o.max_residual_fraction, "must be > 0");
+  if (!(o.min_inlier_fraction > 0.0 && o.min_inlier_fraction <= 1.0))
+    add_error(e, "min_inlier_fraction", o.min_inlier_fraction, "must be in (0, 1]");
+  return e;
+}
+
+std::string_view to_string(BaseSource source) {
+  switch (source) {
+    case BaseSource::None: return "none";
+    case BaseSource::Nominal: return "nominal";
+    case BaseSource::CleanSections: return "clean_sections";
+    case BaseSource::Provisional: return "provisional";
+  }
+  return "unknown";
+}
+
+std::span<const std::pair<std::string_view, std::string_view>> section_conventions() { return kConventions; }
+
+int clock_hour(double clock_rad) {
+  double a = std::fmod(clock_rad, kTwoPi);
+  if (a < 0.0) a += kTwoPi;
+  const int h = static_cast<int>(std::lround(a / kTwoPi * 12.0)) % 12;
+  return h == 0 ? 12 : h;
+}
+
+double FittedEllipse::radius_at(double clock_rad) const {
+  const double psi = clock_rad - major_clock_rad;
+  const double c = std::cos(psi), s = std::sin(psi);
+  const double a = semi_major_m, b = semi_minor_m;
+  const double q = (b * c) * (b * c) + (a * s) * (a * s);
+  return q > 0.0 ? a * b / std::sqrt(q) : 0.0;
+}
+
+std::optional<FittedEllipse> fit_ellipse_direct(const Eigen::Vector2d* p, const double* w, std::size_t n) {
+  // Centre and scale the coordinates: the scatter matrix holds 4th powers, badly conditioned in metres
+  // around an offset centre (Halir & Flusser's remark on normalisation).
+  double wsum = 0.0;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  std::size_t used = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double wi = w ? w[i] : 1.0;
+    if (!(wi > 0.0)) continue;
+    mean += wi * p[i];
+    wsum += wi;
+    ++used;
+  }
+  if (used < 6 || !(wsum > 0.0)) return std::nullopt;
+  mean /= wsum;
+  double spread = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double wi = w ? w[i] : 1.0;
+    if (wi > 0.0) spread += wi * (p[i] - mean).squaredNorm();
+  }
+  const double scale = std::sqrt(spread / wsum);
+  if (!(scale > 0.0)) return std::nullopt;
+  Eigen::Matrix3d s1 = Eigen::Matrix3d::Zero(), s2 = Eigen::Matrix3d::Zero(), s3 = Eigen::Matrix3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double wi = w ? w[i] : 1.0;
+    if (!(wi > 0.0)) continue;
+    const Eigen::Vector2d q = (p[i] - mean) / scale;
+    const Eigen::Vector3d d1(q.x() * q.x(), q.x() * q.y(), q.y() * q.y());
+    const Eigen::Vector3d d2(q.x(), q.y(), 1.0);
+    s1.noalias() += wi * d1 * d1.transpose();
+    s2.noalias() += wi * d1 * d2.transpose();
+    s3.noalias() += wi * d2 * d2.transpose();
+  }
+  const Eigen::FullPivLU<Eigen::Matrix3d> lu(s3);
+  if (!lu.isInvertible()) return std::nullopt;
+  const Eigen::Matrix3d t = -lu.solve(s2.transpose());
+  const Eigen::Matrix3d m = s1 + s2 * t;
+  Eigen::Matrix3d mc;  // C1^-1 M, C1 = [[0, 0, 2], [0, -1, 0], [2, 0, 0]]
+  mc.row(0) = m.row(2) / 2.0;
+  mc.row(1) = -m.row(1);
+  mc.row(2) = m.row(0) / 2.0;
+  const Eigen::EigenSolver<Eigen::Matrix3d> eig(mc);
+  if (eig.info() != Eigen::Success) return std::nullopt;
+  std::optional<Eigen::Vector3d> a1;
+  double best = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d v = eig.eigenvectors().col(k).real();
+    const double cond = 4.0 * v(0) * v(2) - v(1) * v(1);
+    if (cond > best) {  // exactly one eigenvector satisfies the ellipse constraint for a true ellipse
+      best = cond;
+      a1 = v;
+    }
+  }
+  if (!a1) return std::nullopt;
+  const Eigen::Vector3d a2 = t * *a1;
+  const double A = (*a1)(0), B = (*a1)(1), C = (*a1)(2), D = a2(0), E = a2(1), F = a2(2);
+  Eigen::Matrix2d h;
+  h << 2.0 * A, B, B, 2.0 * C;
+  if (std::abs(h.determinant()) < 1e-300) return std::nullopt;
+  const Eigen::Vector2d c = h.inverse() * Eigen::Vector2d(-D, -E);
+  const double f0 = F + 0.5 * (D * c.x() + E * c.y());
+  Eigen::Matrix2d qm;
+  qm << A, 0.5 * B, 0.5 * B, C;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> se(qm);
+  const Eigen::Vector2d lambda = se.eigenvalues();
+  const double s_0 = -f0 / lambda(0), s_1 = -f0 / lambda(1);
+  if (!(s_0 > 0.0 && s_1 > 0.0) || !std::isfinite(s_0) || !std::isfinite(s_1)) return std::nullopt;
+  const int major = s_0 >= s_1 ? 0 : 1;
+  FittedEllipse e;
+  e.centre_m = mean + scale * c;
+  e.semi_major_m = scale * std::sqrt(std::max(s_0, s_1));
+  e.semi_minor_m = scale * std::sqrt(std::min(s_0, s_1));
+  const Eigen::Vector2d axis = se.eigenvectors().col(major);
+  double clock = clock_of(axis);
+  if (clock >= std::numbers::pi) clock -= std::numbers::pi;
+  e.major_clock_rad = clock;
+  return e;
+}
+
+void apply_base(SectionFit& f, const SectionBase& base, std::optional<double> nominal_diameter_m) {
+  f.base = base;
+  f.d_nominal_m = nominal_diameter_m.value_or(base.diameter_m);
+  f.out_of_roundness_pct = f.deflection_pct = f.area_loss_pct = 0.0;
+  f.max_inward_deviation_m = f.max_inward_clock_rad = 0.0;
+  std::fill(f.deviation_m.begin(), f.deviation_m.end(), 0.0);
+  if (!f.fitted) return;
+  if (f.d_nominal_m > 0.0) f.out_of_roundness_pct = 100.0 * (f.d_max_m - f.d_min_m) / f.d_nominal_m;
+  if (!(base.diameter_m > 0.0)) return;
+  f.deflection_pct = 100.0 * (base.diameter_m - f.d_min_m) / base.diameter_m;
+  if (base.area_m2 > 0.0) f.area_loss_pct = 100.0 * (base.area_m2 - f.area_m2) / base.area_m2;
+  const double r_base = 0.5 * base.diameter_m;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < f.bins; ++k) {
+    f.deviation_m[k] = f.radius_m[k] - r_base;
+    if (-f.deviation_m[k] > worst) {
+      worst = -f.deviation_m[k];
+      f.max_inward_clock_rad = kTwoPi * static_cast<double>(k) / static_cast<double>(f.bins);
+    }
+  }
+  f.max_inward_deviation_m = worst;
+}
+
+SectionFitter::SectionFitter(const SectionFitOptions& options) : options_(options) {
+  const auto errors = validate(options_);
+  if (!errors.empty()) {
+    std::string all;
+    for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
+    throw std::invalid_argument(all);
+  }
+}
+
+SectionFit SectionFitter::fit(const Section& s, const SectionBase& base) {
+  SectionFit f;
+  f.index = s.index;
+  f.station_m = s.station_m;
+  f.station_start_m = s.station_start_m;
+  f.station_end_m = s.station_end_m;
+  f.t_start_s = s.t_start_s;
+  f.t_end_s = s.t_end_s;
+  f.points = s.point_count;
+  f.flags = s.flags;
+  f.bins = options_.bins;
+  constexpr SectionFlags kNoFit = static_cast<SectionFlags>(SectionFlag::TooFewPoints) |
+                                  static_cast<SectionFlags>(SectionFlag::CoverageGap) |
+                                  static_cast<SectionFlags>(SectionFlag::CentreTrackGap) |
+                                  static_cast<SectionFlags>(SectionFlag::TimeGap);
+  const std::size_t n = s.point_count;
+  if ((s.flags & kNoFit) != 0 || n < 6) {
+    if (n < 6) f.flags |= static_cast<SectionFlags>(SectionFlag::TooFewPoints);
+    apply_base(f, base, options_.nominal_diameter_m);
+    return f;
+  }
+  for (std::size_t i = 0; i < n; ++i) xy_[i] = s.points[i].pipe_m;
+  double* r = residual_.data();
+  double* w = weight_.data();
+  double* scratch = scratch_.data();
+
+  // --- Robust circle: start at the track centre with the median radius, Tukey IRLS Gauss-Newton.
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < n; ++i) r[i] = xy_[i].norm();
+  double radius = median(r, n, scratch);
+  bool ok = radius > 0.0;
+  for (int it = 0; ok && it < options_.iterations; ++it) {
+    for (std::size_t i = 0; i < n; ++i) r[i] = (xy_[i] - c).norm() - radius;
+    const double sigma = robust_scale(r, nullptr, n, scratch, options_.residual_scale_floor_m);
+    Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+      w[i] = tukey(r[i], options_.tukey_c * sigma);
+      if (w[i] <= 0.0) continue;
+      const Eigen::Vector2d d = xy_[i] - c;
+      const double dn = d.norm();
+      if (dn <= 0.0) continue;
+      const Eigen::Vector3d j(-d.x() / dn, -d.y() / dn, -1.0);
+      jtj.noalias() += w[i] * j * j.transpose();
+      jtr.noalias() += w[i] * j * r[i];
+    }
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(jtj);
+    if (ldlt.info() != Eigen::Success) {
+      ok = false;
+      break;
+    }
+    const Eigen::Vector3d step = -ldlt.solve(jtr);
+    if (!step.allFinite()) {
+      ok = false;
+      break;
+    }
+    c += step.head<2>();
+    radius += step(2);
+    if (step.norm() < 1e-9) break;
+  }
+  if (!ok || !(radius > 0.0) || !c.allFinite() || c.norm() > radius) {
+    f.flags |= static_cast<SectionFlags>(SectionFlag::FitFailed);
+    apply_base(f, base, options_.nominal_diameter_m);
+    return f;
+  }
+  f.circle = {c, radius};
+  {
+    double sw = 0.0, swr = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      r[i] = (xy_[i] - c).norm() - radius;
+      sw += w[i];
+      swr += w[i] * r[i] * r[i];
+    }
+    f.circle_rms_m = sw > 0.0 ? std::sqrt(swr / sw) : 0.0;
+  }
+  // --- Taper: the window is a helix along the pipe (speed x turn time long), so a section that
+  // narrows or widens along it shows a radius drifting with station: R(s) = R(s_mean) + g (s - s_mean).
+  // Over one turn, station is nearly linear in angle, so its smooth part is indistinguishable from a
+  // centre offset or an oval; only what is left after projecting out harmonics 0..2 of the angle (the
+  // jump at the window's seam) measures g. ds_perp holds that part; g is regressed on it below and the
+  // points are moved to s_mean by -g (s - s_mean). A ridge keeps g defined when the vehicle hovers.
+  double s_mean = 0.0;
+  for (std::size_t i = 0; i < n; ++i) s_mean += s.points[i].station_m;
+  s_mean /= static_cast<double>(n);
+  double* ds = ds_.data();
+  double* ds_perp = ds_perp_.data();
+  {
+    Eigen::Matrix<double, 5, 5> ata = Eigen::Matrix<double, 5, 5>::Zero();
+    Eigen::Matrix<double, 5, 1> atb = Eigen::Matrix<double, 5, 1>::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+      ds[i] = s.points[i].station_m - s_mean;
+      const double t = clock_of(xy_[i] - c);
+      const Eigen::Matrix<double, 5, 1> h(1.0, std::sin(t), std::cos(t), std::sin(2.0 * t), std::cos(2.0 * t));
+      ata.noalias() += h * h.transpose();
+      atb.noalias() += h * ds[i];
+    }
+    const Eigen::Matrix<double, 5, 1> coef = ata.ldlt().solve(atb);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double t = clock_of(xy_[i] - c);
+      const Eigen::Matrix<double, 5, 1> h(1.0, std::sin(t), std::cos(t), std::sin(2.0 * t), std::cos(2.0 * t));
+      ds_perp[i] = coef.allFinite() ? ds[i] - h.dot(coef) : 0.0;
+    }
+  }
+  double taper = 0.0;
+  const double gross_out = options_.gross_outlier_fraction * radius;
+  // Points kept for the profile: everything but gross outward outliers (multipath lands outside the
+  // wall, never inside it; inward points may be a deep dent).
+  std::array<bool, SectionBuilderOptions::kMaxPings>& keep = keep_;
+  for (std::size_t i = 0; i < n; ++i) keep[i] = r[i] < gross_out;
+
+  // --- Ellipse: start from the points near the circle (a 2-sided gate), IRLS on radial residuals.
+  // The taper is re-estimated from the ellipse's residuals each round (the circle's estimate is
+  // biased when the circle cannot follow an oval): regress them on station, move the points.
+  for (std::size_t i = 0; i < n; ++i) {
+    raw_[i] = s.points[i].pipe_m;
+    w[i] = std::abs(r[i]) < gross_out ? 1.0 : 0.0;
+  }
+  std::optional<FittedEllipse> ellipse;
+  double sigma_e = options_.residual_scale_floor_m;
+  auto move_to_station = [&](double g) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector2d d = raw_[i] - c;
+      const double dn = d.norm();
+      xy_[i] = dn > 0.0 ? Eigen::Vector2d(c + d * ((dn - g * ds[i]) / dn)) : raw_[i];
+    }
+  };
+  for (int it = 0; it < options_.iterations; ++it) {
+    const auto e = fit_ellipse_direct(xy_.data(), w, n);
+    if (!e || e->semi_minor_m < 0.2 * radius || e->semi_major_m > 2.0 * radius ||
+        (e->centre_m - c).norm() > 0.5 * radius)
+      break;  // keep the previous iterate: a wild ellipse means the weights lost the shape
+    ellipse = e;
+    double swd = 0.0, swdd = 0.0, sw = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector2d d = xy_[i] - e->centre_m;
+      r[i] = d.norm() - e->radius_at(clock_of(d));
+      swd += w[i] * r[i] * ds_perp[i];
+      swdd += w[i] * ds_perp[i] * ds_perp[i];
+      sw += w[i];
+    }
+    sigma_e = robust_scale(r, w, n, scratch, options_.residual_scale_floor_m);
+    for (std::size_t i = 0; i < n; ++i) w[i] = keep[i] ? tukey(r[i], options_.tukey_c * sigma_e) : 0.0;
+    if (it + 1 < options_.iterations) {
+      // Apply the taper only where it stands out of its own noise (sigma / sqrt(sum w ds_perp^2)):
+      // a noisy g would inject a sawtooth, i.e. false ovality, into a straight round pipe.
+      const double estimate = taper + swd / (swdd + kTaperRidge_m2 * sw);
+      const double sigma_g = sigma_e / std::sqrt(swdd + kTaperRidge_m2 * sw);
+      const double applied = std::abs(estimate) > kTaperSignificance * sigma_g ? estimate : 0.0;
+      if (applied != taper) {
+        taper = applied;
+        move_to_station(taper);
+      }
+    }
+  }
+  if (ellipse) {  // residuals of the final points against the final ellipse
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector2d d = xy_[i] - ellipse->centre_m;
+      r[i] = d.norm() - ellipse->radius_at(clock_of(d));
+    }
+    const auto refit = fit_ellipse_direct(xy_.data(), w, n);
+    if (refit && refit->semi_minor_m >= 0.2 * radius && refit->semi_major_m <= 2.0 * radius) ellipse = refit;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector2d d = xy_[i] - ellipse->centre_m;
+      r[i] = d.norm() - ellipse->radius_at(clock_of(d));
+    }
+  }
+  f.taper = taper;
+  f.ellipse_ok = ellipse.has_value();
+  if (ellipse) f.ellipse = *ellipse;
+  const Eigen::Vector2d centre = ellipse ? ellipse->centre_m : c;
+  auto shape_radius = [&](double clock) { return ellipse ? ellipse->radius_at(clock) : radius; };
+  if (!ellipse) {
+    for (std::size_t i = 0; i < n; ++i) r[i] = (xy_[i] - c).norm() - radius;
+    sigma_e = robust_scale(r, nullptr, n, scratch, options_.residual_scale_floor_m);
+    for (std::size_t i = 0; i < n; ++i) w[i] = keep[i] ? tukey(r[i], options_.tukey_c * sigma_e) : 0.0;
+  }
+  f.residual_sigma_m = sigma_e;
+  {
+    double sw = 0.0, swr = 0.0;
+    std::size_t inl = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      sw += w[i];
+      swr += w[i] * r[i] * r[i];
+      if (w[i] > 0.0) ++inl;
+    }
+    f.ellipse_rms_m = sw > 0.0 ? std::sqrt(swr / sw) : 0.0;
+    f.inliers = inl;
+  }
+
+  // --- Radial profile about the fitted centre, from the points the fit kept plus the rejected ones
+  // that form a run of inward_support_points angular neighbours on the same side (a real feature: a
+  // dent or a bulge); an isolated rejected point is a spike and stays out, else one short range
+  // would pull D_mean and the area.
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!keep[i]) continue;
+    angle_[i] = clock_of(xy_[i] - centre);
+    order_[m++] = i;
+  }
+  std::sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(m),
+            [&](std::size_t a, std::size_t b) { return angle_[a] < angle_[b]; });
+  {
+    const std::size_t support = std::min(options_.inward_support_points, m);
+    auto side = [&](std::size_t q) {  // -1 rejected inward, +1 rejected outward, 0 kept
+      const std::size_t i = order_[q % m];
+      return w[i] > 0.0 ? 0 : (r[i] < 0.0 ? -1 : 1);
+    };
+    std::size_t kept = 0;
+    for (std::size_t q = 0; q < m; ++q) {
+      bool use = side(q) == 0;
+      // In a run of `support` same-side rejections that contains q?
+      for (std::size_t start = 0; !use && start < support; ++start) {
+        const std::size_t first = q + m - start;
+        bool run = true;
+        for (std::size_t k = 0; run && k < support; ++k) run = side(first + k) == side(q);
+        use = run;
+      }
+      keep_profile_[q] = use;
+    }
+    for (std::size_t q = 0; q < m; ++q)
+      if (keep_profile_[q]) order_[kept++] = order_[q];
+    m = kept;
+  }
+  if (m < 6) {
+    f.flags |= static_cast<SectionFlags>(SectionFlag::TooFewPoints);
+    apply_base(f, base, options_.nominal_diameter_m);
+    return f;
+  }
+  const std::size_t bins = options_.bins;
+  const double dtheta = kTwoPi / static_cast<double>(bins);
+  auto rho = [&](std::size_t j) { return (xy_[order_[j]] - centre).norm(); };
+  std::size_t j = 0;  // first sorted point with angle > bin angle
+  for (std::size_t k = 0; k < bins; ++k) {
+    const double phi = dtheta * static_cast<double>(k);
+    while (j < m && angle_[order_[j]] <= phi) ++j;
+    const std::size_t lo = (j + m - 1) % m, hi = j % m;
+    double a_lo = angle_[order_[lo]], a_hi = angle_[order_[hi]];
+    if (j == 0) a_lo -= kTwoPi;
+    if (j == m) a_hi += kTwoPi;
+    const double span = a_hi - a_lo;
+    const double u = span > 0.0 ? (phi - a_lo) / span : 0.5;
+    f.radius_m[k] = (1.0 - u) * rho(lo) + u * rho(hi);
+    f.bin_station_m[k] = (1.0 - u) * s.points[order_[lo]].station_m + u * s.points[order_[hi]].station_m;
+    f.local_deviation_m[k] = f.radius_m[k] - shape_radius(phi);
+  }
+  double sum_r = 0.0, area2 = 0.0;
+  for (std::size_t k = 0; k < bins; ++k) {
+    sum_r += f.radius_m[k];
+    area2 += f.radius_m[k] * f.radius_m[(k + 1) % bins];
+  }
+  f.d_mean_m = 2.0 * sum_r / static_cast<double>(bins);
+  f.area_m2 = 0.5 * area2 * std::sin(dtheta);
+  const std::size_t half = bins / 2, quarter = bins / 4;
+  f.d_min_caliper_m = std::numeric_limits<double>::infinity();
+  f.d_max_caliper_m = 0.0;
+  for (std::size_t k = 0; k < half; ++k) {
+    const double d = f.radius_m[k] + f.radius_m[k + half];
+    f.d_min_caliper_m = std::min(f.d_min_caliper_m, d);
+    f.d_max_caliper_m = std::max(f.d_max_caliper_m, d);
+  }
+  auto around = [&](std::size_t k) {
+    return (f.radius_m[(k + bins - 1) % bins] + f.radius_m[k] + f.radius_m[(k + 1) % bins]) / 3.0;
+  };
+  f.d_vertical_m = around(0) + around(half);
+  f.d_horizontal_m = around(quarter) + around(3 * quarter);
+  if (ellipse) {
+    // Noise makes a - b positive even for a round pipe: with N points of radial noise sigma, each
+    // component of the fitted second harmonic carries variance 2 sigma^2 / N, so E[(a - b)^2] =
+    // (a - b)_true^2 + 16 sigma^2 / N. Remove that (Rice-style) and keep (a + b) / 2.
+    double half_sum = ellipse->semi_major_m + ellipse->semi_minor_m;
+    double diff = ellipse->semi_major_m - ellipse->semi_minor_m;
+    if (options_.debias_axes && f.inliers > 0) {
+      const double noise2 = 16.0 * f.residual_sigma_m * f.residual_sigma_m / static_cast<double>(f.inliers);
+      diff = std::sqrt(std::max(0.0, diff * diff - noise2));
+    }
+    f.d_min_m = half_sum - diff;
+    f.d_max_m = half_sum + diff;
+    f.minor_axis_clock_rad = std::fmod(ellipse->major_clock_rad + 0.5 * std::numbers::pi, std::numbers::pi);
+  } else {
+    f.d_min_m = f.d_min_caliper_m;
+    f.d_max_m = f.d_max_caliper_m;
+  }
+  f.ovality_pct = 100.0 * std::max(f.d_mean_m - f.d_min_m, f.d_max_m - f.d_mean_m) / f.d_mean_m;
+
+  // --- Dent measure: the deepest local inward deviation that inward_support_points angular
+  // neighbours all share (the least deep of them), so one or two spikes cannot make a dent.
+  for (std::size_t q = 0; q < m; ++q) {
+    const std::size_t a = order_[q];
+    residual_[q] = (xy_[a] - centre).norm() - shape_radius(angle_[a]);
+  }
+  const std::size_t support = std::min(options_.inward_support_points, m);
+  double deepest = 0.0;
+  for (std::size_t q = 0; q < m; ++q) {
+    double shared = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < support; ++k) shared = std::min(shared, -residual_[(q + k) % m]);
+    if (shared > deepest) {
+      deepest = shared;
+      const std::size_t mid = order_[(q + support / 2) % m];
+      f.inward_clock_rad = angle_[mid];
+      f.inward_station_m = s.points[mid].station_m;
+    }
+  }
+  f.inward_depth_m = deepest;
+
+  // --- Reliability of the fit itself.
+  if (options_.nominal_diameter_m) {
+    const double nominal_r = 0.5 * *options_.nominal_diameter_m;
+    if (std::abs(radius / nominal_r - 1.0) > options_.max_radius_error_fraction)
+      f.flags |= static_cast<SectionFlags>(SectionFlag::RadiusMismatch);
+  }
+  if (f.residual_sigma_m > options_.max_residual_fraction * radius)
+    f.flags |= static_cast<SectionFlags>(SectionFlag::HighResidual);
+  if (static_cast<double>(f.inliers) < options_.min_inlier_fraction * static_cast<double>(n))
+    f.flags |= static_cast<SectionFlags>(SectionFlag::TooManyOutliers);
+  f.fitted = true;
+  apply_base(f, base, options_.nominal_diameter_m);
+  return f;
+}
+
+}  // namespace pipescan::core

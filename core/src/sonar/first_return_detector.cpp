@@ -1,0 +1,356 @@
+#include "pipescan/core/sonar/first_return_detector.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+
+#include "sonar/options_check.h"
+#include "sonar/profile_checks.h"
+
+namespace pipescan::core {
+
+std::vector<std::string> validate(const FirstReturnDetectorOptions& o) {
+  detail::OptionsCheck check("FirstReturnDetectorOptions");
+  check.rule("min_range_m", o.min_range_m, std::isfinite(o.min_range_m) && o.min_range_m >= 0.0, ">= 0");
+  check.rule("ring_down_level", o.ring_down_level, o.ring_down_level >= 1 && o.ring_down_level <= 255,
+             "in [1, 255]");
+  check.rule("guard_bins", o.guard_bins, o.guard_bins >= 0, ">= 0");
+  check.rule("smoothing_bins", o.smoothing_bins, o.smoothing_bins >= 1 && o.smoothing_bins <= 63, "in [1, 63]");
+  check.rule("background_bins", o.background_bins, o.background_bins >= 4 && o.background_bins <= 255,
+             "in [4, 255]");
+  check.rule("gap_bins", o.gap_bins, o.gap_bins >= 0 && o.gap_bins <= 63, "in [0, 63]");
+  check.rule("noise_floor_counts", o.noise_floor_counts,
+             std::isfinite(o.noise_floor_counts) && o.noise_floor_counts > 0.0, "> 0");
+  check.rule("min_width_bins", o.min_width_bins, o.min_width_bins >= 1 && o.min_width_bins <= 63, "in [1, 63]");
+  check.rule("acquire_threshold", o.acquire_threshold,
+             std::isfinite(o.acquire_threshold) && o.acquire_threshold > 0.0, "> 0");
+  check.rule("gated_threshold", o.gated_threshold,
+             std::isfinite(o.gated_threshold) && o.gated_threshold <= o.acquire_threshold,
+             "<= acquire_threshold");
+  check.rule("candidate_threshold", o.candidate_threshold,
+             std::isfinite(o.candidate_threshold) && o.candidate_threshold > 0.0 &&
+                 o.candidate_threshold <= o.acquire_threshold,
+             "in (0, acquire_threshold]");
+  check.rule("strong_threshold", o.strong_threshold,
+             std::isfinite(o.strong_threshold) && o.strong_threshold >= o.acquire_threshold,
+             ">= acquire_threshold");
+  check.rule("edge_fraction", o.edge_fraction, o.edge_fraction > 0.0 && o.edge_fraction < 1.0, "in (0, 1)");
+  check.rule("peak_window_bins", o.peak_window_bins, o.peak_window_bins >= 1 && o.peak_window_bins <= 255,
+             "in [1, 255]");
+  check.rule("gate_m", o.gate_m, std::isfinite(o.gate_m) && o.gate_m > 0.0, "> 0");
+  check.rule("gate_growth_m", o.gate_growth_m, std::isfinite(o.gate_growth_m) && o.gate_growth_m >= 0.0, ">= 0");
+  check.rule("max_track_age", o.max_track_age, o.max_track_age >= 0, ">= 0");
+  check.rule("max_gap_s", o.max_gap_s, std::isfinite(o.max_gap_s) && o.max_gap_s > 0.0, "> 0");
+  check.rule("far_noise_sigmas", o.far_noise_sigmas, std::isfinite(o.far_noise_sigmas) && o.far_noise_sigmas >= 0.0,
+             ">= 0");
+  check.rule("max_slope_m_per_rad", o.max_slope_m_per_rad,
+             std::isfinite(o.max_slope_m_per_rad) && o.max_slope_m_per_rad >= 0.0, ">= 0");
+  check.rule("max_slope_span_rad", o.max_slope_span_rad,
+             std::isfinite(o.max_slope_span_rad) && o.max_slope_span_rad >= 0.0, ">= 0");
+  check.rule("multipath_tolerance_m", o.multipath_tolerance_m,
+             std::isfinite(o.multipath_tolerance_m) && o.multipath_tolerance_m >= 0.0, ">= 0");
+  return check.messages();
+}
+
+FirstReturnDetector::FirstReturnDetector(const FirstReturnDetectorOptions& options, std::size_t capacity_samples)
+    : options_(options) {
+  detail::throw_if_invalid(validate(options));
+  smoothed_.resize(capacity_samples);
+  sum_.resize(capacity_samples + 1);
+  sum_sq_.resize(capacity_samples + 1);
+  sum_ky_.resize(capacity_samples + 1);
+  diagnostics_.capacity_samples = capacity_samples;
+}
+
+std::size_t FirstReturnDetector::min_samples() const {
+  return static_cast<std::size_t>(options_.background_bins + options_.gap_bins + options_.min_width_bins + 1);
+}
+
+void FirstReturnDetector::reset() {
+  track_m_.reset();
+  slope_m_per_rad_ = 0.0;
+  previous_count_ = 0;
+  track_age_ = 0;
+  last_t_s_.reset();
+}
+
+void FirstReturnDetector::prepare(const SonarProfile& profile) {
+  const auto x = profile.intensity;
+  n_ = x.size();
+  if (n_ > smoothed_.size()) {
+    smoothed_.resize(n_);
+    sum_.resize(n_ + 1);
+    sum_sq_.resize(n_ + 1);
+    sum_ky_.resize(n_ + 1);
+    diagnostics_.capacity_samples = n_;
+    ++diagnostics_.buffer_growths;
+  }
+  // Centred box filter, edges replicated (as numpy 'edge' padding would).
+  const int w = options_.smoothing_bins;
+  const int before = w / 2;
+  const auto at = [&](long i) { return static_cast<double>(x[static_cast<std::size_t>(std::clamp<long>(i, 0, static_cast<long>(n_) - 1))]); };
+  double window = 0.0;
+  for (long k = -before; k < w - before; ++k) window += at(k);
+  sum_[0] = 0.0;
+  sum_sq_[0] = 0.0;
+  sum_ky_[0] = 0.0;
+  for (std::size_t i = 0; i < n_; ++i) {
+    const double y = window / w;
+    smoothed_[i] = y;
+    sum_[i + 1] = sum_[i] + y;
+    sum_sq_[i + 1] = sum_sq_[i] + y * y;
+    sum_ky_[i + 1] = sum_ky_[i] + static_cast<double>(i) * y;
+    const long li = static_cast<long>(i);
+    window += at(li + w - before) - at(li - before);
+  }
+  // Profile-wide floor from the far half: median and MAD by 256-bin histograms (no allocation).
+  far_level_ = 0.0;
+  far_median_ = 0.0;
+  if (options_.far_noise_sigmas > 0.0 && n_ >= 8) {
+    std::array<std::size_t, 256> hist{};
+    for (std::size_t k = n_ / 2; k < n_; ++k) ++hist[x[k]];
+    const std::size_t half = (n_ - n_ / 2 + 1) / 2;
+    const auto median_of = [&](const std::array<std::size_t, 256>& h) {
+      std::size_t seen = 0;
+      for (std::size_t v = 0; v < h.size(); ++v) {
+        seen += h[v];
+        if (seen >= half) return static_cast<int>(v);
+      }
+      return 255;
+    };
+    const int median = median_of(hist);
+    std::array<std::size_t, 256> dev{};
+    for (std::size_t v = 0; v < hist.size(); ++v) dev[static_cast<std::size_t>(std::abs(static_cast<int>(v) - median))] += hist[v];
+    const double sigma = 1.4826 * median_of(dev);
+    far_median_ = median;
+    far_level_ = median + options_.far_noise_sigmas * (sigma + options_.noise_floor_counts);
+  }
+  // Adaptive start: the ring-down reaches saturation within its first samples, then decays.
+  std::size_t i = 0;
+  const std::size_t head = std::min<std::size_t>(n_, 20);
+  while (i < head && x[i] < 250) ++i;
+  while (i < n_ && x[i] >= options_.ring_down_level) ++i;
+  start_ = std::max({detail::first_sample_at(profile, options_.min_range_m), i + options_.guard_bins,
+                     static_cast<std::size_t>(options_.background_bins + options_.gap_bins)});
+}
+
+FirstReturnDetector::Floor FirstReturnDetector::floor_at(std::size_t i) const {
+  const auto m = static_cast<std::size_t>(options_.background_bins);
+  const auto g = static_cast<std::size_t>(options_.gap_bins);
+  const std::size_t b = i - g, a = b - m;
+  const double md = static_cast<double>(m);
+  const double mean = (sum_[b] - sum_[a]) / md;
+  double var = std::max(0.0, (sum_sq_[b] - sum_sq_[a]) / md - mean * mean);
+  if (!options_.ring_down_trend) return {mean, std::sqrt(var) + options_.noise_floor_counts};
+  // Least-squares line through the window, taken at the window's last sample, when it falls (the
+  // ring-down tail): a plain mean of a decaying floor lags it by slope * m / 2 counts and hides
+  // weak echoes. Not extrapolated on across the gap: the tail is convex (exponential), so a line
+  // carried further would undershoot it and take the ring-down for echoes.
+  const double k_mean = 0.5 * static_cast<double>(a + b - 1);
+  const double k_var = (md * md - 1.0) / 12.0;
+  const double cov = (sum_ky_[b] - sum_ky_[a]) / md - k_mean * mean;
+  const double slope = std::min(0.0, cov / k_var);
+  // The spread stays the window's own (trend included): the tail's wiggles are not noise-free.
+  const double lever = static_cast<double>(b - 1) - k_mean;
+  const double sd = std::sqrt(var * (1.0 + 1.0 / md + lever * lever / (md * k_var)));
+  return {mean + slope * lever, sd + options_.noise_floor_counts};
+}
+
+double FirstReturnDetector::rising_edge(std::size_t peak, std::size_t lowest, double floor) const {
+  const double half = floor + options_.edge_fraction * (smoothed_[peak] - floor);
+  std::size_t j = peak;
+  while (j > lowest && j > 0 && smoothed_[j - 1] >= half) --j;
+  if (j == 0 || smoothed_[j] == smoothed_[j - 1]) return static_cast<double>(j);
+  return static_cast<double>(j - 1) + (half - smoothed_[j - 1]) / (smoothed_[j] - smoothed_[j - 1]);
+}
+
+std::optional<FirstReturnDetector::Onset> FirstReturnDetector::first_onset(std::size_t from, std::size_t to,
+                                                                           double threshold) const {
+  const auto q = static_cast<std::size_t>(options_.min_width_bins);
+  const auto g = static_cast<std::size_t>(options_.gap_bins);
+  if (n_ < q) return std::nullopt;
+  to = std::min(to, n_ - q);
+  from = std::max(from, start_);
+  for (std::size_t i = from; i < to; ++i) {
+    const auto [mu, sd] = floor_at(i);
+    const double level = mu + threshold * sd;
+    std::size_t k = 0;
+    while (k < q && smoothed_[i + k] > level) ++k;
+    if (k < q) continue;
+    // The echo's peak, then the rising edge at mu + fraction * (peak - mu).
+    const std::size_t end = std::min(n_, i + static_cast<std::size_t>(options_.peak_window_bins));
+    std::size_t peak = i;
+    for (std::size_t j = i + 1; j < end; ++j) {
+      if (smoothed_[j] > smoothed_[peak]) peak = j;
+    }
+    // Within the profile's own noise (only where the far half is noise at or under the local floor:
+    // a far half full of returns, e.g. a short range setting, says nothing about the noise).
+    if (far_median_ <= mu + sd && smoothed_[peak] < far_level_) continue;
+    return Onset{rising_edge(peak, i > g ? i - g : 0, mu), (smoothed_[peak] - mu) / sd};
+  }
+  return std::nullopt;
+}
+
+std::optional<FirstReturnDetector::Onset> FirstReturnDetector::strongest_in(std::size_t from, std::size_t to,
+                                                                            double threshold) const {
+  const auto g = static_cast<std::size_t>(options_.gap_bins);
+  to = std::min(to, n_);
+  from = std::max(from, start_);
+  std::optional<std::size_t> best;
+  double best_z = threshold, best_mu = 0.0;
+  for (std::size_t i = from; i < to; ++i) {
+    const auto [mu, sd] = floor_at(i);
+    const double z = (smoothed_[i] - mu) / sd;
+    if (z > best_z) {
+      best = i;
+      best_z = z;
+      best_mu = mu;
+    }
+  }
+  if (!best) return std::nullopt;
+  return Onset{rising_edge(*best, *best > g ? *best - g : 0, best_mu), best_z};
+}
+
+std::optional<FirstReturnDetector::Onset> FirstReturnDetector::first_return_of_copy(double edge_bin) const {
+  if (tolerance_bins_ <= 0.0) return std::nullopt;
+  for (const double order : {2.0, 3.0}) {
+    const double centre = edge_bin / order;
+    if (centre + tolerance_bins_ < static_cast<double>(start_)) continue;
+    const auto from = static_cast<std::size_t>(std::max(0.0, std::floor(centre - tolerance_bins_)));
+    const auto to = static_cast<std::size_t>(std::max(0.0, std::ceil(centre + tolerance_bins_))) + 1;
+    if (auto c = first_onset(from, to, options_.candidate_threshold)) {
+      if (std::abs(c->edge_bin - centre) <= tolerance_bins_) return c;
+    }
+  }
+  return std::nullopt;
+}
+
+std::size_t FirstReturnDetector::collect_candidates(std::array<Onset, kMaxCandidates>& out) const {
+  std::size_t count = 0;
+  std::size_t from = start_;
+  while (count < kMaxCandidates) {
+    const auto c = first_onset(from, n_, options_.candidate_threshold);
+    if (!c) break;
+    out[count++] = *c;
+    // Past this return: its rise plus the peak window.
+    from = static_cast<std::size_t>(std::max(0.0, c->edge_bin)) + static_cast<std::size_t>(options_.peak_window_bins);
+  }
+  return count;
+}
+
+bool FirstReturnDetector::seen_before(double range_m) const {
+  for (std::size_t j = 0; j < previous_count_; ++j) {
+    if (std::abs(previous_m_[j] - range_m) <= options_.gate_m) return true;
+  }
+  return false;
+}
+
+RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
+  const ProfileFault fault = detail::check_profile(profile, min_samples());
+  if (fault != ProfileFault::None) return detail::bad_profile(fault);
+  if (last_t_s_ && std::abs(profile.t_s - *last_t_s_) > options_.max_gap_s) {
+    track_m_.reset();
+    slope_m_per_rad_ = 0.0;
+    previous_count_ = 0;
+  }
+  last_t_s_ = profile.t_s;
+  if (track_m_ && track_age_ > options_.max_track_age) track_m_.reset();
+
+  prepare(profile);
+  const double step = profile.range_step_m();
+  tolerance_bins_ = options_.multipath_tolerance_m / step;
+  std::array<Onset, kMaxCandidates> candidates{};
+  const std::size_t count = collect_candidates(candidates);
+  std::optional<Onset> found;
+  bool confirming = false;
+  if (options_.track && track_m_) {
+    const double gate = (options_.gate_m + options_.gate_growth_m * track_age_) / step;
+    // Prediction along the scan: the wall range changes smoothly with the head angle (by at most
+    // the vehicle's offset from the axis per radian), so the last confirmed range is carried on
+    // with the slope between the last two confirmed ones.
+    const double turned = std::remainder(profile.angle_rad - track_angle_rad_, 2.0 * std::numbers::pi);
+    const double centre = (*track_m_ + slope_m_per_rad_ * turned) / step;
+    const double lo = std::max(0.0, std::floor(centre - gate));
+    // Multipath copies only ever come after the first return: a nearer return that the previous
+    // ping saw too means the track is on a copy, or the wall came closer. A return of one ping
+    // alone, however strong, is not taken over the track (interference).
+    for (std::size_t k = 0; k < count && !found && candidates[k].edge_bin < lo; ++k) {
+      if (candidates[k].peak_z >= options_.acquire_threshold && seen_before(candidates[k].edge_bin * step)) {
+        found = candidates[k];
+        confirming = true;
+        ++diagnostics_.jumps;
+      }
+    }
+    if (!found) {
+      found = strongest_in(static_cast<std::size_t>(lo), static_cast<std::size_t>(std::max(0.0, centre + gate)) + 1,
+                           options_.gated_threshold);
+      if (found) {
+        ++diagnostics_.gated;
+        confirming = found->peak_z >= options_.candidate_threshold;
+      }
+    }
+    if (!found) {
+      for (std::size_t k = 0; k < count; ++k) {
+        if (candidates[k].peak_z >= options_.strong_threshold && seen_before(candidates[k].edge_bin * step)) {
+          found = candidates[k];
+          confirming = true;
+          ++diagnostics_.jumps;
+          break;
+        }
+      }
+    }
+  } else {
+    // Acquisition: the first candidate that is strong on its own or that the previous ping saw too.
+    for (std::size_t k = 0; k < count && !found; ++k) {
+      const double r = candidates[k].edge_bin * step;
+      if (candidates[k].peak_z >= options_.acquire_threshold || seen_before(r)) {
+        found = candidates[k];
+        confirming = true;
+        ++diagnostics_.acquired;
+      }
+    }
+  }
+  if (found) {
+    if (const auto wall = first_return_of_copy(found->edge_bin)) {
+      found = wall;
+      confirming = true;
+      ++diagnostics_.multipath;
+    }
+  }
+  previous_count_ = count;
+  for (std::size_t k = 0; k < count; ++k) previous_m_[k] = candidates[k].edge_bin * step;
+  if (!found) {
+    ++track_age_;
+    return RangeDetection{};
+  }
+  RangeDetection out;
+  out.status = RangeStatus::Ok;
+  out.bin = std::clamp(found->edge_bin, 0.0, static_cast<double>(n_ - 1));
+  out.range_m = profile.sample_range_m(*out.bin);
+  out.strength = found->peak_z;
+  out.confidence = std::clamp(found->peak_z / (2.0 * options_.acquire_threshold), 0.0, 1.0);
+  // Only a return of candidate strength moves the track: weak gated returns are reported but do
+  // not drag the gate (a chain of noise picks would walk it off the wall); the gate still widens
+  // by gate_growth_m per ping until a strong return confirms the wall again.
+  if (confirming || !track_m_) {
+    const double turned = std::remainder(profile.angle_rad - track_angle_rad_, 2.0 * std::numbers::pi);
+    // A slope only from two confirmed ranges a few steps apart (a head step is 0.01-0.2 rad).
+    // Averaged with the previous slope: two ranges a step apart give a noisy difference.
+    // Only between two returns of acquisition strength: weak ones are too noisy to give a slope.
+    const bool strong = found->peak_z >= options_.acquire_threshold;
+    if (track_m_ && strong && track_strong_ && std::abs(turned) > 1e-6 &&
+        std::abs(turned) <= options_.max_slope_span_rad)
+      slope_m_per_rad_ = std::clamp(0.5 * (slope_m_per_rad_ + (*out.range_m - *track_m_) / turned),
+                                    -options_.max_slope_m_per_rad, options_.max_slope_m_per_rad);
+    else
+      slope_m_per_rad_ = 0.0;
+    track_m_ = *out.range_m;
+    track_angle_rad_ = profile.angle_rad;
+    track_strong_ = strong;
+  }
+  track_age_ = confirming ? 0 : track_age_ + 1;
+  return out;
+}
+
+}  // namespace pipescan::core

@@ -1,0 +1,49 @@
+#pragma once
+// A session folder: one inspection's recordings in one directory, as pipescan's live module records
+// it and as the simulator writes it, described by `session.toml`:
+//   [session]            format_version = 1, pipe_id, nominal_diameter_m, material, date, location, notes
+//   [session.files]      ping360, ping1d, telemetry: file names relative to the folder
+//   [session.sonar]      speed_of_sound_m_s (optional; the Ping360 logs do not hold it)
+// A folder without session.toml is still a session: its files are found by content (magic bytes,
+// never the extension: Ping Viewer logs by their header and sensor type, MAVLink .tlog by its
+// records) and the metadata stays empty. Errors name the file and the line.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pipescan/io/io_error.h"
+
+namespace pipescan::io {
+
+inline constexpr const char* kSessionFileName = "session.toml";
+inline constexpr int kSessionFormatVersion = 1;
+
+struct SessionMetadata {
+  std::string pipe_id;
+  std::optional<double> nominal_diameter_m;
+  std::string material;
+  std::string date;      // ISO 8601 date of the inspection
+  std::string location;
+  std::string notes;
+  std::optional<double> speed_of_sound_m_s;
+};
+
+struct Session {
+  std::filesystem::path folder;
+  bool described = false;  // true when session.toml was there
+  SessionMetadata metadata;
+  std::optional<std::filesystem::path> ping360, ping1d, telemetry;  // absolute paths
+  std::vector<std::string> warnings;  // e.g. two Ping360 logs found, the first taken
+};
+
+// What kind of recording a file is, from its first bytes.
+enum class RecordingKind { Unknown, Ping360Log, Ping1dLog, PingViewerLogOtherSensor, Tlog };
+RecordingKind recording_kind(const std::filesystem::path& file);
+
+// Reads a folder as a session (session.toml if present, otherwise by content).
+Result<Session> read_session(const std::filesystem::path& folder);
+// Writes session.toml for the session's metadata and files (file names relative to the folder).
+Result<void> write_session(const Session& session);
+
+}  // namespace pipescan::io

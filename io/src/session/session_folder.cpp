@@ -1,0 +1,164 @@
+#include "pipescan/io/session/session_folder.h"
+
+#include <algorithm>
+#include <array>
+#include <fstream>
+
+#include "pipescan/io/config/config_file.h"
+#include "pipescan/io/mavlink/tlog_reader.h"
+#include "pipescan/io/pingviewer/log_reader.h"
+
+namespace pipescan::io {
+namespace {
+
+constexpr std::size_t kHeadBytes = 512;  // enough for a Ping Viewer header and a few tlog records
+
+std::vector<std::uint8_t> head_of(const std::filesystem::path& file) {
+  std::vector<std::uint8_t> head(kHeadBytes);
+  std::ifstream in(file, std::ios::binary);
+  in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  return head;
+}
+
+std::string toml_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out.push_back('\\');
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out.push_back(c);
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+RecordingKind recording_kind(const std::filesystem::path& file) {
+  const auto head = head_of(file);
+  if (pingviewer::LogReader::recognises(head)) {
+    auto reader = pingviewer::LogReader::open(file);
+    if (!reader) return RecordingKind::Unknown;
+    switch ((*reader)->header().sensor_type) {
+      case pingviewer::SensorType::Ping360: return RecordingKind::Ping360Log;
+      case pingviewer::SensorType::Ping1D: return RecordingKind::Ping1dLog;
+      default: return RecordingKind::PingViewerLogOtherSensor;
+    }
+  }
+  if (mavlink::TlogReader::recognises(head)) return RecordingKind::Tlog;
+  return RecordingKind::Unknown;
+}
+
+Result<Session> read_session(const std::filesystem::path& folder) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec)) {
+    return tl::unexpected(IoError{folder, 0, std::nullopt, "session", "not a folder"});
+  }
+  Session session;
+  session.folder = std::filesystem::absolute(folder);
+  const auto described = folder / kSessionFileName;
+  if (std::filesystem::exists(described)) {
+    auto config = ConfigFile::load(described);
+    if (!config) return tl::unexpected(config.error());
+    session.described = true;
+    ConfigSection s = config->section("session");
+    int version = kSessionFormatVersion;
+    s.read("format_version", version);
+    if (version != kSessionFormatVersion) {
+      return tl::unexpected(IoError{described, 0, std::nullopt, "session.format_version",
+                                    "= " + std::to_string(version) + ", this reader knows version 1"});
+    }
+    double diameter = 0.0;
+    s.read("pipe_id", session.metadata.pipe_id);
+    s.read("nominal_diameter_m", diameter);
+    s.read("material", session.metadata.material);
+    s.read("date", session.metadata.date);
+    s.read("location", session.metadata.location);
+    s.read("notes", session.metadata.notes);
+    if (diameter > 0.0) session.metadata.nominal_diameter_m = diameter;
+    ConfigSection files = config->section("session.files");
+    std::string ping360, ping1d, telemetry;
+    files.read("ping360", ping360);
+    files.read("ping1d", ping1d);
+    files.read("telemetry", telemetry);
+    ConfigSection sonar = config->section("session.sonar");
+    double c = 0.0;
+    sonar.read("speed_of_sound_m_s", c);
+    if (c > 0.0) session.metadata.speed_of_sound_m_s = c;
+    std::vector<std::string> errors;
+    for (const ConfigSection* section : {&s, &files, &sonar}) {
+      for (auto& e : section->errors()) errors.push_back(std::move(e));
+    }
+    if (!errors.empty()) return tl::unexpected(IoError{described, 0, std::nullopt, "session", errors.front()});
+    auto resolve = [&](const std::string& name, std::optional<std::filesystem::path>& out,
+                       const char* field) -> Result<void> {
+      if (name.empty()) return {};
+      const auto path = session.folder / name;
+      if (!std::filesystem::exists(path)) {
+        return tl::unexpected(IoError{described, 0, std::nullopt, std::string("session.files.") + field,
+                                      "\"" + name + "\" does not exist in the folder"});
+      }
+      out = path;
+      return {};
+    };
+    if (auto ok = resolve(ping360, session.ping360, "ping360"); !ok) return tl::unexpected(ok.error());
+    if (auto ok = resolve(ping1d, session.ping1d, "ping1d"); !ok) return tl::unexpected(ok.error());
+    if (auto ok = resolve(telemetry, session.telemetry, "telemetry"); !ok) return tl::unexpected(ok.error());
+    if (session.ping360) return session;
+  }
+  // By content, in name order so that the choice is reproducible.
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
+    if (entry.is_regular_file()) files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  auto take = [&](std::optional<std::filesystem::path>& slot, const std::filesystem::path& file, const char* what) {
+    if (!slot) {
+      slot = std::filesystem::absolute(file);
+    } else {
+      session.warnings.push_back(std::string("more than one ") + what + " log: using " + slot->filename().string() +
+                                 ", not " + file.filename().string());
+    }
+  };
+  for (const auto& file : files) {
+    if (file.filename() == kSessionFileName) continue;
+    switch (recording_kind(file)) {
+      case RecordingKind::Ping360Log: take(session.ping360, file, "Ping360"); break;
+      case RecordingKind::Ping1dLog: take(session.ping1d, file, "Ping1D"); break;
+      case RecordingKind::Tlog: take(session.telemetry, file, "telemetry"); break;
+      default: break;
+    }
+  }
+  if (!session.ping360) {
+    return tl::unexpected(IoError{folder, 0, std::nullopt, "session", "no Ping360 log in the folder"});
+  }
+  return session;
+}
+
+Result<void> write_session(const Session& session) {
+  const auto file = session.folder / kSessionFileName;
+  std::ofstream out(file);
+  if (!out) return tl::unexpected(IoError{file, 0, std::nullopt, "session", "cannot create the file"});
+  const SessionMetadata& m = session.metadata;
+  out << "# pipescan session: one inspection's recordings (docs/formats.md, \"Session folders\").\n";
+  out << "[session]\nformat_version = " << kSessionFormatVersion << "\n";
+  out << "pipe_id = " << toml_string(m.pipe_id) << "\n";
+  if (m.nominal_diameter_m) out << "nominal_diameter_m = " << *m.nominal_diameter_m << "\n";
+  out << "material = " << toml_string(m.material) << "\ndate = " << toml_string(m.date) << "\n";
+  out << "location = " << toml_string(m.location) << "\nnotes = " << toml_string(m.notes) << "\n";
+  out << "\n[session.files]\n";
+  auto rel = [&](const std::optional<std::filesystem::path>& p) {
+    return p ? p->lexically_relative(session.folder).generic_string() : std::string();
+  };
+  if (session.ping360) out << "ping360 = " << toml_string(rel(session.ping360)) << "\n";
+  if (session.ping1d) out << "ping1d = " << toml_string(rel(session.ping1d)) << "\n";
+  if (session.telemetry) out << "telemetry = " << toml_string(rel(session.telemetry)) << "\n";
+  if (m.speed_of_sound_m_s) out << "\n[session.sonar]\nspeed_of_sound_m_s = " << *m.speed_of_sound_m_s << "\n";
+  out.flush();
+  if (!out) return tl::unexpected(IoError{file, 0, std::nullopt, "session", "write failed"});
+  return {};
+}
+
+}  // namespace pipescan::io

@@ -1,0 +1,171 @@
+#include "pipescan/io/timeline/nav_interpolator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace pipescan::io::timeline {
+
+namespace {
+
+template <class T>
+void add_error(std::vector<std::string>& errors, const char* field, T value, const char* rule) {
+  std::ostringstream out;
+  out << "NavInterpolatorOptions::" << field << " = " << value << ": " << rule;
+  errors.push_back(out.str());
+}
+
+const NavInterpolatorOptions& checked(const NavInterpolatorOptions& options) {
+  const auto errors = validate(options);
+  if (!errors.empty()) {
+    std::string all;
+    for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
+    throw std::invalid_argument(all);
+  }
+  return options;
+}
+
+// a + f (b - a) on the circle: the short way round, so yaw 359 deg -> 1 deg passes through 0.
+double lerp_angle(double a, double b, double f) {
+  const double d = std::remainder(b - a, 2.0 * std::numbers::pi);
+  return std::remainder(a + f * d, 2.0 * std::numbers::pi);
+}
+
+}  // namespace
+
+std::vector<std::string> validate(const NavInterpolatorOptions& options) {
+  std::vector<std::string> errors;
+  if (!(std::isfinite(options.max_interpolation_gap_s) && options.max_interpolation_gap_s > 0.0))
+    add_error(errors, "max_interpolation_gap_s", options.max_interpolation_gap_s, "must be finite and > 0");
+  if (!(std::isfinite(options.hold_limit_s) && options.hold_limit_s >= 0.0))
+    add_error(errors, "hold_limit_s", options.hold_limit_s, "must be finite and >= 0");
+  if (options.capacity < 4) add_error(errors, "capacity", options.capacity, "must be >= 4");
+  return errors;
+}
+
+std::string_view to_string(SampleStatus status) {
+  switch (status) {
+    case SampleStatus::Interpolated:
+      return "interpolated";
+    case SampleStatus::Held:
+      return "held";
+    case SampleStatus::Missing:
+      return "missing";
+  }
+  return "unknown";
+}
+
+const NavInterpolator::Sample& NavInterpolator::Ring::operator[](std::size_t i) const {
+  return data[(head + data.size() - count + i) % data.size()];
+}
+
+void NavInterpolator::Ring::push(const Sample& s) {
+  data[head] = s;
+  head = (head + 1) % data.size();
+  count = std::min(count + 1, data.size());
+}
+
+void NavInterpolator::Ring::pop_front() {
+  if (count > 0) --count;
+}
+
+NavInterpolator::NavInterpolator(const NavInterpolatorOptions& options) : options_(checked(options)) {
+  depth_.data.resize(options_.capacity);
+  attitude_.data.resize(options_.capacity);
+}
+
+void NavInterpolator::reset() {
+  depth_.head = depth_.count = 0;
+  attitude_.head = attitude_.count = 0;
+  dropped_ = 0;
+}
+
+bool NavInterpolator::push(Ring& ring, const Sample& s) {
+  const bool finite = std::isfinite(s.t_s) && std::all_of(s.v.begin(), s.v.end(), [](double v) {
+                        return std::isfinite(v);
+                      });
+  if (!finite || (ring.count > 0 && s.t_s < ring[ring.count - 1].t_s)) {
+    ++dropped_;
+    return false;
+  }
+  ring.push(s);
+  return true;
+}
+
+bool NavInterpolator::push_depth(double t_s, double depth_m) { return push(depth_, Sample{t_s, {depth_m, 0, 0}}); }
+
+bool NavInterpolator::push_attitude(double t_s, const AttitudeRad& a) {
+  return push(attitude_, Sample{t_s, {a.roll_rad, a.pitch_rad, a.yaw_rad}});
+}
+
+std::optional<double> NavInterpolator::newest_t_s(NavChannel channel) const {
+  const Ring& ring = channel == NavChannel::Depth ? depth_ : attitude_;
+  if (ring.count == 0) return std::nullopt;
+  return ring[ring.count - 1].t_s;
+}
+
+bool NavInterpolator::covers(NavChannel channel, double t_s) const {
+  const auto newest = newest_t_s(channel);
+  return newest.has_value() && *newest >= t_s;
+}
+
+double NavInterpolator::look_ahead_s() const {
+  return std::max(options_.max_interpolation_gap_s, options_.hold_limit_s);
+}
+
+void NavInterpolator::discard_before(double t_s) {
+  for (Ring* ring : {&depth_, &attitude_}) {
+    // Keep the newest sample before t_s: it is the left neighbour of t_s.
+    while (ring->count >= 2 && (*ring)[1].t_s <= t_s) ring->pop_front();
+  }
+}
+
+SampleStatus NavInterpolator::lookup(const Ring& ring, double t_s, bool angles, std::array<double, 3>& value,
+                                     double& age_s) const {
+  age_s = 0.0;
+  if (ring.count == 0 || !std::isfinite(t_s)) return SampleStatus::Missing;
+  // First sample at or after t_s (binary search over the ring's logical order).
+  std::size_t lo = 0, hi = ring.count;
+  while (lo < hi) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (ring[mid].t_s < t_s) {
+      lo = mid + 1;
+    } else {
+      hi = mid;
+    }
+  }
+  const Sample* after = lo < ring.count ? &ring[lo] : nullptr;
+  const Sample* before = lo > 0 ? &ring[lo - 1] : nullptr;
+  if (after != nullptr && after->t_s == t_s) {
+    value = after->v;
+    return SampleStatus::Interpolated;
+  }
+  if (before != nullptr && after != nullptr && after->t_s - before->t_s <= options_.max_interpolation_gap_s) {
+    const double f = (t_s - before->t_s) / (after->t_s - before->t_s);
+    for (std::size_t k = 0; k < 3; ++k)
+      value[k] = angles ? lerp_angle(before->v[k], after->v[k], f) : before->v[k] + f * (after->v[k] - before->v[k]);
+    return SampleStatus::Interpolated;
+  }
+  // No interval: hold the nearer neighbour if it is close enough.
+  const Sample* nearest = before;
+  if (nearest == nullptr || (after != nullptr && after->t_s - t_s < t_s - before->t_s)) nearest = after;
+  if (std::abs(nearest->t_s - t_s) > options_.hold_limit_s) return SampleStatus::Missing;
+  value = nearest->v;
+  age_s = nearest->t_s - t_s;
+  return SampleStatus::Held;
+}
+
+NavAtTime NavInterpolator::at(double t_s) const {
+  NavAtTime out;
+  out.t_s = t_s;
+  std::array<double, 3> v{};
+  out.depth_status = lookup(depth_, t_s, false, v, out.depth_age_s);
+  if (out.depth_status != SampleStatus::Missing) out.depth_m = v[0];
+  out.attitude_status = lookup(attitude_, t_s, true, v, out.attitude_age_s);
+  if (out.attitude_status != SampleStatus::Missing) out.attitude = AttitudeRad{v[0], v[1], v[2]};
+  return out;
+}
+
+}  // namespace pipescan::io::timeline

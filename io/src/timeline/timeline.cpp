@@ -1,0 +1,245 @@
+#include "pipescan/io/timeline/timeline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <sstream>
+#include <variant>
+
+#include "pipescan/io/mavlink/tlog_reader.h"
+#include "pipescan/io/ping_protocol/ping360_units.h"
+#include "pipescan/io/pingviewer/log_reader.h"
+
+namespace pipescan::io::timeline {
+
+namespace {
+
+// Until a log's first speed_of_sound message, a Ping1D is taken to assume Ping Viewer's 1500 m/s.
+constexpr double kDefaultDeviceSpeedOfSound_m_s = 1500.0;
+constexpr double kMmPerM = 1000.0;
+
+}  // namespace
+
+std::vector<std::string> validate(const TimelineOptions& options) {
+  std::vector<std::string> errors;
+  for (const auto& e : validate(options.nav)) errors.push_back("TimelineOptions::nav: " + e);
+  for (const auto& e : mavlink::validate(options.telemetry_units))
+    errors.push_back("TimelineOptions::telemetry_units: " + e);
+  if (!(options.speed_of_sound_m_s >= 1000.0 && options.speed_of_sound_m_s <= 2000.0)) {
+    std::ostringstream out;
+    out << "TimelineOptions::speed_of_sound_m_s = " << options.speed_of_sound_m_s << ": must be in [1000, 2000]";
+    errors.push_back(out.str());
+  }
+  return errors;
+}
+
+struct Timeline::Impl {
+  struct Source {
+    SonarLogInput input;
+    std::unique_ptr<pingviewer::LogReader> reader;
+    std::optional<pingviewer::LogMessage> head;  // borrows reader's buffer
+    EventKind head_kind = EventKind::Ping360;
+    double device_speed_of_sound_m_s = kDefaultDeviceSpeedOfSound_m_s;
+    bool ended = false;
+    bool needs_advance = true;
+  };
+
+  TimelineOptions options;
+  std::vector<Source> sources;
+  std::optional<TelemetryInput> telemetry_input;
+  std::unique_ptr<mavlink::TlogReader> tlog;
+  std::optional<mavlink::TelemetryConverter> converter;
+  bool tlog_ended = true;
+  double tlog_last_t_s = -std::numeric_limits<double>::infinity();  // timeline clock
+  NavInterpolator nav;
+  std::deque<IoError> pending_errors;
+  std::optional<double> last_emitted_t_s;
+  TimelineStats stats;
+
+  explicit Impl(const TimelineOptions& o) : options(o), nav(o.nav) {}
+
+  double head_time(const Source& s) const { return s.head->t_s + s.input.offset_s; }
+
+  // Reads the source's next Ping360 profile or Ping1D distance into head; errors are queued.
+  void advance(Source& s) {
+    s.head.reset();
+    s.needs_advance = false;
+    while (!s.ended) {
+      auto item = s.reader->next();
+      if (!item) {
+        s.ended = true;
+        return;
+      }
+      if (!*item) {
+        pending_errors.push_back(item->error());
+        continue;
+      }
+      pingviewer::LogMessage& m = **item;
+      if (const auto* c = std::get_if<ping::Ping1dSpeedOfSound>(&m.message)) {
+        if (c->speed_of_sound > 0) s.device_speed_of_sound_m_s = c->speed_of_sound / kMmPerM;
+        continue;
+      }
+      const auto problem = [&](std::uint16_t n, std::size_t len) {
+        if (auto p = ping::ping360_profile_problem(n, len)) {
+          pending_errors.push_back(IoError{s.input.file, m.file_offset, m.record, "ping360.device_data", *p});
+          return true;
+        }
+        return false;
+      };
+      bool use = false;
+      if (const auto* d = std::get_if<ping::Ping360DeviceData>(&m.message)) {
+        use = !problem(d->number_of_samples, d->data.size());
+        s.head_kind = EventKind::Ping360;
+      } else if (const auto* a = std::get_if<ping::Ping360AutoDeviceData>(&m.message)) {
+        use = !problem(a->number_of_samples, a->data.size());
+        s.head_kind = EventKind::Ping360;
+      } else if (std::holds_alternative<ping::Ping1dDistance>(m.message) ||
+                 std::holds_alternative<ping::Ping1dDistanceSimple>(m.message) ||
+                 std::holds_alternative<ping::Ping1dProfile>(m.message)) {
+        use = true;
+        s.head_kind = EventKind::Ping1d;
+      }
+      if (use) {
+        s.head = std::move(m);
+        return;
+      }
+    }
+  }
+
+  // Telemetry until both channels cover t_s, or the stream is past t_s + look-ahead, or it ends.
+  void read_telemetry_until(double t_s) {
+    const double limit = t_s + nav.look_ahead_s();
+    while (!tlog_ended && !(nav.covers(NavChannel::Depth, t_s) && nav.covers(NavChannel::Attitude, t_s)) &&
+           tlog_last_t_s <= limit) {
+      auto item = tlog->next();
+      if (!item) {
+        tlog_ended = true;
+        break;
+      }
+      if (!*item) {
+        pending_errors.push_back(item->error());
+        continue;
+      }
+      const mavlink::TlogRecord& r = **item;
+      const double t = r.t_s + telemetry_input->offset_s;
+      tlog_last_t_s = std::max(tlog_last_t_s, t);
+      const auto sample = converter->convert(r.frame, r.message, t);
+      if (!sample) continue;
+      if (sample->depth_m) {
+        nav.push_depth(t, *sample->depth_m);
+        ++stats.telemetry_samples;
+      }
+      if (sample->attitude) {
+        nav.push_attitude(t, AttitudeRad{sample->attitude->roll_rad, sample->attitude->pitch_rad,
+                                         sample->attitude->yaw_rad});
+        ++stats.telemetry_samples;
+      }
+    }
+    stats.nav_out_of_order = nav.dropped_out_of_order();
+    stats.max_nav_buffered = std::max(stats.max_nav_buffered, nav.size());
+  }
+};
+
+Timeline::Timeline(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Timeline::~Timeline() = default;
+
+Result<std::unique_ptr<Timeline>> Timeline::open(const std::vector<SonarLogInput>& sonar_logs,
+                                                 const std::optional<TelemetryInput>& telemetry,
+                                                 const TimelineOptions& options) {
+  if (const auto errors = validate(options); !errors.empty()) {
+    std::string all;
+    for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
+    return tl::unexpected(IoError{{}, 0, std::nullopt, "timeline.options", all});
+  }
+  auto impl = std::make_unique<Impl>(options);
+  for (const SonarLogInput& input : sonar_logs) {
+    if (!std::isfinite(input.offset_s))
+      return tl::unexpected(IoError{input.file, 0, std::nullopt, "timeline.offset_s", "not finite"});
+    auto reader = pingviewer::LogReader::open(input.file);
+    if (!reader) return tl::unexpected(reader.error());
+    Impl::Source s;
+    s.input = input;
+    s.reader = std::move(*reader);
+    impl->sources.push_back(std::move(s));
+  }
+  if (telemetry) {
+    if (!std::isfinite(telemetry->offset_s))
+      return tl::unexpected(IoError{telemetry->file, 0, std::nullopt, "timeline.offset_s", "not finite"});
+    auto reader = mavlink::TlogReader::open(telemetry->file);
+    if (!reader) return tl::unexpected(reader.error());
+    impl->tlog = std::move(*reader);
+    impl->converter.emplace(options.telemetry_units);
+    impl->telemetry_input = telemetry;
+    impl->tlog_ended = false;
+  }
+  return std::unique_ptr<Timeline>(new Timeline(std::move(impl)));
+}
+
+const TimelineStats& Timeline::stats() const { return impl_->stats; }
+bool Timeline::has_telemetry() const { return impl_->tlog != nullptr; }
+
+std::optional<Result<TimelineEvent>> Timeline::next() {
+  Impl& m = *impl_;
+  // Advance the log whose message went out last time; only now may its buffer be reused.
+  for (auto& s : m.sources)
+    if (s.needs_advance) m.advance(s);
+  if (!m.pending_errors.empty()) {
+    IoError e = std::move(m.pending_errors.front());
+    m.pending_errors.pop_front();
+    ++m.stats.problems;
+    return Result<TimelineEvent>(tl::unexpected(std::move(e)));
+  }
+  Impl::Source* best = nullptr;
+  for (auto& s : m.sources) {
+    if (!s.head) continue;
+    if (best == nullptr || m.head_time(s) < m.head_time(*best)) best = &s;  // ties: the earlier log
+  }
+  if (best == nullptr) return std::nullopt;
+  best->needs_advance = true;
+
+  TimelineEvent event;
+  event.t_s = m.head_time(*best);
+  event.source_t_s = best->head->t_s;
+  event.source = static_cast<std::size_t>(best - m.sources.data());
+  event.kind = best->head_kind;
+  if (m.last_emitted_t_s && event.t_s < *m.last_emitted_t_s) ++m.stats.time_backwards;
+  m.last_emitted_t_s = std::max(event.t_s, m.last_emitted_t_s.value_or(event.t_s));
+
+  const ping::Message& msg = best->head->message;
+  if (const auto* d = std::get_if<ping::Ping360DeviceData>(&msg)) {
+    event.profile = ping::to_sonar_profile(*d, event.t_s, m.options.speed_of_sound_m_s);
+    ++m.stats.ping360;
+  } else if (const auto* a = std::get_if<ping::Ping360AutoDeviceData>(&msg)) {
+    event.profile = ping::to_sonar_profile(*a, event.t_s, m.options.speed_of_sound_m_s);
+    ++m.stats.ping360;
+  } else {
+    std::uint32_t distance_mm = 0;
+    int confidence = 0;
+    if (const auto* p = std::get_if<ping::Ping1dProfile>(&msg)) {
+      distance_mm = p->distance.distance;
+      confidence = p->distance.confidence;
+    } else if (const auto* q = std::get_if<ping::Ping1dDistance>(&msg)) {
+      distance_mm = q->distance;
+      confidence = q->confidence;
+    } else if (const auto* r = std::get_if<ping::Ping1dDistanceSimple>(&msg)) {
+      distance_mm = r->distance;
+      confidence = r->confidence;
+    }
+    event.ping1d = Ping1dReading{distance_mm / kMmPerM * m.options.speed_of_sound_m_s /
+                                     best->device_speed_of_sound_m_s,
+                                 confidence};
+    ++m.stats.ping1d;
+  }
+  if (m.tlog) {
+    m.read_telemetry_until(event.t_s);
+    event.nav = m.nav.at(event.t_s);
+    m.nav.discard_before(event.t_s);
+  } else {
+    event.nav.t_s = event.t_s;
+  }
+  // Telemetry errors read during this look-ahead come out on the next calls.
+  return Result<TimelineEvent>(event);
+}
+
+}  // namespace pipescan::io::timeline

@@ -1,0 +1,58 @@
+#pragma once
+// A batch of inspections: finding them among the inputs, splitting them across machines, deciding
+// what is up to date, and the index over the results.
+// - An input is a Ping360 log (by content), a session folder (session.toml, or a folder that directly
+//   holds a Ping360 log) or a directory searched recursively for those. Each inspection gets an id
+//   (its path relative to the input it came from, '/' -> '_'), unique in the batch.
+// - --shard i/n keeps the inspections whose position in the id-sorted list is i mod n: with no
+//   coordination, n machines given the same inputs cover each inspection exactly once.
+// - An inspection is up to date when its output folder's stamp matches the input files' sizes and
+//   modification times, the config text and the pipescan version.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pipescan/io/io_error.h"
+
+namespace pipescan::reports {
+
+struct BatchInput {
+  std::string id;                     // output folder name, unique in the batch
+  std::filesystem::path path;         // a log file or a session folder
+  bool session = false;
+  std::vector<std::filesystem::path> files;  // what the inspection reads (for the stamp)
+};
+
+// Finds the inspections; unreadable or unrecognised explicit inputs are errors, unrecognised files met
+// while searching a directory are skipped.
+io::Result<std::vector<BatchInput>> discover_inputs(const std::vector<std::filesystem::path>& inputs);
+
+struct Shard {
+  int index = 0;  // 0-based
+  int count = 1;
+};
+// "2/8" (1-based index, as Slurm array and GNU parallel give it) -> {1, 8}; nullopt if malformed.
+std::optional<Shard> parse_shard(const std::string& text);
+std::vector<BatchInput> select_shard(std::vector<BatchInput> inputs, const Shard& shard);
+
+// The stamp of an inspection: a stable text of its input files (size, mtime), the config and version.
+std::string input_stamp(const BatchInput& input, const std::string& config_text, const std::string& version);
+bool up_to_date(const std::filesystem::path& out_dir, const std::string& stamp);
+io::Result<void> write_stamp(const std::filesystem::path& out_dir, const std::string& stamp);
+inline constexpr const char* kStampFile = ".pipescan-stamp";
+
+// One line of the index: an inspection's outcome and its worst finding.
+struct IndexEntry {
+  std::string id;
+  std::string input;
+  std::string status;        // "ok", "failed", "skipped (up to date)"
+  std::string reason;        // why it failed
+  std::optional<double> length_m;
+  std::string worst_defect;  // e.g. "DFBI severity 4 at 12.3 m (9 o'clock)", or "none"
+  std::string report;        // path of report.pdf relative to the batch folder
+};
+io::Result<void> write_index(const std::filesystem::path& out_dir, const std::vector<IndexEntry>& entries);
+
+}  // namespace pipescan::reports

@@ -1,0 +1,89 @@
+#pragma once
+// Everything one inspection's outputs are made from, filled by the analysis (inspection_analysis.h)
+// and read by the file writers (inspection_files.h), the figures (report_figures.h) and the PDF
+// (report_pdf.h). Compact per-ping and per-section records, so an hour-long traversal stays a few
+// megabytes; the raw profiles of a few sweeps are kept for the polar images, and the waterfall is
+// accumulated into a fixed-size grid while the log streams.
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pipescan/core/inspect/defect_detector.h"
+#include "pipescan/core/inspect/section_fit.h"
+#include "pipescan/io/session/session_folder.h"
+
+namespace pipescan::reports {
+
+struct PingRecord {
+  double t_s = 0.0;
+  float angle_rad = 0.0f;              // head angle (device zero and sense)
+  float beam_clock_rad = 0.0f;         // beam direction in the body section (mounting)
+  float range_m = NAN;                 // wall range; NaN = no return
+  float confidence = 0.0f;
+  float intensity = 0.0f;              // echo strength at the detected bin
+  float station_m = 0.0f;
+  float e_x_m = NAN, e_z_m = NAN;      // pipe centre in the body frame (NaN before the first estimate)
+  float var_x_m2 = NAN, var_z_m2 = NAN;
+  float w_x = 0.0f, w_z = 0.0f;
+  float roll_rad = 0.0f;
+  // The wall point in the pipe frame (level, origin = the track's centre; core::body_to_level), m.
+  float pipe_x_m = NAN, pipe_z_m = NAN;
+  std::uint32_t track_flags = 0;
+};
+
+// A section as the outputs need it (the fit's metrics and its radial profile).
+struct SectionRecord {
+  core::SectionFit fit;  // copied whole: reports re-apply the final base to it
+  core::SectionVerdict verdict;
+};
+
+// The profiles of one head turn, for a polar image: intensities copied, in ping order.
+struct SweepSnapshot {
+  double t_start_s = 0.0, t_end_s = 0.0;
+  double station_m = 0.0;
+  struct Profile {
+    float angle_rad = 0.0f;
+    float width_rad = 0.0f;
+    float range_step_m = 0.0f;
+    float range_m = NAN;  // detection
+    std::vector<std::uint8_t> intensity;
+  };
+  std::vector<Profile> profiles;
+  Eigen::Vector2d centre_body_m = Eigen::Vector2d::Zero();  // track at the sweep's end
+  std::optional<std::size_t> section;                       // index into sections, if one matches
+};
+
+// Echo intensity over time and range, max-pooled into a fixed grid.
+struct Waterfall {
+  static constexpr int kTimeBins = 900;
+  static constexpr int kRangeBins = 300;
+  double t0_s = 0.0, t1_s = 1.0;
+  double max_range_m = 1.0;
+  std::vector<float> cells = std::vector<float>(static_cast<std::size_t>(kTimeBins) * kRangeBins, NAN);  // [range][time]
+};
+
+struct InspectionResult {
+  std::string id;
+  io::Session session;  // inputs and metadata (metadata may be empty for a bare log)
+  // Settings that shape the numbers, for every output's header.
+  double radius_m = 0.23;
+  double speed_of_sound_m_s = 1500.0;
+  std::string detector, estimator, station_source;
+  std::vector<std::string> warnings;  // parse problems and tracker episodes, with times/offsets
+  std::size_t parse_problems = 0;
+
+  std::vector<PingRecord> pings;
+  std::vector<SectionRecord> sections;
+  std::vector<core::Defect> defects;
+  core::SectionBase base;  // final base (applied to every section)
+  std::size_t section_bins = 72;
+  std::vector<SweepSnapshot> sweeps;
+  Waterfall waterfall;
+
+  double length_m() const;  // station span covered by sections (or pings)
+};
+
+}  // namespace pipescan::reports

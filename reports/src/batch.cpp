@@ -1,0 +1,187 @@
+#include "pipescan/reports/batch.h"
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "pipescan/io/session/session_folder.h"
+
+namespace pipescan::reports {
+namespace {
+
+std::string id_of(const std::filesystem::path& relative) {
+  std::string id = relative.generic_string();
+  std::replace(id.begin(), id.end(), '/', '_');
+  if (id.empty() || id == ".") id = "inspection";
+  return id;
+}
+
+bool holds_ping360(const std::filesystem::path& folder) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    if (entry.is_regular_file() && io::recording_kind(entry.path()) == io::RecordingKind::Ping360Log) return true;
+  }
+  return false;
+}
+
+io::Result<BatchInput> session_input(const std::filesystem::path& folder, const std::string& id) {
+  auto session = io::read_session(folder);
+  if (!session) return tl::unexpected(session.error());
+  BatchInput input{id, folder, true, {}};
+  for (const auto& f : {session->ping360, session->ping1d, session->telemetry}) {
+    if (f) input.files.push_back(*f);
+  }
+  const auto toml = folder / io::kSessionFileName;
+  if (std::filesystem::exists(toml)) input.files.push_back(toml);
+  return input;
+}
+
+std::string csv_cell(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string html(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out.push_back(c);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+io::Result<std::vector<BatchInput>> discover_inputs(const std::vector<std::filesystem::path>& inputs) {
+  std::vector<BatchInput> found;
+  for (const auto& input : inputs) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(input, ec)) {
+      if (io::recording_kind(input) != io::RecordingKind::Ping360Log) {
+        return tl::unexpected(io::IoError{input, 0, std::nullopt, "input", "not a Ping360 log"});
+      }
+      found.push_back({id_of(input.stem()), input, false, {input}});
+      continue;
+    }
+    if (!std::filesystem::is_directory(input, ec)) {
+      return tl::unexpected(io::IoError{input, 0, std::nullopt, "input", "no such file or folder"});
+    }
+    if (std::filesystem::exists(input / io::kSessionFileName) || holds_ping360(input)) {
+      auto s = session_input(input, id_of(std::filesystem::absolute(input).filename()));
+      if (!s) return tl::unexpected(s.error());
+      found.push_back(*s);
+      continue;
+    }
+    // Search: every folder below that is a session, in sorted order.
+    std::vector<std::filesystem::path> folders;
+    for (const auto& entry : std::filesystem::recursive_directory_iterator(input, ec)) {
+      if (entry.is_directory()) folders.push_back(entry.path());
+    }
+    std::sort(folders.begin(), folders.end());
+    for (const auto& folder : folders) {
+      if (!std::filesystem::exists(folder / io::kSessionFileName) && !holds_ping360(folder)) continue;
+      auto s = session_input(folder, id_of(folder.lexically_relative(input)));
+      if (s) found.push_back(*s);
+    }
+  }
+  // Unique ids: a repeated id gets -2, -3, ...
+  std::set<std::string> seen;
+  for (auto& f : found) {
+    std::string id = f.id;
+    for (int k = 2; seen.count(id); ++k) id = f.id + "-" + std::to_string(k);
+    f.id = id;
+    seen.insert(id);
+  }
+  return found;
+}
+
+std::optional<Shard> parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos) return std::nullopt;
+  try {
+    std::size_t used = 0;
+    const int i = std::stoi(text.substr(0, slash), &used);
+    if (used != slash) return std::nullopt;
+    const std::string rest = text.substr(slash + 1);
+    const int n = std::stoi(rest, &used);
+    if (used != rest.size() || n < 1 || i < 1 || i > n) return std::nullopt;
+    return Shard{i - 1, n};
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+std::vector<BatchInput> select_shard(std::vector<BatchInput> inputs, const Shard& shard) {
+  std::sort(inputs.begin(), inputs.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+  std::vector<BatchInput> mine;
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    if (static_cast<int>(k % static_cast<std::size_t>(shard.count)) == shard.index) mine.push_back(inputs[k]);
+  }
+  return mine;
+}
+
+std::string input_stamp(const BatchInput& input, const std::string& config_text, const std::string& version) {
+  std::ostringstream s;
+  s << "pipescan " << version << "\n";
+  for (const auto& f : input.files) {
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(f, ec);
+    const auto mtime = std::filesystem::last_write_time(f, ec).time_since_epoch().count();
+    s << f.filename().string() << " " << size << " " << mtime << "\n";
+  }
+  s << "config " << std::hash<std::string>{}(config_text) << "\n";
+  return s.str();
+}
+
+bool up_to_date(const std::filesystem::path& out_dir, const std::string& stamp) {
+  std::ifstream in(out_dir / kStampFile);
+  if (!in) return false;
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str() == stamp;
+}
+
+io::Result<void> write_stamp(const std::filesystem::path& out_dir, const std::string& stamp) {
+  std::ofstream out(out_dir / kStampFile);
+  out << stamp;
+  if (!out) return tl::unexpected(io::IoError{out_dir / kStampFile, 0, std::nullopt, "stamp", "write failed"});
+  return {};
+}
+
+io::Result<void> write_index(const std::filesystem::path& out_dir, const std::vector<IndexEntry>& entries) {
+  std::ofstream csv(out_dir / "index.csv");
+  csv << "id,input,status,reason,length_m,worst_defect,report\n";
+  for (const auto& e : entries) {
+    csv << csv_cell(e.id) << ',' << csv_cell(e.input) << ',' << csv_cell(e.status) << ',' << csv_cell(e.reason) << ',';
+    if (e.length_m) csv << *e.length_m;
+    csv << ',' << csv_cell(e.worst_defect) << ',' << csv_cell(e.report) << '\n';
+  }
+  std::ofstream page(out_dir / "index.html");
+  page << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>pipescan batch</title>\n"
+       << "<style>body{font-family:sans-serif}table{border-collapse:collapse}td,th{border:1px solid #aaa;"
+       << "padding:4px 8px}th{background:#e6ecf5}.failed{color:#b00}</style></head><body>\n"
+       << "<h1>pipescan batch: " << entries.size() << " inspections</h1>\n<table>\n"
+       << "<tr><th>inspection</th><th>status</th><th>length (m)</th><th>worst defect</th><th>report</th></tr>\n";
+  for (const auto& e : entries) {
+    page << "<tr><td>" << html(e.id) << "</td><td" << (e.status == "failed" ? " class=\"failed\"" : "") << ">"
+         << html(e.status) << (e.reason.empty() ? "" : ": " + html(e.reason)) << "</td><td>";
+    if (e.length_m) page << *e.length_m;
+    page << "</td><td>" << html(e.worst_defect) << "</td><td>";
+    if (!e.report.empty()) page << "<a href=\"" << html(e.report) << "\">report.pdf</a>";
+    page << "</td></tr>\n";
+  }
+  page << "</table>\n</body></html>\n";
+  if (!csv || !page) return tl::unexpected(io::IoError{out_dir, 0, std::nullopt, "index", "write failed"});
+  return {};
+}
+
+}  // namespace pipescan::reports

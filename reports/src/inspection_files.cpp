@@ -1,0 +1,199 @@
+#include "pipescan/reports/inspection_files.h"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <numbers>
+#include <sstream>
+
+#include "pipescan/viz/colour_map.h"
+
+namespace pipescan::reports {
+namespace {
+
+using nlohmann::json;
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+// Deviation colour scale of the mesh: +-5 % of the base radius spans the diverging map.
+constexpr double kMeshDeviationScaleFraction = 0.05;
+
+// Fixed-point text for CSV: deterministic and readable (mm resolution is 0.001 m).
+std::string fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return "";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(decimals) << v;
+  return s.str();
+}
+
+io::Result<void> check(std::ofstream& out, const std::filesystem::path& file) {
+  out.flush();
+  if (!out) return tl::unexpected(io::IoError{file, 0, std::nullopt, "output", "write failed"});
+  return {};
+}
+
+double worst(const InspectionResult& r, double core::SectionFit::*field) {
+  double w = 0.0;
+  for (const auto& s : r.sections) {
+    if (s.fit.reliable()) w = std::max(w, s.fit.*field);
+  }
+  return w;
+}
+
+}  // namespace
+
+json defect_json(const core::Defect& d) {
+  return {{"type", std::string(core::to_string(d.kind))},
+          {"code", std::string(core::pacp_code(d.kind))},
+          {"start_m", d.start_m},
+          {"end_m", d.end_m},
+          {"max_station_m", d.max_station_m},
+          {"max_value", d.max_value},
+          {"value_name", std::string(core::value_name(d.kind))},
+          {"clock", d.clock},
+          {"clock_opposite", d.clock_opposite},
+          {"severity", d.severity},
+          {"max_deflection_pct", d.max_deflection_pct},
+          {"max_area_loss_pct", d.max_area_loss_pct},
+          {"sections", d.sections}};
+}
+
+json defects_json(const InspectionResult& r) {
+  json a = json::array();
+  for (const auto& d : r.defects) a.push_back(defect_json(d));
+  return a;
+}
+
+json summary_json(const InspectionResult& r) {
+  std::size_t reliable = 0;
+  for (const auto& s : r.sections) reliable += s.fit.reliable();
+  json by_type = json::object();
+  for (const auto& d : r.defects) by_type[std::string(core::to_string(d.kind))] = by_type.value(std::string(core::to_string(d.kind)), 0) + 1;
+  const auto& m = r.session.metadata;
+  json j{{"schema", "pipescan.summary/1"},
+         {"id", r.id},
+         {"pipe_id", m.pipe_id},
+         {"material", m.material},
+         {"date", m.date},
+         {"location", m.location},
+         {"length_m", r.length_m()},
+         {"base_diameter_m", r.base.diameter_m},
+         {"base_source", std::string(core::to_string(r.base.source))},
+         {"worst_ovality_pct", worst(r, &core::SectionFit::ovality_pct)},
+         {"worst_area_loss_pct", worst(r, &core::SectionFit::area_loss_pct)},
+         {"worst_deflection_pct", worst(r, &core::SectionFit::deflection_pct)},
+         {"defects", defects_json(r)},
+         {"defects_by_type", by_type},
+         {"sections", r.sections.size()},
+         {"reliable_sections", reliable},
+         {"pings", r.pings.size()},
+         {"parse_problems", r.parse_problems},
+         {"settings",
+          {{"radius_m", r.radius_m},
+           {"speed_of_sound_m_s", r.speed_of_sound_m_s},
+           {"detector", r.detector},
+           {"estimator", r.estimator},
+           {"station_source", r.station_source}}}};
+  if (m.nominal_diameter_m) j["nominal_diameter_m"] = *m.nominal_diameter_m;
+  json conventions = json::object();
+  for (const auto& [field, convention] : core::section_conventions()) conventions[std::string(field)] = std::string(convention);
+  j["conventions"] = conventions;
+  return j;
+}
+
+io::Result<void> write_sections_csv(const std::filesystem::path& file, const InspectionResult& r) {
+  std::ofstream out(file);
+  out << "# pipescan sections of " << r.id << "; station source: " << r.station_source << "; base "
+      << fixed(r.base.diameter_m, 4) << " m (" << core::to_string(r.base.source) << ")\n";
+  for (const auto& [field, convention] : core::section_conventions()) out << "# " << field << ": " << convention << "\n";
+  out << "index,station_m,station_start_m,station_end_m,t_start_s,t_end_s,points,d_mean_m,d_min_m,d_max_m,"
+         "d_horizontal_m,d_vertical_m,ovality_pct,out_of_roundness_pct,deflection_pct,area_m2,area_loss_pct,"
+         "circle_x_m,circle_z_m,circle_radius_m,residual_sigma_m,max_inward_deviation_m,max_inward_clock,"
+         "constricted,elliptical,inward_bulge,reliable,reasons\n";
+  for (const auto& s : r.sections) {
+    const core::SectionFit& f = s.fit;
+    out << f.index << ',' << fixed(f.station_m, 3) << ',' << fixed(f.station_start_m, 3) << ','
+        << fixed(f.station_end_m, 3) << ',' << fixed(f.t_start_s, 3) << ',' << fixed(f.t_end_s, 3) << ',' << f.points
+        << ',' << fixed(f.d_mean_m, 4) << ',' << fixed(f.d_min_m, 4) << ',' << fixed(f.d_max_m, 4) << ','
+        << fixed(f.d_horizontal_m, 4) << ',' << fixed(f.d_vertical_m, 4) << ',' << fixed(f.ovality_pct, 2) << ','
+        << fixed(f.out_of_roundness_pct, 2) << ',' << fixed(f.deflection_pct, 2) << ',' << fixed(f.area_m2, 5) << ','
+        << fixed(f.area_loss_pct, 2) << ',' << fixed(f.circle.centre_m.x(), 4) << ',' << fixed(f.circle.centre_m.y(), 4)
+        << ',' << fixed(f.circle.radius_m, 4) << ',' << fixed(f.residual_sigma_m, 4) << ','
+        << fixed(f.max_inward_deviation_m, 4) << ',' << core::clock_hour(f.max_inward_clock_rad) << ','
+        << int{s.verdict.constricted} << ',' << int{s.verdict.elliptical} << ',' << int{s.verdict.inward_bulge} << ','
+        << int{f.reliable()} << ',' << f.reasons() << '\n';
+  }
+  return check(out, file);
+}
+
+io::Result<void> write_defects_files(const std::filesystem::path& csv, const std::filesystem::path& json_file,
+                                     const InspectionResult& r) {
+  std::ofstream out(csv);
+  out << "# pipescan defects of " << r.id << "; station source: " << r.station_source << "\n";
+  out << "type,code,start_m,end_m,max_station_m,max_value,value_name,clock,clock_opposite,severity,"
+         "max_deflection_pct,max_area_loss_pct,sections\n";
+  for (const auto& d : r.defects) {
+    out << core::to_string(d.kind) << ',' << core::pacp_code(d.kind) << ',' << fixed(d.start_m, 3) << ','
+        << fixed(d.end_m, 3) << ',' << fixed(d.max_station_m, 3) << ',' << fixed(d.max_value, 2) << ','
+        << core::value_name(d.kind) << ',' << d.clock << ',' << d.clock_opposite << ',' << d.severity << ','
+        << fixed(d.max_deflection_pct, 2) << ',' << fixed(d.max_area_loss_pct, 2) << ',' << d.sections << '\n';
+  }
+  if (auto ok = check(out, csv); !ok) return ok;
+  std::ofstream j(json_file);
+  j << defects_json(r).dump(2) << "\n";
+  return check(j, json_file);
+}
+
+io::Result<void> write_summary_json(const std::filesystem::path& file, const InspectionResult& r) {
+  std::ofstream out(file);
+  out << summary_json(r).dump(2) << "\n";
+  return check(out, file);
+}
+
+io::Result<void> write_wall_ply(const std::filesystem::path& cloud_file, const std::filesystem::path& mesh_file,
+                                const InspectionResult& r, io::PlyEncoding encoding) {
+  // The cloud: every detected wall point in the pipe frame (body point minus the centre track, rolled
+  // level), at its station.
+  std::vector<io::WallPoint> cloud;
+  const double base_radius = r.base.diameter_m > 0 ? r.base.diameter_m / 2 : r.radius_m;
+  for (const auto& p : r.pings) {
+    if (!std::isfinite(p.pipe_x_m) || !std::isfinite(p.pipe_z_m)) continue;
+    cloud.push_back({p.pipe_x_m, p.station_m, p.pipe_z_m, p.intensity, p.range_m, p.angle_rad, p.station_m,
+                     static_cast<float>(std::hypot(p.pipe_x_m, p.pipe_z_m) - base_radius)});
+  }
+  if (auto ok = io::write_wall_cloud(cloud_file, cloud, encoding); !ok) return ok;
+  // The mesh: each reliable section's radial profile around its fitted centre, at its bins' stations.
+  io::WallMesh mesh;
+  const viz::ColourTable& colours = viz::colour_table(viz::ColourMap::Diverging);
+  const double scale = kMeshDeviationScaleFraction * base_radius;
+  for (const auto& s : r.sections) {
+    const core::SectionFit& f = s.fit;
+    if (!f.reliable() || f.bins == 0) continue;
+    if (mesh.columns == 0) mesh.columns = static_cast<int>(f.bins);
+    if (static_cast<int>(f.bins) != mesh.columns) continue;
+    const Eigen::Vector2d centre = f.ellipse_ok ? f.ellipse.centre_m : f.circle.centre_m;
+    for (std::size_t k = 0; k < f.bins; ++k) {
+      const double clock = kTwoPi * static_cast<double>(k) / static_cast<double>(f.bins);
+      const double radius = f.radius_m[k];
+      mesh.vertices_m.push_back({static_cast<float>(centre.x() + radius * std::sin(clock)),
+                                 static_cast<float>(f.bin_station_m[k]),
+                                 static_cast<float>(centre.y() + radius * std::cos(clock))});
+      const double t = std::clamp(f.deviation_m[k] / scale, -1.0, 1.0);
+      const QRgb c = colours[static_cast<std::size_t>(std::lround((t + 1.0) * 127.5))];
+      mesh.colours.push_back({static_cast<std::uint8_t>(qRed(c)), static_cast<std::uint8_t>(qGreen(c)),
+                              static_cast<std::uint8_t>(qBlue(c))});
+    }
+    mesh.rows++;
+  }
+  return io::write_wall_mesh(mesh_file, mesh, encoding);
+}
+
+io::Result<void> write_inspection_files(const std::filesystem::path& out, const InspectionResult& r,
+                                        io::PlyEncoding encoding) {
+  std::filesystem::create_directories(out);
+  if (auto ok = write_sections_csv(out / "sections.csv", r); !ok) return ok;
+  if (auto ok = write_defects_files(out / "defects.csv", out / "defects.json", r); !ok) return ok;
+  if (auto ok = write_summary_json(out / "summary.json", r); !ok) return ok;
+  return write_wall_ply(out / "cloud.ply", out / "mesh.ply", r, encoding);
+}
+
+}  // namespace pipescan::reports

@@ -1,0 +1,321 @@
+#include "pipescan/reports/report_figures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "pipescan/viz/raster.h"
+#include "pipescan/viz/sonar_fan.h"
+
+namespace pipescan::reports {
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+const QColor kBlue(31, 119, 180), kOrange(255, 127, 14), kGreen(44, 160, 44), kRed(214, 39, 40), kGrey(120, 120, 120);
+const QColor kBand(255, 0, 0, 35);
+constexpr int kFanSizePx = 640;
+constexpr std::size_t kEllipsePoints = 180;
+
+std::string fmt(double v, int decimals) { return QString::number(v, 'f', decimals).toStdString(); }
+
+}  // namespace
+
+QImage fan_figure(const InspectionResult& r, const SweepSnapshot& sweep, double zero_clock_hour, bool clockwise) {
+  viz::SonarFanOptions o;
+  o.size_px = kFanSizePx;
+  o.zero_clock_hour = zero_clock_hour;
+  o.clockwise = clockwise;
+  o.max_range_m = std::max(0.1, 2.5 * r.radius_m);
+  viz::SonarFan fan(o);
+  std::vector<std::uint8_t> buffer;
+  for (const auto& p : sweep.profiles) {
+    core::SonarProfile profile;
+    profile.angle_rad = p.angle_rad;
+    profile.sample_period_s = 2.0 * p.range_step_m / 1500.0;
+    profile.speed_of_sound_m_s = 1500.0;
+    profile.intensity = p.intensity;
+    fan.add_profile(profile, p.width_rad);
+  }
+  for (const auto& p : sweep.profiles) {
+    if (std::isfinite(p.range_m)) fan.add_point(p.angle_rad, p.range_m, QColor(255, 60, 60));
+  }
+  // The fitted section around the track's centre (display frame = body frame: x starboard, z up).
+  if (sweep.section) {
+    const core::SectionFit& f = r.sections[*sweep.section].fit;
+    fan.add_circle(sweep.centre_body_m.x(), sweep.centre_body_m.y(), f.circle.radius_m, QColor(80, 255, 80));
+  }
+  fan.add_circle(sweep.centre_body_m.x(), sweep.centre_body_m.y(), r.radius_m, QColor(255, 255, 255, 120));
+  return fan.render();
+}
+
+viz::Plot waterfall_plot(const InspectionResult& r) {
+  const Waterfall& w = r.waterfall;
+  viz::PlotOptions o;
+  o.title = "Waterfall: echo intensity by range over time, detected wall ranges in red";
+  o.x_label = "time (s)";
+  o.y_label = "range (m)";
+  o.legend = false;
+  viz::Plot plot(o);
+  std::vector<double> v(w.cells.size());
+  // Rows of the image run from the far range (top) to 0 (bottom).
+  for (int row = 0; row < Waterfall::kRangeBins; ++row) {
+    for (int col = 0; col < Waterfall::kTimeBins; ++col) {
+      v[static_cast<std::size_t>(Waterfall::kRangeBins - 1 - row) * Waterfall::kTimeBins + col] =
+          w.cells[static_cast<std::size_t>(row) * Waterfall::kTimeBins + col];
+    }
+  }
+  plot.set_raster({viz::colourise(v, Waterfall::kRangeBins, Waterfall::kTimeBins, viz::ColourMap::Ocean, 0, 255,
+                                  QColor(0, 0, 0)),
+                   w.t0_s, w.t1_s, 0.0, w.max_range_m});
+  plot.set_colour_bar({viz::ColourMap::Ocean, 0, 255, "intensity (0-255)"});
+  viz::PlotSeries s{"detected", {}, {}, QColor(255, 60, 60), viz::PlotSeries::Style::Points, 1.2};
+  for (const auto& p : r.pings) {
+    s.x.push_back(p.t_s);
+    s.y.push_back(p.range_m);
+  }
+  plot.add_series(s);
+  return plot;
+}
+
+viz::Plot ranges_plot(const InspectionResult& r) {
+  viz::PlotOptions o;
+  o.title = "Wall range per ping (" + r.detector + " detector)";
+  o.x_label = "time (s)";
+  o.y_label = "range (m)";
+  o.y_min = 0.0;
+  viz::Plot plot(o);
+  viz::PlotSeries s{"range", {}, {}, kBlue, viz::PlotSeries::Style::Points, 1.5};
+  for (const auto& p : r.pings) {
+    s.x.push_back(p.t_s);
+    s.y.push_back(p.range_m);
+  }
+  plot.add_series(s);
+  plot.add_hline(r.radius_m, kGrey, "nominal radius");
+  return plot;
+}
+
+viz::Plot centre_track_plot(const InspectionResult& r) {
+  viz::PlotOptions o;
+  o.title = "Pipe centre in the body frame (" + r.estimator + " estimator), 1-sigma bands";
+  o.x_label = "time (s)";
+  o.y_label = "offset (m)";
+  viz::Plot plot(o);
+  viz::PlotSeries ex{"e_x (starboard)", {}, {}, kBlue}, ez{"e_z (up)", {}, {}, kOrange};
+  viz::PlotSeries exl{"", {}, {}, kBlue.lighter(160), viz::PlotSeries::Style::Line, 0.8}, exh = exl;
+  viz::PlotSeries ezl{"", {}, {}, kOrange.lighter(140), viz::PlotSeries::Style::Line, 0.8}, ezh = ezl;
+  for (const auto& p : r.pings) {
+    const double sx = std::sqrt(std::max(0.0f, p.var_x_m2)), sz = std::sqrt(std::max(0.0f, p.var_z_m2));
+    for (auto* s : {&ex, &ez, &exl, &exh, &ezl, &ezh}) s->x.push_back(p.t_s);
+    ex.y.push_back(p.e_x_m);
+    ez.y.push_back(p.e_z_m);
+    exl.y.push_back(p.e_x_m - sx);
+    exh.y.push_back(p.e_x_m + sx);
+    ezl.y.push_back(p.e_z_m - sz);
+    ezh.y.push_back(p.e_z_m + sz);
+  }
+  for (auto* s : {&exl, &exh, &ezl, &ezh, &ex, &ez}) plot.add_series(*s);
+  plot.add_hline(0.0, kGrey);
+  return plot;
+}
+
+viz::Plot confidence_plot(const InspectionResult& r) {
+  viz::PlotOptions o;
+  o.title = "Control confidence weights w = 1 / (1 + sigma^2)";
+  o.x_label = "time (s)";
+  o.y_label = "weight";
+  o.y_min = 0.0;
+  o.y_max = 1.05;
+  viz::Plot plot(o);
+  viz::PlotSeries wx{"w_x", {}, {}, kBlue}, wz{"w_z", {}, {}, kOrange};
+  for (const auto& p : r.pings) {
+    wx.x.push_back(p.t_s);
+    wz.x.push_back(p.t_s);
+    wx.y.push_back(p.w_x);
+    wz.y.push_back(p.w_z);
+  }
+  plot.add_series(wx);
+  plot.add_series(wz);
+  return plot;
+}
+
+viz::Plot section_plot(const InspectionResult& r, const SectionRecord& s, const std::string& title) {
+  const core::SectionFit& f = s.fit;
+  viz::PlotOptions o;
+  o.width_px = 520;
+  o.height_px = 520;
+  o.equal_aspect = true;
+  o.title = title;
+  o.x_label = "x starboard (m)";
+  o.y_label = "z up (m)";
+  const double lim = 1.35 * r.radius_m;
+  o.x_min = -lim;
+  o.x_max = lim;
+  o.y_min = -lim;
+  o.y_max = lim;
+  viz::Plot plot(o);
+  viz::PlotSeries nominal{"nominal", {}, {}, kGrey, viz::PlotSeries::Style::Line, 1.0};
+  viz::PlotSeries profile{"wall (profile)", {}, {}, kBlue, viz::PlotSeries::Style::Line, 2.0};
+  viz::PlotSeries ellipse{"ellipse fit", {}, {}, kOrange, viz::PlotSeries::Style::Line, 1.2};
+  for (std::size_t k = 0; k <= kEllipsePoints; ++k) {
+    const double a = kTwoPi * static_cast<double>(k) / kEllipsePoints;
+    nominal.x.push_back(r.radius_m * std::sin(a));
+    nominal.y.push_back(r.radius_m * std::cos(a));
+    if (f.ellipse_ok) {
+      const double rr = f.ellipse.radius_at(a);
+      ellipse.x.push_back(f.ellipse.centre_m.x() + rr * std::sin(a));
+      ellipse.y.push_back(f.ellipse.centre_m.y() + rr * std::cos(a));
+    }
+  }
+  const Eigen::Vector2d c = f.ellipse_ok ? f.ellipse.centre_m : f.circle.centre_m;
+  for (std::size_t k = 0; k <= f.bins && f.bins > 0; ++k) {
+    const std::size_t i = k % f.bins;
+    const double a = kTwoPi * static_cast<double>(i) / static_cast<double>(f.bins);
+    profile.x.push_back(c.x() + f.radius_m[i] * std::sin(a));
+    profile.y.push_back(c.y() + f.radius_m[i] * std::cos(a));
+  }
+  plot.add_series(nominal);
+  if (f.ellipse_ok) plot.add_series(ellipse);
+  plot.add_series(profile);
+  return plot;
+}
+
+viz::Plot metric_plot(const InspectionResult& r, const std::string& metric, const core::DefectDetectorOptions& rules) {
+  viz::PlotOptions o;
+  o.x_label = "station (m, " + r.station_source + ")";
+  viz::Plot plot(o);
+  viz::PlotSeries s{metric, {}, {}, kBlue, viz::PlotSeries::Style::Line, 1.8};
+  viz::PlotSeries bad{"unreliable section", {}, {}, kGrey, viz::PlotSeries::Style::Points, 2.5};
+  double threshold = 0.0;
+  for (const auto& sec : r.sections) {
+    const core::SectionFit& f = sec.fit;
+    double v = NAN;
+    if (metric == "d_mean_m") v = f.d_mean_m;
+    if (metric == "ovality_pct") v = f.ovality_pct;
+    if (metric == "area_loss_pct") v = f.area_loss_pct;
+    if (f.reliable()) {
+      s.x.push_back(f.station_m);
+      s.y.push_back(v);
+    } else {
+      s.x.push_back(f.station_m);
+      s.y.push_back(NAN);  // break the line at unreliable sections
+      bad.x.push_back(f.station_m);
+      bad.y.push_back(metric == "d_mean_m" ? r.base.diameter_m : 0.0);
+    }
+  }
+  if (metric == "d_mean_m") {
+    o.title = "Mean diameter D_mean along the pipe";
+    plot = viz::Plot([&] {
+      auto p = o;
+      p.y_label = "D_mean (m)";
+      p.title = "Mean diameter D_mean along the pipe (base " + fmt(r.base.diameter_m, 4) + " m)";
+      return p;
+    }());
+    plot.add_hline(r.base.diameter_m, kGreen, "base diameter");
+    plot.add_hline(2 * r.radius_m, kGrey, "nominal diameter");
+  } else if (metric == "ovality_pct") {
+    o.y_label = "ovality (%)";
+    o.title = "Ovality (ASTM F1216 q) along the pipe";
+    o.y_min = 0.0;
+    plot = viz::Plot(o);
+    threshold = rules.elliptical_ovality_pct;
+  } else {
+    o.y_label = "area loss (%)";
+    o.title = "Cross-sectional area loss along the pipe";
+    plot = viz::Plot(o);
+    threshold = rules.constriction_area_loss_pct;
+  }
+  if (threshold > 0) {
+    double top = threshold * 2;
+    for (double v : s.y) {
+      if (std::isfinite(v)) top = std::max(top, v * 1.1);
+    }
+    plot.add_band({threshold, top, kBand, "defect threshold (" + fmt(threshold, 1) + " %)"});
+  }
+  plot.add_series(s);
+  if (!bad.x.empty()) plot.add_series(bad);
+  return plot;
+}
+
+viz::Plot deviation_map_plot(const InspectionResult& r) {
+  viz::PlotOptions o;
+  o.title = "Unrolled radial deviation from the base circle (+ outward)";
+  o.x_label = "station (m)";
+  o.y_label = "clock angle (deg from 12 o'clock, clockwise)";
+  o.legend = false;
+  viz::Plot plot(o);
+  std::vector<const core::SectionFit*> fits;
+  for (const auto& s : r.sections) {
+    if (s.fit.reliable() && s.fit.bins == r.section_bins) fits.push_back(&s.fit);
+  }
+  const double scale_mm = std::max(5.0, 0.1 * r.radius_m * 1000.0);  // +-10 % of the radius
+  if (fits.empty()) return plot;
+  const int rows = static_cast<int>(r.section_bins);
+  const int cols = static_cast<int>(fits.size());
+  std::vector<double> v(static_cast<std::size_t>(rows) * cols, NAN);
+  for (int c = 0; c < cols; ++c) {
+    for (int k = 0; k < rows; ++k) {
+      // Row 0 at the top = the largest clock angle.
+      v[static_cast<std::size_t>(rows - 1 - k) * cols + c] = fits[static_cast<std::size_t>(c)]->deviation_m[static_cast<std::size_t>(k)] * 1000.0;
+    }
+  }
+  plot.set_raster({viz::colourise(v, rows, cols, viz::ColourMap::Diverging, -scale_mm, scale_mm), fits.front()->station_m,
+                   std::max(fits.back()->station_m, fits.front()->station_m + 1e-3), 0.0, 360.0});
+  plot.set_colour_bar({viz::ColourMap::Diverging, -scale_mm, scale_mm, "deviation (mm)"});
+  return plot;
+}
+
+std::vector<std::size_t> sections_to_show(const InspectionResult& r, std::size_t regular) {
+  std::vector<std::size_t> shown;
+  for (const auto& d : r.defects) {
+    std::optional<std::size_t> best;
+    for (std::size_t k = 0; k < r.sections.size(); ++k) {
+      const auto& f = r.sections[k].fit;
+      if (!f.fitted) continue;
+      if (!best || std::abs(f.station_m - d.max_station_m) < std::abs(r.sections[*best].fit.station_m - d.max_station_m)) best = k;
+    }
+    if (best && std::find(shown.begin(), shown.end(), *best) == shown.end()) shown.push_back(*best);
+  }
+  std::vector<std::size_t> fitted;
+  for (std::size_t k = 0; k < r.sections.size(); ++k) {
+    if (r.sections[k].fit.reliable()) fitted.push_back(k);
+  }
+  for (std::size_t i = 0; i < regular && !fitted.empty(); ++i) {
+    const std::size_t k = fitted[(fitted.size() - 1) * i / std::max<std::size_t>(1, regular - 1)];
+    if (std::find(shown.begin(), shown.end(), k) == shown.end()) shown.push_back(k);
+  }
+  return shown;
+}
+
+std::vector<Figure> all_figures(const InspectionResult& r, const core::DefectDetectorOptions& rules,
+                                double zero_clock_hour, bool clockwise) {
+  std::vector<Figure> figures;
+  for (std::size_t k = 0; k < r.sweeps.size(); ++k) {
+    const auto& s = r.sweeps[k];
+    figures.push_back({"fan_" + std::to_string(k + 1) + ".png",
+                       "Ping360 polar image of the sweep at station " + fmt(s.station_m, 2) + " m (t = " +
+                           fmt(s.t_start_s, 1) + "-" + fmt(s.t_end_s, 1) +
+                           " s): detected wall points (red), fitted section (green), nominal circle (white), "
+                           "rings every " + fmt(2.5 * r.radius_m / 4, 3) + " m.",
+                       fan_figure(r, s, zero_clock_hour, clockwise)});
+  }
+  figures.push_back({"waterfall.png", "Waterfall of every Ping360 profile (intensity by range over time), with the detected wall ranges.", waterfall_plot(r).render()});
+  figures.push_back({"ranges.png", "Wall range of every ping over time.", ranges_plot(r).render()});
+  figures.push_back({"centre_track.png", "Estimated pipe centre relative to the vehicle (the offset the controller drives to zero) with 1-sigma bands.", centre_track_plot(r).render()});
+  figures.push_back({"confidence.png", "Confidence weights of the centre estimate (paper: w = 1 / (1 + sigma^2)).", confidence_plot(r).render()});
+  const auto shown = sections_to_show(r, 4);
+  for (std::size_t i = 0; i < shown.size(); ++i) {
+    const auto& f = r.sections[shown[i]].fit;
+    const std::string title = "Section at " + fmt(f.station_m, 2) + " m: D_mean " + fmt(f.d_mean_m * 1000, 0) +
+                              " mm, ovality " + fmt(f.ovality_pct, 1) + " %";
+    figures.push_back({"section_" + std::to_string(i + 1) + ".png",
+                       "Cross-section at station " + fmt(f.station_m, 2) + " m against the nominal circle (grey): the wall's radial profile (blue) and the ellipse fit (orange).",
+                       section_plot(r, r.sections[shown[i]], title).render()});
+  }
+  figures.push_back({"d_mean.png", "Mean diameter along the pipe against the base and nominal diameters; grey points are unreliable sections.", metric_plot(r, "d_mean_m", rules).render()});
+  figures.push_back({"ovality.png", "Ovality along the pipe; the shaded band is beyond the elliptical-deformation threshold.", metric_plot(r, "ovality_pct", rules).render()});
+  figures.push_back({"area_loss.png", "Area loss along the pipe; the shaded band is beyond the constriction threshold.", metric_plot(r, "area_loss_pct", rules).render()});
+  figures.push_back({"deviation_map.png", "Unrolled radial deviation from the base circle, station by clock angle (blue inward, red outward).", deviation_map_plot(r).render()});
+  return figures;
+}
+
+}  // namespace pipescan::reports

@@ -1,0 +1,187 @@
+// pipescan inspect and report run as processes on a bundled simulated session: the outputs' content
+// (PDF text and pages, PNG sizes and pixels, PLY read back with PCL, JSON fields), the batch index,
+// skipping up-to-date inputs, shards, and a failing input that does not stop the others.
+#include <gtest/gtest.h>
+
+#include <QColor>
+#include <QImage>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "pipescan/io/ply/wall_ply.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kSim = fs::path(PIPESCAN_SOURCE_DIR) / "datasets" / "sim";
+
+std::string run(const std::string& command, int* status) {
+  std::string out;
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  std::array<char, 4096> buffer{};
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
+  *status = pclose(pipe);
+  return out;
+}
+
+std::string slurp(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path fresh(const std::string& name) {
+  const auto dir = fs::temp_directory_path() / name;
+  fs::remove_all(dir);
+  return dir;
+}
+
+TEST(ReportCommand, OneSessionGivesAPdfFiguresPlyAndJsonWithTheRightContent) {
+  const auto out = fresh("pipescan_report_one");
+  int status = 0;
+  const std::string log = run(std::string(PIPESCAN_EXE) + " report " + (kSim / "dent_and_constriction").string() +
+                                  " --out " + out.string(),
+                              &status);
+  ASSERT_EQ(status, 0) << log;
+  const auto dir = out / "dent_and_constriction";
+  // PDF: pages and text.
+  const std::string text = run("pdftotext -layout " + (dir / "report.pdf").string() + " -", &status);
+  ASSERT_EQ(status, 0);
+  EXPECT_NE(text.find("Pipe inspection report"), std::string::npos);
+  EXPECT_NE(text.find("Summary"), std::string::npos);
+  EXPECT_NE(text.find("base diameter"), std::string::npos);
+  EXPECT_NE(text.find("Figure 1:"), std::string::npos);
+  const std::string info = run("pdfinfo " + (dir / "report.pdf").string(), &status);
+  const int pages = std::stoi(info.substr(info.find("Pages:") + 6));
+  EXPECT_GE(pages, 4);
+  // The defect table rows are in the PDF: every defect's code appears.
+  const auto defects = nlohmann::json::parse(slurp(dir / "defects.json"));
+  ASSERT_TRUE(defects.is_array());
+  for (const auto& d : defects) {
+    EXPECT_NE(text.find(d["code"].get<std::string>()), std::string::npos);
+    for (const char* key : {"type", "code", "start_m", "end_m", "max_value", "clock", "severity"}) {
+      EXPECT_TRUE(d.contains(key)) << key;
+    }
+  }
+  // summary.json: the schema's fields and the same defects.
+  const auto summary = nlohmann::json::parse(slurp(dir / "summary.json"));
+  for (const char* key : {"length_m", "base_diameter_m", "worst_ovality_pct", "worst_area_loss_pct", "defects"}) {
+    EXPECT_TRUE(summary.contains(key)) << key;
+  }
+  EXPECT_EQ(summary["defects"], defects);
+  EXPECT_NEAR(summary["base_diameter_m"].get<double>(), 0.46, 0.46 * 0.02);
+  EXPECT_GT(summary["length_m"].get<double>(), 5.0);
+  // The constriction of this case (8.0-9.5 m of pipe; the traversal starts at 1.0 m, constant speed from
+  // 0) shows as area loss beyond the 5 % band near its end.
+  EXPECT_GT(summary["worst_area_loss_pct"].get<double>(), 8.0);
+  // PNGs: sizes, and the polar image of a round pipe puts the detected wall points (red) on a ring at
+  // the wall's pixel radius: 640 px image, 2.5 r range at the edge -> r at 320 / 2.5 = 128 px.
+  const QImage waterfall(QString::fromStdString((dir / "waterfall.png").string()));
+  EXPECT_EQ(waterfall.size(), QSize(800, 450));
+  const QImage fan(QString::fromStdString((dir / "fan_1.png").string()));
+  ASSERT_EQ(fan.size(), QSize(640, 640));
+  int red = 0, red_on_ring = 0;
+  for (int y = 0; y < fan.height(); ++y) {
+    for (int x = 0; x < fan.width(); ++x) {
+      if (fan.pixelColor(x, y) != QColor(255, 60, 60)) continue;
+      ++red;
+      red_on_ring += std::abs(std::hypot(x - 320.0, y - 320.0) - 128.0) < 20.0;
+    }
+  }
+  EXPECT_GT(red, 100);
+  EXPECT_GT(red_on_ring, red * 9 / 10);
+  // The area-loss chart shades its threshold band (5 %) in light red above the line's level.
+  const QImage area(QString::fromStdString((dir / "area_loss.png").string()));
+  EXPECT_EQ(area.size(), QSize(800, 450));
+  // PLY: read back with PCL; one point per ping with a wall point in the pipe frame.
+  auto cloud = pipescan::io::read_wall_cloud(dir / "cloud.ply");
+  ASSERT_TRUE(cloud);
+  EXPECT_GT(cloud->size(), 300u);
+  double mean_radius = 0;
+  for (const auto& p : *cloud) mean_radius += std::hypot(p.x_m, p.z_m);
+  EXPECT_NEAR(mean_radius / static_cast<double>(cloud->size()), 0.23, 0.02);
+  EXPECT_NE(slurp(dir / "mesh.ply").find("element face"), std::string::npos);
+  // sections.csv: the documented columns.
+  const std::string sections = slurp(dir / "sections.csv");
+  for (const char* column : {"station_m", "d_mean_m", "d_min_m", "d_max_m", "ovality_pct", "area_loss_pct", "reliable"}) {
+    EXPECT_NE(sections.find(column), std::string::npos) << column;
+  }
+}
+
+TEST(ReportCommand, BatchIndexSkipsUpToDateInputsAndShardsSplitTheWork) {
+  const auto out = fresh("pipescan_report_batch");
+  int status = 0;
+  const std::string exe = PIPESCAN_EXE;
+  run(exe + " report " + kSim.string() + " --out " + out.string() + " -j 2", &status);
+  ASSERT_EQ(status, 0);
+  const std::string index = slurp(out / "index.csv");
+  EXPECT_EQ(std::count(index.begin(), index.end(), '\n'), 6);  // header + the 5 bundled cases
+  EXPECT_NE(slurp(out / "index.html").find("<a href=\"straight_clean/report.pdf\">"), std::string::npos);
+  // Again: nothing to do.
+  run(exe + " report " + kSim.string() + " --out " + out.string(), &status);
+  ASSERT_EQ(status, 0);
+  EXPECT_NE(slurp(out / "index.csv").find("skipped (up to date)"), std::string::npos);
+  // Shards 1/2 and 2/2 together cover the batch once.
+  const auto a = fresh("pipescan_report_shard_a"), b = fresh("pipescan_report_shard_b");
+  run(exe + " report " + kSim.string() + " --out " + a.string() + " --shard 1/2", &status);
+  ASSERT_EQ(status, 0);
+  run(exe + " report " + kSim.string() + " --out " + b.string() + " --shard 2/2", &status);
+  ASSERT_EQ(status, 0);
+  const std::string ia = slurp(a / "index.csv"), ib = slurp(b / "index.csv");
+  EXPECT_EQ(std::count(ia.begin(), ia.end(), '\n') + std::count(ib.begin(), ib.end(), '\n'), 7);
+}
+
+TEST(ReportCommand, AFailingInputIsReportedAndDoesNotStopTheOthers) {
+  const auto in = fresh("pipescan_report_failing_in");
+  fs::create_directories(in / "good");
+  fs::create_directories(in / "bad");
+  for (const char* f : {"ping360.bin", "ping1d.bin"}) fs::copy_file(kSim / "straight_clean" / f, in / "good" / f);
+  // A session whose description points at a Ping360 log that is not a log.
+  std::ofstream(in / "bad" / "ping360.bin") << "this is not a sonar log";
+  std::ofstream(in / "bad" / "session.toml") << "[session]\nformat_version = 1\n[session.files]\nping360 = \"ping360.bin\"\n";
+  const auto out = fresh("pipescan_report_failing_out");
+  int status = 0;
+  const std::string log = run(std::string(PIPESCAN_EXE) + " report " + in.string() + " --out " + out.string(), &status);
+  EXPECT_NE(status, 0) << log;
+  const std::string index = slurp(out / "index.csv");
+  EXPECT_NE(index.find("good,"), std::string::npos);
+  EXPECT_NE(index.find(",ok,"), std::string::npos);
+  EXPECT_NE(index.find("bad,"), std::string::npos);
+  EXPECT_NE(index.find(",failed,"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "good" / "report.pdf"));
+}
+
+TEST(InspectCommand, WritesTheInspectionFilesWithTheStationSourceNamed) {
+  const auto out = fresh("pipescan_inspect_truth");
+  int status = 0;
+  const auto dir = kSim / "dent_and_constriction";
+  const std::string log = run(std::string(PIPESCAN_EXE) + " inspect " + dir.string() + " --station truth --station-table " +
+                                  (dir / "truth_pings.csv").string() + " --out " + out.string() + " --ply-ascii",
+                              &status);
+  ASSERT_EQ(status, 0) << log;
+  for (const char* f : {"sections.csv", "defects.csv", "defects.json", "summary.json", "cloud.ply", "mesh.ply"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  EXPECT_NE(slurp(out / "sections.csv").find("station source: truth"), std::string::npos);
+  EXPECT_NE(slurp(out / "cloud.ply").find("format ascii 1.0"), std::string::npos);
+  // With the true stations, the 15 % constriction (8.0-9.5 m) is flagged inside its interval.
+  const auto defects = nlohmann::json::parse(slurp(out / "defects.json"));
+  bool constriction = false;
+  for (const auto& d : defects) {
+    if (d["code"] == "MSC") {
+      constriction = true;
+      EXPECT_GT(d["end_m"].get<double>(), 8.0);
+      EXPECT_LT(d["start_m"].get<double>(), 9.5);
+    }
+  }
+  EXPECT_TRUE(constriction) << defects.dump(2);
+}
+
+}  // namespace

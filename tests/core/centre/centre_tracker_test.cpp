@@ -1,0 +1,135 @@
+// CentreTracker on a synthetic pipe: it tracks a drifting centre without lateral odometry, and flags,
+// warns about and recovers from a Ping360 gap, a zero-confidence Ping1D, missing telemetry and a radius
+// the points contradict, keeping the last centre with growing variance meanwhile.
+#include "pipescan/core/centre/centre_tracker.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace pipescan::core {
+namespace {
+
+constexpr double kR = 0.23;
+constexpr double kRate_hz = 15.0;
+constexpr double kStep_rad = 2.0 * std::numbers::pi / 40.0;
+
+// The true centre relative to the robot: a slow lateral sway.
+Eigen::Vector2d centre_at(double t) { return {0.03 * std::sin(2.0 * std::numbers::pi * t / 12.0), 0.01}; }
+
+// Range along a clock angle from the robot (origin) to a circle of radius r around c.
+double range_to_wall(const Eigen::Vector2d& c, double clock_rad, double r) {
+  const Eigen::Vector2d u = clock_direction(clock_rad);
+  const double b = u.dot(c);
+  return b + std::sqrt(b * b - c.squaredNorm() + r * r);
+}
+
+struct Scenario {
+  CentreTracker tracker;
+  int ping = 0;
+  explicit Scenario(const CentreTrackerOptions& o) : tracker(o) {}
+  TrackRow step(double true_radius = kR, bool ping1d = true, int confidence = 100,
+                std::optional<double> depth = 2.0) {
+    const double t = ping / kRate_hz;
+    const double angle = std::fmod(ping * kStep_rad, 2.0 * std::numbers::pi);
+    const Eigen::Vector2d c = centre_at(t);
+    // Deterministic +-5 mm range noise.
+    const double noise = 0.005 * std::sin(12.9898 * ping);
+    if (ping1d) tracker.add_ping1d(t - 0.01, range_to_wall(c, std::numbers::pi, true_radius) + noise, confidence);
+    TrackNav nav;
+    nav.depth_m = depth;
+    if (depth) nav.roll_rad = 0.0;
+    ++ping;
+    return tracker.add_ping360(t, angle, range_to_wall(c, angle, true_radius) - noise, nav);
+  }
+};
+
+bool has(const TrackRow& row, TrackFlag f) { return (row.flags & bit(f)) != 0; }
+
+TEST(CentreTracker, TracksASwayingCentreWithoutOdometry) {
+  for (const bool ping1d : {true, false}) {
+    Scenario run{CentreTrackerOptions{}};
+    double se = 0;
+    int n = 0;
+    for (int i = 0; i < 300; ++i) {
+      const TrackRow row = run.step(kR, ping1d);
+      if (i < 60) continue;
+      ASSERT_TRUE(row.output.estimate.initialised);
+      se += (row.output.estimate.centre_body_m - centre_at(row.t_s)).squaredNorm();
+      ++n;
+      EXPECT_EQ(row.flags, 0u) << to_string(row.flags) << " at " << row.t_s;
+    }
+    // The 2 cm goal of issue 4; the fit lags a sway this fast by ~1 cm (docs, "Tracking on logs").
+    EXPECT_LT(std::sqrt(se / n), 0.02) << (ping1d ? "with" : "without") << " Ping1D";
+  }
+}
+
+TEST(CentreTracker, AGapIsFlaggedWarnedAndRecovered) {
+  Scenario run{CentreTrackerOptions{}};
+  for (int i = 0; i < 100; ++i) run.step();
+  run.ping += 45;  // 3 s without pings
+  const TrackRow after = run.step();
+  EXPECT_TRUE(has(after, TrackFlag::Gap));
+  ASSERT_FALSE(after.warnings.empty());
+  EXPECT_NE(after.warnings[0].find("t = "), std::string::npos);
+  EXPECT_TRUE(after.output.estimate.initialised);  // the last centre is kept
+  TrackRow row;
+  for (int i = 0; i < 60; ++i) row = run.step();
+  EXPECT_EQ(row.flags, 0u) << to_string(row.flags);
+  EXPECT_LT((row.output.estimate.centre_body_m - centre_at(row.t_s)).norm(), 0.02);
+}
+
+TEST(CentreTracker, ZeroConfidencePing1dIsFlaggedAndNotUsed) {
+  CentreTrackerOptions o;
+  o.estimator = paper_estimator_options(kR);  // the paper's filter has nothing but the Ping1D pairs
+  Scenario run{o};
+  for (int i = 0; i < 60; ++i) run.step();
+  const TrackRow first = run.step(kR, true, 0);
+  EXPECT_TRUE(has(first, TrackFlag::Ping1dZeroConfidence));
+  EXPECT_FALSE(first.warnings.empty());
+  TrackRow row;
+  for (int i = 0; i < 20; ++i) row = run.step(kR, true, 0);
+  EXPECT_TRUE(has(row, TrackFlag::Ping1dStale));
+  EXPECT_TRUE(has(row, TrackFlag::Predicted));
+  EXPECT_GT(row.output.estimate.covariance_m2(0, 0), first.output.estimate.covariance_m2(0, 0));
+  for (int i = 0; i < 30; ++i) row = run.step();
+  EXPECT_EQ(row.flags, 0u) << to_string(row.flags);
+}
+
+TEST(CentreTracker, AContradictedRadiusHoldsTheLastCentre) {
+  Scenario run{CentreTrackerOptions{}};
+  for (int i = 0; i < 100; ++i) run.step();
+  TrackRow row;
+  bool warned = false;
+  for (int i = 0; i < 120; ++i) {
+    row = run.step(1.4 * kR);  // the pipe is 40 % wider than the given radius
+    for (const auto& w : row.warnings) warned |= w.find("contradict") != std::string::npos;
+  }
+  EXPECT_TRUE(has(row, TrackFlag::RadiusContradicted));
+  EXPECT_TRUE(has(row, TrackFlag::Predicted));
+  EXPECT_TRUE(has(row, TrackFlag::Stale));
+  EXPECT_TRUE(warned);
+  for (int i = 0; i < 150; ++i) row = run.step();
+  EXPECT_FALSE(has(row, TrackFlag::RadiusContradicted));
+  EXPECT_LT((row.output.estimate.centre_body_m - centre_at(row.t_s)).norm(), 0.02);
+}
+
+TEST(CentreTracker, MissingTelemetryIsFlagged) {
+  Scenario run{CentreTrackerOptions{}};
+  const TrackRow row = run.step(kR, true, 100, std::nullopt);
+  EXPECT_TRUE(has(row, TrackFlag::NoTelemetry));
+  EXPECT_EQ(to_string(bit(TrackFlag::NoTelemetry) | bit(TrackFlag::Gap)), "gap|no_telemetry");
+}
+
+TEST(CentreTracker, ValidateNamesTheField) {
+  CentreTrackerOptions o;
+  o.gap_s = 0.0;
+  const auto errors = validate(o);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find("CentreTrackerOptions::gap_s = 0"), std::string::npos);
+  EXPECT_THROW(CentreTracker{o}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pipescan::core

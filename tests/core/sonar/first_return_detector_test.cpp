@@ -1,0 +1,220 @@
+// FirstReturnDetector: sub-bin rising edge on noisy Ping360-like profiles (saturated ring-down,
+// decaying tail, speckle-like noise), the first return taken before a stronger multipath copy,
+// interference spikes rejected by the track, a double-bounce copy replaced by its first return, a
+// faint echo on the ring-down tail found by the trend-compensated floor, bad profiles never given a
+// range, no allocation.
+#include "pipescan/core/sonar/first_return_detector.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "synthetic_profiles.h"
+
+namespace pipescan::core {
+namespace {
+
+using testing::make_profile;
+using testing::SplitMix64;
+
+constexpr double kStep = 0.0015;  // make_profile: 2 us samples at 1500 m/s
+
+// A ring-down saturated over samples 0..40 and decaying, a floor of 30 +/- noise counts, and
+// echoes: each a rise starting at `edge` (sub-bin) of `height` counts whose half-height crossing
+// of the pulse is at edge, flat for 3 samples, then decaying.
+struct Echo {
+  double edge = 0.0;
+  double height = 0.0;
+};
+
+std::vector<std::uint8_t> ping(std::uint64_t seed, const std::vector<Echo>& echoes, int noise = 20,
+                               std::size_t n = 666) {
+  SplitMix64 rng(seed);
+  std::vector<std::uint8_t> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    double v = i < 40 ? 255.0 : 30.0 + 225.0 * std::exp(-(static_cast<double>(i) - 40.0) / 35.0);
+    v += static_cast<double>(rng.below(2 * noise + 1)) - noise;
+    for (const Echo& e : echoes) {
+      const double t = static_cast<double>(i) - e.edge;  // the pulse: linear rise over [-1, 1]
+      double shape = 0.0;
+      if (t >= -1.0 && t < 1.0) shape = 0.5 * (t + 1.0);
+      if (t >= 1.0 && t < 4.0) shape = 1.0;
+      if (t >= 4.0) shape = std::exp(-(t - 4.0) / 2.0);
+      v += e.height * shape;
+    }
+    out[i] = static_cast<std::uint8_t>(std::clamp(std::lround(v), 0l, 255l));
+  }
+  return out;
+}
+
+TEST(FirstReturnDetector, FindsTheRisingEdgeToASubBin) {
+  FirstReturnDetectorOptions o;
+  o.track = false;
+  FirstReturnDetector detector(o);
+  double worst = 0.0, sum = 0.0;
+  int n = 0;
+  for (int k = 0; k < 60; ++k) {
+    const double edge = 150.0 + k * 0.37;
+    const auto samples = ping(100 + k, {{edge, 150.0}}, 8);
+    const RangeDetection d = detector.detect(make_profile(samples));
+    ASSERT_TRUE(d.ok()) << k;
+    const double error = *d.bin - edge;
+    worst = std::max(worst, std::abs(error));
+    sum += error;
+    ++n;
+    EXPECT_NEAR(*d.range_m, *d.bin * kStep, 1e-12);
+    EXPECT_GT(d.confidence, 0.5);
+  }
+  EXPECT_LT(worst, 1.0);           // the box filter's half-crossing, within a bin everywhere
+  EXPECT_LT(std::abs(sum / n), 0.3);  // and without bias (the published mapping: +7 bins)
+}
+
+TEST(FirstReturnDetector, TakesTheFirstReturnNotTheStrongerMultipathCopy) {
+  FirstReturnDetectorOptions o;
+  o.track = false;
+  FirstReturnDetector detector(o);
+  // A specular wall at 120 bins, its double bounce at 240 twice as strong (a vehicle reflecting
+  // more than the wall scatters back) and a far-wall copy at 400.
+  const auto samples = ping(7, {{120.0, 90.0}, {240.0, 180.0}, {400.0, 120.0}});
+  const RangeDetection d = detector.detect(make_profile(samples));
+  ASSERT_TRUE(d.ok());
+  EXPECT_NEAR(*d.bin, 120.0, 1.0);
+}
+
+TEST(FirstReturnDetector, TheTrackIgnoresInterferenceSpikesBeforeTheWall) {
+  FirstReturnDetector detector;
+  for (int k = 0; k < 30; ++k) {
+    const double edge = 160.0 + 3.0 * std::sin(k * 0.3);
+    auto samples = ping(300 + k, {{edge, 120.0}});
+    if (k % 3 == 2) {
+      // Another source's pulses: 1-3 samples of 200-255 at random ranges, one before the wall.
+      samples[110] = samples[111] = 255;
+      samples[300] = 230;
+      samples[500] = samples[501] = samples[502] = 210;
+    }
+    const RangeDetection d = detector.detect(make_profile(samples));
+    ASSERT_TRUE(d.ok()) << k;
+    EXPECT_NEAR(*d.bin, edge, 1.5) << "ping " << k;
+  }
+  EXPECT_GT(detector.diagnostics().gated, 20u);
+}
+
+TEST(FirstReturnDetector, AFaintWallIsFollowedInsideTheGateOnly) {
+  FirstReturnDetector tracked;
+  FirstReturnDetectorOptions alone;
+  alone.track = false;
+  FirstReturnDetector untracked(alone);
+  // Two clear pings, then a wall too faint to acquire on its own (about 2 sigmas of the smoothed noise).
+  int tracked_ok = 0, alone_near = 0;
+  for (int k = 0; k < 20; ++k) {
+    const double height = k < 2 ? 120.0 : 14.0;
+    const auto samples = ping(900 + k, {{170.0, height}}, 12);
+    const RangeDetection t = tracked.detect(make_profile(samples));
+    const RangeDetection a = untracked.detect(make_profile(samples));
+    if (k >= 2 && t.ok() && std::abs(*t.bin - 170.0) < 3.0) ++tracked_ok;
+    if (k >= 2 && a.ok() && std::abs(*a.bin - 170.0) < 3.0) ++alone_near;
+  }
+  EXPECT_GE(tracked_ok, 15);
+  EXPECT_LT(alone_near, tracked_ok / 2) << tracked_ok;
+}
+
+TEST(FirstReturnDetector, ADoubleBounceIsReplacedByItsFirstReturn) {
+  // One ping each, no history: the wall at 200 too faint to acquire on its own (z ~ 6, under an
+  // acquisition threshold of 12), its wall-vehicle-wall copy at exactly twice the range strong
+  // (z ~ 30). The acquisition takes the copy; the multipath check puts the range back on the wall.
+  FirstReturnDetectorOptions o;
+  o.track = false;
+  o.acquire_threshold = 12.0;
+  o.strong_threshold = 12.0;
+  FirstReturnDetectorOptions off = o;
+  off.multipath_tolerance_m = 0.0;
+  int on_wall = 0, on_copy = 0;
+  for (int k = 0; k < 20; ++k) {
+    FirstReturnDetector with_check(o), without_check(off);
+    const auto samples = ping(1300 + k, {{200.0, 30.0}, {400.0, 150.0}}, 8);
+    const RangeDetection a = with_check.detect(make_profile(samples));
+    const RangeDetection b = without_check.detect(make_profile(samples));
+    if (a.ok() && std::abs(*a.bin - 200.0) < 2.0 && with_check.diagnostics().multipath == 1) ++on_wall;
+    if (b.ok() && std::abs(*b.bin - 400.0) < 2.0) ++on_copy;
+  }
+  EXPECT_GE(on_wall, 18);
+  EXPECT_GE(on_copy, 18);
+}
+
+TEST(FirstReturnDetector, AFaintEchoOnTheRingDownTailIsFound) {
+  // A wall at sample 90, on the ring-down tail (~-1.5 counts per sample, so the 24-sample window's
+  // spread is ~11 counts): the trend-compensated floor finds it where the window's plain mean,
+  // lagging the tail by ~22 counts, leaves it under the acquisition threshold.
+  FirstReturnDetectorOptions o;
+  o.track = false;
+  FirstReturnDetector trend(o);
+  o.ring_down_trend = false;
+  FirstReturnDetector plain(o);
+  int found_trend = 0, found_plain = 0;
+  for (int k = 0; k < 20; ++k) {
+    const auto samples = ping(1400 + k, {{90.0, 60.0}}, 4);
+    const RangeDetection a = trend.detect(make_profile(samples));
+    const RangeDetection b = plain.detect(make_profile(samples));
+    if (a.ok() && std::abs(*a.bin - 90.0) < 2.0) ++found_trend;
+    if (b.ok() && std::abs(*b.bin - 90.0) < 2.0) ++found_plain;
+  }
+  EXPECT_GE(found_trend, 18);
+  EXPECT_LE(found_plain, 5);
+}
+
+TEST(FirstReturnDetector, NoWallIsNoReturn) {
+  FirstReturnDetectorOptions o;
+  o.track = false;
+  FirstReturnDetector detector(o);
+  int ranges = 0;
+  for (std::uint64_t s = 0; s < 20; ++s) ranges += detector.detect(make_profile(ping(s, {}, 10))).ok();
+  EXPECT_LE(ranges, 1);  // the acquisition threshold (4 sigma) lets at most a rare speckle through
+}
+
+TEST(FirstReturnDetector, BadProfilesGiveNoRangeAndNeverThrow) {
+  FirstReturnDetector detector;
+  const std::vector<std::uint8_t> empty;
+  const std::vector<std::uint8_t> zeros(666, 0);
+  const std::vector<std::uint8_t> saturated(666, 255);
+  const std::vector<std::uint8_t> short_one(10, 100);
+  const struct {
+    const std::vector<std::uint8_t>& samples;
+    ProfileFault fault;
+  } cases[] = {{empty, ProfileFault::NoSamples},
+               {zeros, ProfileFault::AllZeros},
+               {saturated, ProfileFault::AllSaturated},
+               {short_one, ProfileFault::TooShort}};
+  for (const auto& c : cases) {
+    const RangeDetection d = detector.detect(make_profile(c.samples));
+    EXPECT_EQ(d.status, RangeStatus::BadProfile);
+    EXPECT_EQ(d.fault, c.fault);
+    EXPECT_FALSE(d.range_m);
+    EXPECT_FALSE(d.bin);
+  }
+  SonarProfile no_scale = make_profile(zeros);
+  no_scale.sample_period_s = 0.0;
+  EXPECT_EQ(detector.detect(no_scale).fault, ProfileFault::NoRangeScale);
+}
+
+TEST(FirstReturnDetector, NoAllocationPerProfileUpToCapacity) {
+  FirstReturnDetector detector({}, 1200);
+  for (std::uint64_t s = 0; s < 30; ++s) detector.detect(make_profile(ping(s, {{200.0, 100.0}}, 20, 1200)));
+  EXPECT_EQ(detector.diagnostics().buffer_growths, 0u);
+  detector.detect(make_profile(ping(1, {{200.0, 100.0}}, 20, 1500)));
+  EXPECT_EQ(detector.diagnostics().buffer_growths, 1u);
+  EXPECT_EQ(detector.diagnostics().capacity_samples, 1500u);
+}
+
+TEST(FirstReturnDetector, InvalidOptionsNameTheField) {
+  FirstReturnDetectorOptions o;
+  o.gated_threshold = 5.0;  // above acquire_threshold
+  o.smoothing_bins = 0;
+  const auto errors = validate(o);
+  ASSERT_EQ(errors.size(), 2u);
+  EXPECT_EQ(errors[0], "FirstReturnDetectorOptions::smoothing_bins = 0: in [1, 63]");
+  EXPECT_EQ(errors[1], "FirstReturnDetectorOptions::gated_threshold = 5: <= acquire_threshold");
+  EXPECT_THROW(FirstReturnDetector{o}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace pipescan::core

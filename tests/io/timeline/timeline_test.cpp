@@ -1,0 +1,191 @@
+// Timeline: Ping360 and Ping1D logs and a tlog merged onto one clock: time order across logs with
+// per-log offsets, depth/attitude interpolated to each ping (held and flagged near a gap, missing in it),
+// Ping1D distances rescaled by the device's speed of sound, and a ping with a bad profile reported.
+#include "pipescan/io/timeline/timeline.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+
+#include <filesystem>
+#include <vector>
+
+#include "pipescan/io/mavlink/tlog_record.h"
+#include "pipescan/io/mavlink/tlog_writer.h"
+#include "pipescan/io/ping_protocol/messages.h"
+#include "pipescan/io/pingviewer/log_writer.h"
+
+namespace pipescan::io::timeline {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kUnixStart = 1717243200.0;
+
+fs::path temp_dir() {
+  const fs::path d = fs::temp_directory_path() / ("pipescan_timeline_test_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+pingviewer::LogHeader header(pingviewer::SensorType type) {
+  pingviewer::LogHeader h;
+  h.sensor_type = type;
+  return h;
+}
+
+void record(pingviewer::LogWriter& log, double t, const ping::Message& m) {
+  std::vector<std::uint8_t> frame;
+  ping::append_encoded(frame, m, 2, 0);
+  ASSERT_TRUE(log.write_record(t, frame));
+}
+
+// Ping360 pings at 0.0, 0.1, ... 1.0 s (angle = 10 * index), a bad one (samples disagree) at 0.55 s.
+fs::path write_ping360(const fs::path& dir) {
+  const fs::path file = dir / "ping360.bin";
+  auto log = pingviewer::LogWriter::create(file, header(pingviewer::SensorType::Ping360));
+  EXPECT_TRUE(log);
+  std::vector<std::uint8_t> data(200, 10);
+  for (int i = 0; i <= 10; ++i) {
+    ping::Ping360DeviceData d;
+    d.angle = static_cast<std::uint16_t>(10 * i);
+    d.sample_period = 80;
+    d.transmit_duration = 5;
+    d.transmit_frequency = 750;
+    d.number_of_samples = 200;
+    d.data = data;
+    record(*log, 0.1 * i, d);
+    if (i == 5) {
+      d.number_of_samples = 300;  // disagrees with the 200 data bytes
+      record(*log, 0.55, d);
+    }
+  }
+  EXPECT_TRUE(log->close());
+  return file;
+}
+
+// Ping1D distances at 0.05, 0.25, 0.45 ... (own clock), device speed of sound 1400 m/s.
+fs::path write_ping1d(const fs::path& dir) {
+  const fs::path file = dir / "ping1d.bin";
+  auto log = pingviewer::LogWriter::create(file, header(pingviewer::SensorType::Ping1D));
+  EXPECT_TRUE(log);
+  record(*log, 0.0, ping::Ping1dSpeedOfSound{1400000});
+  for (int i = 0; i < 5; ++i) {
+    ping::Ping1dDistance d;
+    d.distance = 1400;  // 1.4 m at 1400 m/s = 1.5 m at 1500 m/s
+    d.confidence = static_cast<std::uint16_t>(i == 2 ? 0 : 100);
+    record(*log, 0.05 + 0.2 * i, d);
+  }
+  EXPECT_TRUE(log->close());
+  return file;
+}
+
+// Depth = 2 + t and roll = 0.1 t (sonar clock) every 0.05 s from 0.025 s (never on a ping's time),
+// except a hole between 0.625 and 0.925 s.
+fs::path write_tlog(const fs::path& dir) {
+  const fs::path file = dir / "telemetry.tlog";
+  auto tlog = mavlink::TlogWriter::create(file);
+  EXPECT_TRUE(tlog);
+  mavlink::FrameHeader h;
+  h.sysid = 1;
+  h.compid = 1;
+  for (int i = 0; i <= 24; ++i) {
+    const double t = 0.025 + 0.05 * i;
+    if (t > 0.625 + 1e-9 && t < 0.925 - 1e-9) continue;
+    const std::uint64_t stamp = mavlink::tlog_timestamp_us(kUnixStart + t);
+    mavlink::ScaledPressure2 p;
+    p.press_abs = static_cast<float>((101325.0 + 997.0 * 9.80665 * (2.0 + t)) / 100.0);
+    EXPECT_TRUE(tlog->write(stamp, p, h));
+    mavlink::Attitude a;
+    a.roll = static_cast<float>(0.1 * t);
+    EXPECT_TRUE(tlog->write(stamp, a, h));
+  }
+  EXPECT_TRUE(tlog->close());
+  return file;
+}
+
+struct Collected {
+  std::vector<TimelineEvent> events;
+  std::size_t errors = 0;
+};
+
+Collected collect(Timeline& timeline) {
+  Collected c;
+  while (auto item = timeline.next()) {
+    if (!*item) {
+      ++c.errors;
+      continue;
+    }
+    c.events.push_back(**item);
+    c.events.back().profile.intensity = {};  // borrowed: not valid after next()
+  }
+  return c;
+}
+
+TEST(Timeline, MergesLogsInTimeOrderWithOffsets) {
+  const fs::path dir = temp_dir();
+  const std::vector<SonarLogInput> logs{{write_ping360(dir), 0.0}, {write_ping1d(dir), 0.02}};
+  auto timeline = Timeline::open(logs, std::nullopt);
+  ASSERT_TRUE(timeline) << to_string(timeline.error());
+  const Collected c = collect(**timeline);
+  EXPECT_EQ(c.errors, 1u);  // the bad profile
+  ASSERT_EQ(c.events.size(), 11u + 5u);
+  for (std::size_t i = 1; i < c.events.size(); ++i) EXPECT_LE(c.events[i - 1].t_s, c.events[i].t_s);
+  std::size_t ping1d = 0;
+  for (const auto& e : c.events) {
+    if (e.kind != EventKind::Ping1d) continue;
+    EXPECT_NEAR(e.t_s, e.source_t_s + 0.02, 1e-9);
+    EXPECT_EQ(e.source, 1u);
+    EXPECT_NEAR(e.ping1d->distance_m, 1.5, 1e-9);
+    EXPECT_EQ(e.ping1d->confidence_pct, ping1d == 2 ? 0 : 100);
+    EXPECT_EQ(e.nav.depth_status, SampleStatus::Missing);  // no telemetry
+    ++ping1d;
+  }
+  EXPECT_EQ((*timeline)->stats().ping360, 11u);
+  EXPECT_EQ((*timeline)->stats().ping1d, 5u);
+}
+
+TEST(Timeline, InterpolatesHoldsAndMissesTelemetryAtEachPing) {
+  const fs::path dir = temp_dir();
+  NavInterpolatorOptions nav;
+  nav.max_interpolation_gap_s = 0.1;
+  nav.hold_limit_s = 0.12;
+  TimelineOptions options;
+  options.nav = nav;
+  auto timeline =
+      Timeline::open({{write_ping360(dir), 0.0}}, TelemetryInput{write_tlog(dir), -kUnixStart}, options);
+  ASSERT_TRUE(timeline) << to_string(timeline.error());
+  const Collected c = collect(**timeline);
+  ASSERT_EQ(c.events.size(), 11u);
+  for (const auto& e : c.events) {
+    const double t = e.t_s;
+    if (t < 0.01) {
+      EXPECT_EQ(e.nav.depth_status, SampleStatus::Held) << t;  // before the first sample (0.025 s)
+      EXPECT_NEAR(e.nav.depth_age_s, 0.025, 1e-3);
+    } else if (t < 0.625 || t > 0.925) {
+      ASSERT_EQ(e.nav.depth_status, SampleStatus::Interpolated) << t;
+      EXPECT_NEAR(*e.nav.depth_m, 2.0 + t, 1e-3) << t;  // float hPa
+      ASSERT_EQ(e.nav.attitude_status, SampleStatus::Interpolated) << t;
+      EXPECT_NEAR(e.nav.attitude->roll_rad, 0.1 * t, 1e-6) << t;
+    } else if (std::abs(t - 0.7) < 1e-6) {
+      EXPECT_EQ(e.nav.depth_status, SampleStatus::Held) << t;  // 0.075 s after the 0.625 s sample
+      EXPECT_NEAR(*e.nav.depth_m, 2.625, 1e-3);
+      EXPECT_NEAR(e.nav.depth_age_s, -0.075, 1e-3);
+    } else if (std::abs(t - 0.9) < 1e-6) {
+      EXPECT_EQ(e.nav.depth_status, SampleStatus::Held) << t;  // 0.025 s before the 0.925 s sample
+      EXPECT_NEAR(*e.nav.depth_m, 2.925, 1e-3);
+    } else {
+      EXPECT_EQ(e.nav.depth_status, SampleStatus::Missing) << t;  // 0.8 s: > 0.12 s from either side
+    }
+  }
+  EXPECT_GT((*timeline)->stats().telemetry_samples, 0u);
+  EXPECT_LT((*timeline)->stats().max_nav_buffered, 64u);
+}
+
+TEST(Timeline, MissingFileIsAnError) {
+  auto timeline = Timeline::open({{"/nonexistent/ping360.bin", 0.0}}, std::nullopt);
+  EXPECT_FALSE(timeline);
+}
+
+}  // namespace
+}  // namespace pipescan::io::timeline

@@ -1,0 +1,105 @@
+#include "pipescan/reports/batch.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "pipescan/io/ping_protocol/messages.h"
+#include "pipescan/io/pingviewer/log_writer.h"
+
+namespace pipescan::reports {
+namespace {
+
+void write_ping360_log(const std::filesystem::path& file) {
+  std::filesystem::create_directories(file.parent_path());
+  auto writer = io::pingviewer::LogWriter::create(file, io::pingviewer::LogHeader{});
+  ASSERT_TRUE(writer);
+  ASSERT_TRUE(writer->write_record(0.0, io::ping::encode(io::ping::DeviceInformation{2, 67, 3, 1, 1, 0})));
+  ASSERT_TRUE(writer->close());
+}
+
+std::filesystem::path tree() {
+  const auto root = std::filesystem::temp_directory_path() / "pipescan_batch_tree";
+  std::filesystem::remove_all(root);
+  write_ping360_log(root / "2026" / "dive_a" / "sonar.bin");
+  write_ping360_log(root / "2026" / "dive_b" / "ping360.bin");
+  write_ping360_log(root / "2025" / "dive_a" / "x.bin");
+  std::ofstream(root / "2026" / "readme.txt") << "not an inspection";
+  return root;
+}
+
+TEST(Batch, DiscoversSessionsRecursivelyWithUniqueIds) {
+  const auto root = tree();
+  auto inputs = discover_inputs({root});
+  ASSERT_TRUE(inputs) << io::to_string(inputs.error());
+  ASSERT_EQ(inputs->size(), 3u);
+  std::set<std::string> ids;
+  for (const auto& i : *inputs) {
+    ids.insert(i.id);
+    EXPECT_TRUE(i.session);
+    EXPECT_FALSE(i.files.empty());
+  }
+  EXPECT_EQ(ids, (std::set<std::string>{"2025_dive_a", "2026_dive_a", "2026_dive_b"}));
+  // A single log file is an inspection too; a non-log file is an error naming it.
+  auto single = discover_inputs({root / "2026" / "dive_a" / "sonar.bin"});
+  ASSERT_TRUE(single);
+  EXPECT_EQ((*single)[0].id, "sonar");
+  EXPECT_FALSE(discover_inputs({root / "2026" / "readme.txt"}));
+}
+
+TEST(Batch, ShardsCoverEveryInspectionExactlyOnce) {
+  std::vector<BatchInput> inputs;
+  for (int k = 0; k < 23; ++k) inputs.push_back({"id" + std::to_string(100 + k), "", false, {}});
+  std::multiset<std::string> covered;
+  for (int i = 1; i <= 4; ++i) {
+    const auto shard = parse_shard(std::to_string(i) + "/4");
+    ASSERT_TRUE(shard);
+    for (const auto& input : select_shard(inputs, *shard)) covered.insert(input.id);
+  }
+  EXPECT_EQ(covered.size(), 23u);
+  EXPECT_EQ(std::set<std::string>(covered.begin(), covered.end()).size(), 23u);
+  EXPECT_FALSE(parse_shard("0/4"));
+  EXPECT_FALSE(parse_shard("5/4"));
+  EXPECT_FALSE(parse_shard("2of4"));
+}
+
+TEST(Batch, StampChangesWithTheInputOrTheConfig) {
+  const auto root = tree();
+  auto inputs = discover_inputs({root / "2026" / "dive_a"});
+  ASSERT_TRUE(inputs);
+  const auto out = root / "out";
+  std::filesystem::create_directories(out);
+  const std::string stamp = input_stamp((*inputs)[0], "radius = 0.23", "0.1.0");
+  EXPECT_FALSE(up_to_date(out, stamp));
+  ASSERT_TRUE(write_stamp(out, stamp));
+  EXPECT_TRUE(up_to_date(out, stamp));
+  EXPECT_FALSE(up_to_date(out, input_stamp((*inputs)[0], "radius = 0.3", "0.1.0")));
+  std::ofstream(root / "2026" / "dive_a" / "sonar.bin", std::ios::app) << "more bytes";
+  EXPECT_FALSE(up_to_date(out, input_stamp((*inputs)[0], "radius = 0.23", "0.1.0")));
+}
+
+TEST(Batch, IndexListsEveryInspectionAndLinksItsReport) {
+  const auto out = std::filesystem::temp_directory_path() / "pipescan_batch_index";
+  std::filesystem::create_directories(out);
+  ASSERT_TRUE(write_index(out, {{"a", "in/a", "ok", "", 12.5, "DFBI severity 3 at 4.2 m", "a/report.pdf"},
+                                {"b", "in/b", "failed", "no Ping360 log, in the folder", std::nullopt, "", ""}}));
+  std::ifstream csv(out / "index.csv");
+  std::string header, a, b;
+  std::getline(csv, header);
+  std::getline(csv, a);
+  std::getline(csv, b);
+  EXPECT_EQ(header, "id,input,status,reason,length_m,worst_defect,report");
+  EXPECT_EQ(a, "a,in/a,ok,,12.5,DFBI severity 3 at 4.2 m,a/report.pdf");
+  EXPECT_EQ(b, "b,in/b,failed,\"no Ping360 log, in the folder\",,,");
+  std::ifstream page(out / "index.html");
+  std::stringstream html;
+  html << page.rdbuf();
+  EXPECT_NE(html.str().find("<a href=\"a/report.pdf\">"), std::string::npos);
+  EXPECT_NE(html.str().find("class=\"failed\""), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pipescan::reports

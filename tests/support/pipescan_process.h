@@ -1,0 +1,48 @@
+#pragma once
+// Runs the built pipescan executable (PIPESCAN_EXE) as a process, for the app tests: its exit
+// status, standard output and standard error, each captured whole.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+namespace pipescan::test {
+
+struct Process {
+  int status = -1;  // exit status; -1 if it did not exit normally
+  std::string out, err;
+};
+
+// A shell-quoted word.
+inline std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// `pipescan ARGS` (ARGS already quoted where needed).
+inline Process run_pipescan(const std::string& args) {
+  static int n = 0;
+  const auto err_path = std::filesystem::temp_directory_path() /
+                        ("pipescan_test_" + std::to_string(::getpid()) + "_" + std::to_string(n++) + ".err");
+  const std::string command = quote(PIPESCAN_EXE) + " " + args + " 2>" + quote(err_path.string());
+  Process r;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buffer;
+  std::size_t got = 0;
+  while ((got = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), got);
+  const int status = ::pclose(pipe);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(err_path);
+  r.err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  std::filesystem::remove(err_path);
+  return r;
+}
+
+}  // namespace pipescan::test

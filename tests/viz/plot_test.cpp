@@ -1,0 +1,101 @@
+#include "pipescan/viz/plot.h"
+#include "pipescan/viz/raster.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "headless_gui.h"
+
+namespace pipescan::viz {
+namespace {
+
+class PlotTest : public testing::Test {
+ protected:
+  void SetUp() override { test::ensure_headless_gui(); }
+};
+
+TEST(NiceTicks, AreRoundNumbersCoveringTheRange) {
+  EXPECT_EQ(nice_ticks(0.0, 1.0, 5), (std::vector<double>{0.0, 0.2, 0.4, 0.6, 0.8, 1.0}));
+  EXPECT_EQ(nice_ticks(-3.0, 7.0, 5), (std::vector<double>{-2.0, 0.0, 2.0, 4.0, 6.0}));
+  EXPECT_EQ(nice_ticks(0.0, 360.0, 6), (std::vector<double>{0.0, 100.0, 200.0, 300.0}));
+  EXPECT_TRUE(nice_ticks(1.0, 1.0).empty());
+}
+
+TEST_F(PlotTest, SeriesAndBandsLandWhereTheirDataSays) {
+  PlotOptions o;
+  o.width_px = 400;
+  o.height_px = 300;
+  o.x_min = 0;
+  o.x_max = 10;
+  o.y_min = 0;
+  o.y_max = 10;
+  o.legend = false;
+  Plot plot(o);
+  plot.add_band({6.0, 8.0, QColor(255, 0, 0), "alarm"});
+  PlotSeries s;
+  s.x = {0, 10};
+  s.y = {2, 2};
+  s.colour = QColor(0, 0, 255);
+  s.width_px = 3;
+  plot.add_series(s);
+  const QImage image = plot.render();
+  ASSERT_EQ(image.size(), QSize(400, 300));
+  const QPointF on_line = plot.to_pixel(5, 2);
+  EXPECT_EQ(image.pixelColor(on_line.toPoint()), QColor(0, 0, 255));
+  const QPointF in_band = plot.to_pixel(3.3, 7.1);  // away from grid lines
+  EXPECT_EQ(image.pixelColor(in_band.toPoint()), QColor(255, 0, 0));
+  const QPointF outside = plot.to_pixel(3.3, 4.9);
+  EXPECT_EQ(image.pixelColor(outside.toPoint()), QColor(255, 255, 255));
+}
+
+TEST_F(PlotTest, EqualAspectKeepsOneScale) {
+  PlotOptions o;
+  o.width_px = 600;
+  o.height_px = 300;
+  o.equal_aspect = true;
+  Plot plot(o);
+  PlotSeries s;
+  s.x = {-1, 1};
+  s.y = {-1, 1};
+  plot.add_series(s);
+  const QPointF a = plot.to_pixel(0, 0), b = plot.to_pixel(1, 1);
+  EXPECT_NEAR(b.x() - a.x(), a.y() - b.y(), 1e-6);
+}
+
+}  // namespace
+}  // namespace pipescan::viz
+
+namespace pipescan::viz {
+namespace {
+
+TEST(Raster, ColourisesCellsAndMarksMissingOnes) {
+  const std::vector<double> v = {0.0, 1.0, std::nan(""), 0.5};
+  const QImage image = colourise(v, 2, 2, ColourMap::Gray, 0.0, 1.0, QColor(255, 0, 0));
+  ASSERT_EQ(image.size(), QSize(2, 2));
+  EXPECT_EQ(image.pixelColor(0, 0), QColor(0, 0, 0));
+  EXPECT_EQ(image.pixelColor(1, 0), QColor(255, 255, 255));
+  EXPECT_EQ(image.pixelColor(0, 1), QColor(255, 0, 0));
+  EXPECT_EQ(qGray(image.pixel(1, 1)), 128);
+  EXPECT_THROW(colourise(v, 3, 2, ColourMap::Gray, 0.0, 1.0), std::invalid_argument);
+}
+
+TEST_F(PlotTest, ARasterFillsTheChartAndTheColourBarShowsTheScale) {
+  PlotOptions o;
+  o.width_px = 500;
+  o.height_px = 300;
+  o.legend = false;
+  Plot plot(o);
+  const std::vector<double> v = {0.0, 1.0};  // left cell black, right cell white
+  plot.set_raster({colourise(v, 1, 2, ColourMap::Gray, 0.0, 1.0), 0.0, 2.0, 0.0, 1.0});
+  plot.set_colour_bar({ColourMap::Gray, 0.0, 1.0, "value"});
+  const QImage image = plot.render();
+  EXPECT_EQ(image.pixelColor(plot.to_pixel(0.3, 0.3).toPoint()), QColor(0, 0, 0));
+  EXPECT_EQ(image.pixelColor(plot.to_pixel(1.7, 0.7).toPoint()), QColor(255, 255, 255));
+  const auto l = plot.limits();
+  EXPECT_DOUBLE_EQ(l[0], 0.0);
+  EXPECT_DOUBLE_EQ(l[1], 2.0);
+}
+
+}  // namespace
+}  // namespace pipescan::viz

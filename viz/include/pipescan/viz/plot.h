@@ -1,0 +1,90 @@
+#pragma once
+// A plain XY chart for reports and command figures: line or point series, horizontal threshold
+// bands and lines, axes with "nice" ticks (1, 2, 5 x 10^k), axis labels, a title and a legend.
+// Draws into any QPainter (a QImage for PNG, a QPdfWriter page for PDF) within a given rectangle,
+// so one drawing serves both. Headless; not thread-safe.
+#include <QColor>
+#include <QImage>
+#include <QPainter>
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pipescan/viz/colour_map.h"
+
+namespace pipescan::viz {
+
+struct PlotSeries {
+  enum class Style { Line, Points };
+  std::string name;
+  std::vector<double> x, y;  // same length; non-finite values break a line
+  QColor colour = QColor(31, 119, 180);
+  Style style = Style::Line;
+  double width_px = 1.5;  // line width, or point radius
+};
+
+// A shaded horizontal band y in [low, high] (e.g. a threshold zone), drawn under the series.
+struct PlotBand {
+  double low = 0.0, high = 0.0;
+  QColor colour = QColor(255, 0, 0, 40);
+  std::string label;
+};
+
+// An image drawn under the series, stretched over a data rectangle (row 0 at y_max): a waterfall,
+// a deviation map. Pixels are not smoothed, so each cell stays a cell.
+struct PlotRaster {
+  QImage image;
+  double x_min = 0.0, x_max = 1.0, y_min = 0.0, y_max = 1.0;
+};
+
+// A vertical colour scale at the right of the chart for a raster's values.
+struct ColourBar {
+  ColourMap map = ColourMap::Viridis;
+  double low = 0.0, high = 1.0;
+  std::string label;
+};
+
+struct PlotOptions {
+  int width_px = 800;
+  int height_px = 450;
+  std::string title, x_label, y_label;
+  // Axis limits; unset = from the data (with 5 % margin).
+  std::optional<double> x_min, x_max, y_min, y_max;
+  bool legend = true;
+  // Same scale on both axes (for cross-sections: circles stay round).
+  bool equal_aspect = false;
+};
+
+// "Nice" tick positions covering [low, high], about `target` of them.
+std::vector<double> nice_ticks(double low, double high, int target = 6);
+
+class Plot {
+ public:
+  explicit Plot(PlotOptions options = {});
+  void add_series(PlotSeries series);
+  void add_band(PlotBand band);
+  void add_hline(double y, QColor colour, const std::string& label = "");
+  void set_raster(PlotRaster raster);
+  void set_colour_bar(ColourBar bar);
+  // Renders into a fresh image of the options' size.
+  QImage render() const;
+  // Renders into part of any paint device.
+  void render(QPainter& painter, const QRectF& area) const;
+  // Data range after margins (x_min, x_max, y_min, y_max), as drawn.
+  std::array<double, 4> limits() const;
+  // Where a data point lands in an image from render() (for tests and overlays).
+  QPointF to_pixel(double x, double y) const;
+
+ private:
+  QRectF plot_area(const QRectF& area) const;
+  PlotOptions options_;
+  std::vector<PlotSeries> series_;
+  std::vector<PlotBand> bands_;
+  std::optional<PlotRaster> raster_;
+  std::optional<ColourBar> colour_bar_;
+  struct HLine { double y; QColor colour; std::string label; };
+  std::vector<HLine> hlines_;
+};
+
+}  // namespace pipescan::viz

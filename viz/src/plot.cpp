@@ -1,0 +1,268 @@
+#include "pipescan/viz/plot.h"
+
+#include <QPainterPath>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace pipescan::viz {
+namespace {
+
+constexpr double kMargin = 0.05;          // fraction of the data span added on each side
+constexpr double kLeftPx = 70, kRightPx = 20, kTopPx = 36, kBottomPx = 50;
+constexpr int kFontPx = 13;
+constexpr double kColourBarPx = 80;  // room for the colour scale and its labels
+
+bool finite(double v) { return std::isfinite(v); }
+
+QString label_of(double v, double step) {
+  const int decimals = step >= 1.0 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
+  return QString::number(v, 'f', std::clamp(decimals, 0, 6));
+}
+
+}  // namespace
+
+std::vector<double> nice_ticks(double low, double high, int target) {
+  std::vector<double> ticks;
+  if (!(high > low) || target < 1 || !std::isfinite(low) || !std::isfinite(high)) return ticks;
+  const double raw = (high - low) / target;
+  const int exponent = static_cast<int>(std::floor(std::log10(raw)));
+  const double magnitude = std::pow(10.0, exponent);
+  double multiple = 10.0;
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * magnitude >= raw) {
+      multiple = m;
+      break;
+    }
+  }
+  // k * multiple * 10^exponent, dividing by an exact power of ten for negative exponents so that
+  // 0.6 is the double nearest 0.6, not 3 * 0.2.
+  const double step = multiple * magnitude;
+  const auto first = static_cast<long long>(std::ceil(low / step - 1e-9));
+  const auto last = static_cast<long long>(std::floor(high / step + 1e-9));
+  const double scale = std::pow(10.0, std::abs(exponent));
+  for (long long k = first; k <= last; ++k) {
+    const double units = static_cast<double>(k) * multiple;
+    ticks.push_back(exponent < 0 ? units / scale : units * scale);
+  }
+  return ticks;
+}
+
+Plot::Plot(PlotOptions options) : options_(std::move(options)) {}
+void Plot::add_series(PlotSeries series) { series_.push_back(std::move(series)); }
+void Plot::add_band(PlotBand band) { bands_.push_back(std::move(band)); }
+void Plot::add_hline(double y, QColor colour, const std::string& label) { hlines_.push_back({y, colour, label}); }
+void Plot::set_raster(PlotRaster raster) { raster_ = std::move(raster); }
+void Plot::set_colour_bar(ColourBar bar) { colour_bar_ = std::move(bar); }
+
+std::array<double, 4> Plot::limits() const {
+  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+  for (const auto& s : series_) {
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!finite(s.x[i]) || !finite(s.y[i])) continue;
+      x0 = std::min(x0, s.x[i]);
+      x1 = std::max(x1, s.x[i]);
+      y0 = std::min(y0, s.y[i]);
+      y1 = std::max(y1, s.y[i]);
+    }
+  }
+  for (const auto& h : hlines_) {
+    y0 = std::min(y0, h.y);
+    y1 = std::max(y1, h.y);
+  }
+  if (raster_) {
+    x0 = std::min(x0, raster_->x_min);
+    x1 = std::max(x1, raster_->x_max);
+    y0 = std::min(y0, raster_->y_min);
+    y1 = std::max(y1, raster_->y_max);
+  }
+  if (!finite(x0)) x0 = 0, x1 = 1;
+  if (!finite(y0)) y0 = 0, y1 = 1;
+  if (x1 - x0 <= 0) x0 -= 0.5, x1 += 0.5;
+  if (y1 - y0 <= 0) y0 -= 0.5, y1 += 0.5;
+  const double margin = raster_ ? 0.0 : kMargin;  // a raster fills the chart exactly
+  const double dx = (x1 - x0) * margin, dy = (y1 - y0) * margin;
+  std::array<double, 4> l{options_.x_min.value_or(x0 - dx), options_.x_max.value_or(x1 + dx),
+                          options_.y_min.value_or(y0 - dy), options_.y_max.value_or(y1 + dy)};
+  if (options_.equal_aspect) {
+    // Widen the narrower axis so one metre is as many pixels across as up.
+    const QRectF area = plot_area(QRectF(0, 0, options_.width_px, options_.height_px));
+    const double sx = (l[1] - l[0]) / area.width(), sy = (l[3] - l[2]) / area.height();
+    const double s = std::max(sx, sy);
+    const double cx = (l[0] + l[1]) / 2, cy = (l[2] + l[3]) / 2;
+    l = {cx - s * area.width() / 2, cx + s * area.width() / 2, cy - s * area.height() / 2, cy + s * area.height() / 2};
+  }
+  return l;
+}
+
+QRectF Plot::plot_area(const QRectF& area) const {
+  const double right = kRightPx + (colour_bar_ ? kColourBarPx : 0.0);
+  return QRectF(area.left() + kLeftPx, area.top() + kTopPx, std::max(10.0, area.width() - kLeftPx - right),
+                std::max(10.0, area.height() - kTopPx - kBottomPx));
+}
+
+QPointF Plot::to_pixel(double x, double y) const {
+  const auto l = limits();
+  const QRectF a = plot_area(QRectF(0, 0, options_.width_px, options_.height_px));
+  return {a.left() + (x - l[0]) / (l[1] - l[0]) * a.width(), a.bottom() - (y - l[2]) / (l[3] - l[2]) * a.height()};
+}
+
+QImage Plot::render() const {
+  QImage image(options_.width_px, options_.height_px, QImage::Format_RGB32);
+  image.fill(Qt::white);
+  QPainter painter(&image);
+  render(painter, QRectF(0, 0, options_.width_px, options_.height_px));
+  return image;
+}
+
+void Plot::render(QPainter& painter, const QRectF& area) const {
+  painter.save();
+  painter.setRenderHint(QPainter::Antialiasing);
+  QFont font = painter.font();
+  font.setPixelSize(kFontPx);
+  painter.setFont(font);
+  const auto l = limits();
+  const QRectF a = plot_area(area);
+  auto px = [&](double x, double y) {
+    return QPointF(a.left() + (x - l[0]) / (l[1] - l[0]) * a.width(), a.bottom() - (y - l[2]) / (l[3] - l[2]) * a.height());
+  };
+  painter.setClipRect(a);
+  if (raster_ && !raster_->image.isNull()) {
+    painter.setRenderHint(QPainter::SmoothPixmapTransform, false);
+    painter.drawImage(QRectF(px(raster_->x_min, raster_->y_max), px(raster_->x_max, raster_->y_min)), raster_->image);
+  }
+  for (const auto& b : bands_) {
+    const double lo = std::max(b.low, l[2]), hi = std::min(b.high, l[3]);
+    if (hi <= lo) continue;
+    painter.fillRect(QRectF(px(l[0], hi), px(l[1], lo)), b.colour);
+  }
+  // Grid.
+  painter.setPen(QPen(QColor(225, 225, 225), 1));
+  const auto xt = nice_ticks(l[0], l[1]);
+  const auto yt = nice_ticks(l[2], l[3]);
+  for (double t : xt) painter.drawLine(px(t, l[2]), px(t, l[3]));
+  for (double t : yt) painter.drawLine(px(l[0], t), px(l[1], t));
+  for (const auto& h : hlines_) {
+    painter.setPen(QPen(h.colour, 1.5, Qt::DashLine));
+    painter.drawLine(px(l[0], h.y), px(l[1], h.y));
+  }
+  for (const auto& s : series_) {
+    if (s.style == PlotSeries::Style::Line) {
+      QPainterPath path;
+      bool open = false;
+      for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+        if (!finite(s.x[i]) || !finite(s.y[i])) {
+          open = false;
+          continue;
+        }
+        const QPointF p = px(s.x[i], s.y[i]);
+        if (open) {
+          path.lineTo(p);
+        } else {
+          path.moveTo(p);
+          open = true;
+        }
+      }
+      painter.setPen(QPen(s.colour, s.width_px));
+      painter.setBrush(Qt::NoBrush);
+      painter.drawPath(path);
+    } else {
+      painter.setPen(Qt::NoPen);
+      painter.setBrush(s.colour);
+      for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+        if (finite(s.x[i]) && finite(s.y[i])) painter.drawEllipse(px(s.x[i], s.y[i]), s.width_px, s.width_px);
+      }
+    }
+  }
+  painter.setClipping(false);
+  // Axes, ticks and labels.
+  painter.setPen(QPen(Qt::black, 1));
+  painter.setBrush(Qt::NoBrush);
+  painter.drawRect(a);
+  const double xstep = xt.size() > 1 ? xt[1] - xt[0] : 1.0, ystep = yt.size() > 1 ? yt[1] - yt[0] : 1.0;
+  for (double t : xt) {
+    const QPointF p = px(t, l[2]);
+    painter.drawLine(p, p + QPointF(0, 4));
+    painter.drawText(QRectF(p.x() - 40, p.y() + 5, 80, kFontPx + 4), Qt::AlignHCenter | Qt::AlignTop, label_of(t, xstep));
+  }
+  for (double t : yt) {
+    const QPointF p = px(l[0], t);
+    painter.drawLine(p, p - QPointF(4, 0));
+    painter.drawText(QRectF(area.left(), p.y() - kFontPx, kLeftPx - 8, 2 * kFontPx), Qt::AlignRight | Qt::AlignVCenter,
+                     label_of(t, ystep));
+  }
+  painter.drawText(QRectF(a.left(), a.bottom() + kFontPx + 10, a.width(), kFontPx + 6), Qt::AlignHCenter,
+                   QString::fromStdString(options_.x_label));
+  painter.save();
+  painter.translate(area.left() + 14, a.center().y());
+  painter.rotate(-90);
+  painter.drawText(QRectF(-a.height() / 2, -kFontPx, a.height(), kFontPx + 6), Qt::AlignHCenter,
+                   QString::fromStdString(options_.y_label));
+  painter.restore();
+  if (colour_bar_) {
+    const ColourTable& table = colour_table(colour_bar_->map);
+    const QRectF bar(a.right() + 12, a.top(), 16, a.height());
+    for (int i = 0; i < 256; ++i) {
+      const double y0 = bar.bottom() - (i + 1) * bar.height() / 256.0;
+      painter.fillRect(QRectF(bar.left(), y0, bar.width(), bar.height() / 256.0 + 0.5), QColor(table[static_cast<std::size_t>(i)]));
+    }
+    painter.setPen(QPen(Qt::black, 1));
+    painter.drawRect(bar);
+    const auto ticks = nice_ticks(colour_bar_->low, colour_bar_->high, 5);
+    const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
+    for (double t : ticks) {
+      const double y = bar.bottom() - (t - colour_bar_->low) / (colour_bar_->high - colour_bar_->low) * bar.height();
+      painter.drawLine(QPointF(bar.right(), y), QPointF(bar.right() + 4, y));
+      painter.drawText(QRectF(bar.right() + 6, y - kFontPx, 60, 2 * kFontPx), Qt::AlignLeft | Qt::AlignVCenter,
+                       label_of(t, step));
+    }
+    painter.save();
+    painter.translate(bar.right() + 66, a.center().y());
+    painter.rotate(-90);
+    painter.drawText(QRectF(-a.height() / 2, -kFontPx, a.height(), kFontPx + 6), Qt::AlignHCenter,
+                     QString::fromStdString(colour_bar_->label));
+    painter.restore();
+  }
+  QFont title = font;
+  title.setBold(true);
+  title.setPixelSize(kFontPx + 2);
+  painter.setFont(title);
+  painter.drawText(QRectF(area.left(), area.top() + 6, area.width(), kFontPx + 8), Qt::AlignHCenter,
+                   QString::fromStdString(options_.title));
+  painter.setFont(font);
+  if (options_.legend) {
+    double y = a.top() + 8;
+    const double x = a.right() - 170;
+    int entries = 0;
+    for (const auto& s : series_) entries += !s.name.empty();
+    for (const auto& b : bands_) entries += !b.label.empty();
+    for (const auto& h : hlines_) entries += !h.label.empty();
+    if (entries > 0) {
+      painter.fillRect(QRectF(x - 6, y - 2, 170, entries * (kFontPx + 5) + 6), QColor(255, 255, 255, 215));
+    }
+    for (const auto& s : series_) {
+      if (s.name.empty()) continue;
+      painter.fillRect(QRectF(x, y + 4, 18, 4), s.colour);
+      painter.setPen(Qt::black);
+      painter.drawText(QPointF(x + 24, y + kFontPx - 1), QString::fromStdString(s.name));
+      y += kFontPx + 5;
+    }
+    for (const auto& b : bands_) {
+      if (b.label.empty()) continue;
+      painter.fillRect(QRectF(x, y + 1, 18, 10), b.colour);
+      painter.drawText(QPointF(x + 24, y + kFontPx - 1), QString::fromStdString(b.label));
+      y += kFontPx + 5;
+    }
+    for (const auto& h : hlines_) {
+      if (h.label.empty()) continue;
+      painter.setPen(QPen(h.colour, 1.5, Qt::DashLine));
+      painter.drawLine(QPointF(x, y + 6), QPointF(x + 18, y + 6));
+      painter.setPen(Qt::black);
+      painter.drawText(QPointF(x + 24, y + kFontPx - 1), QString::fromStdString(h.label));
+      y += kFontPx + 5;
+    }
+  }
+  painter.restore();
+}
+
+}  // namespace pipescan::viz
