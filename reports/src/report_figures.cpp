@@ -11,7 +11,7 @@ namespace pipescan::reports {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-const QColor kBlue(31, 119, 180), kOrange(255, 127, 14), kGreen(44, 160, 44), kRed(214, 39, 40), kGrey(120, 120, 120);
+const QColor kBlue(31, 119, 180), kOrange(255, 127, 14), kGreen(44, 160, 44), kGrey(120, 120, 120);
 const QColor kBand(255, 0, 0, 35);
 constexpr int kFanSizePx = 640;
 constexpr std::size_t kEllipsePoints = 180;

@@ -15,46 +15,26 @@
 #include <sstream>
 #include <string>
 
+#include "pipescan_process.h"
+
 #include "pipescan/io/labels/range_labels.h"
 
 namespace {
+
+using pipescan::test::Process;
+using pipescan::test::quote;
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 const fs::path kSim = fs::path(PIPESCAN_SOURCE_DIR) / "datasets" / "sim";
 
-struct Process {
-  int status = -1;
-  std::string out, err;
-};
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 fs::path temp(const std::string& name) {
   return fs::temp_directory_path() / ("pipescan_evaluate_test_" + std::to_string(::getpid()) + "_" + name);
 }
 
-Process run(const std::string& args) {
-  static int n = 0;
-  const fs::path err_path = temp(std::to_string(n++) + ".err");
-  const std::string command = quote(PIPESCAN_EXE) + " " + args + " 2>" + quote(err_path.string());
-  Process r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer;
-  std::size_t got = 0;
-  while ((got = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), got);
-  const int status = ::pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_path);
-  r.err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  fs::remove(err_path);
-  return r;
-}
+Process run(const std::string& args) { return pipescan::test::run_pipescan(args); }
 
 json evaluate(const std::string& name, const fs::path& labels, std::string* err = nullptr) {
   const Process r = run("evaluate " + quote((kSim / name / "ping360.bin").string()) + " --labels " +

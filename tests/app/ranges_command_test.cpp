@@ -12,6 +12,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include "pipescan_process.h"
 #include <vector>
 
 #include "pipescan/core/sonar/range_extractor.h"
@@ -20,41 +22,19 @@
 
 namespace {
 
+using pipescan::test::Process;
+using pipescan::test::quote;
+
 namespace fs = std::filesystem;
 const fs::path kCase = fs::path(PIPESCAN_SOURCE_DIR) / "datasets" / "sim" / "straight_clean";
 
-struct Process {
-  int status = -1;
-  std::string out, err;
-};
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 fs::path temp(const std::string& name) {
   return fs::temp_directory_path() / ("pipescan_ranges_test_" + std::to_string(::getpid()) + "_" + name);
 }
 
-Process run(const std::string& args) {
-  static int n = 0;
-  const fs::path err_path = temp(std::to_string(n++) + ".err");
-  const std::string command = quote(PIPESCAN_EXE) + " " + args + " 2>" + quote(err_path.string());
-  Process r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer;
-  std::size_t got = 0;
-  while ((got = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), got);
-  const int status = ::pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_path);
-  r.err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  fs::remove(err_path);
-  return r;
-}
+Process run(const std::string& args) { return pipescan::test::run_pipescan(args); }
 
 using Row = std::vector<std::string>;
 

@@ -10,7 +10,13 @@
 
 #include <cmath>
 
-// The cloud's point type: xyz plus our scalar fields, named as the PLY properties.
+// The cloud's point type: xyz plus our scalar fields, named as the PLY properties. PCL's point
+// macros declare anonymous structs in unions, which clang's -Wpedantic reports as extensions.
+#if defined(__clang__)
+#pragma clang diagnostic push
+#pragma clang diagnostic ignored "-Wgnu-anonymous-struct"
+#pragma clang diagnostic ignored "-Wnested-anon-types"
+#endif
 namespace pipescan::io::detail {
 struct EIGEN_ALIGN16 PlyWallPoint {
   PCL_ADD_POINT4D;
@@ -27,6 +33,9 @@ struct EIGEN_ALIGN16 PlyMeshVertex {
   PCL_MAKE_ALIGNED_OPERATOR_NEW
 };
 }  // namespace pipescan::io::detail
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#endif
 
 POINT_CLOUD_REGISTER_POINT_STRUCT(pipescan::io::detail::PlyWallPoint,
                                   (float, x, x)(float, y, y)(float, z, z)(float, intensity, intensity)(
