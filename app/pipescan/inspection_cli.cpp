@@ -1,21 +1,21 @@
 #include "inspection_cli.h"
 
 #include <iostream>
+#include <sstream>
 
 #include "pipescan/io/config/config_file.h"
 #include "pipescan/io/config/range_options_file.h"
 
 namespace pipescan::app {
-namespace {
-
 std::optional<Eigen::Vector3d> parse_xyz(const std::string& text) {
-  double x = 0, y = 0, z = 0;
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &x, &y, &z, &tail) != 3) return std::nullopt;
-  return Eigen::Vector3d(x, y, z);
+  Eigen::Vector3d v;
+  char c1 = 0, c2 = 0;
+  std::istringstream in(text);
+  if (!(in >> v.x() >> c1 >> v.y() >> c2 >> v.z()) || c1 != ',' || c2 != ',' || !v.allFinite()) return std::nullopt;
+  in >> std::ws;
+  if (!in.eof()) return std::nullopt;
+  return v;
 }
-
-}  // namespace
 
 void add_inspection_options(CLI::App& cli, InspectionArgs& a) {
   cli.add_option("--radius", a.radius_m, "Nominal pipe radius (m); default: the session's diameter / 2, else 0.23");

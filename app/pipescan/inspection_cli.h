@@ -26,6 +26,9 @@ struct InspectionArgs {
   std::string config;
 };
 
+// "X,Y,Z" in metres (a sensor position in the body frame), or nullopt.
+std::optional<Eigen::Vector3d> parse_xyz(const std::string& text);
+
 // Declares the shared options on cli; the values land in *args.
 void add_inspection_options(CLI::App& cli, InspectionArgs& args);
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "inspection_cli.h"
 #include "pipescan/core/centre/centre_tracker.h"
 #include "pipescan/core/sonar/range_extractor.h"
 #include "pipescan/io/config/config_file.h"
@@ -37,18 +38,6 @@ std::string fixed(double v, int decimals) {
   std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
   return buffer;
 }
-
-std::optional<Eigen::Vector3d> parse_xyz(const std::string& text) {
-  Eigen::Vector3d v;
-  char c1 = 0, c2 = 0;
-  std::istringstream in(text);
-  if (!(in >> v.x() >> c1 >> v.y() >> c2 >> v.z()) || c1 != ',' || c2 != ',' || !v.allFinite()) return std::nullopt;
-  in >> std::ws;
-  if (!in.eof()) return std::nullopt;
-  return v;
-}
-
-// "1717243200.5" (Unix s) or "2024-06-01T12:00:00[.sss][Z]" (UTC).
 
 // [track] keys (the CentreTrackerOptions / NavInterpolatorOptions field names), [track.ping360],
 // [track.ping1d] (mounting), [track.circle_fit] (ours' fit).

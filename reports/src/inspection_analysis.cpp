@@ -168,21 +168,10 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
   auto setup = set_up_timeline(o.timeline);
   if (!setup) return tl::unexpected(setup.error());
   for (const auto& n : setup->notes) result.warnings.push_back(n);
-  if (!setup->telemetry) {
-    // Without telemetry only the pipe's slope shows as vertical drift: the fit may track it freely.
-  } else {
-    o.tracker.estimator.circle_fit.vertical_drift_prior_sd_m_s = 0.01;
-  }
   const double r = o.radius_m;
-  if (o.estimator == "paper") {
-    const auto mounting = o.tracker.mounting;
-    o.tracker.estimator = core::paper_estimator_options(r);
-    o.tracker.mounting = mounting;
-  } else {
-    const double drift = o.tracker.estimator.circle_fit.vertical_drift_prior_sd_m_s;
-    o.tracker.estimator = core::ours_tracking_options(r);
-    o.tracker.estimator.circle_fit.vertical_drift_prior_sd_m_s = drift;
-  }
+  o.tracker.estimator = o.estimator == "paper" ? core::paper_estimator_options(r) : core::ours_tracking_options(r);
+  // Depth in the pose leaves only the pipe's own slope as vertical drift (as `track` does).
+  if (setup->telemetry) o.tracker.estimator.circle_fit.vertical_drift_prior_sd_m_s = 0.01;
   const double diameter = 2.0 * r;
   o.fit.nominal_diameter_m = diameter;
   o.base.nominal_diameter_m = diameter;
