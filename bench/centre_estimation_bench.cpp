@@ -9,6 +9,7 @@
 
 #include "pipescan/core/centre/beam_covariance.h"
 #include "pipescan/core/centre/centre_estimator.h"
+#include "pipescan/core/centre/centre_tracker.h"
 #include "pipescan/core/centre/centre_filter.h"
 #include "pipescan/core/centre/mounting.h"
 #include "pipescan/core/centre/sweep_circle_fit.h"
@@ -97,11 +98,16 @@ void BM_PropagatedTwoPointPlusFilter(benchmark::State& state) {
 }
 BENCHMARK(BM_PropagatedTwoPointPlusFilter);
 
-// One sweep fit over a full window (state.range(0) points: 40 = Ping360 only, 80 = with Ping1D).
+// Never starts warm (the cold fit, the baseline of the warm start measured in the same run).
+constexpr double kNeverWarm = 2.0;
+
+// One sweep fit over a full window (state.range(0) points: 40 = Ping360 only, 80 = with Ping1D;
+// state.range(1) = 1: warm start on, the default; 0: every fit cold).
 void BM_SweepCircleFit(benchmark::State& state) {
   const Inputs& in = inputs();
   SweepCircleFitOptions o;
   o.window_points = static_cast<std::size_t>(state.range(0));
+  if (state.range(1) == 0) o.warm_start_inlier_fraction = kNeverWarm;
   SweepCircleFitter fitter(o);
   for (std::size_t i = 0; i < o.window_points; ++i) {
     const int k = static_cast<int>(i % kSteps);
@@ -109,12 +115,11 @@ void BM_SweepCircleFit(benchmark::State& state) {
   }
   for (auto _ : state) benchmark::DoNotOptimize(fitter.fit(SectionPose{}));
 }
-BENCHMARK(BM_SweepCircleFit)->Arg(40)->Arg(80);
+BENCHMARK(BM_SweepCircleFit)->Args({40, 1})->Args({80, 1})->Args({80, 0});
 
-// The whole estimator per update, steady state (ring full).
-void BM_EstimatorUpdate(benchmark::State& state) {
+// Updates `est` with one Ping360 and one Ping1D point each dt_s: `warm_up` untimed, then timed.
+void run_updates(benchmark::State& state, CentreEstimator& est, double dt_s, int warm_up) {
   const Inputs& in = inputs();
-  CentreEstimator est(state.range(0) == 0 ? paper_estimator_options(kR) : ours_estimator_options(kR));
   int k = 0;
   auto step = [&] {
     CentreEstimatorInput input;
@@ -122,12 +127,29 @@ void BM_EstimatorUpdate(benchmark::State& state) {
     input.sweep_wall_body_m = in.sweep[k];
     input.pose = SectionPose{};
     k = (k + 1) % kSteps;
-    return est.update(input, 0.1125);
+    return est.update(input, dt_s);
   };
-  for (int i = 0; i < 2 * kSteps; ++i) step();
+  for (int i = 0; i < warm_up; ++i) step();
   for (auto _ : state) benchmark::DoNotOptimize(step());
+}
+
+// The whole estimator per update, steady state (ring full).
+void BM_EstimatorUpdate(benchmark::State& state) {
+  CentreEstimator est(state.range(0) == 0 ? paper_estimator_options(kR) : ours_estimator_options(kR));
+  run_updates(state, est, 0.1125, 2 * kSteps);
   state.SetLabel(state.range(0) == 0 ? "paper" : "ours");
 }
 BENCHMARK(BM_EstimatorUpdate)->Arg(0)->Arg(1);
+
+// The estimator as `track`, `inspect` and `report` run it (ours_tracking_options: 120-point window,
+// drift estimated, 6 s age), steady state, one Ping360 and one Ping1D point per update at 15 Hz.
+// state.range(0) = 1: warm start (default); 0: cold fits.
+void BM_TrackingEstimatorUpdate(benchmark::State& state) {
+  CentreEstimatorOptions o = ours_tracking_options(kR);
+  if (state.range(0) == 0) o.circle_fit.warm_start_inlier_fraction = kNeverWarm;
+  CentreEstimator est(o);
+  run_updates(state, est, 1.0 / 15.0, 4 * kSteps);
+}
+BENCHMARK(BM_TrackingEstimatorUpdate)->Arg(1)->Arg(0);
 
 }  // namespace

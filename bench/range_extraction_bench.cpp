@@ -70,7 +70,13 @@ void BM_Strongest(benchmark::State& state) {
   run_pings(state, [&](const SonarProfile& p) { return detector.detect(p); });
 }
 
-void BM_ExtractorPaperFiltered(benchmark::State& state) {
+void BM_FirstReturn(benchmark::State& state) {
+  FirstReturnDetector detector;
+  run_pings(state, [&](const SonarProfile& p) { return detector.detect(p); });
+}
+
+// The default extractor (RangeExtractorOptions{}: first_return, no filter), as `pipescan ranges` runs it.
+void BM_ExtractorDefault(benchmark::State& state) {
   RangeExtractor extractor;
   run_pings(state, [&](const SonarProfile& p) { return extractor.process(p).detection; });
 }
@@ -82,4 +88,5 @@ BENCHMARK(BM_PaperEdgeCentre)->Arg(666)->Arg(1200);
 BENCHMARK(BM_Cwt)->Arg(666)->Arg(1200);
 BENCHMARK(BM_Threshold)->Arg(666)->Arg(1200);
 BENCHMARK(BM_Strongest)->Arg(666)->Arg(1200);
-BENCHMARK(BM_ExtractorPaperFiltered)->Arg(666)->Arg(1200);
+BENCHMARK(BM_FirstReturn)->Arg(666)->Arg(1200);
+BENCHMARK(BM_ExtractorDefault)->Arg(666)->Arg(1200);

@@ -78,6 +78,8 @@ std::vector<std::string> read_track_options(const io::ConfigFile& file, core::Ce
   fit.read("estimate_drift", t.estimator.circle_fit.estimate_drift);
   fit.read("drift_prior_sd_m_s", t.estimator.circle_fit.drift_prior_sd_m_s);
   fit.read("vertical_drift_prior_sd_m_s", t.estimator.circle_fit.vertical_drift_prior_sd_m_s);
+  fit.read("warm_start_inlier_fraction", t.estimator.circle_fit.warm_start_inlier_fraction);
+  fit.read("warm_start_consensus_iterations", t.estimator.circle_fit.warm_start_consensus_iterations);
   auto est = file.section("track.estimator");
   est.read("fuse_two_point_with_fit", t.estimator.fuse_two_point_with_fit);
   est.read("process_noise", t.estimator.filter.process_noise);

@@ -94,13 +94,16 @@ class SweepKeeper {
       current_.t_start_s = p.t_s;
       current_.station_m = station_m;
     }
-    SweepSnapshot::Profile q;
-    q.angle_rad = static_cast<float>(a);
-    q.width_rad = static_cast<float>(beam_width_rad);
-    q.range_step_m = static_cast<float>(p.range_step_m());
-    q.range_m = range_m ? static_cast<float>(*range_m) : NAN;
-    q.intensity.assign(p.intensity.begin(), p.intensity.end());
-    current_.profiles.push_back(std::move(q));
+    // Only the sweeps that will be kept (every every_-th turn) copy their profiles.
+    if (turns_ % every_ == 0) {
+      SweepSnapshot::Profile q;
+      q.angle_rad = static_cast<float>(a);
+      q.width_rad = static_cast<float>(beam_width_rad);
+      q.range_step_m = static_cast<float>(p.range_step_m());
+      q.range_m = range_m ? static_cast<float>(*range_m) : NAN;
+      q.intensity.assign(p.intensity.begin(), p.intensity.end());
+      current_.profiles.push_back(std::move(q));
+    }
     current_.t_end_s = p.t_s;
     current_.centre_body_m = centre;
     if (turned_ + 1e-9 >= kTwoPi) {
@@ -135,10 +138,10 @@ void add_to_waterfall(Waterfall& w, const core::SonarProfile& p) {
   if (span <= 0 || p.intensity.empty()) return;
   const int col = std::clamp(static_cast<int>((p.t_s - w.t0_s) / span * Waterfall::kTimeBins), 0, Waterfall::kTimeBins - 1);
   const double step = p.range_step_m();
+  const double rows_per_sample = step / w.max_range_m * Waterfall::kRangeBins;
   for (std::size_t i = 0; i < p.intensity.size(); ++i) {
-    const double r = step * static_cast<double>(i);
-    if (r >= w.max_range_m) break;
-    const int row = static_cast<int>(r / w.max_range_m * Waterfall::kRangeBins);
+    const int row = static_cast<int>(rows_per_sample * static_cast<double>(i));
+    if (row >= Waterfall::kRangeBins) break;
     float& cell = w.cells[static_cast<std::size_t>(row) * Waterfall::kTimeBins + static_cast<std::size_t>(col)];
     const float v = p.intensity[i];
     if (!(cell >= v)) cell = v;

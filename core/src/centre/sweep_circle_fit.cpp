@@ -112,39 +112,70 @@ int refine(const Eigen::Vector2d* q, const bool* use, std::size_t n, bool fixed_
   return done;
 }
 
+using Mat5 = Eigen::Matrix<double, 5, 5>;
+using Vec5 = Eigen::Matrix<double, 5, 1>;
+
+// Solves the top-left K x K block of the normal equations for a Gauss-Newton step (the rest 0).
+template <int K>
+bool solve_step(const Mat5& jtj, const Vec5& jtr, Vec5& step) {
+  const Eigen::Matrix<double, K, K> a = jtj.topLeftCorner<K, K>();
+  const Eigen::LDLT<Eigen::Matrix<double, K, K>> ldlt(a);
+  if (ldlt.info() != Eigen::Success) return false;
+  step.setZero();
+  step.template head<K>() = -ldlt.solve(jtr.template head<K>());
+  return step.allFinite();
+}
+
 // Gauss-Newton with drift: rho_i = ||q_i - c - v tau_i|| - r, parameters (c, v) and r unless fixed,
 // the prior lambda |v|^2 (lambda = (sigma_point / sigma_v)^2). Returns the normal matrix of the last
-// iteration (parameters c_x, c_z, v_x, v_z, r), for the covariance.
-Eigen::Matrix<double, 5, 5> refine_drift(const Eigen::Vector2d* q, const double* tau, const bool* use,
-                                         std::size_t n, bool fixed_radius, int iterations,
-                                         const Eigen::Vector2d& lambda, Circle& circle, Eigen::Vector2d& v) {
-  using Mat5 = Eigen::Matrix<double, 5, 5>;
-  using Vec5 = Eigen::Matrix<double, 5, 1>;
+// iteration (parameters c_x, c_z, v_x, v_z, r), for the covariance. The Jacobian row is
+// -(u, u tau, 1) with u the unit direction, so J^T J and J^T rho are assembled from sums of u u^T
+// tau^k (k = 0, 1, 2), u tau^k and the count: 18 accumulators instead of 25 products per point.
+Mat5 refine_drift(const Eigen::Vector2d* q, const double* tau, const bool* use, std::size_t n,
+                  bool fixed_radius, int iterations, const Eigen::Vector2d& lambda, Circle& circle,
+                  Eigen::Vector2d& v) {
   Mat5 jtj = Mat5::Zero();
   for (int it = 0; it < iterations; ++it) {
-    jtj.setZero();
-    Vec5 jtr = Vec5::Zero();
+    Eigen::Matrix2d suu = Eigen::Matrix2d::Zero(), suut = Eigen::Matrix2d::Zero(), suutt = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d su = Eigen::Vector2d::Zero(), sut = Eigen::Vector2d::Zero();
+    Eigen::Vector2d sur = Eigen::Vector2d::Zero(), sutr = Eigen::Vector2d::Zero();
+    double count = 0.0, sr = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       if (!use[i]) continue;
       const Eigen::Vector2d diff = q[i] - circle.centre - v * tau[i];
       const double dist = diff.norm();
       if (dist == 0.0) continue;
       const Eigen::Vector2d u = diff / dist;
-      Vec5 j;
-      j << -u.x(), -u.y(), -u.x() * tau[i], -u.y() * tau[i], -1.0;
-      jtj += j * j.transpose();
-      jtr += j * (dist - circle.radius);
+      const double t = tau[i];
+      const double rho = dist - circle.radius;
+      const Eigen::Matrix2d uu = u * u.transpose();
+      suu += uu;
+      suut += t * uu;
+      suutt += (t * t) * uu;
+      su += u;
+      sut += t * u;
+      sur += rho * u;
+      sutr += (rho * t) * u;
+      count += 1.0;
+      sr += rho;
     }
+    jtj.topLeftCorner<2, 2>() = suu;
+    jtj.block<2, 2>(0, 2) = suut;
+    jtj.block<2, 2>(2, 0) = suut;
+    jtj.block<2, 2>(2, 2) = suutt;
+    jtj.block<2, 1>(0, 4) = su;
+    jtj.block<1, 2>(4, 0) = su.transpose();
+    jtj.block<2, 1>(2, 4) = sut;
+    jtj.block<1, 2>(4, 2) = sut.transpose();
+    jtj(4, 4) = count;
+    Vec5 jtr;
+    jtr << -sur, -sutr, -sr;
     jtj(2, 2) += lambda.x();
     jtj(3, 3) += lambda.y();
     jtr(2) += lambda.x() * v.x();
     jtr(3) += lambda.y() * v.y();
-    const int k = fixed_radius ? 4 : 5;
-    const Eigen::MatrixXd a = jtj.topLeftCorner(k, k);
-    Eigen::LDLT<Eigen::MatrixXd> ldlt(a);
-    if (ldlt.info() != Eigen::Success) break;
-    const Eigen::VectorXd step = -ldlt.solve(jtr.head(k));
-    if (!step.allFinite()) break;
+    Vec5 step;
+    if (!(fixed_radius ? solve_step<4>(jtj, jtr, step) : solve_step<5>(jtj, jtr, step))) break;
     circle.centre += step.head<2>();
     v += step.segment<2>(2);
     if (!fixed_radius) circle.radius += step(4);
@@ -153,31 +184,38 @@ Eigen::Matrix<double, 5, 5> refine_drift(const Eigen::Vector2d* q, const double*
   return jtj;
 }
 
+// Octant of d clockwise from +z (12 o'clock), 0..7: floor(atan2(x, z) / 45 deg) without the atan2.
+int octant(const Eigen::Vector2d& d) {
+  const double x = d.x(), z = d.y();
+  if (x >= 0.0) return z > 0.0 ? (x < z ? 0 : 1) : (x > -z ? 2 : 3);
+  return z < 0.0 ? (-x < -z ? 4 : 5) : (-x > z ? 6 : 7);
+}
+
 // The wall's distance from c all around: the median over 45-degree sectors (at least 4 occupied) of each
 // sector's median distance, so a cluster (the Ping1D's points, all below) counts as one sector. 0 if
-// fewer sectors hold points. keys: scratch of n values (sorted in place).
+// fewer sectors hold points. keys: scratch of n values (distances grouped by sector, reordered in place).
 double sector_median_distance(const Eigen::Vector2d* q, std::size_t n, const Eigen::Vector2d& c, double* keys) {
   constexpr int kSectors = 8;
-  constexpr double kKeyStride = 1000.0;  // distances (m) stay far below it
+  std::array<std::size_t, kSectors + 1> begin{};
+  for (std::size_t i = 0; i < n; ++i) ++begin[static_cast<std::size_t>(octant(q[i] - c)) + 1];
+  for (int s = 0; s < kSectors; ++s) begin[s + 1] += begin[s];
+  std::array<std::size_t, kSectors> fill{};
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector2d d = q[i] - c;
-    double a = std::atan2(d.x(), d.y());
-    if (a < 0.0) a += 2.0 * std::numbers::pi;
-    const int sector = std::min(kSectors - 1, static_cast<int>(a / (2.0 * std::numbers::pi / kSectors)));
-    keys[i] = sector * kKeyStride + std::min(d.norm(), kKeyStride / 2.0);
+    const auto s = static_cast<std::size_t>(octant(d));
+    keys[begin[s] + fill[s]++] = d.norm();
   }
-  std::sort(keys, keys + n);
   std::array<double, kSectors> medians{};
   int sectors = 0;
-  for (std::size_t begin = 0; begin < n;) {
-    const double sector = std::floor(keys[begin] / kKeyStride);
-    std::size_t end = begin;
-    while (end < n && std::floor(keys[end] / kKeyStride) == sector) ++end;
-    medians[static_cast<std::size_t>(sectors++)] = keys[begin + (end - begin) / 2] - sector * kKeyStride;
-    begin = end;
+  for (std::size_t s = 0; s < kSectors; ++s) {
+    const std::size_t count = begin[s + 1] - begin[s];
+    if (count == 0) continue;
+    double* first = keys + begin[s];
+    std::nth_element(first, first + count / 2, first + count);
+    medians[static_cast<std::size_t>(sectors++)] = first[count / 2];
   }
   if (sectors < kSectors / 2) return 0.0;
-  std::sort(medians.begin(), medians.begin() + sectors);
+  std::nth_element(medians.begin(), medians.begin() + sectors / 2, medians.begin() + sectors);
   return medians[static_cast<std::size_t>(sectors / 2)];
 }
 
@@ -232,6 +270,10 @@ std::vector<std::string> validate(const SweepCircleFitOptions& options) {
     add_error(errors, "drift_prior_sd_m_s", options.drift_prior_sd_m_s, "must be finite and > 0");
   if (!(std::isfinite(options.vertical_drift_prior_sd_m_s) && options.vertical_drift_prior_sd_m_s > 0.0))
     add_error(errors, "vertical_drift_prior_sd_m_s", options.vertical_drift_prior_sd_m_s, "must be finite and > 0");
+  if (!(options.warm_start_inlier_fraction > 0.0))
+    add_error(errors, "warm_start_inlier_fraction", options.warm_start_inlier_fraction, "must be > 0");
+  if (options.warm_start_consensus_iterations < 0)
+    add_error(errors, "warm_start_consensus_iterations", options.warm_start_consensus_iterations, "must be >= 0");
   return errors;
 }
 
@@ -341,10 +383,10 @@ CircleFit SweepCircleFitter::fit(const SectionPose& now,
     return (c.centre - robot).norm() < c.radius - options_.inside_margin_m;
   };
 
-  // --- Sample consensus (MSAC: truncated quadratic cost).
   Circle best;
   double best_cost = std::numeric_limits<double>::infinity();
   double best_prior_dist = std::numeric_limits<double>::infinity();
+  // --- Sample consensus (MSAC: truncated quadratic cost).
   auto consider = [&](const Circle& c) {
     if (!inside(c)) return;
     const double cost = truncated_cost(points_.data(), n, c, thr);
@@ -368,7 +410,26 @@ CircleFit SweepCircleFitter::fit(const SectionPose& now,
   auto try_triple = [&](std::size_t i, std::size_t j, std::size_t k) {
     if (const auto c = circumcircle(points_[i], points_[j], points_[k])) consider(*c);
   };
-  const auto iterations = static_cast<std::size_t>(options_.consensus_iterations);
+  // --- Warm start: the last fit, carried by its drift to the window's mean time (where a static
+  // circle through the window's points sits), is the first hypothesis; when most of the window
+  // agrees with it, a few samples are enough to confirm or beat it.
+  bool warm = false;
+  if (state_.last_fit) {
+    const auto& last = *state_.last_fit;
+    double mean_tau_s = 0.0;
+    for (std::size_t i = 0; i < n; ++i) mean_tau_s += tau_[i];
+    mean_tau_s /= static_cast<double>(n);
+    const Circle c{last.centre_m + last.drift_m_s * (now_s + mean_tau_s - last.t_s),
+                   fixed_radius ? r_known : last.radius_m};
+    std::size_t agree = 0;
+    for (std::size_t i = 0; i < n; ++i) agree += std::abs((points_[i] - c.centre).norm() - c.radius) < thr ? 1 : 0;
+    if (c.centre.allFinite() && std::isfinite(c.radius)) consider(c);
+    warm = std::isfinite(best_cost) &&
+           static_cast<double>(agree) >= options_.warm_start_inlier_fraction * static_cast<double>(n);
+  }
+  state_.last_fit.reset();  // set again below when this fit succeeds
+  const auto iterations = static_cast<std::size_t>(warm ? options_.warm_start_consensus_iterations
+                                                        : options_.consensus_iterations);
   std::uint64_t rng = options_.seed ^ (state_.added * 0x9e3779b97f4a7c15ULL);
   if (fixed_radius) {
     if (n * (n - 1) / 2 <= iterations) {
@@ -422,14 +483,13 @@ CircleFit SweepCircleFitter::fit(const SectionPose& now,
 
   // --- Algebraic fit on the consensus set: the start when it beats the sample (it averages all inliers).
   select_inliers(best);
-  Circle start = best;
+  Circle circle = best;
   if (const auto algebraic = taubin_circle_fit(points_.data(), inlier_.data(), n)) {
     Circle taubin{algebraic->centre_m, fixed_radius ? r_known : algebraic->radius_m};
-    if (inside(taubin) && truncated_cost(points_.data(), n, taubin, thr) < best_cost) start = taubin;
+    if (inside(taubin) && truncated_cost(points_.data(), n, taubin, thr) < best_cost) circle = taubin;
   }
 
   // --- Geometric refinement, inliers re-selected once around the refined circle.
-  Circle circle = start;
   out.iterations =
       refine(points_.data(), inlier_.data(), n, fixed_radius, options_.refine_iterations, circle);
   std::size_t inliers = select_inliers(circle);
@@ -438,21 +498,25 @@ CircleFit SweepCircleFitter::fit(const SectionPose& now,
         refine(points_.data(), inlier_.data(), n, fixed_radius, options_.refine_iterations, circle);
     inliers = select_inliers(circle);
   }
-  // --- Drift: refit with a moving centre, then work on the points moved to `now` (q_i - v tau_i).
-  Eigen::Vector2d drift = Eigen::Vector2d::Zero();
+  // --- Drift: refit with a moving centre, then work on the points moved to `now` (q_i - v tau_i); a
+  // second pass only when the first changed the inlier set.
   Eigen::Matrix<double, 5, 5> drift_normal = Eigen::Matrix<double, 5, 5>::Zero();
   const double floor = std::max(options_.residual_sigma_floor_m, 1e-4);
   const Eigen::Vector2d lambda((floor / options_.drift_prior_sd_m_s) * (floor / options_.drift_prior_sd_m_s),
                                (floor / options_.vertical_drift_prior_sd_m_s) *
                                    (floor / options_.vertical_drift_prior_sd_m_s));
+  Eigen::Vector2d drift = Eigen::Vector2d::Zero();
   if (options_.estimate_drift && inliers >= options_.min_inliers && circle.centre.allFinite()) {
     std::copy(points_.begin(), points_.begin() + static_cast<std::ptrdiff_t>(n), raw_.begin());
     for (int pass = 0; pass < 2; ++pass) {
       drift_normal = refine_drift(raw_.data(), tau_.data(), inlier_.data(), n, fixed_radius,
                                   options_.refine_iterations, lambda, circle, drift);
       for (std::size_t i = 0; i < n; ++i) points_[i] = raw_[i] - drift * tau_[i];
+      std::copy(inlier_.begin(), inlier_.begin() + static_cast<std::ptrdiff_t>(n), was_inlier_.begin());
       inliers = select_inliers(circle);
-      if (inliers < options_.min_inliers) break;
+      if (inliers < options_.min_inliers ||
+          std::equal(inlier_.begin(), inlier_.begin() + static_cast<std::ptrdiff_t>(n), was_inlier_.begin()))
+        break;
     }
   }
   if (!circle.centre.allFinite() || !std::isfinite(circle.radius) || !(circle.radius > 0.0) ||
@@ -493,9 +557,8 @@ CircleFit SweepCircleFitter::fit(const SectionPose& now,
   Eigen::Matrix2d cov_level;
   if (options_.estimate_drift) {
     // The centre's marginal under the drift: the normal matrix rescaled from the prior's floor sigma.
-    const int k = fixed_radius ? 4 : 5;
-    const Eigen::MatrixXd a = drift_normal.topLeftCorner(k, k);
-    cov_level = a.inverse().topLeftCorner<2, 2>();
+    cov_level = fixed_radius ? Eigen::Matrix2d(drift_normal.topLeftCorner<4, 4>().inverse().topLeftCorner<2, 2>())
+                             : Eigen::Matrix2d(drift_normal.inverse().topLeftCorner<2, 2>());
   } else if (fixed_radius) {
     cov_level = jtj.topLeftCorner<2, 2>().inverse();
   } else {
@@ -546,6 +609,8 @@ CircleFit SweepCircleFitter::fit(const SectionPose& now,
   out.drift_m_s = level_to_body(drift, now.roll_rad);
   out.median_distance_m = sector_median_distance(points_.data(), n, circle.centre, angles_.data());
   out.status = out.arc_deg < options_.min_arc_deg ? CircleFitStatus::SmallArc : CircleFitStatus::Ok;
+  if (options_.warm_start_inlier_fraction <= 1.0)
+    state_.last_fit = SweepCircleFitState::LastFit{circle.centre, drift, circle.radius, now_s};
   return out;
 }
 

@@ -136,7 +136,8 @@ SectionVerdict DefectDetector::judge(const SectionFit& f) const {
     if (area && v.inward_bulge) {
       // A dent removes area too; it is a constriction only if the section as a whole shrank: the
       // loss of a circle of the median profile radius must pass as well.
-      std::array<double, SectionFitOptions::kMaxBins> r = f.radius_m;
+      std::array<double, SectionFitOptions::kMaxBins> r{};
+      std::copy_n(f.radius_m.begin(), f.bins, r.begin());
       const auto mid = r.begin() + static_cast<std::ptrdiff_t>(f.bins / 2);
       std::nth_element(r.begin(), mid, r.begin() + static_cast<std::ptrdiff_t>(f.bins));
       const double ratio = 2.0 * *mid / f.base.diameter_m;

@@ -209,6 +209,11 @@ std::optional<FittedEllipse> fit_ellipse_direct(const Eigen::Vector2d* p, const 
   return e;
 }
 
+void SectionFit::resize_bins(std::size_t n) {
+  bins = n;
+  for (auto* v : {&radius_m, &bin_station_m, &local_deviation_m, &deviation_m}) v->assign(n, 0.0);
+}
+
 void apply_base(SectionFit& f, const SectionBase& base, std::optional<double> nominal_diameter_m) {
   f.base = base;
   f.d_nominal_m = nominal_diameter_m.value_or(base.diameter_m);
@@ -251,7 +256,7 @@ SectionFit SectionFitter::fit(const Section& s, const SectionBase& base) {
   f.t_end_s = s.t_end_s;
   f.points = s.point_count;
   f.flags = s.flags;
-  f.bins = options_.bins;
+  f.resize_bins(options_.bins);
   constexpr SectionFlags kNoFit = static_cast<SectionFlags>(SectionFlag::TooFewPoints) |
                                   static_cast<SectionFlags>(SectionFlag::CoverageGap) |
                                   static_cast<SectionFlags>(SectionFlag::CentreTrackGap) |

@@ -60,6 +60,9 @@ FirstReturnDetector::FirstReturnDetector(const FirstReturnDetectorOptions& optio
   sum_.resize(capacity_samples + 1);
   sum_sq_.resize(capacity_samples + 1);
   sum_ky_.resize(capacity_samples + 1);
+  floor_mean_.resize(capacity_samples);
+  floor_sd_.resize(capacity_samples);
+  z_.resize(capacity_samples);
   diagnostics_.capacity_samples = capacity_samples;
 }
 
@@ -83,6 +86,9 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
     sum_.resize(n_ + 1);
     sum_sq_.resize(n_ + 1);
     sum_ky_.resize(n_ + 1);
+    floor_mean_.resize(n_);
+    floor_sd_.resize(n_);
+    z_.resize(n_);
     diagnostics_.capacity_samples = n_;
     ++diagnostics_.buffer_growths;
   }
@@ -95,14 +101,23 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
   sum_[0] = 0.0;
   sum_sq_[0] = 0.0;
   sum_ky_[0] = 0.0;
-  for (std::size_t i = 0; i < n_; ++i) {
-    const double y = window / w;
-    smoothed_[i] = y;
-    sum_[i + 1] = sum_[i] + y;
-    sum_sq_[i + 1] = sum_sq_[i] + y * y;
-    sum_ky_[i + 1] = sum_ky_[i] + static_cast<double>(i) * y;
-    const long li = static_cast<long>(i);
-    window += at(li + w - before) - at(li - before);
+  const double inv_w = 1.0 / w;
+  const long n = static_cast<long>(n_);
+  double s = 0.0, s_sq = 0.0, s_ky = 0.0;
+  for (long i = 0; i < n; ++i) {
+    const double y = window * inv_w;
+    const auto k = static_cast<std::size_t>(i);
+    smoothed_[k] = y;
+    s += y;
+    s_sq += y * y;
+    s_ky += static_cast<double>(i) * y;
+    sum_[k + 1] = s;
+    sum_sq_[k + 1] = s_sq;
+    sum_ky_[k + 1] = s_ky;
+    const long enter = i + w - before, leave = i - before;
+    window += enter < n && leave >= 0 ? static_cast<double>(x[static_cast<std::size_t>(enter)]) -
+                                            static_cast<double>(x[static_cast<std::size_t>(leave)])
+                                      : at(enter) - at(leave);
   }
   // Profile-wide floor from the far half: median and MAD by 256-bin histograms (no allocation).
   far_level_ = 0.0;
@@ -133,28 +148,58 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
   while (i < n_ && x[i] >= options_.ring_down_level) ++i;
   start_ = std::max({detail::first_sample_at(profile, options_.min_range_m), i + options_.guard_bins,
                      static_cast<std::size_t>(options_.background_bins + options_.gap_bins)});
+  compute_floor();
 }
 
-FirstReturnDetector::Floor FirstReturnDetector::floor_at(std::size_t i) const {
+void FirstReturnDetector::compute_floor() {
+  // One pass over the searched samples, each independent of the others (the loop vectorises); the
+  // searches then read floor_mean_, floor_sd_ and z_ instead of recomputing them per visit.
   const auto m = static_cast<std::size_t>(options_.background_bins);
   const auto g = static_cast<std::size_t>(options_.gap_bins);
-  const std::size_t b = i - g, a = b - m;
   const double md = static_cast<double>(m);
-  const double mean = (sum_[b] - sum_[a]) / md;
-  double var = std::max(0.0, (sum_sq_[b] - sum_sq_[a]) / md - mean * mean);
-  if (!options_.ring_down_trend) return {mean, std::sqrt(var) + options_.noise_floor_counts};
+  const double noise = options_.noise_floor_counts;
+  const double* sum = sum_.data();
+  const double* sum_sq = sum_sq_.data();
+  const double* sum_ky = sum_ky_.data();
+  const double* y = smoothed_.data();
+  double* mean_out = floor_mean_.data();
+  double* sd_out = floor_sd_.data();
+  double* z_out = z_.data();
+  const double inv_m = 1.0 / md;
+  if (!options_.ring_down_trend) {
+    for (std::size_t i = start_; i < n_; ++i) {
+      const std::size_t b = i - g, a = b - m;
+      const double mean = (sum[b] - sum[a]) * inv_m;
+      const double var = std::max(0.0, (sum_sq[b] - sum_sq[a]) * inv_m - mean * mean);
+      const double sd = std::sqrt(var) + noise;
+      mean_out[i] = mean;
+      sd_out[i] = sd;
+      z_out[i] = (y[i] - mean) / sd;
+    }
+    return;
+  }
   // Least-squares line through the window, taken at the window's last sample, when it falls (the
-  // ring-down tail): a plain mean of a decaying floor lags it by slope * m / 2 counts and hides
-  // weak echoes. Not extrapolated on across the gap: the tail is convex (exponential), so a line
-  // carried further would undershoot it and take the ring-down for echoes.
-  const double k_mean = 0.5 * static_cast<double>(a + b - 1);
-  const double k_var = (md * md - 1.0) / 12.0;
-  const double cov = (sum_ky_[b] - sum_ky_[a]) / md - k_mean * mean;
-  const double slope = std::min(0.0, cov / k_var);
-  // The spread stays the window's own (trend included): the tail's wiggles are not noise-free.
-  const double lever = static_cast<double>(b - 1) - k_mean;
-  const double sd = std::sqrt(var * (1.0 + 1.0 / md + lever * lever / (md * k_var)));
-  return {mean + slope * lever, sd + options_.noise_floor_counts};
+  // ring-down tail): a plain mean of a decaying floor lags it by slope * m / 2 counts and hides weak
+  // echoes. Not extrapolated on across the gap: the tail is convex (exponential), so a line carried
+  // further would undershoot it and take the ring-down for echoes. The spread stays the window's own
+  // (trend included): the tail's wiggles are not noise-free. The window's abscissae have the same
+  // statistics at every sample: variance (m^2 - 1) / 12, the last one (m - 1) / 2 past the middle.
+  const double inv_k_var = 12.0 / (md * md - 1.0);
+  const double lever = 0.5 * (md - 1.0);
+  const double spread = 1.0 + inv_m + lever * lever * inv_m * inv_k_var;
+  const double half_window = 0.5 * (md + 1.0);  // sample b - k_mean
+  for (std::size_t i = start_; i < n_; ++i) {
+    const std::size_t b = i - g, a = b - m;
+    const double mean = (sum[b] - sum[a]) * inv_m;
+    const double var = std::max(0.0, (sum_sq[b] - sum_sq[a]) * inv_m - mean * mean);
+    const double k_mean = static_cast<double>(b) - half_window;
+    const double cov = (sum_ky[b] - sum_ky[a]) * inv_m - k_mean * mean;
+    const double level = mean + std::min(0.0, cov * inv_k_var) * lever;
+    const double sd = std::sqrt(var * spread) + noise;
+    mean_out[i] = level;
+    sd_out[i] = sd;
+    z_out[i] = (y[i] - level) / sd;
+  }
 }
 
 double FirstReturnDetector::rising_edge(std::size_t peak, std::size_t lowest, double floor) const {
@@ -173,7 +218,7 @@ std::optional<FirstReturnDetector::Onset> FirstReturnDetector::first_onset(std::
   to = std::min(to, n_ - q);
   from = std::max(from, start_);
   for (std::size_t i = from; i < to; ++i) {
-    const auto [mu, sd] = floor_at(i);
+    const double mu = floor_mean_[i], sd = floor_sd_[i];
     const double level = mu + threshold * sd;
     std::size_t k = 0;
     while (k < q && smoothed_[i + k] > level) ++k;
@@ -200,12 +245,10 @@ std::optional<FirstReturnDetector::Onset> FirstReturnDetector::strongest_in(std:
   std::optional<std::size_t> best;
   double best_z = threshold, best_mu = 0.0;
   for (std::size_t i = from; i < to; ++i) {
-    const auto [mu, sd] = floor_at(i);
-    const double z = (smoothed_[i] - mu) / sd;
-    if (z > best_z) {
+    if (z_[i] > best_z) {
       best = i;
-      best_z = z;
-      best_mu = mu;
+      best_z = z_[i];
+      best_mu = floor_mean_[i];
     }
   }
   if (!best) return std::nullopt;

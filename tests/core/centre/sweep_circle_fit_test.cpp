@@ -21,14 +21,15 @@ struct Lcg {
 
 // n points of a circle of radius kR centred at `centre` (body frame), every third one (30 %) an
 // outlier pulled 0.08..0.2 m inwards (multipath, fouling), the rest with U(-0.01, 0.01) noise.
+void add_point(SweepCircleFitter& fitter, const Eigen::Vector2d& centre, double a, bool outlier, Lcg& rng) {
+  Eigen::Vector2d p = centre + kR * Eigen::Vector2d(std::sin(a), std::cos(a));
+  p += Eigen::Vector2d(rng.uniform() - 0.5, rng.uniform() - 0.5) * 0.02;
+  if (outlier) p -= (0.08 + 0.12 * rng.uniform()) * (p - centre).normalized();
+  fitter.add(p, SectionPose{});
+}
+
 void fill(SweepCircleFitter& fitter, const Eigen::Vector2d& centre, int n, bool outliers, Lcg& rng) {
-  for (int i = 0; i < n; ++i) {
-    const double a = 2 * kPi * i / n;
-    Eigen::Vector2d p = centre + kR * Eigen::Vector2d(std::sin(a), std::cos(a));
-    p += Eigen::Vector2d(rng.uniform() - 0.5, rng.uniform() - 0.5) * 0.02;
-    if (outliers && i % 10 < 3) p -= (0.08 + 0.12 * rng.uniform()) * (p - centre).normalized();
-    fitter.add(p, SectionPose{});
-  }
+  for (int i = 0; i < n; ++i) add_point(fitter, centre, 2 * kPi * i / n, outliers && i % 10 < 3, rng);
 }
 
 TEST(SweepCircleFit, RecoversCentreWithThirtyPercentOutliers) {
@@ -123,11 +124,41 @@ TEST(SweepCircleFit, RingBufferKeepsTheNewestPointsAndRestores) {
   EXPECT_EQ(a.centre_body_m, b.centre_body_m);
 }
 
+// Fit after every new point, as the tracker does: the warm start (the last fit as the first
+// hypothesis, few samples) must give the cold fit's centre while the pipe stays put, and must not
+// stick to the old centre when the pipe jumps (a new place: most points disagree with the last fit).
+TEST(SweepCircleFit, WarmStartMatchesColdFitsAndFollowsAJump) {
+  SweepCircleFitOptions warm_options;
+  warm_options.window_points = 60;
+  SweepCircleFitOptions cold_options = warm_options;
+  cold_options.warm_start_inlier_fraction = 2.0;  // never warm
+  SweepCircleFitter warm(warm_options), cold(cold_options);
+  Lcg rng_warm{9}, rng_cold{9};
+  const Eigen::Vector2d first(0.05, -0.03), second(-0.06, 0.04);
+  fill(warm, first, 60, true, rng_warm);
+  fill(cold, first, 60, true, rng_cold);
+  for (int step = 0; step < 120; ++step) {
+    const Eigen::Vector2d centre = step < 60 ? first : second;
+    const double a = 2 * kPi * step / 60;
+    add_point(warm, centre, a, step % 10 < 3, rng_warm);
+    add_point(cold, centre, a, step % 10 < 3, rng_cold);
+    const CircleFit w = warm.fit({}), c = cold.fit({});
+    ASSERT_EQ(w.status, c.status) << "step " << step;
+    if (step < 60 || step >= 100) {  // a consistent window (all old, or the new pipe's points dominate)
+      EXPECT_NEAR((w.centre_body_m - c.centre_body_m).norm(), 0.0, 0.002) << "step " << step;
+      EXPECT_NEAR((w.centre_body_m - centre).norm(), 0.0, 0.01) << "step " << step;
+    }
+  }
+}
+
 TEST(SweepCircleFit, OptionsAreValidated) {
   SweepCircleFitOptions o;
   o.window_points = 500;
   EXPECT_EQ(validate(o).at(0), "SweepCircleFitOptions::window_points = 500: must be in [3, 128]");
   EXPECT_THROW(SweepCircleFitter{o}, std::invalid_argument);
+  SweepCircleFitOptions warm;
+  warm.warm_start_consensus_iterations = -1;
+  EXPECT_EQ(validate(warm).at(0), "SweepCircleFitOptions::warm_start_consensus_iterations = -1: must be >= 0");
 }
 
 }  // namespace

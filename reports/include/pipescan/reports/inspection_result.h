@@ -36,7 +36,7 @@ struct PingRecord {
 
 // A section as the outputs need it (the fit's metrics and its radial profile).
 struct SectionRecord {
-  core::SectionFit fit;  // copied whole: reports re-apply the final base to it
+  core::SectionFit fit;  // copied whole (its per-bin vectors hold `bins` values, ~2.5 KB at 72 bins)
   core::SectionVerdict verdict;
 };
 

@@ -72,6 +72,13 @@ struct SweepCircleFitOptions {
   // at 0.3 m/s: 1.5 mm/s), so track sets 0.01 when telemetry is given; without depth the vertical
   // wander of the vehicle is drift too (0.1). > 0.
   double vertical_drift_prior_sd_m_s = 0.1;
+  // Warm start: consecutive fits share all but a point or two of their window, so the last fit
+  // (carried by its drift) is the first consensus hypothesis. When at least this fraction of the
+  // window's points are its inliers, warm_start_consensus_iterations random samples replace
+  // consensus_iterations (they can still beat it); the algebraic fit and the refinements run as in a
+  // cold fit, so a consistent window reaches the same optimum. > 1 never starts warm. > 0.
+  double warm_start_inlier_fraction = 0.9;
+  int warm_start_consensus_iterations = 8;  // >= 0
 };
 
 // Empty when valid; otherwise one "SweepCircleFitOptions::field = value: rule" per broken rule.
@@ -122,6 +129,14 @@ struct SweepCircleFitState {
   std::size_t head = 0;   // next slot to write
   std::size_t count = 0;  // valid samples (<= kMaxPoints)
   std::uint64_t added = 0;
+  // The last successful fit, level frame (warm_start_inlier_fraction); cleared by a failed fit.
+  struct LastFit {
+    Eigen::Vector2d centre_m = Eigen::Vector2d::Zero();
+    Eigen::Vector2d drift_m_s = Eigen::Vector2d::Zero();
+    double radius_m = 0.0;
+    double t_s = 0.0;
+  };
+  std::optional<LastFit> last_fit;
 };
 
 class SweepCircleFitter {
@@ -152,6 +167,7 @@ class SweepCircleFitter {
   std::array<double, SweepCircleFitOptions::kMaxPoints> angles_{};
   std::array<double, SweepCircleFitOptions::kMaxPoints> tau_{};  // t_i - now (s), <= 0
   std::array<Eigen::Vector2d, SweepCircleFitOptions::kMaxPoints> raw_{};  // before drift correction
+  std::array<bool, SweepCircleFitOptions::kMaxPoints> was_inlier_{};
 };
 
 // Taubin's algebraic circle fit (G. Taubin 1991; Newton form after N. Chernov). nullopt when the

@@ -115,12 +115,15 @@ struct SectionFit {
   std::size_t inliers = 0;        // points with weight > 0 in the final fit
 
   // Radial profile about the fitted centre (the ellipse's, else the circle's): bin k at clock
-  // k * 2 pi / bins, radius interpolated between the neighbouring points in angle.
+  // k * 2 pi / bins, radius interpolated between the neighbouring points in angle. Each vector holds
+  // `bins` values (zeros when not fitted): sized to the bins, so that a report keeping every
+  // section of an hour-long traversal stays small (one allocation per section, none per ping).
   std::size_t bins = 0;
-  std::array<double, SectionFitOptions::kMaxBins> radius_m{};
-  std::array<double, SectionFitOptions::kMaxBins> bin_station_m{};      // station where bin k was seen
-  std::array<double, SectionFitOptions::kMaxBins> local_deviation_m{};  // radius - ellipse (circle) radius
-  std::array<double, SectionFitOptions::kMaxBins> deviation_m{};        // radius - D_base / 2 (apply_base)
+  std::vector<double> radius_m;
+  std::vector<double> bin_station_m;      // station where bin k was seen
+  std::vector<double> local_deviation_m;  // radius - ellipse (circle) radius
+  std::vector<double> deviation_m;        // radius - D_base / 2 (apply_base)
+  void resize_bins(std::size_t n);        // sets bins and every per-bin vector to n zeros
 
   // Shape (base-independent).
   double d_mean_m = 0.0;           // 2 x mean radius over the bins

@@ -154,11 +154,9 @@ class FirstReturnDetector {
     double peak_z = 0.0;
   };
   void prepare(const SonarProfile& profile);
-  struct Floor {
-    double mean, sd;  // the floor expected at a sample and its spread (sd + noise_floor_counts)
-  };
-  // The local floor at sample i from the trailing window (trend-compensated with ring_down_trend).
-  Floor floor_at(std::size_t i) const;
+  // The local floor (floor_mean_, floor_sd_) and z_ of every searched sample (start_..n_), from the
+  // trailing window (trend-compensated with ring_down_trend).
+  void compute_floor();
   static constexpr std::size_t kMaxCandidates = 8;
   // Returns of z >= candidate_threshold, first first, each past the previous one's peak window.
   std::size_t collect_candidates(std::array<Onset, kMaxCandidates>& out) const;
@@ -179,6 +177,9 @@ class FirstReturnDetector {
   std::vector<double> sum_;       // prefix sums of y
   std::vector<double> sum_sq_;    // prefix sums of y^2
   std::vector<double> sum_ky_;    // prefix sums of i * y
+  std::vector<double> floor_mean_;  // the floor expected at each sample (counts)
+  std::vector<double> floor_sd_;    // its spread, + noise_floor_counts
+  std::vector<double> z_;           // (y - floor_mean_) / floor_sd_
   std::size_t n_ = 0;             // samples of the current profile
   std::size_t start_ = 0;         // first sample searched
   double tolerance_bins_ = 0.0;   // multipath_tolerance_m in samples of the current profile
