@@ -132,6 +132,8 @@ class SweepKeeper {
   std::vector<SweepSnapshot> kept_;
 };
 
+constexpr std::size_t kMaxListedWarnings = 200;  // see add_warning in analyse_inspection
+
 // Max-pooled intensity grid over time and range for the waterfall figure.
 void add_to_waterfall(Waterfall& w, const core::SonarProfile& p) {
   const double span = w.t1_s - w.t0_s;
@@ -221,6 +223,15 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
   const double duration = std::max(result.waterfall.t1_s - result.waterfall.t0_s, 1e-3);
   std::size_t events = 0;
 
+  // Parse problems and tracker episodes, in time order; a long log with a flickering sensor could
+  // give thousands: the first kMaxListedWarnings are kept, the rest counted in a last line.
+  std::size_t unlisted_warnings = 0;
+  auto add_warning = [&](std::string w) {
+    if (result.warnings.size() < kMaxListedWarnings)
+      result.warnings.push_back(std::move(w));
+    else
+      ++unlisted_warnings;
+  };
   auto add_defects = [&](std::span<const core::Defect> closed) {
     for (const auto& d : closed) result.defects.push_back(d);
   };
@@ -228,7 +239,7 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
   while (auto item = (*timeline)->next()) {
     if (!*item) {
       result.parse_problems++;
-      if (result.warnings.size() < 200) result.warnings.push_back(io::to_string(item->error()));
+      add_warning(io::to_string(item->error()));
       continue;
     }
     const io::timeline::TimelineEvent& e = **item;
@@ -250,9 +261,7 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
     nav.held = e.nav.depth_status == io::timeline::SampleStatus::Held ||
                e.nav.attitude_status == io::timeline::SampleStatus::Held;
     const core::TrackRow row = tracker.add_ping360(e.t_s, e.profile.angle_rad, range.filtered_range_m, nav);
-    for (const auto& w : row.warnings) {
-      if (result.warnings.size() < 200) result.warnings.push_back(w);
-    }
+    for (const auto& w : row.warnings) add_warning(w);
     const core::Station station = stations->at(e.t_s);
     const core::CentreEstimate& est = row.output.estimate;
     const double beam_clock = core::ping360_beam_clock_angle_rad(o.tracker.mounting.ping360, e.profile.angle_rad);
@@ -312,6 +321,9 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
     }
   }
   add_defects(detector.finish());
+  if (unlisted_warnings > 0)
+    result.warnings.push_back(std::to_string(unlisted_warnings) + " further warnings not listed (the first " +
+                              std::to_string(kMaxListedWarnings) + " are)");
   result.base = base.current();
   result.sweeps = sweeps.take();
   for (auto& sweep : result.sweeps) {
