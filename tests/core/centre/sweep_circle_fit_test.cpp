@@ -137,14 +137,14 @@ TEST(SweepCircleFit, WarmStartMatchesColdFitsAndFollowsAJump) {
   const Eigen::Vector2d first(0.05, -0.03), second(-0.06, 0.04);
   fill(warm, first, 60, true, rng_warm);
   fill(cold, first, 60, true, rng_cold);
-  for (int step = 0; step < 120; ++step) {
+  for (int step = 0; step < 180; ++step) {
     const Eigen::Vector2d centre = step < 60 ? first : second;
     const double a = 2 * kPi * step / 60;
     add_point(warm, centre, a, step % 10 < 3, rng_warm);
     add_point(cold, centre, a, step % 10 < 3, rng_cold);
     const CircleFit w = warm.fit({}), c = cold.fit({});
     ASSERT_EQ(w.status, c.status) << "step " << step;
-    if (step < 60 || step >= 100) {  // a consistent window (all old, or the new pipe's points dominate)
+    if (step < 60 || step >= 120) {  // a consistent window: all old points, or all new ones
       EXPECT_NEAR((w.centre_body_m - c.centre_body_m).norm(), 0.0, 0.002) << "step " << step;
       EXPECT_NEAR((w.centre_body_m - centre).norm(), 0.0, 0.01) << "step " << step;
     }
