@@ -1,8 +1,11 @@
 #include "pipescan/io/ply/wall_ply.h"
 
 #include <gtest/gtest.h>
+#include <pcl/PolygonMesh.h>
+#include <pcl/io/ply_io.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -86,6 +89,23 @@ TEST(WallPly, MeshJoinsTheGridAroundThePipeAndSkipsMissingVertices) {
   // 2 row gaps x 8 columns x 2 triangles = 32, less the 6 that use the missing vertex.
   EXPECT_NE(header.find("element face 26"), std::string::npos) << header;
   EXPECT_NE(header.find("property uchar red"), std::string::npos) << header;
+
+  // Read back with PCL (the mesh is written by hand), both encodings: counts, a vertex's position and
+  // colour fields, and the first triangle's indices (vertex 0, its row neighbour below, the next column).
+  for (const PlyEncoding encoding : {PlyEncoding::Binary, PlyEncoding::Ascii}) {
+    ASSERT_TRUE(write_wall_mesh(file, mesh, encoding));
+    pcl::PolygonMesh back;
+    ASSERT_EQ(pcl::io::loadPLYFile(file.string(), back), 0);
+    EXPECT_EQ(back.cloud.width * back.cloud.height, 23u);
+    ASSERT_EQ(back.polygons.size(), 26u);
+    EXPECT_EQ(back.polygons[0].vertices, (std::vector<pcl::index_t>{0, 8, 1}));
+    std::vector<std::string> fields;
+    for (const auto& f : back.cloud.fields) fields.push_back(f.name);
+    EXPECT_EQ(fields, (std::vector<std::string>{"x", "y", "z", "rgba"}));
+    float y = 0.0f;
+    std::memcpy(&y, &back.cloud.data[17 * back.cloud.point_step + back.cloud.fields[1].offset], sizeof y);
+    EXPECT_FLOAT_EQ(y, 1.0f);  // vertex 17 = grid 18 (the missing one skipped): row 2, y = 0.5 * 2
+  }
 
   mesh.colours.pop_back();
   EXPECT_FALSE(write_wall_mesh(file, mesh));

@@ -1,10 +1,11 @@
 #pragma once
-// The pipe wall as PLY files that CloudCompare, MeshLab and Open3D open (written with PCL):
+// The pipe wall as PLY files that CloudCompare, MeshLab and Open3D open (the cloud written with PCL,
+// the mesh streamed by hand in the same layout, without PCL's per-face allocations):
 // - the point cloud: one vertex per detected wall point, with x, y, z (m; pipe frame: x starboard,
 //   y along the pipe, z up) and the scalar properties intensity, range, angle, station, deviation;
 // - the surface mesh: a sections x angle-bins grid of vertices joined into triangles, each vertex
-//   coloured (red, green, blue, alpha) by the caller for its radial deviation (PCL's mesh writer keeps
-//   only xyz and colour, so the deviation's value is in the cloud and in sections.csv).
+//   coloured (red, green, blue, alpha) by the caller for its radial deviation (the mesh keeps only
+//   xyz and colour, as PCL's mesh writer would, so the deviation's value is in the cloud and in sections.csv).
 // Binary little-endian by default, ASCII on request. Errors name the file.
 #include <array>
 #include <cstdint>
