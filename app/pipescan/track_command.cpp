@@ -83,6 +83,7 @@ std::vector<std::string> read_track_options(const io::ConfigFile& file, core::Ce
   auto est = file.section("track.estimator");
   est.read("fuse_two_point_with_fit", t.estimator.fuse_two_point_with_fit);
   est.read("process_noise", t.estimator.filter.process_noise);
+  est.read("fit_every_updates", t.estimator.fit_every_updates);
   collect(est);
   fit.read("inlier_threshold_m", t.estimator.circle_fit.inlier_threshold_m);
   collect(fit);

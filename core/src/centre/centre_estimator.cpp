@@ -68,6 +68,11 @@ std::vector<std::string> validate(const CentreEstimatorOptions& options) {
         << ": must be in (0, 1) (or unset)";
     errors.push_back(out.str());
   }
+  if (options.fit_every_updates < 1) {
+    std::ostringstream out;
+    out << "CentreEstimatorOptions::fit_every_updates = " << options.fit_every_updates << ": must be >= 1";
+    errors.push_back(out.str());
+  }
   if (!(std::isfinite(options.fit_covariance_inflation) && options.fit_covariance_inflation >= 1.0)) {
     std::ostringstream out;
     out << "CentreEstimatorOptions::fit_covariance_inflation = " << options.fit_covariance_inflation
@@ -115,13 +120,21 @@ void CentreEstimator::reset() {
   last_pose_.reset();
   last_measurement_variance_m2_ = Eigen::Vector2d::Constant(options_.covariance.max_variance_m2);
   time_s_ = 0.0;
+  updates_since_fit_ = 0;
+  points_since_fit_ = 0;
+  last_fit_usable_ = false;
 }
 
-void CentreEstimator::forget_points() { fitter_.reset(); }
+void CentreEstimator::forget_points() {
+  fitter_.reset();
+  updates_since_fit_ = 0;
+  points_since_fit_ = 0;
+  last_fit_usable_ = false;
+}
 
 CentreEstimatorState CentreEstimator::state() const {
   return CentreEstimatorState{filter_.state(), fitter_.state(), last_pose_, last_measurement_variance_m2_,
-                              time_s_};
+                              time_s_, updates_since_fit_, points_since_fit_, last_fit_usable_};
 }
 
 void CentreEstimator::restore(const CentreEstimatorState& state) {
@@ -130,6 +143,9 @@ void CentreEstimator::restore(const CentreEstimatorState& state) {
   last_pose_ = state.last_pose;
   last_measurement_variance_m2_ = state.last_measurement_variance_m2;
   time_s_ = state.time_s;
+  updates_since_fit_ = state.updates_since_fit;
+  points_since_fit_ = state.points_since_fit;
+  last_fit_usable_ = state.last_fit_usable;
 }
 
 void CentreEstimator::add_ambiguity(const TwoPointCentre& solution,
@@ -190,22 +206,34 @@ CentreEstimatorOutput CentreEstimator::update(const CentreEstimatorInput& input,
     const SectionPose pose = input.pose.value_or(SectionPose{});
     if (input.sweep_wall_body_m) fitter_.add(*input.sweep_wall_body_m, pose, time_s_);
     if (input.down_wall_body_m && input.down_is_new) fitter_.add(*input.down_wall_body_m, pose, time_s_);
-    out.circle_fit = fitter_.fit(pose, prior.has_value() ? prior : out.two_point.centre_body_m, time_s_);
-    if (options_.radius_check_fraction && out.circle_fit.median_distance_m > 0.0 &&
-        std::abs(out.circle_fit.median_distance_m - radius) > *options_.radius_check_fraction * radius) {
-      out.radius_contradicted = true;
+    points_since_fit_ += (input.sweep_wall_body_m ? 1 : 0) + (input.down_wall_body_m && input.down_is_new ? 1 : 0);
+    ++updates_since_fit_;
+    if (last_fit_usable_ && updates_since_fit_ < options_.fit_every_updates) {
+      // Between fits: the last fit's centre is in the filter, which predicts (no new measurement).
+      out.fit_skipped = true;
       out.measurement.reset();
       out.source = CentreSource::None;
-    } else if (out.circle_fit.usable()) {
-      // Count each window once: a fit over n points of which `added` are new shares n - added with the last.
-      const double added = (input.sweep_wall_body_m ? 1.0 : 0.0) +
-                           (input.down_wall_body_m && input.down_is_new ? 1.0 : 0.0);
-      const double inflation = std::clamp(static_cast<double>(out.circle_fit.points) / std::max(added, 1.0),
-                                          1.0, options_.fit_covariance_inflation);
-      Eigen::Matrix2d cov = inflation * out.circle_fit.covariance_m2;
-      cov.diagonal().array() += options_.covariance.floor_m2;
-      out.measurement = CentreMeasurement{out.circle_fit.centre_body_m, cov};
-      out.source = CentreSource::CircleFit;
+    } else {
+      out.circle_fit = fitter_.fit(pose, prior.has_value() ? prior : out.two_point.centre_body_m, time_s_);
+      if (options_.radius_check_fraction && out.circle_fit.median_distance_m > 0.0 &&
+          std::abs(out.circle_fit.median_distance_m - radius) > *options_.radius_check_fraction * radius) {
+        out.radius_contradicted = true;
+        out.measurement.reset();
+        out.source = CentreSource::None;
+      } else if (out.circle_fit.usable()) {
+        // Count each window once: a fit over n points of which `added` are new since the last fit
+        // shares n - added with it.
+        const double added = std::max(points_since_fit_, 1);
+        const double inflation = std::clamp(static_cast<double>(out.circle_fit.points) / added, 1.0,
+                                            options_.fit_covariance_inflation);
+        Eigen::Matrix2d cov = inflation * out.circle_fit.covariance_m2;
+        cov.diagonal().array() += options_.covariance.floor_m2;
+        out.measurement = CentreMeasurement{out.circle_fit.centre_body_m, cov};
+        out.source = CentreSource::CircleFit;
+      }
+      last_fit_usable_ = out.source == CentreSource::CircleFit;
+      updates_since_fit_ = 0;
+      points_since_fit_ = 0;
     }
   }
 

@@ -57,6 +57,10 @@ CentreEstimatorOptions ours_tracking_options(double radius_m) {
   o.circle_fit.window_points = 120;
   o.circle_fit.estimate_drift = true;
   o.circle_fit.max_age_s = 6.0;
+  // Refit every second ping: half the cost of the tracker (the sweep fit is most of an inspection's
+  // analysis time) for 0.2 mm of RMSE over the 11 evaluation logs (0.0152 -> 0.0154 m with a Ping1D,
+  // 0.0143 -> 0.0145 m without); every third ping costs 0.4 mm.
+  o.fit_every_updates = 2;
   return o;
 }
 
@@ -171,8 +175,9 @@ TrackRow CentreTracker::add_ping360(double t_s, double head_angle_rad, const std
 
   row.output = estimator_.update(input, dt_s);
   const CentreEstimate& e = row.output.estimate;
+  // A skipped refit (fit_every_updates) is the schedule, not a missing measurement.
   const bool fused = e.update == CentreUpdate::Fused || e.update == CentreUpdate::Initialised ||
-                     e.update == CentreUpdate::Reacquired;
+                     e.update == CentreUpdate::Reacquired || row.output.fit_skipped;
   if (fused) last_fused_t_s_ = t_s;
   if (!e.initialised) flags |= bit(TrackFlag::Uninitialised);
   if (e.initialised && !fused) flags |= bit(TrackFlag::Predicted);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "pipescan/core/centre/mounting.h"
 
@@ -67,6 +68,37 @@ TEST(CentreEstimator, AnAmbiguousFirstReadingIsNotTrusted) {
   const auto out = ours.update(input_at(centre, 0), 0.1);
   ASSERT_TRUE(out.measurement.has_value());
   EXPECT_GT(out.measurement->covariance_m2(0, 0), 0.01);
+}
+
+// fit_every_updates = 3: once a fit is usable, two updates in three only predict (fit_skipped, no
+// measurement), the third refits over all the points added since; the centre is still found, and the
+// schedule is part of the saved state (a restore in the middle of it replays exactly).
+TEST(CentreEstimator, OursRefitsOnItsScheduleAndKeepsItInTheState) {
+  CentreEstimatorOptions o = ours_estimator_options(kR);
+  o.fit_every_updates = 3;
+  CentreEstimator est(o);
+  const Eigen::Vector2d centre(-0.03, 0.04);
+  int k = 0;
+  while (est.update(input_at(centre, k++), 0.1).source != CentreSource::CircleFit) ASSERT_LT(k, 30);
+  std::string pattern;
+  CentreEstimatorOutput out;
+  for (int i = 0; i < 9; ++i) {
+    out = est.update(input_at(centre, k++), 0.1);
+    EXPECT_EQ(out.fit_skipped, !out.measurement.has_value());
+    pattern += out.fit_skipped ? '-' : 'F';
+  }
+  EXPECT_EQ(pattern, "--F--F--F");
+  EXPECT_NEAR((out.estimate.centre_body_m - centre).norm(), 0.0, 2e-3);
+  const auto saved = est.state();  // one update into a new cycle
+  const auto a1 = est.update(input_at(centre, k), 0.1), a2 = est.update(input_at(centre, k + 1), 0.1);
+  est.reset();
+  est.restore(saved);
+  const auto b1 = est.update(input_at(centre, k), 0.1), b2 = est.update(input_at(centre, k + 1), 0.1);
+  EXPECT_EQ(a1.fit_skipped, b1.fit_skipped);
+  EXPECT_EQ(a2.fit_skipped, b2.fit_skipped);
+  EXPECT_EQ(a2.estimate.centre_body_m, b2.estimate.centre_body_m);
+  o.fit_every_updates = 0;
+  EXPECT_EQ(validate(o).at(0), "CentreEstimatorOptions::fit_every_updates = 0: must be >= 1");
 }
 
 TEST(CentreEstimator, StateRestoreReplaysExactly) {

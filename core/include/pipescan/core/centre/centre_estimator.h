@@ -30,6 +30,11 @@ struct CentreEstimatorOptions {
   // covariance is multiplied by (points in the fit) / (points added this update), capped at this, so
   // one window's worth of fits counts about once. Lower trusts the fit more (faster, noisier). >= 1.
   double fit_covariance_inflation = 40.0;
+  // Ours: refit every this many updates (the tracker updates once per Ping360 ping) once a fit is
+  // usable; in between, the filter predicts from the last fit and nothing is fused. Each fit's window
+  // then moves by more points, so its covariance is inflated less (it shares less with the last).
+  // 1 = every update. >= 1.
+  int fit_every_updates = 1;
   // Ours: pass the robot's displacement (from SectionPose differences) to the filter's prediction.
   bool use_motion = true;
   // Ours: when Step 4 could not decide by the inside test with a margin (the other candidate within
@@ -82,6 +87,7 @@ struct CentreEstimatorOutput {
   // (sigma_x^2, sigma_z^2) for the controller's weights (see weights_from_posterior), m^2.
   Eigen::Vector2d control_variance_m2 = Eigen::Vector2d::Constant(1.0);
   bool radius_contradicted = false;  // see radius_check_fraction; nothing was fused
+  bool fit_skipped = false;          // ours: not refitted this update (fit_every_updates); filter predicted
 };
 
 struct CentreEstimatorState {
@@ -90,6 +96,9 @@ struct CentreEstimatorState {
   std::optional<SectionPose> last_pose;
   Eigen::Vector2d last_measurement_variance_m2 = Eigen::Vector2d::Constant(1.0);
   double time_s = 0.0;
+  int updates_since_fit = 0;     // updates since the last fit
+  int points_since_fit = 0;      // new points since the last fit
+  bool last_fit_usable = false;  // the last fit gave a measurement (skipping is allowed)
 };
 
 class CentreEstimator {
@@ -116,6 +125,9 @@ class CentreEstimator {
   std::optional<SectionPose> last_pose_;
   Eigen::Vector2d last_measurement_variance_m2_ = Eigen::Vector2d::Constant(1.0);
   double time_s_ = 0.0;  // sum of dt_s: the fitter's clock
+  int updates_since_fit_ = 0;
+  int points_since_fit_ = 0;
+  bool last_fit_usable_ = false;
 };
 
 }  // namespace pipescan::core
