@@ -15,14 +15,8 @@ class PlotTest : public testing::Test {
   void SetUp() override { test::ensure_headless_gui(); }
 };
 
-TEST(NiceTicks, AreRoundNumbersCoveringTheRange) {
-  EXPECT_EQ(nice_ticks(0.0, 1.0, 5), (std::vector<double>{0.0, 0.2, 0.4, 0.6, 0.8, 1.0}));
-  EXPECT_EQ(nice_ticks(-3.0, 7.0, 5), (std::vector<double>{-2.0, 0.0, 2.0, 4.0, 6.0}));
-  EXPECT_EQ(nice_ticks(0.0, 360.0, 6), (std::vector<double>{0.0, 100.0, 200.0, 300.0}));
-  EXPECT_TRUE(nice_ticks(1.0, 1.0).empty());
-}
-
-TEST_F(PlotTest, SeriesAndBandsLandWhereTheirDataSays) {
+// 400 x 300 px over data 0..10 on both axes, no legend.
+PlotOptions ten_by_ten() {
   PlotOptions o;
   o.width_px = 400;
   o.height_px = 300;
@@ -31,7 +25,18 @@ TEST_F(PlotTest, SeriesAndBandsLandWhereTheirDataSays) {
   o.y_min = 0;
   o.y_max = 10;
   o.legend = false;
-  Plot plot(o);
+  return o;
+}
+
+TEST(NiceTicks, AreRoundNumbersCoveringTheRange) {
+  EXPECT_EQ(nice_ticks(0.0, 1.0, 5), (std::vector<double>{0.0, 0.2, 0.4, 0.6, 0.8, 1.0}));
+  EXPECT_EQ(nice_ticks(-3.0, 7.0, 5), (std::vector<double>{-2.0, 0.0, 2.0, 4.0, 6.0}));
+  EXPECT_EQ(nice_ticks(0.0, 360.0, 6), (std::vector<double>{0.0, 100.0, 200.0, 300.0}));
+  EXPECT_TRUE(nice_ticks(1.0, 1.0).empty());
+}
+
+TEST_F(PlotTest, SeriesAndBandsLandWhereTheirDataSays) {
+  Plot plot(ten_by_ten());
   plot.add_band({6.0, 8.0, QColor(255, 0, 0), "alarm"});
   PlotSeries s;
   s.x = {0, 10};
@@ -47,6 +52,38 @@ TEST_F(PlotTest, SeriesAndBandsLandWhereTheirDataSays) {
   EXPECT_EQ(image.pixelColor(in_band.toPoint()), QColor(255, 0, 0));
   const QPointF outside = plot.to_pixel(3.3, 4.9);
   EXPECT_EQ(image.pixelColor(outside.toPoint()), QColor(255, 255, 255));
+}
+
+// A long series (many points per pixel column, as an hour of pings is) is drawn through each
+// column's first, lowest, highest and last points: a signal alternating between 2 and 8 at every
+// point must still paint the whole span 2..8 in every column, and a single spike must survive.
+TEST_F(PlotTest, ALongSeriesKeepsEveryColumnsExtremes) {
+  Plot plot(ten_by_ten());
+  PlotSeries s;
+  constexpr int kPoints = 200000;
+  for (int i = 0; i < kPoints; ++i) {
+    s.x.push_back(10.0 * i / kPoints);
+    s.y.push_back(i % 2 == 0 ? 2.0 : 8.0);
+  }
+  s.y[kPoints * 3 / 4] = 9.5;  // one spike at x = 7.5
+  s.colour = QColor(0, 0, 255);
+  s.width_px = 1;
+  plot.add_series(s);
+  const QImage image = plot.render();
+  // The line's colour, up to antialiasing: mostly blue.
+  auto line_at = [&](double x, double y) {
+    const QColor c = image.pixelColor(plot.to_pixel(x, y).toPoint());
+    return c.blue() > 200 && c.red() < 80 && c.green() < 80;
+  };
+  for (const double x : {1.3, 4.1, 6.2, 8.7}) {
+    for (const double y : {2.5, 5.1, 7.5}) EXPECT_TRUE(line_at(x, y)) << x << ", " << y;
+    EXPECT_EQ(image.pixelColor(plot.to_pixel(x, 9.3).toPoint()), QColor(255, 255, 255)) << x;
+  }
+  // The spike is a sub-pixel-wide vertical line: antialiased over the two pixels around x = 7.5.
+  const QPoint spike = plot.to_pixel(7.5, 9.0).toPoint();
+  int tinted = 0;
+  for (int dx = -1; dx <= 1; ++dx) tinted += image.pixelColor(spike + QPoint(dx, 0)).red() < 200 ? 1 : 0;
+  EXPECT_GE(tinted, 1);
 }
 
 TEST_F(PlotTest, EqualAspectKeepsOneScale) {

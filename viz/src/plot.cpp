@@ -2,8 +2,10 @@
 
 #include <QPainterPath>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 namespace pipescan::viz {
 namespace {
@@ -11,6 +13,7 @@ namespace {
 constexpr double kMargin = 0.05;          // fraction of the data span added on each side
 constexpr double kLeftPx = 70, kRightPx = 20, kTopPx = 36, kBottomPx = 50;
 constexpr int kFontPx = 13;
+constexpr double kPointsPerColumn = 4.0;  // a line series over this many points per pixel column is decimated
 constexpr double kColourBarPx = 80;  // room for the colour scale and its labels
 
 bool finite(double v) { return std::isfinite(v); }
@@ -150,19 +153,56 @@ void Plot::render(QPainter& painter, const QRectF& area) const {
     if (s.style == PlotSeries::Style::Line) {
       QPainterPath path;
       bool open = false;
-      for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
-        if (!finite(s.x[i]) || !finite(s.y[i])) {
-          open = false;
-          continue;
-        }
-        const QPointF p = px(s.x[i], s.y[i]);
+      auto add_point = [&](const QPointF& p) {
         if (open) {
           path.lineTo(p);
         } else {
           path.moveTo(p);
           open = true;
         }
+      };
+      // A series over x in order with many more points than pixel columns (an hour of pings: 54 000)
+      // is drawn through the first, lowest, highest and last point of each column, in their order:
+      // each column's envelope and its joins to the next, without stroking the whole polyline (Qt's
+      // stroker held 50 MB for an hour's centre track). Overdrawn zigzags no longer thicken the line.
+      const std::size_t n = std::min(s.x.size(), s.y.size());
+      const bool in_order = std::adjacent_find(s.x.begin(), s.x.begin() + static_cast<std::ptrdiff_t>(n),
+                                               [](double u, double v) { return v < u; }) ==
+                            s.x.begin() + static_cast<std::ptrdiff_t>(n);
+      const bool decimate = in_order && static_cast<double>(n) > kPointsPerColumn * a.width();
+      constexpr long kNoColumn = std::numeric_limits<long>::min();
+      long column = kNoColumn;
+      std::array<std::pair<std::size_t, QPointF>, 4> kept{};  // first, lowest, highest, last
+      auto flush = [&]() {
+        if (column == kNoColumn) return;
+        std::sort(kept.begin(), kept.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
+        for (std::size_t k = 0; k < kept.size(); ++k)
+          if (k == 0 || kept[k].first != kept[k - 1].first) add_point(kept[k].second);
+        column = kNoColumn;
+      };
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!finite(s.x[i]) || !finite(s.y[i])) {
+          flush();
+          open = false;
+          continue;
+        }
+        const QPointF p = px(s.x[i], s.y[i]);
+        if (!decimate) {
+          add_point(p);
+          continue;
+        }
+        const auto c = static_cast<long>(std::floor(p.x()));
+        if (column != c) {
+          flush();
+          column = c;
+          kept.fill({i, p});
+          continue;
+        }
+        if (p.y() < kept[1].second.y()) kept[1] = {i, p};
+        if (p.y() > kept[2].second.y()) kept[2] = {i, p};
+        kept[3] = {i, p};
       }
+      flush();
       painter.setPen(QPen(s.colour, s.width_px));
       painter.setBrush(Qt::NoBrush);
       painter.drawPath(path);
