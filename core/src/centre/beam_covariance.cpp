@@ -6,20 +6,16 @@
 #include <sstream>
 
 #include "pipescan/core/centre/mounting.h"
+#include "pipescan/core/options_check.h"
 
 namespace pipescan::core {
 
 namespace {
 
+using detail::add_error;
+
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-
-template <class T>
-void add_error(std::vector<std::string>& errors, const char* field, T value, const char* rule) {
-  std::ostringstream out;
-  out << "BeamCovarianceOptions::" << field << " = " << value << ": " << rule;
-  errors.push_back(out.str());
-}
 
 bool positive(double v) { return std::isfinite(v) && v > 0.0; }
 bool non_negative(double v) { return std::isfinite(v) && v >= 0.0; }
@@ -55,21 +51,26 @@ std::string_view to_string(CovarianceModel model) {
 
 std::vector<std::string> validate(const BeamCovarianceOptions& options) {
   std::vector<std::string> errors;
-  if (!positive(options.amplitude_m2)) add_error(errors, "amplitude_m2", options.amplitude_m2, "must be > 0");
-  if (!positive(options.width_0_deg)) add_error(errors, "width_0_deg", options.width_0_deg, "must be > 0");
+  if (!positive(options.amplitude_m2))
+    add_error(errors, "BeamCovarianceOptions", "amplitude_m2", options.amplitude_m2, "must be > 0");
+  if (!positive(options.width_0_deg))
+    add_error(errors, "BeamCovarianceOptions", "width_0_deg", options.width_0_deg, "must be > 0");
   if (!positive(options.width_180_deg))
-    add_error(errors, "width_180_deg", options.width_180_deg, "must be > 0");
-  if (!non_negative(options.floor_m2)) add_error(errors, "floor_m2", options.floor_m2, "must be >= 0");
+    add_error(errors, "BeamCovarianceOptions", "width_180_deg", options.width_180_deg, "must be > 0");
+  if (!non_negative(options.floor_m2))
+    add_error(errors, "BeamCovarianceOptions", "floor_m2", options.floor_m2, "must be >= 0");
   if (!non_negative(options.point_sigma_m))
-    add_error(errors, "point_sigma_m", options.point_sigma_m, "must be >= 0");
+    add_error(errors, "BeamCovarianceOptions", "point_sigma_m", options.point_sigma_m, "must be >= 0");
   if (!non_negative(options.range_sigma_m))
-    add_error(errors, "range_sigma_m", options.range_sigma_m, "must be >= 0");
-  if (!positive(options.min_offset_m)) add_error(errors, "min_offset_m", options.min_offset_m, "must be > 0");
+    add_error(errors, "BeamCovarianceOptions", "range_sigma_m", options.range_sigma_m, "must be >= 0");
+  if (!positive(options.min_offset_m))
+    add_error(errors, "BeamCovarianceOptions", "min_offset_m", options.min_offset_m, "must be > 0");
   if (!(std::isfinite(options.max_variance_m2) && options.max_variance_m2 > options.floor_m2))
-    add_error(errors, "max_variance_m2", options.max_variance_m2, "must be finite and > floor_m2");
+    add_error(errors, "BeamCovarianceOptions", "max_variance_m2", options.max_variance_m2,
+              "must be finite and > floor_m2");
   if (options.model == CovarianceModel::Propagated && options.point_sigma_m == 0.0 &&
       options.range_sigma_m == 0.0)
-    add_error(errors, "point_sigma_m", options.point_sigma_m,
+    add_error(errors, "BeamCovarianceOptions", "point_sigma_m", options.point_sigma_m,
               "Propagated needs point_sigma_m or range_sigma_m > 0 (else R = 0)");
   return errors;
 }

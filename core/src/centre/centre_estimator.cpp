@@ -6,9 +6,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "pipescan/core/options_check.h"
+
 namespace pipescan::core {
 
 namespace {
+
+using detail::add_error;
 
 void append(std::vector<std::string>& errors, const std::vector<std::string>& nested, const char* member) {
   for (const auto& e : nested) errors.push_back(std::string("CentreEstimatorOptions::") + member + ": " + e);
@@ -57,27 +61,21 @@ std::vector<std::string> validate(const CentreEstimatorOptions& options) {
   append(errors, validate(options.filter), "filter");
   if (options.method == CentreMethod::Ours) append(errors, validate(options.circle_fit), "circle_fit");
   if (!(std::isfinite(options.ambiguity_margin_m) && options.ambiguity_margin_m >= 0.0)) {
-    std::ostringstream out;
-    out << "CentreEstimatorOptions::ambiguity_margin_m = " << options.ambiguity_margin_m << ": must be >= 0";
-    errors.push_back(out.str());
+    add_error(errors, "CentreEstimatorOptions", "ambiguity_margin_m", options.ambiguity_margin_m,
+              "must be >= 0");
   }
   if (options.radius_check_fraction.has_value() &&
       !(*options.radius_check_fraction > 0.0 && *options.radius_check_fraction < 1.0)) {
-    std::ostringstream out;
-    out << "CentreEstimatorOptions::radius_check_fraction = " << *options.radius_check_fraction
-        << ": must be in (0, 1) (or unset)";
-    errors.push_back(out.str());
+    add_error(errors, "CentreEstimatorOptions", "radius_check_fraction", *options.radius_check_fraction,
+              "must be in (0, 1) (or unset)");
   }
   if (options.fit_every_updates < 1) {
-    std::ostringstream out;
-    out << "CentreEstimatorOptions::fit_every_updates = " << options.fit_every_updates << ": must be >= 1";
-    errors.push_back(out.str());
+    add_error(errors, "CentreEstimatorOptions", "fit_every_updates", options.fit_every_updates,
+              "must be >= 1");
   }
   if (!(std::isfinite(options.fit_covariance_inflation) && options.fit_covariance_inflation >= 1.0)) {
-    std::ostringstream out;
-    out << "CentreEstimatorOptions::fit_covariance_inflation = " << options.fit_covariance_inflation
-        << ": must be finite and >= 1";
-    errors.push_back(out.str());
+    add_error(errors, "CentreEstimatorOptions", "fit_covariance_inflation", options.fit_covariance_inflation,
+              "must be finite and >= 1");
   }
   return errors;
 }
@@ -133,8 +131,9 @@ void CentreEstimator::forget_points() {
 }
 
 CentreEstimatorState CentreEstimator::state() const {
-  return CentreEstimatorState{filter_.state(), fitter_.state(), last_pose_, last_measurement_variance_m2_,
-                              time_s_, updates_since_fit_, points_since_fit_, last_fit_usable_};
+  return CentreEstimatorState{
+      filter_.state(), fitter_.state(),    last_pose_,        last_measurement_variance_m2_,
+      time_s_,         updates_since_fit_, points_since_fit_, last_fit_usable_};
 }
 
 void CentreEstimator::restore(const CentreEstimatorState& state) {
@@ -206,7 +205,8 @@ CentreEstimatorOutput CentreEstimator::update(const CentreEstimatorInput& input,
     const SectionPose pose = input.pose.value_or(SectionPose{});
     if (input.sweep_wall_body_m) fitter_.add(*input.sweep_wall_body_m, pose, time_s_);
     if (input.down_wall_body_m && input.down_is_new) fitter_.add(*input.down_wall_body_m, pose, time_s_);
-    points_since_fit_ += (input.sweep_wall_body_m ? 1 : 0) + (input.down_wall_body_m && input.down_is_new ? 1 : 0);
+    points_since_fit_ +=
+        (input.sweep_wall_body_m ? 1 : 0) + (input.down_wall_body_m && input.down_is_new ? 1 : 0);
     ++updates_since_fit_;
     if (last_fit_usable_ && updates_since_fit_ < options_.fit_every_updates) {
       // Between fits: the last fit's centre is in the filter, which predicts (no new measurement).
@@ -241,8 +241,8 @@ CentreEstimatorOutput CentreEstimator::update(const CentreEstimatorInput& input,
   std::optional<CentreMeasurement> pair;
   if (ours && options_.fuse_two_point_with_fit && out.source == CentreSource::CircleFit && out.two_point.ok())
     pair = CentreMeasurement{*out.two_point.centre_body_m,
-                             two_point_covariance(out.two_point, *input.down_wall_body_m, *input.sweep_wall_body_m,
-                                                  radius, options_.covariance)};
+                             two_point_covariance(out.two_point, *input.down_wall_body_m,
+                                                  *input.sweep_wall_body_m, radius, options_.covariance)};
   out.estimate = filter_.update(out.measurement, dt_s, displacement);
   if (pair && out.estimate.update != CentreUpdate::InvalidInput) {
     if (options_.ambiguity_aware) add_ambiguity(out.two_point, out.estimate.centre_body_m, *pair);

@@ -5,16 +5,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "pipescan/core/options_check.h"
+
 namespace pipescan::core {
 
 namespace {
 
-template <class T>
-void add_error(std::vector<std::string>& errors, const char* field, T value, const char* rule) {
-  std::ostringstream out;
-  out << "CentreFilterOptions::" << field << " = " << value << ": " << rule;
-  errors.push_back(out.str());
-}
+using detail::add_error;
 
 bool finite_non_negative(double v) { return std::isfinite(v) && v >= 0.0; }
 
@@ -65,20 +62,26 @@ std::string_view to_string(CentreUpdate update) {
 std::vector<std::string> validate(const CentreFilterOptions& options) {
   std::vector<std::string> errors;
   if (!(std::isfinite(options.process_noise) && options.process_noise > 0.0))
-    add_error(errors, "process_noise", options.process_noise, "must be finite and > 0");
+    add_error(errors, "CentreFilterOptions", "process_noise", options.process_noise,
+              "must be finite and > 0");
   if (!(std::isfinite(options.initial_velocity_variance_m2_s2) &&
         options.initial_velocity_variance_m2_s2 > 0.0))
-    add_error(errors, "initial_velocity_variance_m2_s2", options.initial_velocity_variance_m2_s2,
-              "must be finite and > 0");
-  if (!finite_non_negative(options.gate_nis)) add_error(errors, "gate_nis", options.gate_nis, "must be >= 0");
+    add_error(errors, "CentreFilterOptions", "initial_velocity_variance_m2_s2",
+              options.initial_velocity_variance_m2_s2, "must be finite and > 0");
+  if (!finite_non_negative(options.gate_nis))
+    add_error(errors, "CentreFilterOptions", "gate_nis", options.gate_nis, "must be >= 0");
   if (options.max_consecutive_rejections < 1)
-    add_error(errors, "max_consecutive_rejections", options.max_consecutive_rejections, "must be >= 1");
+    add_error(errors, "CentreFilterOptions", "max_consecutive_rejections", options.max_consecutive_rejections,
+              "must be >= 1");
   if (!finite_non_negative(options.displacement_noise_fraction))
-    add_error(errors, "displacement_noise_fraction", options.displacement_noise_fraction, "must be >= 0");
+    add_error(errors, "CentreFilterOptions", "displacement_noise_fraction",
+              options.displacement_noise_fraction, "must be >= 0");
   if (!finite_non_negative(options.displacement_noise_floor_m))
-    add_error(errors, "displacement_noise_floor_m", options.displacement_noise_floor_m, "must be >= 0");
+    add_error(errors, "CentreFilterOptions", "displacement_noise_floor_m", options.displacement_noise_floor_m,
+              "must be >= 0");
   if (!(std::isfinite(options.max_variance_m2) && options.max_variance_m2 > 0.0))
-    add_error(errors, "max_variance_m2", options.max_variance_m2, "must be finite and > 0");
+    add_error(errors, "CentreFilterOptions", "max_variance_m2", options.max_variance_m2,
+              "must be finite and > 0");
   return errors;
 }
 

@@ -6,17 +6,13 @@
 #include <stdexcept>
 
 #include "pipescan/core/centre/beam_covariance.h"
+#include "pipescan/core/options_check.h"
 
 namespace pipescan::core {
 
 namespace {
 
-template <class T>
-void add_error(std::vector<std::string>& errors, const char* field, T value, const char* rule) {
-  std::ostringstream out;
-  out << "CentreTrackerOptions::" << field << " = " << value << ": " << rule;
-  errors.push_back(out.str());
-}
+using detail::add_error;
 
 const CentreTrackerOptions& checked(const CentreTrackerOptions& options) {
   const auto errors = validate(options);
@@ -68,15 +64,18 @@ std::vector<std::string> validate(const CentreTrackerOptions& options) {
   std::vector<std::string> errors;
   for (const auto& e : validate(options.estimator)) errors.push_back("CentreTrackerOptions::estimator: " + e);
   for (const auto& e : validate(options.mounting)) errors.push_back("CentreTrackerOptions::mounting: " + e);
-  if (!(std::isfinite(options.gap_s) && options.gap_s > 0.0)) add_error(errors, "gap_s", options.gap_s, "must be > 0");
+  if (!(std::isfinite(options.gap_s) && options.gap_s > 0.0))
+    add_error(errors, "CentreTrackerOptions", "gap_s", options.gap_s, "must be > 0");
   if (!(std::isfinite(options.ping1d_max_age_s) && options.ping1d_max_age_s > 0.0))
-    add_error(errors, "ping1d_max_age_s", options.ping1d_max_age_s, "must be > 0");
+    add_error(errors, "CentreTrackerOptions", "ping1d_max_age_s", options.ping1d_max_age_s, "must be > 0");
   if (options.ping1d_min_confidence_pct < 0 || options.ping1d_min_confidence_pct > 100)
-    add_error(errors, "ping1d_min_confidence_pct", options.ping1d_min_confidence_pct, "must be in [0, 100]");
+    add_error(errors, "CentreTrackerOptions", "ping1d_min_confidence_pct", options.ping1d_min_confidence_pct,
+              "must be in [0, 100]");
   if (!(options.radius_tolerance_fraction > 0.0 && options.radius_tolerance_fraction < 1.0))
-    add_error(errors, "radius_tolerance_fraction", options.radius_tolerance_fraction, "must be in (0, 1)");
+    add_error(errors, "CentreTrackerOptions", "radius_tolerance_fraction", options.radius_tolerance_fraction,
+              "must be in (0, 1)");
   if (!(std::isfinite(options.stale_after_s) && options.stale_after_s > 0.0))
-    add_error(errors, "stale_after_s", options.stale_after_s, "must be > 0");
+    add_error(errors, "CentreTrackerOptions", "stale_after_s", options.stale_after_s, "must be > 0");
   return errors;
 }
 
@@ -116,8 +115,8 @@ void CentreTracker::add_ping1d(double t_s, double distance_m, int confidence_pct
     good_ping1d_ = ping1d_;
 }
 
-void CentreTracker::episode(std::uint32_t flags, TrackFlag flag, double t_s, const char* start, const char* end,
-                            std::vector<std::string>& warnings) {
+void CentreTracker::episode(std::uint32_t flags, TrackFlag flag, double t_s, const char* start,
+                            const char* end, std::vector<std::string>& warnings) {
   const bool now = (flags & bit(flag)) != 0;
   const bool before = (last_flags_ & bit(flag)) != 0;
   if (now && !before) warnings.push_back(at_time(t_s) + start);
@@ -136,7 +135,8 @@ TrackRow CentreTracker::add_ping360(double t_s, double head_angle_rad, const std
       flags |= bit(TrackFlag::Gap);
       estimator_.forget_points();
       char buffer[96];
-      std::snprintf(buffer, sizeof buffer, "no Ping360 ping for %.2f s: fit restarted, last centre held", dt_s);
+      std::snprintf(buffer, sizeof buffer, "no Ping360 ping for %.2f s: fit restarted, last centre held",
+                    dt_s);
       row.warnings.push_back(at_time(t_s) + buffer);
     }
   }
@@ -191,13 +191,15 @@ TrackRow CentreTracker::add_ping360(double t_s, double head_angle_rad, const std
           "telemetry back", row.warnings);
   episode(flags, TrackFlag::Ping1dZeroConfidence, t_s, "Ping1D confidence below the minimum: Ping1D not used",
           "Ping1D confidence back", row.warnings);
-  episode(flags, TrackFlag::Ping1dStale, t_s, "no recent Ping1D reading", "Ping1D readings back", row.warnings);
+  episode(flags, TrackFlag::Ping1dStale, t_s, "no recent Ping1D reading", "Ping1D readings back",
+          row.warnings);
   if ((flags & bit(TrackFlag::RadiusContradicted)) && !(last_flags_ & bit(TrackFlag::RadiusContradicted))) {
     char buffer[160];
-    std::snprintf(buffer, sizeof buffer,
-                  "the wall points contradict the radius (median distance %.3f m, radius %.3f m): last centre "
-                  "held",
-                  row.output.circle_fit.median_distance_m, options_.estimator.two_point.radius_m);
+    std::snprintf(
+        buffer, sizeof buffer,
+        "the wall points contradict the radius (median distance %.3f m, radius %.3f m): last centre "
+        "held",
+        row.output.circle_fit.median_distance_m, options_.estimator.two_point.radius_m);
     row.warnings.push_back(at_time(t_s) + buffer);
   }
   if (!(flags & bit(TrackFlag::RadiusContradicted)) && (last_flags_ & bit(TrackFlag::RadiusContradicted)))

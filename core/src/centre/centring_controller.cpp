@@ -6,17 +6,13 @@
 #include <stdexcept>
 
 #include "pipescan/core/centre/beam_covariance.h"
+#include "pipescan/core/options_check.h"
 
 namespace pipescan::core {
 
 namespace {
 
-template <class T>
-void add_error(std::vector<std::string>& errors, const char* field, T value, const char* rule) {
-  std::ostringstream out;
-  out << "CentringControllerOptions::" << field << " = " << value << ": " << rule;
-  errors.push_back(out.str());
-}
+using detail::add_error;
 
 std::string join(const std::vector<std::string>& errors) {
   std::string all;
@@ -49,20 +45,26 @@ std::vector<std::string> validate(const CentringControllerOptions& o) {
                                                   {"kd_yaw_s_per_rad", o.kd_yaw_s_per_rad},
                                                   {"derivative_filter_tau_s", o.derivative_filter_tau_s}};
   for (const auto& [name, value] : gains) {
-    if (!(std::isfinite(value) && value >= 0.0)) add_error(errors, name, value, "must be finite and >= 0");
+    if (!(std::isfinite(value) && value >= 0.0))
+      add_error(errors, "CentringControllerOptions", name, value, "must be finite and >= 0");
   }
   if (!(o.depth_confidence_threshold >= 0.0 && o.depth_confidence_threshold <= 1.0))
-    add_error(errors, "depth_confidence_threshold", o.depth_confidence_threshold, "must be in [0, 1]");
+    add_error(errors, "CentringControllerOptions", "depth_confidence_threshold", o.depth_confidence_threshold,
+              "must be in [0, 1]");
   if (!(o.forward_command >= -1.0 && o.forward_command <= 1.0))
-    add_error(errors, "forward_command", o.forward_command, "must be in [-1, 1]");
+    add_error(errors, "CentringControllerOptions", "forward_command", o.forward_command,
+              "must be in [-1, 1]");
   if (!(std::isfinite(o.forward_tolerance_m) && o.forward_tolerance_m > 0.0))
-    add_error(errors, "forward_tolerance_m", o.forward_tolerance_m, "must be finite and > 0");
+    add_error(errors, "CentringControllerOptions", "forward_tolerance_m", o.forward_tolerance_m,
+              "must be finite and > 0");
   if (!std::isfinite(o.forward_target_z_m))
-    add_error(errors, "forward_target_z_m", o.forward_target_z_m, "must be finite");
+    add_error(errors, "CentringControllerOptions", "forward_target_z_m", o.forward_target_z_m,
+              "must be finite");
   if (!(std::isfinite(o.confidence_scale_m2) && o.confidence_scale_m2 > 0.0))
-    add_error(errors, "confidence_scale_m2", o.confidence_scale_m2, "must be finite and > 0");
+    add_error(errors, "CentringControllerOptions", "confidence_scale_m2", o.confidence_scale_m2,
+              "must be finite and > 0");
   if (!(o.max_command > 0.0 && o.max_command <= 1.0))
-    add_error(errors, "max_command", o.max_command, "must be in (0, 1]");
+    add_error(errors, "CentringControllerOptions", "max_command", o.max_command, "must be in (0, 1]");
   return errors;
 }
 

@@ -7,10 +7,13 @@
 #include <stdexcept>
 
 #include "pipescan/core/centre/mounting.h"
+#include "pipescan/core/options_check.h"
 
 namespace pipescan::core {
 
 namespace {
+
+using detail::add_error;
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 // A robot driven into the wall is stopped this far inside it (a point robot cannot leave the pipe).
@@ -28,13 +31,6 @@ struct Random {
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
   double symmetric(double half_width) { return (2.0 * uniform() - 1.0) * half_width; }
 };
-
-template <class T>
-void add_error(std::vector<std::string>& errors, const char* field, T value, const char* rule) {
-  std::ostringstream out;
-  out << "Sim2dOptions::" << field << " = " << value << ": " << rule;
-  errors.push_back(out.str());
-}
 
 std::string join(const std::vector<std::string>& errors) {
   std::string all;
@@ -75,31 +71,33 @@ Sim2dOptions default_sim2d_options(double radius_m) {
 std::vector<std::string> validate(const Sim2dOptions& o) {
   std::vector<std::string> errors;
   if (!(std::isfinite(o.radius_m) && o.radius_m > 0.0))
-    add_error(errors, "radius_m", o.radius_m, "must be > 0");
-  if (o.runs < 1) add_error(errors, "runs", o.runs, "must be >= 1");
-  if (o.sweeps < 1) add_error(errors, "sweeps", o.sweeps, "must be >= 1");
+    add_error(errors, "Sim2dOptions", "radius_m", o.radius_m, "must be > 0");
+  if (o.runs < 1) add_error(errors, "Sim2dOptions", "runs", o.runs, "must be >= 1");
+  if (o.sweeps < 1) add_error(errors, "Sim2dOptions", "sweeps", o.sweeps, "must be >= 1");
   if (!(o.step_deg > 0.0 && o.step_deg <= 180.0))
-    add_error(errors, "step_deg", o.step_deg, "must be in (0, 180]");
+    add_error(errors, "Sim2dOptions", "step_deg", o.step_deg, "must be in (0, 180]");
   if (!(std::isfinite(o.noise_half_width_m) && o.noise_half_width_m >= 0.0))
-    add_error(errors, "noise_half_width_m", o.noise_half_width_m, "must be >= 0");
+    add_error(errors, "Sim2dOptions", "noise_half_width_m", o.noise_half_width_m, "must be >= 0");
   if (!(o.start_radius_fraction > 0.0 && o.start_radius_fraction <= 1.0))
-    add_error(errors, "start_radius_fraction", o.start_radius_fraction, "must be in (0, 1]");
+    add_error(errors, "Sim2dOptions", "start_radius_fraction", o.start_radius_fraction, "must be in (0, 1]");
   if (!std::isfinite(o.sweep_start_deg))
-    add_error(errors, "sweep_start_deg", o.sweep_start_deg, "must be finite");
+    add_error(errors, "Sim2dOptions", "sweep_start_deg", o.sweep_start_deg, "must be finite");
   if (!(std::isfinite(o.step_dt_s) && o.step_dt_s > 0.0))
-    add_error(errors, "step_dt_s", o.step_dt_s, "must be > 0");
+    add_error(errors, "Sim2dOptions", "step_dt_s", o.step_dt_s, "must be > 0");
   if (!(std::isfinite(o.plant_speed_m_s) && o.plant_speed_m_s > 0.0))
-    add_error(errors, "plant_speed_m_s", o.plant_speed_m_s, "must be > 0");
+    add_error(errors, "Sim2dOptions", "plant_speed_m_s", o.plant_speed_m_s, "must be > 0");
   if (!(std::isfinite(o.converge_radius_m) && o.converge_radius_m > 0.0))
-    add_error(errors, "converge_radius_m", o.converge_radius_m, "must be > 0");
+    add_error(errors, "Sim2dOptions", "converge_radius_m", o.converge_radius_m, "must be > 0");
   if (!(o.odometry_noise_fraction >= 0.0 && o.odometry_noise_fraction <= 1.0))
-    add_error(errors, "odometry_noise_fraction", o.odometry_noise_fraction, "must be in [0, 1]");
-  if (o.trace_runs < 0) add_error(errors, "trace_runs", o.trace_runs, "must be >= 0");
+    add_error(errors, "Sim2dOptions", "odometry_noise_fraction", o.odometry_noise_fraction,
+              "must be in [0, 1]");
+  if (o.trace_runs < 0) add_error(errors, "Sim2dOptions", "trace_runs", o.trace_runs, "must be >= 0");
   for (const auto* est : {&o.paper_estimator, &o.ours_estimator}) {
     const char* name = est == &o.paper_estimator ? "paper_estimator" : "ours_estimator";
     for (const auto& e : validate(*est)) errors.push_back(std::string("Sim2dOptions::") + name + ": " + e);
     if (std::abs(est->two_point.radius_m - o.radius_m) > 1e-12)
-      add_error(errors, name, est->two_point.radius_m, "two_point.radius_m must equal radius_m");
+      add_error(errors, "Sim2dOptions", name, est->two_point.radius_m,
+                "two_point.radius_m must equal radius_m");
   }
   for (const auto* ctl : {&o.paper_controller, &o.ours_controller}) {
     const char* name = ctl == &o.paper_controller ? "paper_controller" : "ours_controller";

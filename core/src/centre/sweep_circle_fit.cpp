@@ -9,16 +9,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "pipescan/core/options_check.h"
+
 namespace pipescan::core {
 
 namespace {
 
-template <class T>
-void add_error(std::vector<std::string>& errors, const char* field, T value, const char* rule) {
-  std::ostringstream out;
-  out << "SweepCircleFitOptions::" << field << " = " << value << ": " << rule;
-  errors.push_back(out.str());
-}
+using detail::add_error;
 
 std::string join(const std::vector<std::string>& errors) {
   std::string all;
@@ -136,7 +133,8 @@ Mat5 refine_drift(const Eigen::Vector2d* q, const double* tau, const bool* use, 
                   Eigen::Vector2d& v) {
   Mat5 jtj = Mat5::Zero();
   for (int it = 0; it < iterations; ++it) {
-    Eigen::Matrix2d suu = Eigen::Matrix2d::Zero(), suut = Eigen::Matrix2d::Zero(), suutt = Eigen::Matrix2d::Zero();
+    Eigen::Matrix2d suu = Eigen::Matrix2d::Zero(), suut = Eigen::Matrix2d::Zero(),
+                    suutt = Eigen::Matrix2d::Zero();
     Eigen::Vector2d su = Eigen::Vector2d::Zero(), sut = Eigen::Vector2d::Zero();
     Eigen::Vector2d sur = Eigen::Vector2d::Zero(), sutr = Eigen::Vector2d::Zero();
     double count = 0.0, sr = 0.0;
@@ -194,7 +192,8 @@ int octant(const Eigen::Vector2d& d) {
 // The wall's distance from c all around: the median over 45-degree sectors (at least 4 occupied) of each
 // sector's median distance, so a cluster (the Ping1D's points, all below) counts as one sector. 0 if
 // fewer sectors hold points. keys: scratch of n values (distances grouped by sector, reordered in place).
-double sector_median_distance(const Eigen::Vector2d* q, std::size_t n, const Eigen::Vector2d& c, double* keys) {
+double sector_median_distance(const Eigen::Vector2d* q, std::size_t n, const Eigen::Vector2d& c,
+                              double* keys) {
   constexpr int kSectors = 8;
   std::array<std::size_t, kSectors + 1> begin{};
   for (std::size_t i = 0; i < n; ++i) ++begin[static_cast<std::size_t>(octant(q[i] - c)) + 1];
@@ -248,32 +247,43 @@ std::string_view to_string(CircleFitStatus status) {
 std::vector<std::string> validate(const SweepCircleFitOptions& options) {
   std::vector<std::string> errors;
   if (options.radius_m.has_value() && !(std::isfinite(*options.radius_m) && *options.radius_m > 0.0))
-    add_error(errors, "radius_m", *options.radius_m, "must be finite and > 0 (or unset)");
+    add_error(errors, "SweepCircleFitOptions", "radius_m", *options.radius_m,
+              "must be finite and > 0 (or unset)");
   if (options.window_points < 3 || options.window_points > SweepCircleFitOptions::kMaxPoints)
-    add_error(errors, "window_points", options.window_points, "must be in [3, 128]");
-  if (options.min_inliers < 3) add_error(errors, "min_inliers", options.min_inliers, "must be >= 3");
+    add_error(errors, "SweepCircleFitOptions", "window_points", options.window_points, "must be in [3, 128]");
+  if (options.min_inliers < 3)
+    add_error(errors, "SweepCircleFitOptions", "min_inliers", options.min_inliers, "must be >= 3");
   if (!(std::isfinite(options.inlier_threshold_m) && options.inlier_threshold_m > 0.0))
-    add_error(errors, "inlier_threshold_m", options.inlier_threshold_m, "must be finite and > 0");
+    add_error(errors, "SweepCircleFitOptions", "inlier_threshold_m", options.inlier_threshold_m,
+              "must be finite and > 0");
   if (options.consensus_iterations < 1)
-    add_error(errors, "consensus_iterations", options.consensus_iterations, "must be >= 1");
+    add_error(errors, "SweepCircleFitOptions", "consensus_iterations", options.consensus_iterations,
+              "must be >= 1");
   if (options.refine_iterations < 1)
-    add_error(errors, "refine_iterations", options.refine_iterations, "must be >= 1");
+    add_error(errors, "SweepCircleFitOptions", "refine_iterations", options.refine_iterations,
+              "must be >= 1");
   if (!std::isfinite(options.inside_margin_m))
-    add_error(errors, "inside_margin_m", options.inside_margin_m, "must be finite");
+    add_error(errors, "SweepCircleFitOptions", "inside_margin_m", options.inside_margin_m, "must be finite");
   if (!(options.min_arc_deg > 0.0 && options.min_arc_deg <= 360.0))
-    add_error(errors, "min_arc_deg", options.min_arc_deg, "must be in (0, 360]");
+    add_error(errors, "SweepCircleFitOptions", "min_arc_deg", options.min_arc_deg, "must be in (0, 360]");
   if (!(std::isfinite(options.residual_sigma_floor_m) && options.residual_sigma_floor_m >= 0.0))
-    add_error(errors, "residual_sigma_floor_m", options.residual_sigma_floor_m, "must be finite and >= 0");
+    add_error(errors, "SweepCircleFitOptions", "residual_sigma_floor_m", options.residual_sigma_floor_m,
+              "must be finite and >= 0");
   if (options.max_age_s.has_value() && !(std::isfinite(*options.max_age_s) && *options.max_age_s > 0.0))
-    add_error(errors, "max_age_s", *options.max_age_s, "must be finite and > 0 (or unset)");
+    add_error(errors, "SweepCircleFitOptions", "max_age_s", *options.max_age_s,
+              "must be finite and > 0 (or unset)");
   if (!(std::isfinite(options.drift_prior_sd_m_s) && options.drift_prior_sd_m_s > 0.0))
-    add_error(errors, "drift_prior_sd_m_s", options.drift_prior_sd_m_s, "must be finite and > 0");
+    add_error(errors, "SweepCircleFitOptions", "drift_prior_sd_m_s", options.drift_prior_sd_m_s,
+              "must be finite and > 0");
   if (!(std::isfinite(options.vertical_drift_prior_sd_m_s) && options.vertical_drift_prior_sd_m_s > 0.0))
-    add_error(errors, "vertical_drift_prior_sd_m_s", options.vertical_drift_prior_sd_m_s, "must be finite and > 0");
+    add_error(errors, "SweepCircleFitOptions", "vertical_drift_prior_sd_m_s",
+              options.vertical_drift_prior_sd_m_s, "must be finite and > 0");
   if (!(options.warm_start_inlier_fraction > 0.0))
-    add_error(errors, "warm_start_inlier_fraction", options.warm_start_inlier_fraction, "must be > 0");
+    add_error(errors, "SweepCircleFitOptions", "warm_start_inlier_fraction",
+              options.warm_start_inlier_fraction, "must be > 0");
   if (options.warm_start_consensus_iterations < 0)
-    add_error(errors, "warm_start_consensus_iterations", options.warm_start_consensus_iterations, "must be >= 0");
+    add_error(errors, "SweepCircleFitOptions", "warm_start_consensus_iterations",
+              options.warm_start_consensus_iterations, "must be >= 0");
   return errors;
 }
 
@@ -422,7 +432,8 @@ CircleFit SweepCircleFitter::fit(const SectionPose& now,
     const Circle c{last.centre_m + last.drift_m_s * (now_s + mean_tau_s - last.t_s),
                    fixed_radius ? r_known : last.radius_m};
     std::size_t agree = 0;
-    for (std::size_t i = 0; i < n; ++i) agree += std::abs((points_[i] - c.centre).norm() - c.radius) < thr ? 1 : 0;
+    for (std::size_t i = 0; i < n; ++i)
+      agree += std::abs((points_[i] - c.centre).norm() - c.radius) < thr ? 1 : 0;
     if (c.centre.allFinite() && std::isfinite(c.radius)) consider(c);
     warm = std::isfinite(best_cost) &&
            static_cast<double>(agree) >= options_.warm_start_inlier_fraction * static_cast<double>(n);
@@ -502,9 +513,9 @@ CircleFit SweepCircleFitter::fit(const SectionPose& now,
   // second pass only when the first changed the inlier set.
   Eigen::Matrix<double, 5, 5> drift_normal = Eigen::Matrix<double, 5, 5>::Zero();
   const double floor = std::max(options_.residual_sigma_floor_m, 1e-4);
-  const Eigen::Vector2d lambda((floor / options_.drift_prior_sd_m_s) * (floor / options_.drift_prior_sd_m_s),
-                               (floor / options_.vertical_drift_prior_sd_m_s) *
-                                   (floor / options_.vertical_drift_prior_sd_m_s));
+  const Eigen::Vector2d lambda(
+      (floor / options_.drift_prior_sd_m_s) * (floor / options_.drift_prior_sd_m_s),
+      (floor / options_.vertical_drift_prior_sd_m_s) * (floor / options_.vertical_drift_prior_sd_m_s));
   Eigen::Vector2d drift = Eigen::Vector2d::Zero();
   if (options_.estimate_drift && inliers >= options_.min_inliers && circle.centre.allFinite()) {
     std::copy(points_.begin(), points_.begin() + static_cast<std::ptrdiff_t>(n), raw_.begin());
@@ -557,8 +568,9 @@ CircleFit SweepCircleFitter::fit(const SectionPose& now,
   Eigen::Matrix2d cov_level;
   if (options_.estimate_drift) {
     // The centre's marginal under the drift: the normal matrix rescaled from the prior's floor sigma.
-    cov_level = fixed_radius ? Eigen::Matrix2d(drift_normal.topLeftCorner<4, 4>().inverse().topLeftCorner<2, 2>())
-                             : Eigen::Matrix2d(drift_normal.inverse().topLeftCorner<2, 2>());
+    cov_level = fixed_radius
+                    ? Eigen::Matrix2d(drift_normal.topLeftCorner<4, 4>().inverse().topLeftCorner<2, 2>())
+                    : Eigen::Matrix2d(drift_normal.inverse().topLeftCorner<2, 2>());
   } else if (fixed_radius) {
     cov_level = jtj.topLeftCorner<2, 2>().inverse();
   } else {

@@ -5,30 +5,28 @@
 #include <sstream>
 
 #include "pipescan/core/centre/beam_covariance.h"
+#include "pipescan/core/options_check.h"
 
 namespace pipescan::core {
 
 namespace {
 
-template <class T>
-void add_error(std::vector<std::string>& errors, const char* field, T value, const char* rule) {
-  std::ostringstream out;
-  out << "TwoPointCentreOptions::" << field << " = " << value << ": " << rule;
-  errors.push_back(out.str());
-}
+using detail::add_error;
 
 }  // namespace
 
 std::vector<std::string> validate(const TwoPointCentreOptions& options) {
   std::vector<std::string> errors;
   if (!(options.radius_m > 0.0) || !std::isfinite(options.radius_m))
-    add_error(errors, "radius_m", options.radius_m, "must be finite and > 0");
+    add_error(errors, "TwoPointCentreOptions", "radius_m", options.radius_m, "must be finite and > 0");
   if (!(options.min_chord_m >= 0.0) || !std::isfinite(options.min_chord_m))
-    add_error(errors, "min_chord_m", options.min_chord_m, "must be finite and >= 0");
+    add_error(errors, "TwoPointCentreOptions", "min_chord_m", options.min_chord_m, "must be finite and >= 0");
   if (!(options.max_chord_excess_m >= 0.0) || !std::isfinite(options.max_chord_excess_m))
-    add_error(errors, "max_chord_excess_m", options.max_chord_excess_m, "must be finite and >= 0");
+    add_error(errors, "TwoPointCentreOptions", "max_chord_excess_m", options.max_chord_excess_m,
+              "must be finite and >= 0");
   if (!(options.colinear_threshold_deg >= 0.0 && options.colinear_threshold_deg <= 90.0))
-    add_error(errors, "colinear_threshold_deg", options.colinear_threshold_deg, "must be in [0, 90]");
+    add_error(errors, "TwoPointCentreOptions", "colinear_threshold_deg", options.colinear_threshold_deg,
+              "must be in [0, 90]");
   return errors;
 }
 

@@ -5,29 +5,32 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "pipescan/core/options_check.h"
+
 namespace pipescan::core {
 
 namespace {
-template <class T>
-void add_error(std::vector<std::string>& errors, const char* field, T value, const char* rule) {
-  std::ostringstream out;
-  out << "BaseDiameterOptions::" << field << " = " << value << ": " << rule;
-  errors.push_back(out.str());
-}
+
+using detail::add_error;
 }  // namespace
 
 std::vector<std::string> validate(const BaseDiameterOptions& o) {
   std::vector<std::string> e;
   if (o.nominal_diameter_m && !(*o.nominal_diameter_m > 0.0))
-    add_error(e, "nominal_diameter_m", *o.nominal_diameter_m, "must be > 0");
+    add_error(e, "BaseDiameterOptions", "nominal_diameter_m", *o.nominal_diameter_m, "must be > 0");
   if (!o.use_clean_sections && !o.nominal_diameter_m)
-    add_error(e, "use_clean_sections", "false", "needs nominal_diameter_m");
-  if (o.min_clean_sections < 1) add_error(e, "min_clean_sections", o.min_clean_sections, "must be >= 1");
-  if (!(o.max_ovality_pct >= 0.0)) add_error(e, "max_ovality_pct", o.max_ovality_pct, "must be >= 0");
+    add_error(e, "BaseDiameterOptions", "use_clean_sections", "false", "needs nominal_diameter_m");
+  if (o.min_clean_sections < 1)
+    add_error(e, "BaseDiameterOptions", "min_clean_sections", o.min_clean_sections, "must be >= 1");
+  if (!(o.max_ovality_pct >= 0.0))
+    add_error(e, "BaseDiameterOptions", "max_ovality_pct", o.max_ovality_pct, "must be >= 0");
   if (!(o.max_diameter_deviation_pct >= 0.0))
-    add_error(e, "max_diameter_deviation_pct", o.max_diameter_deviation_pct, "must be >= 0");
-  if (!(o.max_inward_fraction >= 0.0)) add_error(e, "max_inward_fraction", o.max_inward_fraction, "must be >= 0");
-  if (!(o.bins >= 8 && o.bins <= SectionFitOptions::kMaxBins)) add_error(e, "bins", o.bins, "must be in [8, 360]");
+    add_error(e, "BaseDiameterOptions", "max_diameter_deviation_pct", o.max_diameter_deviation_pct,
+              "must be >= 0");
+  if (!(o.max_inward_fraction >= 0.0))
+    add_error(e, "BaseDiameterOptions", "max_inward_fraction", o.max_inward_fraction, "must be >= 0");
+  if (!(o.bins >= 8 && o.bins <= SectionFitOptions::kMaxBins))
+    add_error(e, "BaseDiameterOptions", "bins", o.bins, "must be in [8, 360]");
   return e;
 }
 

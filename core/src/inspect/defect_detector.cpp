@@ -6,15 +6,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "pipescan/core/options_check.h"
+
 namespace pipescan::core {
 
 namespace {
-template <class T>
-void add_error(std::vector<std::string>& errors, const char* field, T value, const char* rule) {
-  std::ostringstream out;
-  out << "DefectDetectorOptions::" << field << " = " << value << ": " << rule;
-  errors.push_back(out.str());
-}
+
+using detail::add_error;
 
 std::size_t slot(DefectKind kind) { return static_cast<std::size_t>(kind); }
 
@@ -24,7 +22,8 @@ double radius_around(const SectionFit& f, double clock_rad) {
   const auto k = static_cast<std::ptrdiff_t>(std::lround(clock_rad / (2.0 * std::numbers::pi) * n));
   const auto bins = static_cast<std::ptrdiff_t>(f.bins);
   double sum = 0.0;
-  for (std::ptrdiff_t d = -1; d <= 1; ++d) sum += f.radius_m[static_cast<std::size_t>(((k + d) % bins + bins) % bins)];
+  for (std::ptrdiff_t d = -1; d <= 1; ++d)
+    sum += f.radius_m[static_cast<std::size_t>(((k + d) % bins + bins) % bins)];
   return sum / 3.0;
 }
 
@@ -33,27 +32,36 @@ int opposite_hour(int h) { return (h + 5) % 12 + 1; }
 
 std::string_view to_string(DefectKind kind) {
   switch (kind) {
-    case DefectKind::Constriction: return "constriction";
-    case DefectKind::Elliptical: return "deformation_elliptical";
-    case DefectKind::InwardBulge: return "deformation_inward_bulge";
+    case DefectKind::Constriction:
+      return "constriction";
+    case DefectKind::Elliptical:
+      return "deformation_elliptical";
+    case DefectKind::InwardBulge:
+      return "deformation_inward_bulge";
   }
   return "unknown";
 }
 
 std::string_view pacp_code(DefectKind kind) {
   switch (kind) {
-    case DefectKind::Constriction: return "MSC";
-    case DefectKind::Elliptical: return "DFE";
-    case DefectKind::InwardBulge: return "DFBI";
+    case DefectKind::Constriction:
+      return "MSC";
+    case DefectKind::Elliptical:
+      return "DFE";
+    case DefectKind::InwardBulge:
+      return "DFBI";
   }
   return "";
 }
 
 std::string_view value_name(DefectKind kind) {
   switch (kind) {
-    case DefectKind::Constriction: return "area_loss_pct";
-    case DefectKind::Elliptical: return "ovality_pct";
-    case DefectKind::InwardBulge: return "local_deflection_pct";
+    case DefectKind::Constriction:
+      return "area_loss_pct";
+    case DefectKind::Elliptical:
+      return "ovality_pct";
+    case DefectKind::InwardBulge:
+      return "local_deflection_pct";
   }
   return "";
 }
@@ -61,35 +69,45 @@ std::string_view value_name(DefectKind kind) {
 std::vector<std::string> validate(const DefectDetectorOptions& o) {
   std::vector<std::string> e;
   if (!(o.constriction_area_loss_pct > 0.0))
-    add_error(e, "constriction_area_loss_pct", o.constriction_area_loss_pct, "must be > 0");
+    add_error(e, "DefectDetectorOptions", "constriction_area_loss_pct", o.constriction_area_loss_pct,
+              "must be > 0");
   if (!(o.constriction_deflection_pct > 0.0))
-    add_error(e, "constriction_deflection_pct", o.constriction_deflection_pct, "must be > 0");
+    add_error(e, "DefectDetectorOptions", "constriction_deflection_pct", o.constriction_deflection_pct,
+              "must be > 0");
   if (!(o.constriction_min_length_m >= 0.0))
-    add_error(e, "constriction_min_length_m", o.constriction_min_length_m, "must be >= 0");
-  if (!(o.elliptical_ovality_pct > 0.0)) add_error(e, "elliptical_ovality_pct", o.elliptical_ovality_pct, "must be > 0");
+    add_error(e, "DefectDetectorOptions", "constriction_min_length_m", o.constriction_min_length_m,
+              "must be >= 0");
+  if (!(o.elliptical_ovality_pct > 0.0))
+    add_error(e, "DefectDetectorOptions", "elliptical_ovality_pct", o.elliptical_ovality_pct, "must be > 0");
   if (!(o.elliptical_min_length_m >= 0.0))
-    add_error(e, "elliptical_min_length_m", o.elliptical_min_length_m, "must be >= 0");
+    add_error(e, "DefectDetectorOptions", "elliptical_min_length_m", o.elliptical_min_length_m,
+              "must be >= 0");
   if (!(o.elliptical_lobe_asymmetry > 0.0 && o.elliptical_lobe_asymmetry <= 2.0))
-    add_error(e, "elliptical_lobe_asymmetry", o.elliptical_lobe_asymmetry, "must be in (0, 2]");
-  if (!(o.inward_min_depth_pct > 0.0)) add_error(e, "inward_min_depth_pct", o.inward_min_depth_pct, "must be > 0");
-  if (!(o.inward_noise_sigmas >= 0.0)) add_error(e, "inward_noise_sigmas", o.inward_noise_sigmas, "must be >= 0");
-  if (!(o.merge_gap_m >= 0.0)) add_error(e, "merge_gap_m", o.merge_gap_m, "must be >= 0");
+    add_error(e, "DefectDetectorOptions", "elliptical_lobe_asymmetry", o.elliptical_lobe_asymmetry,
+              "must be in (0, 2]");
+  if (!(o.inward_min_depth_pct > 0.0))
+    add_error(e, "DefectDetectorOptions", "inward_min_depth_pct", o.inward_min_depth_pct, "must be > 0");
+  if (!(o.inward_noise_sigmas >= 0.0))
+    add_error(e, "DefectDetectorOptions", "inward_noise_sigmas", o.inward_noise_sigmas, "must be >= 0");
+  if (!(o.merge_gap_m >= 0.0))
+    add_error(e, "DefectDetectorOptions", "merge_gap_m", o.merge_gap_m, "must be >= 0");
   for (std::size_t i = 1; i < o.grade_limits_pct.size(); ++i)
     if (!(o.grade_limits_pct[i] > o.grade_limits_pct[i - 1]))
-      add_error(e, "grade_limits_pct", o.grade_limits_pct[i], "must be increasing");
+      add_error(e, "DefectDetectorOptions", "grade_limits_pct", o.grade_limits_pct[i], "must be increasing");
   return e;
 }
 
 std::string describe_rules(const DefectDetectorOptions& o) {
   std::ostringstream out;
-  out << "constriction (MSC): area_loss_pct >= " << o.constriction_area_loss_pct << " or (deflection_pct >= "
-      << o.constriction_deflection_pct << " and ovality_pct < " << o.elliptical_ovality_pct << "), length >= "
-      << o.constriction_min_length_m << " m; deformation_elliptical (DFE): ovality_pct >= "
-      << o.elliptical_ovality_pct << " with symmetric minor-axis lobes, length >= " << o.elliptical_min_length_m
+  out << "constriction (MSC): area_loss_pct >= " << o.constriction_area_loss_pct
+      << " or (deflection_pct >= " << o.constriction_deflection_pct << " and ovality_pct < "
+      << o.elliptical_ovality_pct << "), length >= " << o.constriction_min_length_m
+      << " m; deformation_elliptical (DFE): ovality_pct >= " << o.elliptical_ovality_pct
+      << " with symmetric minor-axis lobes, length >= " << o.elliptical_min_length_m
       << " m; deformation_inward_bulge (DFBI): two neighbouring points inside the section's shape by >= max("
       << o.inward_min_depth_pct << " % of D_base, " << o.inward_noise_sigmas << " sigma); merged within "
-      << o.merge_gap_m << " m; severity 1..5 at " << o.grade_limits_pct[0] << "/" << o.grade_limits_pct[1] << "/"
-      << o.grade_limits_pct[2] << "/" << o.grade_limits_pct[3] << " %";
+      << o.merge_gap_m << " m; severity 1..5 at " << o.grade_limits_pct[0] << "/" << o.grade_limits_pct[1]
+      << "/" << o.grade_limits_pct[2] << "/" << o.grade_limits_pct[3] << " %";
   return out.str();
 }
 
@@ -118,8 +136,8 @@ SectionVerdict DefectDetector::judge(const SectionFit& f) const {
   SectionVerdict v;
   if (!f.reliable() || !f.fitted) return v;
   const double d_ref = f.base.diameter_m > 0.0 ? f.base.diameter_m : f.d_mean_m;
-  const double inward_threshold =
-      std::max(options_.inward_min_depth_pct / 100.0 * d_ref, options_.inward_noise_sigmas * f.residual_sigma_m);
+  const double inward_threshold = std::max(options_.inward_min_depth_pct / 100.0 * d_ref,
+                                           options_.inward_noise_sigmas * f.residual_sigma_m);
   v.inward_bulge = f.inward_depth_m >= inward_threshold;
 
   if (f.ellipse_ok && f.ovality_pct >= options_.elliptical_ovality_pct) {

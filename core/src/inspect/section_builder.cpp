@@ -8,18 +8,14 @@
 #include <stdexcept>
 
 #include "pipescan/core/centre/sweep_circle_fit.h"  // body_to_level
+#include "pipescan/core/options_check.h"
 
 namespace pipescan::core {
 
 namespace {
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-template <class T>
-void add_error(std::vector<std::string>& errors, const char* field, T value, const char* rule) {
-  std::ostringstream out;
-  out << "SectionBuilderOptions::" << field << " = " << value << ": " << rule;
-  errors.push_back(out.str());
-}
+using detail::add_error;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 double wrap_pi(double a) {
   a = std::fmod(a + std::numbers::pi, kTwoPi);
@@ -30,14 +26,22 @@ double wrap_pi(double a) {
 
 std::string_view to_string(SectionFlag flag) {
   switch (flag) {
-    case SectionFlag::TooFewPoints: return "too_few_points";
-    case SectionFlag::CoverageGap: return "coverage_gap";
-    case SectionFlag::CentreTrackGap: return "centre_track_gap";
-    case SectionFlag::TimeGap: return "time_gap";
-    case SectionFlag::RadiusMismatch: return "radius_far_from_points";
-    case SectionFlag::FitFailed: return "fit_failed";
-    case SectionFlag::TooManyOutliers: return "too_many_outliers";
-    case SectionFlag::HighResidual: return "residual_too_high";
+    case SectionFlag::TooFewPoints:
+      return "too_few_points";
+    case SectionFlag::CoverageGap:
+      return "coverage_gap";
+    case SectionFlag::CentreTrackGap:
+      return "centre_track_gap";
+    case SectionFlag::TimeGap:
+      return "time_gap";
+    case SectionFlag::RadiusMismatch:
+      return "radius_far_from_points";
+    case SectionFlag::FitFailed:
+      return "fit_failed";
+    case SectionFlag::TooManyOutliers:
+      return "too_many_outliers";
+    case SectionFlag::HighResidual:
+      return "residual_too_high";
   }
   return "unknown";
 }
@@ -55,15 +59,19 @@ std::string reasons_string(SectionFlags flags) {
 
 std::vector<std::string> validate(const SectionBuilderOptions& o) {
   std::vector<std::string> e;
-  if (!(o.window_rad > 0.0 && o.window_rad <= 2.0 * kTwoPi)) add_error(e, "window_rad", o.window_rad, "must be in (0, 4 pi]");
+  if (!(o.window_rad > 0.0 && o.window_rad <= 2.0 * kTwoPi))
+    add_error(e, "SectionBuilderOptions", "window_rad", o.window_rad, "must be in (0, 4 pi]");
   if (!(o.stride_rad > 0.0 && o.stride_rad <= o.window_rad))
-    add_error(e, "stride_rad", o.stride_rad, "must be in (0, window_rad]");
+    add_error(e, "SectionBuilderOptions", "stride_rad", o.stride_rad, "must be in (0, window_rad]");
   if (!(o.min_points >= 6 && o.min_points <= SectionBuilderOptions::kMaxPings))
-    add_error(e, "min_points", o.min_points, "must be in [6, kMaxPings]");
-  if (!(o.max_gap_rad > 0.0 && o.max_gap_rad <= kTwoPi)) add_error(e, "max_gap_rad", o.max_gap_rad, "must be in (0, 2 pi]");
+    add_error(e, "SectionBuilderOptions", "min_points", o.min_points, "must be in [6, kMaxPings]");
+  if (!(o.max_gap_rad > 0.0 && o.max_gap_rad <= kTwoPi))
+    add_error(e, "SectionBuilderOptions", "max_gap_rad", o.max_gap_rad, "must be in (0, 2 pi]");
   if (!(o.max_centre_gap_fraction >= 0.0 && o.max_centre_gap_fraction <= 1.0))
-    add_error(e, "max_centre_gap_fraction", o.max_centre_gap_fraction, "must be in [0, 1]");
-  if (!(o.max_ping_gap_s > 0.0)) add_error(e, "max_ping_gap_s", o.max_ping_gap_s, "must be > 0");
+    add_error(e, "SectionBuilderOptions", "max_centre_gap_fraction", o.max_centre_gap_fraction,
+              "must be in [0, 1]");
+  if (!(o.max_ping_gap_s > 0.0))
+    add_error(e, "SectionBuilderOptions", "max_ping_gap_s", o.max_ping_gap_s, "must be > 0");
   return e;
 }
 
@@ -141,7 +149,8 @@ void SectionBuilder::build() {
     const SectionPing& p = ring_[(head_ + kCap - count_ + k) % kCap];
     if (k == 0) s.t_start_s = p.t_s;
     s.t_end_s = p.t_s;
-    if (previous_t && p.t_s - *previous_t > options_.max_ping_gap_s) s.flags |= static_cast<SectionFlags>(SectionFlag::TimeGap);
+    if (previous_t && p.t_s - *previous_t > options_.max_ping_gap_s)
+      s.flags |= static_cast<SectionFlags>(SectionFlag::TimeGap);
     previous_t = p.t_s;
     s.station_start_m = std::min(s.station_start_m, p.station_m);
     s.station_end_m = std::max(s.station_end_m, p.station_m);
@@ -165,9 +174,11 @@ void SectionBuilder::build() {
   s.station_m = s.point_count > 0 ? station_sum / static_cast<double>(s.point_count)
                                   : ping_station_sum / static_cast<double>(std::max<std::size_t>(count_, 1));
   if (s.point_count < options_.min_points) s.flags |= static_cast<SectionFlags>(SectionFlag::TooFewPoints);
-  if (static_cast<double>(s.pings_without_centre) > options_.max_centre_gap_fraction * static_cast<double>(s.pings))
+  if (static_cast<double>(s.pings_without_centre) >
+      options_.max_centre_gap_fraction * static_cast<double>(s.pings))
     s.flags |= static_cast<SectionFlags>(SectionFlag::CentreTrackGap);
-  s.max_gap_rad = max_angular_gap_rad(s.points.data(), s.point_count, Eigen::Vector2d::Zero(), scratch_.data());
+  s.max_gap_rad =
+      max_angular_gap_rad(s.points.data(), s.point_count, Eigen::Vector2d::Zero(), scratch_.data());
   if (s.max_gap_rad > options_.max_gap_rad) s.flags |= static_cast<SectionFlags>(SectionFlag::CoverageGap);
 }
 

@@ -8,9 +8,13 @@
 #include <stdexcept>
 #include <utility>
 
+#include "pipescan/core/options_check.h"
+
 namespace pipescan::core {
 
 namespace {
+
+using detail::add_error;
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 // 1.4826 MAD is the standard deviation of Gaussian noise.
 constexpr double kMadToSigma = 1.4826;
@@ -20,13 +24,6 @@ constexpr double kTaperRidge_m2 = 1e-4;
 // A taper is applied when it exceeds this many of its standard errors (3: 0.3 % of straight, round
 // sections get one by chance).
 constexpr double kTaperSignificance = 3.0;
-
-template <class T>
-void add_error(std::vector<std::string>& errors, const char* field, T value, const char* rule) {
-  std::ostringstream out;
-  out << "SectionFitOptions::" << field << " = " << value << ": " << rule;
-  errors.push_back(out.str());
-}
 
 double clock_of(const Eigen::Vector2d& d) {
   double a = std::atan2(d.x(), d.y());
@@ -66,7 +63,9 @@ double tukey(double r, double c_scale) {
 constexpr std::pair<std::string_view, std::string_view> kConventions[] = {
     {"station_m", "mean station of the section's wall points (StationSource named in the output)"},
     {"d_mean_m", "2 x mean of the radial profile over equal angle bins about the fitted centre"},
-    {"d_min_m", "minor axis 2b of the direct least-squares ellipse (Fitzgibbon/Halir-Flusser); opposite-bin caliper if no ellipse"},
+    {"d_min_m",
+     "minor axis 2b of the direct least-squares ellipse (Fitzgibbon/Halir-Flusser); opposite-bin caliper if "
+     "no ellipse"},
     {"d_max_m", "major axis 2a of the same ellipse; opposite-bin caliper if no ellipse"},
     {"d_min_caliper_m", "min over k of r_k + r_(k + bins/2) (through the fitted centre)"},
     {"d_horizontal_m", "r(3 o'clock) + r(9 o'clock), each the mean of 3 bins"},
@@ -75,8 +74,11 @@ constexpr std::pair<std::string_view, std::string_view> kConventions[] = {
     {"out_of_roundness_pct", "ISO 3162 / DNV-OS-F101: 100 (D_max - D_min) / D_nominal"},
     {"deflection_pct", "100 (D_base - D_min) / D_base (flexible-pipe deflection; D_base in base_source)"},
     {"area_m2", "shoelace area of the radial-profile polygon: 1/2 sum r_k r_(k+1) sin(2 pi / bins)"},
-    {"area_loss_pct", "100 (A_base - A) / A_base, A_base the same polygon area of the base (PACP % area lost)"},
-    {"deviation_m", "r_k - D_base / 2 per bin, signed, negative = inward; bin 0 at 12 o'clock, clockwise looking down the pipe"},
+    {"area_loss_pct",
+     "100 (A_base - A) / A_base, A_base the same polygon area of the base (PACP % area lost)"},
+    {"deviation_m",
+     "r_k - D_base / 2 per bin, signed, negative = inward; bin 0 at 12 o'clock, clockwise looking down the "
+     "pipe"},
     {"local_deviation_m", "r_k - ellipse radius at the bin's clock angle (the section's own shape removed)"},
     {"clock", "clock hour 1..12 looking down the pipe (direction of travel), 12 = up, 3 = starboard"},
 };
@@ -85,30 +87,39 @@ constexpr std::pair<std::string_view, std::string_view> kConventions[] = {
 std::vector<std::string> validate(const SectionFitOptions& o) {
   std::vector<std::string> e;
   if (!(o.bins >= 8 && o.bins <= SectionFitOptions::kMaxBins && o.bins % 4 == 0))
-    add_error(e, "bins", o.bins, "must be a multiple of 4 in [8, kMaxBins]");
+    add_error(e, "SectionFitOptions", "bins", o.bins, "must be a multiple of 4 in [8, kMaxBins]");
   if (o.nominal_diameter_m && !(*o.nominal_diameter_m > 0.0))
-    add_error(e, "nominal_diameter_m", *o.nominal_diameter_m, "must be > 0");
+    add_error(e, "SectionFitOptions", "nominal_diameter_m", *o.nominal_diameter_m, "must be > 0");
   if (!(o.max_radius_error_fraction > 0.0))
-    add_error(e, "max_radius_error_fraction", o.max_radius_error_fraction, "must be > 0");
-  if (!(o.tukey_c > 0.0)) add_error(e, "tukey_c", o.tukey_c, "must be > 0");
-  if (!(o.residual_scale_floor_m > 0.0)) add_error(e, "residual_scale_floor_m", o.residual_scale_floor_m, "must be > 0");
+    add_error(e, "SectionFitOptions", "max_radius_error_fraction", o.max_radius_error_fraction,
+              "must be > 0");
+  if (!(o.tukey_c > 0.0)) add_error(e, "SectionFitOptions", "tukey_c", o.tukey_c, "must be > 0");
+  if (!(o.residual_scale_floor_m > 0.0))
+    add_error(e, "SectionFitOptions", "residual_scale_floor_m", o.residual_scale_floor_m, "must be > 0");
   if (!(o.gross_outlier_fraction > 0.0 && o.gross_outlier_fraction <= 1.0))
-    add_error(e, "gross_outlier_fraction", o.gross_outlier_fraction, "must be in (0, 1]");
-  if (!(o.iterations >= 1 && o.iterations <= 50)) add_error(e, "iterations", o.iterations, "must be in [1, 50]");
+    add_error(e, "SectionFitOptions", "gross_outlier_fraction", o.gross_outlier_fraction,
+              "must be in (0, 1]");
+  if (!(o.iterations >= 1 && o.iterations <= 50))
+    add_error(e, "SectionFitOptions", "iterations", o.iterations, "must be in [1, 50]");
   if (!(o.inward_support_points >= 1 && o.inward_support_points <= 16))
-    add_error(e, "inward_support_points", o.inward_support_points, "must be in [1, 16]");
-  if (!(o.max_residual_fraction > 0.0)) add_error(e, "max_residual_fraction", o.max_residual_fraction, "must be > 0");
+    add_error(e, "SectionFitOptions", "inward_support_points", o.inward_support_points, "must be in [1, 16]");
+  if (!(o.max_residual_fraction > 0.0))
+    add_error(e, "SectionFitOptions", "max_residual_fraction", o.max_residual_fraction, "must be > 0");
   if (!(o.min_inlier_fraction > 0.0 && o.min_inlier_fraction <= 1.0))
-    add_error(e, "min_inlier_fraction", o.min_inlier_fraction, "must be in (0, 1]");
+    add_error(e, "SectionFitOptions", "min_inlier_fraction", o.min_inlier_fraction, "must be in (0, 1]");
   return e;
 }
 
 std::string_view to_string(BaseSource source) {
   switch (source) {
-    case BaseSource::None: return "none";
-    case BaseSource::Nominal: return "nominal";
-    case BaseSource::CleanSections: return "clean_sections";
-    case BaseSource::Provisional: return "provisional";
+    case BaseSource::None:
+      return "none";
+    case BaseSource::Nominal:
+      return "nominal";
+    case BaseSource::CleanSections:
+      return "clean_sections";
+    case BaseSource::Provisional:
+      return "provisional";
   }
   return "unknown";
 }
@@ -338,14 +349,16 @@ SectionFit SectionFitter::fit(const Section& s, const SectionBase& base) {
     for (std::size_t i = 0; i < n; ++i) {
       ds[i] = s.points[i].station_m - s_mean;
       const double t = clock_of(xy_[i] - c);
-      const Eigen::Matrix<double, 5, 1> h(1.0, std::sin(t), std::cos(t), std::sin(2.0 * t), std::cos(2.0 * t));
+      const Eigen::Matrix<double, 5, 1> h(1.0, std::sin(t), std::cos(t), std::sin(2.0 * t),
+                                          std::cos(2.0 * t));
       ata.noalias() += h * h.transpose();
       atb.noalias() += h * ds[i];
     }
     const Eigen::Matrix<double, 5, 1> coef = ata.ldlt().solve(atb);
     for (std::size_t i = 0; i < n; ++i) {
       const double t = clock_of(xy_[i] - c);
-      const Eigen::Matrix<double, 5, 1> h(1.0, std::sin(t), std::cos(t), std::sin(2.0 * t), std::cos(2.0 * t));
+      const Eigen::Matrix<double, 5, 1> h(1.0, std::sin(t), std::cos(t), std::sin(2.0 * t),
+                                          std::cos(2.0 * t));
       ds_perp[i] = coef.allFinite() ? ds[i] - h.dot(coef) : 0.0;
     }
   }

@@ -5,9 +5,9 @@
 #include <limits>
 #include <numbers>
 
+#include "pipescan/core/options_check.h"
 #include "sonar/edge_stage.h"
 #include "sonar/no_fma.h"
-#include "sonar/options_check.h"
 #include "sonar/profile_checks.h"
 
 namespace pipescan::core {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "sonar/options_check.h"
+#include "pipescan/core/options_check.h"
 #include "sonar/profile_checks.h"
 
 namespace pipescan::core {
@@ -16,13 +16,15 @@ std::vector<std::string> validate(const FirstReturnDetectorOptions& o) {
   check.rule("ring_down_level", o.ring_down_level, o.ring_down_level >= 1 && o.ring_down_level <= 255,
              "in [1, 255]");
   check.rule("guard_bins", o.guard_bins, o.guard_bins >= 0, ">= 0");
-  check.rule("smoothing_bins", o.smoothing_bins, o.smoothing_bins >= 1 && o.smoothing_bins <= 63, "in [1, 63]");
+  check.rule("smoothing_bins", o.smoothing_bins, o.smoothing_bins >= 1 && o.smoothing_bins <= 63,
+             "in [1, 63]");
   check.rule("background_bins", o.background_bins, o.background_bins >= 4 && o.background_bins <= 255,
              "in [4, 255]");
   check.rule("gap_bins", o.gap_bins, o.gap_bins >= 0 && o.gap_bins <= 63, "in [0, 63]");
   check.rule("noise_floor_counts", o.noise_floor_counts,
              std::isfinite(o.noise_floor_counts) && o.noise_floor_counts > 0.0, "> 0");
-  check.rule("min_width_bins", o.min_width_bins, o.min_width_bins >= 1 && o.min_width_bins <= 63, "in [1, 63]");
+  check.rule("min_width_bins", o.min_width_bins, o.min_width_bins >= 1 && o.min_width_bins <= 63,
+             "in [1, 63]");
   check.rule("acquire_threshold", o.acquire_threshold,
              std::isfinite(o.acquire_threshold) && o.acquire_threshold > 0.0, "> 0");
   check.rule("gated_threshold", o.gated_threshold,
@@ -39,11 +41,12 @@ std::vector<std::string> validate(const FirstReturnDetectorOptions& o) {
   check.rule("peak_window_bins", o.peak_window_bins, o.peak_window_bins >= 1 && o.peak_window_bins <= 255,
              "in [1, 255]");
   check.rule("gate_m", o.gate_m, std::isfinite(o.gate_m) && o.gate_m > 0.0, "> 0");
-  check.rule("gate_growth_m", o.gate_growth_m, std::isfinite(o.gate_growth_m) && o.gate_growth_m >= 0.0, ">= 0");
+  check.rule("gate_growth_m", o.gate_growth_m, std::isfinite(o.gate_growth_m) && o.gate_growth_m >= 0.0,
+             ">= 0");
   check.rule("max_track_age", o.max_track_age, o.max_track_age >= 0, ">= 0");
   check.rule("max_gap_s", o.max_gap_s, std::isfinite(o.max_gap_s) && o.max_gap_s > 0.0, "> 0");
-  check.rule("far_noise_sigmas", o.far_noise_sigmas, std::isfinite(o.far_noise_sigmas) && o.far_noise_sigmas >= 0.0,
-             ">= 0");
+  check.rule("far_noise_sigmas", o.far_noise_sigmas,
+             std::isfinite(o.far_noise_sigmas) && o.far_noise_sigmas >= 0.0, ">= 0");
   check.rule("max_slope_m_per_rad", o.max_slope_m_per_rad,
              std::isfinite(o.max_slope_m_per_rad) && o.max_slope_m_per_rad >= 0.0, ">= 0");
   check.rule("max_slope_span_rad", o.max_slope_span_rad,
@@ -53,7 +56,8 @@ std::vector<std::string> validate(const FirstReturnDetectorOptions& o) {
   return check.messages();
 }
 
-FirstReturnDetector::FirstReturnDetector(const FirstReturnDetectorOptions& options, std::size_t capacity_samples)
+FirstReturnDetector::FirstReturnDetector(const FirstReturnDetectorOptions& options,
+                                         std::size_t capacity_samples)
     : options_(options) {
   detail::throw_if_invalid(validate(options));
   smoothed_.resize(capacity_samples);
@@ -95,7 +99,10 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
   // Centred box filter, edges replicated (as numpy 'edge' padding would).
   const int w = options_.smoothing_bins;
   const int before = w / 2;
-  const auto at = [&](long i) { return static_cast<double>(x[static_cast<std::size_t>(std::clamp<long>(i, 0, static_cast<long>(n_) - 1))]); };
+  const auto at = [&](long i) {
+    return static_cast<double>(
+        x[static_cast<std::size_t>(std::clamp<long>(i, 0, static_cast<long>(n_) - 1))]);
+  };
   double window = 0.0;
   for (long k = -before; k < w - before; ++k) window += at(k);
   sum_[0] = 0.0;
@@ -136,7 +143,8 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
     };
     const int median = median_of(hist);
     std::array<std::size_t, 256> dev{};
-    for (std::size_t v = 0; v < hist.size(); ++v) dev[static_cast<std::size_t>(std::abs(static_cast<int>(v) - median))] += hist[v];
+    for (std::size_t v = 0; v < hist.size(); ++v)
+      dev[static_cast<std::size_t>(std::abs(static_cast<int>(v) - median))] += hist[v];
     const double sigma = 1.4826 * median_of(dev);
     far_median_ = median;
     far_level_ = median + options_.far_noise_sigmas * (sigma + options_.noise_floor_counts);
@@ -277,7 +285,8 @@ std::size_t FirstReturnDetector::collect_candidates(std::array<Onset, kMaxCandid
     if (!c) break;
     out[count++] = *c;
     // Past this return: its rise plus the peak window.
-    from = static_cast<std::size_t>(std::max(0.0, c->edge_bin)) + static_cast<std::size_t>(options_.peak_window_bins);
+    from = static_cast<std::size_t>(std::max(0.0, c->edge_bin)) +
+           static_cast<std::size_t>(options_.peak_window_bins);
   }
   return count;
 }
@@ -326,8 +335,9 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
       }
     }
     if (!found) {
-      found = strongest_in(static_cast<std::size_t>(lo), static_cast<std::size_t>(std::max(0.0, centre + gate)) + 1,
-                           options_.gated_threshold);
+      found =
+          strongest_in(static_cast<std::size_t>(lo),
+                       static_cast<std::size_t>(std::max(0.0, centre + gate)) + 1, options_.gated_threshold);
       if (found) {
         ++diagnostics_.gated;
         confirming = found->peak_z >= options_.candidate_threshold;

@@ -5,9 +5,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "pipescan/core/options_check.h"
 #include "sonar/edge_stage.h"
 #include "sonar/numpy_emulation.h"
-#include "sonar/options_check.h"
 #include "sonar/profile_checks.h"
 
 namespace pipescan::core {

@@ -1,6 +1,6 @@
 #include "pipescan/core/sonar/range_extractor.h"
 
-#include "sonar/options_check.h"
+#include "pipescan/core/options_check.h"
 
 namespace pipescan::core {
 
@@ -50,8 +50,8 @@ std::vector<std::string> validate(const RangeExtractorOptions& o) {
 
 namespace {
 
-std::variant<PaperDetector, CwtDetector, ThresholdDetector, StrongestDetector, FirstReturnDetector> make_detector(
-    const RangeExtractorOptions& o, std::size_t capacity) {
+std::variant<PaperDetector, CwtDetector, ThresholdDetector, StrongestDetector, FirstReturnDetector>
+make_detector(const RangeExtractorOptions& o, std::size_t capacity) {
   switch (o.detector) {
     case Detector::Cwt:
       return CwtDetector(o.cwt, o.paper, capacity);

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "sonar/options_check.h"
+#include "pipescan/core/options_check.h"
 
 namespace pipescan::core {
 

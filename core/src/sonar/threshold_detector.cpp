@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sonar/options_check.h"
+#include "pipescan/core/options_check.h"
 #include "sonar/profile_checks.h"
 
 namespace pipescan::core {

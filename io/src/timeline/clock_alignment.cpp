@@ -7,6 +7,7 @@
 #include <sstream>
 #include <variant>
 
+#include "pipescan/core/options_check.h"
 #include "pipescan/io/mavlink/tlog_reader.h"
 #include "pipescan/io/pingviewer/log_header.h"
 #include "pipescan/io/pingviewer/log_reader.h"
@@ -15,12 +16,7 @@ namespace pipescan::io::timeline {
 
 namespace {
 
-template <class T>
-void add_error(std::vector<std::string>& errors, const char* field, T value, const char* rule) {
-  std::ostringstream out;
-  out << "TelemetryAlignmentOptions::" << field << " = " << value << ": " << rule;
-  errors.push_back(out.str());
-}
+using core::detail::add_error;
 
 // Time zones in use lie between UTC-12 and UTC+14, all at whole quarter hours.
 constexpr int kZoneMinQuarterHours = -12 * 4;
@@ -86,8 +82,10 @@ Score score_offset(const std::vector<TimedValue>& depth, const std::vector<Timed
     const double r = scratch_v[i] - mv - slope * (scratch_t[i] - mt);
     scratch_v[i] = r * r;
   }
-  const auto keep = std::max<std::size_t>(1, static_cast<std::size_t>(kScoreKeepFraction * static_cast<double>(n)));
-  std::nth_element(scratch_v.begin(), scratch_v.begin() + static_cast<std::ptrdiff_t>(keep - 1), scratch_v.end());
+  const auto keep =
+      std::max<std::size_t>(1, static_cast<std::size_t>(kScoreKeepFraction * static_cast<double>(n)));
+  std::nth_element(scratch_v.begin(), scratch_v.begin() + static_cast<std::ptrdiff_t>(keep - 1),
+                   scratch_v.end());
   double sum = 0;
   for (std::size_t i = 0; i < keep; ++i) sum += scratch_v[i];
   out.sd_m = std::sqrt(sum / static_cast<double>(keep));
@@ -105,16 +103,21 @@ double days_from_civil(int y, int m, int d) {
 
 std::vector<std::string> validate(const TelemetryAlignmentOptions& o) {
   std::vector<std::string> errors;
-  if (!(o.min_overlap_s > 0.0)) add_error(errors, "min_overlap_s", o.min_overlap_s, "must be > 0");
-  if (!(o.coarse_step_s > 0.0)) add_error(errors, "coarse_step_s", o.coarse_step_s, "must be > 0");
-  if (!(o.fine_step_s > 0.0)) add_error(errors, "fine_step_s", o.fine_step_s, "must be > 0");
+  if (!(o.min_overlap_s > 0.0))
+    add_error(errors, "TelemetryAlignmentOptions", "min_overlap_s", o.min_overlap_s, "must be > 0");
+  if (!(o.coarse_step_s > 0.0))
+    add_error(errors, "TelemetryAlignmentOptions", "coarse_step_s", o.coarse_step_s, "must be > 0");
+  if (!(o.fine_step_s > 0.0))
+    add_error(errors, "TelemetryAlignmentOptions", "fine_step_s", o.fine_step_s, "must be > 0");
   if (!(o.bin_s > 0.0 && o.bin_s <= o.coarse_step_s))
-    add_error(errors, "bin_s", o.bin_s, "must be > 0 and <= coarse_step_s");
+    add_error(errors, "TelemetryAlignmentOptions", "bin_s", o.bin_s, "must be > 0 and <= coarse_step_s");
   if (!(o.max_score_ratio > 0.0 && o.max_score_ratio < 1.0))
-    add_error(errors, "max_score_ratio", o.max_score_ratio, "must be in (0, 1)");
-  if (!(o.name_window_s > 0.0)) add_error(errors, "name_window_s", o.name_window_s, "must be > 0");
+    add_error(errors, "TelemetryAlignmentOptions", "max_score_ratio", o.max_score_ratio, "must be in (0, 1)");
+  if (!(o.name_window_s > 0.0))
+    add_error(errors, "TelemetryAlignmentOptions", "name_window_s", o.name_window_s, "must be > 0");
   if (!(o.containment_slack_s >= 0.0))
-    add_error(errors, "containment_slack_s", o.containment_slack_s, "must be >= 0");
+    add_error(errors, "TelemetryAlignmentOptions", "containment_slack_s", o.containment_slack_s,
+              "must be >= 0");
   return errors;
 }
 
@@ -141,7 +144,8 @@ std::optional<double> name_start_local_s(const std::filesystem::path& log) {
          start->minute * 60.0 + start->second + start->millisecond * 1e-3;
 }
 
-std::optional<double> name_start_difference_s(const std::filesystem::path& a, const std::filesystem::path& b) {
+std::optional<double> name_start_difference_s(const std::filesystem::path& a,
+                                              const std::filesystem::path& b) {
   const auto ta = name_start_local_s(a);
   const auto tb = name_start_local_s(b);
   if (!ta || !tb) return std::nullopt;
@@ -237,7 +241,8 @@ AlignmentResult align_telemetry_by_depth(const std::vector<TimedValue>& depth_in
     out.message = "too few offsets could be scored (overlap too short)";
     return out;
   }
-  std::nth_element(scores.begin(), scores.begin() + static_cast<std::ptrdiff_t>(scores.size() / 2), scores.end());
+  std::nth_element(scores.begin(), scores.begin() + static_cast<std::ptrdiff_t>(scores.size() / 2),
+                   scores.end());
   const double median = scores[scores.size() / 2];
   Score fine_best;
   double fine_o = best_o;
@@ -256,8 +261,8 @@ AlignmentResult align_telemetry_by_depth(const std::vector<TimedValue>& depth_in
   std::ostringstream msg;
   msg.precision(3);
   msg << std::fixed << "telemetry offset " << out.offset_s << " s: depth + downward range sd " << out.score_m
-      << " m over " << out.pairs << " samples, " << out.score_ratio << " of the median over "
-      << scores.size() << " offsets";
+      << " m over " << out.pairs << " samples, " << out.score_ratio << " of the median over " << scores.size()
+      << " offsets";
   if (out.score_ratio <= options.max_score_ratio && std::isfinite(out.score_m)) {
     out.method = AlignmentMethod::DepthCorrelation;
   } else {
@@ -301,8 +306,8 @@ Result<std::vector<TimedValue>> read_depth_series(const std::filesystem::path& t
   return bin_series(raw, bin_s);
 }
 
-Result<std::vector<TimedValue>> read_ping1d_series(const std::filesystem::path& log, double speed_of_sound_m_s,
-                                                   double bin_s) {
+Result<std::vector<TimedValue>> read_ping1d_series(const std::filesystem::path& log,
+                                                   double speed_of_sound_m_s, double bin_s) {
   auto reader = pingviewer::LogReader::open(log);
   if (!reader) return tl::unexpected(reader.error());
   double device_c = kDefaultDeviceSpeedOfSound_m_s;

@@ -6,16 +6,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "pipescan/core/options_check.h"
+
 namespace pipescan::io::timeline {
 
 namespace {
 
-template <class T>
-void add_error(std::vector<std::string>& errors, const char* field, T value, const char* rule) {
-  std::ostringstream out;
-  out << "NavInterpolatorOptions::" << field << " = " << value << ": " << rule;
-  errors.push_back(out.str());
-}
+using core::detail::add_error;
 
 const NavInterpolatorOptions& checked(const NavInterpolatorOptions& options) {
   const auto errors = validate(options);
@@ -38,10 +35,13 @@ double lerp_angle(double a, double b, double f) {
 std::vector<std::string> validate(const NavInterpolatorOptions& options) {
   std::vector<std::string> errors;
   if (!(std::isfinite(options.max_interpolation_gap_s) && options.max_interpolation_gap_s > 0.0))
-    add_error(errors, "max_interpolation_gap_s", options.max_interpolation_gap_s, "must be finite and > 0");
+    add_error(errors, "NavInterpolatorOptions", "max_interpolation_gap_s", options.max_interpolation_gap_s,
+              "must be finite and > 0");
   if (!(std::isfinite(options.hold_limit_s) && options.hold_limit_s >= 0.0))
-    add_error(errors, "hold_limit_s", options.hold_limit_s, "must be finite and >= 0");
-  if (options.capacity < 4) add_error(errors, "capacity", options.capacity, "must be >= 4");
+    add_error(errors, "NavInterpolatorOptions", "hold_limit_s", options.hold_limit_s,
+              "must be finite and >= 0");
+  if (options.capacity < 4)
+    add_error(errors, "NavInterpolatorOptions", "capacity", options.capacity, "must be >= 4");
   return errors;
 }
 
@@ -83,9 +83,8 @@ void NavInterpolator::reset() {
 }
 
 bool NavInterpolator::push(Ring& ring, const Sample& s) {
-  const bool finite = std::isfinite(s.t_s) && std::all_of(s.v.begin(), s.v.end(), [](double v) {
-                        return std::isfinite(v);
-                      });
+  const bool finite =
+      std::isfinite(s.t_s) && std::all_of(s.v.begin(), s.v.end(), [](double v) { return std::isfinite(v); });
   if (!finite || (ring.count > 0 && s.t_s < ring[ring.count - 1].t_s)) {
     ++dropped_;
     return false;
@@ -94,7 +93,9 @@ bool NavInterpolator::push(Ring& ring, const Sample& s) {
   return true;
 }
 
-bool NavInterpolator::push_depth(double t_s, double depth_m) { return push(depth_, Sample{t_s, {depth_m, 0, 0}}); }
+bool NavInterpolator::push_depth(double t_s, double depth_m) {
+  return push(depth_, Sample{t_s, {depth_m, 0, 0}});
+}
 
 bool NavInterpolator::push_attitude(double t_s, const AttitudeRad& a) {
   return push(attitude_, Sample{t_s, {a.roll_rad, a.pitch_rad, a.yaw_rad}});
@@ -145,7 +146,8 @@ SampleStatus NavInterpolator::lookup(const Ring& ring, double t_s, bool angles, 
   if (before != nullptr && after != nullptr && after->t_s - before->t_s <= options_.max_interpolation_gap_s) {
     const double f = (t_s - before->t_s) / (after->t_s - before->t_s);
     for (std::size_t k = 0; k < 3; ++k)
-      value[k] = angles ? lerp_angle(before->v[k], after->v[k], f) : before->v[k] + f * (after->v[k] - before->v[k]);
+      value[k] =
+          angles ? lerp_angle(before->v[k], after->v[k], f) : before->v[k] + f * (after->v[k] - before->v[k]);
     return SampleStatus::Interpolated;
   }
   // No interval: hold the nearer neighbour if it is close enough.

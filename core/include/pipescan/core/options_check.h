@@ -1,5 +1,7 @@
 #pragma once
-// Collects "Struct::field = value: rule" messages for the validate() functions.
+// The messages of every validate() function: "Struct::field = value: rule" (OptionsCheck collects them,
+// add_error appends one), and the constructors' rejection of invalid options (throw_if_invalid).
+// Shared by core and io; not part of the API.
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -28,6 +30,15 @@ class OptionsCheck {
   std::string type_;
   std::vector<std::string> messages_;
 };
+
+// Appends "type::field = value: rule" to errors.
+template <class T>
+void add_error(std::vector<std::string>& errors, std::string_view type, std::string_view field,
+               const T& value, std::string_view rule) {
+  std::ostringstream text;
+  text << type << "::" << field << " = " << value << ": " << rule;
+  errors.push_back(text.str());
+}
 
 // Constructors reject invalid options with every broken rule in the message.
 inline void throw_if_invalid(const std::vector<std::string>& messages) {
