@@ -66,7 +66,6 @@ FirstReturnDetector::FirstReturnDetector(const FirstReturnDetectorOptions& optio
   sum_ky_.resize(capacity_samples + 1);
   floor_mean_.resize(capacity_samples);
   floor_sd_.resize(capacity_samples);
-  z_.resize(capacity_samples);
   diagnostics_.capacity_samples = capacity_samples;
 }
 
@@ -92,7 +91,6 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
     sum_ky_.resize(n_ + 1);
     floor_mean_.resize(n_);
     floor_sd_.resize(n_);
-    z_.resize(n_);
     diagnostics_.capacity_samples = n_;
     ++diagnostics_.buffer_growths;
   }
@@ -160,8 +158,8 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
 }
 
 void FirstReturnDetector::compute_floor() {
-  // One pass over the searched samples, each independent of the others (the loop vectorises); the
-  // searches then read floor_mean_, floor_sd_ and z_ instead of recomputing them per visit.
+  // One pass over the searched samples, each independent of the others (no loop-carried chain); the
+  // searches then read floor_mean_ and floor_sd_ instead of recomputing them per visit.
   const auto m = static_cast<std::size_t>(options_.background_bins);
   const auto g = static_cast<std::size_t>(options_.gap_bins);
   const double md = static_cast<double>(m);
@@ -169,10 +167,8 @@ void FirstReturnDetector::compute_floor() {
   const double* sum = sum_.data();
   const double* sum_sq = sum_sq_.data();
   const double* sum_ky = sum_ky_.data();
-  const double* y = smoothed_.data();
   double* mean_out = floor_mean_.data();
   double* sd_out = floor_sd_.data();
-  double* z_out = z_.data();
   const double inv_m = 1.0 / md;
   if (!options_.ring_down_trend) {
     for (std::size_t i = start_; i < n_; ++i) {
@@ -182,7 +178,6 @@ void FirstReturnDetector::compute_floor() {
       const double sd = std::sqrt(var) + noise;
       mean_out[i] = mean;
       sd_out[i] = sd;
-      z_out[i] = (y[i] - mean) / sd;
     }
     return;
   }
@@ -206,7 +201,6 @@ void FirstReturnDetector::compute_floor() {
     const double sd = std::sqrt(var * spread) + noise;
     mean_out[i] = level;
     sd_out[i] = sd;
-    z_out[i] = (y[i] - level) / sd;
   }
 }
 
@@ -253,9 +247,10 @@ std::optional<FirstReturnDetector::Onset> FirstReturnDetector::strongest_in(std:
   std::optional<std::size_t> best;
   double best_z = threshold, best_mu = 0.0;
   for (std::size_t i = from; i < to; ++i) {
-    if (z_[i] > best_z) {
+    const double z = (smoothed_[i] - floor_mean_[i]) / floor_sd_[i];
+    if (z > best_z) {
       best = i;
-      best_z = z_[i];
+      best_z = z;
       best_mu = floor_mean_[i];
     }
   }

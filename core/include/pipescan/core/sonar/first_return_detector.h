@@ -154,7 +154,7 @@ class FirstReturnDetector {
     double peak_z = 0.0;
   };
   void prepare(const SonarProfile& profile);
-  // The local floor (floor_mean_, floor_sd_) and z_ of every searched sample (start_..n_), from the
+  // The local floor (floor_mean_, floor_sd_) of every searched sample (start_..n_), from the
   // trailing window (trend-compensated with ring_down_trend).
   void compute_floor();
   static constexpr std::size_t kMaxCandidates = 8;
@@ -179,7 +179,6 @@ class FirstReturnDetector {
   std::vector<double> sum_ky_;    // prefix sums of i * y
   std::vector<double> floor_mean_;  // the floor expected at each sample (counts)
   std::vector<double> floor_sd_;    // its spread, + noise_floor_counts
-  std::vector<double> z_;           // (y - floor_mean_) / floor_sd_
   std::size_t n_ = 0;             // samples of the current profile
   std::size_t start_ = 0;         // first sample searched
   double tolerance_bins_ = 0.0;   // multipath_tolerance_m in samples of the current profile
