@@ -5,27 +5,32 @@
 
 #include "pipescan/io/config/config_file.h"
 #include "pipescan/io/config/range_options_file.h"
+#include "pipescan/io/config/track_options_file.h"
 
 namespace pipescan::app {
 std::optional<Eigen::Vector3d> parse_xyz(const std::string& text) {
   Eigen::Vector3d v;
   char c1 = 0, c2 = 0;
   std::istringstream in(text);
-  if (!(in >> v.x() >> c1 >> v.y() >> c2 >> v.z()) || c1 != ',' || c2 != ',' || !v.allFinite()) return std::nullopt;
+  if (!(in >> v.x() >> c1 >> v.y() >> c2 >> v.z()) || c1 != ',' || c2 != ',' || !v.allFinite())
+    return std::nullopt;
   in >> std::ws;
   if (!in.eof()) return std::nullopt;
   return v;
 }
 
 void add_inspection_options(CLI::App& cli, InspectionArgs& a) {
-  cli.add_option("--radius", a.radius_m, "Nominal pipe radius (m); default: the session's diameter / 2, else 0.23");
+  cli.add_option("--radius", a.radius_m,
+                 "Nominal pipe radius (m); default: the session's diameter / 2, else 0.23");
   cli.add_option("--estimator", a.estimator, "Centre estimator: ours (default, the most accurate) or paper")
       ->check(CLI::IsMember({"ours", "paper"}));
-  cli.add_option("--ping360-zero", a.ping360_zero, "Clock hour of Ping360 head angle 0 seen from behind (default 12)");
+  cli.add_option("--ping360-zero", a.ping360_zero,
+                 "Clock hour of Ping360 head angle 0 seen from behind (default 12)");
   cli.add_flag("--ping360-ccw", a.ping360_ccw, "Ping360 head angles grow counter-clockwise seen from behind");
   cli.add_option("--ping360-offset", a.ping360_offset, "Ping360 position X,Y,Z in the body frame (m)");
   cli.add_option("--ping1d-offset", a.ping1d_offset, "Ping1D position X,Y,Z in the body frame (m)");
-  cli.add_option("--telemetry", a.telemetry, "MAVLink .tlog with depth and attitude")->check(CLI::ExistingFile);
+  cli.add_option("--telemetry", a.telemetry, "MAVLink .tlog with depth and attitude")
+      ->check(CLI::ExistingFile);
   cli.add_option("--ping1d", a.ping1d, "Ping1D Ping Viewer log")->check(CLI::ExistingFile);
   cli.add_option("--telemetry-offset", a.telemetry_offset_s, "Seconds added to the telemetry's Unix times");
   cli.add_option("--start-time", a.start_time, "Unix time or UTC ISO 8601 time of the Ping360 log's start");
@@ -36,17 +41,21 @@ void add_inspection_options(CLI::App& cli, InspectionArgs& a) {
   cli.add_option("--station", a.station, "Station source: constant_speed, known_length, odometer or truth")
       ->capture_default_str()
       ->check(CLI::IsMember({"constant_speed", "known_length", "odometer", "truth"}));
-  cli.add_option("--speed", a.speed_m_s, "constant_speed: forward speed (m/s) from the first ping")->capture_default_str();
+  cli.add_option("--speed", a.speed_m_s, "constant_speed: forward speed (m/s) from the first ping")
+      ->capture_default_str();
   cli.add_option("--length", a.length_m, "known_length: pipe length (m) between --entry and --exit");
   cli.add_option("--entry", a.entry_s, "known_length: entry time (s on the Ping360 log's clock)");
   cli.add_option("--exit", a.exit_s, "known_length: exit time (s)");
   cli.add_option("--station-table", a.station_table,
                  "odometer: CSV of t_s,distance_m; truth: the simulator's truth_pings.csv (time_s, y_m)")
       ->check(CLI::ExistingFile);
-  cli.add_option("--config", a.config, "TOML config with [ranges...] sections (docs/formats.md)")->check(CLI::ExistingFile);
+  cli.add_option("--config", a.config,
+                 "TOML config with [ranges...] and [track...] sections (docs/formats.md)")
+      ->check(CLI::ExistingFile);
 }
 
-std::optional<reports::InspectionOptions> inspection_options(const InspectionArgs& a, const std::string& command) {
+std::optional<reports::InspectionOptions> inspection_options(const InspectionArgs& a,
+                                                             const std::string& command) {
   const std::string who = "pipescan " + command + ": ";
   reports::InspectionOptions o;
   if (a.radius_m) o.radius_m = *a.radius_m;
@@ -57,9 +66,13 @@ std::optional<reports::InspectionOptions> inspection_options(const InspectionArg
       std::cerr << who << io::to_string(file.error()) << "\n";
       return std::nullopt;
     }
-    const auto errors = io::read_range_options(*file, o.ranges);
+    auto errors = io::read_range_options(*file, o.ranges);
+    // [track...]: the mounting, thresholds and interpolation here (the flags below override them);
+    // the estimator tables again in the analysis, over the defaults it sets from the radius.
+    for (auto& e : io::read_track_options(*file, o.tracker, o.timeline.nav)) errors.push_back(std::move(e));
     for (const auto& e : errors) std::cerr << who << e << "\n";
     if (!errors.empty()) return std::nullopt;
+    o.config = *file;
   }
   auto& m = o.tracker.mounting;
   if (a.ping360_zero) m.ping360.zero_clock_hour = *a.ping360_zero;
@@ -83,7 +96,8 @@ std::optional<reports::InspectionOptions> inspection_options(const InspectionArg
   if (!a.start_time.empty()) {
     o.timeline.start_time_unix_s = reports::parse_start_time(a.start_time);
     if (!o.timeline.start_time_unix_s) {
-      std::cerr << who << "--start-time " << a.start_time << ": expected Unix seconds or an ISO 8601 UTC time\n";
+      std::cerr << who << "--start-time " << a.start_time
+                << ": expected Unix seconds or an ISO 8601 UTC time\n";
       return std::nullopt;
     }
   }
@@ -98,13 +112,18 @@ std::optional<reports::InspectionOptions> inspection_options(const InspectionArg
     o.station.entry_time_s = *a.entry_s;
     o.station.exit_time_s = *a.exit_s;
   }
-  if (o.station.kind == core::StationSourceKind::Odometer || o.station.kind == core::StationSourceKind::Truth) {
+  if (o.station.kind == core::StationSourceKind::Odometer ||
+      o.station.kind == core::StationSourceKind::Truth) {
     if (a.station_table.empty()) {
       std::cerr << who << "--station " << a.station << " needs --station-table FILE\n";
       return std::nullopt;
     }
     o.station.table = a.station_table;
   }
+  auto errors = core::validate(o.tracker);
+  for (auto& e : io::timeline::validate(o.timeline.nav)) errors.push_back(std::move(e));
+  for (const auto& e : errors) std::cerr << who << e << "\n";
+  if (!errors.empty()) return std::nullopt;
   return o;
 }
 

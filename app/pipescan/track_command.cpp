@@ -3,7 +3,8 @@
 // the controller drives to zero), its variances, the controller weights, the estimator, and health flags.
 // The logs are put on one clock first (io/timeline): the first Ping360 log's is the reference; Ping1D
 // logs by --ping1d-time-offset or their file names; telemetry by --telemetry-offset / --start-time or
-// automatically (docs/telemetry.md, "Aligning telemetry with sonar logs"). Warnings go to stderr with the time.
+// automatically (docs/telemetry.md, "Aligning telemetry with sonar logs"). Warnings go to stderr with the
+// time.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -22,11 +23,12 @@
 #include "pipescan/core/sonar/range_extractor.h"
 #include "pipescan/io/config/config_file.h"
 #include "pipescan/io/config/range_options_file.h"
+#include "pipescan/io/config/track_options_file.h"
 #include "pipescan/io/ping_protocol/ping360_units.h"
 #include "pipescan/io/pingviewer/log_reader.h"
 #include "pipescan/io/timeline/clock_alignment.h"
-#include "pipescan/reports/timeline_setup.h"
 #include "pipescan/io/timeline/timeline.h"
+#include "pipescan/reports/timeline_setup.h"
 
 namespace pipescan::app {
 namespace {
@@ -37,57 +39,6 @@ std::string fixed(double v, int decimals) {
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*f", decimals, v);
   return buffer;
-}
-
-// [track] keys (the CentreTrackerOptions / NavInterpolatorOptions field names), [track.ping360],
-// [track.ping1d] (mounting), [track.circle_fit] (ours' fit).
-std::vector<std::string> read_track_options(const io::ConfigFile& file, core::CentreTrackerOptions& t,
-                                            io::timeline::NavInterpolatorOptions& nav) {
-  std::vector<std::string> errors;
-  auto collect = [&](io::ConfigSection& s) {
-    for (auto& e : s.errors()) errors.push_back(std::move(e));
-  };
-  auto track = file.section("track");
-  track.read("gap_s", t.gap_s);
-  track.read("ping1d_max_age_s", t.ping1d_max_age_s);
-  track.read("ping1d_min_confidence_pct", t.ping1d_min_confidence_pct);
-  track.read("radius_tolerance_fraction", t.radius_tolerance_fraction);
-  track.read("stale_after_s", t.stale_after_s);
-  track.read("max_interpolation_gap_s", nav.max_interpolation_gap_s);
-  track.read("hold_limit_s", nav.hold_limit_s);
-  collect(track);
-  auto p360 = file.section("track.ping360");
-  p360.read("x_m", t.mounting.ping360.x_m);
-  p360.read("y_m", t.mounting.ping360.y_m);
-  p360.read("z_m", t.mounting.ping360.z_m);
-  p360.read("zero_clock_hour", t.mounting.ping360.zero_clock_hour);
-  p360.read("counter_clockwise", t.mounting.ping360.counter_clockwise);
-  collect(p360);
-  auto p1d = file.section("track.ping1d");
-  p1d.read("x_m", t.mounting.ping1d.x_m);
-  p1d.read("y_m", t.mounting.ping1d.y_m);
-  p1d.read("z_m", t.mounting.ping1d.z_m);
-  collect(p1d);
-  auto fit = file.section("track.circle_fit");
-  int window = static_cast<int>(t.estimator.circle_fit.window_points);
-  fit.read("window_points", window);
-  t.estimator.circle_fit.window_points = static_cast<std::size_t>(std::max(window, 0));
-  double max_age = t.estimator.circle_fit.max_age_s.value_or(0.0);
-  fit.read("max_age_s", max_age);
-  if (max_age > 0.0) t.estimator.circle_fit.max_age_s = max_age;
-  fit.read("estimate_drift", t.estimator.circle_fit.estimate_drift);
-  fit.read("drift_prior_sd_m_s", t.estimator.circle_fit.drift_prior_sd_m_s);
-  fit.read("vertical_drift_prior_sd_m_s", t.estimator.circle_fit.vertical_drift_prior_sd_m_s);
-  fit.read("warm_start_inlier_fraction", t.estimator.circle_fit.warm_start_inlier_fraction);
-  fit.read("warm_start_consensus_iterations", t.estimator.circle_fit.warm_start_consensus_iterations);
-  auto est = file.section("track.estimator");
-  est.read("fuse_two_point_with_fit", t.estimator.fuse_two_point_with_fit);
-  est.read("process_noise", t.estimator.filter.process_noise);
-  est.read("fit_every_updates", t.estimator.fit_every_updates);
-  collect(est);
-  fit.read("inlier_threshold_m", t.estimator.circle_fit.inlier_threshold_m);
-  collect(fit);
-  return errors;
 }
 
 }  // namespace
@@ -108,30 +59,38 @@ Command add_track_command(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cli = app.add_subcommand(
       "track",
-      "Track the pipe centre over time from Ping Viewer logs (Ping360, optionally Ping1D) and a MAVLink .tlog\n"
+      "Track the pipe centre over time from Ping Viewer logs (Ping360, optionally Ping1D) and a MAVLink "
+      ".tlog\n"
       "(depth, attitude), and write a CSV row per Ping360 ping: time_s (the first Ping360 log's clock),\n"
       "e_x_m, e_z_m (the pipe centre in the body frame: x starboard, z up), var_x, var_z (m^2), w_x, w_z\n"
       "(controller weights), estimator, flags (health: gap, no_telemetry, ping1d_zero_confidence,\n"
       "radius_contradicted, predicted, ...), source, depth_m, roll_rad. With no options: the most accurate\n"
       "estimator ('ours': a drift-aware sweep circle fit, docs/centre-estimation.md, \"Tracking on logs\");\n"
-      "--estimator paper is the paper's two-point filter (needs a Ping1D). Warnings go to stderr with times.\n"
+      "--estimator paper is the paper's two-point filter (needs a Ping1D). Warnings go to stderr with "
+      "times.\n"
       "Exit status 0, 1 when an input cannot be read or aligned, 2 for usage errors.");
-  cli->add_option("log", args->logs, "Ping Viewer .bin logs (Ping360; a Ping1D log is recognised by its header)")
+  cli->add_option("log", args->logs,
+                  "Ping Viewer .bin logs (Ping360; a Ping1D log is recognised by its header)")
       ->required()
       ->check(CLI::ExistingFile);
   cli->add_option("--radius", args->radius_m, "Pipe radius (m)")->required()->check(CLI::Range(0.01, 10.0));
-  cli->add_option("--telemetry", args->telemetry, "MAVLink .tlog with depth and attitude")->check(CLI::ExistingFile);
-  cli->add_option("--ping1d", args->ping1d, "Ping Viewer .bin log of the downward Ping1D")->check(CLI::ExistingFile);
+  cli->add_option("--telemetry", args->telemetry, "MAVLink .tlog with depth and attitude")
+      ->check(CLI::ExistingFile);
+  cli->add_option("--ping1d", args->ping1d, "Ping Viewer .bin log of the downward Ping1D")
+      ->check(CLI::ExistingFile);
   cli->add_option("--estimator", args->estimator, "ours (default, the most accurate) or paper")
       ->check(CLI::IsMember({"ours", "paper"}));
   cli->add_option("--ping360-zero", args->ping360_zero,
                   "Clock hour (seen from behind) that Ping360 head angle 0 points at (default 12: up)")
       ->check(CLI::Range(0.0, 12.0));
-  cli->add_flag("--ping360-ccw", args->ping360_ccw, "Ping360 head angles grow counter-clockwise seen from behind");
-  cli->add_option("--ping360-offset", args->ping360_offset,
-                  "Ping360 head position X,Y,Z in the body frame (m; x starboard, y forward, z up; default 0,0,0)");
-  cli->add_option("--ping1d-offset", args->ping1d_offset,
-                  "Ping1D position X,Y,Z in the body frame (m; default 0,0,0: straight down from the origin)");
+  cli->add_flag("--ping360-ccw", args->ping360_ccw,
+                "Ping360 head angles grow counter-clockwise seen from behind");
+  cli->add_option(
+      "--ping360-offset", args->ping360_offset,
+      "Ping360 head position X,Y,Z in the body frame (m; x starboard, y forward, z up; default 0,0,0)");
+  cli->add_option(
+      "--ping1d-offset", args->ping1d_offset,
+      "Ping1D position X,Y,Z in the body frame (m; default 0,0,0: straight down from the origin)");
   cli->add_option("--telemetry-offset", args->telemetry_offset_s,
                   "Seconds added to the telemetry's Unix times to put them on the Ping360 log's clock");
   cli->add_option("--start-time", args->start_time,
@@ -143,15 +102,16 @@ Command add_track_command(CLI::App& app) {
       ->check(CLI::Range(1000.0, 2000.0));
   cli->add_option("--range", args->range, "Ping360 range used: filtered (the range filter's, default) or raw")
       ->check(CLI::IsMember({"filtered", "raw"}));
-  cli->add_option("--config", args->config, "TOML config: [ranges...] and [track...] sections (docs/formats.md)")
+  cli->add_option("--config", args->config,
+                  "TOML config: [ranges...] and [track...] sections (docs/formats.md)")
       ->check(CLI::ExistingFile);
   cli->add_option("--csv", args->csv, "CSV file to write, - for stdout (default)");
 
   auto run = [args]() {
     const double r = args->radius_m;
     core::CentreTrackerOptions tracker_options;
-    tracker_options.estimator = args->estimator == "paper" ? core::paper_estimator_options(r)
-                                                           : core::ours_tracking_options(r);
+    tracker_options.estimator =
+        args->estimator == "paper" ? core::paper_estimator_options(r) : core::ours_tracking_options(r);
     // Depth in the pose leaves only the pipe's own slope as vertical drift.
     if (!args->telemetry.empty()) tracker_options.estimator.circle_fit.vertical_drift_prior_sd_m_s = 0.01;
     io::timeline::TimelineOptions timeline_options;
@@ -164,25 +124,28 @@ Command add_track_command(CLI::App& app) {
         return 1;
       }
       auto errors = io::read_range_options(*file, range_options);
-      for (auto& e : read_track_options(*file, tracker_options, timeline_options.nav)) errors.push_back(e);
+      for (auto& e : io::read_track_options(*file, tracker_options, timeline_options.nav))
+        errors.push_back(e);
       for (const auto& e : errors) std::cerr << kName << e << "\n";
       if (!errors.empty()) return 1;
     }
     if (args->ping360_zero) tracker_options.mounting.ping360.zero_clock_hour = *args->ping360_zero;
     if (args->ping360_ccw) tracker_options.mounting.ping360.counter_clockwise = true;
     if (!args->ping360_offset.empty() || !args->ping1d_offset.empty()) {
-      const auto p360 = args->ping360_offset.empty() ? std::optional<Eigen::Vector3d>(Eigen::Vector3d(
-                                                            tracker_options.mounting.ping360.x_m,
-                                                            tracker_options.mounting.ping360.y_m,
-                                                            tracker_options.mounting.ping360.z_m))
-                                                      : parse_xyz(args->ping360_offset);
-      const auto p1d = args->ping1d_offset.empty() ? std::optional<Eigen::Vector3d>(Eigen::Vector3d(
-                                                          tracker_options.mounting.ping1d.x_m,
-                                                          tracker_options.mounting.ping1d.y_m,
-                                                          tracker_options.mounting.ping1d.z_m))
-                                                    : parse_xyz(args->ping1d_offset);
+      const auto p360 = args->ping360_offset.empty()
+                            ? std::optional<Eigen::Vector3d>(Eigen::Vector3d(
+                                  tracker_options.mounting.ping360.x_m, tracker_options.mounting.ping360.y_m,
+                                  tracker_options.mounting.ping360.z_m))
+                            : parse_xyz(args->ping360_offset);
+      const auto p1d = args->ping1d_offset.empty()
+                           ? std::optional<Eigen::Vector3d>(Eigen::Vector3d(
+                                 tracker_options.mounting.ping1d.x_m, tracker_options.mounting.ping1d.y_m,
+                                 tracker_options.mounting.ping1d.z_m))
+                           : parse_xyz(args->ping1d_offset);
       if (!p360 || !p1d) {
-        std::cerr << kName << (p360 ? "--ping1d-offset " + args->ping1d_offset : "--ping360-offset " + args->ping360_offset)
+        std::cerr << kName
+                  << (p360 ? "--ping1d-offset " + args->ping1d_offset
+                           : "--ping360-offset " + args->ping360_offset)
                   << ": expected X,Y,Z in metres\n";
         return 2;
       }
@@ -207,7 +170,8 @@ Command add_track_command(CLI::App& app) {
     if (!args->start_time.empty()) {
       inputs.start_time_unix_s = reports::parse_start_time(args->start_time);
       if (!inputs.start_time_unix_s) {
-        std::cerr << kName << "--start-time " << args->start_time << ": expected Unix seconds or an ISO 8601 UTC time\n";
+        std::cerr << kName << "--start-time " << args->start_time
+                  << ": expected Unix seconds or an ISO 8601 UTC time\n";
         return 2;
       }
     }

@@ -9,6 +9,7 @@
 
 #include "pipescan/core/centre/mounting.h"
 #include "pipescan/core/centre/sweep_circle_fit.h"
+#include "pipescan/io/config/track_options_file.h"
 #include "pipescan/io/pingviewer/log_reader.h"
 
 namespace pipescan::reports {
@@ -17,9 +18,9 @@ namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 // (t, distance) rows of a CSV with a header naming one of time_columns and one of distance_columns.
-io::Result<std::vector<core::DistanceSample>> read_distance_table(const std::filesystem::path& file,
-                                                                  std::initializer_list<const char*> time_columns,
-                                                                  std::initializer_list<const char*> distance_columns) {
+io::Result<std::vector<core::DistanceSample>> read_distance_table(
+    const std::filesystem::path& file, std::initializer_list<const char*> time_columns,
+    std::initializer_list<const char*> distance_columns) {
   std::ifstream in(file);
   if (!in) return tl::unexpected(io::IoError{file, 0, std::nullopt, "station table", "cannot open the file"});
   std::string line;
@@ -34,12 +35,15 @@ io::Result<std::vector<core::DistanceSample>> read_distance_table(const std::fil
     for (std::string cell; std::getline(s, cell, ',');) cells.push_back(cell);
     if (!t_col) {
       for (std::size_t i = 0; i < cells.size(); ++i) {
-        for (const char* n : time_columns) if (cells[i] == n) t_col = i;
-        for (const char* n : distance_columns) if (cells[i] == n) d_col = i;
+        for (const char* n : time_columns)
+          if (cells[i] == n) t_col = i;
+        for (const char* n : distance_columns)
+          if (cells[i] == n) d_col = i;
       }
       if (!t_col || !d_col) {
-        return tl::unexpected(io::IoError{file, line_no, std::nullopt, "station table header",
-                                          "needs a time column (t_s or time_s) and a distance column (distance_m or y_m)"});
+        return tl::unexpected(
+            io::IoError{file, line_no, std::nullopt, "station table header",
+                        "needs a time column (t_s or time_s) and a distance column (distance_m or y_m)"});
       }
       continue;
     }
@@ -82,8 +86,8 @@ io::Result<core::StationSource> make_station_source(const StationSpec& spec, dou
 class SweepKeeper {
  public:
   SweepKeeper(std::size_t max) : max_(max) {}
-  void add(const core::SonarProfile& p, double beam_width_rad, const std::optional<double>& range_m, double station_m,
-           const Eigen::Vector2d& centre) {
+  void add(const core::SonarProfile& p, double beam_width_rad, const std::optional<double>& range_m,
+           double station_m, const Eigen::Vector2d& centre) {
     const double a = p.angle_rad;
     if (last_angle_) {
       double step = std::remainder(a - *last_angle_, kTwoPi);
@@ -138,13 +142,15 @@ constexpr std::size_t kMaxListedWarnings = 200;  // see add_warning in analyse_i
 void add_to_waterfall(Waterfall& w, const core::SonarProfile& p) {
   const double span = w.t1_s - w.t0_s;
   if (span <= 0 || p.intensity.empty()) return;
-  const int col = std::clamp(static_cast<int>((p.t_s - w.t0_s) / span * Waterfall::kTimeBins), 0, Waterfall::kTimeBins - 1);
+  const int col = std::clamp(static_cast<int>((p.t_s - w.t0_s) / span * Waterfall::kTimeBins), 0,
+                             Waterfall::kTimeBins - 1);
   const double step = p.range_step_m();
   const double rows_per_sample = step / w.max_range_m * Waterfall::kRangeBins;
   for (std::size_t i = 0; i < p.intensity.size(); ++i) {
     const int row = static_cast<int>(rows_per_sample * static_cast<double>(i));
     if (row >= Waterfall::kRangeBins) break;
-    float& cell = w.cells[static_cast<std::size_t>(row) * Waterfall::kTimeBins + static_cast<std::size_t>(col)];
+    float& cell =
+        w.cells[static_cast<std::size_t>(row) * Waterfall::kTimeBins + static_cast<std::size_t>(col)];
     const float v = p.intensity[i];
     if (!(cell >= v)) cell = v;
   }
@@ -157,8 +163,10 @@ void apply_session(const io::Session& session, InspectionOptions& o, bool radius
   if (session.ping360) o.timeline.logs.push_back(*session.ping360);
   if (session.ping1d) o.timeline.logs.push_back(*session.ping1d);
   if (session.telemetry && !o.timeline.telemetry) o.timeline.telemetry = *session.telemetry;
-  if (!radius_given && session.metadata.nominal_diameter_m) o.radius_m = *session.metadata.nominal_diameter_m / 2.0;
-  if (session.metadata.speed_of_sound_m_s) o.timeline.speed_of_sound_m_s = *session.metadata.speed_of_sound_m_s;
+  if (!radius_given && session.metadata.nominal_diameter_m)
+    o.radius_m = *session.metadata.nominal_diameter_m / 2.0;
+  if (session.metadata.speed_of_sound_m_s)
+    o.timeline.speed_of_sound_m_s = *session.metadata.speed_of_sound_m_s;
 }
 
 io::Result<InspectionResult> analyse_inspection(const io::Session& session, InspectionOptions o,
@@ -174,9 +182,15 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
   if (!setup) return tl::unexpected(setup.error());
   for (const auto& n : setup->notes) result.warnings.push_back(n);
   const double r = o.radius_m;
-  o.tracker.estimator = o.estimator == "paper" ? core::paper_estimator_options(r) : core::ours_tracking_options(r);
+  o.tracker.estimator =
+      o.estimator == "paper" ? core::paper_estimator_options(r) : core::ours_tracking_options(r);
   // Depth in the pose leaves only the pipe's own slope as vertical drift (as `track` does).
   if (setup->telemetry) o.tracker.estimator.circle_fit.vertical_drift_prior_sd_m_s = 0.01;
+  if (o.config) {
+    const auto errors = io::read_track_estimator_options(*o.config, o.tracker.estimator);
+    if (!errors.empty())
+      return tl::unexpected(io::IoError{o.config->file(), 0, std::nullopt, "config", errors.front()});
+  }
   const double diameter = 2.0 * r;
   o.fit.nominal_diameter_m = diameter;
   o.base.nominal_diameter_m = diameter;
@@ -186,6 +200,7 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
   io::timeline::TimelineOptions timeline_options;
   timeline_options.speed_of_sound_m_s = o.timeline.speed_of_sound_m_s;
   timeline_options.telemetry_units = o.timeline.telemetry_units;
+  timeline_options.nav = o.timeline.nav;
   auto timeline = io::timeline::Timeline::open(setup->sonar, setup->telemetry, timeline_options);
   if (!timeline) return tl::unexpected(timeline.error());
 
@@ -200,7 +215,8 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
         if (const auto* m = std::get_if<io::ping::Ping360DeviceData>(&(*item)->message)) {
           if (!first) first = (*item)->t_s;
           last = (*item)->t_s;
-          max_range = std::max(max_range, m->number_of_samples * m->sample_period * 25e-9 * timeline_options.speed_of_sound_m_s / 2);
+          max_range = std::max(max_range, m->number_of_samples * m->sample_period * 25e-9 *
+                                              timeline_options.speed_of_sound_m_s / 2);
         }
       }
     }
@@ -247,7 +263,8 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
       tracker.add_ping1d(e.t_s, e.ping1d->distance_m, e.ping1d->confidence_pct);
       continue;
     }
-    if (progress && (++events % 256) == 0) progress(std::clamp((e.t_s - result.waterfall.t0_s) / duration, 0.0, 1.0));
+    if (progress && (++events % 256) == 0)
+      progress(std::clamp((e.t_s - result.waterfall.t0_s) / duration, 0.0, 1.0));
     if (!stations) {
       auto s = make_station_source(o.station, e.t_s);
       if (!s) return tl::unexpected(s.error());
@@ -264,9 +281,11 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
     for (const auto& w : row.warnings) add_warning(w);
     const core::Station station = stations->at(e.t_s);
     const core::CentreEstimate& est = row.output.estimate;
-    const double beam_clock = core::ping360_beam_clock_angle_rad(o.tracker.mounting.ping360, e.profile.angle_rad);
+    const double beam_clock =
+        core::ping360_beam_clock_angle_rad(o.tracker.mounting.ping360, e.profile.angle_rad);
     const auto wall = range.filtered_range_m
-                          ? core::ping360_wall_point(o.tracker.mounting.ping360, e.profile.angle_rad, *range.filtered_range_m)
+                          ? core::ping360_wall_point(o.tracker.mounting.ping360, e.profile.angle_rad,
+                                                     *range.filtered_range_m)
                           : std::nullopt;
     const double roll = nav.roll_rad.value_or(0.0);
 
@@ -277,7 +296,8 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
     if (range.filtered_range_m) rec.range_m = static_cast<float>(*range.filtered_range_m);
     rec.confidence = static_cast<float>(range.detection.confidence);
     if (range.detection.bin) {
-      const auto bin = static_cast<std::size_t>(std::clamp(*range.detection.bin, 0.0, static_cast<double>(e.profile.intensity.size() - 1)));
+      const auto bin = static_cast<std::size_t>(
+          std::clamp(*range.detection.bin, 0.0, static_cast<double>(e.profile.intensity.size() - 1)));
       rec.intensity = e.profile.intensity.empty() ? 0.0f : e.profile.intensity[bin];
     }
     rec.station_m = static_cast<float>(station.station_m);
@@ -300,7 +320,8 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
     }
     result.pings.push_back(rec);
     add_to_waterfall(result.waterfall, e.profile);
-    const double step = last_angle ? std::abs(std::remainder(e.profile.angle_rad - *last_angle, kTwoPi)) : 0.0;
+    const double step =
+        last_angle ? std::abs(std::remainder(e.profile.angle_rad - *last_angle, kTwoPi)) : 0.0;
     last_angle = e.profile.angle_rad;
     sweeps.add(e.profile, step > 0 ? step : kTwoPi / 400.0, range.filtered_range_m, station.station_m,
                centre.value_or(Eigen::Vector2d::Zero()));

@@ -46,8 +46,8 @@ fs::path fresh(const std::string& name) {
 TEST(ReportCommand, OneSessionGivesAPdfFiguresPlyAndJsonWithTheRightContent) {
   const auto out = fresh("pipescan_report_one");
   int status = 0;
-  const std::string log = run(std::string(PIPESCAN_EXE) + " report " + (kSim / "dent_and_constriction").string() +
-                                  " --out " + out.string(),
+  const std::string log = run(std::string(PIPESCAN_EXE) + " report " +
+                                  (kSim / "dent_and_constriction").string() + " --out " + out.string(),
                               &status);
   ASSERT_EQ(status, 0) << log;
   const auto dir = out / "dent_and_constriction";
@@ -72,7 +72,8 @@ TEST(ReportCommand, OneSessionGivesAPdfFiguresPlyAndJsonWithTheRightContent) {
   }
   // summary.json: the schema's fields and the same defects.
   const auto summary = nlohmann::json::parse(slurp(dir / "summary.json"));
-  for (const char* key : {"length_m", "base_diameter_m", "worst_ovality_pct", "worst_area_loss_pct", "defects"}) {
+  for (const char* key :
+       {"length_m", "base_diameter_m", "worst_ovality_pct", "worst_area_loss_pct", "defects"}) {
     EXPECT_TRUE(summary.contains(key)) << key;
   }
   EXPECT_EQ(summary["defects"], defects);
@@ -110,7 +111,8 @@ TEST(ReportCommand, OneSessionGivesAPdfFiguresPlyAndJsonWithTheRightContent) {
   EXPECT_NE(slurp(dir / "mesh.ply").find("element face"), std::string::npos);
   // sections.csv: the documented columns.
   const std::string sections = slurp(dir / "sections.csv");
-  for (const char* column : {"station_m", "d_mean_m", "d_min_m", "d_max_m", "ovality_pct", "area_loss_pct", "reliable"}) {
+  for (const char* column :
+       {"station_m", "d_mean_m", "d_min_m", "d_max_m", "ovality_pct", "area_loss_pct", "reliable"}) {
     EXPECT_NE(sections.find(column), std::string::npos) << column;
   }
 }
@@ -142,13 +144,16 @@ TEST(ReportCommand, AFailingInputIsReportedAndDoesNotStopTheOthers) {
   const auto in = fresh("pipescan_report_failing_in");
   fs::create_directories(in / "good");
   fs::create_directories(in / "bad");
-  for (const char* f : {"ping360.bin", "ping1d.bin"}) fs::copy_file(kSim / "straight_clean" / f, in / "good" / f);
+  for (const char* f : {"ping360.bin", "ping1d.bin"})
+    fs::copy_file(kSim / "straight_clean" / f, in / "good" / f);
   // A session whose description points at a Ping360 log that is not a log.
   std::ofstream(in / "bad" / "ping360.bin") << "this is not a sonar log";
-  std::ofstream(in / "bad" / "session.toml") << "[session]\nformat_version = 1\n[session.files]\nping360 = \"ping360.bin\"\n";
+  std::ofstream(in / "bad" / "session.toml")
+      << "[session]\nformat_version = 1\n[session.files]\nping360 = \"ping360.bin\"\n";
   const auto out = fresh("pipescan_report_failing_out");
   int status = 0;
-  const std::string log = run(std::string(PIPESCAN_EXE) + " report " + in.string() + " --out " + out.string(), &status);
+  const std::string log =
+      run(std::string(PIPESCAN_EXE) + " report " + in.string() + " --out " + out.string(), &status);
   EXPECT_NE(status, 0) << log;
   const std::string index = slurp(out / "index.csv");
   EXPECT_NE(index.find("good,"), std::string::npos);
@@ -162,11 +167,13 @@ TEST(InspectCommand, WritesTheInspectionFilesWithTheStationSourceNamed) {
   const auto out = fresh("pipescan_inspect_truth");
   int status = 0;
   const auto dir = kSim / "dent_and_constriction";
-  const std::string log = run(std::string(PIPESCAN_EXE) + " inspect " + dir.string() + " --station truth --station-table " +
-                                  (dir / "truth_pings.csv").string() + " --out " + out.string() + " --ply-ascii",
-                              &status);
+  const std::string log =
+      run(std::string(PIPESCAN_EXE) + " inspect " + dir.string() + " --station truth --station-table " +
+              (dir / "truth_pings.csv").string() + " --out " + out.string() + " --ply-ascii",
+          &status);
   ASSERT_EQ(status, 0) << log;
-  for (const char* f : {"sections.csv", "defects.csv", "defects.json", "summary.json", "cloud.ply", "mesh.ply"}) {
+  for (const char* f :
+       {"sections.csv", "defects.csv", "defects.json", "summary.json", "cloud.ply", "mesh.ply"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   EXPECT_NE(slurp(out / "sections.csv").find("station source: truth"), std::string::npos);
@@ -182,6 +189,34 @@ TEST(InspectCommand, WritesTheInspectionFilesWithTheStationSourceNamed) {
     }
   }
   EXPECT_TRUE(constriction) << defects.dump(2);
+}
+
+// inspect and report read the tracker's [track...] tables from --config: a bad value is refused up
+// front naming its field, an unknown key names its line, and a valid table changes the result (here
+// the tracker refitting every ping instead of every second one moves the sections' centres).
+TEST(InspectCommand, ReadsTheTrackerTablesOfTheConfig) {
+  const auto dir = kSim / "dent_and_constriction";
+  const auto out = fresh("pipescan_inspect_config");
+  fs::create_directories(out);
+  const std::string exe = std::string(PIPESCAN_EXE) + " inspect " + dir.string() + " --out ";
+  int status = 0;
+  const auto bad_value = out / "bad_value.toml", bad_key = out / "bad_key.toml", good = out / "good.toml";
+  std::ofstream(bad_value) << "[track.estimator]\nfit_every_updates = 0\n";
+  std::ofstream(bad_key) << "[track.circle_fit]\nwindow_pointz = 40\n";
+  std::ofstream(good) << "[track.estimator]\nfit_every_updates = 1\n";
+  std::string log = run(exe + (out / "a").string() + " --config " + bad_value.string(), &status);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(log.find("CentreEstimatorOptions::fit_every_updates = 0: must be >= 1"), std::string::npos)
+      << log;
+  log = run(exe + (out / "b").string() + " --config " + bad_key.string(), &status);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(log.find("bad_key.toml:2: track.circle_fit.window_pointz: unknown key"), std::string::npos)
+      << log;
+  log = run(exe + (out / "c").string() + " --config " + good.string(), &status);
+  ASSERT_EQ(status, 0) << log;
+  log = run(exe + (out / "d").string(), &status);
+  ASSERT_EQ(status, 0) << log;
+  EXPECT_NE(slurp(out / "c" / "sections.csv"), slurp(out / "d" / "sections.csv"));
 }
 
 }  // namespace

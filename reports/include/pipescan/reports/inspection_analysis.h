@@ -17,6 +17,7 @@
 #include "pipescan/core/inspect/section_fit.h"
 #include "pipescan/core/inspect/station_source.h"
 #include "pipescan/core/sonar/range_extractor.h"
+#include "pipescan/io/config/config_file.h"
 #include "pipescan/io/io_error.h"
 #include "pipescan/reports/inspection_result.h"
 #include "pipescan/reports/timeline_setup.h"
@@ -26,24 +27,26 @@ namespace pipescan::reports {
 // Where the stations come from (core/inspect/station_source.h).
 struct StationSpec {
   core::StationSourceKind kind = core::StationSourceKind::ConstantSpeed;
-  double speed_m_s = 0.25;             // constant_speed (the paper's traversals: ~0.1-0.3 m/s)
-  double length_m = 0.0;               // known_length, between entry and exit times (timeline s)
+  double speed_m_s = 0.25;  // constant_speed (the paper's traversals: ~0.1-0.3 m/s)
+  double length_m = 0.0;    // known_length, between entry and exit times (timeline s)
   double entry_time_s = 0.0, exit_time_s = 0.0;
-  std::filesystem::path table;         // odometer CSV (t_s|time_s, distance_m) or truth (time_s, y_m)
+  std::filesystem::path table;  // odometer CSV (t_s|time_s, distance_m) or truth (time_s, y_m)
 };
 
 struct InspectionOptions {
-  double radius_m = 0.23;                 // nominal pipe radius (the session's diameter / 2 if it has one)
+  double radius_m = 0.23;  // nominal pipe radius (the session's diameter / 2 if it has one)
   core::RangeExtractorOptions ranges;
-  core::CentreTrackerOptions tracker;     // its estimator is set from radius_m unless told otherwise
-  std::string estimator = "ours";         // "ours" or "paper"
+  core::CentreTrackerOptions tracker;    // its estimator is set from radius_m and `estimator`, then
+                                         // config's [track.estimator] / [track.circle_fit] on top
+  std::string estimator = "ours";        // "ours" or "paper"
+  std::optional<io::ConfigFile> config;  // the --config file, if any (its [ranges...] are in `ranges`)
   core::SectionBuilderOptions sections;
   core::SectionFitOptions fit;
   core::BaseDiameterOptions base;
   core::DefectDetectorOptions defects;
   StationSpec station;
-  TimelineInputs timeline;                // logs, telemetry and offsets (filled from the session)
-  std::size_t max_sweeps_kept = 6;        // raw sweeps kept for polar images (spread along the pipe)
+  TimelineInputs timeline;          // logs, telemetry and offsets (filled from the session)
+  std::size_t max_sweeps_kept = 6;  // raw sweeps kept for polar images (spread along the pipe)
 };
 
 // Fills options.timeline from a session (its logs and telemetry), and the radius from its nominal

@@ -16,14 +16,15 @@
 namespace pipescan::reports {
 
 struct TimelineInputs {
-  std::vector<std::filesystem::path> logs;       // Ping Viewer logs, any sensor
-  std::optional<std::filesystem::path> ping1d;   // one more Ping1D log
+  std::vector<std::filesystem::path> logs;      // Ping Viewer logs, any sensor
+  std::optional<std::filesystem::path> ping1d;  // one more Ping1D log
   std::optional<std::filesystem::path> telemetry;
-  std::optional<double> telemetry_offset_s;      // explicit: added to the tlog's Unix times
-  std::optional<double> start_time_unix_s;       // explicit: the Ping360 log's start as Unix time
-  std::optional<double> ping1d_time_offset_s;    // explicit: added to the Ping1D logs' times
+  std::optional<double> telemetry_offset_s;    // explicit: added to the tlog's Unix times
+  std::optional<double> start_time_unix_s;     // explicit: the Ping360 log's start as Unix time
+  std::optional<double> ping1d_time_offset_s;  // explicit: added to the Ping1D logs' times
   double speed_of_sound_m_s = 1500.0;
   io::mavlink::TelemetryUnitsOptions telemetry_units;
+  io::timeline::NavInterpolatorOptions nav;  // telemetry interpolation ([track] in the config)
 };
 
 struct TimelineSetup {
