@@ -114,13 +114,10 @@ CentreEstimator::CentreEstimator(const CentreEstimatorOptions& options)
 
 void CentreEstimator::reset() {
   filter_.reset();
-  fitter_.reset();
+  forget_points();
   last_pose_.reset();
   last_measurement_variance_m2_ = Eigen::Vector2d::Constant(options_.covariance.max_variance_m2);
   time_s_ = 0.0;
-  updates_since_fit_ = 0;
-  points_since_fit_ = 0;
-  last_fit_usable_ = false;
 }
 
 void CentreEstimator::forget_points() {

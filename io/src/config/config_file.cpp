@@ -1,11 +1,12 @@
 #include "pipescan/io/config/config_file.h"
 
+#include <toml++/toml.h>
+
 #include <algorithm>
 #include <fstream>
 #include <limits>
 #include <sstream>
-
-#include <toml++/toml.h>
+#include <utility>
 
 namespace pipescan::io {
 
@@ -16,9 +17,7 @@ struct ConfigFile::Impl {
 
 namespace {
 
-std::string line_of(const toml::node& node) {
-  return std::to_string(node.source().begin.line);
-}
+std::string line_of(const toml::node& node) { return std::to_string(node.source().begin.line); }
 
 }  // namespace
 
@@ -166,6 +165,10 @@ void ConfigSection::add_errors(const std::vector<std::string>& messages) {
   for (const std::string& m : messages) errors_.push_back(impl_->file.string() + ": [" + name_ + "] " + m);
 }
 
+void ConfigSection::append_errors_to(std::vector<std::string>& all) const {
+  for (auto& e : errors()) all.push_back(std::move(e));
+}
+
 std::vector<std::string> ConfigSection::errors() const {
   std::vector<std::string> all = errors_;
   if (const toml::table* table = impl_->root.at_path(name_).as_table()) {
@@ -173,8 +176,7 @@ std::vector<std::string> ConfigSection::errors() const {
       if (node.is_table()) continue;  // a sub-section, read through its own ConfigSection
       const std::string k(key.str());
       if (std::find(read_keys_.begin(), read_keys_.end(), k) == read_keys_.end()) {
-        all.push_back(impl_->file.string() + ":" + line_of(node) + ": " + name_ + "." + k +
-                      ": unknown key");
+        all.push_back(impl_->file.string() + ":" + line_of(node) + ": " + name_ + "." + k + ": unknown key");
       }
     }
   }

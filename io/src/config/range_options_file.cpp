@@ -2,15 +2,6 @@
 
 namespace pipescan::io {
 
-namespace {
-
-void collect(const ConfigSection& section, std::vector<std::string>& errors) {
-  const std::vector<std::string> e = section.errors();
-  errors.insert(errors.end(), e.begin(), e.end());
-}
-
-}  // namespace
-
 std::vector<std::string> read_range_options(const ConfigFile& file, core::RangeExtractorOptions& options) {
   std::vector<std::string> errors;
 
@@ -26,7 +17,7 @@ std::vector<std::string> read_range_options(const ConfigFile& file, core::RangeE
     return m.has_value();
   });
   top.read("filter_enabled", options.filter_enabled);
-  collect(top, errors);
+  top.append_errors_to(errors);
 
   ConfigSection paper = file.section("ranges.paper");
   paper.read("first_bin", options.paper.first_bin);
@@ -35,7 +26,7 @@ std::vector<std::string> read_range_options(const ConfigFile& file, core::RangeE
   paper.read("edge_window_bins", options.paper.edge_window_bins);
   paper.read("edge_threshold", options.paper.edge_threshold);
   paper.add_errors(core::validate(options.paper));
-  collect(paper, errors);
+  paper.append_errors_to(errors);
 
   ConfigSection cwt = file.section("ranges.cwt");
   cwt.read("widths_bins", options.cwt.widths_bins);
@@ -46,19 +37,19 @@ std::vector<std::string> read_range_options(const ConfigFile& file, core::RangeE
   cwt.read("noise_percentile", options.cwt.noise_percentile);
   cwt.read("window_size_bins", options.cwt.window_size_bins);
   cwt.add_errors(core::validate(options.cwt));
-  collect(cwt, errors);
+  cwt.append_errors_to(errors);
 
   ConfigSection threshold = file.section("ranges.threshold");
   threshold.read("threshold", options.threshold.threshold);
   threshold.read("min_range_m", options.threshold.min_range_m);
   threshold.add_errors(core::validate(options.threshold));
-  collect(threshold, errors);
+  threshold.append_errors_to(errors);
 
   ConfigSection strongest = file.section("ranges.strongest");
   strongest.read("min_range_m", options.strongest.min_range_m);
   strongest.read("min_intensity", options.strongest.min_intensity);
   strongest.add_errors(core::validate(options.strongest));
-  collect(strongest, errors);
+  strongest.append_errors_to(errors);
 
   ConfigSection first_return = file.section("ranges.first_return");
   auto& f = options.first_return;
@@ -87,7 +78,7 @@ std::vector<std::string> read_range_options(const ConfigFile& file, core::RangeE
   first_return.read("max_slope_m_per_rad", f.max_slope_m_per_rad);
   first_return.read("max_slope_span_rad", f.max_slope_span_rad);
   first_return.add_errors(core::validate(f));
-  collect(first_return, errors);
+  first_return.append_errors_to(errors);
 
   ConfigSection filter = file.section("ranges.filter");
   filter.read("measurement_variance_m2", options.filter.measurement_variance_m2);
@@ -95,7 +86,7 @@ std::vector<std::string> read_range_options(const ConfigFile& file, core::RangeE
   filter.read("initial_range_m", options.filter.initial_range_m);
   filter.read("initial_variance_m2", options.filter.initial_variance_m2);
   filter.add_errors(core::validate(options.filter));
-  collect(filter, errors);
+  filter.append_errors_to(errors);
 
   return errors;
 }

@@ -6,10 +6,6 @@
 namespace pipescan::io {
 namespace {
 
-void collect(ConfigSection& section, std::vector<std::string>& errors) {
-  for (auto& e : section.errors()) errors.push_back(std::move(e));
-}
-
 // The two estimator tables, without validation (the callers validate what they filled).
 void read_estimator_tables(const ConfigFile& file, core::CentreEstimatorOptions& e,
                            std::vector<std::string>& errors) {
@@ -26,12 +22,12 @@ void read_estimator_tables(const ConfigFile& file, core::CentreEstimatorOptions&
   fit.read("warm_start_inlier_fraction", e.circle_fit.warm_start_inlier_fraction);
   fit.read("warm_start_consensus_iterations", e.circle_fit.warm_start_consensus_iterations);
   fit.read("inlier_threshold_m", e.circle_fit.inlier_threshold_m);
-  collect(fit, errors);
+  fit.append_errors_to(errors);
   auto est = file.section("track.estimator");
   est.read("fuse_two_point_with_fit", e.fuse_two_point_with_fit);
   est.read("process_noise", e.filter.process_noise);
   est.read("fit_every_updates", e.fit_every_updates);
-  collect(est, errors);
+  est.append_errors_to(errors);
 }
 
 }  // namespace
@@ -47,19 +43,19 @@ std::vector<std::string> read_track_options(const ConfigFile& file, core::Centre
   track.read("stale_after_s", t.stale_after_s);
   track.read("max_interpolation_gap_s", nav.max_interpolation_gap_s);
   track.read("hold_limit_s", nav.hold_limit_s);
-  collect(track, errors);
+  track.append_errors_to(errors);
   auto p360 = file.section("track.ping360");
   p360.read("x_m", t.mounting.ping360.x_m);
   p360.read("y_m", t.mounting.ping360.y_m);
   p360.read("z_m", t.mounting.ping360.z_m);
   p360.read("zero_clock_hour", t.mounting.ping360.zero_clock_hour);
   p360.read("counter_clockwise", t.mounting.ping360.counter_clockwise);
-  collect(p360, errors);
+  p360.append_errors_to(errors);
   auto p1d = file.section("track.ping1d");
   p1d.read("x_m", t.mounting.ping1d.x_m);
   p1d.read("y_m", t.mounting.ping1d.y_m);
   p1d.read("z_m", t.mounting.ping1d.z_m);
-  collect(p1d, errors);
+  p1d.append_errors_to(errors);
   read_estimator_tables(file, t.estimator, errors);
   return errors;
 }

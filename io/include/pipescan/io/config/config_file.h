@@ -54,6 +54,8 @@ class ConfigSection {
   void add_errors(const std::vector<std::string>& messages);
   // Problems so far, plus one per key in the table that no read asked for (a typo guard).
   std::vector<std::string> errors() const;
+  // Appends errors() to `all` (a reader of several sections collects them in one list).
+  void append_errors_to(std::vector<std::string>& all) const;
   const std::string& name() const { return name_; }
 
  private:
