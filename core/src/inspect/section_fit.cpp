@@ -141,6 +141,18 @@ double FittedEllipse::radius_at(double clock_rad) const {
   return q > 0.0 ? a * b / std::sqrt(q) : 0.0;
 }
 
+Eigen::Vector2d FittedEllipse::major_axis() const {
+  return {std::sin(major_clock_rad), std::cos(major_clock_rad)};
+}
+
+double FittedEllipse::radius_toward(const Eigen::Vector2d& d, const Eigen::Vector2d& axis) const {
+  // cos and sin of the angle from the major axis, times |d|; the radius is scale-free in them.
+  const double c = d.dot(axis), s = d.x() * axis.y() - d.y() * axis.x();
+  const double a = semi_major_m, b = semi_minor_m;
+  const double q = (b * c) * (b * c) + (a * s) * (a * s);
+  return q > 0.0 ? a * b * d.norm() / std::sqrt(q) : 0.0;
+}
+
 std::optional<FittedEllipse> fit_ellipse_direct(const Eigen::Vector2d* p, const double* w, std::size_t n) {
   // Centre and scale the coordinates: the scatter matrix holds 4th powers, badly conditioned in metres
   // around an offset centre (Halir & Flusser's remark on normalisation).
@@ -255,6 +267,11 @@ SectionFitter::SectionFitter(const SectionFitOptions& options) : options_(option
     for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
     throw std::invalid_argument(all);
   }
+  bin_direction_.resize(options_.bins);
+  for (std::size_t k = 0; k < options_.bins; ++k) {
+    const double phi = kTwoPi * static_cast<double>(k) / static_cast<double>(options_.bins);
+    bin_direction_[k] = {std::sin(phi), std::cos(phi)};
+  }
 }
 
 SectionFit SectionFitter::fit(const Section& s, const SectionBase& base) {
@@ -346,20 +363,22 @@ SectionFit SectionFitter::fit(const Section& s, const SectionBase& base) {
   {
     Eigen::Matrix<double, 5, 5> ata = Eigen::Matrix<double, 5, 5>::Zero();
     Eigen::Matrix<double, 5, 1> atb = Eigen::Matrix<double, 5, 1>::Zero();
+    // Harmonics of the clock angle t from the unit direction (sin t, cos t) = (x, z) / |d|.
+    auto harmonics = [&](std::size_t i) {
+      const Eigen::Vector2d d = xy_[i] - c;
+      const double dn = d.norm();
+      const double st = dn > 0.0 ? d.x() / dn : 0.0, ct = dn > 0.0 ? d.y() / dn : 1.0;
+      return Eigen::Matrix<double, 5, 1>(1.0, st, ct, 2.0 * st * ct, ct * ct - st * st);
+    };
     for (std::size_t i = 0; i < n; ++i) {
       ds[i] = s.points[i].station_m - s_mean;
-      const double t = clock_of(xy_[i] - c);
-      const Eigen::Matrix<double, 5, 1> h(1.0, std::sin(t), std::cos(t), std::sin(2.0 * t),
-                                          std::cos(2.0 * t));
+      const Eigen::Matrix<double, 5, 1> h = harmonics(i);
       ata.noalias() += h * h.transpose();
       atb.noalias() += h * ds[i];
     }
     const Eigen::Matrix<double, 5, 1> coef = ata.ldlt().solve(atb);
     for (std::size_t i = 0; i < n; ++i) {
-      const double t = clock_of(xy_[i] - c);
-      const Eigen::Matrix<double, 5, 1> h(1.0, std::sin(t), std::cos(t), std::sin(2.0 * t),
-                                          std::cos(2.0 * t));
-      ds_perp[i] = coef.allFinite() ? ds[i] - h.dot(coef) : 0.0;
+      ds_perp[i] = coef.allFinite() ? ds[i] - harmonics(i).dot(coef) : 0.0;
     }
   }
   double taper = 0.0;
@@ -391,10 +410,11 @@ SectionFit SectionFitter::fit(const Section& s, const SectionBase& base) {
         (e->centre_m - c).norm() > 0.5 * radius)
       break;  // keep the previous iterate: a wild ellipse means the weights lost the shape
     ellipse = e;
+    const Eigen::Vector2d axis = e->major_axis();
     double swd = 0.0, swdd = 0.0, sw = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Vector2d d = xy_[i] - e->centre_m;
-      r[i] = d.norm() - e->radius_at(clock_of(d));
+      r[i] = d.norm() - e->radius_toward(d, axis);
       swd += w[i] * r[i] * ds_perp[i];
       swdd += w[i] * ds_perp[i] * ds_perp[i];
       sw += w[i];
@@ -413,23 +433,23 @@ SectionFit SectionFitter::fit(const Section& s, const SectionBase& base) {
       }
     }
   }
-  if (ellipse) {  // residuals of the final points against the final ellipse
-    for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector2d d = xy_[i] - ellipse->centre_m;
-      r[i] = d.norm() - ellipse->radius_at(clock_of(d));
-    }
+  if (ellipse) {  // residuals of the final points against the refitted ellipse
     const auto refit = fit_ellipse_direct(xy_.data(), w, n);
     if (refit && refit->semi_minor_m >= 0.2 * radius && refit->semi_major_m <= 2.0 * radius) ellipse = refit;
+    const Eigen::Vector2d axis = ellipse->major_axis();
     for (std::size_t i = 0; i < n; ++i) {
       const Eigen::Vector2d d = xy_[i] - ellipse->centre_m;
-      r[i] = d.norm() - ellipse->radius_at(clock_of(d));
+      r[i] = d.norm() - ellipse->radius_toward(d, axis);
     }
   }
   f.taper = taper;
   f.ellipse_ok = ellipse.has_value();
   if (ellipse) f.ellipse = *ellipse;
   const Eigen::Vector2d centre = ellipse ? ellipse->centre_m : c;
-  auto shape_radius = [&](double clock) { return ellipse ? ellipse->radius_at(clock) : radius; };
+  const Eigen::Vector2d major_axis = ellipse ? ellipse->major_axis() : Eigen::Vector2d::UnitY();
+  auto shape_radius = [&](const Eigen::Vector2d& direction) {
+    return ellipse ? ellipse->radius_toward(direction, major_axis) : radius;
+  };
   if (!ellipse) {
     for (std::size_t i = 0; i < n; ++i) r[i] = (xy_[i] - c).norm() - radius;
     sigma_e = robust_scale(r, nullptr, n, scratch, options_.residual_scale_floor_m);
@@ -502,7 +522,7 @@ SectionFit SectionFitter::fit(const Section& s, const SectionBase& base) {
     const double u = span > 0.0 ? (phi - a_lo) / span : 0.5;
     f.radius_m[k] = (1.0 - u) * rho(lo) + u * rho(hi);
     f.bin_station_m[k] = (1.0 - u) * s.points[order_[lo]].station_m + u * s.points[order_[hi]].station_m;
-    f.local_deviation_m[k] = f.radius_m[k] - shape_radius(phi);
+    f.local_deviation_m[k] = f.radius_m[k] - shape_radius(bin_direction_[k]);
   }
   double sum_r = 0.0, area2 = 0.0;
   for (std::size_t k = 0; k < bins; ++k) {
@@ -547,7 +567,7 @@ SectionFit SectionFitter::fit(const Section& s, const SectionBase& base) {
   // neighbours all share (the least deep of them), so one or two spikes cannot make a dent.
   for (std::size_t q = 0; q < m; ++q) {
     const std::size_t a = order_[q];
-    residual_[q] = (xy_[a] - centre).norm() - shape_radius(angle_[a]);
+    residual_[q] = (xy_[a] - centre).norm() - shape_radius(xy_[a] - centre);
   }
   const std::size_t support = std::min(options_.inward_support_points, m);
   double deepest = 0.0;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 #include "pipescan/core/options_check.h"
@@ -94,34 +95,36 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
     diagnostics_.capacity_samples = n_;
     ++diagnostics_.buffer_growths;
   }
-  // Centred box filter, edges replicated (as numpy 'edge' padding would).
+  // Centred box filter, edges replicated (as numpy 'edge' padding would). The window sum W_i of w
+  // 8-bit samples and the prefix sums of W, W^2 and i W are integers (< 2^53 for any profile a
+  // Ping360 sends: W <= 63 * 255, n <= 1200 would give 3e11): accumulated exactly in 64-bit
+  // integers, one-cycle adds with no rounding, and stored as doubles; y = W / w is scaled back in
+  // compute_floor.
   const int w = options_.smoothing_bins;
   const int before = w / 2;
+  const long n = static_cast<long>(n_);
   const auto at = [&](long i) {
-    return static_cast<double>(
-        x[static_cast<std::size_t>(std::clamp<long>(i, 0, static_cast<long>(n_) - 1))]);
+    return static_cast<std::int64_t>(x[static_cast<std::size_t>(std::clamp<long>(i, 0, n - 1))]);
   };
-  double window = 0.0;
+  std::int64_t window = 0;
   for (long k = -before; k < w - before; ++k) window += at(k);
   sum_[0] = 0.0;
   sum_sq_[0] = 0.0;
   sum_ky_[0] = 0.0;
   const double inv_w = 1.0 / w;
-  const long n = static_cast<long>(n_);
-  double s = 0.0, s_sq = 0.0, s_ky = 0.0;
+  std::int64_t s = 0, s_sq = 0, s_ky = 0;
   for (long i = 0; i < n; ++i) {
-    const double y = window * inv_w;
     const auto k = static_cast<std::size_t>(i);
-    smoothed_[k] = y;
-    s += y;
-    s_sq += y * y;
-    s_ky += static_cast<double>(i) * y;
-    sum_[k + 1] = s;
-    sum_sq_[k + 1] = s_sq;
-    sum_ky_[k + 1] = s_ky;
+    smoothed_[k] = static_cast<double>(window) * inv_w;
+    s += window;
+    s_sq += window * window;
+    s_ky += i * window;
+    sum_[k + 1] = static_cast<double>(s);
+    sum_sq_[k + 1] = static_cast<double>(s_sq);
+    sum_ky_[k + 1] = static_cast<double>(s_ky);
     const long enter = i + w - before, leave = i - before;
-    window += enter < n && leave >= 0 ? static_cast<double>(x[static_cast<std::size_t>(enter)]) -
-                                            static_cast<double>(x[static_cast<std::size_t>(leave)])
+    window += enter < n && leave >= 0 ? static_cast<std::int64_t>(x[static_cast<std::size_t>(enter)]) -
+                                            static_cast<std::int64_t>(x[static_cast<std::size_t>(leave)])
                                       : at(enter) - at(leave);
   }
   // Profile-wide floor from the far half: median and MAD by 256-bin histograms (no allocation).
@@ -169,12 +172,15 @@ void FirstReturnDetector::compute_floor() {
   const double* sum_ky = sum_ky_.data();
   double* mean_out = floor_mean_.data();
   double* sd_out = floor_sd_.data();
+  // The prefix sums hold window sums W = w y (prepare): 1/m and 1/w folded into one factor each.
   const double inv_m = 1.0 / md;
+  const double inv_w = 1.0 / static_cast<double>(options_.smoothing_bins);
+  const double inv_mw = inv_m * inv_w, inv_mww = inv_mw * inv_w;
   if (!options_.ring_down_trend) {
     for (std::size_t i = start_; i < n_; ++i) {
       const std::size_t b = i - g, a = b - m;
-      const double mean = (sum[b] - sum[a]) * inv_m;
-      const double var = std::max(0.0, (sum_sq[b] - sum_sq[a]) * inv_m - mean * mean);
+      const double mean = (sum[b] - sum[a]) * inv_mw;
+      const double var = std::max(0.0, (sum_sq[b] - sum_sq[a]) * inv_mww - mean * mean);
       const double sd = std::sqrt(var) + noise;
       mean_out[i] = mean;
       sd_out[i] = sd;
@@ -193,10 +199,10 @@ void FirstReturnDetector::compute_floor() {
   const double half_window = 0.5 * (md + 1.0);  // sample b - k_mean
   for (std::size_t i = start_; i < n_; ++i) {
     const std::size_t b = i - g, a = b - m;
-    const double mean = (sum[b] - sum[a]) * inv_m;
-    const double var = std::max(0.0, (sum_sq[b] - sum_sq[a]) * inv_m - mean * mean);
+    const double mean = (sum[b] - sum[a]) * inv_mw;
+    const double var = std::max(0.0, (sum_sq[b] - sum_sq[a]) * inv_mww - mean * mean);
     const double k_mean = static_cast<double>(b) - half_window;
-    const double cov = (sum_ky[b] - sum_ky[a]) * inv_m - k_mean * mean;
+    const double cov = (sum_ky[b] - sum_ky[a]) * inv_mw - k_mean * mean;
     const double level = mean + std::min(0.0, cov * inv_k_var) * lever;
     const double sd = std::sqrt(var * spread) + noise;
     mean_out[i] = level;

@@ -1,6 +1,7 @@
 #include "pipescan/io/pingviewer/log_reader.h"
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <deque>
 #include <fstream>
@@ -21,10 +22,23 @@ constexpr std::size_t kMaxHeaderString = 4096;  // bytes; real header strings ar
 
 bool is_time_char(char32_t c) { return c == U':' || c == U'.' || detail::unicode_digit_value(c).has_value(); }
 
-// The UTF-16BE time string of a record, or nullopt if these bytes cannot be one.
-std::optional<std::u32string> time_text(std::span<const std::uint8_t> bytes) {
-  const std::u32string text = detail::utf8_to_u32(detail::utf16be_to_utf8(bytes));
-  if (text.empty() || !std::all_of(text.begin(), text.end(), is_time_char)) return std::nullopt;
+// The UTF-16BE time string of a record (at most kMaxTimeBytes), or nullopt if these bytes cannot be
+// one. Decoded into a fixed buffer: every record has one, so no heap. A surrogate is never a time
+// character (every digit block accepted lies in the BMP), so it ends the decoding as "not a time".
+struct TimeText {
+  std::array<char32_t, kMaxTimeBytes / 2> units{};
+  std::size_t size = 0;
+  std::u32string_view view() const { return {units.data(), size}; }
+};
+
+std::optional<TimeText> time_text(std::span<const std::uint8_t> bytes) {
+  TimeText text;
+  if (bytes.size() < 2 || bytes.size() > kMaxTimeBytes) return std::nullopt;
+  for (std::size_t i = 0; i + 1 < bytes.size(); i += 2) {
+    const auto unit = static_cast<char32_t>((bytes[i] << 8) | bytes[i + 1]);
+    if ((unit >= 0xD800 && unit < 0xE000) || !is_time_char(unit)) return std::nullopt;
+    text.units[text.size++] = unit;
+  }
   return text;
 }
 
@@ -94,8 +108,8 @@ struct LogReader::Impl {
   }
 
   IoError error(std::uint64_t at, std::string field, std::string what) const {
-    return IoError{file, at, header_done ? std::optional<std::size_t>(record_index) : std::nullopt, std::move(field),
-                   std::move(what)};
+    return IoError{file, at, header_done ? std::optional<std::size_t>(record_index) : std::nullopt,
+                   std::move(field), std::move(what)};
   }
 
   const RecordSpan* span_of(std::uint64_t stream_offset) const {
@@ -151,9 +165,11 @@ struct LogReader::Impl {
     if (!length) return tl::unexpected(length.error());
     if (*length == detail::kNullLength) return std::string();
     if (*length > kMaxHeaderString || *length % 2 != 0) {
-      return tl::unexpected(error(offset() - 4, field, "string length " + std::to_string(*length) + " is not plausible"));
+      return tl::unexpected(
+          error(offset() - 4, field, "string length " + std::to_string(*length) + " is not plausible"));
     }
-    if (ensure(*length) < *length) return tl::unexpected(error(offset(), field, "file ends inside the header"));
+    if (ensure(*length) < *length)
+      return tl::unexpected(error(offset(), field, "file ends inside the header"));
     std::string text = detail::utf16be_to_utf8({win.data() + win_pos, *length});
     win_pos += *length;
     return text;
@@ -171,8 +187,9 @@ struct LogReader::Impl {
     header.version = *version;
     std::string* strings[] = {&header.build_hash, &header.build_date, &header.tag, &header.os_name,
                               &header.os_version};
-    const char* names[] = {"pingviewer.header.build_hash", "pingviewer.header.build_date", "pingviewer.header.tag",
-                           "pingviewer.header.os_name", "pingviewer.header.os_version"};
+    const char* names[] = {"pingviewer.header.build_hash", "pingviewer.header.build_date",
+                           "pingviewer.header.tag", "pingviewer.header.os_name",
+                           "pingviewer.header.os_version"};
     for (int i = 0; i < 5; ++i) {
       auto s = read_string(names[i]);
       if (!s) return tl::unexpected(s.error());
@@ -198,11 +215,12 @@ struct LogReader::Impl {
       const std::uint8_t* p = win.data() + win_pos;
       const std::uint32_t length = read_u32_be(p);
       if (plausible_time_length(length) && avail >= 4 + length + 4 && time_text({p + 4, length}) &&
-          detail::parse_elapsed(*time_text({p + 4, length}))) {
+          detail::parse_elapsed(time_text({p + 4, length})->view())) {
         const std::uint32_t data = read_u32_be(p + 4 + length);
         if (data <= options.max_record_size && data <= remaining_after(offset() + 8 + length)) {
-          problem = error(from, "pingviewer.record", why + "; skipped " + std::to_string(offset() - from) +
-                                                          " bytes to the next record at " + std::to_string(offset()));
+          problem = error(from, "pingviewer.record",
+                          why + "; skipped " + std::to_string(offset() - from) +
+                              " bytes to the next record at " + std::to_string(offset()));
           return true;
         }
       }
@@ -213,7 +231,9 @@ struct LogReader::Impl {
     return false;
   }
 
-  std::uint64_t remaining_after(std::uint64_t at) const { return at >= stats.file_size ? 0 : stats.file_size - at; }
+  std::uint64_t remaining_after(std::uint64_t at) const {
+    return at >= stats.file_size ? 0 : stats.file_size - at;
+  }
 
   // One step through the file: a record's header, or a piece of its data into the parser.
   std::optional<IoError> advance() {
@@ -221,8 +241,8 @@ struct LogReader::Impl {
       const std::size_t avail = ensure(1);
       if (avail == 0) {
         state = State::Done;
-        return error(offset(), "pingviewer.record.data", "file ends " + std::to_string(data_remaining) +
-                                                             " bytes before the end of the record");
+        return error(offset(), "pingviewer.record.data",
+                     "file ends " + std::to_string(data_remaining) + " bytes before the end of the record");
       }
       const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(avail, data_remaining));
       parser.feed({win.data() + win_pos, n});
@@ -241,7 +261,8 @@ struct LogReader::Impl {
     if (avail < 4) {
       state = State::Done;
       win_pos = win.size();
-      return error(start, "pingviewer.record.time", "file ends " + std::to_string(avail) + " bytes into a record");
+      return error(start, "pingviewer.record.time",
+                   "file ends " + std::to_string(avail) + " bytes into a record");
     }
     const std::uint32_t length = read_u32_be(win.data() + win_pos);
     std::optional<IoError> problem;
@@ -263,13 +284,13 @@ struct LogReader::Impl {
     if (have < 4 + time_bytes + 4) {
       state = State::Done;
       win_pos = win.size();
-      return error(start, "pingviewer.record", "truncated record: file ends " + std::to_string(have) +
-                                                   " bytes into the record's header");
+      return error(start, "pingviewer.record",
+                   "truncated record: file ends " + std::to_string(have) + " bytes into the record's header");
     }
     const std::uint8_t* p = win.data() + win_pos;
     {
       const auto text = time_text({p + 4, time_bytes});
-      const auto t = text ? detail::parse_elapsed(*text) : std::nullopt;
+      const auto t = text ? detail::parse_elapsed(text->view()) : std::nullopt;
       if (!text) {
         if (!resync(start, problem, "record time holds characters that are not a time")) state = State::Done;
         return problem;
@@ -285,14 +306,16 @@ struct LogReader::Impl {
     const std::uint64_t data_at = start + 8 + time_bytes;
     if (data_length > options.max_record_size) {
       if (!resync(start, problem,
-                  "data length " + std::to_string(data_length) + " exceeds " + std::to_string(options.max_record_size))) {
+                  "data length " + std::to_string(data_length) + " exceeds " +
+                      std::to_string(options.max_record_size))) {
         state = State::Done;
       }
       return problem;
     }
     win_pos += 8 + time_bytes;
     const std::uint64_t left = remaining_after(data_at);
-    spans.push_back({parser.stream_end(), parser.stream_end() + data_length, data_at, record_index, record_t_s});
+    spans.push_back(
+        {parser.stream_end(), parser.stream_end() + data_length, data_at, record_index, record_t_s});
     if (!stats.first_t_s) stats.first_t_s = record_t_s;
     stats.last_t_s = std::max(stats.last_t_s.value_or(record_t_s), record_t_s);
     stats.records++;
@@ -304,8 +327,8 @@ struct LogReader::Impl {
       data_remaining = left;
       state = left > 0 ? State::Data : State::Done;
       problem = error(start, "pingviewer.record.data",
-                      "truncated record: " + std::to_string(data_length) + " bytes claimed, " + std::to_string(left) +
-                          " left in the file");
+                      "truncated record: " + std::to_string(data_length) + " bytes claimed, " +
+                          std::to_string(left) + " left in the file");
       problem->record = this_record;
       if (left == 0) state = State::Done;
     }
@@ -340,9 +363,10 @@ struct LogReader::Impl {
     if (problem.kind == ping::StreamProblem::Kind::Checksum) stats.checksum_failures++;
     stats.bytes_skipped += problem.length;
     const RecordSpan* s = span_of(problem.offset);
-    static constexpr const char* kFields[] = {"ping.frame.checksum", "ping.frame.payload_length", "ping.stream",
-                                              "ping.frame"};
-    return IoError{file, file_offset_of(problem.offset), s ? std::optional<std::size_t>(s->index) : std::nullopt,
+    static constexpr const char* kFields[] = {"ping.frame.checksum", "ping.frame.payload_length",
+                                              "ping.stream", "ping.frame"};
+    return IoError{file, file_offset_of(problem.offset),
+                   s ? std::optional<std::size_t>(s->index) : std::nullopt,
                    kFields[static_cast<int>(problem.kind)], problem.what};
   }
 
@@ -383,10 +407,11 @@ bool LogReader::recognises(std::span<const std::uint8_t> head) {
   // Headerless: the file opens with a record time.
   if (!plausible_time_length(length) || head.size() < 4 + length) return false;
   const auto text = time_text(head.subspan(4, length));
-  return text && detail::parse_elapsed(*text).has_value();
+  return text && detail::parse_elapsed(text->view()).has_value();
 }
 
-Result<std::unique_ptr<LogReader>> LogReader::open(const std::filesystem::path& file, const LogReaderOptions& options) {
+Result<std::unique_ptr<LogReader>> LogReader::open(const std::filesystem::path& file,
+                                                   const LogReaderOptions& options) {
   auto impl = std::make_unique<Impl>();
   impl->file = file;
   impl->options = options;
@@ -402,8 +427,8 @@ Result<std::unique_ptr<LogReader>> LogReader::open(const std::filesystem::path& 
 }
 
 Result<std::unique_ptr<LogReader>> LogReader::open_memory(std::span<const std::uint8_t> bytes,
-                                                         const std::filesystem::path& name,
-                                                         const LogReaderOptions& options) {
+                                                          const std::filesystem::path& name,
+                                                          const LogReaderOptions& options) {
   auto impl = std::make_unique<Impl>();
   impl->file = name;
   impl->options = options;

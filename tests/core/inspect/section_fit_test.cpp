@@ -63,6 +63,22 @@ TEST(EllipseDirectFit, RecoversKnownAxesCentreAndOrientationExactly) {
   EXPECT_NEAR(e->radius_at(clock + kPi / 2), b, 1e-9);
 }
 
+TEST(FittedEllipse, RadiusTowardADirectionIsTheRadiusAtItsClockAngle) {
+  FittedEllipse e;
+  e.semi_major_m = 0.3;
+  e.semi_minor_m = 0.15;
+  e.major_clock_rad = 0.4;
+  const Eigen::Vector2d axis = e.major_axis();
+  for (int k = 0; k < 36; ++k) {
+    const double t = 2.0 * kPi * k / 36.0;
+    const double length = 0.01 + 0.1 * k;  // any length: only the direction counts
+    const Eigen::Vector2d d = length * Eigen::Vector2d(std::sin(t), std::cos(t));
+    EXPECT_NEAR(e.radius_toward(d, axis), ellipse_radius(0.3, 0.15, 0.4, t), 1e-12) << t;
+    EXPECT_NEAR(e.radius_toward(d, axis), e.radius_at(t), 1e-12) << t;
+  }
+  EXPECT_EQ(e.radius_toward(Eigen::Vector2d::Zero(), axis), 0.0);
+}
+
 TEST(EllipseDirectFit, TooFewOrCollinearPointsGiveNothing) {
   std::array<Eigen::Vector2d, 10> p;
   for (std::size_t i = 0; i < p.size(); ++i) p[i] = Eigen::Vector2d(0.1 * static_cast<double>(i), 0.0);

@@ -73,6 +73,10 @@ struct FittedEllipse {
   double major_clock_rad = 0.0;  // clock direction of the major axis, [0, pi)
   // Distance from the centre to the ellipse along a clock direction (m).
   double radius_at(double clock_rad) const;
+  // The same along the direction of d (any nonzero length; 0 for d = 0), without trigonometry:
+  // major_axis() is the unit vector (x, z) at major_clock_rad, computed once for a loop of points.
+  Eigen::Vector2d major_axis() const;
+  double radius_toward(const Eigen::Vector2d& d, const Eigen::Vector2d& major_axis) const;
 };
 
 // Fitzgibbon, Pilu & Fisher (1999) direct least-squares ellipse, Halir & Flusser (1998) stable
@@ -126,28 +130,28 @@ struct SectionFit {
   void resize_bins(std::size_t n);        // sets bins and every per-bin vector to n zeros
 
   // Shape (base-independent).
-  double d_mean_m = 0.0;           // 2 x mean radius over the bins
-  double d_min_m = 0.0;            // ellipse minor axis 2b, noise-debiased (caliper if no ellipse)
-  double d_max_m = 0.0;            // ellipse major axis 2a, noise-debiased (caliper if no ellipse)
-  double d_min_caliper_m = 0.0;    // min over opposite-bin sums r_k + r_(k + bins/2)
+  double d_mean_m = 0.0;         // 2 x mean radius over the bins
+  double d_min_m = 0.0;          // ellipse minor axis 2b, noise-debiased (caliper if no ellipse)
+  double d_max_m = 0.0;          // ellipse major axis 2a, noise-debiased (caliper if no ellipse)
+  double d_min_caliper_m = 0.0;  // min over opposite-bin sums r_k + r_(k + bins/2)
   double d_max_caliper_m = 0.0;
-  double d_horizontal_m = 0.0;     // 3 + 9 o'clock (mean of 3 bins around each)
-  double d_vertical_m = 0.0;       // 12 + 6 o'clock
-  double ovality_pct = 0.0;        // ASTM F1216 X1.1 q
-  double area_m2 = 0.0;            // shoelace over the bins' polygon
+  double d_horizontal_m = 0.0;  // 3 + 9 o'clock (mean of 3 bins around each)
+  double d_vertical_m = 0.0;    // 12 + 6 o'clock
+  double ovality_pct = 0.0;     // ASTM F1216 X1.1 q
+  double area_m2 = 0.0;         // shoelace over the bins' polygon
   double minor_axis_clock_rad = 0.0;
-  // Largest local inward deviation that inward_support_points angular neighbours agree on (m, >= 0), where and
-  // at what station: the dent measure (a single-ping spike cannot make it).
+  // Largest local inward deviation that inward_support_points angular neighbours agree on (m, >= 0), where
+  // and at what station: the dent measure (a single-ping spike cannot make it).
   double inward_depth_m = 0.0;
   double inward_clock_rad = 0.0;
   double inward_station_m = 0.0;
 
   // Base-relative (apply_base).
   SectionBase base;
-  double d_nominal_m = 0.0;          // D_nominal used by out-of-roundness (the base if no nominal)
-  double out_of_roundness_pct = 0.0; // ISO 3162 / DNV-OS-F101
-  double deflection_pct = 0.0;       // 100 (D_base - D_min) / D_base
-  double area_loss_pct = 0.0;        // 100 (A_base - A) / A_base
+  double d_nominal_m = 0.0;             // D_nominal used by out-of-roundness (the base if no nominal)
+  double out_of_roundness_pct = 0.0;    // ISO 3162 / DNV-OS-F101
+  double deflection_pct = 0.0;          // 100 (D_base - D_min) / D_base
+  double area_loss_pct = 0.0;           // 100 (A_base - A) / A_base
   double max_inward_deviation_m = 0.0;  // -min_k deviation_m (>= 0 when some bin is inside the base circle)
   double max_inward_clock_rad = 0.0;
 };
@@ -180,6 +184,7 @@ class SectionFitter {
   std::array<Eigen::Vector2d, SectionBuilderOptions::kMaxPings> raw_{};
   std::array<double, SectionBuilderOptions::kMaxPings> ds_{};
   std::array<double, SectionBuilderOptions::kMaxPings> ds_perp_{};
+  std::vector<Eigen::Vector2d> bin_direction_;  // unit (x, z) at each bin's clock angle
 };
 
 // Clock hour 1..12 of a clock angle (0 rad = 12 o'clock, pi/2 = 3 o'clock), rounded to the nearest hour.

@@ -173,22 +173,22 @@ class FirstReturnDetector {
 
   FirstReturnDetectorOptions options_;
   FirstReturnDetectorDiagnostics diagnostics_;
-  std::vector<double> smoothed_;  // y
-  std::vector<double> sum_;       // prefix sums of y
-  std::vector<double> sum_sq_;    // prefix sums of y^2
-  std::vector<double> sum_ky_;    // prefix sums of i * y
+  std::vector<double> smoothed_;    // y
+  std::vector<double> sum_;         // prefix sums of W = w y (exact integers)
+  std::vector<double> sum_sq_;      // prefix sums of W^2
+  std::vector<double> sum_ky_;      // prefix sums of i * W
   std::vector<double> floor_mean_;  // the floor expected at each sample (counts)
   std::vector<double> floor_sd_;    // its spread, + noise_floor_counts
-  std::size_t n_ = 0;             // samples of the current profile
-  std::size_t start_ = 0;         // first sample searched
-  double tolerance_bins_ = 0.0;   // multipath_tolerance_m in samples of the current profile
-  double far_level_ = 0.0;        // profile-wide noise level a candidate's peak must reach (counts)
-  double far_median_ = 0.0;       // median of the far half (counts)
+  std::size_t n_ = 0;               // samples of the current profile
+  std::size_t start_ = 0;           // first sample searched
+  double tolerance_bins_ = 0.0;     // multipath_tolerance_m in samples of the current profile
+  double far_level_ = 0.0;          // profile-wide noise level a candidate's peak must reach (counts)
+  double far_median_ = 0.0;         // median of the far half (counts)
 
-  std::optional<double> track_m_;    // last confirmed range (m)
-  double track_angle_rad_ = 0.0;      // its head angle
-  double slope_m_per_rad_ = 0.0;      // dr / d(head angle) between the last two confirmed ranges
-  bool track_strong_ = false;         // the last confirmed return reached acquire_threshold
+  std::optional<double> track_m_;  // last confirmed range (m)
+  double track_angle_rad_ = 0.0;   // its head angle
+  double slope_m_per_rad_ = 0.0;   // dr / d(head angle) between the last two confirmed ranges
+  bool track_strong_ = false;      // the last confirmed return reached acquire_threshold
   int track_age_ = 0;
   std::array<double, 8> previous_m_{};  // the previous ping's candidates (m)
   std::size_t previous_count_ = 0;
