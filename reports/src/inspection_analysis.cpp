@@ -196,6 +196,7 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
   o.base.nominal_diameter_m = diameter;
   o.base.bins = o.fit.bins;
   result.section_bins = o.fit.bins;
+  result.section_profiles = SectionProfiles(o.fit.bins);
 
   io::timeline::TimelineOptions timeline_options;
   timeline_options.speed_of_sound_m_s = o.timeline.speed_of_sound_m_s;
@@ -338,6 +339,7 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
       s.fit = fitter.fit(builder.section(), base.current());
       base.add(s.fit);
       add_defects(detector.update(s.fit, &s.verdict));
+      result.section_profiles.take(s.fit);  // to the spool: only the summary stays in memory
       result.sections.push_back(std::move(s));
     }
   }

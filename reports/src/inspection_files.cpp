@@ -67,7 +67,9 @@ json summary_json(const InspectionResult& r) {
   std::size_t reliable = 0;
   for (const auto& s : r.sections) reliable += s.fit.reliable();
   json by_type = json::object();
-  for (const auto& d : r.defects) by_type[std::string(core::to_string(d.kind))] = by_type.value(std::string(core::to_string(d.kind)), 0) + 1;
+  for (const auto& d : r.defects)
+    by_type[std::string(core::to_string(d.kind))] =
+        by_type.value(std::string(core::to_string(d.kind)), 0) + 1;
   const auto& m = r.session.metadata;
   json j{{"schema", "pipescan.summary/1"},
          {"id", r.id},
@@ -95,7 +97,8 @@ json summary_json(const InspectionResult& r) {
            {"station_source", r.station_source}}}};
   if (m.nominal_diameter_m) j["nominal_diameter_m"] = *m.nominal_diameter_m;
   json conventions = json::object();
-  for (const auto& [field, convention] : core::section_conventions()) conventions[std::string(field)] = std::string(convention);
+  for (const auto& [field, convention] : core::section_conventions())
+    conventions[std::string(field)] = std::string(convention);
   j["conventions"] = conventions;
   return j;
 }
@@ -104,7 +107,8 @@ io::Result<void> write_sections_csv(const std::filesystem::path& file, const Ins
   std::ofstream out(file);
   out << "# pipescan sections of " << r.id << "; station source: " << r.station_source << "; base "
       << fixed(r.base.diameter_m, 4) << " m (" << core::to_string(r.base.source) << ")\n";
-  for (const auto& [field, convention] : core::section_conventions()) out << "# " << field << ": " << convention << "\n";
+  for (const auto& [field, convention] : core::section_conventions())
+    out << "# " << field << ": " << convention << "\n";
   out << "index,station_m,station_start_m,station_end_m,t_start_s,t_end_s,points,d_mean_m,d_min_m,d_max_m,"
          "d_horizontal_m,d_vertical_m,ovality_pct,out_of_roundness_pct,deflection_pct,area_m2,area_loss_pct,"
          "circle_x_m,circle_z_m,circle_radius_m,residual_sigma_m,max_inward_deviation_m,max_inward_clock,"
@@ -112,15 +116,16 @@ io::Result<void> write_sections_csv(const std::filesystem::path& file, const Ins
   for (const auto& s : r.sections) {
     const core::SectionFit& f = s.fit;
     out << f.index << ',' << fixed(f.station_m, 3) << ',' << fixed(f.station_start_m, 3) << ','
-        << fixed(f.station_end_m, 3) << ',' << fixed(f.t_start_s, 3) << ',' << fixed(f.t_end_s, 3) << ',' << f.points
-        << ',' << fixed(f.d_mean_m, 4) << ',' << fixed(f.d_min_m, 4) << ',' << fixed(f.d_max_m, 4) << ','
-        << fixed(f.d_horizontal_m, 4) << ',' << fixed(f.d_vertical_m, 4) << ',' << fixed(f.ovality_pct, 2) << ','
-        << fixed(f.out_of_roundness_pct, 2) << ',' << fixed(f.deflection_pct, 2) << ',' << fixed(f.area_m2, 5) << ','
-        << fixed(f.area_loss_pct, 2) << ',' << fixed(f.circle.centre_m.x(), 4) << ',' << fixed(f.circle.centre_m.y(), 4)
-        << ',' << fixed(f.circle.radius_m, 4) << ',' << fixed(f.residual_sigma_m, 4) << ','
+        << fixed(f.station_end_m, 3) << ',' << fixed(f.t_start_s, 3) << ',' << fixed(f.t_end_s, 3) << ','
+        << f.points << ',' << fixed(f.d_mean_m, 4) << ',' << fixed(f.d_min_m, 4) << ',' << fixed(f.d_max_m, 4)
+        << ',' << fixed(f.d_horizontal_m, 4) << ',' << fixed(f.d_vertical_m, 4) << ','
+        << fixed(f.ovality_pct, 2) << ',' << fixed(f.out_of_roundness_pct, 2) << ','
+        << fixed(f.deflection_pct, 2) << ',' << fixed(f.area_m2, 5) << ',' << fixed(f.area_loss_pct, 2) << ','
+        << fixed(f.circle.centre_m.x(), 4) << ',' << fixed(f.circle.centre_m.y(), 4) << ','
+        << fixed(f.circle.radius_m, 4) << ',' << fixed(f.residual_sigma_m, 4) << ','
         << fixed(f.max_inward_deviation_m, 4) << ',' << core::clock_hour(f.max_inward_clock_rad) << ','
-        << int{s.verdict.constricted} << ',' << int{s.verdict.elliptical} << ',' << int{s.verdict.inward_bulge} << ','
-        << int{f.reliable()} << ',' << f.reasons() << '\n';
+        << int{s.verdict.constricted} << ',' << int{s.verdict.elliptical} << ','
+        << int{s.verdict.inward_bulge} << ',' << int{f.reliable()} << ',' << f.reasons() << '\n';
   }
   return check(out, file);
 }
@@ -135,7 +140,8 @@ io::Result<void> write_defects_files(const std::filesystem::path& csv, const std
     out << core::to_string(d.kind) << ',' << core::pacp_code(d.kind) << ',' << fixed(d.start_m, 3) << ','
         << fixed(d.end_m, 3) << ',' << fixed(d.max_station_m, 3) << ',' << fixed(d.max_value, 2) << ','
         << core::value_name(d.kind) << ',' << d.clock << ',' << d.clock_opposite << ',' << d.severity << ','
-        << fixed(d.max_deflection_pct, 2) << ',' << fixed(d.max_area_loss_pct, 2) << ',' << d.sections << '\n';
+        << fixed(d.max_deflection_pct, 2) << ',' << fixed(d.max_area_loss_pct, 2) << ',' << d.sections
+        << '\n';
   }
   if (auto ok = check(out, csv); !ok) return ok;
   std::ofstream j(json_file);
@@ -149,42 +155,52 @@ io::Result<void> write_summary_json(const std::filesystem::path& file, const Ins
   return check(out, file);
 }
 
-io::Result<void> write_wall_ply(const std::filesystem::path& cloud_file, const std::filesystem::path& mesh_file,
-                                const InspectionResult& r, io::PlyEncoding encoding) {
+io::Result<void> write_wall_ply(const std::filesystem::path& cloud_file,
+                                const std::filesystem::path& mesh_file, const InspectionResult& r,
+                                io::PlyEncoding encoding) {
   // The cloud: every detected wall point in the pipe frame (body point minus the centre track, rolled
-  // level), at its station.
-  std::vector<io::WallPoint> cloud;
+  // level), at its station; streamed from the spooled pings (a first pass counts them for the header).
   const double base_radius = r.base.diameter_m > 0 ? r.base.diameter_m / 2 : r.radius_m;
-  for (const auto& p : r.pings) {
-    if (!std::isfinite(p.pipe_x_m) || !std::isfinite(p.pipe_z_m)) continue;
-    cloud.push_back({p.pipe_x_m, p.station_m, p.pipe_z_m, p.intensity, p.range_m, p.angle_rad, p.station_m,
-                     static_cast<float>(std::hypot(p.pipe_x_m, p.pipe_z_m) - base_radius)});
-  }
-  if (auto ok = io::write_wall_cloud(cloud_file, cloud, encoding); !ok) return ok;
-  // The mesh: each reliable section's radial profile around its fitted centre, at its bins' stations.
-  io::WallMesh mesh;
+  auto in_cloud = [](const PingRecord& p) { return std::isfinite(p.pipe_x_m) && std::isfinite(p.pipe_z_m); };
+  std::size_t points = 0;
+  r.pings.for_each([&](const PingRecord& p) { points += in_cloud(p) ? 1 : 0; });
+  auto cloud = io::WallCloudWriter::open(cloud_file, points, encoding);
+  if (!cloud) return tl::unexpected(cloud.error());
+  r.pings.for_each([&](const PingRecord& p) {
+    if (!in_cloud(p)) return;
+    cloud->add({p.pipe_x_m, p.station_m, p.pipe_z_m, p.intensity, p.range_m, p.angle_rad, p.station_m,
+                static_cast<float>(std::hypot(p.pipe_x_m, p.pipe_z_m) - base_radius)});
+  });
+  if (auto ok = cloud->finish(); !ok) return ok;
+  // The mesh: each reliable section's radial profile around its fitted centre, at its bins' stations,
+  // read back from the spool a row at a time.
+  std::vector<std::size_t> rows;
+  for (std::size_t k = 0; k < r.sections.size(); ++k)
+    if (r.sections[k].fit.reliable()) rows.push_back(k);
   const viz::ColourTable& colours = viz::colour_table(viz::ColourMap::Diverging);
   const double scale = kMeshDeviationScaleFraction * base_radius;
-  for (const auto& s : r.sections) {
-    const core::SectionFit& f = s.fit;
-    if (!f.reliable() || f.bins == 0) continue;
-    if (mesh.columns == 0) mesh.columns = static_cast<int>(f.bins);
-    if (static_cast<int>(f.bins) != mesh.columns) continue;
-    const Eigen::Vector2d centre = f.ellipse_ok ? f.ellipse.centre_m : f.circle.centre_m;
-    for (std::size_t k = 0; k < f.bins; ++k) {
-      const double clock = kTwoPi * static_cast<double>(k) / static_cast<double>(f.bins);
-      const double radius = f.radius_m[k];
-      mesh.vertices_m.push_back({static_cast<float>(centre.x() + radius * std::sin(clock)),
-                                 static_cast<float>(f.bin_station_m[k]),
-                                 static_cast<float>(centre.y() + radius * std::cos(clock))});
-      const double t = std::clamp(f.deviation_m[k] / scale, -1.0, 1.0);
-      const QRgb c = colours[static_cast<std::size_t>(std::lround((t + 1.0) * 127.5))];
-      mesh.colours.push_back({static_cast<std::uint8_t>(qRed(c)), static_cast<std::uint8_t>(qGreen(c)),
-                              static_cast<std::uint8_t>(qBlue(c))});
-    }
-    mesh.rows++;
-  }
-  return io::write_wall_mesh(mesh_file, mesh, encoding);
+  const std::size_t bins = r.section_profiles.bins();
+  core::SectionFit f;
+  return io::write_wall_mesh(
+      mesh_file, static_cast<int>(rows.size()), static_cast<int>(bins),
+      [&](int row, std::span<std::array<float, 3>> vertices, std::span<std::array<std::uint8_t, 3>> rgb) {
+        const std::size_t k = rows[static_cast<std::size_t>(row)];
+        f = r.sections[k].fit;
+        r.section_profiles.read(k, f);
+        const Eigen::Vector2d centre = f.ellipse_ok ? f.ellipse.centre_m : f.circle.centre_m;
+        for (std::size_t b = 0; b < bins; ++b) {
+          const double clock = kTwoPi * static_cast<double>(b) / static_cast<double>(bins);
+          const double radius = f.radius_m[b];
+          vertices[b] = {static_cast<float>(centre.x() + radius * std::sin(clock)),
+                         static_cast<float>(f.bin_station_m[b]),
+                         static_cast<float>(centre.y() + radius * std::cos(clock))};
+          const double t = std::clamp(f.deviation_m[b] / scale, -1.0, 1.0);
+          const QRgb c = colours[static_cast<std::size_t>(std::lround((t + 1.0) * 127.5))];
+          rgb[b] = {static_cast<std::uint8_t>(qRed(c)), static_cast<std::uint8_t>(qGreen(c)),
+                    static_cast<std::uint8_t>(qBlue(c))};
+        }
+      },
+      encoding);
 }
 
 io::Result<void> write_inspection_files(const std::filesystem::path& out, const InspectionResult& r,

@@ -12,12 +12,49 @@ double InspectionResult::length_m() const {
     hi = std::max(hi, s.fit.station_end_m);
   }
   if (!std::isfinite(lo)) {
-    for (const auto& p : pings) {
+    pings.for_each([&](const PingRecord& p) {
       lo = std::min(lo, static_cast<double>(p.station_m));
       hi = std::max(hi, static_cast<double>(p.station_m));
-    }
+    });
   }
   return std::isfinite(lo) ? hi - lo : 0.0;
+}
+
+SectionRecord InspectionResult::section(std::size_t k) const {
+  SectionRecord s = sections.at(k);
+  section_profiles.read(k, s.fit);
+  return s;
+}
+
+SectionProfiles::SectionProfiles(std::size_t bins)
+    : bins_(bins),
+      spool_(std::max<std::size_t>(1, kArrays * bins) * sizeof(double)),
+      buffer_(kArrays * bins) {}
+
+void SectionProfiles::take(core::SectionFit& fit) {
+  std::fill(buffer_.begin(), buffer_.end(), 0.0);
+  if (fit.bins == bins_) {
+    std::size_t at = 0;
+    for (const auto* v : {&fit.radius_m, &fit.bin_station_m, &fit.local_deviation_m, &fit.deviation_m}) {
+      std::copy(v->begin(), v->end(), buffer_.begin() + static_cast<std::ptrdiff_t>(at));
+      at += bins_;
+    }
+  }
+  spool_.append(std::as_bytes(std::span<const double>(buffer_)));
+  fit.bins = 0;
+  for (auto* v : {&fit.radius_m, &fit.bin_station_m, &fit.local_deviation_m, &fit.deviation_m})
+    std::vector<double>().swap(*v);
+}
+
+void SectionProfiles::read(std::size_t index, core::SectionFit& fit) const {
+  std::vector<double> record(kArrays * bins_);  // a local buffer: const reads may run in parallel
+  spool_.read(index, std::as_writable_bytes(std::span<double>(record)));
+  fit.resize_bins(bins_);
+  std::size_t at = 0;
+  for (auto* v : {&fit.radius_m, &fit.bin_station_m, &fit.local_deviation_m, &fit.deviation_m}) {
+    std::copy_n(record.begin() + static_cast<std::ptrdiff_t>(at), bins_, v->begin());
+    at += bins_;
+  }
 }
 
 }  // namespace pipescan::reports

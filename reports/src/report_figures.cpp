@@ -20,7 +20,8 @@ std::string fmt(double v, int decimals) { return QString::number(v, 'f', decimal
 
 }  // namespace
 
-QImage fan_figure(const InspectionResult& r, const SweepSnapshot& sweep, double zero_clock_hour, bool clockwise) {
+QImage fan_figure(const InspectionResult& r, const SweepSnapshot& sweep, double zero_clock_hour,
+                  bool clockwise) {
   viz::SonarFanOptions o;
   o.size_px = kFanSizePx;
   o.zero_clock_hour = zero_clock_hour;
@@ -64,15 +65,15 @@ viz::Plot waterfall_plot(const InspectionResult& r) {
           w.cells[static_cast<std::size_t>(row) * Waterfall::kTimeBins + col];
     }
   }
-  plot.set_raster({viz::colourise(v, Waterfall::kRangeBins, Waterfall::kTimeBins, viz::ColourMap::Ocean, 0, 255,
-                                  QColor(0, 0, 0)),
+  plot.set_raster({viz::colourise(v, Waterfall::kRangeBins, Waterfall::kTimeBins, viz::ColourMap::Ocean, 0,
+                                  255, QColor(0, 0, 0)),
                    w.t0_s, w.t1_s, 0.0, w.max_range_m});
   plot.set_colour_bar({viz::ColourMap::Ocean, 0, 255, "intensity (0-255)"});
   viz::PlotSeries s{"detected", {}, {}, QColor(255, 60, 60), viz::PlotSeries::Style::Points, 1.2};
-  for (const auto& p : r.pings) {
+  r.pings.for_each([&](const PingRecord& p) {
     s.x.push_back(p.t_s);
     s.y.push_back(p.range_m);
-  }
+  });
   plot.add_series(s);
   return plot;
 }
@@ -85,10 +86,10 @@ viz::Plot ranges_plot(const InspectionResult& r) {
   o.y_min = 0.0;
   viz::Plot plot(o);
   viz::PlotSeries s{"range", {}, {}, kBlue, viz::PlotSeries::Style::Points, 1.5};
-  for (const auto& p : r.pings) {
+  r.pings.for_each([&](const PingRecord& p) {
     s.x.push_back(p.t_s);
     s.y.push_back(p.range_m);
-  }
+  });
   plot.add_series(s);
   plot.add_hline(r.radius_m, kGrey, "nominal radius");
   return plot;
@@ -103,7 +104,7 @@ viz::Plot centre_track_plot(const InspectionResult& r) {
   viz::PlotSeries ex{"e_x (starboard)", {}, {}, kBlue}, ez{"e_z (up)", {}, {}, kOrange};
   viz::PlotSeries exl{"", {}, {}, kBlue.lighter(160), viz::PlotSeries::Style::Line, 0.8}, exh = exl;
   viz::PlotSeries ezl{"", {}, {}, kOrange.lighter(140), viz::PlotSeries::Style::Line, 0.8}, ezh = ezl;
-  for (const auto& p : r.pings) {
+  r.pings.for_each([&](const PingRecord& p) {
     const double sx = std::sqrt(std::max(0.0f, p.var_x_m2)), sz = std::sqrt(std::max(0.0f, p.var_z_m2));
     for (auto* s : {&ex, &ez, &exl, &exh, &ezl, &ezh}) s->x.push_back(p.t_s);
     ex.y.push_back(p.e_x_m);
@@ -112,7 +113,7 @@ viz::Plot centre_track_plot(const InspectionResult& r) {
     exh.y.push_back(p.e_x_m + sx);
     ezl.y.push_back(p.e_z_m - sz);
     ezh.y.push_back(p.e_z_m + sz);
-  }
+  });
   for (auto* s : {&exl, &exh, &ezl, &ezh, &ex, &ez}) plot.add_series(*s);
   plot.add_hline(0.0, kGrey);
   return plot;
@@ -127,12 +128,12 @@ viz::Plot confidence_plot(const InspectionResult& r) {
   o.y_max = 1.05;
   viz::Plot plot(o);
   viz::PlotSeries wx{"w_x", {}, {}, kBlue}, wz{"w_z", {}, {}, kOrange};
-  for (const auto& p : r.pings) {
+  r.pings.for_each([&](const PingRecord& p) {
     wx.x.push_back(p.t_s);
     wz.x.push_back(p.t_s);
     wx.y.push_back(p.w_x);
     wz.y.push_back(p.w_z);
-  }
+  });
   plot.add_series(wx);
   plot.add_series(wz);
   return plot;
@@ -179,7 +180,8 @@ viz::Plot section_plot(const InspectionResult& r, const SectionRecord& s, const 
   return plot;
 }
 
-viz::Plot metric_plot(const InspectionResult& r, const std::string& metric, const core::DefectDetectorOptions& rules) {
+viz::Plot metric_plot(const InspectionResult& r, const std::string& metric,
+                      const core::DefectDetectorOptions& rules) {
   viz::PlotOptions o;
   o.x_label = "station (m, " + r.station_source + ")";
   viz::Plot plot(o);
@@ -243,23 +245,29 @@ viz::Plot deviation_map_plot(const InspectionResult& r) {
   o.y_label = "clock angle (deg from 12 o'clock, clockwise)";
   o.legend = false;
   viz::Plot plot(o);
-  std::vector<const core::SectionFit*> fits;
-  for (const auto& s : r.sections) {
-    if (s.fit.reliable() && s.fit.bins == r.section_bins) fits.push_back(&s.fit);
+  std::vector<std::size_t> fits;
+  for (std::size_t k = 0; k < r.sections.size(); ++k) {
+    if (r.sections[k].fit.reliable()) fits.push_back(k);
   }
   const double scale_mm = std::max(5.0, 0.1 * r.radius_m * 1000.0);  // +-10 % of the radius
-  if (fits.empty()) return plot;
+  if (fits.empty() || r.section_profiles.bins() != r.section_bins) return plot;
   const int rows = static_cast<int>(r.section_bins);
   const int cols = static_cast<int>(fits.size());
   std::vector<double> v(static_cast<std::size_t>(rows) * cols, NAN);
+  core::SectionFit f;
   for (int c = 0; c < cols; ++c) {
+    r.section_profiles.read(fits[static_cast<std::size_t>(c)], f);
     for (int k = 0; k < rows; ++k) {
       // Row 0 at the top = the largest clock angle.
-      v[static_cast<std::size_t>(rows - 1 - k) * cols + c] = fits[static_cast<std::size_t>(c)]->deviation_m[static_cast<std::size_t>(k)] * 1000.0;
+      v[static_cast<std::size_t>(rows - 1 - k) * cols + c] =
+          f.deviation_m[static_cast<std::size_t>(k)] * 1000.0;
     }
   }
-  plot.set_raster({viz::colourise(v, rows, cols, viz::ColourMap::Diverging, -scale_mm, scale_mm), fits.front()->station_m,
-                   std::max(fits.back()->station_m, fits.front()->station_m + 1e-3), 0.0, 360.0});
+  plot.set_raster(
+      {viz::colourise(v, rows, cols, viz::ColourMap::Diverging, -scale_mm, scale_mm),
+       r.sections[fits.front()].fit.station_m,
+       std::max(r.sections[fits.back()].fit.station_m, r.sections[fits.front()].fit.station_m + 1e-3), 0.0,
+       360.0});
   plot.set_colour_bar({viz::ColourMap::Diverging, -scale_mm, scale_mm, "deviation (mm)"});
   return plot;
 }
@@ -271,7 +279,9 @@ std::vector<std::size_t> sections_to_show(const InspectionResult& r, std::size_t
     for (std::size_t k = 0; k < r.sections.size(); ++k) {
       const auto& f = r.sections[k].fit;
       if (!f.fitted) continue;
-      if (!best || std::abs(f.station_m - d.max_station_m) < std::abs(r.sections[*best].fit.station_m - d.max_station_m)) best = k;
+      if (!best || std::abs(f.station_m - d.max_station_m) <
+                       std::abs(r.sections[*best].fit.station_m - d.max_station_m))
+        best = k;
     }
     if (best && std::find(shown.begin(), shown.end(), *best) == shown.end()) shown.push_back(*best);
   }
@@ -292,29 +302,51 @@ std::vector<Figure> all_figures(const InspectionResult& r, const core::DefectDet
   for (std::size_t k = 0; k < r.sweeps.size(); ++k) {
     const auto& s = r.sweeps[k];
     figures.push_back({"fan_" + std::to_string(k + 1) + ".png",
-                       "Ping360 polar image of the sweep at station " + fmt(s.station_m, 2) + " m (t = " +
-                           fmt(s.t_start_s, 1) + "-" + fmt(s.t_end_s, 1) +
+                       "Ping360 polar image of the sweep at station " + fmt(s.station_m, 2) +
+                           " m (t = " + fmt(s.t_start_s, 1) + "-" + fmt(s.t_end_s, 1) +
                            " s): detected wall points (red), fitted section (green), nominal circle (white), "
-                           "rings every " + fmt(2.5 * r.radius_m / 4, 3) + " m.",
+                           "rings every " +
+                           fmt(2.5 * r.radius_m / 4, 3) + " m.",
                        fan_figure(r, s, zero_clock_hour, clockwise)});
   }
-  figures.push_back({"waterfall.png", "Waterfall of every Ping360 profile (intensity by range over time), with the detected wall ranges.", waterfall_plot(r).render()});
+  figures.push_back(
+      {"waterfall.png",
+       "Waterfall of every Ping360 profile (intensity by range over time), with the detected wall ranges.",
+       waterfall_plot(r).render()});
   figures.push_back({"ranges.png", "Wall range of every ping over time.", ranges_plot(r).render()});
-  figures.push_back({"centre_track.png", "Estimated pipe centre relative to the vehicle (the offset the controller drives to zero) with 1-sigma bands.", centre_track_plot(r).render()});
-  figures.push_back({"confidence.png", "Confidence weights of the centre estimate (paper: w = 1 / (1 + sigma^2)).", confidence_plot(r).render()});
+  figures.push_back({"centre_track.png",
+                     "Estimated pipe centre relative to the vehicle (the offset the controller drives to "
+                     "zero) with 1-sigma bands.",
+                     centre_track_plot(r).render()});
+  figures.push_back({"confidence.png",
+                     "Confidence weights of the centre estimate (paper: w = 1 / (1 + sigma^2)).",
+                     confidence_plot(r).render()});
   const auto shown = sections_to_show(r, 4);
   for (std::size_t i = 0; i < shown.size(); ++i) {
     const auto& f = r.sections[shown[i]].fit;
-    const std::string title = "Section at " + fmt(f.station_m, 2) + " m: D_mean " + fmt(f.d_mean_m * 1000, 0) +
-                              " mm, ovality " + fmt(f.ovality_pct, 1) + " %";
+    const std::string title = "Section at " + fmt(f.station_m, 2) + " m: D_mean " +
+                              fmt(f.d_mean_m * 1000, 0) + " mm, ovality " + fmt(f.ovality_pct, 1) + " %";
     figures.push_back({"section_" + std::to_string(i + 1) + ".png",
-                       "Cross-section at station " + fmt(f.station_m, 2) + " m against the nominal circle (grey): the wall's radial profile (blue) and the ellipse fit (orange).",
-                       section_plot(r, r.sections[shown[i]], title).render()});
+                       "Cross-section at station " + fmt(f.station_m, 2) +
+                           " m against the nominal circle (grey): the wall's radial profile (blue) and the "
+                           "ellipse fit (orange).",
+                       section_plot(r, r.section(shown[i]), title).render()});
   }
-  figures.push_back({"d_mean.png", "Mean diameter along the pipe against the base and nominal diameters; grey points are unreliable sections.", metric_plot(r, "d_mean_m", rules).render()});
-  figures.push_back({"ovality.png", "Ovality along the pipe; the shaded band is beyond the elliptical-deformation threshold.", metric_plot(r, "ovality_pct", rules).render()});
-  figures.push_back({"area_loss.png", "Area loss along the pipe; the shaded band is beyond the constriction threshold.", metric_plot(r, "area_loss_pct", rules).render()});
-  figures.push_back({"deviation_map.png", "Unrolled radial deviation from the base circle, station by clock angle (blue inward, red outward).", deviation_map_plot(r).render()});
+  figures.push_back({"d_mean.png",
+                     "Mean diameter along the pipe against the base and nominal diameters; grey points are "
+                     "unreliable sections.",
+                     metric_plot(r, "d_mean_m", rules).render()});
+  figures.push_back(
+      {"ovality.png",
+       "Ovality along the pipe; the shaded band is beyond the elliptical-deformation threshold.",
+       metric_plot(r, "ovality_pct", rules).render()});
+  figures.push_back({"area_loss.png",
+                     "Area loss along the pipe; the shaded band is beyond the constriction threshold.",
+                     metric_plot(r, "area_loss_pct", rules).render()});
+  figures.push_back(
+      {"deviation_map.png",
+       "Unrolled radial deviation from the base circle, station by clock angle (blue inward, red outward).",
+       deviation_map_plot(r).render()});
   return figures;
 }
 

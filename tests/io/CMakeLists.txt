@@ -15,6 +15,7 @@ pipescan_add_test(io/mavlink/tlog_writer LIBS pipescan::io)
 pipescan_add_test(io/mavlink/telemetry_units LIBS pipescan::io)
 pipescan_add_test(io/mavlink/tlog_summary LIBS pipescan::io)
 pipescan_add_test(io/session/session_folder LIBS pipescan::io)
+pipescan_add_test(io/spool/record_spool LIBS pipescan::io)
 pipescan_add_test(io/ply/wall_ply LIBS pipescan::io pcl_common pcl_io)
 # The mesh is written by hand: the test reads it back with PCL, the reference for the format.
 target_include_directories(test_io_ply_wall_ply SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

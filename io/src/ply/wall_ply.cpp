@@ -6,10 +6,13 @@
 #include <pcl/point_types.h>
 #include <pcl/register_point_struct.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <string>
+#include <utility>
 
 // The cloud's point type: xyz plus our scalar fields, named as the PLY properties. PCL's point
 // macros declare anonymous structs in unions, which clang's -Wpedantic reports as extensions.
@@ -36,33 +39,61 @@ struct EIGEN_ALIGN16 PlyWallPoint {
 POINT_CLOUD_REGISTER_POINT_STRUCT(pipescan::io::detail::PlyWallPoint,
                                   (float, x, x)(float, y, y)(float, z, z)(float, intensity, intensity)(
                                       float, range, range)(float, angle, angle)(float, station,
-                                                                                station)(float, deviation, deviation))
+                                                                                station)(float, deviation,
+                                                                                         deviation))
 
 namespace pipescan::io {
 
+WallCloudWriter::WallCloudWriter(std::filesystem::path file, std::size_t points, PlyEncoding encoding)
+    : file_(std::move(file)),
+      expected_(points),
+      encoding_(encoding),
+      out_(file_, std::ios::binary | std::ios::trunc) {}
+
+Result<WallCloudWriter> WallCloudWriter::open(const std::filesystem::path& file, std::size_t points,
+                                              PlyEncoding encoding) {
+  WallCloudWriter w(file, points, encoding);
+  if (!w.out_) return tl::unexpected(IoError{file, 0, std::nullopt, "ply.cloud", "cannot open for writing"});
+  // PCL's header for a cloud of this point type, less its obj_info lines (PCL-only metadata).
+  w.out_ << "ply\nformat " << (encoding == PlyEncoding::Binary ? "binary_little_endian" : "ascii")
+         << " 1.0\ncomment pipescan wall cloud\nelement vertex " << points << "\n";
+  for (const char* name : {"x", "y", "z", "intensity", "range", "angle", "station", "deviation"})
+    w.out_ << "property float " << name << "\n";
+  w.out_ << "end_header\n";
+  w.out_.precision(9);  // float round trip in ASCII
+  return w;
+}
+
+void WallCloudWriter::add(const WallPoint& p) {
+  ++written_;
+  const std::array<float, 8> v{p.x_m,     p.y_m,       p.z_m,       p.intensity,
+                               p.range_m, p.angle_rad, p.station_m, p.deviation_m};
+  if (encoding_ == PlyEncoding::Binary) {
+    static_assert(std::endian::native == std::endian::little, "the binary PLY is written as little-endian");
+    out_.write(reinterpret_cast<const char*>(v.data()), sizeof v);
+  } else {
+    for (std::size_t k = 0; k < v.size(); ++k) out_ << (k ? " " : "") << v[k];
+    out_ << '\n';
+  }
+}
+
+Result<void> WallCloudWriter::finish() {
+  out_.flush();
+  if (written_ != expected_) {
+    return tl::unexpected(
+        IoError{file_, 0, std::nullopt, "ply.cloud",
+                std::to_string(written_) + " points written, the header says " + std::to_string(expected_)});
+  }
+  if (!out_) return tl::unexpected(IoError{file_, 0, std::nullopt, "ply.cloud", "write failed (disk full?)"});
+  return {};
+}
+
 Result<void> write_wall_cloud(const std::filesystem::path& file, std::span<const WallPoint> points,
                               PlyEncoding encoding) {
-  pcl::PointCloud<detail::PlyWallPoint> cloud;
-  cloud.reserve(points.size());
-  for (const WallPoint& p : points) {
-    detail::PlyWallPoint q;
-    q.x = p.x_m;
-    q.y = p.y_m;
-    q.z = p.z_m;
-    q.intensity = p.intensity;
-    q.range = p.range_m;
-    q.angle = p.angle_rad;
-    q.station = p.station_m;
-    q.deviation = p.deviation_m;
-    cloud.push_back(q);
-  }
-  cloud.width = static_cast<std::uint32_t>(cloud.size());
-  cloud.height = 1;
-  pcl::PLYWriter writer;
-  // No "camera" element: PCL's reader complains about the one savePLYFile writes (build notes).
-  const int rc = writer.write(file.string(), cloud, encoding == PlyEncoding::Binary, /*use_camera=*/false);
-  if (rc != 0) return tl::unexpected(IoError{file, 0, std::nullopt, "ply", "PCL could not write the cloud"});
-  return {};
+  auto writer = WallCloudWriter::open(file, points.size(), encoding);
+  if (!writer) return tl::unexpected(writer.error());
+  for (const WallPoint& p : points) writer->add(p);
+  return writer->finish();
 }
 
 Result<std::vector<WallPoint>> read_wall_cloud(const std::filesystem::path& file) {
@@ -82,53 +113,68 @@ Result<std::vector<WallPoint>> read_wall_cloud(const std::filesystem::path& file
 // The mesh is written by hand, streaming: PCL's writer wants a pcl::PolygonMesh, whose faces are one
 // std::vector each (about 780 000 heap blocks an hour, 40 MB) besides a byte copy of the vertices. The
 // output is what PCL writes for the same mesh (same header and properties; PCL reads it back in the test).
-Result<void> write_wall_mesh(const std::filesystem::path& file, const WallMesh& mesh, PlyEncoding encoding) {
-  const std::size_t n = static_cast<std::size_t>(mesh.rows) * static_cast<std::size_t>(mesh.columns);
-  if (mesh.rows < 0 || mesh.columns < 0 || mesh.vertices_m.size() != n || mesh.colours.size() != n) {
-    return tl::unexpected(IoError{file, 0, std::nullopt, "ply.mesh", "vertices and colours must be rows x columns"});
-  }
-  // Only vertices with data are written; triangles are re-indexed onto them.
-  std::vector<std::int32_t> index(n, -1);
-  std::int32_t vertices = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto& v = mesh.vertices_m[k];
-    if (std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2])) index[k] = vertices++;
-  }
-  auto at = [&](int r, int c) { return index[static_cast<std::size_t>(r) * mesh.columns + (c % mesh.columns)]; };
+Result<void> write_wall_mesh(const std::filesystem::path& file, int rows, int columns, const WallMeshRow& row,
+                             PlyEncoding encoding) {
+  if (rows < 0 || columns < 0)
+    return tl::unexpected(IoError{file, 0, std::nullopt, "ply.mesh", "rows and columns must be >= 0"});
+  const auto cols = static_cast<std::size_t>(columns);
+  std::vector<std::array<float, 3>> vertices(cols);
+  std::vector<std::array<std::uint8_t, 3>> colours(cols);
+  // Index of each vertex among those written (-1: no data) for the previous and the current row.
+  std::vector<std::int32_t> above(cols, -1), here(cols, -1);
+  std::int32_t next_index = 0;
+  auto load = [&](int r) {
+    row(r, vertices, colours);
+    for (std::size_t c = 0; c < cols; ++c) {
+      const auto& v = vertices[c];
+      here[c] = std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) ? next_index++ : -1;
+    }
+  };
   // Each grid cell (r, c)-(r + 1, c + 1) gives up to two triangles, (a, d, b) and (b, d, e).
   auto for_each_triangle = [&](auto&& emit) {
-    for (int r = 0; r + 1 < mesh.rows; ++r) {
-      for (int c = 0; c < mesh.columns; ++c) {
-        const std::int32_t a = at(r, c), b = at(r, c + 1), d = at(r + 1, c), e = at(r + 1, c + 1);
+    next_index = 0;
+    for (int r = 0; r < rows; ++r) {
+      std::swap(above, here);
+      load(r);
+      if (r == 0) continue;
+      for (std::size_t c = 0; c < cols; ++c) {
+        const std::size_t c1 = (c + 1) % cols;
+        const std::int32_t a = above[c], b = above[c1], d = here[c], e = here[c1];
         if (a >= 0 && b >= 0 && d >= 0) emit(a, d, b);
         if (b >= 0 && d >= 0 && e >= 0) emit(b, d, e);
       }
     }
+    return next_index;
   };
   std::size_t faces = 0;
-  for_each_triangle([&](std::int32_t, std::int32_t, std::int32_t) { ++faces; });
+  const std::int32_t vertex_count =
+      for_each_triangle([&](std::int32_t, std::int32_t, std::int32_t) { ++faces; });
 
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
   if (!out) return tl::unexpected(IoError{file, 0, std::nullopt, "ply.mesh", "cannot open for writing"});
   const bool binary = encoding == PlyEncoding::Binary;
   out << "ply\nformat " << (binary ? "binary_little_endian" : "ascii") << " 1.0\ncomment pipescan wall mesh\n"
-      << "element vertex " << vertices << "\nproperty float x\nproperty float y\nproperty float z\n"
+      << "element vertex " << vertex_count << "\nproperty float x\nproperty float y\nproperty float z\n"
       << "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\n"
       << "element face " << faces << "\nproperty list uchar int vertex_indices\nend_header\n";
   static_assert(std::endian::native == std::endian::little, "the binary PLY is written as little-endian");
   auto put = [&](const auto& value) { out.write(reinterpret_cast<const char*>(&value), sizeof value); };
   constexpr std::uint8_t kOpaque = 255, kTriangle = 3;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (index[k] < 0) continue;
-    const auto& v = mesh.vertices_m[k];
-    const auto& rgb = mesh.colours[k];
-    if (binary) {
-      for (const float x : v) put(x);
-      for (const std::uint8_t x : rgb) put(x);
-      put(kOpaque);
-    } else {
-      out << v[0] << ' ' << v[1] << ' ' << v[2] << ' ' << int{rgb[0]} << ' ' << int{rgb[1]} << ' ' << int{rgb[2]}
-          << ' ' << int{kOpaque} << '\n';
+  next_index = 0;
+  for (int r = 0; r < rows; ++r) {
+    load(r);
+    for (std::size_t c = 0; c < cols; ++c) {
+      if (here[c] < 0) continue;
+      const auto& v = vertices[c];
+      const auto& rgb = colours[c];
+      if (binary) {
+        for (const float x : v) put(x);
+        for (const std::uint8_t x : rgb) put(x);
+        put(kOpaque);
+      } else {
+        out << v[0] << ' ' << v[1] << ' ' << v[2] << ' ' << int{rgb[0]} << ' ' << int{rgb[1]} << ' '
+            << int{rgb[2]} << ' ' << int{kOpaque} << '\n';
+      }
     }
   }
   for_each_triangle([&](std::int32_t a, std::int32_t b, std::int32_t c) {
@@ -144,6 +190,23 @@ Result<void> write_wall_mesh(const std::filesystem::path& file, const WallMesh& 
   out.flush();
   if (!out) return tl::unexpected(IoError{file, 0, std::nullopt, "ply.mesh", "write failed (disk full?)"});
   return {};
+}
+
+Result<void> write_wall_mesh(const std::filesystem::path& file, const WallMesh& mesh, PlyEncoding encoding) {
+  const std::size_t n = static_cast<std::size_t>(mesh.rows) * static_cast<std::size_t>(mesh.columns);
+  if (mesh.rows < 0 || mesh.columns < 0 || mesh.vertices_m.size() != n || mesh.colours.size() != n) {
+    return tl::unexpected(
+        IoError{file, 0, std::nullopt, "ply.mesh", "vertices and colours must be rows x columns"});
+  }
+  const auto cols = static_cast<std::size_t>(mesh.columns);
+  return write_wall_mesh(
+      file, mesh.rows, mesh.columns,
+      [&](int r, std::span<std::array<float, 3>> v, std::span<std::array<std::uint8_t, 3>> c) {
+        const std::size_t first = static_cast<std::size_t>(r) * cols;
+        std::copy_n(mesh.vertices_m.begin() + static_cast<std::ptrdiff_t>(first), cols, v.begin());
+        std::copy_n(mesh.colours.begin() + static_cast<std::ptrdiff_t>(first), cols, c.begin());
+      },
+      encoding);
 }
 
 }  // namespace pipescan::io

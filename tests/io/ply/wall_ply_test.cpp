@@ -41,9 +41,9 @@ TEST(WallPly, BinaryCloudReadsBackExactlyWithStandardPropertyNames) {
   const std::string header = ply_header(file);
   EXPECT_NE(header.find("format binary_little_endian 1.0"), std::string::npos) << header;
   EXPECT_NE(header.find("element vertex 40"), std::string::npos) << header;
-  for (const char* p : {"property float x", "property float y", "property float z", "property float intensity",
-                        "property float range", "property float angle", "property float station",
-                        "property float deviation"}) {
+  for (const char* p : {"property float x", "property float y", "property float z",
+                        "property float intensity", "property float range", "property float angle",
+                        "property float station", "property float deviation"}) {
     EXPECT_NE(header.find(p), std::string::npos) << p << "\n" << header;
   }
   EXPECT_EQ(header.find("camera"), std::string::npos);
@@ -67,6 +67,26 @@ TEST(WallPly, AsciiCloudOnRequest) {
   ASSERT_TRUE(back);
   ASSERT_EQ(back->size(), 8u);
   EXPECT_NEAR((*back)[3].x_m, ring(8)[3].x_m, 1e-6);
+}
+
+TEST(WallPly, StreamedCloudChecksThePointCountOfItsHeader) {
+  const auto file = std::filesystem::temp_directory_path() / "pipescan_cloud_stream_test.ply";
+  const auto points = ring(5);
+  auto writer = WallCloudWriter::open(file, 6);
+  ASSERT_TRUE(writer);
+  for (const auto& p : points) writer->add(p);
+  const auto short_by_one = writer->finish();
+  ASSERT_FALSE(short_by_one);
+  EXPECT_NE(short_by_one.error().what.find("5 points written, the header says 6"), std::string::npos);
+  auto exact = WallCloudWriter::open(file, 5, PlyEncoding::Ascii);
+  ASSERT_TRUE(exact);
+  for (const auto& p : points) exact->add(p);
+  ASSERT_TRUE(exact->finish());
+  auto back = read_wall_cloud(file);
+  ASSERT_TRUE(back);
+  ASSERT_EQ(back->size(), 5u);
+  for (std::size_t k = 0; k < points.size(); ++k)
+    EXPECT_EQ((*back)[k].x_m, points[k].x_m) << "ASCII keeps every float bit";
 }
 
 TEST(WallPly, MeshJoinsTheGridAroundThePipeAndSkipsMissingVertices) {

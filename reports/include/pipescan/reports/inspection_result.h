@@ -1,9 +1,11 @@
 #pragma once
 // Everything one inspection's outputs are made from, filled by the analysis (inspection_analysis.h)
 // and read by the file writers (inspection_files.h), the figures (report_figures.h) and the PDF
-// (report_pdf.h). Compact per-ping and per-section records, so an hour-long traversal stays a few
-// megabytes; the raw profiles of a few sweeps are kept for the polar images, and the waterfall is
-// accumulated into a fixed-size grid while the log streams.
+// (report_pdf.h). Memory does not grow with the log's length: the per-ping records and the sections'
+// per-bin profiles are spooled to an unnamed scratch file (io/spool/record_spool.h) past a 64 KiB
+// chunk, only the sections' scalar summaries stay in memory (~0.5 KB per section, 2.5 MB an hour);
+// the raw profiles of a few sweeps are kept for the polar images, and the waterfall is accumulated
+// into a fixed-size grid while the log streams.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -14,18 +16,19 @@
 #include "pipescan/core/inspect/defect_detector.h"
 #include "pipescan/core/inspect/section_fit.h"
 #include "pipescan/io/session/session_folder.h"
+#include "pipescan/io/spool/record_spool.h"
 
 namespace pipescan::reports {
 
 struct PingRecord {
   double t_s = 0.0;
-  float angle_rad = 0.0f;              // head angle (device zero and sense)
-  float beam_clock_rad = 0.0f;         // beam direction in the body section (mounting)
-  float range_m = NAN;                 // wall range; NaN = no return
+  float angle_rad = 0.0f;       // head angle (device zero and sense)
+  float beam_clock_rad = 0.0f;  // beam direction in the body section (mounting)
+  float range_m = NAN;          // wall range; NaN = no return
   float confidence = 0.0f;
-  float intensity = 0.0f;              // echo strength at the detected bin
+  float intensity = 0.0f;  // echo strength at the detected bin
   float station_m = 0.0f;
-  float e_x_m = NAN, e_z_m = NAN;      // pipe centre in the body frame (NaN before the first estimate)
+  float e_x_m = NAN, e_z_m = NAN;  // pipe centre in the body frame (NaN before the first estimate)
   float var_x_m2 = NAN, var_z_m2 = NAN;
   float w_x = 0.0f, w_z = 0.0f;
   float roll_rad = 0.0f;
@@ -34,10 +37,32 @@ struct PingRecord {
   std::uint32_t track_flags = 0;
 };
 
-// A section as the outputs need it (the fit's metrics and its radial profile).
+// A section as the outputs need it: the fit's metrics and, from InspectionResult::section(k), its
+// radial profile. In InspectionResult::sections the profile is left out (fit.bins = 0, per-bin
+// vectors empty); it is in the spooled SectionProfiles.
 struct SectionRecord {
-  core::SectionFit fit;  // copied whole (its per-bin vectors hold `bins` values, ~2.5 KB at 72 bins)
+  core::SectionFit fit;
   core::SectionVerdict verdict;
+};
+
+// The per-bin arrays of every section (radius, bin station, local deviation, deviation: 4 x bins
+// doubles a section), spooled in section order.
+class SectionProfiles {
+ public:
+  explicit SectionProfiles(std::size_t bins = 72);
+  std::size_t bins() const { return bins_; }
+  std::size_t size() const { return spool_.size(); }
+  bool on_disk() const { return spool_.on_disk(); }
+  // Appends fit's arrays (fit.bins == bins(), or 0 for zeros) and releases them from fit (bins = 0).
+  void take(core::SectionFit& fit);
+  // Section `index`'s arrays into fit (fit.bins = bins()).
+  void read(std::size_t index, core::SectionFit& fit) const;
+
+ private:
+  std::size_t bins_;
+  io::RecordSpool spool_;
+  static constexpr std::size_t kArrays = 4;
+  std::vector<double> buffer_;  // take()'s record
 };
 
 // The profiles of one head turn, for a polar image: intensities copied, in ping order.
@@ -62,7 +87,8 @@ struct Waterfall {
   static constexpr int kRangeBins = 300;
   double t0_s = 0.0, t1_s = 1.0;
   double max_range_m = 1.0;
-  std::vector<float> cells = std::vector<float>(static_cast<std::size_t>(kTimeBins) * kRangeBins, NAN);  // [range][time]
+  std::vector<float> cells =
+      std::vector<float>(static_cast<std::size_t>(kTimeBins) * kRangeBins, NAN);  // [range][time]
 };
 
 struct InspectionResult {
@@ -75,15 +101,17 @@ struct InspectionResult {
   std::vector<std::string> warnings;  // parse problems and tracker episodes, with times/offsets
   std::size_t parse_problems = 0;
 
-  std::vector<PingRecord> pings;
-  std::vector<SectionRecord> sections;
+  io::Spool<PingRecord> pings;          // in ping order (spooled)
+  std::vector<SectionRecord> sections;  // summaries, without their profiles (see SectionRecord)
+  SectionProfiles section_profiles;     // the profiles, index for index
   std::vector<core::Defect> defects;
   core::SectionBase base;  // final base (applied to every section)
   std::size_t section_bins = 72;
   std::vector<SweepSnapshot> sweeps;
   Waterfall waterfall;
 
-  double length_m() const;  // station span covered by sections (or pings)
+  double length_m() const;                     // station span covered by sections (or pings)
+  SectionRecord section(std::size_t k) const;  // sections[k] with its profile
 };
 
 }  // namespace pipescan::reports

@@ -1,15 +1,19 @@
 #pragma once
-// The pipe wall as PLY files that CloudCompare, MeshLab and Open3D open (the cloud written with PCL,
-// the mesh streamed by hand in the same layout, without PCL's per-face allocations):
+// The pipe wall as PLY files that CloudCompare, MeshLab and Open3D open, streamed by hand in PCL's
+// layout (PCL reads them back in the tests): PCL's writers want the whole cloud or mesh in memory
+// (and a heap vector per face), which grows with the log; these hold one point or one row at a time.
 // - the point cloud: one vertex per detected wall point, with x, y, z (m; pipe frame: x starboard,
 //   y along the pipe, z up) and the scalar properties intensity, range, angle, station, deviation;
 // - the surface mesh: a sections x angle-bins grid of vertices joined into triangles, each vertex
 //   coloured (red, green, blue, alpha) by the caller for its radial deviation (the mesh keeps only
-//   xyz and colour, as PCL's mesh writer would, so the deviation's value is in the cloud and in sections.csv).
+//   xyz and colour, as PCL's mesh writer would, so the deviation's value is in the cloud and in
+//   sections.csv).
 // Binary little-endian by default, ASCII on request. Errors name the file.
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -29,10 +33,27 @@ struct WallPoint {
 };
 
 struct WallMesh {
-  int rows = 0;     // sections
-  int columns = 0;  // angle bins per section (the grid closes around the pipe)
+  int rows = 0;                                  // sections
+  int columns = 0;                               // angle bins per section (the grid closes around the pipe)
   std::vector<std::array<float, 3>> vertices_m;  // rows * columns, row-major; NaN = no data there
   std::vector<std::array<std::uint8_t, 3>> colours;  // per vertex
+};
+
+// The cloud point by point: open with the number of points that will follow (the PLY header comes
+// first), add() each, finish() checks the count and the write.
+class WallCloudWriter {
+ public:
+  static Result<WallCloudWriter> open(const std::filesystem::path& file, std::size_t points,
+                                      PlyEncoding encoding = PlyEncoding::Binary);
+  void add(const WallPoint& p);
+  Result<void> finish();
+
+ private:
+  WallCloudWriter(std::filesystem::path file, std::size_t points, PlyEncoding encoding);
+  std::filesystem::path file_;
+  std::size_t expected_ = 0, written_ = 0;
+  PlyEncoding encoding_;
+  std::ofstream out_;
 };
 
 Result<void> write_wall_cloud(const std::filesystem::path& file, std::span<const WallPoint> points,
@@ -41,6 +62,13 @@ Result<std::vector<WallPoint>> read_wall_cloud(const std::filesystem::path& file
 
 // Triangles join neighbouring vertices that all have data; the last column joins the first.
 Result<void> write_wall_mesh(const std::filesystem::path& file, const WallMesh& mesh,
+                             PlyEncoding encoding = PlyEncoding::Binary);
+// The same mesh row by row: row(r, vertices, colours) fills row r's `columns` vertices (NaN = no
+// data) and colours. It is called three times per row (counts for the header, vertices, faces), so
+// only two rows are ever held.
+using WallMeshRow = std::function<void(int row, std::span<std::array<float, 3>> vertices_m,
+                                       std::span<std::array<std::uint8_t, 3>> colours)>;
+Result<void> write_wall_mesh(const std::filesystem::path& file, int rows, int columns, const WallMeshRow& row,
                              PlyEncoding encoding = PlyEncoding::Binary);
 
 }  // namespace pipescan::io
