@@ -38,7 +38,7 @@ std::size_t random_index(std::uint64_t& s, std::size_t n) {
 // Chords this much longer than 2r still give a (clamped) sample: noise, as in two_point_centre.
 constexpr double kChordExcessTolerance_m = 0.1;
 // Gauss-Newton stops when the centre moves less than this (m): far below any sonar resolution.
-constexpr double kStepTolerance_m = 1e-7;
+constexpr double kStepTolerance_m = 1e-5;
 
 struct Circle {
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
@@ -46,15 +46,23 @@ struct Circle {
 };
 
 // MSAC cost sum min(rho^2, t^2) with rho ~ (d^2 - r^2) / (2 r), the algebraic distance: within 1 %
-// of the geometric one for |rho| < 0.02 r, and no square root in the sample loop.
-double truncated_cost(const Eigen::Vector2d* q, std::size_t n, const Circle& c, double threshold) {
+// of the geometric one for |rho| < 0.02 r, and no square root in the sample loop. The terms are
+// >= 0, so once a block's partial sum passes `bound` the total would too: it returns early (a value
+// > bound, not the total), which cannot change which hypothesis wins.
+double truncated_cost(const Eigen::Vector2d* q, std::size_t n, const Circle& c, double threshold,
+                      double bound = std::numeric_limits<double>::infinity()) {
+  constexpr std::size_t kBlock = 16;  // points between checks: the block's loop stays vectorisable
   const double t2 = threshold * threshold;
   const double r2 = c.radius * c.radius;
   const double inv_2r = 0.5 / c.radius;
   double cost = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double rho = ((q[i] - c.centre).squaredNorm() - r2) * inv_2r;
-    cost += std::min(rho * rho, t2);
+  for (std::size_t first = 0; first < n; first += kBlock) {
+    const std::size_t last = std::min(n, first + kBlock);
+    for (std::size_t i = first; i < last; ++i) {
+      const double rho = ((q[i] - c.centre).squaredNorm() - r2) * inv_2r;
+      cost += std::min(rho * rho, t2);
+    }
+    if (cost > bound) return cost;
   }
   return cost;
 }
@@ -399,7 +407,8 @@ CircleFit SweepCircleFitter::fit(const SectionPose& now,
   // --- Sample consensus (MSAC: truncated quadratic cost).
   auto consider = [&](const Circle& c) {
     if (!inside(c)) return;
-    const double cost = truncated_cost(points_.data(), n, c, thr);
+    // Only a cost within the tie margin of the best can win: the sum may stop past it.
+    const double cost = truncated_cost(points_.data(), n, c, thr, best_cost + 1e-12);
     const double prior_dist = prior ? (c.centre - *prior).squaredNorm() : 0.0;
     if (cost < best_cost - 1e-12 || (cost <= best_cost + 1e-12 && prior_dist < best_prior_dist)) {
       best = c;
