@@ -13,6 +13,7 @@
 #include "commands.h"
 #include "pipescan/core/sonar/range_extractor.h"
 #include "pipescan/io/config/config_file.h"
+#include "pipescan/io/config/pipeline_tables.h"
 #include "pipescan/io/config/range_options_file.h"
 #include "pipescan/io/ping_protocol/ping360_units.h"
 #include "pipescan/io/pingviewer/log_reader.h"
@@ -36,7 +37,9 @@ std::string fixed(double v, int decimals) {
   return buffer;
 }
 
-std::string fixed(const std::optional<double>& v, int decimals) { return v ? fixed(*v, decimals) : std::string(); }
+std::string fixed(const std::optional<double>& v, int decimals) {
+  return v ? fixed(*v, decimals) : std::string();
+}
 
 }  // namespace
 
@@ -45,7 +48,9 @@ std::vector<std::string> read_range_config(const std::string& path, core::RangeE
   if (path.empty()) return {};
   auto file = io::ConfigFile::load(path);
   if (!file) return {io::to_string(file.error())};
-  return io::read_range_options(*file, options);
+  auto errors = io::unknown_pipeline_tables(*file);
+  for (auto& e : io::read_range_options(*file, options)) errors.push_back(std::move(e));
+  return errors;
 }
 
 Command add_ranges_command(CLI::App& app) {
@@ -66,16 +71,19 @@ Command add_ranges_command(CLI::App& app) {
           "' (the most accurate on the simulated cases, docs/range-extraction.md); --method paper is the\n"
           "published pipeline exactly (published mapping, Kalman filter). Exit status 0, 1 when the log or\n"
           "config cannot be read.");
-  cli->add_option("log", args->log, "Ping Viewer .bin log of a Ping360")->required()->check(CLI::ExistingFile);
+  cli->add_option("log", args->log, "Ping Viewer .bin log of a Ping360")
+      ->required()
+      ->check(CLI::ExistingFile);
   cli->add_option("--config", args->config, "TOML config with [ranges] sections (docs/formats.md)")
       ->check(CLI::ExistingFile);
   cli->add_option("--method", args->method,
                   "Detector: first_return, paper, cwt, threshold or strongest (default: the config's, else " +
                       std::string(core::to_string(defaults.detector)) + ")");
-  cli->add_option("--mapping", args->mapping,
-                  "Edge-peak bin mapping of paper and cwt: published or edge_centre (default: published with\n"
-                  "--method paper, else the config's, else " +
-                      std::string(core::to_string(defaults.mapping)) + ")");
+  cli->add_option(
+      "--mapping", args->mapping,
+      "Edge-peak bin mapping of paper and cwt: published or edge_centre (default: published with\n"
+      "--method paper, else the config's, else " +
+          std::string(core::to_string(defaults.mapping)) + ")");
   cli->add_option("--speed-of-sound", args->speed_of_sound_m_s, "Speed of sound (m/s); it is not in the log")
       ->capture_default_str()
       ->check(CLI::Range(1000.0, 2000.0));
@@ -103,7 +111,8 @@ Command add_ranges_command(CLI::App& app) {
     if (!args->mapping.empty()) {
       const auto m = core::parse_bin_mapping(args->mapping);
       if (!m) {
-        std::cerr << "pipescan ranges: --mapping " << args->mapping << ": not one of published, edge_centre\n";
+        std::cerr << "pipescan ranges: --mapping " << args->mapping
+                  << ": not one of published, edge_centre\n";
         return 2;
       }
       options.mapping = *m;
@@ -133,8 +142,8 @@ Command add_ranges_command(CLI::App& app) {
     std::size_t usable = 0, messages = 0, ok = 0, problems = 0;
     auto row = [&](std::optional<std::size_t> ping_index, double t_s, int angle, std::size_t samples,
                    const core::RangeEstimate* e, const std::string& status) {
-      out << (ping_index ? std::to_string(*ping_index) : std::string()) << ',' << messages << ',' << fixed(t_s, 3)
-          << ',' << angle << ',' << samples << ',';
+      out << (ping_index ? std::to_string(*ping_index) : std::string()) << ',' << messages << ','
+          << fixed(t_s, 3) << ',' << angle << ',' << samples << ',';
       if (e) {
         out << fixed(e->detection.range_m, 6) << ',' << fixed(e->filtered_range_m, 6) << ','
             << fixed(e->detection.bin, 3) << ',' << fixed(e->detection.confidence, 4);
@@ -174,8 +183,8 @@ Command add_ranges_command(CLI::App& app) {
     }
     out.flush();
     std::cerr << "pipescan ranges: " << args->log << ": " << messages << " Ping360 profiles (" << usable
-              << " usable), " << ok << " with a range, detector " << detector << (mapped ? ", mapping " + mapping : std::string()) << ", "
-              << problems << " parse problems\n";
+              << " usable), " << ok << " with a range, detector " << detector
+              << (mapped ? ", mapping " + mapping : std::string()) << ", " << problems << " parse problems\n";
     return 0;
   };
   return {cli, run};

@@ -22,6 +22,7 @@
 #include "pipescan/core/centre/centre_tracker.h"
 #include "pipescan/core/sonar/range_extractor.h"
 #include "pipescan/io/config/config_file.h"
+#include "pipescan/io/config/pipeline_tables.h"
 #include "pipescan/io/config/range_options_file.h"
 #include "pipescan/io/config/track_options_file.h"
 #include "pipescan/io/ping_protocol/ping360_units.h"
@@ -123,7 +124,8 @@ Command add_track_command(CLI::App& app) {
         std::cerr << kName << io::to_string(file.error()) << "\n";
         return 1;
       }
-      auto errors = io::read_range_options(*file, range_options);
+      auto errors = io::unknown_pipeline_tables(*file);
+      for (auto& e : io::read_range_options(*file, range_options)) errors.push_back(e);
       for (auto& e : io::read_track_options(*file, tracker_options, timeline_options.nav))
         errors.push_back(e);
       for (const auto& e : errors) std::cerr << kName << e << "\n";

@@ -192,7 +192,7 @@ TEST(InspectCommand, WritesTheInspectionFilesWithTheStationSourceNamed) {
 }
 
 // inspect and report read the tracker's [track...] tables from --config: a bad value is refused up
-// front naming its field, an unknown key names its line, and a valid table changes the result (here
+// front naming its field, an unknown key or table names its line, and a valid table changes the result (here
 // the tracker refitting every ping instead of every second one moves the sections' centres).
 TEST(InspectCommand, ReadsTheTrackerTablesOfTheConfig) {
   const auto dir = kSim / "dent_and_constriction";
@@ -212,6 +212,11 @@ TEST(InspectCommand, ReadsTheTrackerTablesOfTheConfig) {
   EXPECT_NE(status, 0);
   EXPECT_NE(log.find("bad_key.toml:2: track.circle_fit.window_pointz: unknown key"), std::string::npos)
       << log;
+  const auto bad_table = out / "bad_table.toml";  // the estimator's fit table is [track.circle_fit]
+  std::ofstream(bad_table) << "[track.estimator.circle_fit]\nwindow_points = 40\n";
+  log = run(exe + (out / "t").string() + " --config " + bad_table.string(), &status);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(log.find("bad_table.toml:2: [track.estimator.circle_fit]: unknown table"), std::string::npos) << log;
   log = run(exe + (out / "c").string() + " --config " + good.string(), &status);
   ASSERT_EQ(status, 0) << log;
   log = run(exe + (out / "d").string(), &status);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -63,6 +64,23 @@ ConfigSection ConfigFile::section(std::string_view dotted_name) const {
 }
 
 const std::filesystem::path& ConfigFile::file() const { return impl_->file; }
+
+std::vector<ConfigFile::Table> ConfigFile::tables_with_keys() const {
+  std::vector<Table> out;
+  auto visit = [&](auto&& self, const toml::table& t, const std::string& name) -> void {
+    std::optional<std::size_t> first_key_line;
+    for (const auto& [key, node] : t) {
+      if (const toml::table* sub = node.as_table()) {
+        self(self, *sub, name.empty() ? std::string(key.str()) : name + "." + std::string(key.str()));
+      } else if (!first_key_line || node.source().begin.line < *first_key_line) {
+        first_key_line = node.source().begin.line;
+      }
+    }
+    if (first_key_line) out.push_back({name, *first_key_line});
+  };
+  visit(visit, impl_->root, "");
+  return out;
+}
 
 ConfigSection::ConfigSection(std::shared_ptr<const ConfigFile::Impl> impl, std::string name)
     : impl_(std::move(impl)), name_(std::move(name)) {}

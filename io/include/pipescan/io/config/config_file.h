@@ -32,6 +32,12 @@ class ConfigFile {
   ConfigSection section(std::string_view dotted_name) const;
   bool has_section(std::string_view dotted_name) const;
   const std::filesystem::path& file() const;
+  // Every table that holds a key itself (dotted name, line of its first key), in document order.
+  struct Table {
+    std::string name;
+    std::size_t line = 0;
+  };
+  std::vector<Table> tables_with_keys() const;
 
   struct Impl;
 

@@ -1,0 +1,32 @@
+#include "pipescan/io/config/pipeline_tables.h"
+
+#include <algorithm>
+#include <array>
+#include <string_view>
+
+namespace pipescan::io {
+namespace {
+
+// The sections read by read_range_options (range_options_file.cpp) and read_track_options
+// (track_options_file.cpp); a reader that adds a table adds it here (test PipelineTables.*).
+constexpr std::array<std::string_view, 12> kTables = {
+    "ranges",           "ranges.paper",        "ranges.cwt",       "ranges.threshold",
+    "ranges.strongest", "ranges.first_return", "ranges.filter",    "track",
+    "track.ping360",    "track.ping1d",        "track.circle_fit", "track.estimator"};
+
+}  // namespace
+
+std::vector<std::string> unknown_pipeline_tables(const ConfigFile& file) {
+  std::vector<std::string> errors;
+  for (const auto& t : file.tables_with_keys()) {
+    if (std::find(kTables.begin(), kTables.end(), t.name) != kTables.end()) continue;
+    std::string known;
+    for (const auto k : kTables) known += (known.empty() ? "" : ", ") + std::string(k);
+    errors.push_back(file.file().string() + ":" + std::to_string(t.line) + ": [" +
+                     (t.name.empty() ? std::string("top level") : t.name) +
+                     "]: unknown table (known: " + known + ")");
+  }
+  return errors;
+}
+
+}  // namespace pipescan::io
