@@ -249,6 +249,10 @@ Command add_track_command(CLI::App& app) {
       flagged += row.flags != 0;
     }
     out.flush();
+    for (const auto& line : tracker.short_episodes()) {
+      std::cerr << kName << line << "\n";
+      ++warnings;
+    }
     const auto& st = (*timeline)->stats();
     std::cerr << kName << rows << " rows (" << flagged << " flagged), " << st.ping1d << " Ping1D readings, "
               << st.telemetry_samples << " telemetry samples, estimator " << estimator << ", " << warnings

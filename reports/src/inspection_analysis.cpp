@@ -344,6 +344,7 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
     }
   }
   add_defects(detector.finish());
+  for (auto& line : tracker.short_episodes()) result.warnings.push_back(std::move(line));
   if (unlisted_warnings > 0)
     result.warnings.push_back(std::to_string(unlisted_warnings) + " further warnings not listed (the first " +
                               std::to_string(kMaxListedWarnings) + " are)");

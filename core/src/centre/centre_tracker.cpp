@@ -76,6 +76,8 @@ std::vector<std::string> validate(const CentreTrackerOptions& options) {
               "must be in (0, 1)");
   if (!(std::isfinite(options.stale_after_s) && options.stale_after_s > 0.0))
     add_error(errors, "CentreTrackerOptions", "stale_after_s", options.stale_after_s, "must be > 0");
+  if (!(std::isfinite(options.episode_min_s) && options.episode_min_s >= 0.0))
+    add_error(errors, "CentreTrackerOptions", "episode_min_s", options.episode_min_s, "must be >= 0");
   return errors;
 }
 
@@ -106,6 +108,7 @@ void CentreTracker::reset() {
   first_depth_m_.reset();
   last_roll_rad_ = 0.0;
   last_flags_ = 0;
+  episodes_ = {};
 }
 
 void CentreTracker::add_ping1d(double t_s, double distance_m, int confidence_pct) {
@@ -121,6 +124,69 @@ void CentreTracker::episode(std::uint32_t flags, TrackFlag flag, double t_s, con
   const bool before = (last_flags_ & bit(flag)) != 0;
   if (now && !before) warnings.push_back(at_time(t_s) + start);
   if (!now && before && end != nullptr) warnings.push_back(at_time(t_s) + end);
+}
+
+namespace {
+
+struct EpisodeText {
+  const char* start;
+  const char* end;
+};
+// Indexed by CentreTracker's EpisodeKind.
+constexpr std::array<EpisodeText, 3> kEpisodeTexts = {{
+    {"depth or attitude missing: no motion compensation", "telemetry back"},
+    {"Ping1D confidence below the minimum: its last good reading used while recent",
+     "Ping1D confidence back"},
+    {"no recent Ping1D reading: Ping1D not used", "Ping1D readings back"},
+}};
+
+}  // namespace
+
+void CentreTracker::sensor_episode(EpisodeKind kind, bool now, double t_s,
+                                   std::vector<std::string>& warnings) {
+  Episode& e = episodes_[kind];
+  const EpisodeText& text = kEpisodeTexts[kind];
+  char buffer[64];
+  if (now) {
+    if (!e.start_s) e.start_s = t_s;
+    e.last_t_s = t_s;
+    if (!e.warned && t_s - *e.start_s >= options_.episode_min_s) {
+      e.warned = true;
+      warnings.push_back(at_time(*e.start_s) + text.start);
+    }
+    return;
+  }
+  if (!e.start_s) return;
+  const double lasted_s = t_s - *e.start_s;
+  if (e.warned) {
+    std::snprintf(buffer, sizeof buffer, " after %.1f s", lasted_s);
+    warnings.push_back(at_time(t_s) + text.end + buffer);
+  } else {
+    ++e.short_count;
+    e.short_total_s += lasted_s;
+  }
+  e.start_s.reset();
+  e.warned = false;
+}
+
+std::vector<std::string> CentreTracker::short_episodes() const {
+  std::vector<std::string> lines;
+  for (int k = 0; k < kEpisodeKinds; ++k) {
+    const Episode& e = episodes_[static_cast<std::size_t>(k)];
+    std::size_t count = e.short_count;
+    double total_s = e.short_total_s;
+    if (e.start_s && !e.warned) {  // still running at the end, and short
+      ++count;
+      total_s += e.last_t_s - *e.start_s;
+    }
+    if (count == 0) continue;
+    char buffer[128];
+    std::snprintf(buffer, sizeof buffer,
+                  ": %zu episodes shorter than %.1f s (%.1f s in all), not listed one by one", count,
+                  options_.episode_min_s, total_s);
+    lines.push_back(std::string(kEpisodeTexts[static_cast<std::size_t>(k)].start) + buffer);
+  }
+  return lines;
 }
 
 TrackRow CentreTracker::add_ping360(double t_s, double head_angle_rad, const std::optional<double>& range_m,
@@ -187,12 +253,10 @@ TrackRow CentreTracker::add_ping360(double t_s, double head_angle_rad, const std
   row.weights = Eigen::Vector2d(confidence_weight(row.output.control_variance_m2.x()),
                                 confidence_weight(row.output.control_variance_m2.y()));
 
-  episode(flags, TrackFlag::NoTelemetry, t_s, "depth or attitude missing: no motion compensation",
-          "telemetry back", row.warnings);
-  episode(flags, TrackFlag::Ping1dZeroConfidence, t_s, "Ping1D confidence below the minimum: Ping1D not used",
-          "Ping1D confidence back", row.warnings);
-  episode(flags, TrackFlag::Ping1dStale, t_s, "no recent Ping1D reading", "Ping1D readings back",
-          row.warnings);
+  sensor_episode(kNoTelemetry, (flags & bit(TrackFlag::NoTelemetry)) != 0, t_s, row.warnings);
+  sensor_episode(kPing1dLowConfidence, (flags & bit(TrackFlag::Ping1dZeroConfidence)) != 0, t_s,
+                 row.warnings);
+  sensor_episode(kPing1dStale, (flags & bit(TrackFlag::Ping1dStale)) != 0, t_s, row.warnings);
   if ((flags & bit(TrackFlag::RadiusContradicted)) && !(last_flags_ & bit(TrackFlag::RadiusContradicted))) {
     char buffer[160];
     std::snprintf(

@@ -41,6 +41,7 @@ std::vector<std::string> read_track_options(const ConfigFile& file, core::Centre
   track.read("ping1d_min_confidence_pct", t.ping1d_min_confidence_pct);
   track.read("radius_tolerance_fraction", t.radius_tolerance_fraction);
   track.read("stale_after_s", t.stale_after_s);
+  track.read("episode_min_s", t.episode_min_s);
   track.read("max_interpolation_gap_s", nav.max_interpolation_gap_s);
   track.read("hold_limit_s", nav.hold_limit_s);
   track.append_errors_to(errors);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -36,7 +37,8 @@ struct Scenario {
     const Eigen::Vector2d c = centre_at(t);
     // Deterministic +-5 mm range noise.
     const double noise = 0.005 * std::sin(12.9898 * ping);
-    if (ping1d) tracker.add_ping1d(t - 0.01, range_to_wall(c, std::numbers::pi, true_radius) + noise, confidence);
+    if (ping1d)
+      tracker.add_ping1d(t - 0.01, range_to_wall(c, std::numbers::pi, true_radius) + noise, confidence);
     TrackNav nav;
     nav.depth_m = depth;
     if (depth) nav.roll_rad = 0.0;
@@ -87,14 +89,46 @@ TEST(CentreTracker, ZeroConfidencePing1dIsFlaggedAndNotUsed) {
   for (int i = 0; i < 60; ++i) run.step();
   const TrackRow first = run.step(kR, true, 0);
   EXPECT_TRUE(has(first, TrackFlag::Ping1dZeroConfidence));
-  EXPECT_FALSE(first.warnings.empty());
+  EXPECT_TRUE(first.warnings.empty()) << "warned only once the episode has lasted episode_min_s";
   TrackRow row;
-  for (int i = 0; i < 20; ++i) row = run.step(kR, true, 0);
+  std::vector<std::string> warnings;
+  for (int i = 0; i < 20; ++i) {
+    row = run.step(kR, true, 0);
+    for (const auto& w : row.warnings) warnings.push_back(w);
+  }
   EXPECT_TRUE(has(row, TrackFlag::Ping1dStale));
+  // 20 pings at 15 Hz are past episode_min_s (1 s): one warning, dated from the episode's start.
+  ASSERT_EQ(std::count_if(
+                warnings.begin(), warnings.end(),
+                [](const std::string& w) { return w.find("Ping1D confidence below") != std::string::npos; }),
+            1);
   EXPECT_TRUE(has(row, TrackFlag::Predicted));
   EXPECT_GT(row.output.estimate.covariance_m2(0, 0), first.output.estimate.covariance_m2(0, 0));
   for (int i = 0; i < 30; ++i) row = run.step();
   EXPECT_EQ(row.flags, 0u) << to_string(row.flags);
+}
+
+// A Ping1D that loses the bottom for one reading now and then: flagged every time, warned never,
+// counted in one summary line.
+TEST(CentreTracker, ShortSensorEpisodesAreCountedNotWarnedOneByOne) {
+  CentreTrackerOptions o;
+  Scenario run{o};
+  std::size_t warned = 0, flagged = 0;
+  for (int i = 0; i < 300; ++i) {
+    const TrackRow row = run.step(kR, true, i % 10 == 5 ? 0 : 90);
+    flagged += has(row, TrackFlag::Ping1dZeroConfidence) ? 1 : 0;
+    for (const auto& w : row.warnings) warned += w.find("Ping1D confidence") != std::string::npos ? 1 : 0;
+  }
+  EXPECT_GE(flagged, 25u);
+  EXPECT_EQ(warned, 0u);
+  const auto lines = run.tracker.short_episodes();
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_NE(lines[0].find("Ping1D confidence below the minimum"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find(std::to_string(flagged) + " episodes shorter than 1.0 s"), std::string::npos)
+      << lines[0];
+  CentreTrackerOptions bad;
+  bad.episode_min_s = -1.0;
+  EXPECT_FALSE(validate(bad).empty());
 }
 
 TEST(CentreTracker, AContradictedRadiusHoldsTheLastCentre) {

@@ -7,6 +7,7 @@
 // last good centre with growing variance, and tracking resumes when data return. Reads no clock, not
 // thread-safe. No lateral odometry on logs: ours estimates the relative drift inside its fit.
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -40,22 +41,28 @@ struct CentreTrackerOptions {
   double radius_tolerance_fraction = 0.2;
   // No measurement fused for this long (s): the estimate is stale (flag stale). > 0.
   double stale_after_s = 2.0;
+  // A sensor episode (telemetry missing, Ping1D confidence low, no recent Ping1D reading) is warned
+  // about once it has lasted this long (s), dated from its start; shorter ones are only counted
+  // (short_episodes()): a Ping1D that loses the bottom for a reading now and then would otherwise
+  // give two warnings a flicker, thousands an hour. The per-ping flags are set either way. 0 warns
+  // at once. >= 0.
+  double episode_min_s = 1.0;
 };
 // Empty when valid; otherwise one "CentreTrackerOptions::field = value: rule" per broken rule.
 std::vector<std::string> validate(const CentreTrackerOptions& options);
 
 // Per-row health, a bit set. to_string() joins the set names with '|' ("" when healthy).
 enum class TrackFlag : std::uint32_t {
-  Uninitialised = 1U << 0,        // no centre yet
-  Predicted = 1U << 1,            // nothing fused this ping: the last good centre, variance growing
-  Stale = 1U << 2,                // nothing fused for stale_after_s
-  Gap = 1U << 3,                  // this ping ends a Ping360 gap longer than gap_s
-  NoRange = 1U << 4,              // this Ping360 ping gave no wall range
-  NoTelemetry = 1U << 5,          // depth or attitude missing at this ping: no motion compensation
-  NavHeld = 1U << 6,              // depth or attitude held from a sample nearby, not interpolated
-  Ping1dZeroConfidence = 1U << 7, // the latest Ping1D reading had confidence below the minimum
-  Ping1dStale = 1U << 8,          // a Ping1D is in use but no reading within ping1d_max_age_s
-  RadiusContradicted = 1U << 9,   // the wall points do not fit the given radius
+  Uninitialised = 1U << 0,         // no centre yet
+  Predicted = 1U << 1,             // nothing fused this ping: the last good centre, variance growing
+  Stale = 1U << 2,                 // nothing fused for stale_after_s
+  Gap = 1U << 3,                   // this ping ends a Ping360 gap longer than gap_s
+  NoRange = 1U << 4,               // this Ping360 ping gave no wall range
+  NoTelemetry = 1U << 5,           // depth or attitude missing at this ping: no motion compensation
+  NavHeld = 1U << 6,               // depth or attitude held from a sample nearby, not interpolated
+  Ping1dZeroConfidence = 1U << 7,  // the latest Ping1D reading had confidence below the minimum
+  Ping1dStale = 1U << 8,           // a Ping1D is in use but no reading within ping1d_max_age_s
+  RadiusContradicted = 1U << 9,    // the wall points do not fit the given radius
 };
 std::string to_string(std::uint32_t flags);
 constexpr std::uint32_t bit(TrackFlag f) { return static_cast<std::uint32_t>(f); }
@@ -87,8 +94,21 @@ class CentreTracker {
 
   void reset();
   const CentreTrackerOptions& options() const { return options_; }
+  // One line per kind of sensor episode that had episodes shorter than episode_min_s (not warned
+  // about one by one), with their count and total time; the one still running counts if it is short.
+  std::vector<std::string> short_episodes() const;
 
  private:
+  // A sensor episode's state: when it started, whether it was warned about, the short ones so far.
+  struct Episode {
+    std::optional<double> start_s;
+    bool warned = false;
+    std::size_t short_count = 0;
+    double short_total_s = 0.0;
+    double last_t_s = 0.0;
+  };
+  enum EpisodeKind { kNoTelemetry, kPing1dLowConfidence, kPing1dStale, kEpisodeKinds };
+  void sensor_episode(EpisodeKind kind, bool now, double t_s, std::vector<std::string>& warnings);
   void episode(std::uint32_t flags, TrackFlag flag, double t_s, const char* start, const char* end,
                std::vector<std::string>& warnings);
 
@@ -102,12 +122,13 @@ class CentreTracker {
     int confidence_pct = 0;
     bool used = false;
   };
-  std::optional<Ping1d> ping1d_;        // latest reading of any confidence
-  std::optional<Ping1d> good_ping1d_;   // latest usable one
+  std::optional<Ping1d> ping1d_;         // latest reading of any confidence
+  std::optional<Ping1d> good_ping1d_;    // latest usable one
   std::optional<double> last_depth_m_;   // held through telemetry drop-outs (pose must not jump)
   std::optional<double> first_depth_m_;  // pose z = -(depth - first): no jump when depth first arrives
   double last_roll_rad_ = 0.0;
   std::uint32_t last_flags_ = 0;
+  std::array<Episode, kEpisodeKinds> episodes_{};
 };
 
 }  // namespace pipescan::core
