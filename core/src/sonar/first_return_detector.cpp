@@ -52,14 +52,34 @@ std::vector<std::string> validate(const FirstReturnDetectorOptions& o) {
              std::isfinite(o.max_slope_m_per_rad) && o.max_slope_m_per_rad >= 0.0, ">= 0");
   check.rule("max_slope_span_rad", o.max_slope_span_rad,
              std::isfinite(o.max_slope_span_rad) && o.max_slope_span_rad >= 0.0, ">= 0");
+  check.rule("prediction_min_points", o.prediction_min_points,
+             o.prediction_min_points >= 6 &&
+                 o.prediction_min_points <= static_cast<int>(ScanRangePredictor::kCapacity),
+             "in [6, 64]");
+  check.rule("prediction_max_rms_m", o.prediction_max_rms_m,
+             std::isfinite(o.prediction_max_rms_m) && o.prediction_max_rms_m > 0.0, "> 0");
   check.rule("multipath_tolerance_m", o.multipath_tolerance_m,
              std::isfinite(o.multipath_tolerance_m) && o.multipath_tolerance_m >= 0.0, ">= 0");
   return check.messages();
 }
 
+namespace {
+
+// Pings since the last confirmed range during which the scan prediction is anchored on it.
+constexpr int kAnchorMaxAge = 1;
+
+ScanRangePredictorOptions predictor_options(const FirstReturnDetectorOptions& o) {
+  ScanRangePredictorOptions p;
+  p.min_points = static_cast<std::size_t>(std::max(6, o.prediction_min_points));
+  p.max_rms_m = o.prediction_max_rms_m;
+  return p;
+}
+
+}  // namespace
+
 FirstReturnDetector::FirstReturnDetector(const FirstReturnDetectorOptions& options,
                                          std::size_t capacity_samples)
-    : options_(options) {
+    : options_(options), predictor_(predictor_options(options)) {
   detail::throw_if_invalid(validate(options));
   smoothed_.resize(capacity_samples);
   sum_.resize(capacity_samples + 1);
@@ -75,6 +95,7 @@ std::size_t FirstReturnDetector::min_samples() const {
 }
 
 void FirstReturnDetector::reset() {
+  predictor_.reset();
   track_m_.reset();
   slope_m_per_rad_ = 0.0;
   previous_count_ = 0;
@@ -303,6 +324,7 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
   const ProfileFault fault = detail::check_profile(profile, min_samples());
   if (fault != ProfileFault::None) return detail::bad_profile(fault);
   if (last_t_s_ && std::abs(profile.t_s - *last_t_s_) > options_.max_gap_s) {
+    predictor_.reset();
     track_m_.reset();
     slope_m_per_rad_ = 0.0;
     previous_count_ = 0;
@@ -323,7 +345,19 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
     // the vehicle's offset from the axis per radian), so the last confirmed range is carried on
     // with the slope between the last two confirmed ones.
     const double turned = std::remainder(profile.angle_rad - track_angle_rad_, 2.0 * std::numbers::pi);
-    const double centre = (*track_m_ + slope_m_per_rad_ * turned) / step;
+    // With the scan's fit (recency-weighted over the last turn): while the last confirmed range is
+    // fresh (at most kAnchorMaxAge pings old) it is carried on by the fit's change between its head
+    // angle and this one; an older one is stale and the fit's own value is the centre.
+    std::optional<ScanRangeFit> scan;
+    if (options_.predict_along_scan) scan = predictor_.fit();
+    if (scan) ++diagnostics_.predicted_gates;
+    double centre_m = *track_m_ + slope_m_per_rad_ * turned;
+    if (scan) {
+      centre_m = track_age_ <= kAnchorMaxAge
+                     ? *track_m_ + scan->at(profile.angle_rad) - scan->at(track_angle_rad_)
+                     : scan->at(profile.angle_rad);
+    }
+    const double centre = centre_m / step;
     const double lo = std::max(0.0, std::floor(centre - gate));
     // Multipath copies only ever come after the first return: a nearer return that the previous
     // ping saw too means the track is on a copy, or the wall came closer. A return of one ping
@@ -401,6 +435,7 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
       slope_m_per_rad_ = 0.0;
     track_m_ = *out.range_m;
     track_angle_rad_ = profile.angle_rad;
+    if (confirming) predictor_.add(profile.angle_rad, *out.range_m);
     track_strong_ = strong;
   }
   track_age_ = confirming ? 0 : track_age_ + 1;

@@ -77,6 +77,9 @@ std::vector<std::string> read_range_options(const ConfigFile& file, core::RangeE
   first_return.read("ring_down_trend", f.ring_down_trend);
   first_return.read("max_slope_m_per_rad", f.max_slope_m_per_rad);
   first_return.read("max_slope_span_rad", f.max_slope_span_rad);
+  first_return.read("predict_along_scan", f.predict_along_scan);
+  first_return.read("prediction_min_points", f.prediction_min_points);
+  first_return.read("prediction_max_rms_m", f.prediction_max_rms_m);
   first_return.add_errors(core::validate(f));
   first_return.append_errors_to(errors);
 

@@ -26,7 +26,9 @@
 //      seen in one ping only is never taken over the track: interference spikes land at random
 //      ranges. The age counts pings since a return of candidate strength; past max_track_age (or
 //      after max_gap_s without pings) the track is dropped. Without a track, the first candidate
-//      with z >= acquire_threshold, or one the previous ping also had, is taken.
+//      with z >= acquire_threshold, or one the previous ping also had, is taken. The gate is
+//      centred on r_prev carried on along the scan by a fit of the last turn's confirmed ranges
+//      (predict_along_scan, scan_range_predictor.h) when that fit qualifies.
 //   3b. Profile-wide floor: a candidate's peak y must also reach median + far_noise_sigmas * (1.4826
 //      MAD + noise_floor_counts) of the raw far half of the profile (robust: late multipath and
 //      the wall itself do not move the median of ~N/2 noise samples).
@@ -45,6 +47,7 @@
 #include <vector>
 
 #include "pipescan/core/sonar/range_detection.h"
+#include "pipescan/core/sonar/scan_range_predictor.h"
 #include "pipescan/core/sonar/sonar_profile.h"
 
 namespace pipescan::core {
@@ -116,6 +119,13 @@ struct FirstReturnDetectorOptions {
   // |dr/dphi| <= e). 0 = no slope (the gate stays on the last range). >= 0 each.
   double max_slope_m_per_rad = 0.0;
   double max_slope_span_rad = 0.5;
+  // Gate centre from the scan (scan_range_predictor.h): the range expected at this head angle from
+  // a fit of the last turn's confirmed ranges (smooth and nearly sinusoidal inside a pipe), when it
+  // has prediction_min_points covering three quadrants within prediction_max_rms_m; else the last
+  // confirmed range (with the slope above). The gate's width is unchanged. 6..64, > 0.
+  bool predict_along_scan = true;
+  int prediction_min_points = 12;
+  double prediction_max_rms_m = 0.015;
 };
 
 std::vector<std::string> validate(const FirstReturnDetectorOptions& options);  // empty = valid
@@ -127,6 +137,7 @@ struct FirstReturnDetectorDiagnostics {
   std::size_t acquired = 0;          // ranges found with no track
   std::size_t jumps = 0;             // strong returns taken outside the gate
   std::size_t multipath = 0;         // double/triple-bounce copies replaced by their first return
+  std::size_t predicted_gates = 0;   // gates centred on the scan prediction
 };
 
 class FirstReturnDetector {
@@ -193,6 +204,7 @@ class FirstReturnDetector {
   std::array<double, 8> previous_m_{};  // the previous ping's candidates (m)
   std::size_t previous_count_ = 0;
   std::optional<double> last_t_s_;
+  ScanRangePredictor predictor_;  // the last turn's confirmed ranges
 };
 
 }  // namespace pipescan::core
