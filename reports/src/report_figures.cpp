@@ -238,6 +238,33 @@ viz::Plot metric_plot(const InspectionResult& r, const std::string& metric,
   return plot;
 }
 
+DeviationGrid deviation_grid(const InspectionResult& r, int max_columns) {
+  DeviationGrid g;
+  std::vector<std::size_t> fits;
+  for (std::size_t k = 0; k < r.sections.size(); ++k) {
+    if (r.sections[k].fit.reliable()) fits.push_back(k);
+  }
+  if (fits.empty() || r.section_profiles.bins() != r.section_bins || max_columns < 1) return g;
+  g.rows = static_cast<int>(r.section_bins);
+  g.columns = static_cast<int>(std::min<std::size_t>(fits.size(), static_cast<std::size_t>(max_columns)));
+  g.station_first_m = r.sections[fits.front()].fit.station_m;
+  g.station_last_m = r.sections[fits.back()].fit.station_m;
+  g.values_mm.assign(static_cast<std::size_t>(g.rows) * static_cast<std::size_t>(g.columns), NAN);
+  core::SectionFit f;
+  for (std::size_t i = 0; i < fits.size(); ++i) {
+    const auto c = static_cast<std::size_t>(i * static_cast<std::size_t>(g.columns) / fits.size());
+    r.section_profiles.read(fits[i], f);
+    for (int k = 0; k < g.rows; ++k) {
+      // Row 0 at the top = the largest clock angle.
+      double& cell =
+          g.values_mm[static_cast<std::size_t>(g.rows - 1 - k) * static_cast<std::size_t>(g.columns) + c];
+      const double v = f.deviation_m[static_cast<std::size_t>(k)] * 1000.0;
+      if (!(std::abs(cell) >= std::abs(v))) cell = v;  // NaN cell: taken
+    }
+  }
+  return g;
+}
+
 viz::Plot deviation_map_plot(const InspectionResult& r) {
   viz::PlotOptions o;
   o.title = "Unrolled radial deviation from the base circle (+ outward)";
@@ -245,29 +272,12 @@ viz::Plot deviation_map_plot(const InspectionResult& r) {
   o.y_label = "clock angle (deg from 12 o'clock, clockwise)";
   o.legend = false;
   viz::Plot plot(o);
-  std::vector<std::size_t> fits;
-  for (std::size_t k = 0; k < r.sections.size(); ++k) {
-    if (r.sections[k].fit.reliable()) fits.push_back(k);
-  }
   const double scale_mm = std::max(5.0, 0.1 * r.radius_m * 1000.0);  // +-10 % of the radius
-  if (fits.empty() || r.section_profiles.bins() != r.section_bins) return plot;
-  const int rows = static_cast<int>(r.section_bins);
-  const int cols = static_cast<int>(fits.size());
-  std::vector<double> v(static_cast<std::size_t>(rows) * cols, NAN);
-  core::SectionFit f;
-  for (int c = 0; c < cols; ++c) {
-    r.section_profiles.read(fits[static_cast<std::size_t>(c)], f);
-    for (int k = 0; k < rows; ++k) {
-      // Row 0 at the top = the largest clock angle.
-      v[static_cast<std::size_t>(rows - 1 - k) * cols + c] =
-          f.deviation_m[static_cast<std::size_t>(k)] * 1000.0;
-    }
-  }
+  const DeviationGrid g = deviation_grid(r);
+  if (g.columns == 0) return plot;
   plot.set_raster(
-      {viz::colourise(v, rows, cols, viz::ColourMap::Diverging, -scale_mm, scale_mm),
-       r.sections[fits.front()].fit.station_m,
-       std::max(r.sections[fits.back()].fit.station_m, r.sections[fits.front()].fit.station_m + 1e-3), 0.0,
-       360.0});
+      {viz::colourise(g.values_mm, g.rows, g.columns, viz::ColourMap::Diverging, -scale_mm, scale_mm),
+       g.station_first_m, std::max(g.station_last_m, g.station_first_m + 1e-3), 0.0, 360.0});
   plot.set_colour_bar({viz::ColourMap::Diverging, -scale_mm, scale_mm, "deviation (mm)"});
   return plot;
 }

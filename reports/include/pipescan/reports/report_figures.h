@@ -21,14 +21,29 @@ struct Figure {
   QImage image;
 };
 
-QImage fan_figure(const InspectionResult& r, const SweepSnapshot& sweep, double zero_clock_hour, bool clockwise);
+QImage fan_figure(const InspectionResult& r, const SweepSnapshot& sweep, double zero_clock_hour,
+                  bool clockwise);
 viz::Plot waterfall_plot(const InspectionResult& r);
 viz::Plot ranges_plot(const InspectionResult& r);
 viz::Plot centre_track_plot(const InspectionResult& r);
 viz::Plot confidence_plot(const InspectionResult& r);
 viz::Plot section_plot(const InspectionResult& r, const SectionRecord& section, const std::string& title);
-viz::Plot metric_plot(const InspectionResult& r, const std::string& metric, const core::DefectDetectorOptions& rules);
+viz::Plot metric_plot(const InspectionResult& r, const std::string& metric,
+                      const core::DefectDetectorOptions& rules);
 viz::Plot deviation_map_plot(const InspectionResult& r);
+
+// The deviation map's grid (mm; rows = angle bins, row 0 the largest clock angle; columns =
+// reliable sections in order), at most max_columns wide: when there are more sections, each column
+// pools its run of sections keeping, per bin, the deviation of largest magnitude, so that a
+// one-section dent is not lost to the image's downscaling (an hour has ~5 400 sections for ~700
+// pixels). Reads the profiles from the spool one section at a time.
+struct DeviationGrid {
+  std::vector<double> values_mm;  // rows x columns, row-major; NaN = no data
+  int rows = 0, columns = 0;
+  double station_first_m = 0.0, station_last_m = 0.0;
+};
+inline constexpr int kDeviationMapMaxColumns = 1024;
+DeviationGrid deviation_grid(const InspectionResult& r, int max_columns = kDeviationMapMaxColumns);
 
 // The sections shown as cross-sections: the worst one of each defect, then regular stations.
 std::vector<std::size_t> sections_to_show(const InspectionResult& r, std::size_t regular);
