@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "harmonics.h"
 #include "pipescan/core/options_check.h"
 
 namespace pipescan::core {
@@ -367,8 +368,7 @@ SectionFit SectionFitter::fit(const Section& s, const SectionBase& base) {
     auto harmonics = [&](std::size_t i) {
       const Eigen::Vector2d d = xy_[i] - c;
       const double dn = d.norm();
-      const double st = dn > 0.0 ? d.x() / dn : 0.0, ct = dn > 0.0 ? d.y() / dn : 1.0;
-      return Eigen::Matrix<double, 5, 1>(1.0, st, ct, 2.0 * st * ct, ct * ct - st * st);
+      return dn > 0.0 ? detail::harmonics(d.x() / dn, d.y() / dn) : detail::harmonics(0.0, 1.0);
     };
     for (std::size_t i = 0; i < n; ++i) {
       ds[i] = s.points[i].station_m - s_mean;

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "harmonics.h"
+
 namespace pipescan::core {
 namespace {
 
@@ -15,13 +17,10 @@ constexpr double kOutlierSigmas = 3.0;
 constexpr double kRecencyTurn_rad = std::numbers::pi;  // weight e^-1 half a turn back
 constexpr double kMinOutlierScale_m = 0.005;           // points within this of the fit are never dropped
 
-using Vec5 = Eigen::Matrix<double, 5, 1>;
+using Vec5 = detail::Harmonics;
 using Mat5 = Eigen::Matrix<double, 5, 5>;
 
-Vec5 harmonics(double theta) {
-  const double s = std::sin(theta), c = std::cos(theta);
-  return Vec5(1.0, s, c, 2.0 * s * c, c * c - s * s);
-}
+Vec5 harmonics(double theta) { return detail::harmonics(std::sin(theta), std::cos(theta)); }
 
 }  // namespace
 
@@ -30,7 +29,7 @@ void ScanRangePredictor::add(double angle_rad, double range_m) {
   if (last_angle_rad_) turn_rad_ += std::abs(std::remainder(angle_rad - *last_angle_rad_, kTwoPi));
   last_angle_rad_ = angle_rad;
   Point& p = ring_[head_];
-  p = Point{turn_rad_, angle_rad, range_m, {}};
+  p = Point{turn_rad_, range_m, {}};
   Eigen::Map<Vec5>(p.terms.data()) = harmonics(angle_rad);
   head_ = (head_ + 1) % kCapacity;
   if (count_ < kCapacity) ++count_;

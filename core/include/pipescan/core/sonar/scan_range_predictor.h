@@ -50,7 +50,6 @@ class ScanRangePredictor {
  private:
   struct Point {
     double turn_rad = 0.0;  // accumulated head rotation when it was added
-    double angle_rad = 0.0;
     double range_m = 0.0;
     std::array<double, 5> terms{};  // 1, sin, cos, sin 2, cos 2 of the angle (computed once)
   };
