@@ -4,9 +4,7 @@
 #include <sstream>
 
 #include "pipescan/io/config/config_file.h"
-#include "pipescan/io/config/pipeline_tables.h"
-#include "pipescan/io/config/range_options_file.h"
-#include "pipescan/io/config/track_options_file.h"
+#include "pipescan/io/config/pipeline_config.h"
 
 namespace pipescan::app {
 std::optional<Eigen::Vector3d> parse_xyz(const std::string& text) {
@@ -67,11 +65,9 @@ std::optional<reports::InspectionOptions> inspection_options(const InspectionArg
       std::cerr << who << io::to_string(file.error()) << "\n";
       return std::nullopt;
     }
-    auto errors = io::unknown_pipeline_tables(*file);
-    for (auto& e : io::read_range_options(*file, o.ranges)) errors.push_back(std::move(e));
     // [track...]: the mounting, thresholds and interpolation here (the flags below override them);
     // the estimator tables again in the analysis, over the defaults it sets from the radius.
-    for (auto& e : io::read_track_options(*file, o.tracker, o.timeline.nav)) errors.push_back(std::move(e));
+    const auto errors = io::read_pipeline_options(*file, o.ranges, o.tracker, o.timeline.nav);
     for (const auto& e : errors) std::cerr << who << e << "\n";
     if (!errors.empty()) return std::nullopt;
     o.config = *file;

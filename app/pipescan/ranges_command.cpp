@@ -13,8 +13,7 @@
 #include "commands.h"
 #include "pipescan/core/sonar/range_extractor.h"
 #include "pipescan/io/config/config_file.h"
-#include "pipescan/io/config/pipeline_tables.h"
-#include "pipescan/io/config/range_options_file.h"
+#include "pipescan/io/config/pipeline_config.h"
 #include "pipescan/io/ping_protocol/ping360_units.h"
 #include "pipescan/io/pingviewer/log_reader.h"
 
@@ -48,9 +47,7 @@ std::vector<std::string> read_range_config(const std::string& path, core::RangeE
   if (path.empty()) return {};
   auto file = io::ConfigFile::load(path);
   if (!file) return {io::to_string(file.error())};
-  auto errors = io::unknown_pipeline_tables(*file);
-  for (auto& e : io::read_range_options(*file, options)) errors.push_back(std::move(e));
-  return errors;
+  return io::read_pipeline_options(*file, options);
 }
 
 Command add_ranges_command(CLI::App& app) {

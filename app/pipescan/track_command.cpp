@@ -22,9 +22,7 @@
 #include "pipescan/core/centre/centre_tracker.h"
 #include "pipescan/core/sonar/range_extractor.h"
 #include "pipescan/io/config/config_file.h"
-#include "pipescan/io/config/pipeline_tables.h"
-#include "pipescan/io/config/range_options_file.h"
-#include "pipescan/io/config/track_options_file.h"
+#include "pipescan/io/config/pipeline_config.h"
 #include "pipescan/io/ping_protocol/ping360_units.h"
 #include "pipescan/io/pingviewer/log_reader.h"
 #include "pipescan/io/timeline/clock_alignment.h"
@@ -124,10 +122,8 @@ Command add_track_command(CLI::App& app) {
         std::cerr << kName << io::to_string(file.error()) << "\n";
         return 1;
       }
-      auto errors = io::unknown_pipeline_tables(*file);
-      for (auto& e : io::read_range_options(*file, range_options)) errors.push_back(e);
-      for (auto& e : io::read_track_options(*file, tracker_options, timeline_options.nav))
-        errors.push_back(e);
+      const auto errors =
+          io::read_pipeline_options(*file, range_options, tracker_options, timeline_options.nav);
       for (const auto& e : errors) std::cerr << kName << e << "\n";
       if (!errors.empty()) return 1;
     }

@@ -1,6 +1,6 @@
 // unknown_pipeline_tables: a table no reader reads (a misspelt one) is an error naming its line;
 // every table the range and track readers read is known.
-#include "pipescan/io/config/pipeline_tables.h"
+#include "pipescan/io/config/pipeline_config.h"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,12 @@
-#include "pipescan/io/config/pipeline_tables.h"
+#include "pipescan/io/config/pipeline_config.h"
 
 #include <algorithm>
 #include <array>
 #include <string_view>
+#include <utility>
+
+#include "pipescan/io/config/range_options_file.h"
+#include "pipescan/io/config/track_options_file.h"
 
 namespace pipescan::io {
 namespace {
@@ -26,6 +30,20 @@ std::vector<std::string> unknown_pipeline_tables(const ConfigFile& file) {
                      (t.name.empty() ? std::string("top level") : t.name) +
                      "]: unknown table (known: " + known + ")");
   }
+  return errors;
+}
+
+std::vector<std::string> read_pipeline_options(const ConfigFile& file, core::RangeExtractorOptions& ranges) {
+  auto errors = unknown_pipeline_tables(file);
+  for (auto& e : read_range_options(file, ranges)) errors.push_back(std::move(e));
+  return errors;
+}
+
+std::vector<std::string> read_pipeline_options(const ConfigFile& file, core::RangeExtractorOptions& ranges,
+                                               core::CentreTrackerOptions& tracker,
+                                               timeline::NavInterpolatorOptions& nav) {
+  auto errors = read_pipeline_options(file, ranges);
+  for (auto& e : read_track_options(file, tracker, nav)) errors.push_back(std::move(e));
   return errors;
 }
 
