@@ -31,14 +31,6 @@ io::Result<void> check(std::ofstream& out, const std::filesystem::path& file) {
   return {};
 }
 
-double worst(const InspectionResult& r, double core::SectionFit::*field) {
-  double w = 0.0;
-  for (const auto& s : r.sections) {
-    if (s.fit.reliable()) w = std::max(w, s.fit.*field);
-  }
-  return w;
-}
-
 }  // namespace
 
 json defect_json(const core::Defect& d) {
@@ -64,8 +56,7 @@ json defects_json(const InspectionResult& r) {
 }
 
 json summary_json(const InspectionResult& r) {
-  std::size_t reliable = 0;
-  for (const auto& s : r.sections) reliable += s.fit.reliable();
+  const std::size_t reliable = r.reliable_sections().size();
   json by_type = json::object();
   for (const auto& d : r.defects)
     by_type[std::string(core::to_string(d.kind))] =
@@ -80,9 +71,9 @@ json summary_json(const InspectionResult& r) {
          {"length_m", r.length_m()},
          {"base_diameter_m", r.base.diameter_m},
          {"base_source", std::string(core::to_string(r.base.source))},
-         {"worst_ovality_pct", worst(r, &core::SectionFit::ovality_pct)},
-         {"worst_area_loss_pct", worst(r, &core::SectionFit::area_loss_pct)},
-         {"worst_deflection_pct", worst(r, &core::SectionFit::deflection_pct)},
+         {"worst_ovality_pct", r.worst_reliable(&core::SectionFit::ovality_pct)},
+         {"worst_area_loss_pct", r.worst_reliable(&core::SectionFit::area_loss_pct)},
+         {"worst_deflection_pct", r.worst_reliable(&core::SectionFit::deflection_pct)},
          {"defects", defects_json(r)},
          {"defects_by_type", by_type},
          {"sections", r.sections.size()},
@@ -174,19 +165,15 @@ io::Result<void> write_wall_ply(const std::filesystem::path& cloud_file,
   if (auto ok = cloud->finish(); !ok) return ok;
   // The mesh: each reliable section's radial profile around its fitted centre, at its bins' stations,
   // read back from the spool a row at a time.
-  std::vector<std::size_t> rows;
-  for (std::size_t k = 0; k < r.sections.size(); ++k)
-    if (r.sections[k].fit.reliable()) rows.push_back(k);
+  const std::vector<std::size_t> rows = r.reliable_sections();
   const viz::ColourTable& colours = viz::colour_table(viz::ColourMap::Diverging);
   const double scale = kMeshDeviationScaleFraction * base_radius;
   const std::size_t bins = r.section_profiles.bins();
-  core::SectionFit f;
   return io::write_wall_mesh(
       mesh_file, static_cast<int>(rows.size()), static_cast<int>(bins),
       [&](int row, std::span<std::array<float, 3>> vertices, std::span<std::array<std::uint8_t, 3>> rgb) {
-        const std::size_t k = rows[static_cast<std::size_t>(row)];
-        f = r.sections[k].fit;
-        r.section_profiles.read(k, f);
+        const SectionRecord s = r.section(rows[static_cast<std::size_t>(row)]);
+        const core::SectionFit& f = s.fit;
         const Eigen::Vector2d centre = f.ellipse_ok ? f.ellipse.centre_m : f.circle.centre_m;
         for (std::size_t b = 0; b < bins; ++b) {
           const double clock = kTwoPi * static_cast<double>(b) / static_cast<double>(bins);

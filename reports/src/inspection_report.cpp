@@ -14,27 +14,22 @@ namespace {
 std::string fmt(double v, int decimals) { return QString::number(v, 'f', decimals).toStdString(); }
 std::string or_dash(const std::string& s) { return s.empty() ? "-" : s; }
 
-double worst_reliable(const InspectionResult& r, double core::SectionFit::*field) {
-  double w = 0;
-  for (const auto& s : r.sections) {
-    if (s.fit.reliable()) w = std::max(w, s.fit.*field);
-  }
-  return w;
-}
-
 }  // namespace
 
 std::string worst_defect_text(const InspectionResult& r) {
   const core::Defect* worst = nullptr;
   for (const auto& d : r.defects) {
-    if (!worst || d.severity > worst->severity || (d.severity == worst->severity && d.max_value > worst->max_value)) worst = &d;
+    if (!worst || d.severity > worst->severity ||
+        (d.severity == worst->severity && d.max_value > worst->max_value))
+      worst = &d;
   }
   if (!worst) return "none";
   return std::string(core::pacp_code(worst->kind)) + " severity " + std::to_string(worst->severity) + " at " +
          fmt(worst->max_station_m, 2) + " m, " + std::to_string(worst->clock) + " o'clock";
 }
 
-io::Result<void> write_report(const std::filesystem::path& out, const InspectionResult& r, const ReportOptions& o) {
+io::Result<void> write_report(const std::filesystem::path& out, const InspectionResult& r,
+                              const ReportOptions& o) {
   if (auto ok = write_inspection_files(out, r); !ok) return ok;
   if (!o.figures) return {};
   const auto figures = all_figures(r, o.rules, o.ping360_zero_clock_hour, o.ping360_clockwise);
@@ -46,47 +41,53 @@ io::Result<void> write_report(const std::filesystem::path& out, const Inspection
   const auto& m = r.session.metadata;
   PdfDocument pdf(out / "report.pdf", {"pipescan inspection report: " + r.id, 150, 15.0, 10});
   pdf.heading("Pipe inspection report: " + (m.pipe_id.empty() ? r.id : m.pipe_id));
-  pdf.table({"field", "value"},
-            {{"pipe", or_dash(m.pipe_id)},
-             {"date", or_dash(m.date)},
-             {"location", or_dash(m.location)},
-             {"material", or_dash(m.material)},
-             {"nominal diameter", m.nominal_diameter_m ? fmt(*m.nominal_diameter_m, 3) + " m" : fmt(2 * r.radius_m, 3) + " m (from the radius setting)"},
-             {"Ping360 log", r.session.ping360 ? r.session.ping360->filename().string() : "-"},
-             {"Ping1D log", r.session.ping1d ? r.session.ping1d->filename().string() : "none"},
-             {"telemetry", r.session.telemetry ? r.session.telemetry->filename().string() : "none"},
-             {"station source", r.station_source},
-             {"detector / estimator", r.detector + " / " + r.estimator},
-             {"speed of sound", fmt(r.speed_of_sound_m_s, 0) + " m/s"}},
-            {0.3, 0.7});
+  pdf.table(
+      {"field", "value"},
+      {{"pipe", or_dash(m.pipe_id)},
+       {"date", or_dash(m.date)},
+       {"location", or_dash(m.location)},
+       {"material", or_dash(m.material)},
+       {"nominal diameter", m.nominal_diameter_m ? fmt(*m.nominal_diameter_m, 3) + " m"
+                                                 : fmt(2 * r.radius_m, 3) + " m (from the radius setting)"},
+       {"Ping360 log", r.session.ping360 ? r.session.ping360->filename().string() : "-"},
+       {"Ping1D log", r.session.ping1d ? r.session.ping1d->filename().string() : "none"},
+       {"telemetry", r.session.telemetry ? r.session.telemetry->filename().string() : "none"},
+       {"station source", r.station_source},
+       {"detector / estimator", r.detector + " / " + r.estimator},
+       {"speed of sound", fmt(r.speed_of_sound_m_s, 0) + " m/s"}},
+      {0.3, 0.7});
   pdf.heading("Summary", 2);
   std::map<std::string, int> by_code;
   for (const auto& d : r.defects) by_code[std::string(core::pacp_code(d.kind))]++;
   std::string counts;
-  for (const auto& [code, n] : by_code) counts += (counts.empty() ? "" : ", ") + code + ": " + std::to_string(n);
-  std::size_t reliable = 0;
-  for (const auto& s : r.sections) reliable += s.fit.reliable();
-  pdf.table({"quantity", "value"},
-            {{"length inspected", fmt(r.length_m(), 2) + " m"},
-             {"base diameter", fmt(r.base.diameter_m, 4) + " m (" + std::string(core::to_string(r.base.source)) + ")"},
-             {"worst ovality (ASTM F1216 q)", fmt(worst_reliable(r, &core::SectionFit::ovality_pct), 2) + " %"},
-             {"worst area loss", fmt(worst_reliable(r, &core::SectionFit::area_loss_pct), 2) + " %"},
-             {"worst deflection", fmt(worst_reliable(r, &core::SectionFit::deflection_pct), 2) + " %"},
-             {"defects", std::to_string(r.defects.size()) + (counts.empty() ? "" : " (" + counts + ")")},
-             {"sections", std::to_string(r.sections.size()) + " (" + std::to_string(reliable) + " reliable)"},
-             {"pings", std::to_string(r.pings.size())},
-             {"parse problems", std::to_string(r.parse_problems)}},
-            {0.4, 0.6});
+  for (const auto& [code, n] : by_code)
+    counts += (counts.empty() ? "" : ", ") + code + ": " + std::to_string(n);
+  const std::size_t reliable = r.reliable_sections().size();
+  pdf.table(
+      {"quantity", "value"},
+      {{"length inspected", fmt(r.length_m(), 2) + " m"},
+       {"base diameter",
+        fmt(r.base.diameter_m, 4) + " m (" + std::string(core::to_string(r.base.source)) + ")"},
+       {"worst ovality (ASTM F1216 q)", fmt(r.worst_reliable(&core::SectionFit::ovality_pct), 2) + " %"},
+       {"worst area loss", fmt(r.worst_reliable(&core::SectionFit::area_loss_pct), 2) + " %"},
+       {"worst deflection", fmt(r.worst_reliable(&core::SectionFit::deflection_pct), 2) + " %"},
+       {"defects", std::to_string(r.defects.size()) + (counts.empty() ? "" : " (" + counts + ")")},
+       {"sections", std::to_string(r.sections.size()) + " (" + std::to_string(reliable) + " reliable)"},
+       {"pings", std::to_string(r.pings.size())},
+       {"parse problems", std::to_string(r.parse_problems)}},
+      {0.4, 0.6});
   pdf.heading("Defects", 2);
   if (r.defects.empty()) {
-    pdf.paragraph("No defect beyond the thresholds: constriction " + fmt(o.rules.constriction_area_loss_pct, 1) +
-                  " % area loss, elliptical deformation " + fmt(o.rules.elliptical_ovality_pct, 1) +
-                  " % ovality, inward bulge " + fmt(o.rules.inward_min_depth_pct, 1) + " % of the diameter.");
+    pdf.paragraph("No defect beyond the thresholds: constriction " +
+                  fmt(o.rules.constriction_area_loss_pct, 1) + " % area loss, elliptical deformation " +
+                  fmt(o.rules.elliptical_ovality_pct, 1) + " % ovality, inward bulge " +
+                  fmt(o.rules.inward_min_depth_pct, 1) + " % of the diameter.");
   } else {
     std::vector<std::vector<std::string>> rows;
     for (const auto& d : r.defects) {
-      rows.push_back({std::string(core::pacp_code(d.kind)), std::string(core::to_string(d.kind)), fmt(d.start_m, 2),
-                      fmt(d.end_m, 2), fmt(d.max_value, 1) + " (" + std::string(core::value_name(d.kind)) + ")",
+      rows.push_back({std::string(core::pacp_code(d.kind)), std::string(core::to_string(d.kind)),
+                      fmt(d.start_m, 2), fmt(d.end_m, 2),
+                      fmt(d.max_value, 1) + " (" + std::string(core::value_name(d.kind)) + ")",
                       std::to_string(d.clock), std::to_string(d.severity)});
     }
     pdf.table({"code", "type", "start (m)", "end (m)", "largest value", "clock", "severity"}, rows,
@@ -94,7 +95,8 @@ io::Result<void> write_report(const std::filesystem::path& out, const Inspection
   }
   pdf.paragraph(core::describe_rules(o.rules));
   pdf.heading("Figures", 2);
-  for (const auto& f : figures) pdf.image(f.image, f.caption, f.image.width() == f.image.height() ? 0.6 : 1.0);
+  for (const auto& f : figures)
+    pdf.image(f.image, f.caption, f.image.width() == f.image.height() ? 0.6 : 1.0);
   if (!r.warnings.empty()) {
     pdf.heading("Notes from the analysis", 2);
     std::string notes;

@@ -26,6 +26,20 @@ SectionRecord InspectionResult::section(std::size_t k) const {
   return s;
 }
 
+std::vector<std::size_t> InspectionResult::reliable_sections() const {
+  std::vector<std::size_t> out;
+  for (std::size_t k = 0; k < sections.size(); ++k)
+    if (sections[k].fit.reliable()) out.push_back(k);
+  return out;
+}
+
+double InspectionResult::worst_reliable(double core::SectionFit::*field) const {
+  double w = 0.0;
+  for (const auto& s : sections)
+    if (s.fit.reliable()) w = std::max(w, s.fit.*field);
+  return w;
+}
+
 SectionProfiles::SectionProfiles(std::size_t bins)
     : bins_(bins),
       spool_(std::max<std::size_t>(1, kArrays * bins) * sizeof(double)),

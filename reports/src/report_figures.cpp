@@ -240,10 +240,7 @@ viz::Plot metric_plot(const InspectionResult& r, const std::string& metric,
 
 DeviationGrid deviation_grid(const InspectionResult& r, int max_columns) {
   DeviationGrid g;
-  std::vector<std::size_t> fits;
-  for (std::size_t k = 0; k < r.sections.size(); ++k) {
-    if (r.sections[k].fit.reliable()) fits.push_back(k);
-  }
+  const std::vector<std::size_t> fits = r.reliable_sections();
   if (fits.empty() || r.section_profiles.bins() != r.section_bins || max_columns < 1) return g;
   g.rows = static_cast<int>(r.section_bins);
   g.columns = static_cast<int>(std::min<std::size_t>(fits.size(), static_cast<std::size_t>(max_columns)));
@@ -295,10 +292,7 @@ std::vector<std::size_t> sections_to_show(const InspectionResult& r, std::size_t
     }
     if (best && std::find(shown.begin(), shown.end(), *best) == shown.end()) shown.push_back(*best);
   }
-  std::vector<std::size_t> fitted;
-  for (std::size_t k = 0; k < r.sections.size(); ++k) {
-    if (r.sections[k].fit.reliable()) fitted.push_back(k);
-  }
+  const std::vector<std::size_t> fitted = r.reliable_sections();
   for (std::size_t i = 0; i < regular && !fitted.empty(); ++i) {
     const std::size_t k = fitted[(fitted.size() - 1) * i / std::max<std::size_t>(1, regular - 1)];
     if (std::find(shown.begin(), shown.end(), k) == shown.end()) shown.push_back(k);

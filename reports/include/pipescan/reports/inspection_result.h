@@ -110,8 +110,11 @@ struct InspectionResult {
   std::vector<SweepSnapshot> sweeps;
   Waterfall waterfall;
 
-  double length_m() const;                     // station span covered by sections (or pings)
-  SectionRecord section(std::size_t k) const;  // sections[k] with its profile
+  double length_m() const;                             // station span covered by sections (or pings)
+  SectionRecord section(std::size_t k) const;          // sections[k] with its profile
+  std::vector<std::size_t> reliable_sections() const;  // indices into sections, in order
+  // The largest value of a section metric over the reliable sections (0 when there are none).
+  double worst_reliable(double core::SectionFit::*field) const;
 };
 
 }  // namespace pipescan::reports
