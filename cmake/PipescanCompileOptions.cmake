@@ -6,6 +6,11 @@ target_compile_options(pipescan_warnings INTERFACE -Wall -Wextra -Wpedantic -Wsh
                        # (GCC bug 105329, a false positive fixed in GCC 13).
                        $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
+# Nothing in pipescan reads errno after a maths call: without -fno-math-errno GCC must keep a scalar
+# sqrt with a library call for negative inputs, and loops using it (the range detector's floor, the
+# fits) cannot be vectorised. Results are the same (sqrt is correctly rounded either way).
+add_compile_options(-fno-math-errno)
+
 if(PIPESCAN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

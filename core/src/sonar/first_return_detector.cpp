@@ -87,11 +87,18 @@ FirstReturnDetector::FirstReturnDetector(const FirstReturnDetectorOptions& optio
   sum_ky_.resize(capacity_samples + 1);
   floor_mean_.resize(capacity_samples);
   floor_sd_.resize(capacity_samples);
+  resize_sample_index(capacity_samples);
   diagnostics_.capacity_samples = capacity_samples;
 }
 
 std::size_t FirstReturnDetector::min_samples() const {
   return static_cast<std::size_t>(options_.background_bins + options_.gap_bins + options_.min_width_bins + 1);
+}
+
+void FirstReturnDetector::resize_sample_index(std::size_t samples) {
+  const std::size_t old = sample_index_.size();
+  sample_index_.resize(samples);
+  for (std::size_t k = old; k < samples; ++k) sample_index_[k] = static_cast<double>(k);
 }
 
 void FirstReturnDetector::reset() {
@@ -113,6 +120,7 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
     sum_ky_.resize(n_ + 1);
     floor_mean_.resize(n_);
     floor_sd_.resize(n_);
+    resize_sample_index(n_);
     diagnostics_.capacity_samples = n_;
     ++diagnostics_.buffer_growths;
   }
@@ -181,54 +189,74 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
   compute_floor();
 }
 
+namespace {
+
+// Constants of the floor window (compute_floor): its width m and gap g before the sample, the
+// scale factors of the prefix sums (1/(m w), 1/(m w^2)), and the added noise floor.
+struct FloorWindow {
+  std::size_t m = 0, g = 0;
+  double inv_mw = 0.0, inv_mww = 0.0, noise = 0.0;
+};
+
+// The loops take their buffers as distinct (__restrict parameters): otherwise they would need more
+// run-time overlap checks than GCC makes, and stay scalar.
+void floor_plain(const double* __restrict sum, const double* __restrict sum_sq, double* __restrict mean_out,
+                 double* __restrict sd_out, std::size_t from, std::size_t to, const FloorWindow& w) {
+  for (std::size_t i = from; i < to; ++i) {
+    const std::size_t b = i - w.g, a = b - w.m;
+    const double mean = (sum[b] - sum[a]) * w.inv_mw;
+    const double var = std::max(0.0, (sum_sq[b] - sum_sq[a]) * w.inv_mww - mean * mean);
+    mean_out[i] = mean;
+    sd_out[i] = std::sqrt(var) + w.noise;
+  }
+}
+
+// Least-squares line through the window, taken at the window's last sample, when it falls (the
+// ring-down tail): a plain mean of a decaying floor lags it by slope * m / 2 counts and hides weak
+// echoes. Not extrapolated on across the gap: the tail is convex (exponential), so a line carried
+// further would undershoot it and take the ring-down for echoes. The spread stays the window's own
+// (trend included): the tail's wiggles are not noise-free. The window's abscissae have the same
+// statistics at every sample: variance (m^2 - 1) / 12, the last one (m - 1) / 2 past the middle.
+// index[k] = k as a double: converting a size_t in the loop would stop it from being vectorised.
+void floor_trend(const double* __restrict sum, const double* __restrict sum_sq,
+                 const double* __restrict sum_ky, const double* __restrict index, double* __restrict mean_out,
+                 double* __restrict sd_out, std::size_t from, std::size_t to, const FloorWindow& w) {
+  const double md = static_cast<double>(w.m);
+  const double inv_k_var = 12.0 / (md * md - 1.0);
+  const double lever = 0.5 * (md - 1.0);
+  const double inv_m = 1.0 / md;
+  const double spread = 1.0 + inv_m + lever * lever * inv_m * inv_k_var;
+  const double half_window = 0.5 * (md + 1.0);  // sample b - k_mean
+  for (std::size_t i = from; i < to; ++i) {
+    const std::size_t b = i - w.g, a = b - w.m;
+    const double mean = (sum[b] - sum[a]) * w.inv_mw;
+    const double var = std::max(0.0, (sum_sq[b] - sum_sq[a]) * w.inv_mww - mean * mean);
+    const double k_mean = index[b] - half_window;
+    const double cov = (sum_ky[b] - sum_ky[a]) * w.inv_mw - k_mean * mean;
+    mean_out[i] = mean + std::min(0.0, cov * inv_k_var) * lever;
+    sd_out[i] = std::sqrt(var * spread) + w.noise;
+  }
+}
+
+}  // namespace
+
 void FirstReturnDetector::compute_floor() {
   // One pass over the searched samples, each independent of the others (no loop-carried chain); the
   // searches then read floor_mean_ and floor_sd_ instead of recomputing them per visit.
-  const auto m = static_cast<std::size_t>(options_.background_bins);
-  const auto g = static_cast<std::size_t>(options_.gap_bins);
-  const double md = static_cast<double>(m);
-  const double noise = options_.noise_floor_counts;
-  const double* sum = sum_.data();
-  const double* sum_sq = sum_sq_.data();
-  const double* sum_ky = sum_ky_.data();
-  double* mean_out = floor_mean_.data();
-  double* sd_out = floor_sd_.data();
+  FloorWindow w;
+  w.m = static_cast<std::size_t>(options_.background_bins);
+  w.g = static_cast<std::size_t>(options_.gap_bins);
+  w.noise = options_.noise_floor_counts;
   // The prefix sums hold window sums W = w y (prepare): 1/m and 1/w folded into one factor each.
-  const double inv_m = 1.0 / md;
+  const double inv_m = 1.0 / static_cast<double>(w.m);
   const double inv_w = 1.0 / static_cast<double>(options_.smoothing_bins);
-  const double inv_mw = inv_m * inv_w, inv_mww = inv_mw * inv_w;
-  if (!options_.ring_down_trend) {
-    for (std::size_t i = start_; i < n_; ++i) {
-      const std::size_t b = i - g, a = b - m;
-      const double mean = (sum[b] - sum[a]) * inv_mw;
-      const double var = std::max(0.0, (sum_sq[b] - sum_sq[a]) * inv_mww - mean * mean);
-      const double sd = std::sqrt(var) + noise;
-      mean_out[i] = mean;
-      sd_out[i] = sd;
-    }
-    return;
-  }
-  // Least-squares line through the window, taken at the window's last sample, when it falls (the
-  // ring-down tail): a plain mean of a decaying floor lags it by slope * m / 2 counts and hides weak
-  // echoes. Not extrapolated on across the gap: the tail is convex (exponential), so a line carried
-  // further would undershoot it and take the ring-down for echoes. The spread stays the window's own
-  // (trend included): the tail's wiggles are not noise-free. The window's abscissae have the same
-  // statistics at every sample: variance (m^2 - 1) / 12, the last one (m - 1) / 2 past the middle.
-  const double inv_k_var = 12.0 / (md * md - 1.0);
-  const double lever = 0.5 * (md - 1.0);
-  const double spread = 1.0 + inv_m + lever * lever * inv_m * inv_k_var;
-  const double half_window = 0.5 * (md + 1.0);  // sample b - k_mean
-  for (std::size_t i = start_; i < n_; ++i) {
-    const std::size_t b = i - g, a = b - m;
-    const double mean = (sum[b] - sum[a]) * inv_mw;
-    const double var = std::max(0.0, (sum_sq[b] - sum_sq[a]) * inv_mww - mean * mean);
-    const double k_mean = static_cast<double>(b) - half_window;
-    const double cov = (sum_ky[b] - sum_ky[a]) * inv_mw - k_mean * mean;
-    const double level = mean + std::min(0.0, cov * inv_k_var) * lever;
-    const double sd = std::sqrt(var * spread) + noise;
-    mean_out[i] = level;
-    sd_out[i] = sd;
-  }
+  w.inv_mw = inv_m * inv_w;
+  w.inv_mww = w.inv_mw * inv_w;
+  if (options_.ring_down_trend)
+    floor_trend(sum_.data(), sum_sq_.data(), sum_ky_.data(), sample_index_.data(), floor_mean_.data(),
+                floor_sd_.data(), start_, n_, w);
+  else
+    floor_plain(sum_.data(), sum_sq_.data(), floor_mean_.data(), floor_sd_.data(), start_, n_, w);
 }
 
 double FirstReturnDetector::rising_edge(std::size_t peak, std::size_t lowest, double floor) const {

@@ -158,10 +158,23 @@ Result<void> write_wall_mesh(const std::filesystem::path& file, int rows, int co
       << "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\n"
       << "element face " << faces << "\nproperty list uchar int vertex_indices\nend_header\n";
   static_assert(std::endian::native == std::endian::little, "the binary PLY is written as little-endian");
-  auto put = [&](const auto& value) { out.write(reinterpret_cast<const char*>(&value), sizeof value); };
+  constexpr std::size_t kFlushBytes = 64 * 1024;
+  // Binary values are gathered in a buffer written in 64 KiB blocks (a stream write per value cost
+  // more than the rest of the mesh).
+  std::vector<char> buffer;
+  buffer.reserve(kFlushBytes + 64);
+  auto put = [&](const auto& value) {
+    const auto* bytes = reinterpret_cast<const char*>(&value);
+    buffer.insert(buffer.end(), bytes, bytes + sizeof value);
+  };
+  auto flush = [&] {
+    out.write(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    buffer.clear();
+  };
   constexpr std::uint8_t kOpaque = 255, kTriangle = 3;
   next_index = 0;
   for (int r = 0; r < rows; ++r) {
+    if (buffer.size() >= kFlushBytes) flush();
     load(r);
     for (std::size_t c = 0; c < cols; ++c) {
       if (here[c] < 0) continue;
@@ -186,7 +199,9 @@ Result<void> write_wall_mesh(const std::filesystem::path& file, int rows, int co
     } else {
       out << int{kTriangle} << ' ' << a << ' ' << b << ' ' << c << '\n';
     }
+    if (buffer.size() >= kFlushBytes) flush();
   });
+  flush();
   out.flush();
   if (!out) return tl::unexpected(IoError{file, 0, std::nullopt, "ply.mesh", "write failed (disk full?)"});
   return {};

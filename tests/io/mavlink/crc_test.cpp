@@ -27,6 +27,20 @@ TEST(MavlinkCrc, AccumulatingInPiecesEqualsOnePass) {
   EXPECT_EQ(whole, split);
 }
 
+// The span form runs from a table; the byte form is the C library's shifts: every byte value from
+// many CRC states gives the same result both ways.
+TEST(MavlinkCrc, TheTableFormEqualsTheBytewiseFormForEveryByte) {
+  std::uint16_t state = kCrcInit;
+  for (int round = 0; round < 64; ++round) {
+    for (int b = 0; b < 256; ++b) {
+      const auto byte = static_cast<std::uint8_t>(b);
+      ASSERT_EQ(crc_accumulate(std::span<const std::uint8_t>(&byte, 1), state), crc_accumulate(byte, state))
+          << "byte " << b << " from state " << state;
+    }
+    state = crc_accumulate(static_cast<std::uint8_t>(round * 37 + 11), state);
+  }
+}
+
 TEST(MavlinkCrc, IsUsableAtCompileTime) {
   constexpr std::uint8_t data[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
   static_assert(crc16_mcrf4xx(data) == 0x6F91);

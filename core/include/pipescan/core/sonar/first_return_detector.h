@@ -168,6 +168,7 @@ class FirstReturnDetector {
   // The local floor (floor_mean_, floor_sd_) of every searched sample (start_..n_), from the
   // trailing window (trend-compensated with ring_down_trend).
   void compute_floor();
+  void resize_sample_index(std::size_t samples);
   static constexpr std::size_t kMaxCandidates = 8;
   // Returns of z >= candidate_threshold, first first, each past the previous one's peak window.
   std::size_t collect_candidates(std::array<Onset, kMaxCandidates>& out) const;
@@ -184,17 +185,18 @@ class FirstReturnDetector {
 
   FirstReturnDetectorOptions options_;
   FirstReturnDetectorDiagnostics diagnostics_;
-  std::vector<double> smoothed_;    // y
-  std::vector<double> sum_;         // prefix sums of W = w y (exact integers)
-  std::vector<double> sum_sq_;      // prefix sums of W^2
-  std::vector<double> sum_ky_;      // prefix sums of i * W
-  std::vector<double> floor_mean_;  // the floor expected at each sample (counts)
-  std::vector<double> floor_sd_;    // its spread, + noise_floor_counts
-  std::size_t n_ = 0;               // samples of the current profile
-  std::size_t start_ = 0;           // first sample searched
-  double tolerance_bins_ = 0.0;     // multipath_tolerance_m in samples of the current profile
-  double far_level_ = 0.0;          // profile-wide noise level a candidate's peak must reach (counts)
-  double far_median_ = 0.0;         // median of the far half (counts)
+  std::vector<double> smoothed_;      // y
+  std::vector<double> sum_;           // prefix sums of W = w y (exact integers)
+  std::vector<double> sum_sq_;        // prefix sums of W^2
+  std::vector<double> sum_ky_;        // prefix sums of i * W
+  std::vector<double> floor_mean_;    // the floor expected at each sample (counts)
+  std::vector<double> floor_sd_;      // its spread, + noise_floor_counts
+  std::vector<double> sample_index_;  // k at index k, for compute_floor's vectorised trend
+  std::size_t n_ = 0;                 // samples of the current profile
+  std::size_t start_ = 0;             // first sample searched
+  double tolerance_bins_ = 0.0;       // multipath_tolerance_m in samples of the current profile
+  double far_level_ = 0.0;            // profile-wide noise level a candidate's peak must reach (counts)
+  double far_median_ = 0.0;           // median of the far half (counts)
 
   std::optional<double> track_m_;  // last confirmed range (m)
   double track_angle_rad_ = 0.0;   // its head angle

@@ -5,6 +5,8 @@
 // CRC_EXTRA itself is this CRC over the message name and its base fields, folded to 8 bits
 // (live-control.md §1.3); crc_extra() recomputes it so tests can check every table entry.
 // Pure functions, constexpr where possible, thread-safe.
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -20,8 +22,19 @@ constexpr std::uint16_t crc_accumulate(std::uint8_t byte, std::uint16_t crc) {
   return static_cast<std::uint16_t>((crc >> 8) ^ (t << 8) ^ (t << 3) ^ (t >> 4));
 }
 
+namespace detail {
+// crc_accumulate(b, crc) = (crc >> 8) ^ T[(crc ^ b) & 0xFF] with T[x] = crc_accumulate(x, 0): the
+// byte's part depends on the low byte of crc ^ b alone. Half the operations per byte of the shifts.
+inline constexpr std::array<std::uint16_t, 256> kCrcTable = [] {
+  std::array<std::uint16_t, 256> t{};
+  for (std::size_t x = 0; x < t.size(); ++x) t[x] = crc_accumulate(static_cast<std::uint8_t>(x), 0);
+  return t;
+}();
+}  // namespace detail
+
 constexpr std::uint16_t crc_accumulate(std::span<const std::uint8_t> bytes, std::uint16_t crc) {
-  for (const std::uint8_t b : bytes) crc = crc_accumulate(b, crc);
+  for (const std::uint8_t b : bytes)
+    crc = static_cast<std::uint16_t>((crc >> 8) ^ detail::kCrcTable[(crc ^ b) & 0xFF]);
   return crc;
 }
 
