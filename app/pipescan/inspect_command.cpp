@@ -18,11 +18,16 @@ Command add_inspect_command(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cli = app.add_subcommand(
       "inspect",
-      "Cross-sections along the pipe, their metrics (diameters, ovality, out-of-roundness, deflection, area loss),\n"
-      "the defects (constrictions, elliptical deformations, inward bulges, in NASSCO PACP terms) and the wall as\n"
-      "PLY. Writes sections.csv, defects.csv, defects.json, summary.json, cloud.ply and mesh.ply into --out.\n"
+      "Cross-sections along the pipe, their metrics (diameters, ovality, out-of-roundness, deflection, area "
+      "loss),\n"
+      "the defects (constrictions, elliptical deformations, inward bulges, in NASSCO PACP terms) and the "
+      "wall as\n"
+      "PLY. Writes sections.csv, defects.csv, defects.json, summary.json, cloud.ply and mesh.ply into "
+      "--out.\n"
       "Inputs: Ping Viewer logs (a Ping360 log and optionally a Ping1D log) or one session folder.");
-  cli->add_option("inputs", args->inputs, "Ping Viewer logs, or a session folder")->required()->check(CLI::ExistingPath);
+  cli->add_option("inputs", args->inputs, "Ping Viewer logs, or a session folder")
+      ->required()
+      ->check(CLI::ExistingPath);
   cli->add_option("--out", args->out, "Folder for the outputs")->required();
   cli->add_flag("--ply-ascii", args->ascii, "Write ASCII PLY (default binary)");
   add_inspection_options(*cli, args->inspection);
@@ -42,14 +47,23 @@ Command add_inspect_command(CLI::App& app) {
       session.folder = std::filesystem::current_path();
       for (const auto& input : args->inputs) {
         switch (io::recording_kind(input)) {
-          case io::RecordingKind::Ping360Log: session.ping360 = input; break;
-          case io::RecordingKind::Ping1dLog: session.ping1d = input; break;
-          case io::RecordingKind::Tlog: session.telemetry = input; break;
-          default: std::cerr << who << input << ": not a Ping Viewer log or .tlog\n"; return 1;
+          case io::RecordingKind::Ping360Log:
+            session.ping360 = input;
+            break;
+          case io::RecordingKind::Ping1dLog:
+            session.ping1d = input;
+            break;
+          case io::RecordingKind::Tlog:
+            session.telemetry = input;
+            break;
+          default:
+            std::cerr << who << input << ": not a Ping Viewer log or .tlog\n";
+            return 1;
         }
       }
     }
     reports::apply_session(session, *options, args->inspection.radius_m.has_value());
+    options->figure_data = false;  // no figures here: no waterfall, no kept sweeps
     auto result = reports::analyse_inspection(session, *options);
     if (!result) {
       std::cerr << who << io::to_string(result.error()) << "\n";
@@ -57,8 +71,8 @@ Command add_inspect_command(CLI::App& app) {
     }
     result->id = session.ping360 ? session.ping360->stem().string() : "inspection";
     for (const auto& w : result->warnings) std::cerr << who << w << "\n";
-    if (auto ok = reports::write_inspection_files(args->out, *result,
-                                                  args->ascii ? io::PlyEncoding::Ascii : io::PlyEncoding::Binary);
+    if (auto ok = reports::write_inspection_files(
+            args->out, *result, args->ascii ? io::PlyEncoding::Ascii : io::PlyEncoding::Binary);
         !ok) {
       std::cerr << who << io::to_string(ok.error()) << "\n";
       return 1;
@@ -66,8 +80,8 @@ Command add_inspect_command(CLI::App& app) {
     std::size_t reliable = 0;
     for (const auto& s : result->sections) reliable += s.fit.reliable();
     std::cout << "wrote " << args->out << ": " << result->sections.size() << " sections (" << reliable
-              << " reliable), " << result->defects.size() << " defects, length " << result->length_m() << " m, base "
-              << result->base.diameter_m << " m\n";
+              << " reliable), " << result->defects.size() << " defects, length " << result->length_m()
+              << " m, base " << result->base.diameter_m << " m\n";
     return 0;
   };
   return {cli, run};

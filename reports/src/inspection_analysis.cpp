@@ -205,8 +205,9 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
   auto timeline = io::timeline::Timeline::open(setup->sonar, setup->telemetry, timeline_options);
   if (!timeline) return tl::unexpected(timeline.error());
 
-  // The waterfall's grid needs the time span and the range before the pass: a quick first look.
-  {
+  // The waterfall's grid (and the progress fraction) need the time span and the range before the
+  // pass: a quick first look.
+  if (o.figure_data || progress) {
     std::optional<double> first, last;
     double max_range = 0.0;
     auto reader = io::pingviewer::LogReader::open(setup->sonar.front().file);
@@ -320,12 +321,14 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
       }
     }
     result.pings.push_back(rec);
-    add_to_waterfall(result.waterfall, e.profile);
-    const double step =
-        last_angle ? std::abs(std::remainder(e.profile.angle_rad - *last_angle, kTwoPi)) : 0.0;
-    last_angle = e.profile.angle_rad;
-    sweeps.add(e.profile, step > 0 ? step : kTwoPi / 400.0, range.filtered_range_m, station.station_m,
-               centre.value_or(Eigen::Vector2d::Zero()));
+    if (o.figure_data) {
+      add_to_waterfall(result.waterfall, e.profile);
+      const double step =
+          last_angle ? std::abs(std::remainder(e.profile.angle_rad - *last_angle, kTwoPi)) : 0.0;
+      last_angle = e.profile.angle_rad;
+      sweeps.add(e.profile, step > 0 ? step : kTwoPi / 400.0, range.filtered_range_m, station.station_m,
+                 centre.value_or(Eigen::Vector2d::Zero()));
+    }
 
     core::SectionPing sp;
     sp.t_s = e.t_s;

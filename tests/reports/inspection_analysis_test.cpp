@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <numeric>
 
@@ -13,13 +15,18 @@ namespace {
 
 const std::filesystem::path kSim = std::filesystem::path(PIPESCAN_SOURCE_DIR) / "datasets" / "sim";
 
-TEST(InspectionAnalysis, SpoolsPingsAndSectionProfilesAndReadsThemBackWhole) {
+io::Session bundled_session(const std::string& name) {
   io::Session session;
-  const auto dir = kSim / "dent_and_constriction";
+  const auto dir = kSim / name;
   session.folder = dir;
   session.ping360 = dir / "ping360.bin";
   session.ping1d = dir / "ping1d.bin";
   session.telemetry = dir / "telemetry.tlog";
+  return session;
+}
+
+TEST(InspectionAnalysis, SpoolsPingsAndSectionProfilesAndReadsThemBackWhole) {
+  const io::Session session = bundled_session("dent_and_constriction");
   InspectionOptions options;
   apply_session(session, options, false);
   auto result = analyse_inspection(session, options);
@@ -56,6 +63,42 @@ TEST(InspectionAnalysis, SpoolsPingsAndSectionProfilesAndReadsThemBackWhole) {
     ++checked;
   }
   EXPECT_GT(checked, 5u);
+}
+
+// Without the figures' data (inspect) the analysis is the same, to the last bit: only the waterfall
+// and the kept sweeps are left empty.
+TEST(InspectionAnalysis, WithoutFigureDataTheAnalysisIsTheSame) {
+  const io::Session session = bundled_session("dent_and_constriction");
+  InspectionOptions with, without;
+  apply_session(session, with, false);
+  apply_session(session, without, false);
+  without.figure_data = false;
+  auto a = analyse_inspection(session, with);
+  auto b = analyse_inspection(session, without);
+  ASSERT_TRUE(a && b);
+  EXPECT_FALSE(a->sweeps.empty());
+  EXPECT_TRUE(b->sweeps.empty());
+  EXPECT_GT(std::count_if(a->waterfall.cells.begin(), a->waterfall.cells.end(),
+                          [](float v) { return std::isfinite(v); }),
+            1000);
+  EXPECT_EQ(std::count_if(b->waterfall.cells.begin(), b->waterfall.cells.end(),
+                          [](float v) { return std::isfinite(v); }),
+            0);
+  ASSERT_EQ(a->pings.size(), b->pings.size());
+  static_assert(sizeof(PingRecord) == sizeof(double) + 16 * sizeof(float),
+                "no padding: memcmp sees fields only");
+  for (std::size_t k = 0; k < a->pings.size(); ++k) {
+    const PingRecord p = a->pings[k], q = b->pings[k];
+    ASSERT_EQ(std::memcmp(&p, &q, sizeof p), 0) << "ping " << k;
+  }
+  ASSERT_EQ(a->sections.size(), b->sections.size());
+  for (std::size_t k = 0; k < a->sections.size(); ++k) {
+    const SectionRecord s = a->section(k), t = b->section(k);
+    EXPECT_EQ(s.fit.d_mean_m, t.fit.d_mean_m) << k;
+    EXPECT_EQ(s.fit.ovality_pct, t.fit.ovality_pct) << k;
+    EXPECT_EQ(s.fit.radius_m, t.fit.radius_m) << k;
+  }
+  EXPECT_EQ(a->defects.size(), b->defects.size());
 }
 
 }  // namespace

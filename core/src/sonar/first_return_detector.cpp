@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <numbers>
 
 #include "pipescan/core/options_check.h"
@@ -87,6 +88,7 @@ FirstReturnDetector::FirstReturnDetector(const FirstReturnDetectorOptions& optio
   sum_ky_.resize(capacity_samples + 1);
   floor_mean_.resize(capacity_samples);
   floor_sd_.resize(capacity_samples);
+  above_candidate_.resize(capacity_samples);
   resize_sample_index(capacity_samples);
   diagnostics_.capacity_samples = capacity_samples;
 }
@@ -120,6 +122,7 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
     sum_ky_.resize(n_ + 1);
     floor_mean_.resize(n_);
     floor_sd_.resize(n_);
+    above_candidate_.resize(n_);
     resize_sample_index(n_);
     diagnostics_.capacity_samples = n_;
     ++diagnostics_.buffer_growths;
@@ -160,22 +163,25 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
   far_level_ = 0.0;
   far_median_ = 0.0;
   if (options_.far_noise_sigmas > 0.0 && n_ >= 8) {
-    std::array<std::size_t, 256> hist{};
+    std::array<std::uint32_t, 256> hist{};
     for (std::size_t k = n_ / 2; k < n_; ++k) ++hist[x[k]];
     const std::size_t half = (n_ - n_ / 2 + 1) / 2;
-    const auto median_of = [&](const std::array<std::size_t, 256>& h) {
-      std::size_t seen = 0;
-      for (std::size_t v = 0; v < h.size(); ++v) {
-        seen += h[v];
-        if (seen >= half) return static_cast<int>(v);
+    int median = 255;
+    for (std::size_t v = 0, seen = 0; v < hist.size(); ++v) {
+      seen += hist[v];
+      if (seen >= half) {
+        median = static_cast<int>(v);
+        break;
       }
-      return 255;
-    };
-    const int median = median_of(hist);
-    std::array<std::size_t, 256> dev{};
-    for (std::size_t v = 0; v < hist.size(); ++v)
-      dev[static_cast<std::size_t>(std::abs(static_cast<int>(v) - median))] += hist[v];
-    const double sigma = 1.4826 * median_of(dev);
+    }
+    // MAD: the smallest d with half the samples within d of the median, widening d from 0.
+    int mad = 0;
+    for (std::size_t seen = hist[static_cast<std::size_t>(median)]; seen < half && mad < 255;) {
+      ++mad;
+      if (median - mad >= 0) seen += hist[static_cast<std::size_t>(median - mad)];
+      if (median + mad <= 255) seen += hist[static_cast<std::size_t>(median + mad)];
+    }
+    const double sigma = 1.4826 * mad;
     far_median_ = median;
     far_level_ = median + options_.far_noise_sigmas * (sigma + options_.noise_floor_counts);
   }
@@ -238,6 +244,13 @@ void floor_trend(const double* __restrict sum, const double* __restrict sum_sq,
   }
 }
 
+// above[i] = 1 where y[i] exceeds mean[i] + threshold sd[i]: the searches jump between these
+// (memchr) instead of testing every sample.
+void mark_above(const double* __restrict y, const double* __restrict mean, const double* __restrict sd,
+                double threshold, std::uint8_t* __restrict above, std::size_t from, std::size_t to) {
+  for (std::size_t i = from; i < to; ++i) above[i] = y[i] > mean[i] + threshold * sd[i] ? 1 : 0;
+}
+
 }  // namespace
 
 void FirstReturnDetector::compute_floor() {
@@ -257,6 +270,8 @@ void FirstReturnDetector::compute_floor() {
                 floor_sd_.data(), start_, n_, w);
   else
     floor_plain(sum_.data(), sum_sq_.data(), floor_mean_.data(), floor_sd_.data(), start_, n_, w);
+  mark_above(smoothed_.data(), floor_mean_.data(), floor_sd_.data(), options_.candidate_threshold,
+             above_candidate_.data(), start_, n_);
 }
 
 double FirstReturnDetector::rising_edge(std::size_t peak, std::size_t lowest, double floor) const {
@@ -267,17 +282,23 @@ double FirstReturnDetector::rising_edge(std::size_t peak, std::size_t lowest, do
   return static_cast<double>(j - 1) + (half - smoothed_[j - 1]) / (smoothed_[j] - smoothed_[j - 1]);
 }
 
-std::optional<FirstReturnDetector::Onset> FirstReturnDetector::first_onset(std::size_t from, std::size_t to,
-                                                                           double threshold) const {
+std::optional<FirstReturnDetector::Onset> FirstReturnDetector::first_onset(std::size_t from,
+                                                                           std::size_t to) const {
   const auto q = static_cast<std::size_t>(options_.min_width_bins);
   const auto g = static_cast<std::size_t>(options_.gap_bins);
   if (n_ < q) return std::nullopt;
   to = std::min(to, n_ - q);
   from = std::max(from, start_);
+  const std::uint8_t* above = above_candidate_.data();
   for (std::size_t i = from; i < to; ++i) {
+    // The next sample above its own level (compute_floor marked them), then the rest of the run
+    // against that sample's level.
+    const void* hit = std::memchr(above + i, 1, to - i);
+    if (hit == nullptr) break;
+    i = static_cast<std::size_t>(static_cast<const std::uint8_t*>(hit) - above);
     const double mu = floor_mean_[i], sd = floor_sd_[i];
-    const double level = mu + threshold * sd;
-    std::size_t k = 0;
+    const double level = mu + options_.candidate_threshold * sd;
+    std::size_t k = 1;
     while (k < q && smoothed_[i + k] > level) ++k;
     if (k < q) continue;
     // The echo's peak, then the rising edge at mu + fraction * (peak - mu).
@@ -320,7 +341,7 @@ std::optional<FirstReturnDetector::Onset> FirstReturnDetector::first_return_of_c
     if (centre + tolerance_bins_ < static_cast<double>(start_)) continue;
     const auto from = static_cast<std::size_t>(std::max(0.0, std::floor(centre - tolerance_bins_)));
     const auto to = static_cast<std::size_t>(std::max(0.0, std::ceil(centre + tolerance_bins_))) + 1;
-    if (auto c = first_onset(from, to, options_.candidate_threshold)) {
+    if (auto c = first_onset(from, to)) {
       if (std::abs(c->edge_bin - centre) <= tolerance_bins_) return c;
     }
   }
@@ -331,7 +352,7 @@ std::size_t FirstReturnDetector::collect_candidates(std::array<Onset, kMaxCandid
   std::size_t count = 0;
   std::size_t from = start_;
   while (count < kMaxCandidates) {
-    const auto c = first_onset(from, n_, options_.candidate_threshold);
+    const auto c = first_onset(from, n_);
     if (!c) break;
     out[count++] = *c;
     // Past this return: its rise plus the peak window.

@@ -32,8 +32,16 @@ constexpr double kScoreKeepFraction = 0.9;
 constexpr double kMmPerM = 1000.0;
 constexpr double kDefaultDeviceSpeedOfSound_m_s = 1500.0;
 
-std::optional<double> interpolate(const std::vector<TimedValue>& s, double t) {
-  auto it = std::lower_bound(s.begin(), s.end(), t, [](const TimedValue& v, double x) { return v.t_s < x; });
+// s at t, linear between its two samples around t. For times in increasing order: `cursor` is
+// where the last search ended (the first sample at or after the last t) and only moves forward, by
+// a few steps or, further, by bisection from there.
+std::optional<double> interpolate(const std::vector<TimedValue>& s, double t, std::size_t& cursor) {
+  constexpr std::size_t kLinearSteps = 8;
+  auto it = s.begin() + static_cast<std::ptrdiff_t>(std::min(cursor, s.size()));
+  for (std::size_t k = 0; k < kLinearSteps && it != s.end() && it->t_s < t; ++k) ++it;
+  if (it != s.end() && it->t_s < t)
+    it = std::lower_bound(it, s.end(), t, [](const TimedValue& v, double x) { return v.t_s < x; });
+  cursor = static_cast<std::size_t>(it - s.begin());
   if (it == s.end() || it == s.begin()) {
     if (it != s.end() && it->t_s == t) return it->value;
     return std::nullopt;
@@ -56,8 +64,9 @@ Score score_offset(const std::vector<TimedValue>& depth, const std::vector<Timed
                    std::vector<double>& scratch_v) {
   scratch_t.clear();
   scratch_v.clear();
+  std::size_t cursor = 0;
   for (std::size_t i = 0; i < down.size(); i += stride) {
-    const auto d = interpolate(depth, down[i].t_s - offset_s);
+    const auto d = interpolate(depth, down[i].t_s - offset_s, cursor);
     if (!d) continue;
     scratch_t.push_back(down[i].t_s);
     scratch_v.push_back(*d + down[i].value);

@@ -47,6 +47,10 @@ struct InspectionOptions {
   StationSpec station;
   TimelineInputs timeline;          // logs, telemetry and offsets (filled from the session)
   std::size_t max_sweeps_kept = 6;  // raw sweeps kept for polar images (spread along the pipe)
+  // The figures' raw data: the waterfall image (and the first pass over the Ping360 log that sizes
+  // it) and the kept sweeps. `inspect`, which draws nothing, turns it off; result.waterfall and
+  // result.sweeps are then empty.
+  bool figure_data = true;
 };
 
 // Fills options.timeline from a session (its logs and telemetry), and the radius from its nominal

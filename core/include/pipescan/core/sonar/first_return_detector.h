@@ -42,6 +42,7 @@
 // track); allocation-free per profile up to capacity_samples.
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -174,8 +175,8 @@ class FirstReturnDetector {
   std::size_t collect_candidates(std::array<Onset, kMaxCandidates>& out) const;
   // The previous ping had a candidate within gate_m of range_m.
   bool seen_before(double range_m) const;
-  // First sample from..to whose z stays above threshold for min_width_bins samples.
-  std::optional<Onset> first_onset(std::size_t from, std::size_t to, double threshold) const;
+  // First sample from..to whose z stays above candidate_threshold for min_width_bins samples.
+  std::optional<Onset> first_onset(std::size_t from, std::size_t to) const;
   // The sample of largest z in from..to, if above threshold.
   std::optional<Onset> strongest_in(std::size_t from, std::size_t to, double threshold) const;
   // The return at 1/2 or 1/3 of edge_bin (double/triple bounce check), if there is one.
@@ -185,18 +186,19 @@ class FirstReturnDetector {
 
   FirstReturnDetectorOptions options_;
   FirstReturnDetectorDiagnostics diagnostics_;
-  std::vector<double> smoothed_;      // y
-  std::vector<double> sum_;           // prefix sums of W = w y (exact integers)
-  std::vector<double> sum_sq_;        // prefix sums of W^2
-  std::vector<double> sum_ky_;        // prefix sums of i * W
-  std::vector<double> floor_mean_;    // the floor expected at each sample (counts)
-  std::vector<double> floor_sd_;      // its spread, + noise_floor_counts
-  std::vector<double> sample_index_;  // k at index k, for compute_floor's vectorised trend
-  std::size_t n_ = 0;                 // samples of the current profile
-  std::size_t start_ = 0;             // first sample searched
-  double tolerance_bins_ = 0.0;       // multipath_tolerance_m in samples of the current profile
-  double far_level_ = 0.0;            // profile-wide noise level a candidate's peak must reach (counts)
-  double far_median_ = 0.0;           // median of the far half (counts)
+  std::vector<double> smoothed_;               // y
+  std::vector<double> sum_;                    // prefix sums of W = w y (exact integers)
+  std::vector<double> sum_sq_;                 // prefix sums of W^2
+  std::vector<double> sum_ky_;                 // prefix sums of i * W
+  std::vector<double> floor_mean_;             // the floor expected at each sample (counts)
+  std::vector<double> floor_sd_;               // its spread, + noise_floor_counts
+  std::vector<std::uint8_t> above_candidate_;  // 1 where z > candidate_threshold (compute_floor)
+  std::vector<double> sample_index_;           // k at index k, for compute_floor's vectorised trend
+  std::size_t n_ = 0;                          // samples of the current profile
+  std::size_t start_ = 0;                      // first sample searched
+  double tolerance_bins_ = 0.0;                // multipath_tolerance_m in samples of the current profile
+  double far_level_ = 0.0;   // profile-wide noise level a candidate's peak must reach (counts)
+  double far_median_ = 0.0;  // median of the far half (counts)
 
   std::optional<double> track_m_;  // last confirmed range (m)
   double track_angle_rad_ = 0.0;   // its head angle
