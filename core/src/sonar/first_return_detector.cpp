@@ -18,7 +18,8 @@ std::vector<std::string> validate(const FirstReturnDetectorOptions& o) {
   check.rule("ring_down_level", o.ring_down_level, o.ring_down_level >= 1 && o.ring_down_level <= 255,
              "in [1, 255]");
   check.rule("guard_bins", o.guard_bins, o.guard_bins >= 0, ">= 0");
-  check.rule("smoothing_bins", o.smoothing_bins, o.smoothing_bins >= 1 && o.smoothing_bins <= 63,
+  check.rule("smoothing_bins", o.smoothing_bins,
+             o.smoothing_bins >= 1 && o.smoothing_bins <= FirstReturnDetector::kMaxSmoothingBins,
              "in [1, 63]");
   check.rule("background_bins", o.background_bins, o.background_bins >= 4 && o.background_bins <= 255,
              "in [4, 255]");
@@ -83,6 +84,7 @@ FirstReturnDetector::FirstReturnDetector(const FirstReturnDetectorOptions& optio
     : options_(options), predictor_(predictor_options(options)) {
   detail::throw_if_invalid(validate(options));
   smoothed_.resize(capacity_samples);
+  padded_.resize(capacity_samples + kMaxSmoothingBins);
   sum_.resize(capacity_samples + 1);
   sum_sq_.resize(capacity_samples + 1);
   sum_ky_.resize(capacity_samples + 1);
@@ -117,6 +119,7 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
   n_ = x.size();
   if (n_ > smoothed_.size()) {
     smoothed_.resize(n_);
+    padded_.resize(n_ + kMaxSmoothingBins);
     sum_.resize(n_ + 1);
     sum_sq_.resize(n_ + 1);
     sum_ky_.resize(n_ + 1);
@@ -127,37 +130,34 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
     diagnostics_.capacity_samples = n_;
     ++diagnostics_.buffer_growths;
   }
-  // Centred box filter, edges replicated (as numpy 'edge' padding would). The window sum W_i of w
-  // 8-bit samples and the prefix sums of W, W^2 and i W are integers (< 2^53 for any profile a
-  // Ping360 sends: W <= 63 * 255, n <= 1200 would give 3e11): accumulated exactly in 64-bit
-  // integers, one-cycle adds with no rounding, and stored as doubles; y = W / w is scaled back in
-  // compute_floor.
-  const int w = options_.smoothing_bins;
-  const int before = w / 2;
-  const long n = static_cast<long>(n_);
-  const auto at = [&](long i) {
-    return static_cast<std::int64_t>(x[static_cast<std::size_t>(std::clamp<long>(i, 0, n - 1))]);
-  };
-  std::int64_t window = 0;
-  for (long k = -before; k < w - before; ++k) window += at(k);
+  // Centred box filter, edges replicated (as numpy 'edge' padding would), over a padded copy of the
+  // profile. The window sum W_i of w 8-bit samples and the prefix sums of W, W^2 and i W are
+  // integers below 2^53 for any profile a Ping360 sends (W <= 63 * 255, n <= 1200 would give 3e11),
+  // so double adds keep them exact (no rounding, no integer conversions in the loop); y = W / w is
+  // scaled back in compute_floor.
+  const auto w = static_cast<std::size_t>(options_.smoothing_bins);
+  const std::size_t before = w / 2;
+  std::uint8_t* pad = padded_.data();
+  std::fill_n(pad, before, x[0]);
+  std::copy(x.begin(), x.end(), pad + before);
+  std::fill_n(pad + before + n_, w - before, x[n_ - 1]);
+  int window = 0;
+  for (std::size_t k = 0; k < w; ++k) window += pad[k];
   sum_[0] = 0.0;
   sum_sq_[0] = 0.0;
   sum_ky_[0] = 0.0;
-  const double inv_w = 1.0 / w;
-  std::int64_t s = 0, s_sq = 0, s_ky = 0;
-  for (long i = 0; i < n; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    smoothed_[k] = static_cast<double>(window) * inv_w;
-    s += window;
-    s_sq += window * window;
-    s_ky += i * window;
-    sum_[k + 1] = static_cast<double>(s);
-    sum_sq_[k + 1] = static_cast<double>(s_sq);
-    sum_ky_[k + 1] = static_cast<double>(s_ky);
-    const long enter = i + w - before, leave = i - before;
-    window += enter < n && leave >= 0 ? static_cast<std::int64_t>(x[static_cast<std::size_t>(enter)]) -
-                                            static_cast<std::int64_t>(x[static_cast<std::size_t>(leave)])
-                                      : at(enter) - at(leave);
+  const double inv_w = 1.0 / static_cast<double>(w);
+  double s = 0.0, s_sq = 0.0, s_ky = 0.0, i_d = 0.0;
+  for (std::size_t i = 0; i < n_; ++i, i_d += 1.0) {
+    const auto W = static_cast<double>(window);
+    smoothed_[i] = W * inv_w;
+    s += W;
+    s_sq += W * W;
+    s_ky += i_d * W;
+    sum_[i + 1] = s;
+    sum_sq_[i + 1] = s_sq;
+    sum_ky_[i + 1] = s_ky;
+    window += pad[i + w] - pad[i];
   }
   // Profile-wide floor from the far half: median and MAD by 256-bin histograms (no allocation).
   far_level_ = 0.0;

@@ -144,6 +144,7 @@ struct FirstReturnDetectorDiagnostics {
 class FirstReturnDetector {
  public:
   static constexpr std::size_t kDefaultCapacitySamples = 2048;
+  static constexpr int kMaxSmoothingBins = 63;  // the largest smoothing_bins
 
   // Throws std::invalid_argument when validate(options) is not empty.
   explicit FirstReturnDetector(const FirstReturnDetectorOptions& options = {},
@@ -186,6 +187,7 @@ class FirstReturnDetector {
 
   FirstReturnDetectorOptions options_;
   FirstReturnDetectorDiagnostics diagnostics_;
+  std::vector<std::uint8_t> padded_;           // the profile with its edge samples repeated (prepare)
   std::vector<double> smoothed_;               // y
   std::vector<double> sum_;                    // prefix sums of W = w y (exact integers)
   std::vector<double> sum_sq_;                 // prefix sums of W^2
