@@ -44,6 +44,8 @@ std::vector<std::string> validate(const FirstReturnDetectorOptions& o) {
   check.rule("peak_window_bins", o.peak_window_bins, o.peak_window_bins >= 1 && o.peak_window_bins <= 255,
              "in [1, 255]");
   check.rule("gate_m", o.gate_m, std::isfinite(o.gate_m) && o.gate_m > 0.0, "> 0");
+  check.rule("gate_prior_sd_m", o.gate_prior_sd_m,
+             std::isfinite(o.gate_prior_sd_m) && o.gate_prior_sd_m >= 0.0, ">= 0");
   check.rule("gate_growth_m", o.gate_growth_m, std::isfinite(o.gate_growth_m) && o.gate_growth_m >= 0.0,
              ">= 0");
   check.rule("max_track_age", o.max_track_age, o.max_track_age >= 0, ">= 0");
@@ -109,7 +111,7 @@ void FirstReturnDetector::reset() {
   predictor_.reset();
   track_m_.reset();
   slope_m_per_rad_ = 0.0;
-  previous_count_ = 0;
+  previous_count_ = {};
   track_age_ = 0;
   last_t_s_.reset();
 }
@@ -316,16 +318,24 @@ std::optional<FirstReturnDetector::Onset> FirstReturnDetector::first_onset(std::
 }
 
 std::optional<FirstReturnDetector::Onset> FirstReturnDetector::strongest_in(std::size_t from, std::size_t to,
-                                                                            double threshold) const {
+                                                                            double threshold,
+                                                                            const GatePrior& prior) const {
   const auto g = static_cast<std::size_t>(options_.gap_bins);
   to = std::min(to, n_);
   from = std::max(from, start_);
   std::optional<std::size_t> best;
-  double best_z = threshold, best_mu = 0.0;
+  double best_score = -INFINITY, best_z = 0.0, best_mu = 0.0;
+  const double inv_sd = prior.sd_bins > 0.0 ? 1.0 / prior.sd_bins : 0.0;
   for (std::size_t i = from; i < to; ++i) {
     const double z = (smoothed_[i] - floor_mean_[i]) / floor_sd_[i];
-    if (z > best_z) {
+    if (!(z > threshold && z > best_score)) continue;  // the score is at most z
+    const double at = static_cast<double>(i);
+    const double d =
+        std::min(std::abs(at - prior.centre_bin), std::abs(at - prior.other_centre_bin)) * inv_sd;
+    const double score = z - 0.5 * d * d;
+    if (score > best_score) {
       best = i;
+      best_score = score;
       best_z = z;
       best_mu = floor_mean_[i];
     }
@@ -362,9 +372,21 @@ std::size_t FirstReturnDetector::collect_candidates(std::array<Onset, kMaxCandid
   return count;
 }
 
-bool FirstReturnDetector::seen_before(double range_m) const {
-  for (std::size_t j = 0; j < previous_count_; ++j) {
-    if (std::abs(previous_m_[j] - range_m) <= options_.gate_m) return true;
+bool FirstReturnDetector::seen_in_all(double range_m, std::size_t pings) const {
+  for (std::size_t p = 0; p < std::min(pings, kRememberedPings); ++p) {
+    bool seen = false;
+    for (std::size_t j = 0; j < previous_count_[p] && !seen; ++j)
+      seen = std::abs(previous_m_[p][j] - range_m) <= options_.gate_m;
+    if (!seen) return false;
+  }
+  return true;
+}
+
+bool FirstReturnDetector::seen_before(double range_m, std::size_t pings) const {
+  for (std::size_t p = 0; p < std::min(pings, kRememberedPings); ++p) {
+    for (std::size_t j = 0; j < previous_count_[p]; ++j) {
+      if (std::abs(previous_m_[p][j] - range_m) <= options_.gate_m) return true;
+    }
   }
   return false;
 }
@@ -376,7 +398,7 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
     predictor_.reset();
     track_m_.reset();
     slope_m_per_rad_ = 0.0;
-    previous_count_ = 0;
+    previous_count_ = {};
   }
   last_t_s_ = profile.t_s;
   if (track_m_ && track_age_ > options_.max_track_age) track_m_.reset();
@@ -401,35 +423,55 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
     if (options_.predict_along_scan) scan = predictor_.fit();
     if (scan) ++diagnostics_.predicted_gates;
     double centre_m = *track_m_ + slope_m_per_rad_ * turned;
+    // A second centre: the fit's own value, while the gate is anchored on the last range. When that
+    // range was a wrong pick (an interference ping's), the gate still covers where the turn says the
+    // wall is; the gate spans both centres.
+    double other_m = centre_m;
+    // The pick's prior spread about the nearer centre, with the fit: its rms on top of
+    // gate_prior_sd_m. Without one (no pipe wall seen over the last turn) the expected range is only
+    // the last one, and the gate's largest z is taken (no prior: 0).
+    double prior_sd_m = 0.0;
     if (scan) {
+      other_m = scan->at(profile.angle_rad);
       centre_m = track_age_ <= kAnchorMaxAge
                      ? *track_m_ + scan->at(profile.angle_rad) - scan->at(track_angle_rad_)
-                     : scan->at(profile.angle_rad);
+                     : other_m;
+      prior_sd_m = std::hypot(options_.gate_prior_sd_m, scan->rms_m);
     }
-    const double centre = centre_m / step;
+    const double centre = std::min(centre_m, other_m) / step;
+    const double centre_far = std::max(centre_m, other_m) / step;
     const double lo = std::max(0.0, std::floor(centre - gate));
     // Multipath copies only ever come after the first return: a nearer return that the previous
     // ping saw too means the track is on a copy, or the wall came closer. A return of one ping
     // alone, however strong, is not taken over the track (interference).
+    // A fainter one (candidate strength) that both previous pings saw: a wall that persists three
+    // pings (the track on a far wall's echo or a late copy, taken while the near wall was faint).
     for (std::size_t k = 0; k < count && !found && candidates[k].edge_bin < lo; ++k) {
-      if (candidates[k].peak_z >= options_.acquire_threshold && seen_before(candidates[k].edge_bin * step)) {
+      const double r = candidates[k].edge_bin * step;
+      if ((candidates[k].peak_z >= options_.acquire_threshold && seen_before(r, 1)) ||
+          (candidates[k].peak_z >= options_.candidate_threshold && seen_in_all(r, kRememberedPings))) {
         found = candidates[k];
         confirming = true;
         ++diagnostics_.jumps;
       }
     }
     if (!found) {
-      found =
-          strongest_in(static_cast<std::size_t>(lo),
-                       static_cast<std::size_t>(std::max(0.0, centre + gate)) + 1, options_.gated_threshold);
+      const GatePrior prior{centre, centre_far, options_.gate_prior_sd_m > 0.0 ? prior_sd_m / step : 0.0};
+      found = strongest_in(static_cast<std::size_t>(lo),
+                           static_cast<std::size_t>(std::max(0.0, centre_far + gate)) + 1,
+                           options_.gated_threshold, prior);
       if (found) {
         ++diagnostics_.gated;
         confirming = found->peak_z >= options_.candidate_threshold;
       }
     }
-    if (!found) {
+    // A strong return of two pings beyond the gate: the wall moved, or the track was lost on
+    // interference. Not while the last turn's ranges make one smooth wall (the scan fit): then the
+    // gate keeps looking until the track is dropped (max_track_age) and acquisition starts over.
+    if (!found && !scan) {
       for (std::size_t k = 0; k < count; ++k) {
-        if (candidates[k].peak_z >= options_.strong_threshold && seen_before(candidates[k].edge_bin * step)) {
+        if (candidates[k].peak_z >= options_.strong_threshold &&
+            seen_before(candidates[k].edge_bin * step, 1)) {
           found = candidates[k];
           confirming = true;
           ++diagnostics_.jumps;
@@ -438,10 +480,12 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
       }
     }
   } else {
-    // Acquisition: the first candidate that is strong on its own or that the previous ping saw too.
+    // Acquisition: the first candidate that is strong on its own or that one of the two previous
+    // pings saw too (a faint wall seldom clears candidate_threshold in consecutive pings; interference
+    // at the same range two pings apart is as rare as in consecutive ones).
     for (std::size_t k = 0; k < count && !found; ++k) {
       const double r = candidates[k].edge_bin * step;
-      if (candidates[k].peak_z >= options_.acquire_threshold || seen_before(r)) {
+      if (candidates[k].peak_z >= options_.acquire_threshold || seen_before(r, kRememberedPings)) {
         found = candidates[k];
         confirming = true;
         ++diagnostics_.acquired;
@@ -455,8 +499,10 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
       ++diagnostics_.multipath;
     }
   }
-  previous_count_ = count;
-  for (std::size_t k = 0; k < count; ++k) previous_m_[k] = candidates[k].edge_bin * step;
+  previous_m_[1] = previous_m_[0];
+  previous_count_[1] = previous_count_[0];
+  previous_count_[0] = count;
+  for (std::size_t k = 0; k < count; ++k) previous_m_[0][k] = candidates[k].edge_bin * step;
   if (!found) {
     ++track_age_;
     return RangeDetection{};

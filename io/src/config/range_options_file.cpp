@@ -70,6 +70,7 @@ std::vector<std::string> read_range_options(const ConfigFile& file, core::RangeE
   first_return.read("track", f.track);
   first_return.read("gate_m", f.gate_m);
   first_return.read("gate_growth_m", f.gate_growth_m);
+  first_return.read("gate_prior_sd_m", f.gate_prior_sd_m);
   first_return.read("max_track_age", f.max_track_age);
   first_return.read("max_gap_s", f.max_gap_s);
   first_return.read("multipath_tolerance_m", f.multipath_tolerance_m);

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "synthetic_profiles.h"
 
@@ -65,7 +66,7 @@ TEST(FirstReturnDetector, FindsTheRisingEdgeToASubBin) {
     EXPECT_NEAR(*d.range_m, *d.bin * kStep, 1e-12);
     EXPECT_GT(d.confidence, 0.5);
   }
-  EXPECT_LT(worst, 1.0);           // the box filter's half-crossing, within a bin everywhere
+  EXPECT_LT(worst, 1.0);              // the box filter's half-crossing, within a bin everywhere
   EXPECT_LT(std::abs(sum / n), 0.3);  // and without bias (the published mapping: +7 bins)
 }
 
@@ -194,6 +195,112 @@ TEST(FirstReturnDetector, BadProfilesGiveNoRangeAndNeverThrow) {
   SonarProfile no_scale = make_profile(zeros);
   no_scale.sample_period_s = 0.0;
   EXPECT_EQ(detector.detect(no_scale).fault, ProfileFault::NoRangeScale);
+}
+
+// A head scanning at 10 gradians a ping inside an offset pipe: the wall's edge (bins) along the turn.
+constexpr double kScanStep_rad = 0.15707963267948966;
+double scanned_wall_bin(int k) { return 160.0 + 12.0 * std::sin(k * kScanStep_rad); }
+SonarProfile scan_ping(int k, const std::vector<std::uint8_t>& samples) {
+  SonarProfile p = make_profile(samples);
+  p.angle_rad = std::remainder(k * kScanStep_rad, 2.0 * std::numbers::pi);
+  p.t_s = k / 15.0;
+  return p;
+}
+// Two turns of clear echoes: the scan fit of the last turn then predicts the wall.
+void scan_two_turns(FirstReturnDetector& detector, int& k) {
+  for (; k < 80; ++k) {
+    const RangeDetection d =
+        detector.detect(scan_ping(k, ping(2000 + k, {{scanned_wall_bin(k), 120.0}}, 10)));
+    ASSERT_TRUE(d.ok()) << k;
+  }
+  ASSERT_GT(detector.diagnostics().predicted_gates, 30u);
+}
+
+TEST(FirstReturnDetector, InsideTheGateAFaintWallWhereTheScanExpectsItBeatsAStrongerReturnOffIt) {
+  for (const double prior_sd_m : {0.01, 0.0}) {
+    FirstReturnDetectorOptions o;
+    o.gate_prior_sd_m = prior_sd_m;
+    FirstReturnDetector detector(o);
+    int k = 0;
+    scan_two_turns(detector, k);
+    // The wall faint where the fit expects it, a stronger return 10 bins (15 mm) farther, inside the
+    // gate (+-13 bins).
+    int on_wall = 0;
+    for (int j = 0; j < 20; ++j, ++k) {
+      const double wall = scanned_wall_bin(k);
+      const RangeDetection d =
+          detector.detect(scan_ping(k, ping(3000 + k, {{wall, 30.0}, {wall + 10.0, 70.0}}, 10)));
+      ASSERT_TRUE(d.ok()) << k;
+      on_wall += std::abs(*d.bin - wall) < 2.0 ? 1 : 0;
+    }
+    if (prior_sd_m > 0.0)
+      EXPECT_GE(on_wall, 19) << "with the scan's prior";
+    else
+      EXPECT_LE(on_wall, 15) << "the largest z in the gate: the farther return in many pings";
+  }
+}
+
+TEST(FirstReturnDetector, NoJumpBeyondTheGateWhileTheScanHoldsOneSmoothWall) {
+  FirstReturnDetector detector;
+  int k = 0;
+  scan_two_turns(detector, k);
+  // Two pings without the wall (a dropout: nothing in the gate) but with the same strong
+  // return far beyond the gate (another source's pulse, a late echo): not taken for the wall.
+  for (int j = 0; j < 2; ++j, ++k) {
+    const RangeDetection d = detector.detect(scan_ping(k, ping(6000 + k, {{400.0, 200.0}}, 0)));
+    if (d.ok()) {
+      EXPECT_LT(*d.bin, 250.0) << k;
+    }
+  }
+  EXPECT_EQ(detector.diagnostics().jumps, 0u);
+  // The wall back where the scan expects it: found in the gate.
+  const RangeDetection d = detector.detect(scan_ping(k, ping(6000 + k, {{scanned_wall_bin(k), 120.0}}, 10)));
+  ASSERT_TRUE(d.ok());
+  EXPECT_NEAR(*d.bin, scanned_wall_bin(k), 1.5);
+}
+
+TEST(FirstReturnDetector, AFaintWallIsAcquiredWhenThePingBeforeLastSawIt) {
+  // No track: a faint wall (candidate strength, under acquire_threshold) in ping 0, missing in ping
+  // 1 (a dropout), faint again in ping 2: ping 2 takes it (two pings agree), pings 0 and 1 have no
+  // return.
+  FirstReturnDetectorOptions o;
+  o.acquire_threshold = 6.0;  // the wall's z (4-5) is a candidate's, not enough alone
+  FirstReturnDetector detector(o);
+  const std::vector<double> heights{23.0, 0.0, 17.0};
+  std::vector<RangeDetection> d;
+  for (std::size_t k = 0; k < heights.size(); ++k) {
+    std::vector<Echo> echoes;
+    if (heights[k] > 0.0) echoes.push_back({250.0, heights[k]});
+    d.push_back(detector.detect(make_profile(ping(4000 + k, echoes, 6))));
+  }
+  EXPECT_FALSE(d[0].ok());
+  EXPECT_FALSE(d[1].ok());
+  ASSERT_TRUE(d[2].ok());
+  EXPECT_NEAR(*d[2].bin, 250.0, 1.0);
+  EXPECT_LT(d[2].strength, o.acquire_threshold);
+}
+
+TEST(FirstReturnDetector, ANearerReturnThatPersistsThreePingsTakesOverTheTrack) {
+  // The track on a strong return at 300 (a far wall's echo taken while the near wall was faint);
+  // the near wall at 170 comes back from ping 3 at candidate strength (under acquire_threshold, so
+  // one ping's support would not move the track) and stays: once three pings in a row have it (its
+  // first pings are not all candidates) the track is on it.
+  FirstReturnDetectorOptions o;
+  o.acquire_threshold = 6.0;  // the near wall's z (3-5) is a candidate's, not an acquisition's
+  FirstReturnDetector detector(o);
+  for (int k = 0; k < 12; ++k) {
+    std::vector<Echo> echoes{{300.0, 120.0}};
+    if (k >= 3) echoes.push_back({170.0, 17.0});
+    const RangeDetection d = detector.detect(make_profile(ping(5000 + k, echoes, 6)));
+    ASSERT_TRUE(d.ok()) << k;
+    if (k <= 3) {
+      EXPECT_NEAR(*d.bin, 300.0, 1.0) << k;
+    }
+    if (k >= 7) {
+      EXPECT_NEAR(*d.bin, 170.0, 1.5) << k;
+      EXPECT_LT(d.strength, o.acquire_threshold) << k;
+    }
+  }
 }
 
 TEST(FirstReturnDetector, NoAllocationPerProfileUpToCapacity) {

@@ -91,6 +91,10 @@ struct FirstReturnDetectorOptions {
   // Gate half-width (m) right after a ping with a range, and its growth per ping without one (m). > 0, >= 0.
   double gate_m = 0.02;
   double gate_growth_m = 0.01;
+  // With the scan fit (predict_along_scan) the pick inside the gate is the return of largest
+  // z - d^2 / 2, d its distance from the expected range in units of hypot(gate_prior_sd_m, the
+  // fit's rms); without a fit, or 0 here, the largest z (no prior). >= 0 (m).
+  double gate_prior_sd_m = 0.01;
   // Pings without a candidate-strength return in the gate after which the track is dropped (a
   // track living on weak returns alone would wander off on noise). >= 0.
   int max_track_age = 12;
@@ -174,12 +178,25 @@ class FirstReturnDetector {
   static constexpr std::size_t kMaxCandidates = 8;
   // Returns of z >= candidate_threshold, first first, each past the previous one's peak window.
   std::size_t collect_candidates(std::array<Onset, kMaxCandidates>& out) const;
-  // The previous ping had a candidate within gate_m of range_m.
-  bool seen_before(double range_m) const;
+  // One of the last `pings` pings (1..kRememberedPings) had a candidate within gate_m of range_m.
+  bool seen_before(double range_m, std::size_t pings) const;
+  // Each of the last `pings` pings had a candidate within gate_m of range_m.
+  bool seen_in_all(double range_m, std::size_t pings) const;
+  static constexpr std::size_t kRememberedPings = 2;
   // First sample from..to whose z stays above candidate_threshold for min_width_bins samples.
   std::optional<Onset> first_onset(std::size_t from, std::size_t to) const;
-  // The sample of largest z in from..to, if above threshold.
-  std::optional<Onset> strongest_in(std::size_t from, std::size_t to, double threshold) const;
+  // Where the gate expects the wall: two centres (bins; the same twice for one) and the prior's
+  // spread about the nearer one (bins; 0 = no prior).
+  struct GatePrior {
+    double centre_bin = 0.0, other_centre_bin = 0.0;
+    double sd_bins = 0.0;
+  };
+  // Of the samples in from..to with z above threshold, the one of largest z - d^2 / 2, d its
+  // distance from the nearer centre in prior spreads (the log-posterior of a unit-amplitude echo
+  // there, up to constants): a faint echo near the expected range beats a noise peak at the gate's
+  // edge.
+  std::optional<Onset> strongest_in(std::size_t from, std::size_t to, double threshold,
+                                    const GatePrior& prior) const;
   // The return at 1/2 or 1/3 of edge_bin (double/triple bounce check), if there is one.
   std::optional<Onset> first_return_of_copy(double edge_bin) const;
   // Where y crosses floor + edge_fraction (y[peak] - floor) going back from peak (not below lowest).
@@ -207,8 +224,9 @@ class FirstReturnDetector {
   double slope_m_per_rad_ = 0.0;   // dr / d(head angle) between the last two confirmed ranges
   bool track_strong_ = false;      // the last confirmed return reached acquire_threshold
   int track_age_ = 0;
-  std::array<double, 8> previous_m_{};  // the previous ping's candidates (m)
-  std::size_t previous_count_ = 0;
+  // The candidates (m) of the previous ping [0] and of the one before [1].
+  std::array<std::array<double, kMaxCandidates>, kRememberedPings> previous_m_{};
+  std::array<std::size_t, kRememberedPings> previous_count_{};
   std::optional<double> last_t_s_;
   ScanRangePredictor predictor_;  // the last turn's confirmed ranges
 };
