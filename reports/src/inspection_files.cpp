@@ -1,10 +1,11 @@
 #include "pipescan/reports/inspection_files.h"
 
+#include <array>
+#include <charconv>
 #include <cmath>
 #include <fstream>
-#include <iomanip>
 #include <numbers>
-#include <sstream>
+#include <system_error>
 
 #include "pipescan/viz/colour_map.h"
 
@@ -18,11 +19,14 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kMeshDeviationScaleFraction = 0.05;
 
 // Fixed-point text for CSV: deterministic and readable (mm resolution is 0.001 m).
+// std::to_chars: the same correctly rounded digits as a stream's std::fixed, without a stream per
+// value (they were most of sections.csv's cost).
 std::string fixed(double v, int decimals) {
   if (!std::isfinite(v)) return "";
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(decimals) << v;
-  return s.str();
+  std::array<char, 512> buffer;  // any finite double: <= 309 digits before the point
+  const auto end =
+      std::to_chars(buffer.data(), buffer.data() + buffer.size(), v, std::chars_format::fixed, decimals);
+  return end.ec == std::errc{} ? std::string(buffer.data(), end.ptr) : std::string();
 }
 
 io::Result<void> check(std::ofstream& out, const std::filesystem::path& file) {
@@ -169,6 +173,12 @@ io::Result<void> write_wall_ply(const std::filesystem::path& cloud_file,
   const viz::ColourTable& colours = viz::colour_table(viz::ColourMap::Diverging);
   const double scale = kMeshDeviationScaleFraction * base_radius;
   const std::size_t bins = r.section_profiles.bins();
+  // The bins' clock directions, the same for every row.
+  std::vector<Eigen::Vector2d> direction(bins);
+  for (std::size_t b = 0; b < bins; ++b) {
+    const double clock = kTwoPi * static_cast<double>(b) / static_cast<double>(bins);
+    direction[b] = {std::sin(clock), std::cos(clock)};
+  }
   return io::write_wall_mesh(
       mesh_file, static_cast<int>(rows.size()), static_cast<int>(bins),
       [&](int row, std::span<std::array<float, 3>> vertices, std::span<std::array<std::uint8_t, 3>> rgb) {
@@ -176,11 +186,10 @@ io::Result<void> write_wall_ply(const std::filesystem::path& cloud_file,
         const core::SectionFit& f = s.fit;
         const Eigen::Vector2d centre = f.ellipse_ok ? f.ellipse.centre_m : f.circle.centre_m;
         for (std::size_t b = 0; b < bins; ++b) {
-          const double clock = kTwoPi * static_cast<double>(b) / static_cast<double>(bins);
           const double radius = f.radius_m[b];
-          vertices[b] = {static_cast<float>(centre.x() + radius * std::sin(clock)),
+          vertices[b] = {static_cast<float>(centre.x() + radius * direction[b].x()),
                          static_cast<float>(f.bin_station_m[b]),
-                         static_cast<float>(centre.y() + radius * std::cos(clock))};
+                         static_cast<float>(centre.y() + radius * direction[b].y())};
           const double t = std::clamp(f.deviation_m[b] / scale, -1.0, 1.0);
           const QRgb c = colours[static_cast<std::size_t>(std::lround((t + 1.0) * 127.5))];
           rgb[b] = {static_cast<std::uint8_t>(qRed(c)), static_cast<std::uint8_t>(qGreen(c)),
