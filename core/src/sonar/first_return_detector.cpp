@@ -372,23 +372,15 @@ std::size_t FirstReturnDetector::collect_candidates(std::array<Onset, kMaxCandid
   return count;
 }
 
-bool FirstReturnDetector::seen_in_all(double range_m, std::size_t pings) const {
+std::size_t FirstReturnDetector::pings_that_saw(double range_m, std::size_t pings) const {
+  std::size_t saw = 0;
   for (std::size_t p = 0; p < std::min(pings, kRememberedPings); ++p) {
     bool seen = false;
     for (std::size_t j = 0; j < previous_count_[p] && !seen; ++j)
       seen = std::abs(previous_m_[p][j] - range_m) <= options_.gate_m;
-    if (!seen) return false;
+    saw += seen ? 1 : 0;
   }
-  return true;
-}
-
-bool FirstReturnDetector::seen_before(double range_m, std::size_t pings) const {
-  for (std::size_t p = 0; p < std::min(pings, kRememberedPings); ++p) {
-    for (std::size_t j = 0; j < previous_count_[p]; ++j) {
-      if (std::abs(previous_m_[p][j] - range_m) <= options_.gate_m) return true;
-    }
-  }
-  return false;
+  return saw;
 }
 
 RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
@@ -448,8 +440,9 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
     // pings (the track on a far wall's echo or a late copy, taken while the near wall was faint).
     for (std::size_t k = 0; k < count && !found && candidates[k].edge_bin < lo; ++k) {
       const double r = candidates[k].edge_bin * step;
-      if ((candidates[k].peak_z >= options_.acquire_threshold && seen_before(r, 1)) ||
-          (candidates[k].peak_z >= options_.candidate_threshold && seen_in_all(r, kRememberedPings))) {
+      if ((candidates[k].peak_z >= options_.acquire_threshold && pings_that_saw(r, 1) > 0) ||
+          (candidates[k].peak_z >= options_.candidate_threshold &&
+           pings_that_saw(r, kRememberedPings) == kRememberedPings)) {
         found = candidates[k];
         confirming = true;
         ++diagnostics_.jumps;
@@ -471,7 +464,7 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
     if (!found && !scan) {
       for (std::size_t k = 0; k < count; ++k) {
         if (candidates[k].peak_z >= options_.strong_threshold &&
-            seen_before(candidates[k].edge_bin * step, 1)) {
+            pings_that_saw(candidates[k].edge_bin * step, 1) > 0) {
           found = candidates[k];
           confirming = true;
           ++diagnostics_.jumps;
@@ -485,7 +478,7 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
     // at the same range two pings apart is as rare as in consecutive ones).
     for (std::size_t k = 0; k < count && !found; ++k) {
       const double r = candidates[k].edge_bin * step;
-      if (candidates[k].peak_z >= options_.acquire_threshold || seen_before(r, kRememberedPings)) {
+      if (candidates[k].peak_z >= options_.acquire_threshold || pings_that_saw(r, kRememberedPings) > 0) {
         found = candidates[k];
         confirming = true;
         ++diagnostics_.acquired;

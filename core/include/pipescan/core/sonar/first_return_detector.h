@@ -178,10 +178,8 @@ class FirstReturnDetector {
   static constexpr std::size_t kMaxCandidates = 8;
   // Returns of z >= candidate_threshold, first first, each past the previous one's peak window.
   std::size_t collect_candidates(std::array<Onset, kMaxCandidates>& out) const;
-  // One of the last `pings` pings (1..kRememberedPings) had a candidate within gate_m of range_m.
-  bool seen_before(double range_m, std::size_t pings) const;
-  // Each of the last `pings` pings had a candidate within gate_m of range_m.
-  bool seen_in_all(double range_m, std::size_t pings) const;
+  // How many of the last `pings` pings (1..kRememberedPings) had a candidate within gate_m of range_m.
+  std::size_t pings_that_saw(double range_m, std::size_t pings) const;
   static constexpr std::size_t kRememberedPings = 2;
   // First sample from..to whose z stays above candidate_threshold for min_width_bins samples.
   std::optional<Onset> first_onset(std::size_t from, std::size_t to) const;
