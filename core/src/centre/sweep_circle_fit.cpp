@@ -563,13 +563,12 @@ CircleFit SweepCircleFitter::fit(const SectionPose& now,
     rss += rho * rho;
     const Eigen::Vector3d j(-diff.x() / dist, -diff.y() / dist, -1.0);
     jtj += j * j.transpose();
-    angles_[m++] = std::atan2(diff.x(), diff.y());
+    directions_[m++] = diff;
   }
   const std::size_t params = fixed_radius ? 2 : 3;
   out.rms_m = std::sqrt(rss / static_cast<double>(m));
-  std::sort(angles_.begin(), angles_.begin() + static_cast<std::ptrdiff_t>(m));
-  double max_gap = angles_[0] + 2.0 * std::numbers::pi - angles_[m - 1];
-  for (std::size_t i = 1; i < m; ++i) max_gap = std::max(max_gap, angles_[i] - angles_[i - 1]);
+  const double max_gap = max_angular_gap_rad(
+      m, [&](std::size_t k) { return directions_[k]; }, angle_order_.data());
   out.arc_deg = (2.0 * std::numbers::pi - max_gap) * 180.0 / std::numbers::pi;
 
   const double dof = m > params ? static_cast<double>(m - params) : 1.0;

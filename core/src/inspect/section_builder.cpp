@@ -76,18 +76,9 @@ std::vector<std::string> validate(const SectionBuilderOptions& o) {
 }
 
 double max_angular_gap_rad(const SectionPoint* points, std::size_t count, const Eigen::Vector2d& centre_m,
-                           double* angles) {
-  if (count < 2) return kTwoPi;
-  for (std::size_t i = 0; i < count; ++i) {
-    const Eigen::Vector2d d = points[i].pipe_m - centre_m;
-    double a = std::atan2(d.x(), d.y());
-    if (a < 0.0) a += kTwoPi;
-    angles[i] = a;
-  }
-  std::sort(angles, angles + count);
-  double gap = angles[0] + kTwoPi - angles[count - 1];
-  for (std::size_t i = 1; i < count; ++i) gap = std::max(gap, angles[i] - angles[i - 1]);
-  return gap;
+                           AngleOrder* scratch) {
+  return max_angular_gap_rad(
+      count, [&](std::size_t i) { return Eigen::Vector2d(points[i].pipe_m - centre_m); }, scratch);
 }
 
 SectionBuilder::SectionBuilder(const SectionBuilderOptions& options) : options_(options) {

@@ -15,6 +15,8 @@
 #include <string_view>
 #include <vector>
 
+#include "pipescan/core/angular_gap.h"
+
 namespace pipescan::core {
 
 // The robot's pose when a point was captured, in a level cross-section frame fixed to the pipe's
@@ -165,8 +167,10 @@ class SweepCircleFitter {
   std::array<Eigen::Vector2d, SweepCircleFitOptions::kMaxPoints> points_{};
   std::array<bool, SweepCircleFitOptions::kMaxPoints> inlier_{};
   std::array<double, SweepCircleFitOptions::kMaxPoints> angles_{};
-  std::array<double, SweepCircleFitOptions::kMaxPoints> tau_{};  // t_i - now (s), <= 0
-  std::array<Eigen::Vector2d, SweepCircleFitOptions::kMaxPoints> raw_{};  // before drift correction
+  std::array<Eigen::Vector2d, SweepCircleFitOptions::kMaxPoints> directions_{};  // inliers from the centre
+  std::array<AngleOrder, SweepCircleFitOptions::kMaxPoints> angle_order_{};      // for their arc
+  std::array<double, SweepCircleFitOptions::kMaxPoints> tau_{};                  // t_i - now (s), <= 0
+  std::array<Eigen::Vector2d, SweepCircleFitOptions::kMaxPoints> raw_{};         // before drift correction
   std::array<bool, SweepCircleFitOptions::kMaxPoints> was_inlier_{};
 };
 

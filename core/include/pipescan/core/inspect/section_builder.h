@@ -15,19 +15,21 @@
 #include <string_view>
 #include <vector>
 
+#include "pipescan/core/angular_gap.h"
+
 namespace pipescan::core {
 
 // Why a section is not trusted; a bit set, several at once. The builder sets the first four, the fit
 // (section_fit.h) the others.
 enum class SectionFlag : std::uint32_t {
-  TooFewPoints = 1u << 0,      // fewer than min_points wall points in the window
-  CoverageGap = 1u << 1,       // an angular gap between wall points (about the centre) > max_gap_rad
-  CentreTrackGap = 1u << 2,    // too many pings in the window without a centre-track value
-  TimeGap = 1u << 3,           // two consecutive pings further apart in time than max_ping_gap_s
-  RadiusMismatch = 1u << 4,    // fitted radius far from the nominal one (fit: max_radius_error_fraction)
-  FitFailed = 1u << 5,         // the circle fit did not converge or is degenerate
-  TooManyOutliers = 1u << 6,   // fewer than min_inlier_fraction of the points fit the section's shape
-  HighResidual = 1u << 7,      // the points scatter about the fitted shape by more than max_residual_fraction
+  TooFewPoints = 1u << 0,     // fewer than min_points wall points in the window
+  CoverageGap = 1u << 1,      // an angular gap between wall points (about the centre) > max_gap_rad
+  CentreTrackGap = 1u << 2,   // too many pings in the window without a centre-track value
+  TimeGap = 1u << 3,          // two consecutive pings further apart in time than max_ping_gap_s
+  RadiusMismatch = 1u << 4,   // fitted radius far from the nominal one (fit: max_radius_error_fraction)
+  FitFailed = 1u << 5,        // the circle fit did not converge or is degenerate
+  TooManyOutliers = 1u << 6,  // fewer than min_inlier_fraction of the points fit the section's shape
+  HighResidual = 1u << 7,     // the points scatter about the fitted shape by more than max_residual_fraction
 };
 
 using SectionFlags = std::uint32_t;
@@ -38,11 +40,11 @@ std::string reasons_string(SectionFlags flags);
 // One ping as the builder takes it; the caller looks the centre track and attitude up at t_s.
 struct SectionPing {
   double t_s = 0.0;
-  double station_m = 0.0;                       // from a StationSource
-  double beam_clock_body_rad = 0.0;             // beam direction in the body section (mounting.h)
-  std::optional<Eigen::Vector2d> wall_body_m;   // wall point (mounting.h); nullopt = no range
-  std::optional<Eigen::Vector2d> centre_body_m; // pipe centre relative to the body (e_x, e_z); nullopt = gap
-  double roll_rad = 0.0;                        // + = starboard down (IMU)
+  double station_m = 0.0;                        // from a StationSource
+  double beam_clock_body_rad = 0.0;              // beam direction in the body section (mounting.h)
+  std::optional<Eigen::Vector2d> wall_body_m;    // wall point (mounting.h); nullopt = no range
+  std::optional<Eigen::Vector2d> centre_body_m;  // pipe centre relative to the body (e_x, e_z); nullopt = gap
+  double roll_rad = 0.0;                         // + = starboard down (IMU)
 };
 
 // A motion-compensated wall point: pipe frame (level, origin = the centre track's centre), m.
@@ -78,17 +80,17 @@ struct SectionBuilderOptions {
 std::vector<std::string> validate(const SectionBuilderOptions& options);  // empty = valid
 
 struct Section {
-  std::size_t index = 0;            // 0, 1, ... in emission order
-  double station_m = 0.0;           // mean station of the points (or of the pings without points)
-  double station_start_m = 0.0;     // min / max station over the window's pings
+  std::size_t index = 0;         // 0, 1, ... in emission order
+  double station_m = 0.0;        // mean station of the points (or of the pings without points)
+  double station_start_m = 0.0;  // min / max station over the window's pings
   double station_end_m = 0.0;
   double t_start_s = 0.0;
   double t_end_s = 0.0;
-  std::size_t pings = 0;            // in the window
+  std::size_t pings = 0;  // in the window
   std::size_t pings_without_range = 0;
   std::size_t pings_without_centre = 0;
-  double max_gap_rad = 0.0;         // largest angular gap between points about the track centre
-  SectionFlags flags = 0;           // builder's flags (0 = nothing against it yet)
+  double max_gap_rad = 0.0;  // largest angular gap between points about the track centre
+  SectionFlags flags = 0;    // builder's flags (0 = nothing against it yet)
   std::size_t point_count = 0;
   std::array<SectionPoint, SectionBuilderOptions::kMaxPings> points{};
   bool usable() const { return flags == 0; }
@@ -109,7 +111,7 @@ class SectionBuilder {
   SectionBuilderOptions options_;
   std::array<SectionPing, SectionBuilderOptions::kMaxPings> ring_{};
   std::array<double, SectionBuilderOptions::kMaxPings> rotation_{};  // cumulative head rotation per ping
-  std::array<double, SectionBuilderOptions::kMaxPings> scratch_{};
+  std::array<AngleOrder, SectionBuilderOptions::kMaxPings> scratch_{};
   std::size_t head_ = 0, count_ = 0;
   double cumulative_rad_ = 0.0, last_emit_rad_ = 0.0;
   std::optional<double> last_clock_rad_;
@@ -119,8 +121,8 @@ class SectionBuilder {
 };
 
 // Largest angular gap (rad) between the directions of `points` seen from `centre_m` (2 pi if < 2).
-// `angles_scratch` must hold `count` values. Allocation-free.
+// `scratch` must hold `count` entries. Allocation-free (angular_gap.h).
 double max_angular_gap_rad(const SectionPoint* points, std::size_t count, const Eigen::Vector2d& centre_m,
-                           double* angles_scratch);
+                           AngleOrder* scratch);
 
 }  // namespace pipescan::core
