@@ -18,12 +18,10 @@ Command add_inspect_command(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cli = app.add_subcommand(
       "inspect",
-      "Cross-sections along the pipe, their metrics (diameters, ovality, out-of-roundness, deflection, area "
-      "loss),\n"
-      "the defects (constrictions, elliptical deformations, inward bulges, in NASSCO PACP terms) and the "
-      "wall as\n"
-      "PLY. Writes sections.csv, defects.csv, defects.json, summary.json, cloud.ply and mesh.ply into "
-      "--out.\n"
+      "Cross-sections along the pipe, their metrics (diameters, ovality, out-of-roundness, deflection,\n"
+      "area loss), the defects (constrictions, elliptical deformations, inward bulges, in NASSCO PACP\n"
+      "terms) and the wall as PLY. Writes sections.csv, defects.csv, defects.json, summary.json,\n"
+      "cloud.ply and mesh.ply into --out.\n"
       "Inputs: Ping Viewer logs (a Ping360 log and optionally a Ping1D log) or one session folder.");
   cli->add_option("inputs", args->inputs, "Ping Viewer logs, or a session folder")
       ->required()
@@ -77,11 +75,10 @@ Command add_inspect_command(CLI::App& app) {
       std::cerr << who << io::to_string(ok.error()) << "\n";
       return 1;
     }
-    std::size_t reliable = 0;
-    for (const auto& s : result->sections) reliable += s.fit.reliable();
-    std::cout << "wrote " << args->out << ": " << result->sections.size() << " sections (" << reliable
-              << " reliable), " << result->defects.size() << " defects, length " << result->length_m()
-              << " m, base " << result->base.diameter_m << " m\n";
+    std::cout << "wrote " << args->out << ": " << result->sections.size() << " sections ("
+              << result->reliable_sections().size() << " reliable), " << result->defects.size()
+              << " defects, length " << result->length_m() << " m, base " << result->base.diameter_m
+              << " m\n";
     return 0;
   };
   return {cli, run};

@@ -85,26 +85,26 @@ FirstReturnDetector::FirstReturnDetector(const FirstReturnDetectorOptions& optio
                                          std::size_t capacity_samples)
     : options_(options), predictor_(predictor_options(options)) {
   detail::throw_if_invalid(validate(options));
-  smoothed_.resize(capacity_samples);
-  padded_.resize(capacity_samples + kMaxSmoothingBins);
-  sum_.resize(capacity_samples + 1);
-  sum_sq_.resize(capacity_samples + 1);
-  sum_ky_.resize(capacity_samples + 1);
-  floor_mean_.resize(capacity_samples);
-  floor_sd_.resize(capacity_samples);
-  above_candidate_.resize(capacity_samples);
-  resize_sample_index(capacity_samples);
-  diagnostics_.capacity_samples = capacity_samples;
+  size_buffers(capacity_samples);
 }
 
 std::size_t FirstReturnDetector::min_samples() const {
   return static_cast<std::size_t>(options_.background_bins + options_.gap_bins + options_.min_width_bins + 1);
 }
 
-void FirstReturnDetector::resize_sample_index(std::size_t samples) {
-  const std::size_t old = sample_index_.size();
+void FirstReturnDetector::size_buffers(std::size_t samples) {
+  smoothed_.resize(samples);
+  padded_.resize(samples + kMaxSmoothingBins);
+  sum_.resize(samples + 1);
+  sum_sq_.resize(samples + 1);
+  sum_ky_.resize(samples + 1);
+  floor_mean_.resize(samples);
+  floor_sd_.resize(samples);
+  above_candidate_.resize(samples);
+  const std::size_t indexed = sample_index_.size();
   sample_index_.resize(samples);
-  for (std::size_t k = old; k < samples; ++k) sample_index_[k] = static_cast<double>(k);
+  for (std::size_t k = indexed; k < samples; ++k) sample_index_[k] = static_cast<double>(k);
+  diagnostics_.capacity_samples = samples;
 }
 
 void FirstReturnDetector::reset() {
@@ -120,16 +120,7 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
   const auto x = profile.intensity;
   n_ = x.size();
   if (n_ > smoothed_.size()) {
-    smoothed_.resize(n_);
-    padded_.resize(n_ + kMaxSmoothingBins);
-    sum_.resize(n_ + 1);
-    sum_sq_.resize(n_ + 1);
-    sum_ky_.resize(n_ + 1);
-    floor_mean_.resize(n_);
-    floor_sd_.resize(n_);
-    above_candidate_.resize(n_);
-    resize_sample_index(n_);
-    diagnostics_.capacity_samples = n_;
+    size_buffers(n_);
     ++diagnostics_.buffer_growths;
   }
   // Centred box filter, edges replicated (as numpy 'edge' padding would), over a padded copy of the
@@ -161,7 +152,7 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
     sum_ky_[i + 1] = s_ky;
     window += pad[i + w] - pad[i];
   }
-  // Profile-wide floor from the far half: median and MAD by 256-bin histograms (no allocation).
+  // Profile-wide floor from the far half: median and MAD from one 256-bin histogram (no allocation).
   far_level_ = 0.0;
   far_median_ = 0.0;
   if (options_.far_noise_sigmas > 0.0 && n_ >= 8) {
@@ -425,9 +416,7 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
     double prior_sd_m = 0.0;
     if (scan) {
       other_m = scan->at(profile.angle_rad);
-      centre_m = track_age_ <= kAnchorMaxAge
-                     ? *track_m_ + scan->at(profile.angle_rad) - scan->at(track_angle_rad_)
-                     : other_m;
+      centre_m = track_age_ <= kAnchorMaxAge ? *track_m_ + other_m - scan->at(track_angle_rad_) : other_m;
       prior_sd_m = std::hypot(options_.gate_prior_sd_m, scan->rms_m);
     }
     const double centre = std::min(centre_m, other_m) / step;

@@ -26,9 +26,12 @@
 //      seen in one ping only is never taken over the track: interference spikes land at random
 //      ranges. The age counts pings since a return of candidate strength; past max_track_age (or
 //      after max_gap_s without pings) the track is dropped. Without a track, the first candidate
-//      with z >= acquire_threshold, or one the previous ping also had, is taken. The gate is
-//      centred on r_prev carried on along the scan by a fit of the last turn's confirmed ranges
-//      (predict_along_scan, scan_range_predictor.h) when that fit qualifies.
+//      with z >= acquire_threshold, or one either of the two previous pings also had, is taken. The
+//      gate is centred on r_prev carried on along the scan by a fit of the last turn's confirmed
+//      ranges (predict_along_scan, scan_range_predictor.h) when that fit qualifies; then it also
+//      spans the fit's own value, weighs its pick by the distance from the expected range
+//      (gate_prior_sd_m), and no return beyond it is jumped to. A nearer candidate that both
+//      previous pings had takes over the track.
 //   3b. Profile-wide floor: a candidate's peak y must also reach median + far_noise_sigmas * (1.4826
 //      MAD + noise_floor_counts) of the raw far half of the profile (robust: late multipath and
 //      the wall itself do not move the median of ~N/2 noise samples).
@@ -174,7 +177,8 @@ class FirstReturnDetector {
   // The local floor (floor_mean_, floor_sd_) of every searched sample (start_..n_), from the
   // trailing window (trend-compensated with ring_down_trend).
   void compute_floor();
-  void resize_sample_index(std::size_t samples);
+  // Every per-sample buffer sized for profiles of up to `samples` (capacity_samples in diagnostics).
+  void size_buffers(std::size_t samples);
   static constexpr std::size_t kMaxCandidates = 8;
   // Returns of z >= candidate_threshold, first first, each past the previous one's peak window.
   std::size_t collect_candidates(std::array<Onset, kMaxCandidates>& out) const;
