@@ -393,6 +393,7 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
   const std::size_t count = collect_candidates(candidates);
   std::optional<Onset> found;
   bool confirming = false;
+  bool scan_fits = false;  // the gate came from a qualifying fit of the last turn
   if (options_.track && track_m_) {
     const double gate = (options_.gate_m + options_.gate_growth_m * track_age_) / step;
     // Prediction along the scan: the wall range changes smoothly with the head angle (by at most
@@ -405,6 +406,7 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
     std::optional<ScanRangeFit> scan;
     if (options_.predict_along_scan) scan = predictor_.fit();
     if (scan) ++diagnostics_.predicted_gates;
+    scan_fits = scan.has_value();
     double centre_m = *track_m_ + slope_m_per_rad_ * turned;
     // A second centre: the fit's own value, while the gate is anchored on the last range. When that
     // range was a wrong pick (an interference ping's), the gate still covers where the turn says the
@@ -475,7 +477,11 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
     }
   }
   if (found) {
-    if (const auto wall = first_return_of_copy(found->edge_bin)) {
+    // A copy's first return: while the last turn's fit says where the wall is and the pick agrees,
+    // a return at half or a third of it that this ping alone has is an interference spike there,
+    // not the wall (taking it would also put a wrong point into the fit).
+    const auto wall = first_return_of_copy(found->edge_bin);
+    if (wall && (!scan_fits || pings_that_saw(wall->edge_bin * step, 1) > 0)) {
       found = wall;
       confirming = true;
       ++diagnostics_.multipath;

@@ -259,6 +259,40 @@ TEST(FirstReturnDetector, NoJumpBeyondTheGateWhileTheScanHoldsOneSmoothWall) {
   EXPECT_NEAR(*d.bin, scanned_wall_bin(k), 1.5);
 }
 
+TEST(FirstReturnDetector, AnInterferenceSpikeAtHalfTheRangeIsNotTakenForTheWallWhileTheScanHolds) {
+  // The track on the scanned wall; one ping has another source's spike at exactly half the wall's
+  // range, where a wall-vehicle-wall copy's first return would be. One ping alone is no wall (the
+  // previous ping had nothing there): the range stays on the wall, and the scan fit stays good.
+  FirstReturnDetector detector;
+  int k = 0;
+  scan_two_turns(detector, k);
+  const double wall = scanned_wall_bin(k);
+  const RangeDetection spiked =
+      detector.detect(scan_ping(k, ping(7000 + k, {{wall, 120.0}, {0.5 * wall, 150.0}}, 10)));
+  ++k;
+  ASSERT_TRUE(spiked.ok());
+  EXPECT_NEAR(*spiked.bin, wall, 1.5);
+  EXPECT_EQ(detector.diagnostics().multipath, 0u);
+  const std::size_t predicted = detector.diagnostics().predicted_gates;
+  for (int j = 0; j < 5; ++j, ++k) {
+    const RangeDetection d =
+        detector.detect(scan_ping(k, ping(7000 + k, {{scanned_wall_bin(k), 120.0}}, 10)));
+    ASSERT_TRUE(d.ok()) << k;
+    EXPECT_NEAR(*d.bin, scanned_wall_bin(k), 1.5) << k;
+  }
+  EXPECT_EQ(detector.diagnostics().predicted_gates, predicted + 5);
+  // A return at half the range that the previous ping had too is the first return of a copy: the
+  // multipath check still moves the range onto it.
+  RangeDetection d;
+  for (int j = 0; j < 2; ++j, ++k) {
+    const double w = scanned_wall_bin(k);
+    d = detector.detect(scan_ping(k, ping(7100 + k, {{0.5 * w, 80.0}, {w, 120.0}}, 10)));
+  }
+  ASSERT_TRUE(d.ok());
+  EXPECT_NEAR(*d.bin, 0.5 * scanned_wall_bin(k - 1), 1.5);
+  EXPECT_GE(detector.diagnostics().multipath, 1u);
+}
+
 TEST(FirstReturnDetector, AFaintWallIsAcquiredWhenThePingBeforeLastSawIt) {
   // No track: a faint wall (candidate strength, under acquire_threshold) in ping 0, missing in ping
   // 1 (a dropout), faint again in ping 2: ping 2 takes it (two pings agree), pings 0 and 1 have no

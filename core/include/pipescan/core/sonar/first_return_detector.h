@@ -39,7 +39,9 @@
 //      falls (the ring-down tail), and sd[i] the residual spread widened for the extrapolation.
 //   7. Multipath: whatever step 6 chose, if the same profile holds a return of candidate strength at
 //      1/2 or 1/3 of its range (+/- multipath_tolerance_m), the chosen one is the wall-vehicle-wall
-//      copy of that nearer return, which is taken instead (the copy cannot exist without it).
+//      copy of that nearer return, which is taken instead (the copy cannot exist without it). While
+//      the gate comes from the scan fit, only if the previous ping had that nearer return too (a
+//      lone return there is interference).
 // Ok: range = edge bin * dr, confidence = peak z / (2 acquire_threshold) clipped to [0, 1].
 // NoReturn when nothing passes. BadProfile per ProfileFault. Not thread-safe (owns scratch and the
 // track); allocation-free per profile up to capacity_samples.
