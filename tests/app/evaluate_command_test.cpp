@@ -74,7 +74,7 @@ TEST(EvaluateCommand, DefaultDetectorMeetsTheGoalOnStraightClean) {
 }
 
 TEST(EvaluateCommand, OtherCleanCasesMeetTheGoal) {
-  // Measured: dent_and_constriction 99.1 % / 2.2 mm, oval_and_bend 99.6 % / 3.4 mm.
+  // Measured: dent_and_constriction 99.3 % / 2.3 mm, oval_and_bend 99.6 % / 3.6 mm.
   for (const char* name : {"dent_and_constriction", "oval_and_bend"}) {
     const json r = evaluate(name, kSim / name / "truth_pings.csv");
     const json& d = entry(r, "default")["raw"];
@@ -85,20 +85,21 @@ TEST(EvaluateCommand, OtherCleanCasesMeetTheGoal) {
 }
 
 TEST(EvaluateCommand, HardCasesHoldTheirMeasuredLevels) {
-  // Below the goal today (docs/range-extraction.md), held a little under what is measured:
-  // specular_close 95.6 % / 7.1 mm (RMSE goal met), low_snr_interference 92.6 % / 48.6 mm.
+  // Below the detection goal today (docs/range-extraction.md), held a little under what is
+  // measured: specular_close 96.7 % / 4.3 mm, low_snr_interference 97.0 % / 9.1 mm (both meet the
+  // RMSE goal).
   {
     const json r = evaluate("specular_close", kSim / "specular_close" / "truth_pings.csv");
     const json& d = entry(r, "default")["raw"];
-    EXPECT_LE(d["rmse_m"].get<double>(), 0.010);
-    EXPECT_GE(d["detection_rate"].get<double>(), 0.95);
+    EXPECT_LE(d["rmse_m"].get<double>(), 0.006);
+    EXPECT_GE(d["detection_rate"].get<double>(), 0.96);
     EXPECT_EQ(d["false_detections"], 0);
   }
   {
     const json r = evaluate("low_snr_interference", kSim / "low_snr_interference" / "truth_pings.csv");
     const json& d = entry(r, "default")["raw"];
-    EXPECT_LE(d["rmse_m"].get<double>(), 0.055);
-    EXPECT_GE(d["detection_rate"].get<double>(), 0.92);
+    EXPECT_LE(d["rmse_m"].get<double>(), 0.010);
+    EXPECT_GE(d["detection_rate"].get<double>(), 0.965);
   }
 }
 
