@@ -394,6 +394,7 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
   std::optional<Onset> found;
   bool confirming = false;
   bool scan_fits = false;  // the gate came from a qualifying fit of the last turn
+  bool tentative = false;  // acquired on this ping alone: reported, but no track yet
   if (options_.track && track_m_) {
     const double gate = (options_.gate_m + options_.gate_growth_m * track_age_) / step;
     // Prediction along the scan: the wall range changes smoothly with the head angle (by at most
@@ -469,9 +470,13 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
     // at the same range two pings apart is as rare as in consecutive ones).
     for (std::size_t k = 0; k < count && !found; ++k) {
       const double r = candidates[k].edge_bin * step;
-      if (candidates[k].peak_z >= options_.acquire_threshold || pings_that_saw(r, kRememberedPings) > 0) {
+      // A return of this ping alone is reported but starts no track: the gate's low threshold
+      // would follow noise about a lone far echo or burst for up to max_track_age pings.
+      const bool seen_before = pings_that_saw(r, kRememberedPings) > 0;
+      if (candidates[k].peak_z >= options_.acquire_threshold || seen_before) {
         found = candidates[k];
         confirming = true;
+        tentative = !seen_before;
         ++diagnostics_.acquired;
       }
     }
@@ -504,7 +509,7 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
   // Only a return of candidate strength moves the track: weak gated returns are reported but do
   // not drag the gate (a chain of noise picks would walk it off the wall); the gate still widens
   // by gate_growth_m per ping until a strong return confirms the wall again.
-  if (confirming || !track_m_) {
+  if (!tentative && (confirming || !track_m_)) {
     const double turned = std::remainder(profile.angle_rad - track_angle_rad_, 2.0 * std::numbers::pi);
     // A slope only from two confirmed ranges a few steps apart (a head step is 0.01-0.2 rad).
     // Averaged with the previous slope: two ranges a step apart give a noisy difference.

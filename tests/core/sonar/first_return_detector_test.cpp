@@ -100,6 +100,28 @@ TEST(FirstReturnDetector, TheTrackIgnoresInterferenceSpikesBeforeTheWall) {
   EXPECT_GT(detector.diagnostics().gated, 20u);
 }
 
+TEST(FirstReturnDetector, OnePingAloneStartsNoTrack) {
+  // A strong return in one ping (a far echo at start-up, a burst of another source), then only the
+  // faint wall 2 sigmas high at the same place: the first ping's range is reported, but nothing
+  // followed it, so the faint returns after it are no wall (the gate would take noise there). After
+  // two clear pings (AFaintWallIsFollowedInsideTheGateOnly) the same faint wall is followed.
+  FirstReturnDetector detector;
+  int reported = 0;
+  for (int k = 0; k < 12; ++k) {
+    const double height = k == 0 ? 120.0 : 14.0;
+    const RangeDetection d = detector.detect(make_profile(ping(950 + k, {{170.0, height}}, 12)));
+    if (k == 0) {
+      ASSERT_TRUE(d.ok());
+      EXPECT_NEAR(*d.bin, 170.0, 1.5);
+    } else if (d.ok()) {
+      ++reported;
+      EXPECT_GE(d.strength, detector.options().candidate_threshold) << k;  // acquired, not gated
+    }
+  }
+  EXPECT_LE(reported, 2);
+  EXPECT_EQ(detector.diagnostics().gated, 0u);
+}
+
 TEST(FirstReturnDetector, AFaintWallIsFollowedInsideTheGateOnly) {
   FirstReturnDetector tracked;
   FirstReturnDetectorOptions alone;

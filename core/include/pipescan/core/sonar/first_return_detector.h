@@ -26,7 +26,9 @@
 //      seen in one ping only is never taken over the track: interference spikes land at random
 //      ranges. The age counts pings since a return of candidate strength; past max_track_age (or
 //      after max_gap_s without pings) the track is dropped. Without a track, the first candidate
-//      with z >= acquire_threshold, or one either of the two previous pings also had, is taken. The
+//      with z >= acquire_threshold, or one either of the two previous pings also had, is taken;
+//      only the latter starts a track (one ping alone is reported but followed by nothing: a far
+//      echo at start-up, a burst of another source). The
 //      gate is centred on r_prev carried on along the scan by a fit of the last turn's confirmed
 //      ranges (predict_along_scan, scan_range_predictor.h) when that fit qualifies; then it also
 //      spans the fit's own value, weighs its pick by the distance from the expected range
