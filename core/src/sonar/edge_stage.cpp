@@ -24,10 +24,11 @@ constexpr double kThresholdSlack = 1e-6;
 
 // acc[i] = sum_j w[|j|] centre[i + j], j = -r..r, in float: the fast path of the smoothing. Any
 // summation order or FMA is fine here (the margin covers it); only the fallback must match scipy.
-__attribute__((target_clones("avx512f", "avx2", "default"))) void gaussian_block_float(const float* centre,
-                                                                                       const float* w,
-                                                                                       std::size_t r,
-                                                                                       float* acc) {
+// Then truncated to int (g, and g as float), and the return value says whether any output is too
+// near an integer to truncate as scipy's float64 sum does (f == 0 only when every tap is 0, and
+// then scipy's sum is exactly 0 too).
+__attribute__((target_clones("avx512f", "avx2", "default"))) int gaussian_block_float(
+    const float* centre, const float* w, std::size_t r, float* acc, std::int32_t* g, float* gf) {
   const float w0 = w[0];
   for (std::size_t i = 0; i < kBlock; ++i) acc[i] = centre[i] * w0;
   for (std::size_t j = 1; j <= r; ++j) {
@@ -36,6 +37,41 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) void gaussian_block
     const float* hi = centre + j;
     for (std::size_t i = 0; i < kBlock; ++i) acc[i] += (lo[i] + hi[i]) * wj;
   }
+  int near_integer = 0;
+  for (std::size_t i = 0; i < kBlock; ++i) {
+    const float f = acc[i];
+    const std::int32_t v = static_cast<std::int32_t>(f);
+    const float frac = f - static_cast<float>(v);
+    g[i] = v;
+    gf[i] = static_cast<float>(v);
+    near_integer |=
+        static_cast<int>((frac < kTruncationMargin || frac > 1.0f - kTruncationMargin) && f != 0.0f);
+  }
+  return near_integer;
+}
+
+// dst[i] = src[i] as float for i < n.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void widen(const std::uint8_t* src, float* dst,
+                                                                        std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) dst[i] = static_cast<float>(src[i]);
+}
+
+// acc[i] = sum_j taps[j] (g[i + j] - g[i + L - 1 - j]), j < L / 2: D = sum_m (2 m - (L - 1)) g[i + m]
+// with the antisymmetric weights paired (the middle one of an odd L is 0). Exact in float: the g
+// are integers 0..255 and every partial sum an integer below 2^24 (|D| <= 255 * L^2 / 2 for L <=
+// 255), so any order or FMA gives the integer.
+__attribute__((target_clones("avx512f", "avx2", "default"))) void edge_block_float(const float* g,
+                                                                                   const float* taps,
+                                                                                   std::size_t window,
+                                                                                   std::int32_t* d) {
+  float acc[kBlock] = {};
+  for (std::size_t j = 0; j < window / 2; ++j) {
+    const float c = taps[j];
+    const float* lo = g + j;
+    const float* hi = g + (window - 1 - j);
+    for (std::size_t i = 0; i < kBlock; ++i) acc[i] += c * (lo[i] - hi[i]);
+  }
+  for (std::size_t i = 0; i < kBlock; ++i) d[i] = static_cast<std::int32_t>(acc[i]);
 }
 
 }  // namespace
@@ -51,6 +87,7 @@ EdgeStage::EdgeStage(const PaperDetectorOptions& options, std::size_t capacity_s
       ramp_rev_(numpy_linspace_one_to_minus_one(options.edge_window_bins)) {
   thr_low_ = std::max<std::int32_t>(thr_low_, 1);
   weights_f_.assign(weights_.begin(), weights_.end());
+  for (int j = 0; j < window_ / 2; ++j) edge_taps_.push_back(static_cast<float>(2 * j - (window_ - 1)));
   std::reverse(ramp_rev_.begin(), ramp_rev_.end());
   // Full scale for confidences: the response to a smoothed 0 -> 255 step, as this configuration
   // sees it (Gaussian blur spreads the step beyond the ramp, so it is below 255 x the positive
@@ -75,6 +112,7 @@ void EdgeStage::reserve(std::size_t samples) {
   const std::size_t r = static_cast<std::size_t>(radius_);
   xf_.assign(samples + 2 * r + kBlock, 0.0f);
   g_.assign(samples + kBlock, 0);
+  gf_.assign(samples + 2 * kBlock, 0.0f);
   d_.assign(samples + kBlock, 0);
   scratch_.assign(samples + 2, 0.0);
 }
@@ -103,25 +141,28 @@ void EdgeStage::smooth_block(std::size_t a, std::size_t b) {
   std::size_t p = converted_;
   for (; p < std::min(need, r); ++p) xf_[p] = static_cast<float>(x_[0]);
   const std::size_t body_end = std::min(need, r + t_);
-  const std::uint8_t* src = x_.data() - r;
-  for (; p < body_end; ++p) xf_[p] = static_cast<float>(src[p]);
+  if (p < body_end) {
+    widen(x_.data() + (p - r), xf_.data() + p, body_end - p);
+    p = body_end;
+  }
   const float tail = static_cast<float>(x_[t_ - 1]);
   for (; p < need; ++p) xf_[p] = tail;
   converted_ = std::max(converted_, need);
 
+  // Whole blocks, so the loops vectorise; outputs past b are overwritten by the next block.
   float acc[kBlock];
-  gaussian_block_float(xf_.data() + a + r, weights_f_.data(), r, acc);
   std::int32_t* out = g_.data() + a;
-  for (std::size_t i = 0; i < b - a; ++i) {
-    const float f = acc[i];
-    std::int32_t v = static_cast<std::int32_t>(f);
-    const float frac = f - static_cast<float>(v);
-    // f == 0 only when every tap is 0, and then scipy's sum is exactly 0 too.
-    if ((frac < kTruncationMargin || frac > 1.0f - kTruncationMargin) && f != 0.0f) {
-      v = static_cast<std::int32_t>(exact_smoothed(a + i));
-      ++exact_samples_;
+  float* outf = gf_.data() + a;
+  if (gaussian_block_float(xf_.data() + a + r, weights_f_.data(), r, acc, out, outf) != 0) {
+    for (std::size_t i = 0; i < b - a; ++i) {
+      const float f = acc[i];
+      const float frac = f - static_cast<float>(out[i]);
+      if ((frac < kTruncationMargin || frac > 1.0f - kTruncationMargin) && f != 0.0f) {
+        out[i] = static_cast<std::int32_t>(exact_smoothed(a + i));
+        outf[i] = static_cast<float>(out[i]);
+        ++exact_samples_;
+      }
     }
-    out[i] = v;
   }
 }
 
@@ -156,33 +197,11 @@ std::size_t EdgeStage::ensure_edge(std::size_t k_end) {
   // Round up to whole blocks: one call per block, not per sample.
   ensure_smoothed(std::min(t_, std::max(k_end, edged_ + kBlock) + L - 1));
   k_end = std::min(m_, std::max(k_end, std::min(smoothed_ + 1 - L, m_)));
-  const std::int64_t lm1 = window_ - 1;
-  const std::int32_t* g = g_.data();
-  std::size_t k = edged_;
-  if (k == 0) {
-    // D[k] = sum_m (2 (m - k) - (L - 1)) g[m] over [k, k + L) = 2 U[k] - (L - 1) S[k]: numpy's
-    // convolve with the flipped ramp puts +1 on the far sample, so rising edges are positive.
-    sum_ = 0;
-    moment_ = 0;
-    for (std::size_t m = 0; m < L; ++m) {
-      sum_ += g[m];
-      moment_ += static_cast<std::int64_t>(m) * g[m];
-    }
-    d_[0] = static_cast<std::int32_t>(2 * moment_ - lm1 * sum_);
-    k = 1;
-  }
-  std::int64_t s = sum_;
-  std::int64_t u = moment_;
-  for (; k < k_end; ++k) {
-    // Slide [k-1, k-1+L) to [k, k+L): U loses S (every offset drops by one), gains (L-1) g_new.
-    const std::int64_t g_old = g[k - 1];
-    const std::int64_t g_new = g[k - 1 + L];
-    u = u - s + g_old + lm1 * g_new;
-    s = s - g_old + g_new;
-    d_[k] = static_cast<std::int32_t>(2 * u - lm1 * s);
-  }
-  sum_ = s;
-  moment_ = u;
+  // D[k] = sum_m (2 (m - k) - (L - 1)) g[m] over [k, k + L): numpy's convolve with the flipped
+  // ramp puts +1 on the far sample, so rising edges are positive. Whole blocks (d_ and gf_ have a
+  // block of slack; outputs past k_end are overwritten when they are computed for real).
+  for (std::size_t k = edged_; k < k_end; k += kBlock)
+    edge_block_float(gf_.data() + k, edge_taps_.data(), L, d_.data() + k);
   edged_ = k_end;
   return edged_;
 }

@@ -2,7 +2,8 @@
 // The released code's smoothing and edge-enhancement stages, computed lazily block by block so a
 // detector can stop at the first peak. Bit-exact with scipy/numpy float64 (see numpy_emulation.h):
 // the smoothing runs in float with a certified margin and falls back to scipy's exact float64 sum
-// near an integer; the edge response is exact integer arithmetic, D[k] = (L - 1) * d[k], with
+// near an integer; the edge response is exact integer arithmetic, D[k] = (L - 1) * d[k] (computed
+// in float, vectorised: every partial sum is an integer below 2^24, so exact in any order), with
 // numpy's float64 value recomputed only where a tie or the threshold makes rounding matter.
 #include <cstddef>
 #include <cstdint>
@@ -69,10 +70,12 @@ class EdgeStage {
   std::vector<double> ramp_rev_;  // numpy's linspace(1, -1, L), reversed (what convolve uses)
 
   std::size_t capacity_ = 0;
-  std::vector<float> xf_;        // input as float, 'nearest'-padded by r each side
-  std::vector<std::int32_t> g_;  // smoothed, uint8 values
-  std::vector<std::int32_t> d_;  // D = (L - 1) * d, unrectified
-  std::vector<double> scratch_;  // numpy values for a tie run
+  std::vector<float> xf_;         // input as float, 'nearest'-padded by r each side
+  std::vector<std::int32_t> g_;   // smoothed, uint8 values
+  std::vector<float> gf_;         // the same as float, for the edge response
+  std::vector<float> edge_taps_;  // 2 j - (L - 1) for j = 0 .. L/2 - 1: D's weights on g[k + j]
+  std::vector<std::int32_t> d_;   // D = (L - 1) * d, unrectified
+  std::vector<double> scratch_;   // numpy values for a tie run
 
   std::span<const std::uint8_t> x_;  // the profile after n0
   std::size_t t_ = 0;
@@ -80,8 +83,6 @@ class EdgeStage {
   std::size_t converted_ = 0;  // xf_ filled up to here
   std::size_t smoothed_ = 0;   // g_ filled up to here
   std::size_t edged_ = 0;      // d_ filled up to here
-  std::int64_t sum_ = 0;       // running window sum S[k] of g over [k, k + L)
-  std::int64_t moment_ = 0;    // running U[k] = sum (m - k) g[m] over the window
   std::size_t exact_samples_ = 0;
   std::size_t ties_ = 0;
 };
