@@ -14,13 +14,12 @@
 #include <map>
 #include <sstream>
 #include <string>
-
-#include "pipescan_process.h"
 #include <vector>
 
 #include "pipescan/io/ping_protocol/messages.h"
 #include "pipescan/io/pingviewer/log_reader.h"
 #include "pipescan/io/pingviewer/log_writer.h"
+#include "pipescan_process.h"
 
 namespace {
 
@@ -30,8 +29,6 @@ using pipescan::test::quote;
 namespace fs = std::filesystem;
 const fs::path kSim = fs::path(PIPESCAN_SOURCE_DIR) / "datasets" / "sim";
 constexpr double kWarmUp_s = 3.0;
-
-
 
 fs::path temp(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("pipescan_track_test_" + std::to_string(::getpid()));
@@ -143,7 +140,10 @@ TEST(TrackCommand, WritesTheDocumentedColumnsOneRowPerPing) {
 }
 
 TEST(TrackCommand, OursMeetsTheTwoCentimetreGoalWithAndWithoutThePing1d) {
-  for (const char* name : {"oval_and_bend", "specular_close"}) {
+  // Every bundled case (docs/centre-estimation.md: straight_clean without the Ping1D, 1.80 cm, is the
+  // closest; it was 2.58 cm before each Ping360 point updated the filter on its own).
+  for (const char* name : {"straight_clean", "dent_and_constriction", "oval_and_bend", "low_snr_interference",
+                           "specular_close"}) {
     const fs::path d = kSim / name;
     for (const bool ping1d : {true, false}) {
       const Process r = run(track_args(d, ping1d, true));
@@ -177,8 +177,9 @@ TEST(TrackCommand, AnInjectedGapIsFlaggedWarnedAndRecovered) {
   const fs::path log = rewrite_log(d / "ping360.bin", temp("gap_ping360.bin"), [](double t, auto&) {
     return t < 10.0 || t > 13.0;  // 3 s without Ping360 pings
   });
-  const Process r = run("track " + quote(log.string()) + " --radius 0.23 --ping1d " +
-                        quote((d / "ping1d.bin").string()) + " --telemetry " + quote((d / "telemetry.tlog").string()));
+  const Process r =
+      run("track " + quote(log.string()) + " --radius 0.23 --ping1d " + quote((d / "ping1d.bin").string()) +
+          " --telemetry " + quote((d / "telemetry.tlog").string()));
   ASSERT_EQ(r.status, 0) << r.err;
   const Table rows = parse_csv(r.out);
   EXPECT_TRUE(any_flag(rows, 13.0, 13.2, "gap"));
@@ -206,8 +207,9 @@ TEST(TrackCommand, AZeroConfidencePing1dIsFlaggedAndWarned) {
 
 TEST(TrackCommand, AWrongRadiusIsFlagged) {
   const fs::path d = kSim / "specular_close";
-  const Process r = run("track " + quote((d / "ping360.bin").string()) + " --radius 0.33 --ping1d " +
-                        quote((d / "ping1d.bin").string()) + " --telemetry " + quote((d / "telemetry.tlog").string()));
+  const Process r =
+      run("track " + quote((d / "ping360.bin").string()) + " --radius 0.33 --ping1d " +
+          quote((d / "ping1d.bin").string()) + " --telemetry " + quote((d / "telemetry.tlog").string()));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(any_flag(parse_csv(r.out), 5.0, 100.0, "radius_contradicted"));
   EXPECT_NE(r.err.find("contradict the radius"), std::string::npos) << r.err;

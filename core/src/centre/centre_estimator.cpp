@@ -69,6 +69,12 @@ std::vector<std::string> validate(const CentreEstimatorOptions& options) {
     add_error(errors, "CentreEstimatorOptions", "radius_check_fraction", *options.radius_check_fraction,
               "must be in (0, 1) (or unset)");
   }
+  if (!(std::isfinite(options.point_update_sd_m) && options.point_update_sd_m >= 0.0))
+    add_error(errors, "CentreEstimatorOptions", "point_update_sd_m", options.point_update_sd_m,
+              "must be >= 0");
+  if (!(std::isfinite(options.point_update_gate_nis) && options.point_update_gate_nis >= 0.0))
+    add_error(errors, "CentreEstimatorOptions", "point_update_gate_nis", options.point_update_gate_nis,
+              "must be >= 0");
   if (options.fit_every_updates < 1) {
     add_error(errors, "CentreEstimatorOptions", "fit_every_updates", options.fit_every_updates,
               "must be >= 1");
@@ -241,6 +247,18 @@ CentreEstimatorOutput CentreEstimator::update(const CentreEstimatorInput& input,
                              two_point_covariance(out.two_point, *input.down_wall_body_m,
                                                   *input.sweep_wall_body_m, radius, options_.covariance)};
   out.estimate = filter_.update(out.measurement, dt_s, displacement);
+  // Ours: the new Ping360 point itself, against the filter just predicted (and corrected by the fit);
+  // not while the window contradicts the radius (the point would be fused against a wrong circle).
+  if (ours && options_.point_update_sd_m > 0.0 && input.sweep_wall_body_m && !out.radius_contradicted &&
+      out.estimate.initialised && out.estimate.update != CentreUpdate::InvalidInput &&
+      filter_.update_wall_point(*input.sweep_wall_body_m, radius,
+                                options_.point_update_sd_m * options_.point_update_sd_m,
+                                options_.point_update_gate_nis)) {
+    const CentreUpdate how = out.estimate.update;
+    out.estimate = filter_.estimate();
+    out.estimate.update = how == CentreUpdate::Predicted ? CentreUpdate::Fused : how;
+    out.point_fused = true;
+  }
   if (pair && out.estimate.update != CentreUpdate::InvalidInput) {
     if (options_.ambiguity_aware) add_ambiguity(out.two_point, out.estimate.centre_body_m, *pair);
     const CentreEstimate second = filter_.update(pair, 0.0);

@@ -208,4 +208,27 @@ CentreEstimate CentreFilter::update(const std::optional<CentreMeasurement>& z, d
   return make_estimate(CentreUpdate::Fused, nis);
 }
 
+bool CentreFilter::update_wall_point(const Eigen::Vector2d& point_body_m, double radius_m, double variance_m2,
+                                     double gate_nis) {
+  if (!state_.initialised || !point_body_m.allFinite() || !(variance_m2 > 0.0)) return false;
+  const Eigen::Vector2d diff = point_body_m - state_.x.head<2>();
+  const double dist = diff.norm();
+  if (!(dist > 0.0)) return false;
+  // h(c) = ||p - c||, H = -(p - c)^T / ||p - c|| on the centre, 0 on the rate.
+  Eigen::Vector4d h = Eigen::Vector4d::Zero();
+  h.head<2>() = -diff / dist;
+  const double innovation = radius_m - dist;
+  const Eigen::Vector4d ph = state_.p * h;
+  const double s = h.dot(ph) + variance_m2;
+  if (!(s > 0.0)) return false;
+  if (gate_nis > 0.0 && innovation * innovation / s > gate_nis) return false;
+  const Eigen::Vector4d gain = ph / s;
+  state_.x += gain * innovation;
+  // Joseph form: (I - K H) P (I - K H)^T + K R K^T.
+  const Eigen::Matrix4d ikh = Eigen::Matrix4d::Identity() - gain * h.transpose();
+  state_.p = (ikh * state_.p * ikh.transpose() + variance_m2 * gain * gain.transpose()).eval();
+  state_.p = (0.5 * (state_.p + state_.p.transpose())).eval();
+  return true;
+}
+
 }  // namespace pipescan::core

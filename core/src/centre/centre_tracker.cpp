@@ -53,10 +53,16 @@ CentreEstimatorOptions ours_tracking_options(double radius_m) {
   o.circle_fit.window_points = 120;
   o.circle_fit.estimate_drift = true;
   o.circle_fit.max_age_s = 6.0;
-  // Refit every second ping: half the cost of the tracker (the sweep fit is most of an inspection's
-  // analysis time) for 0.2 mm of RMSE over the 11 evaluation logs (0.0152 -> 0.0154 m with a Ping1D,
-  // 0.0143 -> 0.0145 m without); every third ping costs 0.4 mm.
-  o.fit_every_updates = 2;
+  // Each Ping360 point also updates the filter on its own (point_update_sd_m): the filter, not the
+  // fit's window, then sets how fast the centre may move, so its process noise drops to a sway of
+  // about 1.7 cm/sqrt(s) (0.0003 m^2/s). Measured over the 11 evaluation logs: 0.0154 -> 0.0125 m
+  // with a Ping1D, 0.0145 -> 0.0126 m without (docs/centre-estimation.md).
+  o.point_update_sd_m = 0.02;
+  o.filter.process_noise = 0.0003;
+  // With the points in the filter, the robust fit only re-anchors it: refitting every 2, 4 or 8 pings
+  // gives the same RMSE (within 0.3 mm), every 4th costs 14 % less of an inspection's instructions
+  // than every 2nd (the sweep fit is the largest part of the analysis).
+  o.fit_every_updates = 4;
   return o;
 }
 

@@ -27,6 +27,8 @@ void read_estimator_tables(const ConfigFile& file, core::CentreEstimatorOptions&
   est.read("fuse_two_point_with_fit", e.fuse_two_point_with_fit);
   est.read("process_noise", e.filter.process_noise);
   est.read("fit_every_updates", e.fit_every_updates);
+  est.read("point_update_sd_m", e.point_update_sd_m);
+  est.read("point_update_gate_nis", e.point_update_gate_nis);
   est.append_errors_to(errors);
 }
 

@@ -28,6 +28,48 @@ TEST(CentreFilter, ConvergesOnAStaticCentre) {
   EXPECT_LT(e.covariance_m2(0, 0), 5.3e-4 / 5);
 }
 
+TEST(CentreFilter, WallPointsAroundTheCircleFindItsCentre) {
+  // Started 6 cm off; points on the wall of a 0.23 m pipe centred at (0.05, -0.03), one every 9
+  // degrees with +-5 mm range noise, each a scalar update along its own direction.
+  CentreFilterOptions o;
+  o.process_noise = 1e-4;
+  CentreFilter f(o);
+  f.update(at(0.05 + 0.05, -0.03 - 0.035, 4e-3), 0.0);
+  const Eigen::Vector2d centre(0.05, -0.03);
+  std::uint64_t s = 11;
+  int fused = 0;
+  for (int k = 0; k < 80; ++k) {
+    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+    const double noise = (static_cast<double>(s >> 11) * 0x1.0p-53 - 0.5) * 0.01;
+    const double a = k * 0.15707963267948966;
+    const Eigen::Vector2d p = centre + (0.23 + noise) * Eigen::Vector2d(std::cos(a), std::sin(a));
+    f.update(std::nullopt, 0.0667);
+    fused += f.update_wall_point(p, 0.23, 0.01 * 0.01, 9.0) ? 1 : 0;
+  }
+  EXPECT_EQ(fused, 80);
+  EXPECT_NEAR(f.estimate().centre_body_m.x(), 0.05, 0.004);
+  EXPECT_NEAR(f.estimate().centre_body_m.y(), -0.03, 0.004);
+  EXPECT_LT(f.estimate().covariance_m2(0, 0), 1e-4);
+}
+
+TEST(CentreFilter, AWallPointFarOffTheCircleIsGatedAndChangesNothing) {
+  CentreFilterOptions o;
+  o.process_noise = 1e-4;
+  CentreFilter f(o);
+  EXPECT_FALSE(f.update_wall_point(Eigen::Vector2d(0.23, 0.0), 0.23, 1e-4, 9.0)) << "uninitialised";
+  f.update(at(0.0, 0.0, 1e-4), 0.0);
+  const CentreFilterState before = f.state();
+  // A multipath range 12 cm long at 3 o'clock: 12 sigmas of the innovation's spread.
+  EXPECT_FALSE(f.update_wall_point(Eigen::Vector2d(0.35, 0.0), 0.23, 1e-4, 9.0));
+  EXPECT_EQ(f.state().x, before.x);
+  EXPECT_EQ(f.state().p, before.p);
+  EXPECT_FALSE(f.update_wall_point(Eigen::Vector2d(0.0, 0.0), 0.23, 1e-4, 9.0)) << "at the centre";
+  // Ungated, the same point moves the centre towards it along its direction only.
+  EXPECT_TRUE(f.update_wall_point(Eigen::Vector2d(0.35, 0.0), 0.23, 1e-4, 0.0));
+  EXPECT_GT(f.estimate().centre_body_m.x(), 0.05);
+  EXPECT_NEAR(f.estimate().centre_body_m.y(), 0.0, 1e-12);
+}
+
 TEST(CentreFilter, VarianceGrowsInAGapAndIsCapped) {
   CentreFilterOptions o;
   o.process_noise = 0.01;

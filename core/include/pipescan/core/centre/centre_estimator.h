@@ -3,8 +3,9 @@
 // sigma^2(theta) -> Kalman filter (random walk), weights from R (paper: "Geometric Centers...",
 // "Adaptive Measurement Covariance...", "Uncertainty-Aware Control Scaling"). Ours: every wall point
 // (Ping360 and, when present, Ping1D) into a motion-compensated sweep circle fit; the fit (else the
-// two-point centre with its propagated covariance) into a filter that also takes the robot's own motion;
-// weights from the filter's posterior. Frames as in mounting.h. Allocation-free per update, not thread-safe.
+// two-point centre with its propagated covariance) into a filter that also takes the robot's own motion,
+// and optionally each Ping360 point on its own into that filter; weights from the filter's posterior. Frames
+// as in mounting.h. Allocation-free per update, not thread-safe.
 #include <Eigen/Core>
 #include <optional>
 #include <string_view>
@@ -50,6 +51,17 @@ struct CentreEstimatorOptions {
   // their median distance from the fitted centre differs from it by more than this fraction (a wrong
   // --radius, a collapsed section). nullopt: no check (sim2d). (0, 1).
   std::optional<double> radius_check_fraction;
+  // Ours: each new Ping360 wall point p also updates the filter as a scalar measurement ||p - c|| = r
+  // (CentreFilter::update_wall_point) with this standard deviation, m: the range noise plus the wall's
+  // departure from the circle (ovality, dents, seams). The fit's centre alone averages a window of
+  // seconds; single points let the filter follow the sway between fits. Not the Ping1D's points: its
+  // wide beam returns the nearest wall inside its cone, not the point straight below, so its range is
+  // short whenever the robot is off the axis (in the fit the robust window absorbs that; as single
+  // updates it pulls the centre down). 0 = off. >= 0.
+  double point_update_sd_m = 0.0;
+  // Gate of those updates: squared normalised innovation (1 dof) above which the point is not fused
+  // (a multipath or interference range the extractor let through). 9 = 3 sigma. 0 disables. >= 0.
+  double point_update_gate_nis = 9.0;
   // Ours: when both exist, fuse the two-point centre (propagated covariance) right after the fit, not
   // only when the fit is unusable. The fit is robust but averages its window; the pair is instantaneous.
   bool fuse_two_point_with_fit = false;
@@ -88,6 +100,7 @@ struct CentreEstimatorOutput {
   Eigen::Vector2d control_variance_m2 = Eigen::Vector2d::Constant(1.0);
   bool radius_contradicted = false;  // see radius_check_fraction; nothing was fused
   bool fit_skipped = false;          // ours: not refitted this update (fit_every_updates); filter predicted
+  bool point_fused = false;          // ours: the Ping360 point updated the filter (point_update_sd_m)
 };
 
 struct CentreEstimatorState {

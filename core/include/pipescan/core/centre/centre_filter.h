@@ -96,6 +96,13 @@ class CentreFilter {
   CentreEstimate update(const std::optional<CentreMeasurement>& z, double dt_s,
                         const std::optional<Eigen::Vector2d>& robot_displacement_body_m = std::nullopt);
 
+  // One wall point (body frame, m) of a pipe of radius_m, as a scalar measurement of the centre:
+  // ||point - c|| = radius_m with variance variance_m2, linearised at the current centre (no time
+  // passes). Rejected (false, nothing changes) when uninitialised, non-finite, at the centre, or when
+  // its squared normalised innovation exceeds gate_nis (1 dof; 0 disables).
+  bool update_wall_point(const Eigen::Vector2d& point_body_m, double radius_m, double variance_m2,
+                         double gate_nis);
+
   // The current estimate without advancing time.
   CentreEstimate estimate() const;
   // The centre predicted dt_s ahead (for candidate selection before update()); nullopt if uninitialised.
