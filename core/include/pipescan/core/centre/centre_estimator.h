@@ -54,10 +54,10 @@ struct CentreEstimatorOptions {
   // Ours: each new Ping360 wall point p also updates the filter as a scalar measurement ||p - c|| = r
   // (CentreFilter::update_wall_point) with this standard deviation, m: the range noise plus the wall's
   // departure from the circle (ovality, dents, seams). The fit's centre alone averages a window of
-  // seconds; single points let the filter follow the sway between fits. Not the Ping1D's points: its
-  // wide beam returns the nearest wall inside its cone, not the point straight below, so its range is
-  // short whenever the robot is off the axis (in the fit the robust window absorbs that; as single
-  // updates it pulls the centre down). 0 = off. >= 0.
+  // seconds; single points let the filter follow the sway between fits. Not the Ping1D's points: as
+  // single updates they pulled the centre down on the simulated logs (measured; the robust fit keeps
+  // them). Its beam is not in the scan plane (pitch tilts it forward: a longer range), and a real
+  // Ping1D's wide cone returns the nearest wall inside it, not the point below. 0 = off. >= 0.
   double point_update_sd_m = 0.0;
   // Gate of those updates: squared normalised innovation (1 dof) above which the point is not fused
   // (a multipath or interference range the extractor let through). 9 = 3 sigma. 0 disables. >= 0.
