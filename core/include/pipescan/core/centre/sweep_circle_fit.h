@@ -47,7 +47,7 @@ struct SweepCircleFitOptions {
   // Random minimal samples drawn by MSAC; below this many possible pairs (or triples) all are tried.
   // More find the consensus more surely with many outliers (30 % outliers: 32 is ample). >= 1.
   int consensus_iterations = 48;
-  // Gauss-Newton iterations on the geometric distance; it stops earlier on a step below 1e-7 m. >= 1.
+  // Gauss-Newton iterations on the geometric distance; it stops earlier on a step below 1e-5 m. >= 1.
   int refine_iterations = 8;
   // The fit must put the robot inside the circle with this margin, m (the paper's inside test):
   // rejects the mirror solution of a short arc. Negative allows the robot just outside (noise).
