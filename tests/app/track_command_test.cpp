@@ -140,8 +140,8 @@ TEST(TrackCommand, WritesTheDocumentedColumnsOneRowPerPing) {
 }
 
 TEST(TrackCommand, OursMeetsTheTwoCentimetreGoalWithAndWithoutThePing1d) {
-  // Every bundled case (docs/centre-estimation.md: straight_clean without the Ping1D, 1.80 cm, is the
-  // closest; it was 2.58 cm before each Ping360 point updated the filter on its own).
+  // Every bundled case (docs/centre-estimation.md: dent_and_constriction without the Ping1D, 1.61 cm,
+  // is the closest; straight_clean without it was 2.58 cm before each Ping360 point updated the filter).
   for (const char* name : {"straight_clean", "dent_and_constriction", "oval_and_bend", "low_snr_interference",
                            "specular_close"}) {
     const fs::path d = kSim / name;

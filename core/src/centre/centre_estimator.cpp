@@ -69,9 +69,10 @@ std::vector<std::string> validate(const CentreEstimatorOptions& options) {
     add_error(errors, "CentreEstimatorOptions", "radius_check_fraction", *options.radius_check_fraction,
               "must be in (0, 1) (or unset)");
   }
-  if (!(std::isfinite(options.point_update_sd_m) && options.point_update_sd_m >= 0.0))
+  if (!(std::isfinite(options.point_update_sd_m) && options.point_update_sd_m >= 0.0 &&
+        options.point_update_sd_m <= 1.0))
     add_error(errors, "CentreEstimatorOptions", "point_update_sd_m", options.point_update_sd_m,
-              "must be >= 0");
+              "must be in [0, 1]");
   if (!(std::isfinite(options.point_update_gate_nis) && options.point_update_gate_nis >= 0.0))
     add_error(errors, "CentreEstimatorOptions", "point_update_gate_nis", options.point_update_gate_nis,
               "must be >= 0");
@@ -227,8 +228,12 @@ CentreEstimatorOutput CentreEstimator::update(const CentreEstimatorInput& input,
         // Count each window once: a fit over n points of which `added` are new since the last fit
         // shares n - added with it.
         const double added = std::max(points_since_fit_, 1);
-        const double inflation = std::clamp(static_cast<double>(out.circle_fit.points) / added, 1.0,
-                                            options_.fit_covariance_inflation);
+        // With point updates every point is in the filter already: the fit only re-anchors it, with
+        // the weight of one point of its window (covariance times its points), not counted again.
+        const double points = std::max(static_cast<double>(out.circle_fit.points), 1.0);
+        const double inflation = options_.point_update_sd_m > 0.0
+                                     ? points
+                                     : std::clamp(points / added, 1.0, options_.fit_covariance_inflation);
         Eigen::Matrix2d cov = inflation * out.circle_fit.covariance_m2;
         cov.diagonal().array() += options_.covariance.floor_m2;
         out.measurement = CentreMeasurement{out.circle_fit.centre_body_m, cov};
@@ -254,9 +259,14 @@ CentreEstimatorOutput CentreEstimator::update(const CentreEstimatorInput& input,
       filter_.update_wall_point(*input.sweep_wall_body_m, radius,
                                 options_.point_update_sd_m * options_.point_update_sd_m,
                                 options_.point_update_gate_nis)) {
-    const CentreUpdate how = out.estimate.update;
+    // The row reports a fused measurement (the fit's status when it was fused or started the
+    // filter; Fused when only the point was), and keeps the fit's NIS.
+    const CentreEstimate before = out.estimate;
     out.estimate = filter_.estimate();
-    out.estimate.update = how == CentreUpdate::Predicted ? CentreUpdate::Fused : how;
+    out.estimate.nis = before.nis;
+    out.estimate.update = before.update == CentreUpdate::Predicted || before.update == CentreUpdate::Gated
+                              ? CentreUpdate::Fused
+                              : before.update;
     out.point_fused = true;
   }
   if (pair && out.estimate.update != CentreUpdate::InvalidInput) {

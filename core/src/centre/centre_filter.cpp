@@ -210,7 +210,9 @@ CentreEstimate CentreFilter::update(const std::optional<CentreMeasurement>& z, d
 
 bool CentreFilter::update_wall_point(const Eigen::Vector2d& point_body_m, double radius_m, double variance_m2,
                                      double gate_nis) {
-  if (!state_.initialised || !point_body_m.allFinite() || !(variance_m2 > 0.0)) return false;
+  if (!state_.initialised || !point_body_m.allFinite() || !std::isfinite(radius_m) || !(radius_m > 0.0) ||
+      !std::isfinite(variance_m2) || !(variance_m2 > 0.0))
+    return false;
   const Eigen::Vector2d diff = point_body_m - state_.x.head<2>();
   const double dist = diff.norm();
   if (!(dist > 0.0)) return false;
@@ -220,8 +222,8 @@ bool CentreFilter::update_wall_point(const Eigen::Vector2d& point_body_m, double
   const double innovation = radius_m - dist;
   const Eigen::Vector4d ph = state_.p * h;
   const double s = h.dot(ph) + variance_m2;
-  if (!(s > 0.0)) return false;
-  if (gate_nis > 0.0 && innovation * innovation / s > gate_nis) return false;
+  if (!(s > 0.0) || !std::isfinite(s)) return false;
+  if (gate_nis > 0.0 && !(innovation * innovation / s <= gate_nis)) return false;
   const Eigen::Vector4d gain = ph / s;
   state_.x += gain * innovation;
   // Joseph form: (I - K H) P (I - K H)^T + K R K^T.

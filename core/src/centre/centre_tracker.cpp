@@ -55,8 +55,8 @@ CentreEstimatorOptions ours_tracking_options(double radius_m) {
   o.circle_fit.max_age_s = 6.0;
   // Each Ping360 point also updates the filter on its own (point_update_sd_m): the filter, not the
   // fit's window, then sets how fast the centre may move, so its process noise drops to a sway of
-  // about 1.7 cm/sqrt(s) (0.0003 m^2/s). Measured over the 11 evaluation logs: 0.0154 -> 0.0125 m
-  // with a Ping1D, 0.0145 -> 0.0126 m without (docs/centre-estimation.md).
+  // about 1.7 cm/sqrt(s) (0.0003 m^2/s). Measured over the 11 evaluation logs: 0.0154 -> 0.0119 m
+  // with a Ping1D, 0.0145 -> 0.0122 m without (docs/centre-estimation.md).
   o.point_update_sd_m = 0.02;
   o.filter.process_noise = 0.0003;
   // With the points in the filter, the robust fit only re-anchors it: refitting every 2, 4 or 8 pings

@@ -482,9 +482,9 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
     }
   }
   if (found) {
-    // A copy's first return: while the last turn's fit says where the wall is and the pick agrees,
-    // a return at half or a third of it that this ping alone has is an interference spike there,
-    // not the wall (taking it would also put a wrong point into the fit).
+    // A copy's first return: while the last turn's fit says where the wall is (the gate came from
+    // it), a return at half or a third of the pick that this ping alone has is an interference spike
+    // there, not the wall (taking it would also put a wrong point into the fit).
     const auto wall = first_return_of_copy(found->edge_bin);
     if (wall && (!scan_fits || pings_that_saw(wall->edge_bin * step, 1) > 0)) {
       found = wall;

@@ -64,6 +64,9 @@ TEST(CentreFilter, AWallPointFarOffTheCircleIsGatedAndChangesNothing) {
   EXPECT_EQ(f.state().x, before.x);
   EXPECT_EQ(f.state().p, before.p);
   EXPECT_FALSE(f.update_wall_point(Eigen::Vector2d(0.0, 0.0), 0.23, 1e-4, 9.0)) << "at the centre";
+  EXPECT_FALSE(f.update_wall_point(Eigen::Vector2d(0.23, 0.0), std::nan(""), 1e-4, 9.0)) << "no radius";
+  EXPECT_FALSE(f.update_wall_point(Eigen::Vector2d(0.23, 0.0), 0.23, INFINITY, 0.0)) << "no variance";
+  EXPECT_EQ(f.state().x, before.x);
   // Ungated, the same point moves the centre towards it along its direction only.
   EXPECT_TRUE(f.update_wall_point(Eigen::Vector2d(0.35, 0.0), 0.23, 1e-4, 0.0));
   EXPECT_GT(f.estimate().centre_body_m.x(), 0.05);

@@ -30,6 +30,8 @@ struct CentreEstimatorOptions {
   // Ours: consecutive fits share most of their points, so a fit is not an independent measurement. Its
   // covariance is multiplied by (points in the fit) / (points added this update), capped at this, so
   // one window's worth of fits counts about once. Lower trusts the fit more (faster, noisier). >= 1.
+  // With point_update_sd_m > 0 the points are fused one by one and the fit's covariance is multiplied
+  // by its points instead (no cap): it re-anchors the filter without counting them again.
   double fit_covariance_inflation = 40.0;
   // Ours: refit every this many updates (the tracker updates once per Ping360 ping) once a fit is
   // usable; in between, the filter predicts from the last fit and nothing is fused. Each fit's window
@@ -57,7 +59,7 @@ struct CentreEstimatorOptions {
   // seconds; single points let the filter follow the sway between fits. Not the Ping1D's points: as
   // single updates they pulled the centre down on the simulated logs (measured; the robust fit keeps
   // them). Its beam is not in the scan plane (pitch tilts it forward: a longer range), and a real
-  // Ping1D's wide cone returns the nearest wall inside it, not the point below. 0 = off. >= 0.
+  // Ping1D's wide cone returns the nearest wall inside it, not the point below. 0 = off. [0, 1].
   double point_update_sd_m = 0.0;
   // Gate of those updates: squared normalised innovation (1 dof) above which the point is not fused
   // (a multipath or interference range the extractor let through). 9 = 3 sigma. 0 disables. >= 0.
