@@ -255,7 +255,7 @@ CentreEstimatorOutput CentreEstimator::update(const CentreEstimatorInput& input,
   // Ours: the new Ping360 point itself, against the filter just predicted (and corrected by the fit);
   // not while the window contradicts the radius (the point would be fused against a wrong circle).
   if (ours && options_.point_update_sd_m > 0.0 && input.sweep_wall_body_m && !out.radius_contradicted &&
-      out.estimate.initialised && out.estimate.update != CentreUpdate::InvalidInput &&
+      out.estimate.update != CentreUpdate::InvalidInput &&
       filter_.update_wall_point(*input.sweep_wall_body_m, radius,
                                 options_.point_update_sd_m * options_.point_update_sd_m,
                                 options_.point_update_gate_nis)) {
@@ -267,7 +267,6 @@ CentreEstimatorOutput CentreEstimator::update(const CentreEstimatorInput& input,
     out.estimate.update = before.update == CentreUpdate::Predicted || before.update == CentreUpdate::Gated
                               ? CentreUpdate::Fused
                               : before.update;
-    out.point_fused = true;
   }
   if (pair && out.estimate.update != CentreUpdate::InvalidInput) {
     if (options_.ambiguity_aware) add_ambiguity(out.two_point, out.estimate.centre_body_m, *pair);

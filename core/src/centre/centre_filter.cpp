@@ -171,6 +171,12 @@ std::optional<Eigen::Vector2d> CentreFilter::predicted_centre(
   return c;
 }
 
+void CentreFilter::joseph_correct(const Eigen::Matrix4d& ikh, const Eigen::Matrix4d& gain_r_gain_t) {
+  // (I - K H) P (I - K H)^T + K R K^T keeps P symmetric positive semi-definite; then symmetrised.
+  state_.p = (ikh * state_.p * ikh.transpose() + gain_r_gain_t).eval();
+  state_.p = (0.5 * (state_.p + state_.p.transpose())).eval();
+}
+
 CentreEstimate CentreFilter::update(const std::optional<CentreMeasurement>& z, double dt_s,
                                     const std::optional<Eigen::Vector2d>& robot_displacement_body_m) {
   if (!std::isfinite(dt_s) || dt_s < 0.0 || (z.has_value() && !valid_measurement(*z))) {
@@ -197,14 +203,13 @@ CentreEstimate CentreFilter::update(const std::optional<CentreMeasurement>& z, d
     return make_estimate(CentreUpdate::Gated, nis);
   }
   state_.consecutive_rejections = 0;
-  // K = P H^T S^-1 with H = [I 0]; Joseph form keeps P symmetric positive semi-definite.
+  // K = P H^T S^-1 with H = [I 0].
   const Eigen::Matrix<double, 4, 2> pht = state_.p.leftCols<2>();
   const Eigen::Matrix<double, 4, 2> gain = llt.solve(pht.transpose()).transpose();
   state_.x += gain * innovation;
   Eigen::Matrix4d ikh = Eigen::Matrix4d::Identity();
   ikh.leftCols<2>() -= gain;
-  state_.p = (ikh * state_.p * ikh.transpose() + gain * z->covariance_m2 * gain.transpose()).eval();
-  state_.p = (0.5 * (state_.p + state_.p.transpose())).eval();
+  joseph_correct(ikh, gain * z->covariance_m2 * gain.transpose());
   return make_estimate(CentreUpdate::Fused, nis);
 }
 
@@ -226,10 +231,7 @@ bool CentreFilter::update_wall_point(const Eigen::Vector2d& point_body_m, double
   if (gate_nis > 0.0 && !(innovation * innovation / s <= gate_nis)) return false;
   const Eigen::Vector4d gain = ph / s;
   state_.x += gain * innovation;
-  // Joseph form: (I - K H) P (I - K H)^T + K R K^T.
-  const Eigen::Matrix4d ikh = Eigen::Matrix4d::Identity() - gain * h.transpose();
-  state_.p = (ikh * state_.p * ikh.transpose() + variance_m2 * gain * gain.transpose()).eval();
-  state_.p = (0.5 * (state_.p + state_.p.transpose())).eval();
+  joseph_correct(Eigen::Matrix4d::Identity() - gain * h.transpose(), variance_m2 * gain * gain.transpose());
   return true;
 }
 

@@ -22,11 +22,16 @@ constexpr float kTruncationMargin = 1e-3f;
 // |D - tau (L-1)| below this: the integer comparison cannot settle d >= tau, ask numpy's value.
 constexpr double kThresholdSlack = 1e-6;
 
+// The float sum f, truncated to v, is too near an integer to be sure scipy's float64 sum truncates
+// to v too (f == 0 only when every tap is 0, and then scipy's sum is exactly 0 as well).
+inline bool too_near_integer(float f, std::int32_t v) {
+  const float frac = f - static_cast<float>(v);
+  return (frac < kTruncationMargin || frac > 1.0f - kTruncationMargin) && f != 0.0f;
+}
+
 // acc[i] = sum_j w[|j|] centre[i + j], j = -r..r, in float: the fast path of the smoothing. Any
 // summation order or FMA is fine here (the margin covers it); only the fallback must match scipy.
-// Then truncated to int (g, and g as float), and the return value says whether any output is too
-// near an integer to truncate as scipy's float64 sum does (f == 0 only when every tap is 0, and
-// then scipy's sum is exactly 0 too).
+// Then truncated to int (g, and g as float); returns whether any output is too_near_integer.
 __attribute__((target_clones("avx512f", "avx2", "default"))) int gaussian_block_float(
     const float* centre, const float* w, std::size_t r, float* acc, std::int32_t* g, float* gf) {
   const float w0 = w[0];
@@ -39,13 +44,10 @@ __attribute__((target_clones("avx512f", "avx2", "default"))) int gaussian_block_
   }
   int near_integer = 0;
   for (std::size_t i = 0; i < kBlock; ++i) {
-    const float f = acc[i];
-    const std::int32_t v = static_cast<std::int32_t>(f);
-    const float frac = f - static_cast<float>(v);
+    const std::int32_t v = static_cast<std::int32_t>(acc[i]);
     g[i] = v;
     gf[i] = static_cast<float>(v);
-    near_integer |=
-        static_cast<int>((frac < kTruncationMargin || frac > 1.0f - kTruncationMargin) && f != 0.0f);
+    near_integer |= static_cast<int>(too_near_integer(acc[i], v));
   }
   return near_integer;
 }
@@ -155,9 +157,7 @@ void EdgeStage::smooth_block(std::size_t a, std::size_t b) {
   float* outf = gf_.data() + a;
   if (gaussian_block_float(xf_.data() + a + r, weights_f_.data(), r, acc, out, outf) != 0) {
     for (std::size_t i = 0; i < b - a; ++i) {
-      const float f = acc[i];
-      const float frac = f - static_cast<float>(out[i]);
-      if ((frac < kTruncationMargin || frac > 1.0f - kTruncationMargin) && f != 0.0f) {
+      if (too_near_integer(acc[i], out[i])) {
         out[i] = static_cast<std::int32_t>(exact_smoothed(a + i));
         outf[i] = static_cast<float>(out[i]);
         ++exact_samples_;

@@ -102,7 +102,6 @@ struct CentreEstimatorOutput {
   Eigen::Vector2d control_variance_m2 = Eigen::Vector2d::Constant(1.0);
   bool radius_contradicted = false;  // see radius_check_fraction; nothing was fused
   bool fit_skipped = false;          // ours: not refitted this update (fit_every_updates); filter predicted
-  bool point_fused = false;          // ours: the Ping360 point updated the filter (point_update_sd_m)
 };
 
 struct CentreEstimatorState {

@@ -117,6 +117,8 @@ class CentreFilter {
   void predict(double dt_s, const std::optional<Eigen::Vector2d>& robot_displacement_body_m);
   void initialise(const CentreMeasurement& z);
   CentreEstimate make_estimate(CentreUpdate update, double nis) const;
+  // P <- ikh P ikh^T + gain_r_gain_t (Joseph form, ikh = I - K H), symmetrised.
+  void joseph_correct(const Eigen::Matrix4d& ikh, const Eigen::Matrix4d& gain_r_gain_t);
 
   CentreFilterOptions options_;
   CentreFilterState state_;
