@@ -9,6 +9,7 @@
 
 #include "pipescan/core/options_check.h"
 #include "sonar/profile_checks.h"
+#include "sonar/window_sums.h"
 
 namespace pipescan::core {
 
@@ -94,6 +95,7 @@ std::size_t FirstReturnDetector::min_samples() const {
 
 void FirstReturnDetector::size_buffers(std::size_t samples) {
   smoothed_.resize(samples);
+  window_sum_.resize(samples);
   padded_.resize(samples + kMaxSmoothingBins);
   sum_.resize(samples + 1);
   sum_sq_.resize(samples + 1);
@@ -126,8 +128,8 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
   // Centred box filter, edges replicated (as numpy 'edge' padding would), over a padded copy of the
   // profile. The window sum W_i of w 8-bit samples and the prefix sums of W, W^2 and i W are
   // integers below 2^53 for any profile a Ping360 sends (W <= 63 * 255, n <= 1200 would give 3e11),
-  // so double adds keep them exact (no rounding, no integer conversions in the loop); y = W / w is
-  // scaled back in compute_floor.
+  // so double adds keep them exact in any order (sonar/window_sums.h sums them four lanes at a time);
+  // y = W / w is scaled back in compute_floor.
   const auto w = static_cast<std::size_t>(options_.smoothing_bins);
   const std::size_t before = w / 2;
   std::uint8_t* pad = padded_.data();
@@ -136,22 +138,13 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
   std::fill_n(pad + before + n_, w - before, x[n_ - 1]);
   int window = 0;
   for (std::size_t k = 0; k < w; ++k) window += pad[k];
-  sum_[0] = 0.0;
-  sum_sq_[0] = 0.0;
-  sum_ky_[0] = 0.0;
-  const double inv_w = 1.0 / static_cast<double>(w);
-  double s = 0.0, s_sq = 0.0, s_ky = 0.0, i_d = 0.0;
-  for (std::size_t i = 0; i < n_; ++i, i_d += 1.0) {
-    const auto W = static_cast<double>(window);
-    smoothed_[i] = W * inv_w;
-    s += W;
-    s_sq += W * W;
-    s_ky += i_d * W;
-    sum_[i + 1] = s;
-    sum_sq_[i + 1] = s_sq;
-    sum_ky_[i + 1] = s_ky;
+  double* window_sum = window_sum_.data();
+  for (std::size_t i = 0; i < n_; ++i) {
+    window_sum[i] = static_cast<double>(window);
     window += pad[i + w] - pad[i];
   }
+  detail::smooth_and_prefix_sums(window_sum, sample_index_.data(), 1.0 / static_cast<double>(w), n_,
+                                 smoothed_.data(), sum_.data(), sum_sq_.data(), sum_ky_.data());
   // Profile-wide floor from the far half: median and MAD from one 256-bin histogram (no allocation).
   far_level_ = 0.0;
   far_median_ = 0.0;
@@ -198,9 +191,11 @@ struct FloorWindow {
 };
 
 // The loops take their buffers as distinct (__restrict parameters): otherwise they would need more
-// run-time overlap checks than GCC makes, and stay scalar.
-void floor_plain(const double* __restrict sum, const double* __restrict sum_sq, double* __restrict mean_out,
-                 double* __restrict sd_out, std::size_t from, std::size_t to, const FloorWindow& w) {
+// run-time overlap checks than GCC makes, and stay scalar. The AVX2 clones compute the same bits as
+// the default ones (each lane the same operations; AVX2 alone gives GCC no FMA to contract into).
+__attribute__((target_clones("avx2", "default"))) void floor_plain(
+    const double* __restrict sum, const double* __restrict sum_sq, double* __restrict mean_out,
+    double* __restrict sd_out, std::size_t from, std::size_t to, const FloorWindow& w) {
   for (std::size_t i = from; i < to; ++i) {
     const std::size_t b = i - w.g, a = b - w.m;
     const double mean = (sum[b] - sum[a]) * w.inv_mw;
@@ -217,9 +212,10 @@ void floor_plain(const double* __restrict sum, const double* __restrict sum_sq, 
 // (trend included): the tail's wiggles are not noise-free. The window's abscissae have the same
 // statistics at every sample: variance (m^2 - 1) / 12, the last one (m - 1) / 2 past the middle.
 // index[k] = k as a double: converting a size_t in the loop would stop it from being vectorised.
-void floor_trend(const double* __restrict sum, const double* __restrict sum_sq,
-                 const double* __restrict sum_ky, const double* __restrict index, double* __restrict mean_out,
-                 double* __restrict sd_out, std::size_t from, std::size_t to, const FloorWindow& w) {
+__attribute__((target_clones("avx2", "default"))) void floor_trend(
+    const double* __restrict sum, const double* __restrict sum_sq, const double* __restrict sum_ky,
+    const double* __restrict index, double* __restrict mean_out, double* __restrict sd_out, std::size_t from,
+    std::size_t to, const FloorWindow& w) {
   const double md = static_cast<double>(w.m);
   const double inv_k_var = 12.0 / (md * md - 1.0);
   const double lever = 0.5 * (md - 1.0);
@@ -239,8 +235,9 @@ void floor_trend(const double* __restrict sum, const double* __restrict sum_sq,
 
 // above[i] = 1 where y[i] exceeds mean[i] + threshold sd[i]: the searches jump between these
 // (memchr) instead of testing every sample.
-void mark_above(const double* __restrict y, const double* __restrict mean, const double* __restrict sd,
-                double threshold, std::uint8_t* __restrict above, std::size_t from, std::size_t to) {
+__attribute__((target_clones("avx2", "default"))) void mark_above(
+    const double* __restrict y, const double* __restrict mean, const double* __restrict sd, double threshold,
+    std::uint8_t* __restrict above, std::size_t from, std::size_t to) {
   for (std::size_t i = from; i < to; ++i) above[i] = y[i] > mean[i] + threshold * sd[i] ? 1 : 0;
 }
 

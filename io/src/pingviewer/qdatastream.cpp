@@ -26,9 +26,9 @@ void append_utf8(std::string& out, char32_t c) {
 constexpr char32_t kReplacement = 0xFFFD;
 
 // First code point (the digit zero) of each Unicode decimal-digit block we accept.
-constexpr std::array<char32_t, 20> kDigitZeros = {
-    0x0030, 0x0660, 0x06F0, 0x07C0, 0x0966, 0x09E6, 0x0A66, 0x0AE6, 0x0B66, 0x0BE6,
-    0x0C66, 0x0CE6, 0x0D66, 0x0E50, 0x0ED0, 0x0F20, 0x1040, 0x17E0, 0x1810, 0xFF10};
+constexpr std::array<char32_t, 20> kDigitZeros = {0x0030, 0x0660, 0x06F0, 0x07C0, 0x0966, 0x09E6, 0x0A66,
+                                                  0x0AE6, 0x0B66, 0x0BE6, 0x0C66, 0x0CE6, 0x0D66, 0x0E50,
+                                                  0x0ED0, 0x0F20, 0x1040, 0x17E0, 0x1810, 0xFF10};
 
 }  // namespace
 
@@ -92,7 +92,7 @@ std::string utf8_to_utf16be(std::string_view utf8) {
   return out;
 }
 
-std::optional<int> unicode_digit_value(char32_t c) {
+std::optional<int> non_ascii_digit_value(char32_t c) {
   for (char32_t zero : kDigitZeros) {
     if (c >= zero && c <= zero + 9) return static_cast<int>(c - zero);
   }

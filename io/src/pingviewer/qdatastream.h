@@ -22,7 +22,12 @@ std::string utf8_to_utf16be(std::string_view utf8);
 
 // Value 0-9 of a Unicode decimal digit from any of the common scripts (ASCII, Arabic-Indic,
 // Extended Arabic-Indic (Persian), Devanagari, Bengali, ..., fullwidth), or nullopt.
-std::optional<int> unicode_digit_value(char32_t c);
+// ASCII inline (every record's time string is read with it), the other scripts out of line.
+std::optional<int> non_ascii_digit_value(char32_t c);
+inline std::optional<int> unicode_digit_value(char32_t c) {
+  if (c < 0x80) return c >= U'0' && c <= U'9' ? std::optional<int>(static_cast<int>(c - U'0')) : std::nullopt;
+  return non_ascii_digit_value(c);
+}
 // Decodes UTF-8 into code points (invalid bytes become U+FFFD).
 std::u32string utf8_to_u32(std::string_view utf8);
 

@@ -212,6 +212,7 @@ class FirstReturnDetector {
   FirstReturnDetectorDiagnostics diagnostics_;
   std::vector<std::uint8_t> padded_;           // the profile with its edge samples repeated (prepare)
   std::vector<double> smoothed_;               // y
+  std::vector<double> window_sum_;             // W: the smoothing's window sums (exact integers)
   std::vector<double> sum_;                    // prefix sums of W = w y (exact integers)
   std::vector<double> sum_sq_;                 // prefix sums of W^2
   std::vector<double> sum_ky_;                 // prefix sums of i * W
