@@ -62,6 +62,7 @@ std::optional<ScanRangeFit> ScanRangePredictor::fit() const {
   const double l2 = std::pow(options_.range_sd_m / options_.second_harmonic_sd_m, 2);
   std::array<bool, kCapacity> keep{};
   std::array<double, kCapacity> weight{};
+  std::array<double, kCapacity> residual{};
   keep.fill(true);
   for (std::size_t i = 0; i < n; ++i)
     weight[i] = std::exp(-(turn_rad_ - used[i]->turn_rad) / kRecencyTurn_rad);
@@ -75,7 +76,10 @@ std::optional<ScanRangeFit> ScanRangePredictor::fit() const {
     for (std::size_t i = 0; i < n; ++i) {
       if (!keep[i]) continue;
       const Vec5 h = terms(i);
-      ata.noalias() += (weight[i] * h) * h.transpose();
+      const Vec5 wh = weight[i] * h;
+      // The lower triangle only: LDLT reads no other (the products as a full outer product rounds them).
+      for (int c = 0; c < 5; ++c)
+        for (int r = c; r < 5; ++r) ata(r, c) += wh(r) * h(c);
       atb += weight[i] * used[i]->range_m * h;
     }
     ata.diagonal() += Vec5(0.0, l1, l1, l2, l2);
@@ -86,9 +90,9 @@ std::optional<ScanRangeFit> ScanRangePredictor::fit() const {
     double ss = 0.0;
     kept = 0;
     for (std::size_t i = 0; i < n; ++i) {
+      residual[i] = used[i]->range_m - terms(i).dot(x);
       if (!keep[i]) continue;
-      const double r = used[i]->range_m - terms(i).dot(x);
-      ss += r * r;
+      ss += residual[i] * residual[i];
       ++kept;
     }
     rms = std::sqrt(ss / static_cast<double>(kept));
@@ -96,7 +100,7 @@ std::optional<ScanRangeFit> ScanRangePredictor::fit() const {
     const double limit = kOutlierSigmas * std::max(rms, kMinOutlierScale_m);
     std::size_t dropped = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      keep[i] = std::abs(used[i]->range_m - terms(i).dot(x)) <= limit;
+      keep[i] = std::abs(residual[i]) <= limit;
       dropped += keep[i] ? 0 : 1;
     }
     if (dropped == 0 || n - dropped < options_.min_points) break;

@@ -41,6 +41,21 @@ TEST(MavlinkCrc, TheTableFormEqualsTheBytewiseFormForEveryByte) {
   }
 }
 
+// The span form folds four bytes at a time, then the rest one by one: every length 0..40 (each tail
+// of 0..3 bytes) of varied bytes from several states equals the C library's byte-by-byte shifts.
+TEST(MavlinkCrc, TheFourByteFormEqualsTheBytewiseFormAtEveryLength) {
+  std::vector<std::uint8_t> bytes(40);
+  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<std::uint8_t>(i * 151 + 7);
+  for (const std::uint16_t state : {std::uint16_t{0xFFFF}, std::uint16_t{0x0000}, std::uint16_t{0x1D0F}}) {
+    for (std::size_t n = 0; n <= bytes.size(); ++n) {
+      std::uint16_t bytewise = state;
+      for (std::size_t i = 0; i < n; ++i) bytewise = crc_accumulate(bytes[i], bytewise);
+      ASSERT_EQ(crc_accumulate(std::span<const std::uint8_t>(bytes.data(), n), state), bytewise)
+          << "length " << n << " from state " << state;
+    }
+  }
+}
+
 TEST(MavlinkCrc, IsUsableAtCompileTime) {
   constexpr std::uint8_t data[] = {'1', '2', '3', '4', '5', '6', '7', '8', '9'};
   static_assert(crc16_mcrf4xx(data) == 0x6F91);

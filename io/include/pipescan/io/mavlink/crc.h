@@ -25,16 +25,30 @@ constexpr std::uint16_t crc_accumulate(std::uint8_t byte, std::uint16_t crc) {
 namespace detail {
 // crc_accumulate(b, crc) = (crc >> 8) ^ T[(crc ^ b) & 0xFF] with T[x] = crc_accumulate(x, 0): the
 // byte's part depends on the low byte of crc ^ b alone. Half the operations per byte of the shifts.
-inline constexpr std::array<std::uint16_t, 256> kCrcTable = [] {
-  std::array<std::uint16_t, 256> t{};
-  for (std::size_t x = 0; x < t.size(); ++x) t[x] = crc_accumulate(static_cast<std::uint8_t>(x), 0);
+// The CRC is linear over GF(2), so four bytes fold at once (slicing-by-4): with x0, x1 the first two
+// bytes XOR the CRC and x2, x3 the next two, crc' = T3[x0] ^ T2[x1] ^ T1[x2] ^ T0[x3], where Tk[x] is
+// byte x followed by k zero bytes: Tk[x] = (Tk-1[x] >> 8) ^ T0[Tk-1[x] & 0xFF]. Four independent
+// lookups instead of a chain of four.
+using CrcTables = std::array<std::array<std::uint16_t, 256>, 4>;
+inline constexpr CrcTables kCrcTables = [] {
+  CrcTables t{};
+  for (std::size_t x = 0; x < 256; ++x) t[0][x] = crc_accumulate(static_cast<std::uint8_t>(x), 0);
+  for (std::size_t k = 1; k < t.size(); ++k)
+    for (std::size_t x = 0; x < 256; ++x)
+      t[k][x] = static_cast<std::uint16_t>((t[k - 1][x] >> 8) ^ t[0][t[k - 1][x] & 0xFF]);
   return t;
 }();
 }  // namespace detail
 
 constexpr std::uint16_t crc_accumulate(std::span<const std::uint8_t> bytes, std::uint16_t crc) {
-  for (const std::uint8_t b : bytes)
-    crc = static_cast<std::uint16_t>((crc >> 8) ^ detail::kCrcTable[(crc ^ b) & 0xFF]);
+  const auto& t = detail::kCrcTables;
+  std::size_t i = 0;
+  for (; i + 4 <= bytes.size(); i += 4) {
+    const auto x0 = static_cast<std::uint8_t>(crc ^ bytes[i]);
+    const auto x1 = static_cast<std::uint8_t>((crc >> 8) ^ bytes[i + 1]);
+    crc = static_cast<std::uint16_t>(t[3][x0] ^ t[2][x1] ^ t[1][bytes[i + 2]] ^ t[0][bytes[i + 3]]);
+  }
+  for (; i < bytes.size(); ++i) crc = static_cast<std::uint16_t>((crc >> 8) ^ t[0][(crc ^ bytes[i]) & 0xFF]);
   return crc;
 }
 
