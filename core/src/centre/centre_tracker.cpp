@@ -59,10 +59,11 @@ CentreEstimatorOptions ours_tracking_options(double radius_m) {
   // with a Ping1D, 0.0145 -> 0.0122 m without (docs/centre-estimation.md).
   o.point_update_sd_m = 0.02;
   o.filter.process_noise = 0.0003;
-  // With the points in the filter, the robust fit only re-anchors it: refitting every 2, 4 or 8 pings
-  // gives the same RMSE (within 0.3 mm), every 4th costs 14 % less of an inspection's instructions
-  // than every 2nd (the sweep fit is the largest part of the analysis).
-  o.fit_every_updates = 4;
+  // With the points in the filter, the robust fit only re-anchors it: refitting every 4, 6 or 8 pings
+  // gives the same overall RMSE (0.0119 / 0.0119 / 0.0120 m), the deformed pipes 0.2 / 0.5 mm worse
+  // at 6 / 8 (docs/centre-estimation.md). Every 6th: the sweep fit, the largest part of the
+  // analysis, runs a third less often than at every 4th.
+  o.fit_every_updates = 6;
   return o;
 }
 

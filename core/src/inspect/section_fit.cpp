@@ -102,6 +102,8 @@ std::vector<std::string> validate(const SectionFitOptions& o) {
               "must be in (0, 1]");
   if (!(o.iterations >= 1 && o.iterations <= 50))
     add_error(e, "SectionFitOptions", "iterations", o.iterations, "must be in [1, 50]");
+  if (!(std::isfinite(o.convergence_m) && o.convergence_m >= 0.0))
+    add_error(e, "SectionFitOptions", "convergence_m", o.convergence_m, "must be finite and >= 0");
   if (!(o.inward_support_points >= 1 && o.inward_support_points <= 16))
     add_error(e, "SectionFitOptions", "inward_support_points", o.inward_support_points, "must be in [1, 16]");
   if (!(o.max_residual_fraction > 0.0))
@@ -333,7 +335,7 @@ SectionFit SectionFitter::fit(const Section& s, const SectionBase& base) {
     }
     c += step.head<2>();
     radius += step(2);
-    if (step.norm() < 1e-9) break;
+    if (step.norm() < options_.convergence_m) break;
   }
   if (!ok || !(radius > 0.0) || !c.allFinite() || c.norm() > radius) {
     f.flags |= static_cast<SectionFlags>(SectionFlag::FitFailed);
@@ -409,7 +411,11 @@ SectionFit SectionFitter::fit(const Section& s, const SectionBase& base) {
     if (!e || e->semi_minor_m < 0.2 * radius || e->semi_major_m > 2.0 * radius ||
         (e->centre_m - c).norm() > 0.5 * radius)
       break;  // keep the previous iterate: a wild ellipse means the weights lost the shape
+    const bool converged = ellipse && (e->centre_m - ellipse->centre_m).norm() < options_.convergence_m &&
+                           std::abs(e->semi_major_m - ellipse->semi_major_m) < options_.convergence_m &&
+                           std::abs(e->semi_minor_m - ellipse->semi_minor_m) < options_.convergence_m;
     ellipse = e;
+    if (converged) break;  // the residuals, weights and taper would not change either
     const Eigen::Vector2d axis = e->major_axis();
     double swd = 0.0, swdd = 0.0, sw = 0.0;
     for (std::size_t i = 0; i < n; ++i) {

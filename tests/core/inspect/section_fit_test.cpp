@@ -50,7 +50,8 @@ TEST(EllipseDirectFit, RecoversKnownAxesCentreAndOrientationExactly) {
   const double a = 0.3, b = 0.15, clock = 0.4;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double t = 2.0 * kPi * static_cast<double>(i) / 40.0;
-    p[i] = Eigen::Vector2d(0.05, -0.02) + ellipse_radius(a, b, clock, t) * Eigen::Vector2d(std::sin(t), std::cos(t));
+    p[i] = Eigen::Vector2d(0.05, -0.02) +
+           ellipse_radius(a, b, clock, t) * Eigen::Vector2d(std::sin(t), std::cos(t));
   }
   const auto e = fit_ellipse_direct(p.data(), nullptr, p.size());
   ASSERT_TRUE(e);
@@ -90,7 +91,8 @@ TEST(SectionFitter, PerfectCircleGivesHandComputedMetrics) {
   SectionFitOptions o;
   o.nominal_diameter_m = 0.46;
   SectionFitter fitter(o);
-  const Section s = make_section(40, [](double, double) { return 0.2; }, Eigen::Vector2d(0.03, -0.04));
+  const Section s = make_section(
+      40, [](double, double) { return 0.2; }, Eigen::Vector2d(0.03, -0.04));
   const SectionFit f = fitter.fit(s, nominal_base(0.46));
   ASSERT_TRUE(f.reliable()) << f.reasons();
   EXPECT_NEAR(f.circle.centre_m.x(), 0.03, 1e-9);
@@ -138,8 +140,9 @@ TEST(SectionFitter, EllipseOfKnownAxesGivesF1216OvalityAndIsoOutOfRoundness) {
 TEST(SectionFitter, StrongNoisyEllipseStaysAnEllipse) {
   SectionFitter fitter;
   const double a = 0.23 * std::sqrt(2.0), b = 0.23 / std::sqrt(2.0), major = 1.2;
-  const Section s =
-      make_section(40, [&](double t, double) { return ellipse_radius(a, b, major, t); }, Eigen::Vector2d(0.05, 0.02), 0.003);
+  const Section s = make_section(
+      40, [&](double t, double) { return ellipse_radius(a, b, major, t); }, Eigen::Vector2d(0.05, 0.02),
+      0.003);
   const SectionFit f = fitter.fit(s, nominal_base(0.46));
   ASSERT_TRUE(f.reliable()) << f.reasons();
   EXPECT_NEAR(f.d_max_m, 2 * a, 0.006);
@@ -147,12 +150,48 @@ TEST(SectionFitter, StrongNoisyEllipseStaysAnEllipse) {
   EXPECT_LT(f.inward_depth_m, 0.012);
 }
 
+// The IRLS loops stop at a 10 um step (convergence_m): on a noisy oval with a multipath echo and two
+// short spikes, where the Tukey weights keep moving the iterate, the result agrees with running all
+// fifty rounds to the sections.csv precision (1e-4 m, 0.01 %); a stop at 2 cm would not.
+TEST(SectionFitter, StoppingAtConvergenceAgreesWithRunningEveryRound) {
+  const double a = 0.25, b = 0.21, major = 0.7;
+  const Eigen::Vector2d centre(0.02, -0.03);
+  Section s = make_section(
+      72, [&](double t, double) { return ellipse_radius(a, b, major, t); }, centre, 0.008, 3, 0.3);
+  s.points[11].pipe_m = centre + 2.0 * (s.points[11].pipe_m - centre);
+  for (std::size_t i : {5u, 40u}) s.points[i].pipe_m = centre + 0.8 * (s.points[i].pipe_m - centre);
+  auto fit = [&](double convergence_m) {
+    SectionFitOptions o;
+    o.iterations = 50;
+    o.convergence_m = convergence_m;
+    return SectionFitter(o).fit(s, nominal_base(0.46));
+  };
+  const SectionFit every = fit(0.0), stopped = fit(1e-5), coarse = fit(2e-2);
+  ASSERT_TRUE(every.reliable()) << every.reasons();
+  ASSERT_TRUE(stopped.reliable()) << stopped.reasons();
+  EXPECT_NEAR(stopped.circle.centre_m.x(), every.circle.centre_m.x(), 1e-4);
+  EXPECT_NEAR(stopped.circle.centre_m.y(), every.circle.centre_m.y(), 1e-4);
+  EXPECT_NEAR(stopped.d_min_m, every.d_min_m, 1e-4);
+  EXPECT_NEAR(stopped.d_max_m, every.d_max_m, 1e-4);
+  EXPECT_NEAR(stopped.d_mean_m, every.d_mean_m, 1e-4);
+  EXPECT_NEAR(stopped.ovality_pct, every.ovality_pct, 0.01);
+  EXPECT_GT(std::abs(coarse.d_max_m - every.d_max_m), 5e-4);  // the 2 cm stop: 1.3 mm off
+  SectionFitOptions bad;
+  bad.convergence_m = -1.0;
+  EXPECT_FALSE(validate(bad).empty());
+}
+
 TEST(SectionFitter, CircleWithNoiseAndOutliersIsFittedRobustly) {
   SectionFitter fitter;
-  Section s = make_section(60, [](double, double) { return 0.23; }, Eigen::Vector2d(-0.05, 0.03), 0.003, 7);
+  Section s = make_section(
+      60, [](double, double) { return 0.23; }, Eigen::Vector2d(-0.05, 0.03), 0.003, 7);
   // Six outliers: three multipath echoes at twice the range, three short spikes.
-  for (std::size_t i : {3u, 17u, 31u}) s.points[i].pipe_m = Eigen::Vector2d(-0.05, 0.03) + 2.0 * (s.points[i].pipe_m - Eigen::Vector2d(-0.05, 0.03));
-  for (std::size_t i : {9u, 40u, 52u}) s.points[i].pipe_m = Eigen::Vector2d(-0.05, 0.03) + 0.3 * (s.points[i].pipe_m - Eigen::Vector2d(-0.05, 0.03));
+  for (std::size_t i : {3u, 17u, 31u})
+    s.points[i].pipe_m =
+        Eigen::Vector2d(-0.05, 0.03) + 2.0 * (s.points[i].pipe_m - Eigen::Vector2d(-0.05, 0.03));
+  for (std::size_t i : {9u, 40u, 52u})
+    s.points[i].pipe_m =
+        Eigen::Vector2d(-0.05, 0.03) + 0.3 * (s.points[i].pipe_m - Eigen::Vector2d(-0.05, 0.03));
   const SectionFit f = fitter.fit(s, nominal_base(0.46));
   ASSERT_TRUE(f.reliable()) << f.reasons();
   EXPECT_NEAR(f.circle.centre_m.x(), -0.05, 0.002);
@@ -182,8 +221,8 @@ TEST(SectionFitter, DentIsMeasuredAtItsClockAndDepth) {
 TEST(SectionFitter, TaperAlongTheHelixIsRemovedAndTheSectionReportedAtItsMeanStation) {
   SectionFitter fitter;
   // The radius shrinks 5 cm per metre; the window spans 0.3 m of pipe: 1.5 cm from start to end.
-  const Section s = make_section(40, [](double, double st) { return 0.23 - 0.05 * (st - 5.0); },
-                                 Eigen::Vector2d::Zero(), 0.0, 1, 0.3);
+  const Section s = make_section(
+      40, [](double, double st) { return 0.23 - 0.05 * (st - 5.0); }, Eigen::Vector2d::Zero(), 0.0, 1, 0.3);
   const SectionFit f = fitter.fit(s, nominal_base(0.46));
   ASSERT_TRUE(f.reliable()) << f.reasons();
   EXPECT_NEAR(f.taper, -0.05, 0.005);

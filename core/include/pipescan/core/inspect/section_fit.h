@@ -43,6 +43,10 @@ struct SectionFitOptions {
   double gross_outlier_fraction = 0.45;
   // IRLS iterations of each fit; both converge in 3-6 on real shapes. 1..50.
   int iterations = 8;
+  // Each IRLS loop stops once a round moves the centre and the radius (the ellipse's centre and both
+  // semi-axes) by less than this, m: 10 um, far below a sonar's millimetres (docs/inspection.md:
+  // sections within 0.1 mm of running every round). 0 runs every round. >= 0.
+  double convergence_m = 1e-5;
   // Points (neighbours in angle) that must all lie inside the section's shape for the inward (dent)
   // measure; 3 = 18 deg at a 9 deg step, narrower than any dent worth a flag, and two consecutive
   // spikes (a burst of interference) cannot make one. 1..16.
