@@ -203,14 +203,17 @@ int octant(const Eigen::Vector2d& d) {
 double sector_median_distance(const Eigen::Vector2d* q, std::size_t n, const Eigen::Vector2d& c,
                               double* keys) {
   constexpr int kSectors = 8;
+  std::array<std::uint8_t, SweepCircleFitOptions::kMaxPoints> sector_of{};  // n <= kMaxPoints
   std::array<std::size_t, kSectors + 1> begin{};
-  for (std::size_t i = 0; i < n; ++i) ++begin[static_cast<std::size_t>(octant(q[i] - c)) + 1];
+  for (std::size_t i = 0; i < n; ++i) {
+    sector_of[i] = static_cast<std::uint8_t>(octant(q[i] - c));
+    ++begin[sector_of[i] + 1U];
+  }
   for (int s = 0; s < kSectors; ++s) begin[s + 1] += begin[s];
   std::array<std::size_t, kSectors> fill{};
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d d = q[i] - c;
-    const auto s = static_cast<std::size_t>(octant(d));
-    keys[begin[s] + fill[s]++] = d.norm();
+    const std::size_t s = sector_of[i];
+    keys[begin[s] + fill[s]++] = (q[i] - c).norm();
   }
   std::array<double, kSectors> medians{};
   int sectors = 0;
