@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <sstream>
 
 #include "pipescan/io/pingviewer/log_reader.h"
@@ -29,7 +30,8 @@ std::optional<std::pair<double, double>> ping360_span(const std::filesystem::pat
   while (auto item = (*reader)->next()) {
     if (!*item) continue;
     const auto& m = (*item)->message;
-    if (!std::holds_alternative<io::ping::Ping360DeviceData>(m) && !std::holds_alternative<io::ping::Ping360AutoDeviceData>(m)) {
+    if (!std::holds_alternative<io::ping::Ping360DeviceData>(m) &&
+        !std::holds_alternative<io::ping::Ping360AutoDeviceData>(m)) {
       continue;
     }
     if (!first) first = (*item)->t_s;
@@ -51,8 +53,8 @@ std::optional<double> parse_start_time(const std::string& text) {
   const std::chrono::year_month_day ymd{std::chrono::year{y}, std::chrono::month{static_cast<unsigned>(mo)},
                                         std::chrono::day{static_cast<unsigned>(d)}};
   if (!ymd.ok()) return std::nullopt;
-  return static_cast<double>(std::chrono::sys_days{ymd}.time_since_epoch().count()) * kSecondsPerDay + h * 3600.0 +
-         mi * 60.0 + s;
+  return static_cast<double>(std::chrono::sys_days{ymd}.time_since_epoch().count()) * kSecondsPerDay +
+         h * 3600.0 + mi * 60.0 + s;
 }
 
 io::Result<TimelineSetup> set_up_timeline(const TimelineInputs& in) {
@@ -65,14 +67,17 @@ io::Result<TimelineSetup> set_up_timeline(const TimelineInputs& in) {
     (h.present && h.sensor_type == io::pingviewer::SensorType::Ping1D ? ping1d : ping360).push_back(log);
   }
   if (in.ping1d) ping1d.push_back(*in.ping1d);
-  if (ping360.empty()) return tl::unexpected(io::IoError{{}, 0, std::nullopt, "inputs", "no Ping360 log among the inputs"});
+  if (ping360.empty())
+    return tl::unexpected(io::IoError{{}, 0, std::nullopt, "inputs", "no Ping360 log among the inputs"});
   setup.ping360_logs = ping360.size();
 
   for (const auto& log : ping360) {
     double offset = 0.0;
     if (log != ping360.front()) {
       const auto d = io::timeline::name_start_difference_s(ping360.front(), log);
-      if (!d) setup.notes.push_back(log.string() + ": no start time in its name; taken as starting with " + ping360.front().string());
+      if (!d)
+        setup.notes.push_back(log.string() + ": no start time in its name; taken as starting with " +
+                              ping360.front().string());
       offset = d.value_or(0.0);
     }
     setup.sonar.push_back({log, offset});
@@ -85,7 +90,8 @@ io::Result<TimelineSetup> set_up_timeline(const TimelineInputs& in) {
       offset = *d;
       setup.notes.push_back(log.string() + ": clock offset " + seconds(offset) + " from the file names");
     } else {
-      setup.notes.push_back(log.string() + ": no start times in the file names; taken as recorded with the Ping360");
+      setup.notes.push_back(log.string() +
+                            ": no start times in the file names; taken as recorded with the Ping360");
     }
     setup.sonar.push_back({log, offset});
   }
@@ -93,7 +99,8 @@ io::Result<TimelineSetup> set_up_timeline(const TimelineInputs& in) {
     setup.notes.push_back("no telemetry: no depth or roll compensation");
     return setup;
   }
-  io::timeline::TelemetryInput t{*in.telemetry, 0.0};
+  io::timeline::TelemetryInput t;
+  t.file = *in.telemetry;
   if (in.telemetry_offset_s) {
     t.offset_s = *in.telemetry_offset_s;
     setup.notes.push_back("telemetry offset " + seconds(t.offset_s) + " (given)");
@@ -101,32 +108,39 @@ io::Result<TimelineSetup> set_up_timeline(const TimelineInputs& in) {
     t.offset_s = -*in.start_time_unix_s;
     setup.notes.push_back("telemetry offset " + seconds(t.offset_s) + " (from the given start time)");
   } else {
-    auto depth = io::timeline::read_depth_series(t.file, in.telemetry_units, kSeriesBin_s);
-    if (!depth) return tl::unexpected(depth.error());
+    // Decoded once: the main pass reads these samples instead of the file (TelemetryInput::decoded).
+    auto track = io::timeline::TelemetryTrack::read(t.file, in.telemetry_units);
+    if (!track) return tl::unexpected(track.error());
+    t.decoded = std::make_shared<const io::timeline::TelemetryTrack>(std::move(*track));
+    const auto depth = io::timeline::depth_series(*t.decoded, kSeriesBin_s);
     std::vector<io::timeline::TimedValue> down;
     for (std::size_t i = setup.ping360_logs; i < setup.sonar.size(); ++i) {
-      auto series = io::timeline::read_ping1d_series(setup.sonar[i].file, in.speed_of_sound_m_s, kSeriesBin_s);
+      auto series =
+          io::timeline::read_ping1d_series(setup.sonar[i].file, in.speed_of_sound_m_s, kSeriesBin_s);
       if (!series) continue;
       for (auto v : *series) down.push_back({v.t_s + setup.sonar[i].offset_s, v.value});
     }
     std::sort(down.begin(), down.end(), [](const auto& a, const auto& b) { return a.t_s < b.t_s; });
     io::timeline::AlignmentResult a;
-    if (!down.empty() && !depth->empty()) {
-      a = io::timeline::align_telemetry_by_depth(*depth, down, io::timeline::name_start_local_s(ping360.front()));
+    if (!down.empty() && !depth.empty()) {
+      a = io::timeline::align_telemetry_by_depth(depth, down,
+                                                 io::timeline::name_start_local_s(ping360.front()));
       setup.notes.push_back("alignment by depth: " + a.message);
     }
-    if (a.method == io::timeline::AlignmentMethod::None && !depth->empty()) {
+    if (a.method == io::timeline::AlignmentMethod::None && !depth.empty()) {
       if (const auto span = ping360_span(ping360.front())) {
-        a = io::timeline::align_by_span(depth->front().t_s, depth->back().t_s, span->first, span->second);
+        a = io::timeline::align_by_span(depth.front().t_s, depth.back().t_s, span->first, span->second);
         setup.notes.push_back("alignment by span: " + a.message);
       }
     }
     if (a.method == io::timeline::AlignmentMethod::None) {
-      return tl::unexpected(io::IoError{t.file, 0, std::nullopt, "telemetry",
-                                        "cannot align it with the sonar logs: give a telemetry offset or a start time"});
+      return tl::unexpected(
+          io::IoError{t.file, 0, std::nullopt, "telemetry",
+                      "cannot align it with the sonar logs: give a telemetry offset or a start time"});
     }
     t.offset_s = a.offset_s;
-    setup.notes.push_back("telemetry offset " + seconds(t.offset_s) + " (" + std::string(io::timeline::to_string(a.method)) + ")");
+    setup.notes.push_back("telemetry offset " + seconds(t.offset_s) + " (" +
+                          std::string(io::timeline::to_string(a.method)) + ")");
   }
   setup.telemetry = t;
   return setup;

@@ -108,15 +108,18 @@ void RecordSpool::read_file(std::size_t first, std::size_t count, std::byte* out
   }
 }
 
-void RecordSpool::read(std::size_t index, std::span<std::byte> out) const {
-  if (index >= size() || out.size() != record_bytes_)
-    throw std::out_of_range("RecordSpool::read: record " + std::to_string(index) + " of " +
-                            std::to_string(size()));
-  if (index < on_file_) {
-    read_file(index, 1, out.data());
-  } else {
-    const std::size_t at = (index - on_file_) * record_bytes_;
-    std::copy_n(tail_.data() + at, record_bytes_, out.data());
+void RecordSpool::read(std::size_t first, std::span<std::byte> out) const {
+  const std::size_t count = out.size() / record_bytes_;
+  if (count == 0 || out.size() % record_bytes_ != 0 || first >= size() || count > size() - first)
+    throw std::out_of_range("RecordSpool::read: " + std::to_string(out.size()) + " bytes from record " +
+                            std::to_string(first) + " of " + std::to_string(size()) + " records of " +
+                            std::to_string(record_bytes_) + " bytes");
+  const std::size_t from_file = first < on_file_ ? std::min(count, on_file_ - first) : 0;
+  if (from_file > 0) read_file(first, from_file, out.data());
+  if (from_file < count) {
+    const std::size_t at = (first + from_file - on_file_) * record_bytes_;
+    std::copy_n(tail_.data() + at, (count - from_file) * record_bytes_,
+                out.data() + from_file * record_bytes_);
   }
 }
 

@@ -301,17 +301,12 @@ AlignmentResult align_by_span(double telemetry_first_s, double telemetry_last_s,
   return out;
 }
 
-Result<std::vector<TimedValue>> read_depth_series(const std::filesystem::path& tlog,
-                                                  const mavlink::TelemetryUnitsOptions& units, double bin_s) {
-  auto reader = mavlink::TlogReader::open(tlog);
-  if (!reader) return tl::unexpected(reader.error());
-  mavlink::TelemetryConverter converter(units);
+std::vector<TimedValue> depth_series(const TelemetryTrack& track, double bin_s) {
   std::vector<TimedValue> raw;
-  while (auto item = (*reader)->next()) {
-    if (!*item) continue;  // the timeline reports damage when it reads the file for real
-    const auto s = converter.convert((*item)->frame, (*item)->message, (*item)->t_s);
-    if (s && s->depth_m) raw.push_back({s->t_s, *s->depth_m});
-  }
+  raw.reserve(track.size());
+  TelemetryTrack::Cursor cursor(track);
+  while (const auto s = cursor.next())
+    if (s->depth_m) raw.push_back({s->t_s, *s->depth_m});
   return bin_series(raw, bin_s);
 }
 

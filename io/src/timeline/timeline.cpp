@@ -28,7 +28,8 @@ std::vector<std::string> validate(const TimelineOptions& options) {
     errors.push_back("TimelineOptions::telemetry_units: " + e);
   if (!(options.speed_of_sound_m_s >= 1000.0 && options.speed_of_sound_m_s <= 2000.0)) {
     std::ostringstream out;
-    out << "TimelineOptions::speed_of_sound_m_s = " << options.speed_of_sound_m_s << ": must be in [1000, 2000]";
+    out << "TimelineOptions::speed_of_sound_m_s = " << options.speed_of_sound_m_s
+        << ": must be in [1000, 2000]";
     errors.push_back(out.str());
   }
   return errors;
@@ -48,6 +49,9 @@ struct Timeline::Impl {
   TimelineOptions options;
   std::vector<Source> sources;
   std::optional<TelemetryInput> telemetry_input;
+  // Telemetry comes from the decoded track (a cursor) or from the file (a reader and converter).
+  std::shared_ptr<const TelemetryTrack> track;
+  std::optional<TelemetryTrack::Cursor> track_cursor;
   std::unique_ptr<mavlink::TlogReader> tlog;
   std::optional<mavlink::TelemetryConverter> converter;
   bool tlog_ended = true;
@@ -107,32 +111,48 @@ struct Timeline::Impl {
     }
   }
 
+  // The next telemetry record: a navigation sample (tlog clock), nullopt inside when the record
+  // carries none (or was damage, queued); nullopt at the end. Advances tlog_last_t_s.
+  std::optional<std::optional<NavTrackSample>> next_nav_sample() {
+    if (track_cursor) {
+      auto s = track_cursor->next();
+      if (!s) {
+        tlog_ended = true;
+        return std::nullopt;
+      }
+      tlog_last_t_s = std::max(tlog_last_t_s, s->t_s + telemetry_input->offset_s);
+      return s;
+    }
+    auto item = tlog->next();
+    if (!item) {
+      tlog_ended = true;
+      return std::nullopt;
+    }
+    if (!*item) {
+      pending_errors.push_back(item->error());
+      return std::optional<NavTrackSample>{};
+    }
+    const mavlink::TlogRecord& r = **item;
+    tlog_last_t_s = std::max(tlog_last_t_s, r.t_s + telemetry_input->offset_s);
+    const auto converted = converter->convert(r.frame, r.message, r.t_s);
+    return converted ? nav_track_sample(*converted) : std::nullopt;
+  }
+
   // Telemetry until both channels cover t_s, or the stream is past t_s + look-ahead, or it ends.
   void read_telemetry_until(double t_s) {
     const double limit = t_s + nav.look_ahead_s();
     while (!tlog_ended && !(nav.covers(NavChannel::Depth, t_s) && nav.covers(NavChannel::Attitude, t_s)) &&
            tlog_last_t_s <= limit) {
-      auto item = tlog->next();
-      if (!item) {
-        tlog_ended = true;
-        break;
-      }
-      if (!*item) {
-        pending_errors.push_back(item->error());
-        continue;
-      }
-      const mavlink::TlogRecord& r = **item;
-      const double t = r.t_s + telemetry_input->offset_s;
-      tlog_last_t_s = std::max(tlog_last_t_s, t);
-      const auto sample = converter->convert(r.frame, r.message, t);
-      if (!sample) continue;
-      if (sample->depth_m) {
-        nav.push_depth(t, *sample->depth_m);
+      const auto sample = next_nav_sample();
+      if (!sample) break;
+      if (!*sample) continue;
+      const double t = (*sample)->t_s + telemetry_input->offset_s;
+      if ((*sample)->depth_m) {
+        nav.push_depth(t, *(*sample)->depth_m);
         ++stats.telemetry_samples;
       }
-      if (sample->attitude) {
-        nav.push_attitude(t, AttitudeRad{sample->attitude->roll_rad, sample->attitude->pitch_rad,
-                                         sample->attitude->yaw_rad});
+      if ((*sample)->attitude) {
+        nav.push_attitude(t, *(*sample)->attitude);
         ++stats.telemetry_samples;
       }
     }
@@ -166,10 +186,17 @@ Result<std::unique_ptr<Timeline>> Timeline::open(const std::vector<SonarLogInput
   if (telemetry) {
     if (!std::isfinite(telemetry->offset_s))
       return tl::unexpected(IoError{telemetry->file, 0, std::nullopt, "timeline.offset_s", "not finite"});
-    auto reader = mavlink::TlogReader::open(telemetry->file);
-    if (!reader) return tl::unexpected(reader.error());
-    impl->tlog = std::move(*reader);
-    impl->converter.emplace(options.telemetry_units);
+    const auto& decoded = telemetry->decoded;
+    if (decoded && decoded->complete() && decoded->file() == telemetry->file &&
+        decoded->units() == options.telemetry_units) {
+      impl->track = decoded;
+      impl->track_cursor.emplace(*decoded);
+    } else {
+      auto reader = mavlink::TlogReader::open(telemetry->file);
+      if (!reader) return tl::unexpected(reader.error());
+      impl->tlog = std::move(*reader);
+      impl->converter.emplace(options.telemetry_units);
+    }
     impl->telemetry_input = telemetry;
     impl->tlog_ended = false;
   }
@@ -177,7 +204,7 @@ Result<std::unique_ptr<Timeline>> Timeline::open(const std::vector<SonarLogInput
 }
 
 const TimelineStats& Timeline::stats() const { return impl_->stats; }
-bool Timeline::has_telemetry() const { return impl_->tlog != nullptr; }
+bool Timeline::has_telemetry() const { return impl_->telemetry_input.has_value(); }
 
 std::optional<Result<TimelineEvent>> Timeline::next() {
   Impl& m = *impl_;
@@ -226,12 +253,11 @@ std::optional<Result<TimelineEvent>> Timeline::next() {
       distance_mm = r->distance;
       confidence = r->confidence;
     }
-    event.ping1d = Ping1dReading{distance_mm / kMmPerM * m.options.speed_of_sound_m_s /
-                                     best->device_speed_of_sound_m_s,
-                                 confidence};
+    event.ping1d = Ping1dReading{
+        distance_mm / kMmPerM * m.options.speed_of_sound_m_s / best->device_speed_of_sound_m_s, confidence};
     ++m.stats.ping1d;
   }
-  if (m.tlog) {
+  if (m.telemetry_input) {
     m.read_telemetry_until(event.t_s);
     event.nav = m.nav.at(event.t_s);
     m.nav.discard_before(event.t_s);

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace pipescan::io {
 namespace {
@@ -73,6 +74,11 @@ TEST(RecordSpool, SpilledRecordsComeBackInOrderAndByIndexAndLeaveNoFile) {
       EXPECT_EQ(spool[i].flags, make(i).flags) << i;
       EXPECT_EQ(spool[i].t_s, make(i).t_s) << i;
     }
+    // A block read straddling the file and the in-memory tail (1000 records on the file, 3 after).
+    std::vector<Rec> block(6);
+    spool.read(kCount - 6, std::span<Rec>(block));
+    for (std::size_t k = 0; k < block.size(); ++k) EXPECT_EQ(block[k].flags, make(kCount - 6 + k).flags) << k;
+    EXPECT_THROW(spool.read(kCount - 5, std::span<Rec>(block)), std::out_of_range);  // one past the end
     Spool<Rec> moved = std::move(spool);
     EXPECT_EQ(moved.size(), kCount);
     EXPECT_EQ(moved[kCount - 2].flags, make(kCount - 2).flags);

@@ -7,8 +7,9 @@
 #include <unistd.h>
 
 #include <cmath>
-
 #include <filesystem>
+#include <fstream>
+#include <memory>
 #include <vector>
 
 #include "pipescan/io/mavlink/tlog_record.h"
@@ -152,8 +153,8 @@ TEST(Timeline, InterpolatesHoldsAndMissesTelemetryAtEachPing) {
   nav.hold_limit_s = 0.12;
   TimelineOptions options;
   options.nav = nav;
-  auto timeline =
-      Timeline::open({{write_ping360(dir), 0.0}}, TelemetryInput{write_tlog(dir), -kUnixStart}, options);
+  auto timeline = Timeline::open({{write_ping360(dir), 0.0}},
+                                 TelemetryInput{write_tlog(dir), -kUnixStart, nullptr}, options);
   ASSERT_TRUE(timeline) << to_string(timeline.error());
   const Collected c = collect(**timeline);
   ASSERT_EQ(c.events.size(), 11u);
@@ -180,6 +181,74 @@ TEST(Timeline, InterpolatesHoldsAndMissesTelemetryAtEachPing) {
   }
   EXPECT_GT((*timeline)->stats().telemetry_samples, 0u);
   EXPECT_LT((*timeline)->stats().max_nav_buffered, 64u);
+}
+
+// The clock alignment's decoded samples (TelemetryTrack) stand in for the file: every ping gets the
+// same navigation, bit for bit, and the timeline reads the file only when they cannot.
+TEST(Timeline, ADecodedTrackGivesTheSameNavigationAsTheFile) {
+  const fs::path dir = temp_dir();
+  const fs::path tlog = write_tlog(dir);
+  const fs::path sonar = write_ping360(dir);
+  auto track = TelemetryTrack::read(tlog, {});
+  ASSERT_TRUE(track) << to_string(track.error());
+  EXPECT_TRUE(track->complete());
+  EXPECT_GT(track->size(), 0u);
+  const auto decoded = std::make_shared<const TelemetryTrack>(std::move(*track));
+  auto from_file = Timeline::open({{sonar, 0.0}}, TelemetryInput{tlog, -kUnixStart, nullptr});
+  auto from_track = Timeline::open({{sonar, 0.0}}, TelemetryInput{tlog, -kUnixStart, decoded});
+  ASSERT_TRUE(from_file && from_track);
+  const Collected a = collect(**from_file), b = collect(**from_track);
+  ASSERT_EQ(a.events.size(), b.events.size());
+  EXPECT_EQ(a.errors, b.errors);
+  for (std::size_t i = 0; i < a.events.size(); ++i) {
+    const NavAtTime &x = a.events[i].nav, &y = b.events[i].nav;
+    EXPECT_EQ(x.depth_status, y.depth_status) << i;
+    EXPECT_EQ(x.depth_m, y.depth_m) << i;
+    EXPECT_EQ(x.attitude_status, y.attitude_status) << i;
+    ASSERT_EQ(x.attitude.has_value(), y.attitude.has_value()) << i;
+    if (x.attitude) {
+      EXPECT_EQ(x.attitude->roll_rad, y.attitude->roll_rad) << i;
+      EXPECT_EQ(x.attitude->yaw_rad, y.attitude->yaw_rad) << i;
+    }
+  }
+  EXPECT_EQ((*from_file)->stats().telemetry_samples, (*from_track)->stats().telemetry_samples);
+  // Decoded with other units (another depth source): not used, the file is read (so depth is found).
+  mavlink::TelemetryUnitsOptions other;
+  other.depth_source = mavlink::DepthSource::VfrHudAlt;
+  auto other_track = TelemetryTrack::read(tlog, other);
+  ASSERT_TRUE(other_track);
+  auto mismatched = Timeline::open(
+      {{sonar, 0.0}},
+      TelemetryInput{tlog, -kUnixStart, std::make_shared<const TelemetryTrack>(std::move(*other_track))});
+  ASSERT_TRUE(mismatched);
+  const Collected c = collect(**mismatched);
+  ASSERT_EQ(c.events.size(), a.events.size());
+  EXPECT_EQ(c.events[3].nav.depth_m, a.events[3].nav.depth_m);
+}
+
+// A damaged tlog decodes to an incomplete track; the timeline then reads the file and reports the
+// damage, naming the file.
+TEST(Timeline, ADamagedTlogsTrackIsIncompleteAndTheTimelineReportsTheDamage) {
+  const fs::path dir = temp_dir();
+  const fs::path tlog = write_tlog(dir);
+  {
+    std::fstream f(tlog, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(200);
+    const char junk[7] = {'\x55', '\x13', '\x77', '\x01', '\x02', '\x03', '\x04'};
+    f.write(junk, sizeof junk);
+  }
+  auto track = TelemetryTrack::read(tlog, {});
+  ASSERT_TRUE(track);
+  EXPECT_FALSE(track->complete());
+  auto timeline = Timeline::open(
+      {{write_ping360(dir), 0.0}},
+      TelemetryInput{tlog, -kUnixStart, std::make_shared<const TelemetryTrack>(std::move(*track))});
+  ASSERT_TRUE(timeline);
+  std::size_t tlog_errors = 0;
+  while (auto item = (*timeline)->next()) {
+    if (!*item && item->error().file == tlog) ++tlog_errors;
+  }
+  EXPECT_GT(tlog_errors, 0u);
 }
 
 TEST(Timeline, MissingFileIsAnError) {

@@ -52,6 +52,8 @@ struct TelemetryUnitsOptions {
   // sensor counts, which cannot be converted without the sensor's scale: false makes RAW_IMU yield
   // no sample.
   bool raw_imu_is_scaled = true;
+
+  bool operator==(const TelemetryUnitsOptions&) const = default;
 };
 // Empty when valid; otherwise one "TelemetryUnitsOptions::field = value: rule" per broken rule.
 std::vector<std::string> validate(const TelemetryUnitsOptions& options);

@@ -30,8 +30,9 @@ class RecordSpool {
   bool on_disk() const { return on_file_ > 0; }
 
   void append(std::span<const std::byte> record);  // record.size() == record_bytes()
-  // Record `index` (< size()) into out (record_bytes() bytes).
-  void read(std::size_t index, std::span<std::byte> out) const;
+  // Records first, first + 1, ... into out (a whole number of records, at least one, all < size()):
+  // one pread for those on the file.
+  void read(std::size_t first, std::span<std::byte> out) const;
   // f(std::span<const std::byte>) for every record in order, a chunk read at a time.
   template <class F>
   void for_each(F&& f) const {
@@ -75,6 +76,8 @@ class Spool {
     spool_.read(index, std::as_writable_bytes(std::span<T, 1>(&value, 1)));
     return value;
   }
+  // Records first, first + 1, ... into out (out.size() of them, at least one).
+  void read(std::size_t first, std::span<T> out) const { spool_.read(first, std::as_writable_bytes(out)); }
   // f(const T&) for every record in order.
   template <class F>
   void for_each(F&& f) const {

@@ -15,6 +15,7 @@
 
 #include "pipescan/io/io_error.h"
 #include "pipescan/io/mavlink/telemetry_units.h"
+#include "pipescan/io/timeline/telemetry_track.h"
 
 namespace pipescan::io::timeline {
 
@@ -91,13 +92,12 @@ AlignmentResult align_telemetry_by_depth(const std::vector<TimedValue>& depth_m,
 AlignmentResult align_by_span(double telemetry_first_s, double telemetry_last_s, double sonar_first_s,
                               double sonar_last_s, double tolerance_s = 2.0);
 
-// Depth samples of a .tlog (Unix s, m), one pass, binned to bin_s; errors in the file are skipped.
-Result<std::vector<TimedValue>> read_depth_series(const std::filesystem::path& tlog,
-                                                  const mavlink::TelemetryUnitsOptions& units, double bin_s);
+// Depth samples of a decoded .tlog (Unix s, m), binned to bin_s (damage in the file was skipped).
+std::vector<TimedValue> depth_series(const TelemetryTrack& track, double bin_s);
 
 // Ping1D distances with non-zero confidence of a Ping Viewer log (elapsed s, m at speed_of_sound_m_s).
-Result<std::vector<TimedValue>> read_ping1d_series(const std::filesystem::path& log, double speed_of_sound_m_s,
-                                                   double bin_s);
+Result<std::vector<TimedValue>> read_ping1d_series(const std::filesystem::path& log,
+                                                   double speed_of_sound_m_s, double bin_s);
 
 // Bins a time-ordered series: one mean per bin_s-wide bin that holds samples.
 std::vector<TimedValue> bin_series(const std::vector<TimedValue>& series, double bin_s);

@@ -18,6 +18,7 @@
 #include "pipescan/io/mavlink/telemetry_units.h"
 #include "pipescan/io/ping_protocol/messages.h"
 #include "pipescan/io/timeline/nav_interpolator.h"
+#include "pipescan/io/timeline/telemetry_track.h"
 
 namespace pipescan::io::timeline {
 
@@ -29,6 +30,9 @@ struct SonarLogInput {
 struct TelemetryInput {
   std::filesystem::path file;  // a .tlog
   double offset_s = 0.0;       // added to its Unix times (s): usually minus the sonar log's start
+  // The file's samples already decoded (the clock alignment's pass): read instead of the file when
+  // it is this file's, complete, and decoded with the timeline's telemetry_units; else ignored.
+  std::shared_ptr<const TelemetryTrack> decoded;
 };
 
 struct TimelineOptions {
@@ -51,21 +55,21 @@ struct Ping1dReading {
 
 struct TimelineEvent {
   EventKind kind = EventKind::Ping360;
-  double t_s = 0.0;         // timeline clock
-  double source_t_s = 0.0;  // the log's own elapsed time
-  std::size_t source = 0;   // index into the sonar logs given to open()
-  core::SonarProfile profile;            // Ping360 only; intensity borrows the reader until next()
-  std::optional<Ping1dReading> ping1d;   // Ping1d only
-  NavAtTime nav;                         // all Missing without telemetry
+  double t_s = 0.0;                     // timeline clock
+  double source_t_s = 0.0;              // the log's own elapsed time
+  std::size_t source = 0;               // index into the sonar logs given to open()
+  core::SonarProfile profile;           // Ping360 only; intensity borrows the reader until next()
+  std::optional<Ping1dReading> ping1d;  // Ping1d only
+  NavAtTime nav;                        // all Missing without telemetry
 };
 
 struct TimelineStats {
   std::size_t ping360 = 0, ping1d = 0;
-  std::size_t telemetry_samples = 0;   // converted samples pushed (depth or attitude)
-  std::size_t problems = 0;            // IoErrors returned
-  std::size_t time_backwards = 0;      // sonar messages earlier than the last emitted one
-  std::size_t nav_out_of_order = 0;    // telemetry samples dropped for going back in time
-  std::size_t max_nav_buffered = 0;    // most telemetry samples held at once (the look-ahead)
+  std::size_t telemetry_samples = 0;  // converted samples pushed (depth or attitude)
+  std::size_t problems = 0;           // IoErrors returned
+  std::size_t time_backwards = 0;     // sonar messages earlier than the last emitted one
+  std::size_t nav_out_of_order = 0;   // telemetry samples dropped for going back in time
+  std::size_t max_nav_buffered = 0;   // most telemetry samples held at once (the look-ahead)
 };
 
 class Timeline {
