@@ -140,7 +140,7 @@ TEST(TrackCommand, WritesTheDocumentedColumnsOneRowPerPing) {
 }
 
 TEST(TrackCommand, OursMeetsTheTwoCentimetreGoalWithAndWithoutThePing1d) {
-  // Every bundled case (docs/centre-estimation.md: dent_and_constriction without the Ping1D, 1.61 cm,
+  // Every bundled case (docs/centre-estimation.md: dent_and_constriction without the Ping1D, 1.54 cm,
   // is the closest; straight_clean without it was 2.58 cm before each Ping360 point updated the filter).
   for (const char* name : {"straight_clean", "dent_and_constriction", "oval_and_bend", "low_snr_interference",
                            "specular_close"}) {
@@ -151,6 +151,18 @@ TEST(TrackCommand, OursMeetsTheTwoCentimetreGoalWithAndWithoutThePing1d) {
       EXPECT_LE(rmse(parse_csv(r.out), d), 0.02) << name << (ping1d ? " with" : " without") << " the Ping1D";
     }
   }
+}
+
+// A radius configured 8 % too large (0.2484 m for the 0.23 m pipe): the single points are fused
+// against the window's measured radius instead (point_update_window_radius_fraction), 1.5 cm; with the
+// nominal radius they were pushed off the centre, 2.4 cm.
+TEST(TrackCommand, OursStaysWithinTwoCentimetresWithARadiusEightPercentTooLarge) {
+  const fs::path d = kSim / "straight_clean";
+  std::string args = track_args(d, true, true);
+  args.replace(args.find("--radius 0.23"), std::string("--radius 0.23").size(), "--radius 0.2484");
+  const Process r = run(args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_LE(rmse(parse_csv(r.out), d), 0.02);
 }
 
 TEST(TrackCommand, PaperEstimatorOnRequest) {

@@ -76,6 +76,9 @@ std::vector<std::string> validate(const CentreEstimatorOptions& options) {
   if (!(std::isfinite(options.point_update_gate_nis) && options.point_update_gate_nis >= 0.0))
     add_error(errors, "CentreEstimatorOptions", "point_update_gate_nis", options.point_update_gate_nis,
               "must be >= 0");
+  if (!(options.point_update_window_radius_fraction >= 0.0))
+    add_error(errors, "CentreEstimatorOptions", "point_update_window_radius_fraction",
+              options.point_update_window_radius_fraction, "must be >= 0");
   if (options.fit_every_updates < 1) {
     add_error(errors, "CentreEstimatorOptions", "fit_every_updates", options.fit_every_updates,
               "must be >= 1");
@@ -132,12 +135,14 @@ void CentreEstimator::forget_points() {
   updates_since_fit_ = 0;
   points_since_fit_ = 0;
   last_fit_usable_ = false;
+  window_radius_m_.reset();
 }
 
 CentreEstimatorState CentreEstimator::state() const {
   return CentreEstimatorState{
       filter_.state(), fitter_.state(),    last_pose_,        last_measurement_variance_m2_,
-      time_s_,         updates_since_fit_, points_since_fit_, last_fit_usable_};
+      time_s_,         updates_since_fit_, points_since_fit_, last_fit_usable_,
+      window_radius_m_};
 }
 
 void CentreEstimator::restore(const CentreEstimatorState& state) {
@@ -149,6 +154,7 @@ void CentreEstimator::restore(const CentreEstimatorState& state) {
   updates_since_fit_ = state.updates_since_fit;
   points_since_fit_ = state.points_since_fit;
   last_fit_usable_ = state.last_fit_usable;
+  window_radius_m_ = state.window_radius_m;
 }
 
 void CentreEstimator::add_ambiguity(const TwoPointCentre& solution,
@@ -174,6 +180,14 @@ void CentreEstimator::add_ambiguity(const TwoPointCentre& solution,
   }
   const Eigen::Vector2d d = other - chosen;
   measurement.covariance_m2 += (1.0 - p_chosen) * (d * d.transpose());
+}
+
+double CentreEstimator::point_update_radius_m() const {
+  const double nominal = options_.two_point.radius_m;
+  const double fraction = options_.point_update_window_radius_fraction;
+  if (window_radius_m_ && std::abs(*window_radius_m_ - nominal) > fraction * nominal)
+    return *window_radius_m_;
+  return nominal;
 }
 
 CentreEstimatorOutput CentreEstimator::update(const CentreEstimatorInput& input, double dt_s) {
@@ -238,6 +252,7 @@ CentreEstimatorOutput CentreEstimator::update(const CentreEstimatorInput& input,
         cov.diagonal().array() += options_.covariance.floor_m2;
         out.measurement = CentreMeasurement{out.circle_fit.centre_body_m, cov};
         out.source = CentreSource::CircleFit;
+        if (out.circle_fit.median_distance_m > 0.0) window_radius_m_ = out.circle_fit.median_distance_m;
       }
       last_fit_usable_ = out.source == CentreSource::CircleFit;
       updates_since_fit_ = 0;
@@ -256,7 +271,7 @@ CentreEstimatorOutput CentreEstimator::update(const CentreEstimatorInput& input,
   // not while the window contradicts the radius (the point would be fused against a wrong circle).
   if (ours && options_.point_update_sd_m > 0.0 && input.sweep_wall_body_m && !out.radius_contradicted &&
       out.estimate.update != CentreUpdate::InvalidInput &&
-      filter_.update_wall_point(*input.sweep_wall_body_m, radius,
+      filter_.update_wall_point(*input.sweep_wall_body_m, point_update_radius_m(),
                                 options_.point_update_sd_m * options_.point_update_sd_m,
                                 options_.point_update_gate_nis)) {
     // The row reports a fused measurement (the fit's status when it was fused or started the

@@ -64,6 +64,10 @@ CentreEstimatorOptions ours_tracking_options(double radius_m) {
   // at 6 / 8 (docs/centre-estimation.md). Every 6th: the sweep fit, the largest part of the
   // analysis, runs a third less often than at every 4th.
   o.fit_every_updates = 6;
+  // The single points are fused against the window's own radius once it differs from the nominal
+  // by over 2 %: 11 logs 0.0119 / 0.0122 -> 0.0114 / 0.0121 m (with / without the Ping1D), and with
+  // the radius configured 8 % too large 0.0267 -> 0.0133 m (docs/centre-estimation.md).
+  o.point_update_window_radius_fraction = 0.02;
   return o;
 }
 

@@ -225,8 +225,14 @@ double sector_median_distance(const Eigen::Vector2d* q, std::size_t n, const Eig
     medians[static_cast<std::size_t>(sectors++)] = first[count / 2];
   }
   if (sectors < kSectors / 2) return 0.0;
-  std::nth_element(medians.begin(), medians.begin() + sectors / 2, medians.begin() + sectors);
-  return medians[static_cast<std::size_t>(sectors / 2)];
+  // The middle value, or the mean of the two middle ones for an even count: an oval's sectors split
+  // into those nearer its major and its minor axis, and the upper middle alone would read the major.
+  const auto half = static_cast<std::size_t>(sectors / 2);
+  std::nth_element(medians.begin(), medians.begin() + static_cast<std::ptrdiff_t>(half),
+                   medians.begin() + sectors);
+  if (sectors % 2 == 1) return medians[half];
+  return 0.5 * (medians[half] +
+                *std::max_element(medians.begin(), medians.begin() + static_cast<std::ptrdiff_t>(half)));
 }
 
 }  // namespace

@@ -29,6 +29,7 @@ void read_estimator_tables(const ConfigFile& file, core::CentreEstimatorOptions&
   est.read("fit_every_updates", e.fit_every_updates);
   est.read("point_update_sd_m", e.point_update_sd_m);
   est.read("point_update_gate_nis", e.point_update_gate_nis);
+  est.read("point_update_window_radius_fraction", e.point_update_window_radius_fraction);
   est.append_errors_to(errors);
 }
 

@@ -99,6 +99,10 @@ TEST(CentreEstimator, OursRefitsOnItsScheduleAndKeepsItInTheState) {
   EXPECT_EQ(a2.estimate.centre_body_m, b2.estimate.centre_body_m);
   o.fit_every_updates = 0;
   EXPECT_EQ(validate(o).at(0), "CentreEstimatorOptions::fit_every_updates = 0: must be >= 1");
+  o.fit_every_updates = 1;
+  o.point_update_window_radius_fraction = -0.1;
+  EXPECT_EQ(validate(o).at(0),
+            "CentreEstimatorOptions::point_update_window_radius_fraction = -0.1: must be >= 0");
 }
 
 TEST(CentreEstimator, StateRestoreReplaysExactly) {

@@ -151,6 +151,23 @@ TEST(SweepCircleFit, WarmStartMatchesColdFitsAndFollowsAJump) {
   }
 }
 
+// The window radius (median over the 8 sectors of each sector's median distance) of an oval: four
+// sectors lie nearer its major axis (~0.245 m) and four nearer its minor (~0.209 m); the mean of the
+// two middle values reads its mean radius, the upper one alone would read the major axis.
+TEST(SweepCircleFit, AnOvalsWindowRadiusIsItsMeanRadiusNotItsMajorAxis) {
+  SweepCircleFitOptions o;
+  o.window_points = 72;
+  SweepCircleFitter fitter(o);
+  const double a = 0.26, b = 0.20;  // horizontal major axis
+  for (int i = 0; i < 72; ++i) {
+    const double t = 2 * kPi * (i + 0.5) / 72;  // clock angle from up
+    const double r = a * b / std::hypot(b * std::sin(t), a * std::cos(t));
+    fitter.add(r * Eigen::Vector2d(std::sin(t), std::cos(t)), SectionPose{});
+  }
+  const CircleFit fit = fitter.fit(SectionPose{});
+  EXPECT_NEAR(fit.median_distance_m, 0.227, 0.004);
+}
+
 TEST(SweepCircleFit, OptionsAreValidated) {
   SweepCircleFitOptions o;
   o.window_points = 500;
@@ -158,7 +175,8 @@ TEST(SweepCircleFit, OptionsAreValidated) {
   EXPECT_THROW(SweepCircleFitter{o}, std::invalid_argument);
   SweepCircleFitOptions warm;
   warm.warm_start_consensus_iterations = -1;
-  EXPECT_EQ(validate(warm).at(0), "SweepCircleFitOptions::warm_start_consensus_iterations = -1: must be >= 0");
+  EXPECT_EQ(validate(warm).at(0),
+            "SweepCircleFitOptions::warm_start_consensus_iterations = -1: must be >= 0");
 }
 
 }  // namespace

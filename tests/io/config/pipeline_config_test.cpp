@@ -17,7 +17,8 @@ TEST(PipelineTables, EveryTableTheReadersReadIsKnown) {
       "[ranges.threshold]\nthreshold = 200\n[ranges.strongest]\nmin_range_m = 0.03\n"
       "[ranges.first_return]\nacquire_threshold = 4.0\n[ranges.filter]\nprocess_variance_m2 = 1.0\n"
       "[track]\ngap_s = 1.0\n[track.ping360]\nx_m = 0.1\n[track.ping1d]\nx_m = 0.1\n"
-      "[track.circle_fit]\nwindow_points = 80\n[track.estimator]\nfit_every_updates = 2\n",
+      "[track.circle_fit]\nwindow_points = 80\n[track.estimator]\nfit_every_updates = 2\n"
+      "point_update_window_radius_fraction = 0.05\n",
       "all.toml");
   ASSERT_TRUE(file);
   EXPECT_TRUE(unknown_pipeline_tables(*file).empty());
@@ -29,6 +30,7 @@ TEST(PipelineTables, EveryTableTheReadersReadIsKnown) {
   EXPECT_TRUE(range_errors.empty()) << range_errors.front();
   EXPECT_TRUE(track_errors.empty()) << track_errors.front();
   EXPECT_EQ(tracker.estimator.fit_every_updates, 2);
+  EXPECT_EQ(tracker.estimator.point_update_window_radius_fraction, 0.05);
 }
 
 TEST(PipelineTables, AMisspeltTableOrATopLevelKeyIsNamedWithItsLine) {

@@ -64,6 +64,12 @@ struct CentreEstimatorOptions {
   // Gate of those updates: squared normalised innovation (1 dof) above which the point is not fused
   // (a multipath or interference range the extractor let through). 9 = 3 sigma. 0 disables. >= 0.
   double point_update_gate_nis = 9.0;
+  // Ours: the r of those updates is the last usable fit's window radius (the median over sectors of
+  // the points' distance from its centre) instead of the nominal radius when the two differ by more
+  // than this fraction of the nominal: inside a constriction, or in a pipe of another size than
+  // configured, the nominal r pushes the centre away from every new point. 0: always the window's;
+  // 1 (or more): always nominal. >= 0.
+  double point_update_window_radius_fraction = 1.0;
   // Ours: when both exist, fuse the two-point centre (propagated covariance) right after the fit, not
   // only when the fit is unusable. The fit is robust but averages its window; the pair is instantaneous.
   bool fuse_two_point_with_fit = false;
@@ -110,9 +116,10 @@ struct CentreEstimatorState {
   std::optional<SectionPose> last_pose;
   Eigen::Vector2d last_measurement_variance_m2 = Eigen::Vector2d::Constant(1.0);
   double time_s = 0.0;
-  int updates_since_fit = 0;     // updates since the last fit
-  int points_since_fit = 0;      // new points since the last fit
-  bool last_fit_usable = false;  // the last fit gave a measurement (skipping is allowed)
+  int updates_since_fit = 0;              // updates since the last fit
+  int points_since_fit = 0;               // new points since the last fit
+  bool last_fit_usable = false;           // the last fit gave a measurement (skipping is allowed)
+  std::optional<double> window_radius_m;  // of the last usable fit (point_update_window_radius)
 };
 
 class CentreEstimator {
@@ -142,6 +149,8 @@ class CentreEstimator {
   int updates_since_fit_ = 0;
   int points_since_fit_ = 0;
   bool last_fit_usable_ = false;
+  std::optional<double> window_radius_m_;
+  double point_update_radius_m() const;  // the r of the single-point updates
 };
 
 }  // namespace pipescan::core
