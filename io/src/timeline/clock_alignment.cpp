@@ -25,8 +25,11 @@ constexpr double kQuarterHour_s = 900.0;
 // Depth is interpolated only between bins at most this far apart (s); beyond it is a gap.
 constexpr double kMaxDepthGap_s = 1.0;
 // The coarse grid scores each offset on at most this many range samples (evenly strided): an hour
-// of telemetry then costs well under a second; the fine grid uses all of them.
+// of telemetry then costs well under a second. The fine grid uses up to four times as many (all of
+// them for 13 minutes of 0.1 s bins): its 51 offsets over every sample of an hour were 2 % of an
+// inspection's time, and 8 000 samples still average the noise of a 20 ms step.
 constexpr std::size_t kCoarseMaxSamples = 2000;
+constexpr std::size_t kFineMaxSamples = 4 * kCoarseMaxSamples;
 // The score ignores the worst tenth of the residuals (a wrong Ping1D lock, a bubble).
 constexpr double kScoreKeepFraction = 0.9;
 constexpr double kMmPerM = 1000.0;
@@ -232,6 +235,7 @@ AlignmentResult align_telemetry_by_depth(const std::vector<TimedValue>& depth_in
 
   std::vector<double> st, sv;
   const std::size_t stride = std::max<std::size_t>(1, down.size() / kCoarseMaxSamples);
+  const std::size_t fine_stride = std::max<std::size_t>(1, down.size() / kFineMaxSamples);
   std::vector<double> scores;
   double best_o = 0.0;
   double best = std::numeric_limits<double>::infinity();
@@ -257,7 +261,7 @@ AlignmentResult align_telemetry_by_depth(const std::vector<TimedValue>& depth_in
   double fine_o = best_o;
   for (double o = best_o - 2.0 * options.coarse_step_s; o <= best_o + 2.0 * options.coarse_step_s + 1e-9;
        o += options.fine_step_s) {
-    const Score s = score_offset(depth, down, o, 1, options.min_overlap_s, st, sv);
+    const Score s = score_offset(depth, down, o, fine_stride, options.min_overlap_s, st, sv);
     if (s.sd_m < fine_best.sd_m) {
       fine_best = s;
       fine_o = o;
