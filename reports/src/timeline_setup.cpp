@@ -80,7 +80,7 @@ io::Result<TimelineSetup> set_up_timeline(const TimelineInputs& in) {
                               ping360.front().string());
       offset = d.value_or(0.0);
     }
-    setup.sonar.push_back({log, offset});
+    setup.sonar.push_back({log, offset, nullptr});
   }
   for (const auto& log : ping1d) {
     double offset = 0.0;
@@ -93,7 +93,7 @@ io::Result<TimelineSetup> set_up_timeline(const TimelineInputs& in) {
       setup.notes.push_back(log.string() +
                             ": no start times in the file names; taken as recorded with the Ping360");
     }
-    setup.sonar.push_back({log, offset});
+    setup.sonar.push_back({log, offset, nullptr});
   }
   if (!in.telemetry) {
     setup.notes.push_back("no telemetry: no depth or roll compensation");
@@ -115,10 +115,12 @@ io::Result<TimelineSetup> set_up_timeline(const TimelineInputs& in) {
     const auto depth = io::timeline::depth_series(*t.decoded, kSeriesBin_s);
     std::vector<io::timeline::TimedValue> down;
     for (std::size_t i = setup.ping360_logs; i < setup.sonar.size(); ++i) {
-      auto series =
-          io::timeline::read_ping1d_series(setup.sonar[i].file, in.speed_of_sound_m_s, kSeriesBin_s);
-      if (!series) continue;
-      for (auto v : *series) down.push_back({v.t_s + setup.sonar[i].offset_s, v.value});
+      // Decoded once, like the telemetry: the main pass reads these readings (SonarLogInput::decoded).
+      auto readings = io::timeline::Ping1dTrack::read(setup.sonar[i].file);
+      if (!readings) continue;
+      setup.sonar[i].decoded = std::make_shared<const io::timeline::Ping1dTrack>(std::move(*readings));
+      for (auto v : io::timeline::ping1d_series(*setup.sonar[i].decoded, in.speed_of_sound_m_s, kSeriesBin_s))
+        down.push_back({v.t_s + setup.sonar[i].offset_s, v.value});
     }
     std::sort(down.begin(), down.end(), [](const auto& a, const auto& b) { return a.t_s < b.t_s; });
     io::timeline::AlignmentResult a;

@@ -32,8 +32,6 @@ constexpr std::size_t kCoarseMaxSamples = 2000;
 constexpr std::size_t kFineMaxSamples = 4 * kCoarseMaxSamples;
 // The score ignores the worst tenth of the residuals (a wrong Ping1D lock, a bubble).
 constexpr double kScoreKeepFraction = 0.9;
-constexpr double kMmPerM = 1000.0;
-constexpr double kDefaultDeviceSpeedOfSound_m_s = 1500.0;
 
 // s at t, linear between its two samples around t. For times in increasing order: `cursor` is
 // where the last search ended (the first sample at or after the last t) and only moves forward, by
@@ -314,33 +312,14 @@ std::vector<TimedValue> depth_series(const TelemetryTrack& track, double bin_s) 
   return bin_series(raw, bin_s);
 }
 
-Result<std::vector<TimedValue>> read_ping1d_series(const std::filesystem::path& log,
-                                                   double speed_of_sound_m_s, double bin_s) {
-  auto reader = pingviewer::LogReader::open(log);
-  if (!reader) return tl::unexpected(reader.error());
-  double device_c = kDefaultDeviceSpeedOfSound_m_s;
+std::vector<TimedValue> ping1d_series(const Ping1dTrack& track, double speed_of_sound_m_s, double bin_s) {
   std::vector<TimedValue> raw;
-  while (auto item = (*reader)->next()) {
-    if (!*item) continue;
-    const auto& m = (*item)->message;
-    std::uint32_t mm = 0;
-    int confidence = 0;
-    if (const auto* c = std::get_if<ping::Ping1dSpeedOfSound>(&m)) {
-      if (c->speed_of_sound > 0) device_c = c->speed_of_sound / kMmPerM;
-      continue;
-    } else if (const auto* p = std::get_if<ping::Ping1dProfile>(&m)) {
-      mm = p->distance.distance;
-      confidence = p->distance.confidence;
-    } else if (const auto* d = std::get_if<ping::Ping1dDistance>(&m)) {
-      mm = d->distance;
-      confidence = d->confidence;
-    } else if (const auto* q = std::get_if<ping::Ping1dDistanceSimple>(&m)) {
-      mm = q->distance;
-      confidence = q->confidence;
-    } else {
-      continue;
-    }
-    if (confidence > 0) raw.push_back({(*item)->t_s, mm / kMmPerM * speed_of_sound_m_s / device_c});
+  raw.reserve(track.size());
+  Ping1dTrack::Cursor cursor(track);
+  while (const auto r = cursor.next()) {
+    if (r->confidence_pct > 0)
+      raw.push_back(
+          {r->t_s, ping1d_distance_m(r->distance_mm, speed_of_sound_m_s, r->device_speed_of_sound_m_s)});
   }
   return bin_series(raw, bin_s);
 }

@@ -1,16 +1,8 @@
 #include "pipescan/io/timeline/telemetry_track.h"
 
-#include <algorithm>
-
 #include "pipescan/io/mavlink/tlog_reader.h"
 
 namespace pipescan::io::timeline {
-namespace {
-
-constexpr std::size_t kCursorBlock = 1024;  // samples a cursor reads at a time
-
-}  // namespace
-
 std::optional<NavTrackSample> nav_track_sample(const mavlink::TelemetrySample& sample) {
   if (!sample.depth_m && !sample.attitude) return std::nullopt;
   NavTrackSample out;
@@ -50,18 +42,12 @@ Result<TelemetryTrack> TelemetryTrack::read(const std::filesystem::path& tlog,
 }
 
 std::optional<NavTrackSample> TelemetryTrack::Cursor::next() {
-  const std::size_t total = track_->size();
-  if (next_ >= total) return std::nullopt;
-  if (next_ >= block_first_ + block_.size()) {
-    block_first_ = next_;
-    block_.resize(std::min(kCursorBlock, total - next_));
-    track_->spool_.read(block_first_, std::span<Packed>(block_));
-  }
-  const Packed& p = block_[next_++ - block_first_];
+  const Packed* p = reader_.next();
+  if (p == nullptr) return std::nullopt;
   NavTrackSample s;
-  s.t_s = p.t_s;
-  if (p.has_depth) s.depth_m = p.depth_m;
-  if (p.has_attitude) s.attitude = AttitudeRad{p.roll_rad, p.pitch_rad, p.yaw_rad};
+  s.t_s = p->t_s;
+  if (p->has_depth) s.depth_m = p->depth_m;
+  if (p->has_attitude) s.attitude = AttitudeRad{p->roll_rad, p->pitch_rad, p->yaw_rad};
   return s;
 }
 

@@ -13,14 +13,6 @@
 
 namespace pipescan::io::timeline {
 
-namespace {
-
-// Until a log's first speed_of_sound message, a Ping1D is taken to assume Ping Viewer's 1500 m/s.
-constexpr double kDefaultDeviceSpeedOfSound_m_s = 1500.0;
-constexpr double kMmPerM = 1000.0;
-
-}  // namespace
-
 std::vector<std::string> validate(const TimelineOptions& options) {
   std::vector<std::string> errors;
   for (const auto& e : validate(options.nav)) errors.push_back("TimelineOptions::nav: " + e);
@@ -36,14 +28,20 @@ std::vector<std::string> validate(const TimelineOptions& options) {
 }
 
 struct Timeline::Impl {
+  // A log read from its file (reader, head), or a Ping1D log from its decoded readings (decoded,
+  // decoded_head).
   struct Source {
     SonarLogInput input;
     std::unique_ptr<pingviewer::LogReader> reader;
     std::optional<pingviewer::LogMessage> head;  // borrows reader's buffer
+    std::optional<Ping1dTrack::Cursor> decoded;
+    std::optional<Ping1dTrackReading> decoded_head;
     EventKind head_kind = EventKind::Ping360;
-    double device_speed_of_sound_m_s = kDefaultDeviceSpeedOfSound_m_s;
+    double device_speed_of_sound_m_s = kPing1dDefaultSpeedOfSound_m_s;
     bool ended = false;
     bool needs_advance = true;
+    bool has_head() const { return head.has_value() || decoded_head.has_value(); }
+    double head_source_t_s() const { return decoded_head ? decoded_head->t_s : head->t_s; }
   };
 
   TimelineOptions options;
@@ -63,12 +61,19 @@ struct Timeline::Impl {
 
   explicit Impl(const TimelineOptions& o) : options(o), nav(o.nav) {}
 
-  double head_time(const Source& s) const { return s.head->t_s + s.input.offset_s; }
+  double head_time(const Source& s) const { return s.head_source_t_s() + s.input.offset_s; }
 
   // Reads the source's next Ping360 profile or Ping1D distance into head; errors are queued.
   void advance(Source& s) {
     s.head.reset();
+    s.decoded_head.reset();
     s.needs_advance = false;
+    if (s.decoded) {
+      s.decoded_head = s.decoded->next();
+      s.head_kind = EventKind::Ping1d;
+      s.ended = !s.decoded_head;
+      return;
+    }
     while (!s.ended) {
       auto item = s.reader->next();
       if (!item) {
@@ -80,8 +85,8 @@ struct Timeline::Impl {
         continue;
       }
       pingviewer::LogMessage& m = **item;
-      if (const auto* c = std::get_if<ping::Ping1dSpeedOfSound>(&m.message)) {
-        if (c->speed_of_sound > 0) s.device_speed_of_sound_m_s = c->speed_of_sound / kMmPerM;
+      if (std::holds_alternative<ping::Ping1dSpeedOfSound>(m.message)) {
+        if (const auto c = ping1d_speed_of_sound_m_s(m.message)) s.device_speed_of_sound_m_s = *c;
         continue;
       }
       const auto problem = [&](std::uint16_t n, std::size_t len) {
@@ -98,9 +103,7 @@ struct Timeline::Impl {
       } else if (const auto* a = std::get_if<ping::Ping360AutoDeviceData>(&m.message)) {
         use = !problem(a->number_of_samples, a->data.size());
         s.head_kind = EventKind::Ping360;
-      } else if (std::holds_alternative<ping::Ping1dDistance>(m.message) ||
-                 std::holds_alternative<ping::Ping1dDistanceSimple>(m.message) ||
-                 std::holds_alternative<ping::Ping1dProfile>(m.message)) {
+      } else if (ping1d_distance_fields(m.message)) {
         use = true;
         s.head_kind = EventKind::Ping1d;
       }
@@ -176,11 +179,15 @@ Result<std::unique_ptr<Timeline>> Timeline::open(const std::vector<SonarLogInput
   for (const SonarLogInput& input : sonar_logs) {
     if (!std::isfinite(input.offset_s))
       return tl::unexpected(IoError{input.file, 0, std::nullopt, "timeline.offset_s", "not finite"});
-    auto reader = pingviewer::LogReader::open(input.file);
-    if (!reader) return tl::unexpected(reader.error());
     Impl::Source s;
     s.input = input;
-    s.reader = std::move(*reader);
+    if (input.decoded && input.decoded->complete() && input.decoded->file() == input.file) {
+      s.decoded.emplace(*input.decoded);  // input.decoded (kept in s.input) outlives the cursor
+    } else {
+      auto reader = pingviewer::LogReader::open(input.file);
+      if (!reader) return tl::unexpected(reader.error());
+      s.reader = std::move(*reader);
+    }
     impl->sources.push_back(std::move(s));
   }
   if (telemetry) {
@@ -219,7 +226,7 @@ std::optional<Result<TimelineEvent>> Timeline::next() {
   }
   Impl::Source* best = nullptr;
   for (auto& s : m.sources) {
-    if (!s.head) continue;
+    if (!s.has_head()) continue;
     if (best == nullptr || m.head_time(s) < m.head_time(*best)) best = &s;  // ties: the earlier log
   }
   if (best == nullptr) return std::nullopt;
@@ -227,34 +234,30 @@ std::optional<Result<TimelineEvent>> Timeline::next() {
 
   TimelineEvent event;
   event.t_s = m.head_time(*best);
-  event.source_t_s = best->head->t_s;
+  event.source_t_s = best->head_source_t_s();
   event.source = static_cast<std::size_t>(best - m.sources.data());
   event.kind = best->head_kind;
   if (m.last_emitted_t_s && event.t_s < *m.last_emitted_t_s) ++m.stats.time_backwards;
   m.last_emitted_t_s = std::max(event.t_s, m.last_emitted_t_s.value_or(event.t_s));
 
-  const ping::Message& msg = best->head->message;
-  if (const auto* d = std::get_if<ping::Ping360DeviceData>(&msg)) {
+  if (best->decoded_head) {
+    const Ping1dTrackReading& r = *best->decoded_head;
+    event.ping1d = Ping1dReading{
+        ping1d_distance_m(r.distance_mm, m.options.speed_of_sound_m_s, r.device_speed_of_sound_m_s),
+        r.confidence_pct};
+    ++m.stats.ping1d;
+  } else if (const auto* d = std::get_if<ping::Ping360DeviceData>(&best->head->message)) {
     event.profile = ping::to_sonar_profile(*d, event.t_s, m.options.speed_of_sound_m_s);
     ++m.stats.ping360;
-  } else if (const auto* a = std::get_if<ping::Ping360AutoDeviceData>(&msg)) {
+  } else if (const auto* a = std::get_if<ping::Ping360AutoDeviceData>(&best->head->message)) {
     event.profile = ping::to_sonar_profile(*a, event.t_s, m.options.speed_of_sound_m_s);
     ++m.stats.ping360;
   } else {
-    std::uint32_t distance_mm = 0;
-    int confidence = 0;
-    if (const auto* p = std::get_if<ping::Ping1dProfile>(&msg)) {
-      distance_mm = p->distance.distance;
-      confidence = p->distance.confidence;
-    } else if (const auto* q = std::get_if<ping::Ping1dDistance>(&msg)) {
-      distance_mm = q->distance;
-      confidence = q->confidence;
-    } else if (const auto* r = std::get_if<ping::Ping1dDistanceSimple>(&msg)) {
-      distance_mm = r->distance;
-      confidence = r->confidence;
-    }
+    const Ping1dDistanceFields f =
+        ping1d_distance_fields(best->head->message).value_or(Ping1dDistanceFields{});
     event.ping1d = Ping1dReading{
-        distance_mm / kMmPerM * m.options.speed_of_sound_m_s / best->device_speed_of_sound_m_s, confidence};
+        ping1d_distance_m(f.distance_mm, m.options.speed_of_sound_m_s, best->device_speed_of_sound_m_s),
+        f.confidence_pct};
     ++m.stats.ping1d;
   }
   if (m.telemetry_input) {

@@ -226,6 +226,50 @@ TEST(Timeline, ADecodedTrackGivesTheSameNavigationAsTheFile) {
   EXPECT_EQ(c.events[3].nav.depth_m, a.events[3].nav.depth_m);
 }
 
+// A Ping1D log's decoded readings (Ping1dTrack) stand in for the file: the same events in the same
+// order, bit for bit (rescaled by the device's speed of sound in force at each); a log that also holds
+// Ping360 profiles, or a damaged one, is not complete, and the timeline then reads the file.
+TEST(Timeline, DecodedPing1dReadingsGiveTheSameEventsAsTheLog) {
+  const fs::path dir = temp_dir();
+  const fs::path ping1d = write_ping1d(dir), sonar = write_ping360(dir);
+  auto track = Ping1dTrack::read(ping1d);
+  ASSERT_TRUE(track) << to_string(track.error());
+  EXPECT_TRUE(track->complete());
+  EXPECT_EQ(track->size(), 5u);
+  const auto decoded = std::make_shared<const Ping1dTrack>(std::move(*track));
+  auto from_file = Timeline::open({{sonar, 0.0}, {ping1d, 0.02}}, std::nullopt);
+  auto from_track = Timeline::open({{sonar, 0.0}, {ping1d, 0.02, decoded}}, std::nullopt);
+  ASSERT_TRUE(from_file && from_track);
+  const Collected a = collect(**from_file), b = collect(**from_track);
+  ASSERT_EQ(a.events.size(), b.events.size());
+  EXPECT_EQ(a.errors, b.errors);
+  for (std::size_t i = 0; i < a.events.size(); ++i) {
+    EXPECT_EQ(a.events[i].kind, b.events[i].kind) << i;
+    EXPECT_EQ(a.events[i].t_s, b.events[i].t_s) << i;
+    EXPECT_EQ(a.events[i].source, b.events[i].source) << i;
+    ASSERT_EQ(a.events[i].ping1d.has_value(), b.events[i].ping1d.has_value()) << i;
+    if (a.events[i].ping1d) {
+      EXPECT_EQ(a.events[i].ping1d->distance_m, b.events[i].ping1d->distance_m) << i;
+      EXPECT_EQ(a.events[i].ping1d->confidence_pct, b.events[i].ping1d->confidence_pct) << i;
+    }
+  }
+  // The Ping360 log read as if it were a Ping1D log: its profiles make the track incomplete.
+  auto mixed = Ping1dTrack::read(sonar);
+  ASSERT_TRUE(mixed);
+  EXPECT_FALSE(mixed->complete());
+  // A damaged byte inside a record (its checksum fails): incomplete too.
+  const fs::path damaged = dir / "ping1d_damaged.bin";
+  fs::copy_file(ping1d, damaged, fs::copy_options::overwrite_existing);
+  {
+    std::fstream f(damaged, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(fs::file_size(damaged) - 10));
+    f.put('\x5a');
+  }
+  auto broken = Ping1dTrack::read(damaged);
+  ASSERT_TRUE(broken);
+  EXPECT_FALSE(broken->complete());
+}
+
 // A damaged tlog decodes to an incomplete track; the timeline then reads the file and reports the
 // damage, naming the file.
 TEST(Timeline, ADamagedTlogsTrackIsIncompleteAndTheTimelineReportsTheDamage) {

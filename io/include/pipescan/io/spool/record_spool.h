@@ -92,4 +92,27 @@ class Spool {
   RecordSpool spool_;
 };
 
+// Reads a Spool<T> in order, a block of records at a time (one pread each). The spool must outlive it.
+template <class T>
+class SpoolReader {
+ public:
+  static constexpr std::size_t kBlockRecords = 1024;
+  explicit SpoolReader(const Spool<T>& spool) : spool_(&spool) {}
+  // The next record, or nullptr at the end; valid until the next call.
+  const T* next() {
+    if (next_ >= spool_->size()) return nullptr;
+    if (next_ >= block_first_ + block_.size()) {
+      block_first_ = next_;
+      block_.resize(std::min(kBlockRecords, spool_->size() - next_));
+      spool_->read(block_first_, std::span<T>(block_));
+    }
+    return &block_[next_++ - block_first_];
+  }
+
+ private:
+  const Spool<T>* spool_;
+  std::vector<T> block_;
+  std::size_t block_first_ = 0, next_ = 0;
+};
+
 }  // namespace pipescan::io

@@ -15,6 +15,7 @@
 
 #include "pipescan/io/io_error.h"
 #include "pipescan/io/mavlink/telemetry_units.h"
+#include "pipescan/io/timeline/ping1d_track.h"
 #include "pipescan/io/timeline/telemetry_track.h"
 
 namespace pipescan::io::timeline {
@@ -95,9 +96,9 @@ AlignmentResult align_by_span(double telemetry_first_s, double telemetry_last_s,
 // Depth samples of a decoded .tlog (Unix s, m), binned to bin_s (damage in the file was skipped).
 std::vector<TimedValue> depth_series(const TelemetryTrack& track, double bin_s);
 
-// Ping1D distances with non-zero confidence of a Ping Viewer log (elapsed s, m at speed_of_sound_m_s).
-Result<std::vector<TimedValue>> read_ping1d_series(const std::filesystem::path& log,
-                                                   double speed_of_sound_m_s, double bin_s);
+// Ping1D distances with non-zero confidence of a decoded log (elapsed s, m at speed_of_sound_m_s),
+// binned to bin_s (damage in the log was skipped).
+std::vector<TimedValue> ping1d_series(const Ping1dTrack& track, double speed_of_sound_m_s, double bin_s);
 
 // Bins a time-ordered series: one mean per bin_s-wide bin that holds samples.
 std::vector<TimedValue> bin_series(const std::vector<TimedValue>& series, double bin_s);

@@ -46,13 +46,11 @@ class TelemetryTrack {
   // Reads the samples in order, a block at a time.
   class Cursor {
    public:
-    explicit Cursor(const TelemetryTrack& track) : track_(&track) {}
+    explicit Cursor(const TelemetryTrack& track) : reader_(track.spool_) {}
     std::optional<NavTrackSample> next();
 
    private:
-    const TelemetryTrack* track_;
-    std::vector<Packed> block_;
-    std::size_t block_first_ = 0, next_ = 0;
+    SpoolReader<Packed> reader_;
   };
 
  private:

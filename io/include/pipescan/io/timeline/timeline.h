@@ -18,6 +18,7 @@
 #include "pipescan/io/mavlink/telemetry_units.h"
 #include "pipescan/io/ping_protocol/messages.h"
 #include "pipescan/io/timeline/nav_interpolator.h"
+#include "pipescan/io/timeline/ping1d_track.h"
 #include "pipescan/io/timeline/telemetry_track.h"
 
 namespace pipescan::io::timeline {
@@ -25,6 +26,9 @@ namespace pipescan::io::timeline {
 struct SonarLogInput {
   std::filesystem::path file;  // a Ping Viewer .bin: every Ping360 and Ping1D message in it is used
   double offset_s = 0.0;       // added to the log's elapsed times
+  // A Ping1D log's readings already decoded (the clock alignment's pass): read instead of the file
+  // when they are this file's and complete; else ignored.
+  std::shared_ptr<const Ping1dTrack> decoded = nullptr;
 };
 
 struct TelemetryInput {
@@ -32,7 +36,7 @@ struct TelemetryInput {
   double offset_s = 0.0;       // added to its Unix times (s): usually minus the sonar log's start
   // The file's samples already decoded (the clock alignment's pass): read instead of the file when
   // it is this file's, complete, and decoded with the timeline's telemetry_units; else ignored.
-  std::shared_ptr<const TelemetryTrack> decoded;
+  std::shared_ptr<const TelemetryTrack> decoded = nullptr;
 };
 
 struct TimelineOptions {
