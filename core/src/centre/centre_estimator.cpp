@@ -252,9 +252,11 @@ CentreEstimatorOutput CentreEstimator::update(const CentreEstimatorInput& input,
         cov.diagonal().array() += options_.covariance.floor_m2;
         out.measurement = CentreMeasurement{out.circle_fit.centre_body_m, cov};
         out.source = CentreSource::CircleFit;
+        window_radius_m_.reset();
         if (out.circle_fit.median_distance_m > 0.0) window_radius_m_ = out.circle_fit.median_distance_m;
       }
       last_fit_usable_ = out.source == CentreSource::CircleFit;
+      if (!last_fit_usable_) window_radius_m_.reset();  // no window to take the radius from
       updates_since_fit_ = 0;
       points_since_fit_ = 0;
     }

@@ -16,9 +16,10 @@ inline void scan(V4& a, double carry) {
   a += carry;
 }
 
-}  // namespace
-
-__attribute__((target_clones("avx2", "default"))) void smooth_and_prefix_sums(
+// The cloned function is file-local, called through the plain one below: a target_clones function
+// called from another file through a declaration without the attribute does not link with every
+// compiler (Clang before 18 names its dispatcher differently).
+__attribute__((target_clones("avx2", "default"))) void smooth_and_prefix_sums_cloned(
     const double* __restrict window_sum, const double* __restrict index, double inv_w, std::size_t n,
     double* __restrict y, double* __restrict sum, double* __restrict sum_sq, double* __restrict sum_ky) {
   double s = 0.0, s_sq = 0.0, s_ky = 0.0;
@@ -51,6 +52,13 @@ __attribute__((target_clones("avx2", "default"))) void smooth_and_prefix_sums(
     sum_sq[i + 1] = s_sq;
     sum_ky[i + 1] = s_ky;
   }
+}
+
+}  // namespace
+
+void smooth_and_prefix_sums(const double* window_sum, const double* index, double inv_w, std::size_t n,
+                            double* y, double* sum, double* sum_sq, double* sum_ky) {
+  smooth_and_prefix_sums_cloned(window_sum, index, inv_w, n, y, sum, sum_sq, sum_ky);
 }
 
 }  // namespace pipescan::core::detail

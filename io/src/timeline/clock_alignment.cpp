@@ -24,10 +24,10 @@ constexpr int kZoneMaxQuarterHours = 14 * 4;
 constexpr double kQuarterHour_s = 900.0;
 // Depth is interpolated only between bins at most this far apart (s); beyond it is a gap.
 constexpr double kMaxDepthGap_s = 1.0;
-// The coarse grid scores each offset on at most this many range samples (evenly strided): an hour
-// of telemetry then costs well under a second. The fine grid uses up to four times as many (all of
-// them for 13 minutes of 0.1 s bins): its 51 offsets over every sample of an hour were 2 % of an
-// inspection's time, and 8 000 samples still average the noise of a 20 ms step.
+// The coarse grid scores each offset on the range samples strided by (samples / this), so on this
+// many to twice as many: an hour of telemetry then costs well under a second. The fine grid strides
+// by (samples / four times this): every sample up to 16 000 (26 minutes of 0.1 s bins), 8 000 to
+// 16 000 beyond; its 51 offsets over every sample of an hour were 2 % of an inspection's time.
 constexpr std::size_t kCoarseMaxSamples = 2000;
 constexpr std::size_t kFineMaxSamples = 4 * kCoarseMaxSamples;
 // The score ignores the worst tenth of the residuals (a wrong Ping1D lock, a bubble).

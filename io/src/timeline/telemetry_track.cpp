@@ -1,5 +1,8 @@
 #include "pipescan/io/timeline/telemetry_track.h"
 
+#include <algorithm>
+#include <limits>
+
 #include "pipescan/io/mavlink/tlog_reader.h"
 
 namespace pipescan::io::timeline {
@@ -20,15 +23,32 @@ Result<TelemetryTrack> TelemetryTrack::read(const std::filesystem::path& tlog,
   if (!reader) return tl::unexpected(reader.error());
   TelemetryTrack track(tlog, units);
   mavlink::TelemetryConverter converter(units);
+  // The timeline stops reading ahead at the first record past its look-ahead, whatever the record
+  // carries: a record without navigation that raises the latest time read is kept as a time-only
+  // sample, the last of each run between two samples (the earlier ones of a run change nothing).
+  double latest_t_s = -std::numeric_limits<double>::infinity();
+  double time_only_t_s = 0.0;
+  bool time_only = false;  // time_only_t_s holds a record still to push
+  auto push = [&](const Packed& p) { track.spool_.push_back(p); };
   while (auto item = (*reader)->next()) {
     if (!*item) {
       track.complete_ = false;
       continue;
     }
-    const auto converted = converter.convert((*item)->frame, (*item)->message, (*item)->t_s);
-    if (!converted) continue;
-    const auto s = nav_track_sample(*converted);
-    if (!s) continue;
+    const double t_s = (*item)->t_s;
+    const auto converted = converter.convert((*item)->frame, (*item)->message, t_s);
+    const auto s = converted ? nav_track_sample(*converted) : std::nullopt;
+    if (!s) {
+      if (t_s > latest_t_s) {
+        time_only_t_s = t_s;
+        time_only = true;
+      }
+      latest_t_s = std::max(latest_t_s, t_s);
+      continue;
+    }
+    if (time_only) push(Packed{time_only_t_s, 0.0, 0.0, 0.0, 0.0, 0, 0});
+    time_only = false;
+    latest_t_s = std::max(latest_t_s, t_s);
     Packed p{
         s->t_s, s->depth_m.value_or(0.0), 0.0, 0.0, 0.0, s->depth_m.has_value(), s->attitude.has_value()};
     if (s->attitude) {
@@ -36,8 +56,9 @@ Result<TelemetryTrack> TelemetryTrack::read(const std::filesystem::path& tlog,
       p.pitch_rad = s->attitude->pitch_rad;
       p.yaw_rad = s->attitude->yaw_rad;
     }
-    track.spool_.push_back(p);
+    push(p);
   }
+  if (time_only) push(Packed{time_only_t_s, 0.0, 0.0, 0.0, 0.0, 0, 0});
   return track;
 }
 

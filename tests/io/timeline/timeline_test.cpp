@@ -83,8 +83,10 @@ fs::path write_ping1d(const fs::path& dir) {
 
 // Depth = 2 + t and roll = 0.1 t (sonar clock) every 0.05 s from 0.025 s (never on a ping's time),
 // except a hole between 0.625 and 0.925 s.
-fs::path write_tlog(const fs::path& dir) {
-  const fs::path file = dir / "telemetry.tlog";
+// heartbeats: a HEARTBEAT (no navigation) after every 0.05 s step, also inside the gap, one of them
+// stamped 30 s ahead (a jumped clock): the look-ahead must stop on them as on any record.
+fs::path write_tlog(const fs::path& dir, bool heartbeats = false) {
+  const fs::path file = dir / (heartbeats ? "telemetry_hb.tlog" : "telemetry.tlog");
   auto tlog = mavlink::TlogWriter::create(file);
   EXPECT_TRUE(tlog);
   mavlink::FrameHeader h;
@@ -92,6 +94,10 @@ fs::path write_tlog(const fs::path& dir) {
   h.compid = 1;
   for (int i = 0; i <= 24; ++i) {
     const double t = 0.025 + 0.05 * i;
+    if (heartbeats) {
+      const double hb_t = t + 0.01 + (i == 12 ? 30.0 : 0.0);
+      EXPECT_TRUE(tlog->write(mavlink::tlog_timestamp_us(kUnixStart + hb_t), mavlink::Heartbeat{}, h));
+    }
     if (t > 0.625 + 1e-9 && t < 0.925 - 1e-9) continue;
     const std::uint64_t stamp = mavlink::tlog_timestamp_us(kUnixStart + t);
     mavlink::ScaledPressure2 p;
@@ -187,7 +193,7 @@ TEST(Timeline, InterpolatesHoldsAndMissesTelemetryAtEachPing) {
 // same navigation, bit for bit, and the timeline reads the file only when they cannot.
 TEST(Timeline, ADecodedTrackGivesTheSameNavigationAsTheFile) {
   const fs::path dir = temp_dir();
-  const fs::path tlog = write_tlog(dir);
+  const fs::path tlog = write_tlog(dir, true);
   const fs::path sonar = write_ping360(dir);
   auto track = TelemetryTrack::read(tlog, {});
   ASSERT_TRUE(track) << to_string(track.error());
@@ -195,9 +201,14 @@ TEST(Timeline, ADecodedTrackGivesTheSameNavigationAsTheFile) {
   EXPECT_GT(track->size(), 0u);
   const auto decoded = std::make_shared<const TelemetryTrack>(std::move(*track));
   auto from_file = Timeline::open({{sonar, 0.0}}, TelemetryInput{tlog, -kUnixStart, nullptr});
+  ASSERT_TRUE(from_file);
+  const Collected a = collect(**from_file);
+  // The file moved away: only the decoded samples can give the navigation now.
+  fs::rename(tlog, dir / "telemetry.moved");
   auto from_track = Timeline::open({{sonar, 0.0}}, TelemetryInput{tlog, -kUnixStart, decoded});
-  ASSERT_TRUE(from_file && from_track);
-  const Collected a = collect(**from_file), b = collect(**from_track);
+  ASSERT_TRUE(from_track) << to_string(from_track.error());
+  const Collected b = collect(**from_track);
+  fs::rename(dir / "telemetry.moved", tlog);
   ASSERT_EQ(a.events.size(), b.events.size());
   EXPECT_EQ(a.errors, b.errors);
   for (std::size_t i = 0; i < a.events.size(); ++i) {
@@ -212,6 +223,7 @@ TEST(Timeline, ADecodedTrackGivesTheSameNavigationAsTheFile) {
     }
   }
   EXPECT_EQ((*from_file)->stats().telemetry_samples, (*from_track)->stats().telemetry_samples);
+  EXPECT_EQ((*from_file)->stats().max_nav_buffered, (*from_track)->stats().max_nav_buffered);
   // Decoded with other units (another depth source): not used, the file is read (so depth is found).
   mavlink::TelemetryUnitsOptions other;
   other.depth_source = mavlink::DepthSource::VfrHudAlt;
@@ -238,9 +250,14 @@ TEST(Timeline, DecodedPing1dReadingsGiveTheSameEventsAsTheLog) {
   EXPECT_EQ(track->size(), 5u);
   const auto decoded = std::make_shared<const Ping1dTrack>(std::move(*track));
   auto from_file = Timeline::open({{sonar, 0.0}, {ping1d, 0.02}}, std::nullopt);
+  ASSERT_TRUE(from_file);
+  const Collected a = collect(**from_file);
+  // The log moved away: only the decoded readings can give the Ping1D events now.
+  fs::rename(ping1d, dir / "ping1d.moved");
   auto from_track = Timeline::open({{sonar, 0.0}, {ping1d, 0.02, decoded}}, std::nullopt);
-  ASSERT_TRUE(from_file && from_track);
-  const Collected a = collect(**from_file), b = collect(**from_track);
+  ASSERT_TRUE(from_track) << to_string(from_track.error());
+  const Collected b = collect(**from_track);
+  fs::rename(dir / "ping1d.moved", ping1d);
   ASSERT_EQ(a.events.size(), b.events.size());
   EXPECT_EQ(a.errors, b.errors);
   for (std::size_t i = 0; i < a.events.size(); ++i) {

@@ -67,8 +67,9 @@ struct CentreEstimatorOptions {
   // Ours: the r of those updates is the last usable fit's window radius (the median over sectors of
   // the points' distance from its centre) instead of the nominal radius when the two differ by more
   // than this fraction of the nominal: inside a constriction, or in a pipe of another size than
-  // configured, the nominal r pushes the centre away from every new point. 0: always the window's;
-  // 1 (or more): always nominal. >= 0.
+  // configured, the nominal r pushes the centre away from every new point. Nominal while the last
+  // fit was unusable. 0: always the window's; 1 (or more): nominal wherever radius_check_fraction
+  // (< 1) is set, as the tracker sets it. >= 0.
   double point_update_window_radius_fraction = 1.0;
   // Ours: when both exist, fuse the two-point centre (propagated covariance) right after the fit, not
   // only when the fit is unusable. The fit is robust but averages its window; the pair is instantaneous.

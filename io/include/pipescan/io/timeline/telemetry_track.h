@@ -18,6 +18,7 @@
 
 namespace pipescan::io::timeline {
 
+// Depth and attitude at a time; neither for a record that only moves the latest time read on.
 struct NavTrackSample {
   double t_s = 0.0;  // the tlog's clock
   std::optional<double> depth_m;
