@@ -80,6 +80,17 @@ std::optional<Circle> circumcircle(const Eigen::Vector2d& a, const Eigen::Vector
   return Circle{a + rel, rel.norm()};
 }
 
+// |(||d|| - r)| < t without the square root: (r - t)^2 < |d|^2 < (r + t)^2 (the lower bound only when
+// r >= t). Equal to the test on ||d|| but within a rounding of the bounds.
+struct Annulus {
+  double inner2, outer2;
+  Annulus(double r, double t) : inner2(r >= t ? (r - t) * (r - t) : -1.0), outer2((r + t) * (r + t)) {}
+  bool contains(const Eigen::Vector2d& d) const {
+    const double d2 = d.squaredNorm();
+    return d2 > inner2 && d2 < outer2;
+  }
+};
+
 // Gauss-Newton on rho_i = ||q_i - c|| - r over the flagged points; r fixed when fixed_radius.
 int refine(const Eigen::Vector2d* q, const bool* use, std::size_t n, bool fixed_radius, int iterations,
            Circle& circle) {
@@ -450,8 +461,8 @@ CircleFit SweepCircleFitter::fit(const SectionPose& now,
     const Circle c{last.centre_m + last.drift_m_s * (now_s + mean_tau_s - last.t_s),
                    fixed_radius ? r_known : last.radius_m};
     std::size_t agree = 0;
-    for (std::size_t i = 0; i < n; ++i)
-      agree += std::abs((points_[i] - c.centre).norm() - c.radius) < thr ? 1 : 0;
+    const Annulus band(c.radius, thr);
+    for (std::size_t i = 0; i < n; ++i) agree += band.contains(points_[i] - c.centre) ? 1 : 0;
     if (c.centre.allFinite() && std::isfinite(c.radius)) consider(c);
     warm = std::isfinite(best_cost) &&
            static_cast<double>(agree) >= options_.warm_start_inlier_fraction * static_cast<double>(n);
@@ -503,8 +514,9 @@ CircleFit SweepCircleFitter::fit(const SectionPose& now,
 
   auto select_inliers = [&](const Circle& c) {
     std::size_t count = 0;
+    const Annulus band(c.radius, thr);
     for (std::size_t i = 0; i < n; ++i) {
-      inlier_[i] = std::abs((points_[i] - c.centre).norm() - c.radius) < thr;
+      inlier_[i] = band.contains(points_[i] - c.centre);
       count += inlier_[i] ? 1 : 0;
     }
     return count;
