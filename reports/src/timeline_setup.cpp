@@ -80,7 +80,7 @@ io::Result<TimelineSetup> set_up_timeline(const TimelineInputs& in) {
                               ping360.front().string());
       offset = d.value_or(0.0);
     }
-    setup.sonar.push_back({log, offset, nullptr});
+    setup.sonar.push_back({log, offset});
   }
   for (const auto& log : ping1d) {
     double offset = 0.0;
@@ -93,14 +93,13 @@ io::Result<TimelineSetup> set_up_timeline(const TimelineInputs& in) {
       setup.notes.push_back(log.string() +
                             ": no start times in the file names; taken as recorded with the Ping360");
     }
-    setup.sonar.push_back({log, offset, nullptr});
+    setup.sonar.push_back({log, offset});
   }
   if (!in.telemetry) {
     setup.notes.push_back("no telemetry: no depth or roll compensation");
     return setup;
   }
-  io::timeline::TelemetryInput t;
-  t.file = *in.telemetry;
+  io::timeline::TelemetryInput t{*in.telemetry, 0.0};
   if (in.telemetry_offset_s) {
     t.offset_s = *in.telemetry_offset_s;
     setup.notes.push_back("telemetry offset " + seconds(t.offset_s) + " (given)");

@@ -6,6 +6,7 @@
 #include "pipescan/io/mavlink/tlog_reader.h"
 
 namespace pipescan::io::timeline {
+
 std::optional<NavTrackSample> nav_track_sample(const mavlink::TelemetrySample& sample) {
   if (!sample.depth_m && !sample.attitude) return std::nullopt;
   NavTrackSample out;
@@ -38,17 +39,17 @@ Result<TelemetryTrack> TelemetryTrack::read(const std::filesystem::path& tlog,
     const double t_s = (*item)->t_s;
     const auto converted = converter.convert((*item)->frame, (*item)->message, t_s);
     const auto s = converted ? nav_track_sample(*converted) : std::nullopt;
+    const bool raises = t_s > latest_t_s;
+    latest_t_s = std::max(latest_t_s, t_s);
     if (!s) {
-      if (t_s > latest_t_s) {
+      if (raises) {
         time_only_t_s = t_s;
         time_only = true;
       }
-      latest_t_s = std::max(latest_t_s, t_s);
       continue;
     }
     if (time_only) push(Packed{time_only_t_s, 0.0, 0.0, 0.0, 0.0, 0, 0});
     time_only = false;
-    latest_t_s = std::max(latest_t_s, t_s);
     Packed p{
         s->t_s, s->depth_m.value_or(0.0), 0.0, 0.0, 0.0, s->depth_m.has_value(), s->attitude.has_value()};
     if (s->attitude) {

@@ -47,8 +47,8 @@ struct Timeline::Impl {
   TimelineOptions options;
   std::vector<Source> sources;
   std::optional<TelemetryInput> telemetry_input;
-  // Telemetry comes from the decoded track (a cursor) or from the file (a reader and converter).
-  std::shared_ptr<const TelemetryTrack> track;
+  // Telemetry comes from the decoded track (a cursor; telemetry_input->decoded keeps it alive) or
+  // from the file (a reader and converter).
   std::optional<TelemetryTrack::Cursor> track_cursor;
   std::unique_ptr<mavlink::TlogReader> tlog;
   std::optional<mavlink::TelemetryConverter> converter;
@@ -196,7 +196,6 @@ Result<std::unique_ptr<Timeline>> Timeline::open(const std::vector<SonarLogInput
     const auto& decoded = telemetry->decoded;
     if (decoded && decoded->complete() && decoded->file() == telemetry->file &&
         decoded->units() == options.telemetry_units) {
-      impl->track = decoded;
       impl->track_cursor.emplace(*decoded);
     } else {
       auto reader = mavlink::TlogReader::open(telemetry->file);

@@ -120,7 +120,7 @@ struct CentreEstimatorState {
   int updates_since_fit = 0;              // updates since the last fit
   int points_since_fit = 0;               // new points since the last fit
   bool last_fit_usable = false;           // the last fit gave a measurement (skipping is allowed)
-  std::optional<double> window_radius_m;  // of the last usable fit (point_update_window_radius)
+  std::optional<double> window_radius_m;  // of the last usable fit (point_update_window_radius_fraction)
 };
 
 class CentreEstimator {

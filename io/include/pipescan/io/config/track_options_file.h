@@ -5,9 +5,9 @@
 // hold_limit_s), [track.ping360] and [track.ping1d] (mounting: x_m, y_m, z_m; the Ping360's
 // zero_clock_hour and counter_clockwise), [track.estimator] (fuse_two_point_with_fit, process_noise,
 // fit_every_updates, point_update_sd_m, point_update_gate_nis, point_update_window_radius_fraction)
-// and [track.circle_fit] (window_points,
-// max_age_s, estimate_drift, drift_prior_sd_m_s, vertical_drift_prior_sd_m_s, warm_start_inlier_fraction,
-// warm_start_consensus_iterations, inlier_threshold_m). Absent keys keep the values passed in.
+// and [track.circle_fit] (window_points, max_age_s, estimate_drift, drift_prior_sd_m_s,
+// vertical_drift_prior_sd_m_s, warm_start_inlier_fraction, warm_start_consensus_iterations,
+// inlier_threshold_m). Absent keys keep the values passed in.
 // Returns every problem ("file:line: section.key ...", wrong types, unknown keys). Not thread-safe.
 #include <string>
 #include <vector>
