@@ -34,6 +34,9 @@ std::vector<std::string> validate(const FirstReturnDetectorOptions& o) {
   check.rule("gated_threshold", o.gated_threshold,
              std::isfinite(o.gated_threshold) && o.gated_threshold <= o.acquire_threshold,
              "<= acquire_threshold");
+  check.rule("predicted_gated_threshold", o.predicted_gated_threshold,
+             std::isfinite(o.predicted_gated_threshold) && o.predicted_gated_threshold <= o.acquire_threshold,
+             "<= acquire_threshold");
   check.rule("candidate_threshold", o.candidate_threshold,
              std::isfinite(o.candidate_threshold) && o.candidate_threshold > 0.0 &&
                  o.candidate_threshold <= o.acquire_threshold,
@@ -441,7 +444,7 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
       const GatePrior prior{centre, centre_far, options_.gate_prior_sd_m > 0.0 ? prior_sd_m / step : 0.0};
       found = strongest_in(static_cast<std::size_t>(lo),
                            static_cast<std::size_t>(std::max(0.0, centre_far + gate)) + 1,
-                           options_.gated_threshold, prior);
+                           scan ? options_.predicted_gated_threshold : options_.gated_threshold, prior);
       if (found) {
         ++diagnostics_.gated;
         confirming = found->peak_z >= options_.candidate_threshold;

@@ -64,6 +64,7 @@ std::vector<std::string> read_range_options(const ConfigFile& file, core::RangeE
   first_return.read("acquire_threshold", f.acquire_threshold);
   first_return.read("candidate_threshold", f.candidate_threshold);
   first_return.read("gated_threshold", f.gated_threshold);
+  first_return.read("predicted_gated_threshold", f.predicted_gated_threshold);
   first_return.read("strong_threshold", f.strong_threshold);
   first_return.read("edge_fraction", f.edge_fraction);
   first_return.read("peak_window_bins", f.peak_window_bins);

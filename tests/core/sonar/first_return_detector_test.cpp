@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "synthetic_profiles.h"
@@ -18,7 +19,8 @@ namespace {
 using testing::make_profile;
 using testing::SplitMix64;
 
-constexpr double kStep = 0.0015;  // make_profile: 2 us samples at 1500 m/s
+constexpr double kStep = 0.0015;      // make_profile: 2 us samples at 1500 m/s
+constexpr double kFadedHeight = 5.0;  // a faded echo's counts over the floor (z about 1)
 
 // A ring-down saturated over samples 0..40 and decaying, a floor of 30 +/- noise counts, and
 // echoes: each a rise starting at `edge` (sub-bin) of `height` counts whose half-height crossing
@@ -260,6 +262,49 @@ TEST(FirstReturnDetector, InsideTheGateAFaintWallWhereTheScanExpectsItBeatsAStro
     else
       EXPECT_LE(on_wall, 15) << "the largest z in the gate: the farther return in many pings";
   }
+}
+
+// A faded echo (a few counts over a floor of +-10) where the last turn's fit puts the wall is found
+// with the predicted gate's lower threshold more often than with the plain gated threshold. Pings of
+// noise alone get a noise pick inside the gate with either threshold (a dozen samples compete with
+// z > 1), never one off the gate. Each four pings: a clear echo (it keeps the track and the fit),
+// two faded ones, a dropout (no echo at all).
+TEST(FirstReturnDetector, AFadedEchoWhereTheScanExpectsTheWallPassesThePredictedGatesThreshold) {
+  struct Run {
+    int faded_on_wall = 0, noise_reported = 0, noise_off_gate = 0;
+  };
+  auto run = [](double predicted_threshold) {
+    FirstReturnDetectorOptions o;
+    o.predicted_gated_threshold = predicted_threshold;
+    FirstReturnDetector detector(o);
+    Run r;
+    int k = 0;
+    scan_two_turns(detector, k);
+    for (int j = 0; j < 80; ++j, ++k) {
+      const double wall = scanned_wall_bin(k);
+      const int kind = j % 4;  // 0 clear, 1-2 faded, 3 dropout
+      std::vector<Echo> echoes;
+      if (kind < 3) echoes.push_back({wall, kind == 0 ? 60.0 : kFadedHeight});
+      const RangeDetection d = detector.detect(scan_ping(k, ping(5000 + k, echoes, 10)));
+      if (kind == 3) {
+        r.noise_reported += d.ok() ? 1 : 0;
+        // The gate after three pings without a confirmed return (the clear echo confirms).
+        const double gate_bins = (o.gate_m + 3.0 * o.gate_growth_m) / kStep;
+        r.noise_off_gate += d.ok() && std::abs(*d.bin - wall) > gate_bins + 2.0 ? 1 : 0;
+      } else if (kind > 0) {
+        r.faded_on_wall += d.ok() && std::abs(*d.bin - wall) < 3.0 ? 1 : 0;
+      }
+    }
+    return r;
+  };
+  const Run low = run(FirstReturnDetectorOptions{}.predicted_gated_threshold);
+  const Run plain = run(FirstReturnDetectorOptions{}.gated_threshold);
+  std::printf(
+      "faded echoes on the wall: %d of 40 (%d with the plain threshold); dropouts reported: %d of 20 (%d)\n",
+      low.faded_on_wall, plain.faded_on_wall, low.noise_reported, plain.noise_reported);
+  EXPECT_GE(low.faded_on_wall, plain.faded_on_wall + 5);
+  EXPECT_GE(low.faded_on_wall, 24);
+  EXPECT_EQ(low.noise_off_gate, 0);
 }
 
 TEST(FirstReturnDetector, NoJumpBeyondTheGateWhileTheScanHoldsOneSmoothWall) {

@@ -51,6 +51,7 @@ min_intensity = 30
 acquire_threshold = 5.0
 gate_m = 0.03
 gate_prior_sd_m = 0.015
+predicted_gated_threshold = 0.75
 track = false
 multipath_tolerance_m = 0.0
 [ranges.filter]
@@ -77,6 +78,7 @@ initial_range_m = 0.23
   EXPECT_EQ(o.first_return.acquire_threshold, 5.0);
   EXPECT_EQ(o.first_return.gate_m, 0.03);
   EXPECT_EQ(o.first_return.gate_prior_sd_m, 0.015);
+  EXPECT_EQ(o.first_return.predicted_gated_threshold, 0.75);
   EXPECT_FALSE(o.first_return.track);
   EXPECT_EQ(o.first_return.multipath_tolerance_m, 0.0);
 }

@@ -21,11 +21,12 @@
 //      gate with z >= acquire_threshold that the previous ping also had within gate_m (the track
 //      sat on a multipath copy, or the wall came closer: the first return wins); else the
 //      strongest return inside r_prev +/- (gate_m + gate_growth_m * age) with the low
-//      gated_threshold (a faint wall continuing the track); else a candidate beyond the gate with
-//      z >= strong_threshold that the previous ping also had (a jump: a bend, a new wall). A return
-//      seen in one ping only is never taken over the track: interference spikes land at random
-//      ranges. The age counts pings since a return of candidate strength; past max_track_age (or
-//      after max_gap_s without pings) the track is dropped. Without a track, the first candidate
+//      gated_threshold (predicted_gated_threshold while the scan fit centres the gate; a faint
+//      wall continuing the track); else a candidate beyond the gate with z >= strong_threshold
+//      that the previous ping also had (a jump: a bend, a new wall). A return seen in one ping
+//      only is never taken over the track: interference spikes land at random ranges. The age
+//      counts pings since a return of candidate strength; past max_track_age (or after max_gap_s
+//      without pings) the track is dropped. Without a track, the first candidate
 //      with z >= acquire_threshold, or one either of the two previous pings also had, is taken;
 //      only the latter starts a track (one ping alone is reported but followed by nothing: a far
 //      echo at start-up, a burst of another source). The
@@ -87,6 +88,11 @@ struct FirstReturnDetectorOptions {
   double candidate_threshold = 2.5;
   // z a return needs inside the track gate (a few cm: few noise samples compete). <= acquire_threshold.
   double gated_threshold = 1.0;
+  // z a return needs inside a gate that the scan fit centres (predict_along_scan qualifies): the last
+  // turn puts the wall within about a centimetre and the pick is weighed by its distance from there
+  // (gate_prior_sd_m), so fainter evidence there is still the wall far more often than noise (a
+  // faded echo; measured in docs/range-extraction.md). <= acquire_threshold.
+  double predicted_gated_threshold = 0.5;
   // Peak z for a jump beyond the gate while a track exists (seen in two pings). >= acquire_threshold.
   double strong_threshold = 8.0;
   // Where on the rise the edge is put: 0.5 = half peak (the echo onset for a symmetric pulse). (0, 1).
