@@ -73,6 +73,9 @@ std::vector<std::string> validate(const FirstReturnDetectorOptions& o) {
 
 namespace {
 
+// The far half's upper quantile for its noise spread: one sigma above the median of Gaussian noise.
+constexpr double kUpperQuantile = 0.8413;
+
 // Pings since the last confirmed range during which the scan prediction is anchored on it.
 constexpr int kAnchorMaxAge = 1;
 
@@ -154,15 +157,17 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
   if (options_.far_noise_sigmas > 0.0 && n_ >= 8) {
     std::array<std::uint32_t, 256> hist{};
     for (std::size_t k = n_ / 2; k < n_; ++k) ++hist[x[k]];
-    const std::size_t half = (n_ - n_ / 2 + 1) / 2;
-    int median = 255;
-    for (std::size_t v = 0, seen = 0; v < hist.size(); ++v) {
-      seen += hist[v];
-      if (seen >= half) {
-        median = static_cast<int>(v);
-        break;
+    // The smallest value with at least `rank` samples at or below it.
+    auto value_of_rank = [&hist](std::size_t rank) {
+      for (std::size_t v = 0, seen = 0; v < hist.size(); ++v) {
+        seen += hist[v];
+        if (seen >= rank) return static_cast<int>(v);
       }
-    }
+      return 255;
+    };
+    const std::size_t count = n_ - n_ / 2;
+    const std::size_t half = (count + 1) / 2;
+    const int median = value_of_rank(half);
     // MAD: the smallest d with half the samples within d of the median, widening d from 0.
     int mad = 0;
     for (std::size_t seen = hist[static_cast<std::size_t>(median)]; seen < half && mad < 255;) {
@@ -170,7 +175,12 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
       if (median - mad >= 0) seen += hist[static_cast<std::size_t>(median - mad)];
       if (median + mad <= 255) seen += hist[static_cast<std::size_t>(median + mad)];
     }
-    const double sigma = 1.4826 * mad;
+    // The upper spread: q84 - median, one sigma for Gaussian noise like 1.4826 MAD, but it does not
+    // collapse when over half the samples sit on one value (an 8-bit floor clipped at 0 with sparse
+    // noise above it, where the MAD is 0 and the level would be a few counts).
+    const int upper =
+        value_of_rank(static_cast<std::size_t>(std::ceil(kUpperQuantile * static_cast<double>(count))));
+    const double sigma = std::max(1.4826 * mad, static_cast<double>(upper - median));
     far_median_ = median;
     far_level_ = median + options_.far_noise_sigmas * (sigma + options_.noise_floor_counts);
   }

@@ -196,6 +196,38 @@ TEST(FirstReturnDetector, NoWallIsNoReturn) {
   EXPECT_LE(ranges, 1);  // the acquisition threshold (4 sigma) lets at most a rare speckle through
 }
 
+// A floor clipped at 0, as a Ping360's far field reads: about 3 in 4 samples 0, the rest sparse
+// noise of up to ~30 counts (Gaussian noise of 12 counts less an offset of 8). Far half's median
+// and MAD are 0 there; its 84th percentile is not. A wall of 60 counts is found in every ping.
+std::vector<std::uint8_t> clipped_floor_ping(std::uint64_t seed, const std::vector<Echo>& echoes) {
+  SplitMix64 rng(seed);
+  std::vector<std::uint8_t> out(1200);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    double v = i < 40 ? 255.0 : 225.0 * std::exp(-(static_cast<double>(i) - 40.0) / 35.0);
+    double gauss = -6.0;  // the sum of 12 uniforms less 6: unit variance
+    for (int u = 0; u < 12; ++u) gauss += static_cast<double>(rng.below(1 << 20)) / (1 << 20);
+    v += std::max(0.0, 12.0 * gauss - 8.0);
+    for (const Echo& e : echoes) {
+      const double t = static_cast<double>(i) - e.edge;
+      if (t >= -1.0 && t < 4.0) v += e.height * (t < 1.0 ? 0.5 * (t + 1.0) : 1.0);
+    }
+    out[i] = static_cast<std::uint8_t>(std::clamp(std::lround(v), 0l, 255l));
+  }
+  return out;
+}
+
+TEST(FirstReturnDetector, SparseNoiseOnAFloorClippedAtZeroIsNoReturn) {
+  FirstReturnDetector empty, walled;
+  int noise_ranges = 0, wall_found = 0;
+  for (int k = 0; k < 40; ++k) {
+    noise_ranges += empty.detect(make_profile(clipped_floor_ping(7000 + k, {}))).ok() ? 1 : 0;
+    const RangeDetection d = walled.detect(make_profile(clipped_floor_ping(7000 + k, {{400.0, 60.0}})));
+    wall_found += d.ok() && std::abs(*d.bin - 400.0) < 2.0 ? 1 : 0;
+  }
+  EXPECT_LE(noise_ranges, 6);  // 36 of 40 with the far half's MAD alone (0 on this floor)
+  EXPECT_GE(wall_found, 39);
+}
+
 TEST(FirstReturnDetector, BadProfilesGiveNoRangeAndNeverThrow) {
   FirstReturnDetector detector;
   const std::vector<std::uint8_t> empty;
@@ -366,6 +398,10 @@ TEST(FirstReturnDetector, AFaintWallIsAcquiredWhenThePingBeforeLastSawIt) {
   // return.
   FirstReturnDetectorOptions o;
   o.acquire_threshold = 6.0;  // the wall's z (4-5) is a candidate's, not enough alone
+  // The rule on its own: these walls sit within a count or two of the far-half level (+-6 counts of
+  // uniform noise: its 84th percentile falls between two values), which
+  // SparseNoiseOnAFloorClippedAtZeroIsNoReturn tests.
+  o.far_noise_sigmas = 0.0;
   FirstReturnDetector detector(o);
   const std::vector<double> heights{23.0, 0.0, 17.0};
   std::vector<RangeDetection> d;

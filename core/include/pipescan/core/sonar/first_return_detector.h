@@ -35,9 +35,10 @@
 //      spans the fit's own value, weighs its pick by the distance from the expected range
 //      (gate_prior_sd_m), and no return beyond it is jumped to. A nearer candidate that both
 //      previous pings had takes over the track.
-//   3b. Profile-wide floor: a candidate's peak y must also reach median + far_noise_sigmas * (1.4826
-//      MAD + noise_floor_counts) of the raw far half of the profile (robust: late multipath and
-//      the wall itself do not move the median of ~N/2 noise samples).
+//   3b. Profile-wide floor: a candidate's peak y must also reach median + far_noise_sigmas * (s +
+//      noise_floor_counts) of the raw far half of the profile, s = max(1.4826 MAD, q84 - median)
+//      (robust: late multipath and the wall itself do not move the median of ~N/2 noise samples;
+//      the upper spread q84 - median keeps s where a floor clipped at 0 makes the MAD 0).
 //      With ring_down_trend, mu[i] is the window's least-squares line extrapolated to i when it
 //      falls (the ring-down tail), and sd[i] the residual spread widened for the extrapolation.
 //   7. Multipath: whatever step 6 chose, if the same profile holds a return of candidate strength at
@@ -119,11 +120,13 @@ struct FirstReturnDetectorOptions {
   // the wall. 0 disables. >= 0.
   double multipath_tolerance_m = 0.01;
   // Profile-wide noise floor: a candidate (not a return inside the track gate, where few noise
-  // samples compete) must also reach median + far_noise_sigmas * (1.4826 MAD + noise_floor_counts)
-  // of the raw samples in the profile's far half (past a pipe wall: noise and late multipath, which
-  // the median and MAD ignore), wherever that median is not above the local floor (mu + sd; a far
-  // half full of returns says nothing about the noise). Rejects the local-window false alarms of a
-  // noisy floor that the trailing window alone lets through. 0 disables. >= 0.
+  // samples compete) must also reach median + far_noise_sigmas * (s + noise_floor_counts) of the
+  // raw samples in the profile's far half (past a pipe wall: noise and late multipath, which the
+  // median ignores), s = max(1.4826 MAD, q84 - median) (over half the samples on a floor clipped
+  // to 0 make the MAD 0, not the 84th percentile), wherever that median is not above the local
+  // floor (mu + sd; a far half full of returns says nothing about the noise). Rejects the
+  // local-window false alarms of a noisy floor that the trailing window alone lets through.
+  // 0 disables. >= 0.
   double far_noise_sigmas = 3.0;
   // The trailing window's floor is a least-squares line extrapolated to the tested sample when it
   // falls (the ring-down tail), and its spread includes the extrapolation's; false: the window's
