@@ -2,8 +2,10 @@
 
 #include <iostream>
 #include <sstream>
+#include <utility>
 
 #include "pipescan/io/config/config_file.h"
+#include "pipescan/io/config/inspect_options_file.h"
 #include "pipescan/io/config/pipeline_config.h"
 
 namespace pipescan::app {
@@ -49,7 +51,7 @@ void add_inspection_options(CLI::App& cli, InspectionArgs& a) {
                  "odometer: CSV of t_s,distance_m; truth: the simulator's truth_pings.csv (time_s, y_m)")
       ->check(CLI::ExistingFile);
   cli.add_option("--config", a.config,
-                 "TOML config with [ranges...] and [track...] sections (docs/formats.md)")
+                 "TOML config with [ranges...], [track...] and [inspect...] tables (docs/formats.md)")
       ->check(CLI::ExistingFile);
 }
 
@@ -67,7 +69,10 @@ std::optional<reports::InspectionOptions> inspection_options(const InspectionArg
     }
     // [track...]: the mounting, thresholds and interpolation here (the flags below override them);
     // the estimator tables again in the analysis, over the defaults it sets from the radius.
-    const auto errors = io::read_pipeline_options(*file, o.ranges, o.tracker, o.timeline.nav);
+    auto errors = io::read_pipeline_options(*file, o.ranges, o.tracker, o.timeline.nav);
+    // [inspect...]: the sections, their fit, the base diameter and the defect rules.
+    for (auto& e : io::read_inspect_options(*file, {o.sections, o.fit, o.base, o.defects, 2.0 * o.radius_m}))
+      errors.push_back(std::move(e));
     for (const auto& e : errors) std::cerr << who << e << "\n";
     if (!errors.empty()) return std::nullopt;
     o.config = *file;

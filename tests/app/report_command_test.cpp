@@ -216,12 +216,45 @@ TEST(InspectCommand, ReadsTheTrackerTablesOfTheConfig) {
   std::ofstream(bad_table) << "[track.estimator.circle_fit]\nwindow_points = 40\n";
   log = run(exe + (out / "t").string() + " --config " + bad_table.string(), &status);
   EXPECT_NE(status, 0);
-  EXPECT_NE(log.find("bad_table.toml:2: [track.estimator.circle_fit]: unknown table"), std::string::npos) << log;
+  EXPECT_NE(log.find("bad_table.toml:2: [track.estimator.circle_fit]: unknown table"), std::string::npos)
+      << log;
   log = run(exe + (out / "c").string() + " --config " + good.string(), &status);
   ASSERT_EQ(status, 0) << log;
   log = run(exe + (out / "d").string(), &status);
   ASSERT_EQ(status, 0) << log;
   EXPECT_NE(slurp(out / "c" / "sections.csv"), slurp(out / "d" / "sections.csv"));
+}
+
+// inspect reads the inspection stages' [inspect...] tables from --config: a value a stage refuses
+// is refused up front naming its field, and a valid one changes the result (a constriction rule
+// of 50 % area loss leaves dent_and_constriction's 15 % constriction unflagged).
+TEST(InspectCommand, ReadsTheInspectionTablesOfTheConfig) {
+  const auto dir = kSim / "dent_and_constriction";
+  const auto out = fresh("pipescan_inspect_stage_config");
+  fs::create_directories(out);
+  const std::string exe = std::string(PIPESCAN_EXE) + " inspect " + dir.string() + " --out ";
+  int status = 0;
+  const auto bad = out / "bad.toml", lax = out / "lax.toml";
+  std::ofstream(bad) << "[inspect.section_fit]\nbins = 30\n";
+  std::ofstream(lax) << "[inspect.defects]\nconstriction_area_loss_pct = 50.0\n"
+                        "constriction_deflection_pct = 50.0\n";
+  std::string log = run(exe + (out / "a").string() + " --config " + bad.string(), &status);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(log.find("[inspect.section_fit] SectionFitOptions::bins = 30"), std::string::npos) << log;
+  log = run(exe + (out / "b").string() + " --config " + lax.string(), &status);
+  ASSERT_EQ(status, 0) << log;
+  log = run(exe + (out / "c").string(), &status);
+  ASSERT_EQ(status, 0) << log;
+  const auto codes = [](const fs::path& defects_json) {
+    std::string all;
+    for (const auto& d : nlohmann::json::parse(slurp(defects_json)))
+      all += d["code"].get<std::string>() + " ";
+    return all;
+  };
+  EXPECT_NE(codes(out / "c" / "defects.json").find("MSC"), std::string::npos)
+      << codes(out / "c" / "defects.json");
+  EXPECT_EQ(codes(out / "b" / "defects.json").find("MSC"), std::string::npos)
+      << codes(out / "b" / "defects.json");
 }
 
 }  // namespace

@@ -128,6 +128,20 @@ void ConfigSection::read(std::string_view key, int& value) {
   });
 }
 
+void ConfigSection::read(std::string_view key, std::size_t& value) {
+  read_keys_.emplace_back(key);
+  read_node(impl_->root, name_ + "." + std::string(key), [&](const toml::node& node) {
+    const auto v = node.value<std::int64_t>();
+    if (!node.is_integer() || !v) {
+      errors_.push_back(where(key) + ": expected a non-negative integer");
+    } else if (*v < 0) {
+      errors_.push_back(where(key) + " = " + std::to_string(*v) + ": expected a non-negative integer");
+    } else {
+      value = static_cast<std::size_t>(*v);
+    }
+  });
+}
+
 void ConfigSection::read(std::string_view key, bool& value) {
   read_keys_.emplace_back(key);
   read_node(impl_->root, name_ + "." + std::string(key), [&](const toml::node& node) {

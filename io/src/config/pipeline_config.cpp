@@ -11,12 +11,25 @@
 namespace pipescan::io {
 namespace {
 
-// The sections read by read_range_options (range_options_file.cpp) and read_track_options
-// (track_options_file.cpp); a reader that adds a table adds it here (test PipelineTables.*).
-constexpr std::array<std::string_view, 12> kTables = {
-    "ranges",           "ranges.paper",        "ranges.cwt",       "ranges.threshold",
-    "ranges.strongest", "ranges.first_return", "ranges.filter",    "track",
-    "track.ping360",    "track.ping1d",        "track.circle_fit", "track.estimator"};
+// The sections read by read_range_options (range_options_file.cpp), read_track_options
+// (track_options_file.cpp) and read_inspect_options (inspect_options_file.cpp); a reader that adds a
+// table adds it here (test PipelineTables.*).
+constexpr std::array<std::string_view, 16> kTables = {"ranges",
+                                                      "ranges.paper",
+                                                      "ranges.cwt",
+                                                      "ranges.threshold",
+                                                      "ranges.strongest",
+                                                      "ranges.first_return",
+                                                      "ranges.filter",
+                                                      "track",
+                                                      "track.ping360",
+                                                      "track.ping1d",
+                                                      "track.circle_fit",
+                                                      "track.estimator",
+                                                      "inspect.sections",
+                                                      "inspect.section_fit",
+                                                      "inspect.base_diameter",
+                                                      "inspect.defects"};
 
 }  // namespace
 

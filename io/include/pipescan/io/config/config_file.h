@@ -4,6 +4,7 @@
 // Every problem (wrong type, unknown key, out-of-range value reported by a validator) is collected
 // as "file:line: section.key = value: rule", so a user fixes a config in one pass.
 // Not thread-safe; cheap to copy (shared parsed document).
+#include <cstddef>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -51,6 +52,7 @@ class ConfigSection {
   // key holds the wrong type. Integers read into double; doubles never read into int.
   void read(std::string_view key, double& value);
   void read(std::string_view key, int& value);
+  void read(std::string_view key, std::size_t& value);  // a non-negative integer
   void read(std::string_view key, bool& value);
   void read(std::string_view key, std::string& value);
   void read(std::string_view key, std::vector<double>& value);
