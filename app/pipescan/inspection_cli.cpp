@@ -22,7 +22,8 @@ std::optional<Eigen::Vector3d> parse_xyz(const std::string& text) {
 
 void add_inspection_options(CLI::App& cli, InspectionArgs& a) {
   cli.add_option("--radius", a.radius_m,
-                 "Nominal pipe radius (m); default: the session's diameter / 2, else 0.23");
+                 "Nominal pipe radius (m); default: the session's diameter / 2, else 0.23")
+      ->check(CLI::Range(0.01, 10.0));
   cli.add_option("--estimator", a.estimator, "Centre estimator: ours (default, the most accurate) or paper")
       ->check(CLI::IsMember({"ours", "paper"}));
   cli.add_option("--ping360-zero", a.ping360_zero,
@@ -71,7 +72,7 @@ std::optional<reports::InspectionOptions> inspection_options(const InspectionArg
     // the estimator tables again in the analysis, over the defaults it sets from the radius.
     auto errors = io::read_pipeline_options(*file, o.ranges, o.tracker, o.timeline.nav);
     // [inspect...]: the sections, their fit, the base diameter and the defect rules.
-    for (auto& e : io::read_inspect_options(*file, {o.sections, o.fit, o.base, o.defects, 2.0 * o.radius_m}))
+    for (auto& e : io::read_inspect_options(*file, {o.sections, o.fit, o.base, o.defects}, 2.0 * o.radius_m))
       errors.push_back(std::move(e));
     for (const auto& e : errors) std::cerr << who << e << "\n";
     if (!errors.empty()) return std::nullopt;

@@ -151,7 +151,8 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
   }
   detail::smooth_and_prefix_sums(window_sum, sample_index_.data(), 1.0 / static_cast<double>(w), n_,
                                  smoothed_.data(), sum_.data(), sum_sq_.data(), sum_ky_.data());
-  // Profile-wide floor from the far half: median and MAD from one 256-bin histogram (no allocation).
+  // Profile-wide floor from the far half: median, MAD and q84 from one 256-bin histogram (no
+  // allocation).
   far_level_ = 0.0;
   far_median_ = 0.0;
   if (options_.far_noise_sigmas > 0.0 && n_ >= 8) {
@@ -451,10 +452,12 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
       }
     }
     if (!found) {
+      // The lower threshold only where the fit's prior weighs the pick (no prior: the gate's largest z).
+      const bool predicted = scan_fits && options_.gate_prior_sd_m > 0.0;
       const GatePrior prior{centre, centre_far, options_.gate_prior_sd_m > 0.0 ? prior_sd_m / step : 0.0};
       found = strongest_in(static_cast<std::size_t>(lo),
                            static_cast<std::size_t>(std::max(0.0, centre_far + gate)) + 1,
-                           scan ? options_.predicted_gated_threshold : options_.gated_threshold, prior);
+                           predicted ? options_.predicted_gated_threshold : options_.gated_threshold, prior);
       if (found) {
         ++diagnostics_.gated;
         confirming = found->peak_z >= options_.candidate_threshold;

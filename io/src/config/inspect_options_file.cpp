@@ -5,7 +5,8 @@
 
 namespace pipescan::io {
 
-std::vector<std::string> read_inspect_options(const ConfigFile& file, const InspectStageOptions& o) {
+std::vector<std::string> read_inspect_options(const ConfigFile& file, const InspectStageOptions& o,
+                                              double nominal_diameter_m) {
   std::vector<std::string> errors;
   auto sections = file.section("inspect.sections");
   sections.read("window_rad", o.sections.window_rad);
@@ -17,7 +18,7 @@ std::vector<std::string> read_inspect_options(const ConfigFile& file, const Insp
   sections.add_errors(core::validate(o.sections));
   sections.append_errors_to(errors);
 
-  o.fit.nominal_diameter_m = o.nominal_diameter_m;
+  o.fit.nominal_diameter_m = nominal_diameter_m;
   auto fit = file.section("inspect.section_fit");
   fit.read("bins", o.fit.bins);
   fit.read("max_radius_error_fraction", o.fit.max_radius_error_fraction);
@@ -30,7 +31,8 @@ std::vector<std::string> read_inspect_options(const ConfigFile& file, const Insp
   fit.read("max_residual_fraction", o.fit.max_residual_fraction);
   fit.read("debias_axes", o.fit.debias_axes);
   fit.read("min_inlier_fraction", o.fit.min_inlier_fraction);
-  fit.add_errors(core::validate(o.fit));
+  const auto fit_rules = core::validate(o.fit);
+  fit.add_errors(fit_rules);
   fit.append_errors_to(errors);
 
   auto base = file.section("inspect.base_diameter");
@@ -40,8 +42,11 @@ std::vector<std::string> read_inspect_options(const ConfigFile& file, const Insp
   base.read("max_diameter_deviation_pct", o.base.max_diameter_deviation_pct);
   base.read("max_inward_fraction", o.base.max_inward_fraction);
   o.base.bins = o.fit.bins;
-  o.base.nominal_diameter_m = o.nominal_diameter_m;
-  base.add_errors(core::validate(o.base));
+  o.base.nominal_diameter_m = nominal_diameter_m;
+  // The fit's bins are reported under [inspect.section_fit] only.
+  core::BaseDiameterOptions checked = o.base;
+  if (!fit_rules.empty()) checked.bins = core::BaseDiameterOptions{}.bins;
+  base.add_errors(core::validate(checked));
   base.append_errors_to(errors);
 
   auto defects = file.section("inspect.defects");

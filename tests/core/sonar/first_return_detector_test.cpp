@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -320,9 +321,11 @@ TEST(FirstReturnDetector, AFadedEchoWhereTheScanExpectsTheWallPassesThePredicted
       const RangeDetection d = detector.detect(scan_ping(k, ping(5000 + k, echoes, 10)));
       if (kind == 3) {
         r.noise_reported += d.ok() ? 1 : 0;
-        // The gate after three pings without a confirmed return (the clear echo confirms).
-        const double gate_bins = (o.gate_m + 3.0 * o.gate_growth_m) / kStep;
-        r.noise_off_gate += d.ok() && std::abs(*d.bin - wall) > gate_bins + 2.0 ? 1 : 0;
+        // The gate two pings after a confirmed return (the clear echo confirms; two faded follow),
+        // about centres a bin or two apart (the last range carried on, the fit's value), and the
+        // reported edge up to gap_bins + 1 before the picked sample.
+        const double gate_bins = (o.gate_m + 2.0 * o.gate_growth_m) / kStep + o.gap_bins + 3.0;
+        r.noise_off_gate += d.ok() && std::abs(*d.bin - wall) > gate_bins ? 1 : 0;
       } else if (kind > 0) {
         r.faded_on_wall += d.ok() && std::abs(*d.bin - wall) < 3.0 ? 1 : 0;
       }
@@ -337,6 +340,7 @@ TEST(FirstReturnDetector, AFadedEchoWhereTheScanExpectsTheWallPassesThePredicted
   EXPECT_GE(low.faded_on_wall, plain.faded_on_wall + 5);
   EXPECT_GE(low.faded_on_wall, 24);
   EXPECT_EQ(low.noise_off_gate, 0);
+  EXPECT_EQ(plain.noise_off_gate, 0);
 }
 
 TEST(FirstReturnDetector, NoJumpBeyondTheGateWhileTheScanHoldsOneSmoothWall) {
@@ -452,11 +456,13 @@ TEST(FirstReturnDetector, NoAllocationPerProfileUpToCapacity) {
 TEST(FirstReturnDetector, InvalidOptionsNameTheField) {
   FirstReturnDetectorOptions o;
   o.gated_threshold = 5.0;  // above acquire_threshold
+  o.predicted_gated_threshold = 4.5;
   o.smoothing_bins = 0;
   const auto errors = validate(o);
-  ASSERT_EQ(errors.size(), 2u);
+  ASSERT_EQ(errors.size(), 3u);
   EXPECT_EQ(errors[0], "FirstReturnDetectorOptions::smoothing_bins = 0: in [1, 63]");
   EXPECT_EQ(errors[1], "FirstReturnDetectorOptions::gated_threshold = 5: <= acquire_threshold");
+  EXPECT_EQ(errors[2], "FirstReturnDetectorOptions::predicted_gated_threshold = 4.5: <= acquire_threshold");
   EXPECT_THROW(FirstReturnDetector{o}, std::invalid_argument);
 }
 

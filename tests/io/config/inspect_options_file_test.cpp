@@ -21,7 +21,7 @@ struct Stages {
     const auto file = ConfigFile::parse(text, "inspect.toml");
     EXPECT_TRUE(file);
     if (!file) return {"unparsed"};
-    return read_inspect_options(*file, {sections, fit, base, defects, 0.46});
+    return read_inspect_options(*file, {sections, fit, base, defects}, 0.46);
   }
 };
 
@@ -125,6 +125,7 @@ min_points = -3
 bins = 30
 tukey = 4.0
 iterations = 2.5
+inward_support_points = 3.0
 [inspect.base_diameter]
 use_clean_sections = "yes"
 [inspect.defects]
@@ -133,7 +134,9 @@ merge_gap_m = -1.0
 )");
   EXPECT_TRUE(mentions(errors, "inspect.sections.min_points = -3: expected a non-negative integer"));
   EXPECT_TRUE(mentions(errors, "SectionFitOptions::bins = 30")) << "a multiple of 4";
-  EXPECT_TRUE(mentions(errors, "tukey")) << "unknown key";
+  EXPECT_TRUE(mentions(errors, "inspect.section_fit.tukey: unknown key"));
+  EXPECT_TRUE(mentions(errors, "inspect.section_fit.inward_support_points: expected a non-negative integer"));
+  EXPECT_FALSE(mentions(errors, "BaseDiameterOptions::bins")) << "the fit's bins, reported once";
   EXPECT_TRUE(mentions(errors, "inspect.section_fit.iterations: expected an integer"));
   EXPECT_TRUE(mentions(errors, "inspect.base_diameter.use_clean_sections: expected true or false"));
   EXPECT_TRUE(mentions(errors, "grade_limits_pct: 3 values, expected 4"));

@@ -36,7 +36,7 @@ TEST(PipelineTables, EveryTableTheReadersReadIsKnown) {
   core::SectionFitOptions fit;
   core::BaseDiameterOptions base;
   core::DefectDetectorOptions defects;
-  const auto inspect_errors = read_inspect_options(*file, {sections, fit, base, defects, 0.46});
+  const auto inspect_errors = read_inspect_options(*file, {sections, fit, base, defects}, 0.46);
   EXPECT_TRUE(inspect_errors.empty()) << inspect_errors.front();
   EXPECT_EQ(fit.bins, 36u);
   EXPECT_EQ(tracker.estimator.fit_every_updates, 2);

@@ -21,7 +21,7 @@
 //      gate with z >= acquire_threshold that the previous ping also had within gate_m (the track
 //      sat on a multipath copy, or the wall came closer: the first return wins); else the
 //      strongest return inside r_prev +/- (gate_m + gate_growth_m * age) with the low
-//      gated_threshold (predicted_gated_threshold while the scan fit centres the gate; a faint
+//      gated_threshold (predicted_gated_threshold while the scan fit centres and weighs it; a faint
 //      wall continuing the track); else a candidate beyond the gate with z >= strong_threshold
 //      that the previous ping also had (a jump: a bend, a new wall). A return seen in one ping
 //      only is never taken over the track: interference spikes land at random ranges. The age
@@ -89,10 +89,11 @@ struct FirstReturnDetectorOptions {
   double candidate_threshold = 2.5;
   // z a return needs inside the track gate (a few cm: few noise samples compete). <= acquire_threshold.
   double gated_threshold = 1.0;
-  // z a return needs inside a gate that the scan fit centres (predict_along_scan qualifies): the last
-  // turn puts the wall within about a centimetre and the pick is weighed by its distance from there
-  // (gate_prior_sd_m), so fainter evidence there is still the wall far more often than noise (a
-  // faded echo; measured in docs/range-extraction.md). <= acquire_threshold.
+  // z a return needs inside a gate that the scan fit centres (predict_along_scan qualifies) while
+  // gate_prior_sd_m > 0: the last turn puts the wall within about a centimetre and the pick is
+  // weighed by its distance from there, so fainter evidence there is still the wall far more often
+  // than noise (a faded echo; measured in docs/range-extraction.md). Meant to be below
+  // gated_threshold. <= acquire_threshold.
   double predicted_gated_threshold = 0.5;
   // Peak z for a jump beyond the gate while a track exists (seen in two pings). >= acquire_threshold.
   double strong_threshold = 8.0;
