@@ -9,6 +9,7 @@
 
 #include "pipescan/core/centre/mounting.h"
 #include "pipescan/core/centre/sweep_circle_fit.h"
+#include "pipescan/core/sonar/ring_down.h"
 #include "pipescan/io/config/track_options_file.h"
 #include "pipescan/io/pingviewer/log_reader.h"
 
@@ -240,6 +241,7 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
   std::optional<double> last_angle;
   const double duration = std::max(result.waterfall.t1_s - result.waterfall.t0_s, 1e-3);
   std::size_t events = 0;
+  std::size_t ping360_pings = 0, pings_wall_hidden = 0;  // hidden: ring-down out to the radius
 
   // Parse problems and tracker episodes, in time order; a long log with a flickering sensor could
   // give thousands: the first kMaxListedWarnings are kept, the rest counted in a last line.
@@ -274,6 +276,10 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
       result.station_source = stations->description();
     }
     const core::RangeEstimate range = extractor.process(e.profile);
+    ++ping360_pings;
+    const std::size_t ring_down_end =
+        core::ring_down_end_sample(e.profile.intensity, o.ranges.first_return.ring_down_level);
+    if (e.profile.sample_range_m(static_cast<double>(ring_down_end)) >= o.radius_m) ++pings_wall_hidden;
     core::TrackNav nav;
     nav.depth_m = e.nav.depth_m;
     if (e.nav.attitude) nav.roll_rad = e.nav.attitude->roll_rad;
@@ -347,6 +353,17 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
     }
   }
   add_defects(detector.finish());
+  if (ping360_pings > 0 && static_cast<double>(pings_wall_hidden) >=
+                               o.hidden_wall_warning_fraction * static_cast<double>(ping360_pings)) {
+    std::ostringstream w;
+    w << "Ping360: in " << pings_wall_hidden << " of " << ping360_pings << " pings ("
+      << std::lround(100.0 * static_cast<double>(pings_wall_hidden) / static_cast<double>(ping360_pings))
+      << " %) the transducer's saturated ring-down (>= " << o.ranges.first_return.ring_down_level
+      << " counts) reaches the pipe radius (" << o.radius_m
+      << " m) or beyond: a wall nearer is hidden in it and no range there is the wall's (a high gain in "
+         "a small pipe: record at a lower gain)";
+    result.warnings.push_back(w.str());
+  }
   for (auto& line : tracker.short_episodes()) result.warnings.push_back(std::move(line));
   if (unlisted_warnings > 0)
     result.warnings.push_back(std::to_string(unlisted_warnings) + " further warnings not listed (the first " +

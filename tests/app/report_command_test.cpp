@@ -257,4 +257,34 @@ TEST(InspectCommand, ReadsTheInspectionTablesOfTheConfig) {
       << codes(out / "b" / "defects.json");
 }
 
+// A Ping360 at its high gain in the 0.46 m pipe: its saturated ring-down reaches past the wall
+// (0.26 m at 1 m range, as in the real gain-2 recordings), and inspect says the wall is hidden; at
+// gain 0 (the bundled case) it does not.
+TEST(InspectCommand, WarnsWhenTheRingDownHidesTheWall) {
+  const auto out = fresh("pipescan_inspect_gain2");
+  fs::create_directories(out);
+  const auto scenario = out / "gain2.toml";
+  std::ofstream(scenario)
+      << "[sim]\nseed = 9\nduration_s = 6.0\n[sim.pipe]\nradius_m = 0.23\nlength_m = 4.0\n"
+         "[sim.trajectory]\nstart_station_m = 1.0\nforward_speed_m_s = 0.2\n"
+         "[sim.ping360]\nrange_m = 1.0\ngain_setting = 2\n";
+  int status = 0;
+  std::string log =
+      run(std::string(PIPESCAN_EXE) + " simulate " + scenario.string() + " --out " + (out / "log").string(),
+          &status);
+  ASSERT_EQ(status, 0) << log;
+  log =
+      run(std::string(PIPESCAN_EXE) + " inspect " + (out / "log").string() + " --out " + (out / "a").string(),
+          &status);
+  ASSERT_EQ(status, 0) << log;
+  EXPECT_NE(log.find("saturated ring-down (>= 200 counts) reaches the pipe radius (0.23 m)"),
+            std::string::npos)
+      << log;
+  log = run(std::string(PIPESCAN_EXE) + " inspect " + (kSim / "straight_clean").string() + " --out " +
+                (out / "b").string(),
+            &status);
+  ASSERT_EQ(status, 0) << log;
+  EXPECT_EQ(log.find("saturated ring-down"), std::string::npos) << log;
+}
+
 }  // namespace

@@ -22,6 +22,7 @@ pipescan_add_test(core/inspect/defect_evaluation LIBS pipescan::core pipescan::s
 pipescan_add_test(core/inspect/station_source LIBS pipescan::core)
 pipescan_add_test(core/inspect/section_fit LIBS pipescan::core)
 pipescan_add_test(core/sonar/first_return_detector LIBS pipescan::core)
+pipescan_add_test(core/sonar/ring_down LIBS pipescan::core)
 pipescan_add_test(core/sonar/window_sums LIBS pipescan::core)
 # A private header of core (the detector's prefix sums), tested on its own.
 target_include_directories(test_core_sonar_window_sums PRIVATE ${PIPESCAN_SOURCE_DIR}/core/src)

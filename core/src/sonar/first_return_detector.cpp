@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "pipescan/core/options_check.h"
+#include "pipescan/core/sonar/ring_down.h"
 #include "sonar/profile_checks.h"
 #include "sonar/window_sums.h"
 
@@ -185,11 +186,8 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
     far_median_ = median;
     far_level_ = median + options_.far_noise_sigmas * (sigma + options_.noise_floor_counts);
   }
-  // Adaptive start: the ring-down reaches saturation within its first samples, then decays.
-  std::size_t i = 0;
-  const std::size_t head = std::min<std::size_t>(n_, 20);
-  while (i < head && x[i] < 250) ++i;
-  while (i < n_ && x[i] >= options_.ring_down_level) ++i;
+  // Adaptive start: past the saturated ring-down.
+  const std::size_t i = ring_down_end_sample(x, options_.ring_down_level);
   start_ = std::max({detail::first_sample_at(profile, options_.min_range_m), i + options_.guard_bins,
                      static_cast<std::size_t>(options_.background_bins + options_.gap_bins)});
   compute_floor();

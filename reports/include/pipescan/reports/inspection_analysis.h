@@ -47,6 +47,10 @@ struct InspectionOptions {
   StationSpec station;
   TimelineInputs timeline;          // logs, telemetry and offsets (filled from the session)
   std::size_t max_sweeps_kept = 6;  // raw sweeps kept for polar images (spread along the pipe)
+  // A warning when at least this fraction of the Ping360 pings have their saturated ring-down
+  // (>= ranges.first_return.ring_down_level) reach the pipe radius: the wall is hidden in it (a high
+  // gain in a small pipe), and no detector's range there is the wall's. (0, 1].
+  double hidden_wall_warning_fraction = 0.5;
   // The figures' raw data: the waterfall image (and the first pass over the Ping360 log that sizes
   // it) and the kept sweeps. `inspect`, which draws nothing, turns it off; result.waterfall and
   // result.sweeps are then empty.
