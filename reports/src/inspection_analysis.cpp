@@ -241,7 +241,7 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
   std::optional<double> last_angle;
   const double duration = std::max(result.waterfall.t1_s - result.waterfall.t0_s, 1e-3);
   std::size_t events = 0;
-  std::size_t ping360_pings = 0, pings_wall_hidden = 0;  // hidden: ring-down out to the radius
+  std::size_t pings_wall_hidden = 0;  // Ping360 pings whose ring-down reaches the radius
 
   // Parse problems and tracker episodes, in time order; a long log with a flickering sensor could
   // give thousands: the first kMaxListedWarnings are kept, the rest counted in a last line.
@@ -276,7 +276,6 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
       result.station_source = stations->description();
     }
     const core::RangeEstimate range = extractor.process(e.profile);
-    ++ping360_pings;
     const std::size_t ring_down_end =
         core::ring_down_end_sample(e.profile.intensity, o.ranges.first_return.ring_down_level);
     if (e.profile.sample_range_m(static_cast<double>(ring_down_end)) >= o.radius_m) ++pings_wall_hidden;
@@ -353,6 +352,7 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session, Insp
     }
   }
   add_defects(detector.finish());
+  const std::size_t ping360_pings = result.pings.size();  // one record per Ping360 ping
   if (ping360_pings > 0 && static_cast<double>(pings_wall_hidden) >=
                                o.hidden_wall_warning_fraction * static_cast<double>(ping360_pings)) {
     std::ostringstream w;
