@@ -1,5 +1,6 @@
 # pipescan: in-pipe inspection from a Ping360 scanning sonar and a Ping1D echosounder.
-# Layers, each a library that may use only the ones before it: core, io, sim, viz, reports; then app/.
+# Layers, each a library that may use only the ones before it: core, io, pipeline, sim, viz, reports;
+# then app/.
 cmake_minimum_required(VERSION 3.25)
 project(pipescan VERSION 0.1.0 LANGUAGES C CXX)
 
@@ -27,6 +28,7 @@ set(PIPESCAN_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(pipeline)
 add_subdirectory(sim)
 add_subdirectory(viz)
 add_subdirectory(reports)

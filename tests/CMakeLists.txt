@@ -17,6 +17,7 @@ target_compile_definitions(pipescan_test_support INTERFACE
 
 add_subdirectory(core)
 add_subdirectory(io)
+add_subdirectory(pipeline)
 add_subdirectory(sim)
 add_subdirectory(viz)
 add_subdirectory(reports)

@@ -23,18 +23,24 @@ Command add_fan_command(CLI::App& app) {
     std::string colour_map = "ocean";
   };
   auto args = std::make_shared<Args>();
-  CLI::App* cli = app.add_subcommand("fan", "Draw the Ping360 polar image (fan) of a log's profiles as a PNG.");
-  cli->add_option("log", args->log, "Ping Viewer .bin log of a Ping360")->required()->check(CLI::ExistingFile);
+  CLI::App* cli =
+      app.add_subcommand("fan", "Draw the Ping360 polar image (fan) of a log's profiles as a PNG.");
+  cli->add_option("log", args->log, "Ping Viewer .bin log of a Ping360")
+      ->required()
+      ->check(CLI::ExistingFile);
   cli->add_option("--out", args->out, "PNG file to write")->required();
   cli->add_option("--from", args->from_s, "Start at this elapsed time (s)")->capture_default_str();
-  cli->add_option("--pings", args->pings, "Profiles to draw (400 = a full turn at 1-gradian steps)")->capture_default_str();
-  cli->add_option("--max-range", args->fan.max_range_m, "Range at the image edge (m); 0 = the profiles' range")
+  cli->add_option("--pings", args->pings, "Profiles to draw (400 = a full turn at 1-gradian steps)")
+      ->capture_default_str();
+  cli->add_option("--max-range", args->fan.max_range_m,
+                  "Range at the image edge (m); 0 = the profiles' range")
       ->capture_default_str();
   cli->add_option("--size", args->fan.size_px, "Image size (px)")->capture_default_str();
   cli->add_option("--zero-hour", args->fan.zero_clock_hour, "Clock hour where head angle 0 is drawn")
       ->capture_default_str();
   cli->add_option("--colour-map", args->colour_map, "ocean, viridis or gray")->capture_default_str();
-  cli->add_option("--speed-of-sound", args->speed_of_sound_m_s, "m/s (not in the log)")->capture_default_str();
+  cli->add_option("--speed-of-sound", args->speed_of_sound_m_s, "m/s (not in the log)")
+      ->capture_default_str();
   auto run = [args]() {
     if (!viz::parse(args->colour_map, args->fan.colour_map)) {
       std::cerr << "pipescan fan: --colour-map " << args->colour_map << ": not one of ocean, viridis, gray\n";
@@ -51,15 +57,14 @@ Command add_fan_command(CLI::App& app) {
     std::optional<int> last_angle;
     while (auto item = (*reader)->next()) {
       if (!*item || drawn >= args->pings) continue;
-      const auto* m = std::get_if<io::ping::Ping360DeviceData>(&(*item)->message);
-      if (!m || (*item)->t_s < args->from_s || io::ping::ping360_profile_problem(m->number_of_samples, m->data.size())) {
-        continue;
-      }
+      if ((*item)->t_s < args->from_s) continue;
+      const auto ping = io::ping::ping360_ping((*item)->message, (*item)->t_s, args->speed_of_sound_m_s);
+      if (!ping) continue;
       // The sector a profile fills is the head step since the previous one (1 gradian if unknown).
-      const int step = last_angle ? std::max(1, std::abs(m->angle - *last_angle) % 200) : 1;
-      last_angle = m->angle;
-      fan.add_profile(io::ping::to_sonar_profile(*m, (*item)->t_s, args->speed_of_sound_m_s),
-                      io::ping::grad_to_rad(step));
+      const int angle = ping->angle_grad;
+      const int step = last_angle ? std::max(1, std::abs(angle - *last_angle) % 200) : 1;
+      last_angle = angle;
+      fan.add_profile(ping->profile, io::ping::grad_to_rad(step));
       ++drawn;
     }
     if (drawn == 0) {
@@ -70,7 +75,8 @@ Command add_fan_command(CLI::App& app) {
       std::cerr << "pipescan fan: cannot write " << args->out << "\n";
       return 1;
     }
-    std::cout << "wrote " << args->out << " (" << drawn << " profiles, range " << fan.max_range_m() << " m)\n";
+    std::cout << "wrote " << args->out << " (" << drawn << " profiles, range " << fan.max_range_m()
+              << " m)\n";
     return 0;
   };
   return {cli, run};

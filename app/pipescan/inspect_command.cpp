@@ -4,6 +4,7 @@
 #include "commands.h"
 #include "inspection_cli.h"
 #include "pipescan/io/session/session_folder.h"
+#include "pipescan/reports/inspection_analysis.h"
 #include "pipescan/reports/inspection_files.h"
 
 namespace pipescan::app {
@@ -60,9 +61,10 @@ Command add_inspect_command(CLI::App& app) {
         }
       }
     }
-    reports::apply_session(session, *options, args->inspection.radius_m.has_value());
-    options->figure_data = false;  // no figures here: no waterfall, no kept sweeps
-    auto result = reports::analyse_inspection(session, *options);
+    pipeline::apply_session(session, *options, args->inspection.radius_m.has_value());
+    reports::FigureDataOptions figures;
+    figures.enabled = false;  // no figures here: no waterfall, no kept sweeps
+    auto result = reports::analyse_inspection(session, *options, figures);
     if (!result) {
       std::cerr << who << io::to_string(result.error()) << "\n";
       return 1;

@@ -20,12 +20,14 @@ std::optional<Eigen::Vector3d> parse_xyz(const std::string& text) {
   return v;
 }
 
-void add_inspection_options(CLI::App& cli, InspectionArgs& a) {
+void add_inspection_options(CLI::App& cli, InspectionArgs& a, bool stations) {
   cli.add_option("--radius", a.radius_m,
                  "Nominal pipe radius (m); default: the session's diameter / 2, else 0.23")
       ->check(CLI::Range(0.01, 10.0));
-  cli.add_option("--estimator", a.estimator, "Centre estimator: ours (default, the most accurate) or paper")
-      ->check(CLI::IsMember({"ours", "paper"}));
+  cli.add_option("--estimator", a.estimator,
+                 "Centre estimator: sweep_circle_fit (default, the most accurate; also 'ours') or\n"
+                 "two_point_filter (the paper's two-point Kalman filter, needs a Ping1D; also 'paper')")
+      ->check(CLI::IsMember(kEstimatorNames));
   cli.add_option("--ping360-zero", a.ping360_zero,
                  "Clock hour of Ping360 head angle 0 seen from behind (default 12)");
   cli.add_flag("--ping360-ccw", a.ping360_ccw, "Ping360 head angles grow counter-clockwise seen from behind");
@@ -40,6 +42,10 @@ void add_inspection_options(CLI::App& cli, InspectionArgs& a) {
   cli.add_option("--speed-of-sound", a.speed_of_sound_m_s, "Speed of sound in the water (m/s)")
       ->capture_default_str()
       ->check(CLI::Range(1000.0, 2000.0));
+  cli.add_option("--config", a.config,
+                 "TOML config with [ranges...], [track...] and [inspect...] tables (docs/formats.md)")
+      ->check(CLI::ExistingFile);
+  if (!stations) return;
   cli.add_option("--station", a.station, "Station source: constant_speed, known_length, odometer or truth")
       ->capture_default_str()
       ->check(CLI::IsMember({"constant_speed", "known_length", "odometer", "truth"}));
@@ -51,17 +57,14 @@ void add_inspection_options(CLI::App& cli, InspectionArgs& a) {
   cli.add_option("--station-table", a.station_table,
                  "odometer: CSV of t_s,distance_m; truth: the simulator's truth_pings.csv (time_s, y_m)")
       ->check(CLI::ExistingFile);
-  cli.add_option("--config", a.config,
-                 "TOML config with [ranges...], [track...] and [inspect...] tables (docs/formats.md)")
-      ->check(CLI::ExistingFile);
 }
 
-std::optional<reports::InspectionOptions> inspection_options(const InspectionArgs& a,
-                                                             const std::string& command) {
+std::optional<pipeline::InspectionOptions> inspection_options(const InspectionArgs& a,
+                                                              const std::string& command) {
   const std::string who = "pipescan " + command + ": ";
-  reports::InspectionOptions o;
+  pipeline::InspectionOptions o;
   if (a.radius_m) o.radius_m = *a.radius_m;
-  o.estimator = a.estimator;
+  o.estimator = core::parse_centre_method(a.estimator).value_or(core::CentreMethod::SweepCircleFit);
   if (!a.config.empty()) {
     auto file = io::ConfigFile::load(a.config);
     if (!file) {
@@ -98,7 +101,7 @@ std::optional<reports::InspectionOptions> inspection_options(const InspectionArg
   o.timeline.ping1d_time_offset_s = a.ping1d_time_offset_s;
   o.timeline.speed_of_sound_m_s = a.speed_of_sound_m_s;
   if (!a.start_time.empty()) {
-    o.timeline.start_time_unix_s = reports::parse_start_time(a.start_time);
+    o.timeline.start_time_unix_s = pipeline::parse_start_time(a.start_time);
     if (!o.timeline.start_time_unix_s) {
       std::cerr << who << "--start-time " << a.start_time
                 << ": expected Unix seconds or an ISO 8601 UTC time\n";

@@ -15,6 +15,7 @@
 #include "inspection_cli.h"
 #include "pipescan/io/session/session_folder.h"
 #include "pipescan/reports/batch.h"
+#include "pipescan/reports/inspection_analysis.h"
 #include "pipescan/reports/inspection_report.h"
 
 namespace pipescan::app {
@@ -26,7 +27,8 @@ constexpr int kBarWidth = 30;
 // Progress on stderr: a bar with an ETA on a terminal, plain lines otherwise.
 class Progress {
  public:
-  Progress(std::size_t total) : total_(total), tty_(isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()) {}
+  Progress(std::size_t total)
+      : total_(total), tty_(isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()) {}
   void done(const std::string& id, const std::string& status) {
     std::lock_guard lock(mutex_);
     ++done_;
@@ -34,9 +36,9 @@ class Progress {
     const double eta = done_ ? elapsed / done_ * (total_ - done_) : 0.0;
     if (tty_) {
       const int filled = total_ ? static_cast<int>(kBarWidth * done_ / total_) : kBarWidth;
-      std::cerr << "\r[" << std::string(filled, '#') << std::string(kBarWidth - filled, '-') << "] " << done_ << "/"
-                << total_ << "  ETA " << static_cast<int>(eta + 0.5) << " s   " << (done_ == total_ ? "\n" : "")
-                << std::flush;
+      std::cerr << "\r[" << std::string(filled, '#') << std::string(kBarWidth - filled, '-') << "] " << done_
+                << "/" << total_ << "  ETA " << static_cast<int>(eta + 0.5) << " s   "
+                << (done_ == total_ ? "\n" : "") << std::flush;
     } else {
       std::cerr << "report: " << done_ << "/" << total_ << " " << id << " " << status << " (ETA "
                 << static_cast<int>(eta + 0.5) << " s)\n";
@@ -69,16 +71,24 @@ Command add_report_command(CLI::App& app) {
     InspectionArgs inspection;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* cli = app.add_subcommand(
-      "report",
-      "Reports for one inspection or a batch: each input is a Ping360 log, a session folder, or a folder searched\n"
-      "recursively for session folders. Per inspection, in --out/<id>/: report.pdf, PNG figures, sections.csv,\n"
-      "defects.csv/json, summary.json, cloud.ply, mesh.ply. Over the batch: index.csv and index.html. Inputs whose\n"
-      "outputs are up to date are skipped (--force redoes them). Exit status 0 when every inspection succeeded.");
-  cli->add_option("inputs", args->inputs, "Logs, session folders or folders of them")->required()->check(CLI::ExistingPath);
+  CLI::App* cli = app.add_subcommand("report",
+                                     "Reports for one inspection or a batch: each input is a Ping360 log, a "
+                                     "session folder, or a folder searched\n"
+                                     "recursively for session folders. Per inspection, in --out/<id>/: "
+                                     "report.pdf, PNG figures, sections.csv,\n"
+                                     "defects.csv/json, summary.json, cloud.ply, mesh.ply. Over the batch: "
+                                     "index.csv and index.html. Inputs whose\n"
+                                     "outputs are up to date are skipped (--force redoes them). Exit status "
+                                     "0 when every inspection succeeded.");
+  cli->add_option("inputs", args->inputs, "Logs, session folders or folders of them")
+      ->required()
+      ->check(CLI::ExistingPath);
   cli->add_option("--out", args->out, "Folder for the reports")->required();
-  cli->add_option("-j,--jobs", args->jobs, "Inspections in parallel")->capture_default_str()->check(CLI::Range(1, 256));
-  cli->add_option("--shard", args->shard, "i/n: only this machine's share of the batch (1-based, e.g. $SLURM_ARRAY_TASK_ID/8)");
+  cli->add_option("-j,--jobs", args->jobs, "Inspections in parallel")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
+  cli->add_option("--shard", args->shard,
+                  "i/n: only this machine's share of the batch (1-based, e.g. $SLURM_ARRAY_TASK_ID/8)");
   cli->add_flag("--force", args->force, "Redo inspections whose outputs are up to date");
   add_inspection_options(*cli, args->inspection);
   auto run = [args]() {
@@ -107,7 +117,8 @@ Command add_report_command(CLI::App& app) {
     const auto gui = make_headless_gui();
     std::filesystem::create_directories(args->out);
     const std::string config_text = read_text(args->inspection.config) + args->inspection.estimator +
-                                    std::to_string(args->inspection.radius_m.value_or(0)) + args->inspection.station;
+                                    std::to_string(args->inspection.radius_m.value_or(0)) +
+                                    args->inspection.station;
     std::vector<reports::IndexEntry> entries(inputs.size());
     Progress progress(inputs.size());
     std::atomic<std::size_t> next{0};
@@ -136,8 +147,8 @@ Command add_report_command(CLI::App& app) {
             session.folder = input.path.parent_path();
             session.ping360 = input.path;
           }
-          reports::InspectionOptions options = *base_options;
-          reports::apply_session(session, options, args->inspection.radius_m.has_value());
+          pipeline::InspectionOptions options = *base_options;
+          pipeline::apply_session(session, options, args->inspection.radius_m.has_value());
           auto result = reports::analyse_inspection(session, options);
           if (!result) throw std::runtime_error(io::to_string(result.error()));
           result->id = input.id;
@@ -145,8 +156,10 @@ Command add_report_command(CLI::App& app) {
           ro.rules = options.defects;
           ro.ping360_zero_clock_hour = options.tracker.mounting.ping360.zero_clock_hour;
           ro.ping360_clockwise = !options.tracker.mounting.ping360.counter_clockwise;
-          if (auto ok = reports::write_report(out, *result, ro); !ok) throw std::runtime_error(io::to_string(ok.error()));
-          if (auto ok = reports::write_stamp(out, stamp); !ok) throw std::runtime_error(io::to_string(ok.error()));
+          if (auto ok = reports::write_report(out, *result, ro); !ok)
+            throw std::runtime_error(io::to_string(ok.error()));
+          if (auto ok = reports::write_stamp(out, stamp); !ok)
+            throw std::runtime_error(io::to_string(ok.error()));
           e.status = "ok";
           e.length_m = result->length_m();
           e.worst_defect = reports::worst_defect_text(*result);

@@ -91,6 +91,7 @@ json summary_json(const InspectionResult& r) {
            {"estimator", r.estimator},
            {"station_source", r.station_source}}}};
   if (m.nominal_diameter_m) j["nominal_diameter_m"] = *m.nominal_diameter_m;
+  j["options"] = r.options;
   json conventions = json::object();
   for (const auto& [field, convention] : core::section_conventions())
     conventions[std::string(field)] = std::string(convention);

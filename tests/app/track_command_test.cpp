@@ -134,7 +134,7 @@ TEST(TrackCommand, WritesTheDocumentedColumnsOneRowPerPing) {
                              "depth_m", "roll_rad"})
     EXPECT_NE(std::find(header.begin(), header.end(), column), header.end()) << column;
   ASSERT_FALSE(rows.empty());
-  EXPECT_EQ(rows.back().at("estimator"), "ours");  // the default: the most accurate
+  EXPECT_EQ(rows.back().at("estimator"), "sweep_circle_fit");  // the default: the most accurate
   EXPECT_NE(r.err.find("alignment by depth"), std::string::npos) << r.err;
   EXPECT_FALSE(rows.back().at("depth_m").empty());
 }
@@ -171,7 +171,7 @@ TEST(TrackCommand, PaperEstimatorOnRequest) {
   ASSERT_EQ(r.status, 0) << r.err;
   const Table rows = parse_csv(r.out);
   ASSERT_FALSE(rows.empty());
-  EXPECT_EQ(rows.back().at("estimator"), "paper");
+  EXPECT_EQ(rows.back().at("estimator"), "two_point_filter");
   EXPECT_LE(rmse(rows, d), 0.03);
 }
 

@@ -27,8 +27,8 @@ io::Session bundled_session(const std::string& name) {
 
 TEST(InspectionAnalysis, SpoolsPingsAndSectionProfilesAndReadsThemBackWhole) {
   const io::Session session = bundled_session("dent_and_constriction");
-  InspectionOptions options;
-  apply_session(session, options, false);
+  pipeline::InspectionOptions options;
+  pipeline::apply_session(session, options, false);
   auto result = analyse_inspection(session, options);
   ASSERT_TRUE(result) << io::to_string(result.error());
   // All the pings, in time order (451 records of 72 bytes fit the first 64 KiB chunk: in memory).
@@ -69,12 +69,12 @@ TEST(InspectionAnalysis, SpoolsPingsAndSectionProfilesAndReadsThemBackWhole) {
 // and the kept sweeps are left empty.
 TEST(InspectionAnalysis, WithoutFigureDataTheAnalysisIsTheSame) {
   const io::Session session = bundled_session("dent_and_constriction");
-  InspectionOptions with, without;
-  apply_session(session, with, false);
-  apply_session(session, without, false);
-  without.figure_data = false;
-  auto a = analyse_inspection(session, with);
-  auto b = analyse_inspection(session, without);
+  pipeline::InspectionOptions options;
+  pipeline::apply_session(session, options, false);
+  FigureDataOptions no_figures;
+  no_figures.enabled = false;
+  auto a = analyse_inspection(session, options);
+  auto b = analyse_inspection(session, options, no_figures);
   ASSERT_TRUE(a && b);
   EXPECT_FALSE(a->sweeps.empty());
   EXPECT_TRUE(b->sweeps.empty());

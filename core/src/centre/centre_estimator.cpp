@@ -34,12 +34,18 @@ const CentreEstimatorOptions& checked(const CentreEstimatorOptions& options) {
 
 std::string_view to_string(CentreMethod method) {
   switch (method) {
-    case CentreMethod::Paper:
-      return "paper";
-    case CentreMethod::Ours:
-      return "ours";
+    case CentreMethod::TwoPointFilter:
+      return "two_point_filter";
+    case CentreMethod::SweepCircleFit:
+      return "sweep_circle_fit";
   }
   return "unknown";
+}
+
+std::optional<CentreMethod> parse_centre_method(std::string_view text) {
+  if (text == "two_point_filter" || text == "paper") return CentreMethod::TwoPointFilter;
+  if (text == "sweep_circle_fit" || text == "ours") return CentreMethod::SweepCircleFit;
+  return std::nullopt;
 }
 
 std::string_view to_string(CentreSource source) {
@@ -59,7 +65,8 @@ std::vector<std::string> validate(const CentreEstimatorOptions& options) {
   append(errors, validate(options.two_point), "two_point");
   append(errors, validate(options.covariance), "covariance");
   append(errors, validate(options.filter), "filter");
-  if (options.method == CentreMethod::Ours) append(errors, validate(options.circle_fit), "circle_fit");
+  if (options.method == CentreMethod::SweepCircleFit)
+    append(errors, validate(options.circle_fit), "circle_fit");
   if (!(std::isfinite(options.ambiguity_margin_m) && options.ambiguity_margin_m >= 0.0)) {
     add_error(errors, "CentreEstimatorOptions", "ambiguity_margin_m", options.ambiguity_margin_m,
               "must be >= 0");
@@ -92,7 +99,7 @@ std::vector<std::string> validate(const CentreEstimatorOptions& options) {
 
 CentreEstimatorOptions paper_estimator_options(double radius_m) {
   CentreEstimatorOptions o;
-  o.method = CentreMethod::Paper;
+  o.method = CentreMethod::TwoPointFilter;
   o.two_point.radius_m = radius_m;
   o.covariance.model = CovarianceModel::PaperMixture;
   o.filter.model = MotionModel::RandomWalk;
@@ -105,7 +112,7 @@ CentreEstimatorOptions paper_estimator_options(double radius_m) {
 
 CentreEstimatorOptions ours_estimator_options(double radius_m) {
   CentreEstimatorOptions o;
-  o.method = CentreMethod::Ours;
+  o.method = CentreMethod::SweepCircleFit;
   o.two_point.radius_m = radius_m;
   o.covariance.model = CovarianceModel::Propagated;
   o.filter.model = MotionModel::RandomWalk;
@@ -192,7 +199,7 @@ double CentreEstimator::point_update_radius_m() const {
 
 CentreEstimatorOutput CentreEstimator::update(const CentreEstimatorInput& input, double dt_s) {
   CentreEstimatorOutput out;
-  const bool ours = options_.method == CentreMethod::Ours;
+  const bool ours = options_.method == CentreMethod::SweepCircleFit;
   const double radius = options_.two_point.radius_m;
   if (std::isfinite(dt_s) && dt_s > 0.0) time_s_ += dt_s;
 

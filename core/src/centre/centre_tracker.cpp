@@ -105,9 +105,28 @@ std::string to_string(std::uint32_t flags) {
 CentreTracker::CentreTracker(const CentreTrackerOptions& options)
     : options_(checked(options)), estimator_([&] {
         CentreEstimatorOptions e = options.estimator;
-        if (e.method == CentreMethod::Ours) e.radius_check_fraction = options.radius_tolerance_fraction;
+        if (e.method == CentreMethod::SweepCircleFit)
+          e.radius_check_fraction = options.radius_tolerance_fraction;
         return e;
       }()) {}
+
+CentreTrackerState CentreTracker::state() const {
+  return {estimator_.state(), last_ping_t_s_, last_fused_t_s_, ping1d_,     good_ping1d_,
+          last_depth_m_,      first_depth_m_, last_roll_rad_,  last_flags_, episodes_};
+}
+
+void CentreTracker::restore(const CentreTrackerState& s) {
+  estimator_.restore(s.estimator);
+  last_ping_t_s_ = s.last_ping_t_s;
+  last_fused_t_s_ = s.last_fused_t_s;
+  ping1d_ = s.ping1d;
+  good_ping1d_ = s.good_ping1d;
+  last_depth_m_ = s.last_depth_m;
+  first_depth_m_ = s.first_depth_m;
+  last_roll_rad_ = s.last_roll_rad;
+  last_flags_ = s.last_flags;
+  episodes_ = s.episodes;
+}
 
 void CentreTracker::reset() {
   estimator_.reset();

@@ -50,22 +50,22 @@ BaseDiameterTracker::BaseDiameterTracker(const BaseDiameterOptions& options) : o
 }
 
 void BaseDiameterTracker::reset() {
-  clean_ = 0;
-  sum_diameter_m_ = sum_area_m2_ = 0.0;
+  state_.clean = 0;
+  state_.sum_diameter_m = state_.sum_area_m2 = 0.0;
 }
 
 SectionBase BaseDiameterTracker::current() const {
-  const bool enough = clean_ >= options_.min_clean_sections;
+  const bool enough = state_.clean >= options_.min_clean_sections;
   if (options_.use_clean_sections && enough) {
-    const double n = static_cast<double>(clean_);
-    return {sum_diameter_m_ / n, sum_area_m2_ / n, BaseSource::CleanSections};
+    const double n = static_cast<double>(state_.clean);
+    return {state_.sum_diameter_m / n, state_.sum_area_m2 / n, BaseSource::CleanSections};
   }
   if (options_.nominal_diameter_m)
     return {*options_.nominal_diameter_m, polygon_area_m2(*options_.nominal_diameter_m, options_.bins),
             BaseSource::Nominal};
-  if (clean_ > 0) {
-    const double n = static_cast<double>(clean_);
-    return {sum_diameter_m_ / n, sum_area_m2_ / n, BaseSource::Provisional};
+  if (state_.clean > 0) {
+    const double n = static_cast<double>(state_.clean);
+    return {state_.sum_diameter_m / n, state_.sum_area_m2 / n, BaseSource::Provisional};
   }
   return {};
 }
@@ -78,9 +78,9 @@ bool BaseDiameterTracker::add(const SectionFit& fit) {
   if (base.diameter_m > 0.0 &&
       std::abs(fit.d_mean_m / base.diameter_m - 1.0) * 100.0 > options_.max_diameter_deviation_pct)
     return false;
-  ++clean_;
-  sum_diameter_m_ += fit.d_mean_m;
-  sum_area_m2_ += fit.area_m2;
+  ++state_.clean;
+  state_.sum_diameter_m += fit.d_mean_m;
+  state_.sum_area_m2 += fit.area_m2;
   return true;
 }
 

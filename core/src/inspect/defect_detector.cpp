@@ -121,7 +121,7 @@ DefectDetector::DefectDetector(const DefectDetectorOptions& options) : options_(
 }
 
 void DefectDetector::reset() {
-  runs_ = {};
+  state_.runs = {};
   closed_count_ = 0;
 }
 
@@ -169,7 +169,7 @@ SectionVerdict DefectDetector::judge(const SectionFit& f) const {
 }
 
 void DefectDetector::extend(DefectKind kind, const SectionFit& f) {
-  Run& run = runs_[slot(kind)];
+  Run& run = state_.runs[slot(kind)];
   const double station = kind == DefectKind::InwardBulge ? f.inward_station_m : f.station_m;
   if (run.open && std::abs(station - run.last_station_m) > options_.merge_gap_m) close(kind);
   double value = 0.0;
@@ -212,7 +212,7 @@ void DefectDetector::extend(DefectKind kind, const SectionFit& f) {
 }
 
 void DefectDetector::close(DefectKind kind) {
-  Run& run = runs_[slot(kind)];
+  Run& run = state_.runs[slot(kind)];
   if (!run.open) return;
   run.open = false;
   Defect d = run.defect;
@@ -233,7 +233,8 @@ std::span<const Defect> DefectDetector::update(const SectionFit& fit, SectionVer
     const auto kind = static_cast<DefectKind>(k);
     if (flagged[k]) {
       extend(kind, fit);
-    } else if (runs_[k].open && std::abs(fit.station_m - runs_[k].last_station_m) > options_.merge_gap_m) {
+    } else if (state_.runs[k].open &&
+               std::abs(fit.station_m - state_.runs[k].last_station_m) > options_.merge_gap_m) {
       close(kind);
     }
   }

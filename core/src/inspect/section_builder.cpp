@@ -91,35 +91,36 @@ SectionBuilder::SectionBuilder(const SectionBuilderOptions& options) : options_(
 }
 
 void SectionBuilder::reset() {
-  head_ = count_ = 0;
-  cumulative_rad_ = last_emit_rad_ = 0.0;
-  last_clock_rad_.reset();
-  emitted_any_ = false;
-  next_index_ = 0;
+  state_.head = state_.count = 0;
+  state_.cumulative_rad = state_.last_emit_rad = 0.0;
+  state_.last_clock_rad.reset();
+  state_.emitted_any = false;
+  state_.next_index = 0;
   section_ = Section{};
 }
 
 bool SectionBuilder::add(const SectionPing& ping) {
   constexpr std::size_t kCap = SectionBuilderOptions::kMaxPings;
   double step = 0.0;
-  if (last_clock_rad_) step = std::abs(wrap_pi(ping.beam_clock_body_rad - *last_clock_rad_));
-  last_clock_rad_ = ping.beam_clock_body_rad;
-  cumulative_rad_ += step;
-  ring_[head_] = ping;
-  rotation_[head_] = cumulative_rad_;
-  head_ = (head_ + 1) % kCap;
-  count_ = std::min(count_ + 1, kCap);
+  if (state_.last_clock_rad) step = std::abs(wrap_pi(ping.beam_clock_body_rad - *state_.last_clock_rad));
+  state_.last_clock_rad = ping.beam_clock_body_rad;
+  state_.cumulative_rad += step;
+  state_.ring[state_.head] = ping;
+  state_.rotation[state_.head] = state_.cumulative_rad;
+  state_.head = (state_.head + 1) % kCap;
+  state_.count = std::min(state_.count + 1, kCap);
   // Drop pings that fell out of the window (rotation since them >= window).
-  while (count_ > 1) {
-    const std::size_t oldest = (head_ + kCap - count_) % kCap;
-    if (cumulative_rad_ - rotation_[oldest] < options_.window_rad - 1e-9) break;
-    --count_;
+  while (state_.count > 1) {
+    const std::size_t oldest = (state_.head + kCap - state_.count) % kCap;
+    if (state_.cumulative_rad - state_.rotation[oldest] < options_.window_rad - 1e-9) break;
+    --state_.count;
   }
-  const bool full = cumulative_rad_ + step >= options_.window_rad - 1e-9 || count_ == kCap;
+  const bool full = state_.cumulative_rad + step >= options_.window_rad - 1e-9 || state_.count == kCap;
   if (!full) return false;
-  if (emitted_any_ && cumulative_rad_ - last_emit_rad_ < options_.stride_rad - 1e-9) return false;
-  emitted_any_ = true;
-  last_emit_rad_ = cumulative_rad_;
+  if (state_.emitted_any && state_.cumulative_rad - state_.last_emit_rad < options_.stride_rad - 1e-9)
+    return false;
+  state_.emitted_any = true;
+  state_.last_emit_rad = state_.cumulative_rad;
   build();
   return true;
 }
@@ -127,8 +128,8 @@ bool SectionBuilder::add(const SectionPing& ping) {
 void SectionBuilder::build() {
   constexpr std::size_t kCap = SectionBuilderOptions::kMaxPings;
   Section& s = section_;
-  s.index = next_index_++;
-  s.pings = count_;
+  s.index = state_.next_index++;
+  s.pings = state_.count;
   s.pings_without_range = s.pings_without_centre = 0;
   s.point_count = 0;
   s.flags = 0;
@@ -136,8 +137,8 @@ void SectionBuilder::build() {
   s.station_start_m = std::numeric_limits<double>::infinity();
   s.station_end_m = -std::numeric_limits<double>::infinity();
   std::optional<double> previous_t;
-  for (std::size_t k = 0; k < count_; ++k) {
-    const SectionPing& p = ring_[(head_ + kCap - count_ + k) % kCap];
+  for (std::size_t k = 0; k < state_.count; ++k) {
+    const SectionPing& p = state_.ring[(state_.head + kCap - state_.count + k) % kCap];
     if (k == 0) s.t_start_s = p.t_s;
     s.t_end_s = p.t_s;
     if (previous_t && p.t_s - *previous_t > options_.max_ping_gap_s)
@@ -162,8 +163,9 @@ void SectionBuilder::build() {
     q.t_s = p.t_s;
     station_sum += p.station_m;
   }
-  s.station_m = s.point_count > 0 ? station_sum / static_cast<double>(s.point_count)
-                                  : ping_station_sum / static_cast<double>(std::max<std::size_t>(count_, 1));
+  s.station_m = s.point_count > 0
+                    ? station_sum / static_cast<double>(s.point_count)
+                    : ping_station_sum / static_cast<double>(std::max<std::size_t>(state_.count, 1));
   if (s.point_count < options_.min_points) s.flags |= static_cast<SectionFlags>(SectionFlag::TooFewPoints);
   if (static_cast<double>(s.pings_without_centre) >
       options_.max_centre_gap_fraction * static_cast<double>(s.pings))

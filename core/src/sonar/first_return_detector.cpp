@@ -125,6 +125,23 @@ void FirstReturnDetector::reset() {
   last_t_s_.reset();
 }
 
+FirstReturnDetectorState FirstReturnDetector::state() const {
+  return {track_m_,    track_angle_rad_, slope_m_per_rad_, track_strong_, track_age_,
+          previous_m_, previous_count_,  last_t_s_,        predictor_};
+}
+
+void FirstReturnDetector::restore(const FirstReturnDetectorState& s) {
+  track_m_ = s.track_m;
+  track_angle_rad_ = s.track_angle_rad;
+  slope_m_per_rad_ = s.slope_m_per_rad;
+  track_strong_ = s.track_strong;
+  track_age_ = s.track_age;
+  previous_m_ = s.previous_m;
+  previous_count_ = s.previous_count;
+  last_t_s_ = s.last_t_s;
+  predictor_ = s.predictor;
+}
+
 void FirstReturnDetector::prepare(const SonarProfile& profile) {
   const auto x = profile.intensity;
   n_ = x.size();

@@ -108,6 +108,18 @@ RangeEstimate RangeExtractor::process(const SonarProfile& profile) {
   return out;
 }
 
+RangeExtractorState RangeExtractor::state() const {
+  RangeExtractorState s;
+  s.filter = filter_.state();
+  if (const auto* d = std::get_if<FirstReturnDetector>(&detector_)) s.first_return = d->state();
+  return s;
+}
+
+void RangeExtractor::restore(const RangeExtractorState& state) {
+  filter_.restore(state.filter);
+  if (auto* d = std::get_if<FirstReturnDetector>(&detector_)) d->restore(state.first_return);
+}
+
 void RangeExtractor::reset() {
   filter_.reset();
   if (auto* d = std::get_if<FirstReturnDetector>(&detector_)) d->reset();

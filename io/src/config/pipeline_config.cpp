@@ -1,44 +1,48 @@
 #include "pipescan/io/config/pipeline_config.h"
 
 #include <algorithm>
-#include <array>
 #include <string_view>
 #include <utility>
 
+#include "pipescan/core/inspect/base_diameter.h"
+#include "pipescan/core/inspect/defect_detector.h"
+#include "pipescan/core/inspect/section_builder.h"
+#include "pipescan/core/inspect/section_fit.h"
+#include "pipescan/io/config/options_reader.h"
 #include "pipescan/io/config/range_options_file.h"
 #include "pipescan/io/config/track_options_file.h"
 
 namespace pipescan::io {
 namespace {
 
-// The sections read by read_range_options (range_options_file.cpp), read_track_options
-// (track_options_file.cpp) and read_inspect_options (inspect_options_file.cpp); a reader that adds a
-// table adds it here (test PipelineTables.*).
-constexpr std::array<std::string_view, 16> kTables = {"ranges",
-                                                      "ranges.paper",
-                                                      "ranges.cwt",
-                                                      "ranges.threshold",
-                                                      "ranges.strongest",
-                                                      "ranges.first_return",
-                                                      "ranges.filter",
-                                                      "track",
-                                                      "track.ping360",
-                                                      "track.ping1d",
-                                                      "track.circle_fit",
-                                                      "track.estimator",
-                                                      "inspect.sections",
-                                                      "inspect.section_fit",
-                                                      "inspect.base_diameter",
-                                                      "inspect.defects"};
+// Every table the readers read, from the options' field lists: [ranges...], [track...] and the four
+// [inspect...] tables (test PipelineTables.*).
+std::vector<std::string> known_tables() {
+  std::vector<std::string> tables;
+  core::RangeExtractorOptions ranges;
+  collect_tables("ranges", ranges, tables);
+  core::CentreTrackerOptions tracker;
+  collect_tables("track", tracker, tables);
+  core::SectionBuilderOptions sections;
+  collect_tables("inspect.sections", sections, tables);
+  core::SectionFitOptions fit;
+  collect_tables("inspect.section_fit", fit, tables);
+  core::BaseDiameterOptions base;
+  collect_tables("inspect.base_diameter", base, tables);
+  core::DefectDetectorOptions defects;
+  collect_tables("inspect.defects", defects, tables);
+  return tables;
+}
 
 }  // namespace
 
 std::vector<std::string> unknown_pipeline_tables(const ConfigFile& file) {
   std::vector<std::string> errors;
+  const std::vector<std::string> tables = known_tables();
   for (const auto& t : file.tables_with_keys()) {
-    if (std::find(kTables.begin(), kTables.end(), t.name) != kTables.end()) continue;
+    if (std::find(tables.begin(), tables.end(), t.name) != tables.end()) continue;
     std::string known;
-    for (const auto k : kTables) known += (known.empty() ? "" : ", ") + std::string(k);
+    for (const auto& k : tables) known += (known.empty() ? "" : ", ") + k;
     errors.push_back(file.file().string() + ":" + std::to_string(t.line) + ": [" +
                      (t.name.empty() ? std::string("top level") : t.name) +
                      "]: unknown table (known: " + known + ")");

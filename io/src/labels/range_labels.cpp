@@ -5,36 +5,10 @@
 #include <map>
 #include <sstream>
 
+#include "pipescan/io/labels/csv_line.h"
+
 namespace pipescan::io {
 namespace {
-
-std::vector<std::string> split_csv(const std::string& line) {
-  std::vector<std::string> cells;
-  std::string cell;
-  bool quoted = false;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
-        cell.push_back('"');
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        cell.push_back(c);
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      cells.push_back(cell);
-      cell.clear();
-    } else if (c != '\r') {
-      cell.push_back(c);
-    }
-  }
-  cells.push_back(cell);
-  return cells;
-}
 
 std::string quote(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -61,12 +35,12 @@ Result<std::vector<RangeLabel>> read_range_labels(const std::filesystem::path& f
   std::string line;
   std::size_t line_no = 0;
   auto fail = [&](const std::string& field, const std::string& what) {
-    return tl::unexpected(IoError{file, line_no, std::nullopt, "labels line " + std::to_string(line_no) + ": " + field, what});
+    return tl::unexpected(IoError{file, 0, std::nullopt, "labels: " + field, what, line_no});
   };
   while (std::getline(in, line)) {
     ++line_no;
     if (line.empty() || line[0] == '#') continue;
-    const auto cells = split_csv(line);
+    const auto cells = split_csv_line(line);
     if (column.empty()) {
       for (std::size_t i = 0; i < cells.size(); ++i) column[cells[i]] = i;
       for (const char* name : required) {
@@ -82,12 +56,16 @@ Result<std::vector<RangeLabel>> read_range_labels(const std::filesystem::path& f
     RangeLabel label;
     label.log = cell("log");
     label.labeler = cell("labeler");
-    if (!parse_number(cell("ping_index"), label.ping_index)) return fail("ping_index", "\"" + cell("ping_index") + "\" is not a count");
-    if (!parse_number(cell("time_s"), label.time_s)) return fail("time_s", "\"" + cell("time_s") + "\" is not a number");
-    if (!parse_number(cell("angle_grad"), label.angle_grad)) return fail("angle_grad", "\"" + cell("angle_grad") + "\" is not a number");
+    if (!parse_number(cell("ping_index"), label.ping_index))
+      return fail("ping_index", "\"" + cell("ping_index") + "\" is not a count");
+    if (!parse_number(cell("time_s"), label.time_s))
+      return fail("time_s", "\"" + cell("time_s") + "\" is not a number");
+    if (!parse_number(cell("angle_grad"), label.angle_grad))
+      return fail("angle_grad", "\"" + cell("angle_grad") + "\" is not a number");
     if (!cell("range_m").empty()) {
       double r = 0.0;
-      if (!parse_number(cell("range_m"), r) || !(r >= 0.0)) return fail("range_m", "\"" + cell("range_m") + "\" is not a range");
+      if (!parse_number(cell("range_m"), r) || !(r >= 0.0))
+        return fail("range_m", "\"" + cell("range_m") + "\" is not a range");
       label.range_m = r;
     }
     labels.push_back(std::move(label));

@@ -45,7 +45,8 @@ TEST(RangeLabels, ColumnsInAnyOrderAndCommentsAreAccepted) {
 }
 
 TEST(RangeLabels, ErrorsNameTheLineAndColumn) {
-  auto missing = read_range_labels(temp_file("labels_missing.csv", "log,ping_index,time_s,angle_grad,labeler\n"));
+  auto missing =
+      read_range_labels(temp_file("labels_missing.csv", "log,ping_index,time_s,angle_grad,labeler\n"));
   ASSERT_FALSE(missing);
   EXPECT_NE(missing.error().field.find("range_m"), std::string::npos);
 
@@ -53,8 +54,9 @@ TEST(RangeLabels, ErrorsNameTheLineAndColumn) {
                                          "log,ping_index,time_s,angle_grad,range_m,labeler\na,0,0,0,0.2,x\n"
                                          "a,1,0.1,1,-3,x\n"));
   ASSERT_FALSE(bad);
-  EXPECT_EQ(bad.error().offset, 3u);
-  EXPECT_NE(bad.error().field.find("line 3"), std::string::npos);
+  EXPECT_EQ(bad.error().line, 3u);  // a line, not a byte offset
+  EXPECT_NE(to_string(bad.error()).find("labels_bad.csv:3: labels: range_m"), std::string::npos)
+      << to_string(bad.error());
   EXPECT_NE(bad.error().field.find("range_m"), std::string::npos);
 
   EXPECT_FALSE(read_range_labels(std::filesystem::temp_directory_path() / "no_such_labels.csv"));

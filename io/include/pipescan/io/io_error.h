@@ -5,23 +5,23 @@
 #include <filesystem>
 #include <optional>
 #include <string>
-
 #include <tl/expected.hpp>
 
 namespace pipescan::io {
 
 struct IoError {
-  std::filesystem::path file;          // empty for an in-memory source or a wire
-  std::uint64_t offset = 0;            // first byte that was wrong (file offset, or stream offset)
-  std::optional<std::size_t> record;   // record index in the file, when past the header
-  std::string field;                   // e.g. "pingviewer.record.time"
-  std::string what;                    // e.g. "length 4294967000 exceeds the 3172 bytes left"
+  std::filesystem::path file;         // empty for an in-memory source or a wire
+  std::uint64_t offset = 0;           // first byte that was wrong (file offset, or stream offset)
+  std::optional<std::size_t> record;  // record index in the file, when past the header
+  std::string field;                  // e.g. "pingviewer.record.time"
+  std::string what;                   // e.g. "length 4294967000 exceeds the 3172 bytes left"
+  std::optional<std::size_t> line = std::nullopt;  // 1-based line of a text file (CSV, TOML); offset unused
 };
 
 template <class T>
 using Result = tl::expected<T, IoError>;
 
-// "dive3.bin @ 0x1a2f0 (record 812): field: what"
+// "dive3.bin @ 0x1a2f0 (record 812): field: what", or "table.csv:12: field: what" for a line"
 std::string to_string(const IoError& error);
 
 }  // namespace pipescan::io

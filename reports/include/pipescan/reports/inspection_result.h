@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -98,6 +99,7 @@ struct InspectionResult {
   double radius_m = 0.23;
   double speed_of_sound_m_s = 1500.0;
   std::string detector, estimator, station_source;
+  nlohmann::json options;             // every parameter it was made with (pipeline/options_json.h)
   std::vector<std::string> warnings;  // parse problems and tracker episodes, with times/offsets
   std::size_t parse_problems = 0;
 

@@ -17,12 +17,16 @@
 
 namespace pipescan::core {
 
-enum class CentreMethod { Paper, Ours };
+// The paper's two-point Kalman filter (Ping360 + Ping1D point pairs) or the drift-aware sweep circle
+// fit (docs/centre-estimation.md).
+enum class CentreMethod { TwoPointFilter, SweepCircleFit };
 
-std::string_view to_string(CentreMethod method);
+std::string_view to_string(CentreMethod method);  // "two_point_filter", "sweep_circle_fit"
+// Also takes the former names "paper" and "ours"; nullopt for anything else.
+std::optional<CentreMethod> parse_centre_method(std::string_view text);
 
 struct CentreEstimatorOptions {
-  CentreMethod method = CentreMethod::Paper;
+  CentreMethod method = CentreMethod::TwoPointFilter;
   TwoPointCentreOptions two_point;
   BeamCovarianceOptions covariance;
   CentreFilterOptions filter;
@@ -75,6 +79,19 @@ struct CentreEstimatorOptions {
   // only when the fit is unusable. The fit is robust but averages its window; the pair is instantaneous.
   bool fuse_two_point_with_fit = false;
 };
+
+// The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
+// nested table, v.derived(key, field) for one set from the inputs, not from a config.
+template <class V>
+void visit_fields(V& v, CentreEstimatorOptions& o) {
+  v.derived("method", o.method);  // --estimator
+  v("fuse_two_point_with_fit", o.fuse_two_point_with_fit);
+  v("process_noise", o.filter.process_noise);
+  v("fit_every_updates", o.fit_every_updates);
+  v("point_update_sd_m", o.point_update_sd_m);
+  v("point_update_gate_nis", o.point_update_gate_nis);
+  v("point_update_window_radius_fraction", o.point_update_window_radius_fraction);
+}
 
 // Empty when valid; otherwise one "CentreEstimatorOptions::field = value: rule" per broken rule
 // (nested structs' messages included, prefixed by the member name).

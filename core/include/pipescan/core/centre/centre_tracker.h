@@ -48,6 +48,23 @@ struct CentreTrackerOptions {
   // at once. >= 0.
   double episode_min_s = 1.0;
 };
+
+// The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
+// nested table, v.derived(key, field) for one set from the inputs, not from a config.
+// The estimator's circle fit is its own table, [track.circle_fit], beside [track.estimator].
+template <class V>
+void visit_fields(V& v, CentreTrackerOptions& o) {
+  v("gap_s", o.gap_s);
+  v("ping1d_max_age_s", o.ping1d_max_age_s);
+  v("ping1d_min_confidence_pct", o.ping1d_min_confidence_pct);
+  v("radius_tolerance_fraction", o.radius_tolerance_fraction);
+  v("stale_after_s", o.stale_after_s);
+  v("episode_min_s", o.episode_min_s);
+  v.table("ping360", o.mounting.ping360);
+  v.table("ping1d", o.mounting.ping1d);
+  v.table("estimator", o.estimator);
+  v.table("circle_fit", o.estimator.circle_fit);
+}
 // Empty when valid; otherwise one "CentreTrackerOptions::field = value: rule" per broken rule.
 std::vector<std::string> validate(const CentreTrackerOptions& options);
 
@@ -81,6 +98,32 @@ struct TrackRow {
   std::vector<std::string> warnings;  // episodes that start (or end) at this ping, with the time
 };
 
+// Everything the tracker remembers between pings; state() and restore() for playback seeks.
+struct CentreTrackerState {
+  // A sensor episode: when it started, whether it was warned about, the short ones so far.
+  struct Episode {
+    std::optional<double> start_s;
+    bool warned = false;
+    std::size_t short_count = 0;
+    double short_total_s = 0.0;
+    double last_t_s = 0.0;
+  };
+  struct Ping1d {
+    double t_s = 0.0;
+    double distance_m = 0.0;
+    int confidence_pct = 0;
+    bool used = false;
+  };
+  static constexpr std::size_t kEpisodeKinds = 3;
+  CentreEstimatorState estimator;
+  std::optional<double> last_ping_t_s, last_fused_t_s;
+  std::optional<Ping1d> ping1d, good_ping1d;
+  std::optional<double> last_depth_m, first_depth_m;
+  double last_roll_rad = 0.0;
+  std::uint32_t last_flags = 0;
+  std::array<Episode, kEpisodeKinds> episodes{};
+};
+
 class CentreTracker {
  public:
   // Throws std::invalid_argument when validate(options) is not empty.
@@ -93,21 +136,18 @@ class CentreTracker {
                        const TrackNav& nav);
 
   void reset();
+  CentreTrackerState state() const;
+  void restore(const CentreTrackerState& state);
   const CentreTrackerOptions& options() const { return options_; }
   // One line per kind of sensor episode that had episodes shorter than episode_min_s (not warned
   // about one by one), with their count and total time; the one still running counts if it is short.
   std::vector<std::string> short_episodes() const;
 
  private:
-  // A sensor episode's state: when it started, whether it was warned about, the short ones so far.
-  struct Episode {
-    std::optional<double> start_s;
-    bool warned = false;
-    std::size_t short_count = 0;
-    double short_total_s = 0.0;
-    double last_t_s = 0.0;
-  };
+  using Episode = CentreTrackerState::Episode;
+  using Ping1d = CentreTrackerState::Ping1d;
   enum EpisodeKind { kNoTelemetry, kPing1dLowConfidence, kPing1dStale, kEpisodeKinds };
+  static_assert(kEpisodeKinds == CentreTrackerState::kEpisodeKinds);
   void sensor_episode(EpisodeKind kind, bool now, double t_s, std::vector<std::string>& warnings);
   void episode(std::uint32_t flags, TrackFlag flag, double t_s, const char* start, const char* end,
                std::vector<std::string>& warnings);
@@ -116,12 +156,6 @@ class CentreTracker {
   CentreEstimator estimator_;
   std::optional<double> last_ping_t_s_;
   std::optional<double> last_fused_t_s_;
-  struct Ping1d {
-    double t_s = 0.0;
-    double distance_m = 0.0;
-    int confidence_pct = 0;
-    bool used = false;
-  };
   std::optional<Ping1d> ping1d_;         // latest reading of any confidence
   std::optional<Ping1d> good_ping1d_;    // latest usable one
   std::optional<double> last_depth_m_;   // held through telemetry drop-outs (pose must not jump)

@@ -27,6 +27,17 @@ struct Ping360MountingOptions {
   bool counter_clockwise = false;
 };
 
+// The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
+// nested table, v.derived(key, field) for one set from the inputs, not from a config.
+template <class V>
+void visit_fields(V& v, Ping360MountingOptions& o) {
+  v("x_m", o.x_m);
+  v("y_m", o.y_m);
+  v("z_m", o.z_m);
+  v("zero_clock_hour", o.zero_clock_hour);
+  v("counter_clockwise", o.counter_clockwise);
+}
+
 struct Ping1dMountingOptions {
   // Position of the Ping1D transducer in the body frame, m. It looks straight down (-z), so its wall
   // point is (x_m, z_m - range). y as for the Ping360. Any finite value.
@@ -34,6 +45,13 @@ struct Ping1dMountingOptions {
   double y_m = 0.0;
   double z_m = 0.0;
 };
+
+template <class V>
+void visit_fields(V& v, Ping1dMountingOptions& o) {
+  v("x_m", o.x_m);
+  v("y_m", o.y_m);
+  v("z_m", o.z_m);
+}
 
 struct SensorMountingOptions {
   Ping360MountingOptions ping360;

@@ -83,6 +83,21 @@ struct SweepCircleFitOptions {
   int warm_start_consensus_iterations = 8;  // >= 0
 };
 
+// The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
+// nested table, v.derived(key, field) for one set from the inputs, not from a config.
+template <class V>
+void visit_fields(V& v, SweepCircleFitOptions& o) {
+  v.derived("radius_m", o.radius_m);  // the pipe's
+  v("window_points", o.window_points);
+  v("max_age_s", o.max_age_s);
+  v("estimate_drift", o.estimate_drift);
+  v("drift_prior_sd_m_s", o.drift_prior_sd_m_s);
+  v("vertical_drift_prior_sd_m_s", o.vertical_drift_prior_sd_m_s);
+  v("warm_start_inlier_fraction", o.warm_start_inlier_fraction);
+  v("warm_start_consensus_iterations", o.warm_start_consensus_iterations);
+  v("inlier_threshold_m", o.inlier_threshold_m);
+}
+
 // Empty when valid; otherwise one "SweepCircleFitOptions::field = value: rule" per broken rule.
 std::vector<std::string> validate(const SweepCircleFitOptions& options);
 

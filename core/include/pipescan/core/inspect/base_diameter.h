@@ -34,11 +34,31 @@ struct BaseDiameterOptions {
   std::size_t bins = 72;
 };
 
+// The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
+// nested table, v.derived(key, field) for one set from the inputs, not from a config.
+template <class V>
+void visit_fields(V& v, BaseDiameterOptions& o) {
+  v.derived("nominal_diameter_m", o.nominal_diameter_m);  // the pipe's
+  v("use_clean_sections", o.use_clean_sections);
+  v("min_clean_sections", o.min_clean_sections);
+  v("max_ovality_pct", o.max_ovality_pct);
+  v("max_diameter_deviation_pct", o.max_diameter_deviation_pct);
+  v("max_inward_fraction", o.max_inward_fraction);
+  v.derived("bins", o.bins);  // the section fit's
+}
+
 std::vector<std::string> validate(const BaseDiameterOptions& options);  // empty = valid
 
 // Area of the regular polygon with `bins` vertices on a circle of diameter_m: the section-area
 // convention applied to a perfect circle (0.13 % under pi r^2 at 72 bins).
 double polygon_area_m2(double diameter_m, std::size_t bins);
+
+// Everything the tracker remembers: the clean sections' count and sums. state() and restore() for seeks.
+struct BaseDiameterState {
+  std::size_t clean = 0;
+  double sum_diameter_m = 0.0;
+  double sum_area_m2 = 0.0;
+};
 
 class BaseDiameterTracker {
  public:
@@ -48,14 +68,14 @@ class BaseDiameterTracker {
   SectionBase current() const;
   // Offer a fitted section; true when it counted as clean.
   bool add(const SectionFit& fit);
-  std::size_t clean_sections() const { return clean_; }
+  std::size_t clean_sections() const { return state_.clean; }
+  const BaseDiameterState& state() const { return state_; }
+  void restore(const BaseDiameterState& state) { state_ = state; }
   const BaseDiameterOptions& options() const { return options_; }
 
  private:
   BaseDiameterOptions options_;
-  std::size_t clean_ = 0;
-  double sum_diameter_m_ = 0.0;
-  double sum_area_m2_ = 0.0;
+  BaseDiameterState state_;
 };
 
 }  // namespace pipescan::core

@@ -19,7 +19,8 @@ namespace pipescan::core {
 enum class DefectKind { Constriction, Elliptical, InwardBulge };
 constexpr std::size_t kDefectKinds = 3;
 
-std::string_view to_string(DefectKind kind);  // "constriction", "deformation_elliptical", "deformation_inward_bulge"
+std::string_view to_string(
+    DefectKind kind);  // "constriction", "deformation_elliptical", "deformation_inward_bulge"
 // PACP code: DFE (deformed flexible, elliptical), DFBI (bulging, inverse curvature), MSC (shape/size
 // change: PACP has no deformation code for a round, uniform reduction; see docs/inspection.md).
 std::string_view pacp_code(DefectKind kind);
@@ -58,20 +59,36 @@ struct DefectDetectorOptions {
   std::array<double, 4> grade_limits_pct = {5.0, 10.0, 20.0, 30.0};
 };
 
+// The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
+// nested table, v.derived(key, field) for one set from the inputs, not from a config.
+template <class V>
+void visit_fields(V& v, DefectDetectorOptions& o) {
+  v("constriction_area_loss_pct", o.constriction_area_loss_pct);
+  v("constriction_deflection_pct", o.constriction_deflection_pct);
+  v("constriction_min_length_m", o.constriction_min_length_m);
+  v("elliptical_ovality_pct", o.elliptical_ovality_pct);
+  v("elliptical_min_length_m", o.elliptical_min_length_m);
+  v("elliptical_lobe_asymmetry", o.elliptical_lobe_asymmetry);
+  v("inward_min_depth_pct", o.inward_min_depth_pct);
+  v("inward_noise_sigmas", o.inward_noise_sigmas);
+  v("merge_gap_m", o.merge_gap_m);
+  v("grade_limits_pct", o.grade_limits_pct);
+}
+
 std::vector<std::string> validate(const DefectDetectorOptions& options);  // empty = valid
 
 struct Defect {
   DefectKind kind = DefectKind::Constriction;
-  double start_m = 0.0;       // station of the first flagged section (dent: first flagged point pair)
-  double end_m = 0.0;         // station of the last
-  double max_station_m = 0.0; // where max_value was seen
-  double max_value = 0.0;     // in value_name(kind)
-  int clock = 12;             // 1..12: largest inward deviation (constriction), minor axis (DFE), dent centre
-  int clock_opposite = 0;     // DFE: the other minor-axis end; 0 otherwise
-  int severity = 1;           // 1..5 from grade_limits_pct
+  double start_m = 0.0;        // station of the first flagged section (dent: first flagged point pair)
+  double end_m = 0.0;          // station of the last
+  double max_station_m = 0.0;  // where max_value was seen
+  double max_value = 0.0;      // in value_name(kind)
+  int clock = 12;          // 1..12: largest inward deviation (constriction), minor axis (DFE), dent centre
+  int clock_opposite = 0;  // DFE: the other minor-axis end; 0 otherwise
+  int severity = 1;        // 1..5 from grade_limits_pct
   double max_deflection_pct = 0.0;  // over the defect's sections, for every kind
   double max_area_loss_pct = 0.0;
-  std::size_t sections = 0;   // flagged sections merged into it
+  std::size_t sections = 0;  // flagged sections merged into it
 };
 
 // The rule each kind followed, for output headers.
@@ -82,6 +99,17 @@ struct SectionVerdict {
   bool constricted = false;
   bool elliptical = false;
   bool inward_bulge = false;
+};
+
+// A defect being extended, section by section, until the rule stops holding.
+struct DefectRun {
+  bool open = false;
+  Defect defect;
+  double last_station_m = 0.0;
+};
+// Everything the detector remembers between sections; state() and restore() for playback seeks.
+struct DefectDetectorState {
+  std::array<DefectRun, kDefectKinds> runs{};
 };
 
 class DefectDetector {
@@ -96,18 +124,16 @@ class DefectDetector {
   // The rules applied to one section, without state.
   SectionVerdict judge(const SectionFit& fit) const;
   int grade(double value_pct) const;
+  const DefectDetectorState& state() const { return state_; }
+  void restore(const DefectDetectorState& state) { state_ = state; }
   const DefectDetectorOptions& options() const { return options_; }
 
  private:
-  struct Run {
-    bool open = false;
-    Defect defect;
-    double last_station_m = 0.0;
-  };
+  using Run = DefectRun;
   void extend(DefectKind kind, const SectionFit& fit);
   void close(DefectKind kind);
   DefectDetectorOptions options_;
-  std::array<Run, kDefectKinds> runs_{};
+  DefectDetectorState state_;
   std::array<Defect, kDefectKinds> closed_{};
   std::size_t closed_count_ = 0;
 };

@@ -77,6 +77,18 @@ struct SectionBuilderOptions {
   double max_ping_gap_s = 1.0;
 };
 
+// The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
+// nested table, v.derived(key, field) for one set from the inputs, not from a config.
+template <class V>
+void visit_fields(V& v, SectionBuilderOptions& o) {
+  v("window_rad", o.window_rad);
+  v("stride_rad", o.stride_rad);
+  v("min_points", o.min_points);
+  v("max_gap_rad", o.max_gap_rad);
+  v("max_centre_gap_fraction", o.max_centre_gap_fraction);
+  v("max_ping_gap_s", o.max_ping_gap_s);
+}
+
 std::vector<std::string> validate(const SectionBuilderOptions& options);  // empty = valid
 
 struct Section {
@@ -96,6 +108,18 @@ struct Section {
   bool usable() const { return flags == 0; }
 };
 
+// Everything the builder remembers between pings: the window's pings (a ring) and the head rotation
+// so far. A plain value (about 100 KB, no heap); state() and restore() for playback seeks.
+struct SectionBuilderState {
+  std::array<SectionPing, SectionBuilderOptions::kMaxPings> ring{};
+  std::array<double, SectionBuilderOptions::kMaxPings> rotation{};  // cumulative head rotation per ping
+  std::size_t head = 0, count = 0;
+  double cumulative_rad = 0.0, last_emit_rad = 0.0;
+  std::optional<double> last_clock_rad;
+  bool emitted_any = false;
+  std::size_t next_index = 0;
+};
+
 class SectionBuilder {
  public:
   explicit SectionBuilder(const SectionBuilderOptions& options = {});  // throws std::invalid_argument
@@ -104,19 +128,15 @@ class SectionBuilder {
   // add()). The first section comes once a full window has been seen.
   bool add(const SectionPing& ping);
   const Section& section() const { return section_; }
+  const SectionBuilderState& state() const { return state_; }
+  void restore(const SectionBuilderState& state) { state_ = state; }
   const SectionBuilderOptions& options() const { return options_; }
 
  private:
   void build();
   SectionBuilderOptions options_;
-  std::array<SectionPing, SectionBuilderOptions::kMaxPings> ring_{};
-  std::array<double, SectionBuilderOptions::kMaxPings> rotation_{};  // cumulative head rotation per ping
+  SectionBuilderState state_;
   std::array<AngleOrder, SectionBuilderOptions::kMaxPings> scratch_{};
-  std::size_t head_ = 0, count_ = 0;
-  double cumulative_rad_ = 0.0, last_emit_rad_ = 0.0;
-  std::optional<double> last_clock_rad_;
-  bool emitted_any_ = false;
-  std::size_t next_index_ = 0;
   Section section_;
 };
 

@@ -63,6 +63,24 @@ struct SectionFitOptions {
   double min_inlier_fraction = 0.6;
 };
 
+// The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
+// nested table, v.derived(key, field) for one set from the inputs, not from a config.
+template <class V>
+void visit_fields(V& v, SectionFitOptions& o) {
+  v("bins", o.bins);
+  v.derived("nominal_diameter_m", o.nominal_diameter_m);  // the pipe's
+  v("max_radius_error_fraction", o.max_radius_error_fraction);
+  v("tukey_c", o.tukey_c);
+  v("residual_scale_floor_m", o.residual_scale_floor_m);
+  v("gross_outlier_fraction", o.gross_outlier_fraction);
+  v("iterations", o.iterations);
+  v("convergence_m", o.convergence_m);
+  v("inward_support_points", o.inward_support_points);
+  v("max_residual_fraction", o.max_residual_fraction);
+  v("debias_axes", o.debias_axes);
+  v("min_inlier_fraction", o.min_inlier_fraction);
+}
+
 std::vector<std::string> validate(const SectionFitOptions& options);  // empty = valid
 
 struct FittedCircle {

@@ -49,6 +49,19 @@ struct CwtDetectorOptions {
   int window_size_bins = 0;
 };
 
+// The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
+// nested table, v.derived(key, field) for one set from the inputs, not from a config.
+template <class V>
+void visit_fields(V& v, CwtDetectorOptions& o) {
+  v("widths_bins", o.widths_bins);
+  v("max_distance_factor", o.max_distance_factor);
+  v("gap_threshold", o.gap_threshold);
+  v("min_length", o.min_length);
+  v("min_snr", o.min_snr);
+  v("noise_percentile", o.noise_percentile);
+  v("window_size_bins", o.window_size_bins);
+}
+
 std::vector<std::string> validate(const CwtDetectorOptions& options);  // empty = valid
 
 struct CwtDetectorDiagnostics {

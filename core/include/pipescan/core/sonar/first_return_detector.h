@@ -150,6 +150,41 @@ struct FirstReturnDetectorOptions {
   double prediction_max_rms_m = 0.015;
 };
 
+// The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
+// nested table, v.derived(key, field) for one set from the inputs, not from a config.
+template <class V>
+void visit_fields(V& v, FirstReturnDetectorOptions& o) {
+  v("min_range_m", o.min_range_m);
+  v("ring_down_level", o.ring_down_level);
+  v("guard_bins", o.guard_bins);
+  v("smoothing_bins", o.smoothing_bins);
+  v("background_bins", o.background_bins);
+  v("gap_bins", o.gap_bins);
+  v("noise_floor_counts", o.noise_floor_counts);
+  v("min_width_bins", o.min_width_bins);
+  v("acquire_threshold", o.acquire_threshold);
+  v("candidate_threshold", o.candidate_threshold);
+  v("gated_threshold", o.gated_threshold);
+  v("predicted_gated_threshold", o.predicted_gated_threshold);
+  v("strong_threshold", o.strong_threshold);
+  v("edge_fraction", o.edge_fraction);
+  v("peak_window_bins", o.peak_window_bins);
+  v("track", o.track);
+  v("gate_m", o.gate_m);
+  v("gate_growth_m", o.gate_growth_m);
+  v("gate_prior_sd_m", o.gate_prior_sd_m);
+  v("max_track_age", o.max_track_age);
+  v("max_gap_s", o.max_gap_s);
+  v("multipath_tolerance_m", o.multipath_tolerance_m);
+  v("far_noise_sigmas", o.far_noise_sigmas);
+  v("ring_down_trend", o.ring_down_trend);
+  v("max_slope_m_per_rad", o.max_slope_m_per_rad);
+  v("max_slope_span_rad", o.max_slope_span_rad);
+  v("predict_along_scan", o.predict_along_scan);
+  v("prediction_min_points", o.prediction_min_points);
+  v("prediction_max_rms_m", o.prediction_max_rms_m);
+}
+
 std::vector<std::string> validate(const FirstReturnDetectorOptions& options);  // empty = valid
 
 struct FirstReturnDetectorDiagnostics {
@@ -160,6 +195,22 @@ struct FirstReturnDetectorDiagnostics {
   std::size_t jumps = 0;             // strong returns taken outside the gate
   std::size_t multipath = 0;         // double/triple-bounce copies replaced by their first return
   std::size_t predicted_gates = 0;   // gates centred on the scan prediction
+};
+
+// Everything the detector remembers between pings (its track, the last two pings' candidates and the
+// scan predictor); state() and restore() for playback seeks. The per-sample buffers are scratch.
+struct FirstReturnDetectorState {
+  static constexpr std::size_t kMaxCandidates = 8;
+  static constexpr std::size_t kRememberedPings = 2;
+  std::optional<double> track_m;
+  double track_angle_rad = 0.0;
+  double slope_m_per_rad = 0.0;
+  bool track_strong = false;
+  int track_age = 0;
+  std::array<std::array<double, kMaxCandidates>, kRememberedPings> previous_m{};
+  std::array<std::size_t, kRememberedPings> previous_count{};
+  std::optional<double> last_t_s;
+  ScanRangePredictor predictor;
 };
 
 class FirstReturnDetector {
@@ -176,6 +227,8 @@ class FirstReturnDetector {
   RangeDetection detect(const SonarProfile& profile);
   // Forgets the track (a new log, a seek).
   void reset();
+  FirstReturnDetectorState state() const;
+  void restore(const FirstReturnDetectorState& state);
 
   // Fewest samples a profile needs.
   std::size_t min_samples() const;
@@ -193,12 +246,12 @@ class FirstReturnDetector {
   void compute_floor();
   // Every per-sample buffer sized for profiles of up to `samples` (capacity_samples in diagnostics).
   void size_buffers(std::size_t samples);
-  static constexpr std::size_t kMaxCandidates = 8;
+  static constexpr std::size_t kMaxCandidates = FirstReturnDetectorState::kMaxCandidates;
   // Returns of z >= candidate_threshold, first first, each past the previous one's peak window.
   std::size_t collect_candidates(std::array<Onset, kMaxCandidates>& out) const;
   // How many of the last `pings` pings (1..kRememberedPings) had a candidate within gate_m of range_m.
   std::size_t pings_that_saw(double range_m, std::size_t pings) const;
-  static constexpr std::size_t kRememberedPings = 2;
+  static constexpr std::size_t kRememberedPings = FirstReturnDetectorState::kRememberedPings;
   // First sample from..to whose z stays above candidate_threshold for min_width_bins samples.
   std::optional<Onset> first_onset(std::size_t from, std::size_t to) const;
   // Where the gate expects the wall: two centres (bins; the same twice for one) and the prior's

@@ -45,6 +45,17 @@ struct PaperDetectorOptions {
   double edge_threshold = 150.0;
 };
 
+// The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
+// nested table, v.derived(key, field) for one set from the inputs, not from a config.
+template <class V>
+void visit_fields(V& v, PaperDetectorOptions& o) {
+  v("first_bin", o.first_bin);
+  v("gaussian_sigma_bins", o.gaussian_sigma_bins);
+  v("gaussian_truncate", o.gaussian_truncate);
+  v("edge_window_bins", o.edge_window_bins);
+  v("edge_threshold", o.edge_threshold);
+}
+
 // Empty when valid; otherwise one "PaperDetectorOptions::field = value: rule" per broken rule.
 std::vector<std::string> validate(const PaperDetectorOptions& options);
 

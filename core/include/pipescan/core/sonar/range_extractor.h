@@ -56,6 +56,21 @@ struct RangeExtractorOptions {
   bool filter_enabled = false;
 };
 
+// The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
+// nested table, v.derived(key, field) for one set from the inputs, not from a config.
+template <class V>
+void visit_fields(V& v, RangeExtractorOptions& o) {
+  v("detector", o.detector);
+  v("mapping", o.mapping);
+  v("filter_enabled", o.filter_enabled);
+  v.table("paper", o.paper);
+  v.table("cwt", o.cwt);
+  v.table("threshold", o.threshold);
+  v.table("strongest", o.strongest);
+  v.table("first_return", o.first_return);
+  v.table("filter", o.filter);
+}
+
 // The paper's pipeline exactly as released: detector paper, published mapping, Kalman filter on
 // with the released R, Q, x0, P0 (what `pipescan ranges --method paper` runs).
 RangeExtractorOptions published_pipeline_options();
@@ -76,6 +91,13 @@ struct RangeExtractorDiagnostics {
   std::size_t buffer_growths = 0;    // reallocations because a longer profile came
 };
 
+// Everything the extractor remembers between pings: the range filter and first_return's track (the
+// other detectors keep nothing). state() and restore() for playback seeks.
+struct RangeExtractorState {
+  RangeFilterState filter;
+  FirstReturnDetectorState first_return;
+};
+
 class RangeExtractor {
  public:
   static constexpr std::size_t kDefaultCapacitySamples = 2048;
@@ -89,13 +111,16 @@ class RangeExtractor {
   void reset();  // the filter (and first_return's track) back to the initial state; counters kept
   RangeFilterState filter_state() const { return filter_.state(); }
   void restore_filter(const RangeFilterState& state) { filter_.restore(state); }
+  RangeExtractorState state() const;
+  void restore(const RangeExtractorState& state);
 
   const RangeExtractorOptions& options() const { return options_; }
   RangeExtractorDiagnostics diagnostics() const;
 
  private:
   RangeExtractorOptions options_;
-  std::variant<PaperDetector, CwtDetector, ThresholdDetector, StrongestDetector, FirstReturnDetector> detector_;
+  std::variant<PaperDetector, CwtDetector, ThresholdDetector, StrongestDetector, FirstReturnDetector>
+      detector_;
   RangeFilter filter_;
   RangeExtractorDiagnostics diagnostics_;
 };

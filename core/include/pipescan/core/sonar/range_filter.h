@@ -26,6 +26,16 @@ struct RangeFilterOptions {
   double initial_variance_m2 = 1.0;
 };
 
+// The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
+// nested table, v.derived(key, field) for one set from the inputs, not from a config.
+template <class V>
+void visit_fields(V& v, RangeFilterOptions& o) {
+  v("measurement_variance_m2", o.measurement_variance_m2);
+  v("process_variance_m2", o.process_variance_m2);
+  v("initial_range_m", o.initial_range_m);
+  v("initial_variance_m2", o.initial_variance_m2);
+}
+
 std::vector<std::string> validate(const RangeFilterOptions& options);  // empty = valid
 
 // Everything the filter remembers; restore() it to seek during playback.

@@ -21,6 +21,14 @@ struct StrongestDetectorOptions {
   int min_intensity = 1;
 };
 
+// The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
+// nested table, v.derived(key, field) for one set from the inputs, not from a config.
+template <class V>
+void visit_fields(V& v, StrongestDetectorOptions& o) {
+  v("min_range_m", o.min_range_m);
+  v("min_intensity", o.min_intensity);
+}
+
 std::vector<std::string> validate(const StrongestDetectorOptions& options);  // empty = valid
 
 class StrongestDetector {

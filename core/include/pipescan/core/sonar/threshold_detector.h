@@ -22,6 +22,14 @@ struct ThresholdDetectorOptions {
   double min_range_m = 0.03;
 };
 
+// The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
+// nested table, v.derived(key, field) for one set from the inputs, not from a config.
+template <class V>
+void visit_fields(V& v, ThresholdDetectorOptions& o) {
+  v("threshold", o.threshold);
+  v("min_range_m", o.min_range_m);
+}
+
 std::vector<std::string> validate(const ThresholdDetectorOptions& options);  // empty = valid
 
 class ThresholdDetector {

@@ -34,4 +34,21 @@ core::SonarProfile to_sonar_profile(const Ping360DeviceData& m, double t_s,
 core::SonarProfile to_sonar_profile(const Ping360AutoDeviceData& m, double t_s,
                                     double speed_of_sound_m_s = kDefaultSpeedOfSound_m_s);
 
+// A Ping360 ping of either profile message, device_data (2300) or auto_device_data (2301, what
+// auto-transmit firmware sends): the profile view (intensity borrows the message) and the device
+// fields the readers print.
+struct Ping360Ping {
+  core::SonarProfile profile;
+  std::uint16_t angle_grad = 0;
+  std::uint16_t number_of_samples = 0;
+  std::uint16_t sample_period_ticks = 0;
+};
+
+// The ping of message m; nullopt for any other message, or for a profile message that cannot be a
+// profile (then *problem, if given, says why: ping360_profile_problem). Every reader of Ping360
+// profiles goes through this.
+std::optional<Ping360Ping> ping360_ping(const Message& m, double t_s,
+                                        double speed_of_sound_m_s = kDefaultSpeedOfSound_m_s,
+                                        std::string* problem = nullptr);
+
 }  // namespace pipescan::io::ping

@@ -25,6 +25,13 @@ struct NavInterpolatorOptions {
   // Samples kept per channel: bounds memory (the caller prunes by time long before). >= 4.
   std::size_t capacity = 512;
 };
+
+// The config keys ([track]; docs/formats.md): v(key, field) for each (config/options_reader.h).
+template <class V>
+void visit_fields(V& v, NavInterpolatorOptions& o) {
+  v("max_interpolation_gap_s", o.max_interpolation_gap_s);
+  v("hold_limit_s", o.hold_limit_s);
+}
 // Empty when valid; otherwise one "NavInterpolatorOptions::field = value: rule" per broken rule.
 std::vector<std::string> validate(const NavInterpolatorOptions& options);
 

@@ -1,4 +1,4 @@
-#include "pipescan/reports/timeline_setup.h"
+#include "pipescan/pipeline/timeline_setup.h"
 
 #include <algorithm>
 #include <chrono>
@@ -10,7 +10,7 @@
 #include "pipescan/io/pingviewer/log_reader.h"
 #include "pipescan/io/timeline/clock_alignment.h"
 
-namespace pipescan::reports {
+namespace pipescan::pipeline {
 namespace {
 
 constexpr double kSeriesBin_s = 0.1;  // alignment series are averaged into 0.1 s bins
@@ -147,4 +147,4 @@ io::Result<TimelineSetup> set_up_timeline(const TimelineInputs& in) {
   return setup;
 }
 
-}  // namespace pipescan::reports
+}  // namespace pipescan::pipeline

@@ -1,0 +1,77 @@
+#pragma once
+// Every option of one inspection run, and their assembly in one place: the session's values, the
+// estimator's tuned defaults for the radius, the config's tables on top, and the stages' nominal
+// diameter. Front ends fill InspectionOptions from their arguments; resolve() makes the options
+// each core stage is built with. Bad options are errors naming the option or config key.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pipescan/core/centre/centre_tracker.h"
+#include "pipescan/core/inspect/base_diameter.h"
+#include "pipescan/core/inspect/defect_detector.h"
+#include "pipescan/core/inspect/section_builder.h"
+#include "pipescan/core/inspect/section_fit.h"
+#include "pipescan/core/inspect/station_source.h"
+#include "pipescan/core/sonar/range_extractor.h"
+#include "pipescan/io/config/config_file.h"
+#include "pipescan/io/io_error.h"
+#include "pipescan/io/session/session_folder.h"
+#include "pipescan/pipeline/timeline_setup.h"
+
+namespace pipescan::pipeline {
+
+// Where the stations come from (core/inspect/station_source.h).
+struct StationSpec {
+  core::StationSourceKind kind = core::StationSourceKind::ConstantSpeed;
+  double speed_m_s = 0.25;  // constant_speed (the paper's traversals: ~0.1-0.3 m/s)
+  double length_m = 0.0;    // known_length, between entry and exit times (timeline s)
+  double entry_time_s = 0.0, exit_time_s = 0.0;
+  std::filesystem::path table;  // odometer CSV (t_s|time_s, distance_m) or truth (time_s, y_m)
+};
+
+// Which range the centre tracker and the sections take from the extractor.
+enum class TrackRange { Filtered, Raw };
+
+struct InspectionOptions {
+  double radius_m = 0.23;  // nominal pipe radius (the session's diameter / 2 if it has one)
+  core::RangeExtractorOptions ranges;
+  core::CentreTrackerOptions tracker;  // its estimator is made by resolve() from radius_m and `estimator`
+  core::CentreMethod estimator = core::CentreMethod::SweepCircleFit;
+  std::optional<io::ConfigFile> config;  // the --config file, if any (its [ranges...] are in `ranges`)
+  TrackRange track_range = TrackRange::Filtered;
+  // Ranges and the centre only (`track`): no stations, sections or defects.
+  bool track_only = false;
+  core::SectionBuilderOptions sections;
+  core::SectionFitOptions fit;
+  core::BaseDiameterOptions base;
+  core::DefectDetectorOptions defects;
+  StationSpec station;
+  TimelineInputs timeline;  // logs, telemetry and offsets (filled from the session)
+  // A warning when at least this fraction of the Ping360 pings have their saturated ring-down
+  // (>= ranges.first_return.ring_down_level) reach the pipe radius: the wall is hidden in it (a high
+  // gain in a small pipe), and no detector's range there is the wall's. (0, 1].
+  double hidden_wall_warning_fraction = 0.5;
+};
+
+// Fills options.timeline from a session (its logs and telemetry), the radius from its nominal
+// diameter when the caller gave none, and its speed of sound.
+void apply_session(const io::Session& session, InspectionOptions& options, bool radius_given);
+
+// The options the stages are built with.
+struct ResolvedOptions {
+  core::RangeExtractorOptions ranges;
+  core::CentreTrackerOptions tracker;
+  core::SectionBuilderOptions sections;
+  core::SectionFitOptions fit;
+  core::BaseDiameterOptions base;
+  core::DefectDetectorOptions defects;
+};
+
+// The estimator's tuned options for the radius; with depth in the pose (telemetry) only the pipe's own
+// slope is left as vertical drift. Then the config's [track.estimator] tables on top, and the nominal
+// diameter into the fit and the base.
+io::Result<ResolvedOptions> resolve(const InspectionOptions& options, bool depth_known);
+
+}  // namespace pipescan::pipeline

@@ -1,0 +1,34 @@
+#include "pipescan/pipeline/inspection_run.h"
+
+namespace pipescan::pipeline {
+
+io::Result<void> run_inspection(const InspectionOptions& options, PipelineObserver& observer) {
+  auto setup = set_up_timeline(options.timeline);
+  if (!setup) return tl::unexpected(setup.error());
+  if (options.estimator == core::CentreMethod::TwoPointFilter && setup->sonar.size() == setup->ping360_logs)
+    setup->notes.push_back(
+        "warning: the paper's two-point filter needs a Ping1D; without one it gives no centre");
+  auto pipeline = InspectionPipeline::create(options, setup->telemetry.has_value());
+  if (!pipeline) return tl::unexpected(pipeline.error());
+
+  io::timeline::TimelineOptions timeline_options;
+  timeline_options.speed_of_sound_m_s = options.timeline.speed_of_sound_m_s;
+  timeline_options.telemetry_units = options.timeline.telemetry_units;
+  timeline_options.nav = options.timeline.nav;
+  auto timeline = io::timeline::Timeline::open(setup->sonar, setup->telemetry, timeline_options);
+  if (!timeline) return tl::unexpected(timeline.error());
+
+  observer.on_start(*setup, *pipeline);
+  while (auto item = (*timeline)->next()) {
+    if (!*item) {
+      observer.on_problem(item->error());
+      continue;
+    }
+    if (PingOutput* ping = pipeline->add(**item)) observer.on_ping(*ping, *pipeline);
+  }
+  PipelineTotals totals = pipeline->finish();
+  observer.on_finish(totals, (*timeline)->stats());
+  return {};
+}
+
+}  // namespace pipescan::pipeline
