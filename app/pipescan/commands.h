@@ -7,6 +7,8 @@
 
 namespace pipescan::app {
 
+inline constexpr const char* kVersion = "0.1.0";  // in --version and every report's stamp
+
 struct Command {
   CLI::App* cli = nullptr;
   std::function<int()> run;
@@ -21,12 +23,13 @@ Command add_evaluate_command(CLI::App& app);
 Command add_track_command(CLI::App& app);
 Command add_inspect_command(CLI::App& app);
 Command add_report_command(CLI::App& app);
+Command add_index_command(CLI::App& app);
 
 inline std::vector<Command> all_commands(CLI::App& app) {
-  return {add_info_command(app), add_fan_command(app), add_simulate_command(app),
-          add_sim2d_command(app), add_ranges_command(app), add_evaluate_command(app),
-          add_track_command(app), add_inspect_command(app),
-          add_report_command(app)};
+  return {add_info_command(app),  add_fan_command(app),     add_simulate_command(app),
+          add_sim2d_command(app), add_ranges_command(app),  add_evaluate_command(app),
+          add_track_command(app), add_inspect_command(app), add_report_command(app),
+          add_index_command(app)};
 }
 
 }  // namespace pipescan::app

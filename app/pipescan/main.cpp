@@ -3,13 +3,15 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "commands.h"
+#include "pipescan/io/io_error.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"pipescan: in-pipe inspection from Ping360 and Ping1D sonar logs"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "pipescan 0.1.0");
+  app.set_version_flag("--version", std::string("pipescan ") + pipescan::app::kVersion);
   const std::vector<pipescan::app::Command> commands = pipescan::app::all_commands(app);
   try {
     app.parse(argc, argv);
@@ -20,6 +22,9 @@ int main(int argc, char** argv) {
     if (command.cli->parsed()) {
       try {
         return command.run();
+      } catch (const pipescan::io::EnvironmentError& e) {
+        std::cerr << "pipescan " << command.cli->get_name() << ": " << e.what() << "\n";
+        return 1;
       } catch (const std::exception& e) {
         std::cerr << "pipescan " << command.cli->get_name() << ": " << e.what() << "\n";
         return 2;

@@ -14,6 +14,7 @@
 #include "pipescan/core/sonar/range_extractor.h"
 #include "pipescan/io/config/config_file.h"
 #include "pipescan/io/config/pipeline_config.h"
+#include "pipescan/io/labels/csv_line.h"
 #include "pipescan/io/ping_protocol/ping360_units.h"
 #include "pipescan/io/pingviewer/log_reader.h"
 
@@ -22,13 +23,6 @@ namespace pipescan::app {
 std::vector<std::string> read_range_config(const std::string& path, core::RangeExtractorOptions& options);
 
 namespace {
-
-std::string csv_quote(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
 
 std::string fixed(double v, int decimals) {
   char buffer[64];
@@ -147,7 +141,7 @@ Command add_ranges_command(CLI::App& app) {
       } else {
         out << ",,,0.0000";
       }
-      out << ',' << detector << ',' << mapping << ',' << csv_quote(status) << '\n';
+      out << ',' << detector << ',' << mapping << ',' << io::csv_cell(status) << '\n';
     };
     auto handle = [&](const auto& m, double t_s) {
       const auto problem = io::ping::ping360_profile_problem(m.number_of_samples, m.data.size());

@@ -2,26 +2,19 @@
 // with an index over the batch. Headless (Qt's offscreen platform).
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
-#include <fstream>
 #include <iostream>
 #include <mutex>
-#include <sstream>
-#include <thread>
 
 #include "commands.h"
 #include "headless_gui.h"
 #include "inspection_cli.h"
-#include "pipescan/io/session/session_folder.h"
 #include "pipescan/reports/batch.h"
-#include "pipescan/reports/inspection_analysis.h"
-#include "pipescan/reports/inspection_report.h"
+#include "pipescan/reports/batch_runner.h"
 
 namespace pipescan::app {
 namespace {
 
-constexpr const char* kVersion = "0.1.0";
 constexpr int kBarWidth = 30;
 
 // Progress on stderr: a bar with an ETA on a terminal, plain lines otherwise.
@@ -51,14 +44,6 @@ class Progress {
   bool tty_;
   std::chrono::steady_clock::time_point start_;
 };
-
-std::string read_text(const std::string& file) {
-  if (file.empty()) return "";
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 }  // namespace
 
@@ -116,68 +101,18 @@ Command add_report_command(CLI::App& app) {
     }
     const auto gui = make_headless_gui();
     std::filesystem::create_directories(args->out);
-    const std::string config_text = read_text(args->inspection.config) + args->inspection.estimator +
-                                    std::to_string(args->inspection.radius_m.value_or(0)) +
-                                    args->inspection.station;
-    std::vector<reports::IndexEntry> entries(inputs.size());
+    reports::BatchRunOptions batch;
+    batch.out = args->out;
+    batch.jobs = args->jobs;
+    batch.force = args->force;
+    batch.version = kVersion;
+    batch.inspection = *base_options;
+    batch.radius_given = args->inspection.radius_m.has_value();
     Progress progress(inputs.size());
-    std::atomic<std::size_t> next{0};
-    std::atomic<bool> all_ok{true};
-    auto worker = [&]() {
-      for (std::size_t k = next++; k < inputs.size(); k = next++) {
-        const reports::BatchInput& input = inputs[k];
-        reports::IndexEntry& e = entries[k];
-        e.id = input.id;
-        e.input = input.path.string();
-        const auto out = std::filesystem::path(args->out) / input.id;
-        const std::string stamp = reports::input_stamp(input, config_text, kVersion);
-        if (!args->force && reports::up_to_date(out, stamp)) {
-          e.status = "skipped (up to date)";
-          e.report = input.id + "/report.pdf";
-          progress.done(input.id, e.status);
-          continue;
-        }
-        try {
-          io::Session session;
-          if (input.session) {
-            auto s = io::read_session(input.path);
-            if (!s) throw std::runtime_error(io::to_string(s.error()));
-            session = *s;
-          } else {
-            session.folder = input.path.parent_path();
-            session.ping360 = input.path;
-          }
-          pipeline::InspectionOptions options = *base_options;
-          pipeline::apply_session(session, options, args->inspection.radius_m.has_value());
-          auto result = reports::analyse_inspection(session, options);
-          if (!result) throw std::runtime_error(io::to_string(result.error()));
-          result->id = input.id;
-          reports::ReportOptions ro;
-          ro.rules = options.defects;
-          ro.ping360_zero_clock_hour = options.tracker.mounting.ping360.zero_clock_hour;
-          ro.ping360_clockwise = !options.tracker.mounting.ping360.counter_clockwise;
-          if (auto ok = reports::write_report(out, *result, ro); !ok)
-            throw std::runtime_error(io::to_string(ok.error()));
-          if (auto ok = reports::write_stamp(out, stamp); !ok)
-            throw std::runtime_error(io::to_string(ok.error()));
-          e.status = "ok";
-          e.length_m = result->length_m();
-          e.worst_defect = reports::worst_defect_text(*result);
-          e.report = input.id + "/report.pdf";
-        } catch (const std::exception& ex) {
-          e.status = "failed";
-          e.reason = ex.what();
-          all_ok = false;
-          std::cerr << "\n" << who << input.id << ": " << ex.what() << "\n";
-        }
-        progress.done(input.id, e.status);
-      }
-    };
-    std::vector<std::thread> threads;
-    const int n = std::min<int>(args->jobs, static_cast<int>(inputs.size()));
-    for (int t = 1; t < n; ++t) threads.emplace_back(worker);
-    worker();
-    for (auto& t : threads) t.join();
+    const auto entries = reports::run_batch(inputs, batch, [&](const reports::IndexEntry& e) {
+      if (e.status == "failed") std::cerr << "\n" << who << e.id << ": " << e.reason << "\n";
+      progress.done(e.id, e.status);
+    });
     if (auto ok = reports::write_index(args->out, entries); !ok) {
       std::cerr << who << io::to_string(ok.error()) << "\n";
       return 1;
@@ -186,7 +121,7 @@ Command add_report_command(CLI::App& app) {
     for (const auto& e : entries) failed += e.status == "failed";
     std::cout << "wrote " << args->out << ": " << entries.size() - failed << " of " << entries.size()
               << " inspections, index.csv and index.html\n";
-    return all_ok ? 0 : 1;
+    return failed == 0 ? 0 : 1;
   };
   return {cli, run};
 }

@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "pipescan/io/labels/csv_line.h"
 #include "pipescan/io/session/session_folder.h"
 
 namespace pipescan::reports {
@@ -21,7 +22,8 @@ std::string id_of(const std::filesystem::path& relative) {
 bool holds_ping360(const std::filesystem::path& folder) {
   std::error_code ec;
   for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
-    if (entry.is_regular_file() && io::recording_kind(entry.path()) == io::RecordingKind::Ping360Log) return true;
+    if (entry.is_regular_file() && io::recording_kind(entry.path()) == io::RecordingKind::Ping360Log)
+      return true;
   }
   return false;
 }
@@ -38,22 +40,24 @@ io::Result<BatchInput> session_input(const std::filesystem::path& folder, const 
   return input;
 }
 
-std::string csv_cell(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
 std::string html(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out.push_back(c);
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out.push_back(c);
     }
   }
   return out;
@@ -129,19 +133,6 @@ std::vector<BatchInput> select_shard(std::vector<BatchInput> inputs, const Shard
   return mine;
 }
 
-std::string input_stamp(const BatchInput& input, const std::string& config_text, const std::string& version) {
-  std::ostringstream s;
-  s << "pipescan " << version << "\n";
-  for (const auto& f : input.files) {
-    std::error_code ec;
-    const auto size = std::filesystem::file_size(f, ec);
-    const auto mtime = std::filesystem::last_write_time(f, ec).time_since_epoch().count();
-    s << f.filename().string() << " " << size << " " << mtime << "\n";
-  }
-  s << "config " << std::hash<std::string>{}(config_text) << "\n";
-  return s.str();
-}
-
 bool up_to_date(const std::filesystem::path& out_dir, const std::string& stamp) {
   std::ifstream in(out_dir / kStampFile);
   if (!in) return false;
@@ -153,7 +144,8 @@ bool up_to_date(const std::filesystem::path& out_dir, const std::string& stamp) 
 io::Result<void> write_stamp(const std::filesystem::path& out_dir, const std::string& stamp) {
   std::ofstream out(out_dir / kStampFile);
   out << stamp;
-  if (!out) return tl::unexpected(io::IoError{out_dir / kStampFile, 0, std::nullopt, "stamp", "write failed"});
+  if (!out)
+    return tl::unexpected(io::IoError{out_dir / kStampFile, 0, std::nullopt, "stamp", "write failed"});
   return {};
 }
 
@@ -161,16 +153,18 @@ io::Result<void> write_index(const std::filesystem::path& out_dir, const std::ve
   std::ofstream csv(out_dir / "index.csv");
   csv << "id,input,status,reason,length_m,worst_defect,report\n";
   for (const auto& e : entries) {
-    csv << csv_cell(e.id) << ',' << csv_cell(e.input) << ',' << csv_cell(e.status) << ',' << csv_cell(e.reason) << ',';
+    csv << io::csv_cell(e.id) << ',' << io::csv_cell(e.input) << ',' << io::csv_cell(e.status) << ','
+        << io::csv_cell(e.reason) << ',';
     if (e.length_m) csv << *e.length_m;
-    csv << ',' << csv_cell(e.worst_defect) << ',' << csv_cell(e.report) << '\n';
+    csv << ',' << io::csv_cell(e.worst_defect) << ',' << io::csv_cell(e.report) << '\n';
   }
   std::ofstream page(out_dir / "index.html");
   page << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>pipescan batch</title>\n"
        << "<style>body{font-family:sans-serif}table{border-collapse:collapse}td,th{border:1px solid #aaa;"
        << "padding:4px 8px}th{background:#e6ecf5}.failed{color:#b00}</style></head><body>\n"
        << "<h1>pipescan batch: " << entries.size() << " inspections</h1>\n<table>\n"
-       << "<tr><th>inspection</th><th>status</th><th>length (m)</th><th>worst defect</th><th>report</th></tr>\n";
+       << "<tr><th>inspection</th><th>status</th><th>length (m)</th><th>worst "
+          "defect</th><th>report</th></tr>\n";
   for (const auto& e : entries) {
     page << "<tr><td>" << html(e.id) << "</td><td" << (e.status == "failed" ? " class=\"failed\"" : "") << ">"
          << html(e.status) << (e.reason.empty() ? "" : ": " + html(e.reason)) << "</td><td>";
@@ -182,6 +176,52 @@ io::Result<void> write_index(const std::filesystem::path& out_dir, const std::ve
   page << "</table>\n</body></html>\n";
   if (!csv || !page) return tl::unexpected(io::IoError{out_dir, 0, std::nullopt, "index", "write failed"});
   return {};
+}
+
+io::Result<std::vector<IndexEntry>> read_index(const std::filesystem::path& dir) {
+  const auto file = dir / "index.csv";
+  std::ifstream in(file);
+  if (!in) return tl::unexpected(io::IoError{file, 0, std::nullopt, "index", "cannot open the file"});
+  std::vector<IndexEntry> entries;
+  std::string line;
+  std::size_t line_no = 0;
+  while (std::getline(in, line)) {
+    if (++line_no == 1) continue;  // the header
+    if (line.empty()) continue;
+    const auto cells = io::split_csv_line(line);
+    if (cells.size() != 7)
+      return tl::unexpected(io::IoError{file, 0, std::nullopt, "index",
+                                        "expected 7 cells, got " + std::to_string(cells.size()), line_no});
+    IndexEntry e{cells[0], cells[1], cells[2], cells[3], io::parse_csv_number(cells[4]), cells[5], cells[6]};
+    entries.push_back(std::move(e));
+  }
+  return entries;
+}
+
+io::Result<std::size_t> merge_indexes(const std::filesystem::path& out_dir,
+                                      const std::vector<std::filesystem::path>& dirs) {
+  std::vector<IndexEntry> merged;
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  const auto out_abs = std::filesystem::absolute(out_dir);
+  for (const auto& dir : dirs) {
+    auto entries = read_index(dir);
+    if (!entries) return tl::unexpected(entries.error());
+    const auto relative = std::filesystem::absolute(dir).lexically_relative(out_abs);
+    for (auto& e : *entries) {
+      if (!e.report.empty()) e.report = (relative / e.report).lexically_normal().generic_string();
+      const auto same =
+          std::find_if(merged.begin(), merged.end(), [&](const IndexEntry& m) { return m.id == e.id; });
+      if (same != merged.end())
+        *same = std::move(e);
+      else
+        merged.push_back(std::move(e));
+    }
+  }
+  std::sort(merged.begin(), merged.end(),
+            [](const IndexEntry& a, const IndexEntry& b) { return a.id < b.id; });
+  if (auto ok = write_index(out_dir, merged); !ok) return tl::unexpected(ok.error());
+  return merged.size();
 }
 
 }  // namespace pipescan::reports

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <system_error>
 
+#include "pipescan/reports/inspection_report.h"
 #include "pipescan/viz/colour_map.h"
 
 namespace pipescan::reports {
@@ -91,6 +92,7 @@ json summary_json(const InspectionResult& r) {
            {"estimator", r.estimator},
            {"station_source", r.station_source}}}};
   if (m.nominal_diameter_m) j["nominal_diameter_m"] = *m.nominal_diameter_m;
+  j["worst_defect"] = worst_defect_text(r);  // read back for the index when the report is up to date
   j["options"] = r.options;
   json conventions = json::object();
   for (const auto& [field, convention] : core::section_conventions())

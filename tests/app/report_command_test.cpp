@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "pipescan/io/labels/csv_line.h"
 #include "pipescan/io/ply/wall_ply.h"
 
 namespace {
@@ -117,6 +118,12 @@ TEST(ReportCommand, OneSessionGivesAPdfFiguresPlyAndJsonWithTheRightContent) {
   }
 }
 
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
 TEST(ReportCommand, BatchIndexSkipsUpToDateInputsAndShardsSplitTheWork) {
   const auto out = fresh("pipescan_report_batch");
   int status = 0;
@@ -129,7 +136,29 @@ TEST(ReportCommand, BatchIndexSkipsUpToDateInputsAndShardsSplitTheWork) {
   // Again: nothing to do.
   run(exe + " report " + kSim.string() + " --out " + out.string(), &status);
   ASSERT_EQ(status, 0);
-  EXPECT_NE(slurp(out / "index.csv").find("skipped (up to date)"), std::string::npos);
+  const std::string skipped = slurp(out / "index.csv");
+  EXPECT_EQ(count_of(skipped, "skipped (up to date)"), 5u) << skipped;
+  // A skipped row keeps its summary columns: the same length and worst defect as when it was made.
+  auto row_of = [](const std::string& csv, const std::string& id) {
+    std::istringstream lines(csv);
+    for (std::string line; std::getline(lines, line);)
+      if (line.rfind(id + ",", 0) == 0) return pipescan::io::split_csv_line(line);
+    return std::vector<std::string>{};
+  };
+  const auto made = row_of(index, "dent_and_constriction"), kept = row_of(skipped, "dent_and_constriction");
+  ASSERT_EQ(made.size(), 7u);
+  ASSERT_EQ(kept.size(), 7u);
+  EXPECT_FALSE(kept[4].empty());
+  EXPECT_EQ(kept[4].substr(0, 5), made[4].substr(0, 5));  // length_m
+  EXPECT_EQ(kept[5], made[5]);                            // worst_defect
+  EXPECT_NE(made[5], "");
+  // Any option outside the config changes the stamp: the inspection is redone, not skipped.
+  for (const char* option :
+       {" --ping360-zero 3", " --speed-of-sound 1480", " --ping1d-offset 0.1,0,0", " --speed 0.3"}) {
+    run(exe + " report " + (kSim / "straight_clean").string() + " --out " + out.string() + option, &status);
+    ASSERT_EQ(status, 0) << option;
+    EXPECT_EQ(count_of(slurp(out / "index.csv"), ",ok,"), 1u) << option;
+  }
   // Shards 1/2 and 2/2 together cover the batch once.
   const auto a = fresh("pipescan_report_shard_a"), b = fresh("pipescan_report_shard_b");
   run(exe + " report " + kSim.string() + " --out " + a.string() + " --shard 1/2", &status);
@@ -138,6 +167,15 @@ TEST(ReportCommand, BatchIndexSkipsUpToDateInputsAndShardsSplitTheWork) {
   ASSERT_EQ(status, 0);
   const std::string ia = slurp(a / "index.csv"), ib = slurp(b / "index.csv");
   EXPECT_EQ(std::count(ia.begin(), ia.end(), '\n') + std::count(ib.begin(), ib.end(), '\n'), 7);
+  // pipescan index joins the shards' indexes into one, linking each report from the joined folder.
+  const auto joined = fresh("pipescan_report_shard_joined");
+  run(exe + " index " + joined.string() + " " + a.string() + " " + b.string(), &status);
+  ASSERT_EQ(status, 0);
+  const std::string ij = slurp(joined / "index.csv");
+  EXPECT_EQ(std::count(ij.begin(), ij.end(), '\n'), 6) << ij;
+  EXPECT_NE(ij.find("../pipescan_report_shard_a/"), std::string::npos) << ij;
+  EXPECT_NE(ij.find("../pipescan_report_shard_b/"), std::string::npos) << ij;
+  EXPECT_NE(slurp(joined / "index.html").find("report.pdf</a>"), std::string::npos);
 }
 
 TEST(ReportCommand, AFailingInputIsReportedAndDoesNotStopTheOthers) {

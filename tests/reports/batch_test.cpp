@@ -9,6 +9,7 @@
 
 #include "pipescan/io/ping_protocol/messages.h"
 #include "pipescan/io/pingviewer/log_writer.h"
+#include "pipescan/reports/batch_runner.h"
 
 namespace pipescan::reports {
 namespace {
@@ -66,26 +67,41 @@ TEST(Batch, ShardsCoverEveryInspectionExactlyOnce) {
   EXPECT_FALSE(parse_shard("2of4"));
 }
 
-TEST(Batch, StampChangesWithTheInputOrTheConfig) {
+// The stamp covers every option, not only the radius and the config: a change of mounting, clock,
+// sound speed or station speed must redo the report.
+TEST(Batch, StampChangesWithTheInputOrAnyOption) {
   const auto root = tree();
   auto inputs = discover_inputs({root / "2026" / "dive_a"});
   ASSERT_TRUE(inputs);
   const auto out = root / "out";
   std::filesystem::create_directories(out);
-  const std::string stamp = input_stamp((*inputs)[0], "radius = 0.23", "0.1.0");
+  const pipeline::InspectionOptions base;
+  const std::string stamp = inspection_stamp((*inputs)[0], base, "0.1.0");
   EXPECT_FALSE(up_to_date(out, stamp));
   ASSERT_TRUE(write_stamp(out, stamp));
   EXPECT_TRUE(up_to_date(out, stamp));
-  EXPECT_FALSE(up_to_date(out, input_stamp((*inputs)[0], "radius = 0.3", "0.1.0")));
+  EXPECT_TRUE(up_to_date(out, inspection_stamp((*inputs)[0], base, "0.1.0")));
+  EXPECT_FALSE(up_to_date(out, inspection_stamp((*inputs)[0], base, "0.2.0")));
+  std::vector<pipeline::InspectionOptions> changed(6, base);
+  changed[0].radius_m = 0.3;
+  changed[1].tracker.mounting.ping360.zero_clock_hour = 3.0;
+  changed[2].timeline.speed_of_sound_m_s = 1480.0;
+  changed[3].tracker.mounting.ping1d.x_m = 0.1;
+  changed[4].station.speed_m_s = 0.3;
+  changed[5].ranges.first_return.gate_m = 0.03;
+  for (std::size_t k = 0; k < changed.size(); ++k)
+    EXPECT_FALSE(up_to_date(out, inspection_stamp((*inputs)[0], changed[k], "0.1.0")))
+        << "option change " << k;
   std::ofstream(root / "2026" / "dive_a" / "sonar.bin", std::ios::app) << "more bytes";
-  EXPECT_FALSE(up_to_date(out, input_stamp((*inputs)[0], "radius = 0.23", "0.1.0")));
+  EXPECT_FALSE(up_to_date(out, inspection_stamp((*inputs)[0], base, "0.1.0")));
 }
 
 TEST(Batch, IndexListsEveryInspectionAndLinksItsReport) {
   const auto out = std::filesystem::temp_directory_path() / "pipescan_batch_index";
   std::filesystem::create_directories(out);
-  ASSERT_TRUE(write_index(out, {{"a", "in/a", "ok", "", 12.5, "DFBI severity 3 at 4.2 m", "a/report.pdf"},
-                                {"b", "in/b", "failed", "no Ping360 log, in the folder", std::nullopt, "", ""}}));
+  ASSERT_TRUE(
+      write_index(out, {{"a", "in/a", "ok", "", 12.5, "DFBI severity 3 at 4.2 m", "a/report.pdf"},
+                        {"b", "in/b", "failed", "no Ping360 log, in the folder", std::nullopt, "", ""}}));
   std::ifstream csv(out / "index.csv");
   std::string header, a, b;
   std::getline(csv, header);

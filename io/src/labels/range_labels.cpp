@@ -10,13 +10,6 @@
 namespace pipescan::io {
 namespace {
 
-std::string quote(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-
 template <class T>
 bool parse_number(const std::string& text, T& value) {
   const char* end = text.data() + text.size();
@@ -80,9 +73,9 @@ Result<void> write_range_labels(const std::filesystem::path& file, const std::ve
   out << "log,ping_index,time_s,angle_grad,range_m,labeler\n";
   out.precision(9);
   for (const RangeLabel& l : labels) {
-    out << quote(l.log) << ',' << l.ping_index << ',' << l.time_s << ',' << l.angle_grad << ',';
+    out << csv_cell(l.log) << ',' << l.ping_index << ',' << l.time_s << ',' << l.angle_grad << ',';
     if (l.range_m) out << *l.range_m;
-    out << ',' << quote(l.labeler) << '\n';
+    out << ',' << csv_cell(l.labeler) << '\n';
   }
   out.flush();
   if (!out) return tl::unexpected(IoError{file, 0, std::nullopt, "labels", "write failed"});

@@ -5,11 +5,14 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <system_error>
 #include <utility>
+
+#include "pipescan/io/io_error.h"
 
 namespace pipescan::io {
 namespace {
@@ -101,7 +104,11 @@ void RecordSpool::read_file(std::size_t first, std::size_t count, std::byte* out
     if (r < 0 && errno == EINTR) continue;
     // The file was written by this process and is not visible to others: a short read means the
     // disk failed under it, which no caller can recover from.
-    if (r <= 0) throw std::runtime_error("RecordSpool: the scratch file could not be read back");
+    if (r <= 0) {
+      const std::string why = r < 0 ? std::strerror(errno) : "it ended early";
+      throw EnvironmentError("the scratch file in " + std::filesystem::temp_directory_path().string() +
+                             " could not be read back: " + why);
+    }
     out += r;
     n -= static_cast<std::size_t>(r);
     at += r;

@@ -2,6 +2,7 @@
 // nothing is left in the directory; without a usable directory they stay in memory.
 #include "pipescan/io/spool/record_spool.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -11,6 +12,8 @@
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "pipescan/io/io_error.h"
 
 namespace pipescan::io {
 namespace {
@@ -98,6 +101,37 @@ TEST(RecordSpool, WithoutAUsableDirectoryTheRecordsStayInMemory) {
   spool.for_each([&](const Rec& r) { EXPECT_EQ(r.flags, make(seen++).flags); });
   EXPECT_EQ(seen, 100u);
   EXPECT_EQ(spool[99].t_s, make(99).t_s);
+}
+
+// A scratch file that the disk loses under the run (here cut to nothing through /proc) is an
+// environment failure naming the folder, not a programmer error.
+TEST(RecordSpool, AScratchFileThatCannotBeReadBackIsAnEnvironmentError) {
+  const auto dir = fresh_dir("lost");
+  ScopedTmpdir tmp(dir);
+  Spool<Rec> spool(64);
+  for (std::size_t i = 0; i < 100; ++i) spool.push_back(make(i));
+  ASSERT_TRUE(spool.on_disk());
+  std::size_t cut = 0;
+  for (const auto& fd : std::filesystem::directory_iterator("/proc/self/fd")) {
+    std::error_code ec;
+    const auto target = std::filesystem::read_symlink(fd.path(), ec).string();
+    if (target.find("pipescan-spool-") == std::string::npos || target.find(dir.string()) == std::string::npos)
+      continue;
+    const int rw = ::open(fd.path().c_str(), O_RDWR);
+    ASSERT_GE(rw, 0);
+    ASSERT_EQ(::ftruncate(rw, 0), 0);
+    ::close(rw);
+    ++cut;
+  }
+  ASSERT_EQ(cut, 1u);
+  try {
+    (void)spool[0];
+    FAIL() << "no error";
+  } catch (const EnvironmentError& e) {
+    EXPECT_NE(std::string(e.what()).find("could not be read back"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(dir.string()), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(RecordSpool, RefusesRecordsOfAnotherSizeAndIndicesPastTheEnd) {

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <tl/expected.hpp>
 
@@ -20,6 +21,13 @@ struct IoError {
 
 template <class T>
 using Result = tl::expected<T, IoError>;
+
+// The machine failed under a run (a scratch file that cannot be read back): neither the input's
+// fault nor the caller's. The commands report it and exit 1, as for unreadable input.
+class EnvironmentError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 // "dive3.bin @ 0x1a2f0 (record 812): field: what", or "table.csv:12: field: what" for a line"
 std::string to_string(const IoError& error);

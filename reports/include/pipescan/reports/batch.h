@@ -6,8 +6,7 @@
 //   (its path relative to the input it came from, '/' -> '_'), unique in the batch.
 // - --shard i/n keeps the inspections whose position in the id-sorted list is i mod n: with no
 //   coordination, n machines given the same inputs cover each inspection exactly once.
-// - An inspection is up to date when its output folder's stamp matches the input files' sizes and
-//   modification times, the config text and the pipescan version.
+// - An inspection is up to date when its output folder's stamp matches (batch_runner.h).
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -19,8 +18,8 @@
 namespace pipescan::reports {
 
 struct BatchInput {
-  std::string id;                     // output folder name, unique in the batch
-  std::filesystem::path path;         // a log file or a session folder
+  std::string id;              // output folder name, unique in the batch
+  std::filesystem::path path;  // a log file or a session folder
   bool session = false;
   std::vector<std::filesystem::path> files;  // what the inspection reads (for the stamp)
 };
@@ -37,8 +36,7 @@ struct Shard {
 std::optional<Shard> parse_shard(const std::string& text);
 std::vector<BatchInput> select_shard(std::vector<BatchInput> inputs, const Shard& shard);
 
-// The stamp of an inspection: a stable text of its input files (size, mtime), the config and version.
-std::string input_stamp(const BatchInput& input, const std::string& config_text, const std::string& version);
+// The stamp's text is batch_runner.h's inspection_stamp().
 bool up_to_date(const std::filesystem::path& out_dir, const std::string& stamp);
 io::Result<void> write_stamp(const std::filesystem::path& out_dir, const std::string& stamp);
 inline constexpr const char* kStampFile = ".pipescan-stamp";
@@ -47,12 +45,19 @@ inline constexpr const char* kStampFile = ".pipescan-stamp";
 struct IndexEntry {
   std::string id;
   std::string input;
-  std::string status;        // "ok", "failed", "skipped (up to date)"
-  std::string reason;        // why it failed
+  std::string status;  // "ok", "failed", "skipped (up to date)"
+  std::string reason;  // why it failed
   std::optional<double> length_m;
   std::string worst_defect;  // e.g. "DFBI severity 4 at 12.3 m (9 o'clock)", or "none"
   std::string report;        // path of report.pdf relative to the batch folder
 };
 io::Result<void> write_index(const std::filesystem::path& out_dir, const std::vector<IndexEntry>& entries);
+// The entries of a batch folder's index.csv, as write_index wrote them.
+io::Result<std::vector<IndexEntry>> read_index(const std::filesystem::path& dir);
+// One index over several batch folders (the shards of one batch, each with its index.csv) written
+// into out_dir, each report link made relative to it; an id met twice keeps its last folder's entry.
+// Returns the number of entries.
+io::Result<std::size_t> merge_indexes(const std::filesystem::path& out_dir,
+                                      const std::vector<std::filesystem::path>& dirs);
 
 }  // namespace pipescan::reports
