@@ -17,7 +17,7 @@ Command add_fan_command(CLI::App& app) {
   struct Args {
     std::string log, out;
     double from_s = 0.0;
-    int pings = 400;
+    int pings = static_cast<int>(io::ping::kPing360GradPerTurn);
     double speed_of_sound_m_s = io::ping::kDefaultSpeedOfSound_m_s;
     viz::SonarFanOptions fan;
     std::string colour_map = "ocean";

@@ -6,9 +6,9 @@
 #include <sstream>
 
 #include "commands.h"
+#include "pipescan/io/mavlink/tlog_summary.h"
 #include "pipescan/io/ping_protocol/messages.h"
 #include "pipescan/io/ping_protocol/ping360_units.h"
-#include "pipescan/io/mavlink/tlog_summary.h"
 #include "pipescan/io/pingviewer/log_reader.h"
 #include "pipescan/io/pingviewer/log_summary.h"
 #include "pipescan/io/session/session_folder.h"
@@ -62,10 +62,14 @@ json summary_json(const LogSummary& s, double c) {
          {"bytes_skipped", s.stats.bytes_skipped},
          {"problems_total", s.problems_total}};
   if (s.header.present) {
-    j["header"] = {{"version", s.header.version},           {"build_hash", s.header.build_hash},
-                   {"build_date", s.header.build_date},     {"tag", s.header.tag},
-                   {"os_name", s.header.os_name},           {"os_version", s.header.os_version},
-                   {"sensor_family", s.header.sensor_family}, {"sensor_type", to_string(s.header.sensor_type)}};
+    j["header"] = {{"version", s.header.version},
+                   {"build_hash", s.header.build_hash},
+                   {"build_date", s.header.build_date},
+                   {"tag", s.header.tag},
+                   {"os_name", s.header.os_name},
+                   {"os_version", s.header.os_version},
+                   {"sensor_family", s.header.sensor_family},
+                   {"sensor_type", to_string(s.header.sensor_type)}};
   }
   if (s.start_time) j["start_time_local"] = s.start_time->iso8601();
   if (s.device) {
@@ -110,23 +114,27 @@ json summary_json(const LogSummary& s, double c) {
 
 void print_text(std::ostream& out, const LogSummary& s, std::size_t max_problems) {
   out << s.file.string() << "\n";
-  out << "  format      " << (s.header.present ? "Ping Viewer sensor log v1" : "Ping Viewer sensor log (headerless)")
-      << ", " << s.stats.file_size << " bytes, " << s.stats.records << " records\n";
+  out << "  format      "
+      << (s.header.present ? "Ping Viewer sensor log v1" : "Ping Viewer sensor log (headerless)") << ", "
+      << s.stats.file_size << " bytes, " << s.stats.records << " records\n";
   if (s.header.present) {
     out << "  written by  Ping Viewer " << (s.header.tag.empty() ? "(untagged)" : s.header.tag) << " build "
         << s.header.build_hash << " (" << s.header.build_date << ") on " << s.header.os_name << " ["
         << s.header.os_version << "]\n";
-    out << "  sensor      " << to_string(s.header.sensor_type) << " (family " << s.header.sensor_family << ")\n";
+    out << "  sensor      " << to_string(s.header.sensor_type) << " (family " << s.header.sensor_family
+        << ")\n";
   }
   if (s.device) {
-    out << "  device      type " << int{s.device->device_type} << " revision " << int{s.device->device_revision}
-        << " firmware " << int{s.device->firmware_version_major} << "." << int{s.device->firmware_version_minor}
-        << "." << int{s.device->firmware_version_patch} << "\n";
+    out << "  device      type " << int{s.device->device_type} << " revision "
+        << int{s.device->device_revision} << " firmware " << int{s.device->firmware_version_major} << "."
+        << int{s.device->firmware_version_minor} << "." << int{s.device->firmware_version_patch} << "\n";
   }
-  if (s.start_time) out << "  started     " << s.start_time->iso8601() << " (local time, from the file name)\n";
+  if (s.start_time)
+    out << "  started     " << s.start_time->iso8601() << " (local time, from the file name)\n";
   out << "  duration    " << s.duration_s << " s\n";
   out << "  messages   ";
-  for (const auto& [id, n] : s.stats.frames_by_id) out << " " << io::ping::message_name(id) << " [" << id << "]: " << n << ";";
+  for (const auto& [id, n] : s.stats.frames_by_id)
+    out << " " << io::ping::message_name(id) << " [" << id << "]: " << n << ";";
   out << "\n";
   if (s.ping360_profiles > 0) {
     const auto step = s.typical_step_grad;
@@ -137,13 +145,13 @@ void print_text(std::ostream& out, const LogSummary& s, std::size_t max_problems
     } else {
       out << ", sector " << *s.sector_start_grad << ".." << *s.sector_end_grad << " grad";
     }
-    out << " (" << s.distinct_angles << " of 400 head positions)";
+    out << " (" << s.distinct_angles << " of " << io::ping::kPing360GradPerTurn << " head positions)";
     if (step) out << ", step " << *step << " grad (" << std::abs(*step) * 0.9 << " deg)";
     out << "\n";
     out << "    steps            " << histogram_text(s.angle_steps_grad, " grad") << "\n";
     out << "    samples/ping     " << histogram_text(s.samples) << "\n";
-    out << "    sample period    " << histogram_text(s.sample_period_ticks, " ticks") << "  (1 tick = "
-        << kTicksToUs << " us)\n";
+    out << "    sample period    " << histogram_text(s.sample_period_ticks, " ticks")
+        << "  (1 tick = " << kTicksToUs << " us)\n";
     out << "    frequency        " << histogram_text(s.frequency_khz, " kHz") << "\n";
     out << "    gain setting     " << histogram_text(s.gain_setting) << "\n";
     out << "    transmit         " << histogram_text(s.transmit_duration_us, " us") << "\n";
@@ -154,11 +162,13 @@ void print_text(std::ostream& out, const LogSummary& s, std::size_t max_problems
         << *s.ping1d_distance_max_m << " m, mean confidence " << s.ping1d_confidence_mean_pct << " %\n";
   }
   out << "  problems    " << s.problems_total << " (checksum failures " << s.stats.checksum_failures
-      << ", undecodable frames " << s.stats.decode_failures << ", bytes skipped " << s.stats.bytes_skipped << ")\n";
+      << ", undecodable frames " << s.stats.decode_failures << ", bytes skipped " << s.stats.bytes_skipped
+      << ")\n";
   for (std::size_t i = 0; i < s.problems.size() && i < max_problems; ++i) {
     out << "    " << io::to_string(s.problems[i]) << "\n";
   }
-  if (s.problems_total > max_problems) out << "    ... " << (s.problems_total - max_problems) << " more (use --json)\n";
+  if (s.problems_total > max_problems)
+    out << "    ... " << (s.problems_total - max_problems) << " more (use --json)\n";
 }
 
 json tlog_json(const io::mavlink::TlogSummary& s) {
@@ -167,16 +177,21 @@ json tlog_json(const io::mavlink::TlogSummary& s) {
     counts[std::to_string(id)] = m.count;
     names[std::to_string(id)] = m.name;
   }
-  json j{{"file", s.file.string()},     {"format", "MAVLink telemetry log (.tlog)"},
-         {"counts", counts},            {"message_names", names},
-         {"duration_s", s.duration_s},  {"problems_total", s.problems_total},
-         {"depth_samples", s.depth_samples}, {"attitude_samples", s.attitude_samples}};
+  json j{{"file", s.file.string()},
+         {"format", "MAVLink telemetry log (.tlog)"},
+         {"counts", counts},
+         {"message_names", names},
+         {"duration_s", s.duration_s},
+         {"problems_total", s.problems_total},
+         {"depth_samples", s.depth_samples},
+         {"attitude_samples", s.attitude_samples}};
   if (s.first_t_s) j["first_unix_s"] = *s.first_t_s;
   if (s.last_t_s) j["last_unix_s"] = *s.last_t_s;
   if (s.depth_min_m) j["depth_min_m"] = *s.depth_min_m;
   if (s.depth_max_m) j["depth_max_m"] = *s.depth_max_m;
   json sources = json::array();
-  for (const auto& [ids, n] : s.sources) sources.push_back({{"sysid", ids.first}, {"compid", ids.second}, {"frames", n}});
+  for (const auto& [ids, n] : s.sources)
+    sources.push_back({{"sysid", ids.first}, {"compid", ids.second}, {"frames", n}});
   j["sources"] = sources;
   json problems = json::array();
   for (const auto& e : s.problems) problems.push_back(problem_json(e));
@@ -188,12 +203,14 @@ void print_tlog_text(std::ostream& out, const io::mavlink::TlogSummary& s, std::
   out << s.file.string() << "\n";
   out << "  format      MAVLink telemetry log (.tlog)\n";
   out << "  duration    " << s.duration_s << " s";
-  if (s.first_t_s) out << " from Unix time " << std::fixed << std::setprecision(3) << *s.first_t_s << std::defaultfloat;
+  if (s.first_t_s)
+    out << " from Unix time " << std::fixed << std::setprecision(3) << *s.first_t_s << std::defaultfloat;
   out << "\n  messages   ";
   for (const auto& [id, m] : s.messages) out << " " << m.name << " [" << id << "]: " << m.count << ";";
   out << "\n";
   if (s.depth_samples > 0) {
-    out << "  depth       " << s.depth_samples << " samples, " << *s.depth_min_m << ".." << *s.depth_max_m << " m\n";
+    out << "  depth       " << s.depth_samples << " samples, " << *s.depth_min_m << ".." << *s.depth_max_m
+        << " m\n";
   }
   out << "  problems    " << s.problems_total << "\n";
   for (std::size_t i = 0; i < s.problems.size() && i < max_problems; ++i) {
@@ -202,9 +219,11 @@ void print_tlog_text(std::ostream& out, const io::mavlink::TlogSummary& s, std::
 }
 
 json session_json(const io::Session& s) {
-  json j{{"folder", s.folder.string()}, {"format", "pipescan session folder"}, {"described", s.described},
-         {"pipe_id", s.metadata.pipe_id}, {"material", s.metadata.material}, {"date", s.metadata.date},
-         {"location", s.metadata.location}, {"counts", json::object()}, {"problems", json::array()}};
+  json j{{"folder", s.folder.string()},     {"format", "pipescan session folder"},
+         {"described", s.described},        {"pipe_id", s.metadata.pipe_id},
+         {"material", s.metadata.material}, {"date", s.metadata.date},
+         {"location", s.metadata.location}, {"counts", json::object()},
+         {"problems", json::array()}};
   if (s.metadata.nominal_diameter_m) j["nominal_diameter_m"] = *s.metadata.nominal_diameter_m;
   if (s.ping360) j["ping360"] = s.ping360->string();
   if (s.ping1d) j["ping1d"] = s.ping1d->string();
@@ -223,13 +242,18 @@ Command add_info_command(CLI::App& app) {
     std::size_t max_problems = 20;
   };
   auto args = std::make_shared<Args>();
-  CLI::App* cli = app.add_subcommand(
-      "info",
-      "Summarise recordings: Ping Viewer sensor logs (.bin: header, message counts, duration, Ping360 angles and\n"
-      "settings, Ping1D readings), MAVLink telemetry logs (.tlog) and session folders (each of their files), with\n"
-      "every parse problem and its byte offset. Files are recognised by content, not by extension. Exit status\n"
-      "0 when every input was readable, 1 when one was not (with a one-line reason).");
-  cli->add_option("logs", args->logs, "Ping Viewer logs, .tlog files or session folders")->required()->check(CLI::ExistingPath);
+  CLI::App* cli =
+      app.add_subcommand("info",
+                         "Summarise recordings: Ping Viewer sensor logs (.bin: header, message counts, "
+                         "duration, Ping360 angles and\n"
+                         "settings, Ping1D readings), MAVLink telemetry logs (.tlog) and session folders "
+                         "(each of their files), with\n"
+                         "every parse problem and its byte offset. Files are recognised by content, not by "
+                         "extension. Exit status\n"
+                         "0 when every input was readable, 1 when one was not (with a one-line reason).");
+  cli->add_option("logs", args->logs, "Ping Viewer logs, .tlog files or session folders")
+      ->required()
+      ->check(CLI::ExistingPath);
   cli->add_flag("--json", args->json, "Print a JSON array, one object per file");
   cli->add_option("--speed-of-sound", args->speed_of_sound_m_s,
                   "Speed of sound (m/s) for the implied Ping360 range; it is not in the log")
@@ -245,7 +269,9 @@ Command add_info_command(CLI::App& app) {
     auto fail = [&](const std::string& input, const io::IoError& error) {
       std::cerr << "pipescan info: " << input << ": " << io::to_string(error) << "\n";
       if (args->json) {
-        all.push_back({{"file", input}, {"error", io::to_string(error)}, {"counts", json::object()},
+        all.push_back({{"file", input},
+                       {"error", io::to_string(error)},
+                       {"counts", json::object()},
                        {"problems", json::array({problem_json(error)})}});
       }
       status = 1;
@@ -284,7 +310,8 @@ Command add_info_command(CLI::App& app) {
         all.push_back(session_json(*session));
       } else {
         std::cout << session->folder.string() << "\n  session     "
-                  << (session->described ? "described by session.toml" : "found by content (no session.toml)");
+                  << (session->described ? "described by session.toml"
+                                         : "found by content (no session.toml)");
         if (!session->metadata.pipe_id.empty()) std::cout << ", pipe " << session->metadata.pipe_id;
         std::cout << "\n";
         for (const auto& w : session->warnings) std::cout << "  warning     " << w << "\n";

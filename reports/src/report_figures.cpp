@@ -32,8 +32,9 @@ QImage fan_figure(const InspectionResult& r, const SweepSnapshot& sweep, double 
   for (const auto& p : sweep.profiles) {
     core::SonarProfile profile;
     profile.angle_rad = p.angle_rad;
-    profile.sample_period_s = 2.0 * p.range_step_m / 1500.0;
-    profile.speed_of_sound_m_s = 1500.0;
+    // Any speed of sound does: the fan only needs the range step it gives back.
+    profile.speed_of_sound_m_s = r.speed_of_sound_m_s;
+    profile.sample_period_s = 2.0 * p.range_step_m / r.speed_of_sound_m_s;
     profile.intensity = p.intensity;
     fan.add_profile(profile, p.width_rad);
   }

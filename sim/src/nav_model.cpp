@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "detail/option_text.h"
+#include "pipescan/core/options_check.h"
 
 namespace pipescan::sim {
 
@@ -28,7 +29,7 @@ std::vector<std::string> validate(const NavOptions& o) {
 NavModel::NavModel(const NavOptions& options, std::uint64_t seed)
     : options_(options), rng_(seed, kStreamNav) {
   const std::vector<std::string> errors = validate(options);
-  if (!errors.empty()) throw std::invalid_argument(errors.front());
+  core::detail::throw_if_invalid(errors);
   for (int k = 0; k < 3; ++k) gyro_bias_[k] = rng_.uniform(-options.gyro_bias_rad_s, options.gyro_bias_rad_s);
 }
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "detail/option_text.h"
+#include "pipescan/core/options_check.h"
 
 namespace pipescan::sim {
 
@@ -46,7 +47,7 @@ std::vector<std::string> validate(const Ping1dOptions& o) {
 Ping1dModel::Ping1dModel(const Ping1dOptions& options, double speed_of_sound_m_s, std::uint64_t seed)
     : options_(options), speed_of_sound_m_s_(speed_of_sound_m_s), rng_(seed, kStreamPing1d) {
   const std::vector<std::string> errors = validate(options);
-  if (!errors.empty()) throw std::invalid_argument(errors.front());
+  core::detail::throw_if_invalid(errors);
   if (!(speed_of_sound_m_s > 0.0)) throw std::invalid_argument("Ping1dModel: speed_of_sound_m_s must be > 0");
 }
 

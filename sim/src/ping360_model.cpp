@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "detail/option_text.h"
+#include "pipescan/core/options_check.h"
 
 namespace pipescan::sim {
 
@@ -140,7 +141,7 @@ std::vector<std::string> validate(const Ping360Options& o) {
 Ping360Model::Ping360Model(const Ping360Options& options, double speed_of_sound_m_s, std::uint64_t seed)
     : options_(options), speed_of_sound_m_s_(speed_of_sound_m_s), rng_(seed, kStreamPing360) {
   const std::vector<std::string> errors = validate(options);
-  if (!errors.empty()) throw std::invalid_argument(errors.front());
+  core::detail::throw_if_invalid(errors);
   if (!(speed_of_sound_m_s > 0.0))
     throw std::invalid_argument("Ping360Model: speed_of_sound_m_s must be > 0");
   settings_ = ping360_settings(options);

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "detail/option_text.h"
+#include "pipescan/core/options_check.h"
 
 namespace pipescan::sim {
 
@@ -152,7 +153,7 @@ std::vector<std::string> validate(const PipeOptions& o) {
 
 PipeModel::PipeModel(const PipeOptions& options) : options_(options) {
   const std::vector<std::string> errors = validate(options);
-  if (!errors.empty()) throw std::invalid_argument(errors.front());
+  core::detail::throw_if_invalid(errors);
   for (const DentOptions& d : options_.dent)
     defects_.push_back({DefectType::Dent, d.station_m - 0.5 * d.axial_width_m,
                         d.station_m + 0.5 * d.axial_width_m, d.depth_m, d.clock_h});

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "detail/option_text.h"
+#include "pipescan/core/options_check.h"
 
 namespace pipescan::sim {
 
@@ -36,7 +37,7 @@ constexpr double kNever = std::numeric_limits<double>::infinity();
 
 const SimulationOptions& checked(const SimulationOptions& o) {
   const std::vector<std::string> errors = validate(o);
-  if (!errors.empty()) throw std::invalid_argument(errors.front());
+  core::detail::throw_if_invalid(errors);
   return o;
 }
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "detail/option_text.h"
+#include "pipescan/core/options_check.h"
 #include "pipescan/sim/random.h"
 
 namespace pipescan::sim {
@@ -95,7 +96,7 @@ Trajectory::Trajectory(const TrajectoryOptions& options, const PipeModel& pipe, 
     : options_(options), duration_s_(duration_s) {
   std::vector<std::string> errors = validate(options);
   if (!(duration_s > 0.0)) errors.push_back(detail::rule("Trajectory duration_s", duration_s, "must be > 0"));
-  if (!errors.empty()) throw std::invalid_argument(errors.front());
+  core::detail::throw_if_invalid(errors);
 
   Rng rng(seed, kStreamTrajectory);
   const int k = options.wander_components;

@@ -6,6 +6,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "pipescan/core/options_check.h"
+
 namespace pipescan::viz {
 namespace {
 
@@ -18,11 +20,16 @@ constexpr double kLabelMarginPx = 4.0;
 
 std::vector<std::string> validate(const SonarFanOptions& o) {
   std::vector<std::string> errors;
-  if (o.size_px < 32 || o.size_px > 16384) errors.push_back("SonarFanOptions::size_px = " + std::to_string(o.size_px) + ": must be in [32, 16384]");
-  if (!(o.max_range_m >= 0.0)) errors.push_back("SonarFanOptions::max_range_m = " + std::to_string(o.max_range_m) + ": must be >= 0");
-  if (o.angle_bins < 8) errors.push_back("SonarFanOptions::angle_bins = " + std::to_string(o.angle_bins) + ": must be >= 8");
-  if (o.range_bins < 8) errors.push_back("SonarFanOptions::range_bins = " + std::to_string(o.range_bins) + ": must be >= 8");
-  if (o.ring_count < 0) errors.push_back("SonarFanOptions::ring_count = " + std::to_string(o.ring_count) + ": must be >= 0");
+  if (o.size_px < 32 || o.size_px > 16384)
+    errors.push_back("SonarFanOptions::size_px = " + std::to_string(o.size_px) + ": must be in [32, 16384]");
+  if (!(o.max_range_m >= 0.0))
+    errors.push_back("SonarFanOptions::max_range_m = " + std::to_string(o.max_range_m) + ": must be >= 0");
+  if (o.angle_bins < 8)
+    errors.push_back("SonarFanOptions::angle_bins = " + std::to_string(o.angle_bins) + ": must be >= 8");
+  if (o.range_bins < 8)
+    errors.push_back("SonarFanOptions::range_bins = " + std::to_string(o.range_bins) + ": must be >= 8");
+  if (o.ring_count < 0)
+    errors.push_back("SonarFanOptions::ring_count = " + std::to_string(o.ring_count) + ": must be >= 0");
   return errors;
 }
 
@@ -36,9 +43,15 @@ struct SonarFan::Impl {
   };
   std::vector<Ray> rays;
   double largest_range_m = 0.0;
-  struct Point { double angle_rad, range_m; QColor colour; };
+  struct Point {
+    double angle_rad, range_m;
+    QColor colour;
+  };
   std::vector<Point> points;
-  struct Circle { double x_m, z_m, radius_m; QColor colour; };
+  struct Circle {
+    double x_m, z_m, radius_m;
+    QColor colour;
+  };
   std::vector<Circle> circles;
 
   double range_limit() const { return options.max_range_m > 0.0 ? options.max_range_m : largest_range_m; }
@@ -50,7 +63,7 @@ struct SonarFan::Impl {
 };
 
 SonarFan::SonarFan(const SonarFanOptions& options) : impl_(std::make_unique<Impl>()) {
-  if (auto errors = validate(options); !errors.empty()) throw std::invalid_argument(errors.front());
+  core::detail::throw_if_invalid(validate(options));
   impl_->options = options;
   impl_->rays.resize(static_cast<std::size_t>(options.angle_bins));
 }
@@ -116,7 +129,8 @@ QImage SonarFan::render() const {
         if (r > limit) continue;
         double phi = std::atan2(x, z);
         if (phi < 0) phi += kTwoPi;
-        const auto bin = static_cast<std::size_t>(std::min<double>(phi / kTwoPi * o.angle_bins, o.angle_bins - 1));
+        const auto bin =
+            static_cast<std::size_t>(std::min<double>(phi / kTwoPi * o.angle_bins, o.angle_bins - 1));
         const Impl::Ray& ray = impl_->rays[bin];
         if (!ray.filled || ray.range_step_m <= 0.0) continue;
         const auto sample = static_cast<std::size_t>(r / ray.range_step_m);

@@ -18,15 +18,9 @@ void append(std::vector<std::string>& errors, const std::vector<std::string>& ne
   for (const auto& e : nested) errors.push_back(std::string("CentreEstimatorOptions::") + member + ": " + e);
 }
 
-std::string join(const std::vector<std::string>& errors) {
-  std::string all;
-  for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
-  return all;
-}
-
 const CentreEstimatorOptions& checked(const CentreEstimatorOptions& options) {
   const auto errors = validate(options);
-  if (!errors.empty()) throw std::invalid_argument(join(errors));
+  detail::throw_if_invalid(errors);
   return options;
 }
 

@@ -15,12 +15,6 @@ using detail::add_error;
 
 bool finite_non_negative(double v) { return std::isfinite(v) && v >= 0.0; }
 
-std::string join(const std::vector<std::string>& errors) {
-  std::string all;
-  for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
-  return all;
-}
-
 bool valid_measurement(const CentreMeasurement& z) {
   if (!z.centre_body_m.allFinite() || !z.covariance_m2.allFinite()) return false;
   const Eigen::Matrix2d& r = z.covariance_m2;
@@ -87,7 +81,7 @@ std::vector<std::string> validate(const CentreFilterOptions& options) {
 
 CentreFilter::CentreFilter(const CentreFilterOptions& options) : options_(options) {
   const auto errors = validate(options);
-  if (!errors.empty()) throw std::invalid_argument(join(errors));
+  detail::throw_if_invalid(errors);
 }
 
 void CentreFilter::reset() { state_ = CentreFilterState{}; }

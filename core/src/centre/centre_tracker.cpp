@@ -16,11 +16,7 @@ using detail::add_error;
 
 const CentreTrackerOptions& checked(const CentreTrackerOptions& options) {
   const auto errors = validate(options);
-  if (!errors.empty()) {
-    std::string all;
-    for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  }
+  detail::throw_if_invalid(errors);
   return options;
 }
 

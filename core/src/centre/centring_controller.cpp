@@ -14,12 +14,6 @@ namespace {
 
 using detail::add_error;
 
-std::string join(const std::vector<std::string>& errors) {
-  std::string all;
-  for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
-  return all;
-}
-
 double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
 
 // First-order low-pass of a differenced signal; tau = 0 passes the raw difference.
@@ -70,7 +64,7 @@ std::vector<std::string> validate(const CentringControllerOptions& o) {
 
 CentringController::CentringController(const CentringControllerOptions& options) : options_(options) {
   const auto errors = validate(options);
-  if (!errors.empty()) throw std::invalid_argument(join(errors));
+  detail::throw_if_invalid(errors);
 }
 
 void CentringController::reset() { state_ = CentringControllerState{}; }

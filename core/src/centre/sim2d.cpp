@@ -32,12 +32,6 @@ struct Random {
   double symmetric(double half_width) { return (2.0 * uniform() - 1.0) * half_width; }
 };
 
-std::string join(const std::vector<std::string>& errors) {
-  std::string all;
-  for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
-  return all;
-}
-
 // Where the ray from p along dir meets the circle |x| = r (p inside).
 Eigen::Vector2d ray_hit(const Eigen::Vector2d& p, const Eigen::Vector2d& dir, double r) {
   const double pd = p.dot(dir);
@@ -238,7 +232,7 @@ Sim2dEstimatorResult run_sim2d_variant(const Sim2dOptions& o, const CentreEstima
 
 Sim2dResult run_sim2d(const Sim2dOptions& options) {
   const auto errors = validate(options);
-  if (!errors.empty()) throw std::invalid_argument(join(errors));
+  detail::throw_if_invalid(errors);
   Sim2dResult result;
   result.options = options;
   result.steps_per_run = steps_per_run(options);

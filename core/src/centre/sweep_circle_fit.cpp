@@ -17,12 +17,6 @@ namespace {
 
 using detail::add_error;
 
-std::string join(const std::vector<std::string>& errors) {
-  std::string all;
-  for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
-  return all;
-}
-
 // splitmix64: tiny, seedable, identical on every platform (std distributions are not).
 std::uint64_t next_random(std::uint64_t& s) {
   std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
@@ -378,7 +372,7 @@ std::optional<AlgebraicCircle> taubin_circle_fit(const Eigen::Vector2d* points_m
 
 SweepCircleFitter::SweepCircleFitter(const SweepCircleFitOptions& options) : options_(options) {
   const auto errors = validate(options);
-  if (!errors.empty()) throw std::invalid_argument(join(errors));
+  detail::throw_if_invalid(errors);
 }
 
 void SweepCircleFitter::reset() { state_ = SweepCircleFitState{}; }

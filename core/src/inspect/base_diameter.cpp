@@ -42,11 +42,7 @@ double polygon_area_m2(double diameter_m, std::size_t bins) {
 
 BaseDiameterTracker::BaseDiameterTracker(const BaseDiameterOptions& options) : options_(options) {
   const auto errors = validate(options_);
-  if (!errors.empty()) {
-    std::string all;
-    for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  }
+  detail::throw_if_invalid(errors);
 }
 
 void BaseDiameterTracker::reset() {

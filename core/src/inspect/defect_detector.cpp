@@ -113,11 +113,7 @@ std::string describe_rules(const DefectDetectorOptions& o) {
 
 DefectDetector::DefectDetector(const DefectDetectorOptions& options) : options_(options) {
   const auto errors = validate(options_);
-  if (!errors.empty()) {
-    std::string all;
-    for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  }
+  detail::throw_if_invalid(errors);
 }
 
 void DefectDetector::reset() {

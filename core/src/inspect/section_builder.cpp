@@ -83,11 +83,7 @@ double max_angular_gap_rad(const SectionPoint* points, std::size_t count, const 
 
 SectionBuilder::SectionBuilder(const SectionBuilderOptions& options) : options_(options) {
   const auto errors = validate(options_);
-  if (!errors.empty()) {
-    std::string all;
-    for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  }
+  detail::throw_if_invalid(errors);
 }
 
 void SectionBuilder::reset() {

@@ -265,11 +265,7 @@ void apply_base(SectionFit& f, const SectionBase& base, std::optional<double> no
 
 SectionFitter::SectionFitter(const SectionFitOptions& options) : options_(options) {
   const auto errors = validate(options_);
-  if (!errors.empty()) {
-    std::string all;
-    for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  }
+  detail::throw_if_invalid(errors);
   bin_direction_.resize(options_.bins);
   for (std::size_t k = 0; k < options_.bins; ++k) {
     const double phi = kTwoPi * static_cast<double>(k) / static_cast<double>(options_.bins);

@@ -16,11 +16,7 @@ using core::detail::add_error;
 
 const NavInterpolatorOptions& checked(const NavInterpolatorOptions& options) {
   const auto errors = validate(options);
-  if (!errors.empty()) {
-    std::string all;
-    for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
-    throw std::invalid_argument(all);
-  }
+  core::detail::throw_if_invalid(errors);
   return options;
 }
 

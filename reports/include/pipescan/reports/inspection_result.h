@@ -16,6 +16,7 @@
 
 #include "pipescan/core/inspect/defect_detector.h"
 #include "pipescan/core/inspect/section_fit.h"
+#include "pipescan/io/ping_protocol/ping360_units.h"
 #include "pipescan/io/session/session_folder.h"
 #include "pipescan/io/spool/record_spool.h"
 
@@ -97,7 +98,7 @@ struct InspectionResult {
   io::Session session;  // inputs and metadata (metadata may be empty for a bare log)
   // Settings that shape the numbers, for every output's header.
   double radius_m = 0.23;
-  double speed_of_sound_m_s = 1500.0;
+  double speed_of_sound_m_s = io::ping::kDefaultSpeedOfSound_m_s;
   std::string detector, estimator, station_source;
   nlohmann::json options;             // every parameter it was made with (pipeline/options_json.h)
   std::vector<std::string> warnings;  // parse problems and tracker episodes, with times/offsets
