@@ -108,7 +108,8 @@ io::Result<void> write_nav_telemetry(io::mavlink::TlogWriter& tlog, std::uint8_t
   return tlog.write(timestamp_us, imu, header());
 }
 
-io::Result<void> write_heartbeat(io::mavlink::TlogWriter& tlog, std::uint8_t& seq, std::uint64_t timestamp_us) {
+io::Result<void> write_heartbeat(io::mavlink::TlogWriter& tlog, std::uint8_t& seq,
+                                 std::uint64_t timestamp_us) {
   namespace mav = io::mavlink;
   mav::Heartbeat hb;
   hb.type = mav::mav_type::kSubmarine;
@@ -136,6 +137,194 @@ std::string scenario_json(const SimulationOptions& options) {
   return root.dump(2) + "\n";
 }
 
+// Ground-truth CSV headers (columns: docs/simulator.md).
+constexpr const char* kTruthPingsHeader =
+    "index,time_s,angle_grad,wall_range_m,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,e_x_m,e_z_m,"
+    "beam_clock_rad,incidence_rad,dropout,interference\n";
+constexpr const char* kTruthPing1dHeader =
+    "index,time_s,range_m,distance_mm,confidence,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,"
+    "e_x_m,e_z_m\n";
+constexpr const char* kTruthNavHeader =
+    "index,time_s,depth_m,pressure_pa,roll_rad,pitch_rad,yaw_rad,gyro_x_rad_s,gyro_y_rad_s,"
+    "gyro_z_rad_s,true_depth_m,true_roll_rad,true_pitch_rad,true_yaw_rad,true_gyro_x_rad_s,"
+    "true_gyro_y_rad_s,true_gyro_z_rad_s,x_m,y_m,z_m\n";
+
+std::string ping360_row(const Ping360Event& p) {
+  std::string row = std::to_string(p.index) + "," + num(p.t_s) + "," + std::to_string(p.device.angle) + "," +
+                    opt(p.truth.wall_range_m);
+  append_pose(row, p.pose);
+  row += "," + num(p.centre_body_m.x()) + "," + num(p.centre_body_m.y()) + "," +
+         num(p.truth.beam_body_clock_rad) + "," + opt(p.truth.incidence_rad) + "," +
+         (p.truth.dropout ? "1" : "0") + "," + (p.truth.interference ? "1" : "0") + "\n";
+  return row;
+}
+
+// e: the true pipe-centre offset at the reading (centre_offset_body_m).
+std::string ping1d_row(const Ping1dEvent& r, const Eigen::Vector2d& e) {
+  std::string row = std::to_string(r.index) + "," + num(r.t_s) + "," + opt(r.truth.range_m) + "," +
+                    std::to_string(r.device.distance.distance) + "," +
+                    std::to_string(r.device.distance.confidence);
+  append_pose(row, r.pose);
+  row += "," + num(e.x()) + "," + num(e.y()) + "\n";
+  return row;
+}
+
+std::string nav_row(const NavEvent& n) {
+  const NavSample& s = n.sample;
+  std::string row = std::to_string(n.index);
+  for (double v :
+       {n.t_s, s.depth_m, s.pressure_pa, s.roll_rad, s.pitch_rad, s.yaw_rad, s.gyro_frd_rad_s.x(),
+        s.gyro_frd_rad_s.y(), s.gyro_frd_rad_s.z(), s.true_depth_m, n.pose.roll_rad, n.pose.pitch_rad,
+        n.pose.yaw_rad, n.pose.rates_frd_rad_s.x(), n.pose.rates_frd_rad_s.y(), n.pose.rates_frd_rad_s.z(),
+        n.pose.position_world_m.x(), n.pose.position_world_m.y(), n.pose.position_world_m.z()})
+    row += "," + num(v);
+  return row + "\n";
+}
+
+// defects.csv and defects.json: the pipe's defects, in the pipe model's order.
+struct DefectFiles {
+  std::string csv, json;
+};
+
+DefectFiles defect_files(const SimulationOptions& options, const std::vector<Defect>& pipe_defects) {
+  std::string defects_csv = "type,start_m,end_m,magnitude,clock_h\n";
+  nlohmann::ordered_json defects = nlohmann::ordered_json::array();
+  for (const Defect& d : pipe_defects) {
+    defects_csv += to_string(d.type) + "," + num(d.start_m) + "," + num(d.end_m) + "," + num(d.magnitude) +
+                   "," + opt(d.clock_h) + "\n";
+    nlohmann::ordered_json j;
+    j["type"] = to_string(d.type);
+    j["start_m"] = d.start_m;
+    j["end_m"] = d.end_m;
+    j["magnitude"] = d.magnitude;
+    j["magnitude_unit"] = d.type == DefectType::Constriction ? "fraction of radius"
+                          : d.type == DefectType::Ellipse    ? "major/minor axis ratio"
+                                                             : "m";
+    j["clock_h"] = d.clock_h ? nlohmann::ordered_json(*d.clock_h) : nlohmann::ordered_json(nullptr);
+    defects.push_back(j);
+  }
+  nlohmann::ordered_json defects_root;
+  defects_root["pipe_radius_m"] = options.pipe.radius_m;
+  defects_root["pipe_length_m"] = options.pipe.length_m;
+  defects_root["defects"] = defects;
+  return {defects_csv, defects_root.dump(2) + "\n"};
+}
+
+// The ground truth as CSV text, one table per sensor, filled event by event.
+struct TruthTables {
+  std::string pings = kTruthPingsHeader;
+  std::string ping1d = kTruthPing1dHeader;
+  std::string nav = kTruthNavHeader;
+};
+
+struct DatasetLogs {
+  io::pingviewer::LogWriter ping360, ping1d;
+  io::mavlink::TlogWriter tlog;
+};
+
+// Creates ping360.bin, ping1d.bin and telemetry.tlog in that order, adding each path to `files`.
+io::Result<DatasetLogs> create_logs(const std::filesystem::path& out_dir,
+                                    std::vector<std::filesystem::path>& files) {
+  using io::pingviewer::LogWriter;
+  using io::pingviewer::SensorType;
+  const auto path = [&](const char* name) {
+    files.push_back(out_dir / name);
+    return files.back();
+  };
+  auto ping360_log = LogWriter::create(path("ping360.bin"), simulator_log_header(SensorType::Ping360));
+  if (!ping360_log) return tl::unexpected(ping360_log.error());
+  auto ping1d_log = LogWriter::create(path("ping1d.bin"), simulator_log_header(SensorType::Ping1D));
+  if (!ping1d_log) return tl::unexpected(ping1d_log.error());
+  auto tlog = io::mavlink::TlogWriter::create(path("telemetry.tlog"));
+  if (!tlog) return tl::unexpected(tlog.error());
+  return DatasetLogs{std::move(*ping360_log), std::move(*ping1d_log), std::move(*tlog)};
+}
+
+// Writes the events to the logs and the truth tables, keeping the schedules of the periodic
+// messages (HEARTBEAT, the Ping1D's speed of sound) and the tlog's sequence number.
+class EventRecorder {
+ public:
+  EventRecorder(DatasetLogs& logs, const SimulationOptions& options, const PipeModel& pipe,
+                TruthTables& truth, DatasetSummary& summary)
+      : logs_(logs),
+        pipe_(pipe),
+        truth_(truth),
+        summary_(summary),
+        device_c_mm_s_(
+            static_cast<std::uint32_t>(std::lround(options.ping1d.device_speed_of_sound_m_s * 1000.0))) {
+    frame_.reserve(2048);
+  }
+
+  // Each sensor's device_information, at t = 0 as on connection.
+  io::Result<void> write_identities() {
+    if (auto ok = write_message(logs_.ping360, 0.0, kPing360Info, kPing360SrcId); !ok) return ok;
+    return write_message(logs_.ping1d, 0.0, kPing1dInfo, kPing1dSrcId);
+  }
+
+  io::Result<void> record(const SimEvent& event) {
+    if (const auto* p = std::get_if<Ping360Event>(&event)) return record_ping360(*p);
+    if (const auto* r = std::get_if<Ping1dEvent>(&event)) return record_ping1d(*r);
+    if (const auto* n = std::get_if<NavEvent>(&event)) return record_nav(*n);
+    return {};
+  }
+
+  io::Result<void> close() {
+    if (auto ok = logs_.ping360.close(); !ok) return ok;
+    if (auto ok = logs_.ping1d.close(); !ok) return ok;
+    return logs_.tlog.close();
+  }
+
+ private:
+  io::Result<void> write_message(io::pingviewer::LogWriter& log, double t_s, const io::ping::Message& m,
+                                 std::uint8_t src) {
+    frame_.clear();
+    io::ping::append_encoded(frame_, m, src, 0);
+    return log.write_record(t_s, frame_);
+  }
+
+  io::Result<void> record_ping360(const Ping360Event& p) {
+    if (auto ok = write_message(logs_.ping360, p.t_s, p.device, kPing360SrcId); !ok) return ok;
+    truth_.pings += ping360_row(p);
+    ++summary_.ping360_pings;
+    return {};
+  }
+
+  io::Result<void> record_ping1d(const Ping1dEvent& r) {
+    if (r.t_s >= next_speed_of_sound_s_) {
+      if (auto ok =
+              write_message(logs_.ping1d, r.t_s, io::ping::Ping1dSpeedOfSound{device_c_mm_s_}, kPing1dSrcId);
+          !ok)
+        return ok;
+      next_speed_of_sound_s_ += kSpeedOfSoundInterval_s;
+    }
+    if (auto ok = write_message(logs_.ping1d, r.t_s, r.device, kPing1dSrcId); !ok) return ok;
+    truth_.ping1d += ping1d_row(r, centre_offset_body_m(pipe_, r.pose));
+    ++summary_.ping1d_readings;
+    return {};
+  }
+
+  io::Result<void> record_nav(const NavEvent& n) {
+    truth_.nav += nav_row(n);
+    ++summary_.nav_samples;
+    const std::uint64_t stamp_us = io::mavlink::tlog_timestamp_us(kRecordingStartUnix_s + n.t_s);
+    if (n.t_s >= next_heartbeat_s_) {
+      if (auto ok = write_heartbeat(logs_.tlog, tlog_seq_, stamp_us); !ok) return ok;
+      next_heartbeat_s_ += kHeartbeatInterval_s;
+    }
+    return write_nav_telemetry(logs_.tlog, tlog_seq_, stamp_us, n.t_s, n.sample);
+  }
+
+  DatasetLogs& logs_;
+  const PipeModel& pipe_;
+  TruthTables& truth_;
+  DatasetSummary& summary_;
+  const std::uint32_t device_c_mm_s_;  // the Ping1D's configured speed of sound, mm/s
+  std::vector<std::uint8_t> frame_;    // one encoded message, reused
+  std::uint8_t tlog_seq_ = 0;
+  double next_heartbeat_s_ = 0.0;
+  double next_speed_of_sound_s_ = 0.0;
+};
+
 }  // namespace
 
 io::pingviewer::LogHeader simulator_log_header(io::pingviewer::SensorType sensor) {
@@ -158,128 +347,25 @@ io::Result<DatasetSummary> write_dataset(const SimulationOptions& options,
   if (ec) return tl::unexpected(write_error(out_dir, "cannot create the folder: " + ec.message()));
 
   DatasetSummary summary;
-  const auto path = [&](const char* name) {
-    summary.files.push_back(out_dir / name);
-    return summary.files.back();
-  };
-  using io::pingviewer::LogWriter;
-  using io::pingviewer::SensorType;
-  auto ping360_log = LogWriter::create(path("ping360.bin"), simulator_log_header(SensorType::Ping360));
-  if (!ping360_log) return tl::unexpected(ping360_log.error());
-  auto ping1d_log = LogWriter::create(path("ping1d.bin"), simulator_log_header(SensorType::Ping1D));
-  if (!ping1d_log) return tl::unexpected(ping1d_log.error());
-  auto tlog = io::mavlink::TlogWriter::create(path("telemetry.tlog"));
-  if (!tlog) return tl::unexpected(tlog.error());
-  std::uint8_t tlog_seq = 0;
-  double next_heartbeat_s = 0.0;
-
-  std::vector<std::uint8_t> frame;
-  frame.reserve(2048);
-  auto record = [&](LogWriter& log, double t_s, const io::ping::Message& m, std::uint8_t src) {
-    frame.clear();
-    io::ping::append_encoded(frame, m, src, 0);
-    return log.write_record(t_s, frame);
-  };
-  if (auto ok = record(*ping360_log, 0.0, kPing360Info, kPing360SrcId); !ok)
-    return tl::unexpected(ok.error());
-  if (auto ok = record(*ping1d_log, 0.0, kPing1dInfo, kPing1dSrcId); !ok) return tl::unexpected(ok.error());
-  const auto device_c_mm_s =
-      static_cast<std::uint32_t>(std::lround(options.ping1d.device_speed_of_sound_m_s * 1000.0));
-  double next_speed_of_sound_s = 0.0;
-
-  std::string pings =
-      "index,time_s,angle_grad,wall_range_m,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,e_x_m,e_z_m,"
-      "beam_clock_rad,incidence_rad,dropout,interference\n";
-  std::string ping1d =
-      "index,time_s,range_m,distance_mm,confidence,x_m,y_m,z_m,roll_rad,pitch_rad,yaw_rad,"
-      "e_x_m,e_z_m\n";
-  std::string nav =
-      "index,time_s,depth_m,pressure_pa,roll_rad,pitch_rad,yaw_rad,gyro_x_rad_s,gyro_y_rad_s,"
-      "gyro_z_rad_s,true_depth_m,true_roll_rad,true_pitch_rad,true_yaw_rad,true_gyro_x_rad_s,"
-      "true_gyro_y_rad_s,true_gyro_z_rad_s,x_m,y_m,z_m\n";
-
+  auto logs = create_logs(out_dir, summary.files);
+  if (!logs) return tl::unexpected(logs.error());
+  TruthTables truth;
+  EventRecorder recorder(*logs, options, sim.pipe(), truth, summary);
+  if (auto ok = recorder.write_identities(); !ok) return tl::unexpected(ok.error());
   while (auto event = sim.next()) {
-    if (const auto* p = std::get_if<Ping360Event>(&*event)) {
-      if (auto ok = record(*ping360_log, p->t_s, p->device, kPing360SrcId); !ok)
-        return tl::unexpected(ok.error());
-      std::string row = std::to_string(p->index) + "," + num(p->t_s) + "," + std::to_string(p->device.angle) +
-                        "," + opt(p->truth.wall_range_m);
-      append_pose(row, p->pose);
-      row += "," + num(p->centre_body_m.x()) + "," + num(p->centre_body_m.y()) + "," +
-             num(p->truth.beam_body_clock_rad) + "," + opt(p->truth.incidence_rad) + "," +
-             (p->truth.dropout ? "1" : "0") + "," + (p->truth.interference ? "1" : "0") + "\n";
-      pings += row;
-      ++summary.ping360_pings;
-    } else if (const auto* r = std::get_if<Ping1dEvent>(&*event)) {
-      if (r->t_s >= next_speed_of_sound_s) {
-        if (auto ok = record(*ping1d_log, r->t_s, io::ping::Ping1dSpeedOfSound{device_c_mm_s}, kPing1dSrcId);
-            !ok)
-          return tl::unexpected(ok.error());
-        next_speed_of_sound_s += kSpeedOfSoundInterval_s;
-      }
-      if (auto ok = record(*ping1d_log, r->t_s, r->device, kPing1dSrcId); !ok)
-        return tl::unexpected(ok.error());
-      const Eigen::Vector2d e = centre_offset_body_m(sim.pipe(), r->pose);
-      std::string row = std::to_string(r->index) + "," + num(r->t_s) + "," + opt(r->truth.range_m) + "," +
-                        std::to_string(r->device.distance.distance) + "," +
-                        std::to_string(r->device.distance.confidence);
-      append_pose(row, r->pose);
-      row += "," + num(e.x()) + "," + num(e.y()) + "\n";
-      ping1d += row;
-      ++summary.ping1d_readings;
-    } else if (const auto* n = std::get_if<NavEvent>(&*event)) {
-      const NavSample& s = n->sample;
-      std::string row = std::to_string(n->index);
-      for (double v : {n->t_s, s.depth_m, s.pressure_pa, s.roll_rad, s.pitch_rad, s.yaw_rad,
-                       s.gyro_frd_rad_s.x(), s.gyro_frd_rad_s.y(), s.gyro_frd_rad_s.z(), s.true_depth_m,
-                       n->pose.roll_rad, n->pose.pitch_rad, n->pose.yaw_rad, n->pose.rates_frd_rad_s.x(),
-                       n->pose.rates_frd_rad_s.y(), n->pose.rates_frd_rad_s.z(), n->pose.position_world_m.x(),
-                       n->pose.position_world_m.y(), n->pose.position_world_m.z()})
-        row += "," + num(v);
-      nav += row + "\n";
-      ++summary.nav_samples;
-      const std::uint64_t stamp_us = io::mavlink::tlog_timestamp_us(kRecordingStartUnix_s + n->t_s);
-      if (n->t_s >= next_heartbeat_s) {
-        if (auto ok = write_heartbeat(*tlog, tlog_seq, stamp_us); !ok) return tl::unexpected(ok.error());
-        next_heartbeat_s += kHeartbeatInterval_s;
-      }
-      if (auto ok = write_nav_telemetry(*tlog, tlog_seq, stamp_us, n->t_s, s); !ok)
-        return tl::unexpected(ok.error());
-    }
+    if (auto ok = recorder.record(*event); !ok) return tl::unexpected(ok.error());
   }
-  if (auto ok = ping360_log->close(); !ok) return tl::unexpected(ok.error());
-  if (auto ok = ping1d_log->close(); !ok) return tl::unexpected(ok.error());
-  if (auto ok = tlog->close(); !ok) return tl::unexpected(ok.error());
+  if (auto ok = recorder.close(); !ok) return tl::unexpected(ok.error());
 
-  std::string defects_csv = "type,start_m,end_m,magnitude,clock_h\n";
-  nlohmann::ordered_json defects = nlohmann::ordered_json::array();
-  for (const Defect& d : sim.pipe().defects()) {
-    defects_csv += to_string(d.type) + "," + num(d.start_m) + "," + num(d.end_m) + "," + num(d.magnitude) +
-                   "," + opt(d.clock_h) + "\n";
-    nlohmann::ordered_json j;
-    j["type"] = to_string(d.type);
-    j["start_m"] = d.start_m;
-    j["end_m"] = d.end_m;
-    j["magnitude"] = d.magnitude;
-    j["magnitude_unit"] = d.type == DefectType::Constriction ? "fraction of radius"
-                          : d.type == DefectType::Ellipse    ? "major/minor axis ratio"
-                                                             : "m";
-    j["clock_h"] = d.clock_h ? nlohmann::ordered_json(*d.clock_h) : nlohmann::ordered_json(nullptr);
-    defects.push_back(j);
+  const DefectFiles defects = defect_files(options, sim.pipe().defects());
+  const std::pair<const char*, std::string> texts[] = {
+      {"truth_pings.csv", truth.pings}, {"truth_ping1d.csv", truth.ping1d},
+      {"truth_nav.csv", truth.nav},     {"defects.csv", defects.csv},
+      {"defects.json", defects.json},   {"scenario.json", scenario_json(options)}};
+  for (const auto& [name, text] : texts) {
+    summary.files.push_back(out_dir / name);
+    if (auto ok = write_text(summary.files.back(), text); !ok) return tl::unexpected(ok.error());
   }
-  nlohmann::ordered_json defects_root;
-  defects_root["pipe_radius_m"] = options.pipe.radius_m;
-  defects_root["pipe_length_m"] = options.pipe.length_m;
-  defects_root["defects"] = defects;
-
-  const std::pair<const char*, std::string> texts[] = {{"truth_pings.csv", pings},
-                                                       {"truth_ping1d.csv", ping1d},
-                                                       {"truth_nav.csv", nav},
-                                                       {"defects.csv", defects_csv},
-                                                       {"defects.json", defects_root.dump(2) + "\n"},
-                                                       {"scenario.json", scenario_json(options)}};
-  for (const auto& [name, text] : texts)
-    if (auto ok = write_text(path(name), text); !ok) return tl::unexpected(ok.error());
   return summary;
 }
 

@@ -10,11 +10,11 @@
 namespace pipescan::viz {
 namespace {
 
-constexpr double kMargin = 0.05;          // fraction of the data span added on each side
+constexpr double kMargin = 0.05;  // fraction of the data span added on each side
 constexpr double kLeftPx = 70, kRightPx = 20, kTopPx = 36, kBottomPx = 50;
 constexpr int kFontPx = 13;
 constexpr double kPointsPerColumn = 4.0;  // a line series over this many points per pixel column is decimated
-constexpr double kColourBarPx = 80;  // room for the colour scale and its labels
+constexpr double kColourBarPx = 80;       // room for the colour scale and its labels
 
 bool finite(double v) { return std::isfinite(v); }
 
@@ -54,7 +54,9 @@ std::vector<double> nice_ticks(double low, double high, int target) {
 Plot::Plot(PlotOptions options) : options_(std::move(options)) {}
 void Plot::add_series(PlotSeries series) { series_.push_back(std::move(series)); }
 void Plot::add_band(PlotBand band) { bands_.push_back(std::move(band)); }
-void Plot::add_hline(double y, QColor colour, const std::string& label) { hlines_.push_back({y, colour, label}); }
+void Plot::add_hline(double y, QColor colour, const std::string& label) {
+  hlines_.push_back({y, colour, label});
+}
 void Plot::set_raster(PlotRaster raster) { raster_ = std::move(raster); }
 void Plot::set_colour_bar(ColourBar bar) { colour_bar_ = std::move(bar); }
 
@@ -93,7 +95,8 @@ std::array<double, 4> Plot::limits() const {
     const double sx = (l[1] - l[0]) / area.width(), sy = (l[3] - l[2]) / area.height();
     const double s = std::max(sx, sy);
     const double cx = (l[0] + l[1]) / 2, cy = (l[2] + l[3]) / 2;
-    l = {cx - s * area.width() / 2, cx + s * area.width() / 2, cy - s * area.height() / 2, cy + s * area.height() / 2};
+    l = {cx - s * area.width() / 2, cx + s * area.width() / 2, cy - s * area.height() / 2,
+         cy + s * area.height() / 2};
   }
   return l;
 }
@@ -107,7 +110,8 @@ QRectF Plot::plot_area(const QRectF& area) const {
 QPointF Plot::to_pixel(double x, double y) const {
   const auto l = limits();
   const QRectF a = plot_area(QRectF(0, 0, options_.width_px, options_.height_px));
-  return {a.left() + (x - l[0]) / (l[1] - l[0]) * a.width(), a.bottom() - (y - l[2]) / (l[3] - l[2]) * a.height()};
+  return {a.left() + (x - l[0]) / (l[1] - l[0]) * a.width(),
+          a.bottom() - (y - l[2]) / (l[3] - l[2]) * a.height()};
 }
 
 QImage Plot::render() const {
@@ -118,118 +122,154 @@ QImage Plot::render() const {
   return image;
 }
 
+QPointF Plot::Frame::px(double x, double y) const {
+  const auto& l = limits;
+  const QRectF& a = area;
+  return QPointF(a.left() + (x - l[0]) / (l[1] - l[0]) * a.width(),
+                 a.bottom() - (y - l[2]) / (l[3] - l[2]) * a.height());
+}
+
 void Plot::render(QPainter& painter, const QRectF& area) const {
   painter.save();
   painter.setRenderHint(QPainter::Antialiasing);
   QFont font = painter.font();
   font.setPixelSize(kFontPx);
   painter.setFont(font);
-  const auto l = limits();
-  const QRectF a = plot_area(area);
-  auto px = [&](double x, double y) {
-    return QPointF(a.left() + (x - l[0]) / (l[1] - l[0]) * a.width(), a.bottom() - (y - l[2]) / (l[3] - l[2]) * a.height());
-  };
-  painter.setClipRect(a);
+  const Frame frame{limits(), plot_area(area)};
+  const auto xt = nice_ticks(frame.limits[0], frame.limits[1]);
+  const auto yt = nice_ticks(frame.limits[2], frame.limits[3]);
+  painter.setClipRect(frame.area);
+  draw_underlay(painter, frame);
+  draw_grid(painter, frame, xt, yt);
+  for (const auto& s : series_) {
+    if (s.style == PlotSeries::Style::Line) {
+      draw_line(painter, frame, s);
+    } else {
+      draw_points(painter, frame, s);
+    }
+  }
+  painter.setClipping(false);
+  draw_axes(painter, area, frame, xt, yt);
+  if (colour_bar_) draw_colour_bar(painter, frame);
+  draw_title(painter, area, font);
+  if (options_.legend) draw_legend(painter, frame);
+  painter.restore();
+}
+
+void Plot::draw_underlay(QPainter& painter, const Frame& frame) const {
+  const auto& l = frame.limits;
   if (raster_ && !raster_->image.isNull()) {
     painter.setRenderHint(QPainter::SmoothPixmapTransform, false);
-    painter.drawImage(QRectF(px(raster_->x_min, raster_->y_max), px(raster_->x_max, raster_->y_min)), raster_->image);
+    painter.drawImage(
+        QRectF(frame.px(raster_->x_min, raster_->y_max), frame.px(raster_->x_max, raster_->y_min)),
+        raster_->image);
   }
   for (const auto& b : bands_) {
     const double lo = std::max(b.low, l[2]), hi = std::min(b.high, l[3]);
     if (hi <= lo) continue;
-    painter.fillRect(QRectF(px(l[0], hi), px(l[1], lo)), b.colour);
+    painter.fillRect(QRectF(frame.px(l[0], hi), frame.px(l[1], lo)), b.colour);
   }
-  // Grid.
+}
+
+void Plot::draw_grid(QPainter& painter, const Frame& frame, const std::vector<double>& xt,
+                     const std::vector<double>& yt) const {
+  const auto& l = frame.limits;
   painter.setPen(QPen(QColor(225, 225, 225), 1));
-  const auto xt = nice_ticks(l[0], l[1]);
-  const auto yt = nice_ticks(l[2], l[3]);
-  for (double t : xt) painter.drawLine(px(t, l[2]), px(t, l[3]));
-  for (double t : yt) painter.drawLine(px(l[0], t), px(l[1], t));
+  for (double t : xt) painter.drawLine(frame.px(t, l[2]), frame.px(t, l[3]));
+  for (double t : yt) painter.drawLine(frame.px(l[0], t), frame.px(l[1], t));
   for (const auto& h : hlines_) {
     painter.setPen(QPen(h.colour, 1.5, Qt::DashLine));
-    painter.drawLine(px(l[0], h.y), px(l[1], h.y));
+    painter.drawLine(frame.px(l[0], h.y), frame.px(l[1], h.y));
   }
-  for (const auto& s : series_) {
-    if (s.style == PlotSeries::Style::Line) {
-      QPainterPath path;
-      bool open = false;
-      auto add_point = [&](const QPointF& p) {
-        if (open) {
-          path.lineTo(p);
-        } else {
-          path.moveTo(p);
-          open = true;
-        }
-      };
-      // A series over x in order with many more points than pixel columns (an hour of pings: 54 000)
-      // is drawn through the first, lowest, highest and last point of each column, in their order:
-      // each column's envelope and its joins to the next, without stroking the whole polyline (Qt's
-      // stroker held 50 MB for an hour's centre track). Overdrawn zigzags no longer thicken the line.
-      const std::size_t n = std::min(s.x.size(), s.y.size());
-      const bool in_order = std::adjacent_find(s.x.begin(), s.x.begin() + static_cast<std::ptrdiff_t>(n),
-                                               [](double u, double v) { return v < u; }) ==
-                            s.x.begin() + static_cast<std::ptrdiff_t>(n);
-      const bool decimate = in_order && static_cast<double>(n) > kPointsPerColumn * a.width();
-      constexpr long kNoColumn = std::numeric_limits<long>::min();
-      long column = kNoColumn;
-      std::array<std::pair<std::size_t, QPointF>, 4> kept{};  // first, lowest, highest, last
-      auto flush = [&]() {
-        if (column == kNoColumn) return;
-        std::sort(kept.begin(), kept.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
-        for (std::size_t k = 0; k < kept.size(); ++k)
-          if (k == 0 || kept[k].first != kept[k - 1].first) add_point(kept[k].second);
-        column = kNoColumn;
-      };
-      for (std::size_t i = 0; i < n; ++i) {
-        if (!finite(s.x[i]) || !finite(s.y[i])) {
-          flush();
-          open = false;
-          continue;
-        }
-        const QPointF p = px(s.x[i], s.y[i]);
-        if (!decimate) {
-          add_point(p);
-          continue;
-        }
-        const auto c = static_cast<long>(std::floor(p.x()));
-        if (column != c) {
-          flush();
-          column = c;
-          kept.fill({i, p});
-          continue;
-        }
-        if (p.y() < kept[1].second.y()) kept[1] = {i, p};
-        if (p.y() > kept[2].second.y()) kept[2] = {i, p};
-        kept[3] = {i, p};
-      }
-      flush();
-      painter.setPen(QPen(s.colour, s.width_px));
-      painter.setBrush(Qt::NoBrush);
-      painter.drawPath(path);
+}
+
+// A series over x in order with many more points than pixel columns (an hour of pings: 54 000)
+// is drawn through the first, lowest, highest and last point of each column, in their order:
+// each column's envelope and its joins to the next, without stroking the whole polyline (Qt's
+// stroker held 50 MB for an hour's centre track). Overdrawn zigzags no longer thicken the line.
+void Plot::draw_line(QPainter& painter, const Frame& frame, const PlotSeries& s) const {
+  QPainterPath path;
+  bool open = false;
+  auto add_point = [&](const QPointF& p) {
+    if (open) {
+      path.lineTo(p);
     } else {
-      painter.setPen(Qt::NoPen);
-      painter.setBrush(s.colour);
-      for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
-        if (finite(s.x[i]) && finite(s.y[i])) painter.drawEllipse(px(s.x[i], s.y[i]), s.width_px, s.width_px);
-      }
+      path.moveTo(p);
+      open = true;
     }
+  };
+  const std::size_t n = std::min(s.x.size(), s.y.size());
+  const bool in_order = std::adjacent_find(s.x.begin(), s.x.begin() + static_cast<std::ptrdiff_t>(n),
+                                           [](double u, double v) { return v < u; }) ==
+                        s.x.begin() + static_cast<std::ptrdiff_t>(n);
+  const bool decimate = in_order && static_cast<double>(n) > kPointsPerColumn * frame.area.width();
+  constexpr long kNoColumn = std::numeric_limits<long>::min();
+  long column = kNoColumn;
+  std::array<std::pair<std::size_t, QPointF>, 4> kept{};  // first, lowest, highest, last
+  auto flush = [&]() {
+    if (column == kNoColumn) return;
+    std::sort(kept.begin(), kept.end(), [](const auto& u, const auto& v) { return u.first < v.first; });
+    for (std::size_t k = 0; k < kept.size(); ++k)
+      if (k == 0 || kept[k].first != kept[k - 1].first) add_point(kept[k].second);
+    column = kNoColumn;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!finite(s.x[i]) || !finite(s.y[i])) {
+      flush();
+      open = false;
+      continue;
+    }
+    const QPointF p = frame.px(s.x[i], s.y[i]);
+    if (!decimate) {
+      add_point(p);
+      continue;
+    }
+    const auto c = static_cast<long>(std::floor(p.x()));
+    if (column != c) {
+      flush();
+      column = c;
+      kept.fill({i, p});
+      continue;
+    }
+    if (p.y() < kept[1].second.y()) kept[1] = {i, p};
+    if (p.y() > kept[2].second.y()) kept[2] = {i, p};
+    kept[3] = {i, p};
   }
-  painter.setClipping(false);
-  // Axes, ticks and labels.
+  flush();
+  painter.setPen(QPen(s.colour, s.width_px));
+  painter.setBrush(Qt::NoBrush);
+  painter.drawPath(path);
+}
+
+void Plot::draw_points(QPainter& painter, const Frame& frame, const PlotSeries& s) const {
+  painter.setPen(Qt::NoPen);
+  painter.setBrush(s.colour);
+  for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+    if (finite(s.x[i]) && finite(s.y[i]))
+      painter.drawEllipse(frame.px(s.x[i], s.y[i]), s.width_px, s.width_px);
+  }
+}
+
+// The frame, ticks and tick labels, and the axis labels.
+void Plot::draw_axes(QPainter& painter, const QRectF& area, const Frame& frame, const std::vector<double>& xt,
+                     const std::vector<double>& yt) const {
+  const auto& l = frame.limits;
+  const QRectF& a = frame.area;
   painter.setPen(QPen(Qt::black, 1));
   painter.setBrush(Qt::NoBrush);
   painter.drawRect(a);
   const double xstep = xt.size() > 1 ? xt[1] - xt[0] : 1.0, ystep = yt.size() > 1 ? yt[1] - yt[0] : 1.0;
   for (double t : xt) {
-    const QPointF p = px(t, l[2]);
+    const QPointF p = frame.px(t, l[2]);
     painter.drawLine(p, p + QPointF(0, 4));
-    painter.drawText(QRectF(p.x() - 40, p.y() + 5, 80, kFontPx + 4), Qt::AlignHCenter | Qt::AlignTop, label_of(t, xstep));
+    painter.drawText(QRectF(p.x() - 40, p.y() + 5, 80, kFontPx + 4), Qt::AlignHCenter | Qt::AlignTop,
+                     label_of(t, xstep));
   }
   for (double t : yt) {
-    const QPointF p = px(l[0], t);
+    const QPointF p = frame.px(l[0], t);
     painter.drawLine(p, p - QPointF(4, 0));
-    painter.drawText(QRectF(area.left(), p.y() - kFontPx, kLeftPx - 8, 2 * kFontPx), Qt::AlignRight | Qt::AlignVCenter,
-                     label_of(t, ystep));
+    painter.drawText(QRectF(area.left(), p.y() - kFontPx, kLeftPx - 8, 2 * kFontPx),
+                     Qt::AlignRight | Qt::AlignVCenter, label_of(t, ystep));
   }
   painter.drawText(QRectF(a.left(), a.bottom() + kFontPx + 10, a.width(), kFontPx + 6), Qt::AlignHCenter,
                    QString::fromStdString(options_.x_label));
@@ -239,30 +279,38 @@ void Plot::render(QPainter& painter, const QRectF& area) const {
   painter.drawText(QRectF(-a.height() / 2, -kFontPx, a.height(), kFontPx + 6), Qt::AlignHCenter,
                    QString::fromStdString(options_.y_label));
   painter.restore();
-  if (colour_bar_) {
-    const ColourTable& table = colour_table(colour_bar_->map);
-    const QRectF bar(a.right() + 12, a.top(), 16, a.height());
-    for (int i = 0; i < 256; ++i) {
-      const double y0 = bar.bottom() - (i + 1) * bar.height() / 256.0;
-      painter.fillRect(QRectF(bar.left(), y0, bar.width(), bar.height() / 256.0 + 0.5), QColor(table[static_cast<std::size_t>(i)]));
-    }
-    painter.setPen(QPen(Qt::black, 1));
-    painter.drawRect(bar);
-    const auto ticks = nice_ticks(colour_bar_->low, colour_bar_->high, 5);
-    const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
-    for (double t : ticks) {
-      const double y = bar.bottom() - (t - colour_bar_->low) / (colour_bar_->high - colour_bar_->low) * bar.height();
-      painter.drawLine(QPointF(bar.right(), y), QPointF(bar.right() + 4, y));
-      painter.drawText(QRectF(bar.right() + 6, y - kFontPx, 60, 2 * kFontPx), Qt::AlignLeft | Qt::AlignVCenter,
-                       label_of(t, step));
-    }
-    painter.save();
-    painter.translate(bar.right() + 66, a.center().y());
-    painter.rotate(-90);
-    painter.drawText(QRectF(-a.height() / 2, -kFontPx, a.height(), kFontPx + 6), Qt::AlignHCenter,
-                     QString::fromStdString(colour_bar_->label));
-    painter.restore();
+}
+
+void Plot::draw_colour_bar(QPainter& painter, const Frame& frame) const {
+  const QRectF& a = frame.area;
+  const ColourTable& table = colour_table(colour_bar_->map);
+  const QRectF bar(a.right() + 12, a.top(), 16, a.height());
+  for (int i = 0; i < 256; ++i) {
+    const double y0 = bar.bottom() - (i + 1) * bar.height() / 256.0;
+    painter.fillRect(QRectF(bar.left(), y0, bar.width(), bar.height() / 256.0 + 0.5),
+                     QColor(table[static_cast<std::size_t>(i)]));
   }
+  painter.setPen(QPen(Qt::black, 1));
+  painter.drawRect(bar);
+  const auto ticks = nice_ticks(colour_bar_->low, colour_bar_->high, 5);
+  const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
+  for (double t : ticks) {
+    const double y =
+        bar.bottom() - (t - colour_bar_->low) / (colour_bar_->high - colour_bar_->low) * bar.height();
+    painter.drawLine(QPointF(bar.right(), y), QPointF(bar.right() + 4, y));
+    painter.drawText(QRectF(bar.right() + 6, y - kFontPx, 60, 2 * kFontPx), Qt::AlignLeft | Qt::AlignVCenter,
+                     label_of(t, step));
+  }
+  painter.save();
+  painter.translate(bar.right() + 66, a.center().y());
+  painter.rotate(-90);
+  painter.drawText(QRectF(-a.height() / 2, -kFontPx, a.height(), kFontPx + 6), Qt::AlignHCenter,
+                   QString::fromStdString(colour_bar_->label));
+  painter.restore();
+}
+
+// The title in bold, a little larger; the painter keeps `font` afterwards.
+void Plot::draw_title(QPainter& painter, const QRectF& area, const QFont& font) const {
   QFont title = font;
   title.setBold(true);
   title.setPixelSize(kFontPx + 2);
@@ -270,39 +318,41 @@ void Plot::render(QPainter& painter, const QRectF& area) const {
   painter.drawText(QRectF(area.left(), area.top() + 6, area.width(), kFontPx + 8), Qt::AlignHCenter,
                    QString::fromStdString(options_.title));
   painter.setFont(font);
-  if (options_.legend) {
-    double y = a.top() + 8;
-    const double x = a.right() - 170;
-    int entries = 0;
-    for (const auto& s : series_) entries += !s.name.empty();
-    for (const auto& b : bands_) entries += !b.label.empty();
-    for (const auto& h : hlines_) entries += !h.label.empty();
-    if (entries > 0) {
-      painter.fillRect(QRectF(x - 6, y - 2, 170, entries * (kFontPx + 5) + 6), QColor(255, 255, 255, 215));
-    }
-    for (const auto& s : series_) {
-      if (s.name.empty()) continue;
-      painter.fillRect(QRectF(x, y + 4, 18, 4), s.colour);
-      painter.setPen(Qt::black);
-      painter.drawText(QPointF(x + 24, y + kFontPx - 1), QString::fromStdString(s.name));
-      y += kFontPx + 5;
-    }
-    for (const auto& b : bands_) {
-      if (b.label.empty()) continue;
-      painter.fillRect(QRectF(x, y + 1, 18, 10), b.colour);
-      painter.drawText(QPointF(x + 24, y + kFontPx - 1), QString::fromStdString(b.label));
-      y += kFontPx + 5;
-    }
-    for (const auto& h : hlines_) {
-      if (h.label.empty()) continue;
-      painter.setPen(QPen(h.colour, 1.5, Qt::DashLine));
-      painter.drawLine(QPointF(x, y + 6), QPointF(x + 18, y + 6));
-      painter.setPen(Qt::black);
-      painter.drawText(QPointF(x + 24, y + kFontPx - 1), QString::fromStdString(h.label));
-      y += kFontPx + 5;
-    }
+}
+
+// Named series, then labelled bands and lines, on a translucent box at the top right.
+void Plot::draw_legend(QPainter& painter, const Frame& frame) const {
+  const QRectF& a = frame.area;
+  double y = a.top() + 8;
+  const double x = a.right() - 170;
+  int entries = 0;
+  for (const auto& s : series_) entries += !s.name.empty();
+  for (const auto& b : bands_) entries += !b.label.empty();
+  for (const auto& h : hlines_) entries += !h.label.empty();
+  if (entries > 0) {
+    painter.fillRect(QRectF(x - 6, y - 2, 170, entries * (kFontPx + 5) + 6), QColor(255, 255, 255, 215));
   }
-  painter.restore();
+  for (const auto& s : series_) {
+    if (s.name.empty()) continue;
+    painter.fillRect(QRectF(x, y + 4, 18, 4), s.colour);
+    painter.setPen(Qt::black);
+    painter.drawText(QPointF(x + 24, y + kFontPx - 1), QString::fromStdString(s.name));
+    y += kFontPx + 5;
+  }
+  for (const auto& b : bands_) {
+    if (b.label.empty()) continue;
+    painter.fillRect(QRectF(x, y + 1, 18, 10), b.colour);
+    painter.drawText(QPointF(x + 24, y + kFontPx - 1), QString::fromStdString(b.label));
+    y += kFontPx + 5;
+  }
+  for (const auto& h : hlines_) {
+    if (h.label.empty()) continue;
+    painter.setPen(QPen(h.colour, 1.5, Qt::DashLine));
+    painter.drawLine(QPointF(x, y + 6), QPointF(x + 18, y + 6));
+    painter.setPen(Qt::black);
+    painter.drawText(QPointF(x + 24, y + kFontPx - 1), QString::fromStdString(h.label));
+    y += kFontPx + 5;
+  }
 }
 
 }  // namespace pipescan::viz

@@ -13,6 +13,15 @@
 
 namespace pipescan::core {
 
+namespace detail {
+
+struct SweepCircle {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double radius = 0.0;
+};
+
+}  // namespace detail
+
 namespace {
 
 using detail::add_error;
@@ -34,10 +43,12 @@ constexpr double kChordExcessTolerance_m = 0.1;
 // Gauss-Newton stops when the centre moves less than this (m): far below any sonar resolution.
 constexpr double kStepTolerance_m = 1e-5;
 
-struct Circle {
-  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-  double radius = 0.0;
-};
+using Circle = detail::SweepCircle;
+
+// The paper's inside test: the circle holds the robot, with the margin.
+bool holds_robot(const Circle& c, const Eigen::Vector2d& robot, double margin) {
+  return (c.centre - robot).norm() < c.radius - margin;
+}
 
 // MSAC cost sum min(rho^2, t^2) with rho ~ (d^2 - r^2) / (2 r), the algebraic distance: within 1 %
 // of the geometric one for |rho| < 0.02 r, and no square root in the sample loop. The terms are
@@ -240,6 +251,109 @@ double sector_median_distance(const Eigen::Vector2d* q, std::size_t n, const Eig
                 *std::max_element(medians.begin(), medians.begin() + static_cast<std::ptrdiff_t>(half)));
 }
 
+// --- Sample consensus (MSAC: truncated quadratic cost) over the window's points: keeps the circle
+// of least cost that holds the robot, ties broken by the squared distance from the prior.
+class Consensus {
+ public:
+  Consensus(const Eigen::Vector2d* points, std::size_t count, double threshold, double known_radius,
+            const Eigen::Vector2d& robot, double inside_margin, const std::optional<Eigen::Vector2d>& prior)
+      : points_(points),
+        count_(count),
+        threshold_(threshold),
+        known_radius_(known_radius),
+        robot_(robot),
+        inside_margin_(inside_margin),
+        prior_(prior) {}
+
+  bool found() const { return std::isfinite(best_cost_); }
+  const Circle& best() const { return best_; }
+  double best_cost() const { return best_cost_; }
+
+  void consider(const Circle& c) {
+    if (!holds_robot(c, robot_, inside_margin_)) return;
+    // Only a cost within the tie margin of the best can win: the sum may stop past it.
+    const double cost = truncated_cost(points_, count_, c, threshold_, best_cost_ + 1e-12);
+    const double prior_dist = prior_ ? (c.centre - *prior_).squaredNorm() : 0.0;
+    if (cost < best_cost_ - 1e-12 || (cost <= best_cost_ + 1e-12 && prior_dist < best_prior_dist_)) {
+      best_ = c;
+      best_cost_ = cost;
+      best_prior_dist_ = prior_dist;
+    }
+  }
+
+  // The last fit carried to the window (carried_last_fit) as the first hypothesis: true (warm) when
+  // it holds and at least min_fraction of the window's points agree with it.
+  bool warm_start(const Circle& c, double min_fraction) {
+    std::size_t agree = 0;
+    const Annulus band(c.radius, threshold_);
+    for (std::size_t i = 0; i < count_; ++i) agree += band.contains(points_[i] - c.centre) ? 1 : 0;
+    if (c.centre.allFinite() && std::isfinite(c.radius)) consider(c);
+    return found() && static_cast<double>(agree) >= min_fraction * static_cast<double>(count_);
+  }
+
+  // Every pair (known radius) or triple when there are at most `iterations` of them, else that
+  // many random ones.
+  void sample(bool fixed_radius, std::size_t iterations, std::uint64_t rng) {
+    const std::size_t n = count_;
+    if (fixed_radius) {
+      if (n * (n - 1) / 2 <= iterations) {
+        for (std::size_t i = 0; i < n; ++i)
+          for (std::size_t j = i + 1; j < n; ++j) try_pair(i, j);
+      } else {
+        for (std::size_t it = 0; it < iterations; ++it) {
+          const std::size_t i = random_index(rng, n);
+          const std::size_t j = (i + 1 + random_index(rng, n - 1)) % n;
+          try_pair(i, j);
+        }
+      }
+    } else {
+      if (n * (n - 1) * (n - 2) / 6 <= iterations) {
+        for (std::size_t i = 0; i < n; ++i)
+          for (std::size_t j = i + 1; j < n; ++j)
+            for (std::size_t k = j + 1; k < n; ++k) try_triple(i, j, k);
+      } else {
+        for (std::size_t it = 0; it < iterations; ++it) {
+          const std::size_t i = random_index(rng, n);
+          const std::size_t j = (i + 1 + random_index(rng, n - 1)) % n;
+          std::size_t k = random_index(rng, n);
+          if (k == i || k == j) k = (std::max(i, j) + 1) % n;
+          if (k == i || k == j) continue;
+          try_triple(i, j, k);
+        }
+      }
+    }
+  }
+
+ private:
+  // Both circles of the known radius through two points.
+  void try_pair(std::size_t i, std::size_t j) {
+    const double r_known = known_radius_;
+    const Eigen::Vector2d half = 0.5 * (points_[j] - points_[i]);
+    const double a = half.norm();
+    if (a == 0.0 || a > r_known + 0.5 * kChordExcessTolerance_m) return;
+    const double b = a >= r_known ? 0.0 : std::sqrt(r_known * r_known - a * a);
+    const Eigen::Vector2d normal(half.y() / a, -half.x() / a);
+    const Eigen::Vector2d mid = points_[i] + half;
+    consider(Circle{mid + b * normal, r_known});
+    consider(Circle{mid - b * normal, r_known});
+  }
+
+  void try_triple(std::size_t i, std::size_t j, std::size_t k) {
+    if (const auto c = circumcircle(points_[i], points_[j], points_[k])) consider(*c);
+  }
+
+  const Eigen::Vector2d* points_;
+  std::size_t count_;
+  double threshold_;
+  double known_radius_;  // 0 when the radius is fitted
+  Eigen::Vector2d robot_;
+  double inside_margin_;
+  const std::optional<Eigen::Vector2d>& prior_;  // the caller's, outlives the search
+  Circle best_;
+  double best_cost_ = std::numeric_limits<double>::infinity();
+  double best_prior_dist_ = std::numeric_limits<double>::infinity();
+};
+
 }  // namespace
 
 Eigen::Vector2d body_to_level(const Eigen::Vector2d& body_m, double roll_rad) {
@@ -392,6 +506,53 @@ bool SweepCircleFitter::add(const Eigen::Vector2d& wall_body_m, const SectionPos
 CircleFit SweepCircleFitter::fit(const SectionPose& now,
                                  const std::optional<Eigen::Vector2d>& prior_centre_body_m, double now_s) {
   CircleFit out;
+  const std::size_t point_count = load_window(now_s);
+  out.points = point_count;
+  if (point_count < options_.min_inliers || !now.position_m.allFinite() || !std::isfinite(now.roll_rad))
+    return out;
+  const Eigen::Vector2d robot = now.position_m;
+  const std::optional<Eigen::Vector2d> prior =
+      prior_centre_body_m.has_value() && prior_centre_body_m->allFinite()
+          ? std::optional<Eigen::Vector2d>(robot + body_to_level(*prior_centre_body_m, now.roll_rad))
+          : std::nullopt;
+  Circle best;
+  double best_cost = 0.0;
+  if (!find_consensus(point_count, robot, prior, now_s, best, best_cost)) {
+    out.status = CircleFitStatus::Degenerate;
+    fallback_median(point_count, out);
+    return out;
+  }
+  Circle circle = algebraic_start(best, best_cost, point_count, robot);
+  std::size_t inliers = refine_geometric(circle, point_count, out);
+  Eigen::Matrix<double, 5, 5> drift_normal = Eigen::Matrix<double, 5, 5>::Zero();
+  Eigen::Vector2d drift = Eigen::Vector2d::Zero();
+  if (options_.estimate_drift && inliers >= options_.min_inliers && circle.centre.allFinite())
+    inliers = fit_drift(circle, point_count, drift, drift_normal);
+  if (!circle.centre.allFinite() || !std::isfinite(circle.radius) || !(circle.radius > 0.0) ||
+      !holds_robot(circle, robot, options_.inside_margin_m)) {
+    out.status = CircleFitStatus::Degenerate;
+    return out;
+  }
+  out.inliers = inliers;
+  if (inliers < options_.min_inliers) {
+    out.status = CircleFitStatus::TooFewPoints;
+    fallback_median(point_count, out);
+    return out;
+  }
+
+  const InlierResiduals residuals = inlier_residuals(circle, point_count, out);
+  const double sigma = residual_sigma(residuals);
+  Eigen::Matrix2d cov_level = level_covariance(residuals, drift_normal, sigma);
+  if (!cov_level.allFinite() || !(cov_level(0, 0) > 0.0) || !(cov_level(1, 1) > 0.0)) {
+    out.status = CircleFitStatus::Degenerate;
+    return out;
+  }
+  add_mirror_ambiguity(circle, point_count, residuals, sigma, robot, out, cov_level);
+  to_body(now, now_s, circle, drift, cov_level, point_count, out);
+  return out;
+}
+
+std::size_t SweepCircleFitter::load_window(double now_s) {
   constexpr std::size_t kCap = SweepCircleFitOptions::kMaxPoints;
   std::size_t n = 0;
   for (const std::size_t limit = std::min(state_.count, options_.window_points); n < limit; ++n) {
@@ -400,194 +561,153 @@ CircleFit SweepCircleFitter::fit(const SectionPose& now,
     points_[n] = sample.level_m;
     tau_[n] = sample.t_s - now_s;
   }
-  out.points = n;
-  if (n < options_.min_inliers || !now.position_m.allFinite() || !std::isfinite(now.roll_rad)) return out;
+  return n;
+}
 
+bool SweepCircleFitter::find_consensus(std::size_t point_count, const Eigen::Vector2d& robot,
+                                       const std::optional<Eigen::Vector2d>& prior, double now_s,
+                                       Circle& best, double& best_cost) {
   const bool fixed_radius = options_.radius_m.has_value();
   const double r_known = fixed_radius ? *options_.radius_m : 0.0;
-  const double thr = options_.inlier_threshold_m;
-  const Eigen::Vector2d robot = now.position_m;
-  const std::optional<Eigen::Vector2d> prior =
-      prior_centre_body_m.has_value() && prior_centre_body_m->allFinite()
-          ? std::optional<Eigen::Vector2d>(robot + body_to_level(*prior_centre_body_m, now.roll_rad))
-          : std::nullopt;
-  auto inside = [&](const Circle& c) {
-    return (c.centre - robot).norm() < c.radius - options_.inside_margin_m;
-  };
-
-  Circle best;
-  double best_cost = std::numeric_limits<double>::infinity();
-  double best_prior_dist = std::numeric_limits<double>::infinity();
-  // --- Sample consensus (MSAC: truncated quadratic cost).
-  auto consider = [&](const Circle& c) {
-    if (!inside(c)) return;
-    // Only a cost within the tie margin of the best can win: the sum may stop past it.
-    const double cost = truncated_cost(points_.data(), n, c, thr, best_cost + 1e-12);
-    const double prior_dist = prior ? (c.centre - *prior).squaredNorm() : 0.0;
-    if (cost < best_cost - 1e-12 || (cost <= best_cost + 1e-12 && prior_dist < best_prior_dist)) {
-      best = c;
-      best_cost = cost;
-      best_prior_dist = prior_dist;
-    }
-  };
-  auto try_pair = [&](std::size_t i, std::size_t j) {
-    const Eigen::Vector2d half = 0.5 * (points_[j] - points_[i]);
-    const double a = half.norm();
-    if (a == 0.0 || a > r_known + 0.5 * kChordExcessTolerance_m) return;
-    const double b = a >= r_known ? 0.0 : std::sqrt(r_known * r_known - a * a);
-    const Eigen::Vector2d normal(half.y() / a, -half.x() / a);
-    const Eigen::Vector2d mid = points_[i] + half;
-    consider(Circle{mid + b * normal, r_known});
-    consider(Circle{mid - b * normal, r_known});
-  };
-  auto try_triple = [&](std::size_t i, std::size_t j, std::size_t k) {
-    if (const auto c = circumcircle(points_[i], points_[j], points_[k])) consider(*c);
-  };
-  // --- Warm start: the last fit, carried by its drift to the window's mean time (where a static
-  // circle through the window's points sits), is the first hypothesis; when most of the window
-  // agrees with it, a few samples are enough to confirm or beat it.
+  Consensus search(points_.data(), point_count, options_.inlier_threshold_m, r_known, robot,
+                   options_.inside_margin_m, prior);
+  // --- Warm start: when most of the window agrees with the last fit, a few samples are enough to
+  // confirm or beat it.
   bool warm = false;
-  if (state_.last_fit) {
-    const auto& last = *state_.last_fit;
-    double mean_tau_s = 0.0;
-    for (std::size_t i = 0; i < n; ++i) mean_tau_s += tau_[i];
-    mean_tau_s /= static_cast<double>(n);
-    const Circle c{last.centre_m + last.drift_m_s * (now_s + mean_tau_s - last.t_s),
-                   fixed_radius ? r_known : last.radius_m};
-    std::size_t agree = 0;
-    const Annulus band(c.radius, thr);
-    for (std::size_t i = 0; i < n; ++i) agree += band.contains(points_[i] - c.centre) ? 1 : 0;
-    if (c.centre.allFinite() && std::isfinite(c.radius)) consider(c);
-    warm = std::isfinite(best_cost) &&
-           static_cast<double>(agree) >= options_.warm_start_inlier_fraction * static_cast<double>(n);
-  }
-  state_.last_fit.reset();  // set again below when this fit succeeds
+  if (state_.last_fit)
+    warm = search.warm_start(carried_last_fit(point_count, now_s), options_.warm_start_inlier_fraction);
+  state_.last_fit.reset();  // set again in to_body when this fit succeeds
   const auto iterations = static_cast<std::size_t>(warm ? options_.warm_start_consensus_iterations
                                                         : options_.consensus_iterations);
-  std::uint64_t rng = options_.seed ^ (state_.added * 0x9e3779b97f4a7c15ULL);
-  if (fixed_radius) {
-    if (n * (n - 1) / 2 <= iterations) {
-      for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t j = i + 1; j < n; ++j) try_pair(i, j);
-    } else {
-      for (std::size_t it = 0; it < iterations; ++it) {
-        const std::size_t i = random_index(rng, n);
-        const std::size_t j = (i + 1 + random_index(rng, n - 1)) % n;
-        try_pair(i, j);
-      }
-    }
-  } else {
-    if (n * (n - 1) * (n - 2) / 6 <= iterations) {
-      for (std::size_t i = 0; i < n; ++i)
-        for (std::size_t j = i + 1; j < n; ++j)
-          for (std::size_t k = j + 1; k < n; ++k) try_triple(i, j, k);
-    } else {
-      for (std::size_t it = 0; it < iterations; ++it) {
-        const std::size_t i = random_index(rng, n);
-        const std::size_t j = (i + 1 + random_index(rng, n - 1)) % n;
-        std::size_t k = random_index(rng, n);
-        if (k == i || k == j) k = (std::max(i, j) + 1) % n;
-        if (k == i || k == j) continue;
-        try_triple(i, j, k);
-      }
-    }
-  }
-  // When the fixed-radius fit fails on a full window, the radius itself may be wrong: report the
-  // median distance from an algebraic free-radius fit of all points, for the caller's radius check.
-  auto fallback_median = [&]() {
-    if (n < options_.window_points) return;
-    const auto algebraic = taubin_circle_fit(points_.data(), nullptr, n);
-    if (!algebraic) return;
-    out.median_distance_m = sector_median_distance(points_.data(), n, algebraic->centre_m, angles_.data());
-  };
-  if (!std::isfinite(best_cost)) {
-    out.status = CircleFitStatus::Degenerate;
-    fallback_median();
-    return out;
-  }
+  search.sample(fixed_radius, iterations, options_.seed ^ (state_.added * 0x9e3779b97f4a7c15ULL));
+  if (!search.found()) return false;
+  best = search.best();
+  best_cost = search.best_cost();
+  return true;
+}
 
-  auto select_inliers = [&](const Circle& c) {
-    std::size_t count = 0;
-    const Annulus band(c.radius, thr);
-    for (std::size_t i = 0; i < n; ++i) {
-      inlier_[i] = band.contains(points_[i] - c.centre);
-      count += inlier_[i] ? 1 : 0;
-    }
-    return count;
-  };
+// The last fit carried by its drift to the window's mean time, where a static circle through the
+// window's points sits.
+Circle SweepCircleFitter::carried_last_fit(std::size_t point_count, double now_s) const {
+  const auto& last = *state_.last_fit;
+  double mean_tau_s = 0.0;
+  for (std::size_t i = 0; i < point_count; ++i) mean_tau_s += tau_[i];
+  mean_tau_s /= static_cast<double>(point_count);
+  return Circle{last.centre_m + last.drift_m_s * (now_s + mean_tau_s - last.t_s),
+                options_.radius_m.has_value() ? *options_.radius_m : last.radius_m};
+}
 
-  // --- Algebraic fit on the consensus set: the start when it beats the sample (it averages all inliers).
-  select_inliers(best);
+// When the fixed-radius fit fails on a full window, the radius itself may be wrong: report the
+// median distance from an algebraic free-radius fit of all points, for the caller's radius check.
+void SweepCircleFitter::fallback_median(std::size_t point_count, CircleFit& out) {
+  if (point_count < options_.window_points) return;
+  const auto algebraic = taubin_circle_fit(points_.data(), nullptr, point_count);
+  if (!algebraic) return;
+  out.median_distance_m =
+      sector_median_distance(points_.data(), point_count, algebraic->centre_m, angles_.data());
+}
+
+std::size_t SweepCircleFitter::select_inliers(const Circle& circle, std::size_t point_count) {
+  std::size_t count = 0;
+  const Annulus band(circle.radius, options_.inlier_threshold_m);
+  for (std::size_t i = 0; i < point_count; ++i) {
+    inlier_[i] = band.contains(points_[i] - circle.centre);
+    count += inlier_[i] ? 1 : 0;
+  }
+  return count;
+}
+
+// --- Algebraic fit on the consensus set: the start when it beats the sample (it averages all inliers).
+Circle SweepCircleFitter::algebraic_start(const Circle& best, double best_cost, std::size_t point_count,
+                                          const Eigen::Vector2d& robot) {
+  select_inliers(best, point_count);
   Circle circle = best;
-  if (const auto algebraic = taubin_circle_fit(points_.data(), inlier_.data(), n)) {
-    Circle taubin{algebraic->centre_m, fixed_radius ? r_known : algebraic->radius_m};
-    if (inside(taubin) && truncated_cost(points_.data(), n, taubin, thr) < best_cost) circle = taubin;
+  if (const auto algebraic = taubin_circle_fit(points_.data(), inlier_.data(), point_count)) {
+    Circle taubin{algebraic->centre_m,
+                  options_.radius_m.has_value() ? *options_.radius_m : algebraic->radius_m};
+    if (holds_robot(taubin, robot, options_.inside_margin_m) &&
+        truncated_cost(points_.data(), point_count, taubin, options_.inlier_threshold_m) < best_cost)
+      circle = taubin;
   }
+  return circle;
+}
 
-  // --- Geometric refinement, inliers re-selected once around the refined circle.
+// --- Geometric refinement, inliers re-selected once around the refined circle.
+std::size_t SweepCircleFitter::refine_geometric(Circle& circle, std::size_t point_count, CircleFit& out) {
+  const bool fixed_radius = options_.radius_m.has_value();
   out.iterations =
-      refine(points_.data(), inlier_.data(), n, fixed_radius, options_.refine_iterations, circle);
-  std::size_t inliers = select_inliers(circle);
+      refine(points_.data(), inlier_.data(), point_count, fixed_radius, options_.refine_iterations, circle);
+  std::size_t inliers = select_inliers(circle, point_count);
   if (inliers >= options_.min_inliers) {
     out.iterations +=
-        refine(points_.data(), inlier_.data(), n, fixed_radius, options_.refine_iterations, circle);
-    inliers = select_inliers(circle);
+        refine(points_.data(), inlier_.data(), point_count, fixed_radius, options_.refine_iterations, circle);
+    inliers = select_inliers(circle, point_count);
   }
-  // --- Drift: refit with a moving centre, then work on the points moved to `now` (q_i - v tau_i); a
-  // second pass only when the first changed the inlier set.
-  Eigen::Matrix<double, 5, 5> drift_normal = Eigen::Matrix<double, 5, 5>::Zero();
+  return inliers;
+}
+
+// --- Drift: refit with a moving centre, then work on the points moved to `now` (q_i - v tau_i); a
+// second pass only when the first changed the inlier set.
+std::size_t SweepCircleFitter::fit_drift(Circle& circle, std::size_t point_count, Eigen::Vector2d& drift,
+                                         Eigen::Matrix<double, 5, 5>& drift_normal) {
+  const bool fixed_radius = options_.radius_m.has_value();
   const double floor = std::max(options_.residual_sigma_floor_m, 1e-4);
   const Eigen::Vector2d lambda(
       (floor / options_.drift_prior_sd_m_s) * (floor / options_.drift_prior_sd_m_s),
       (floor / options_.vertical_drift_prior_sd_m_s) * (floor / options_.vertical_drift_prior_sd_m_s));
-  Eigen::Vector2d drift = Eigen::Vector2d::Zero();
-  if (options_.estimate_drift && inliers >= options_.min_inliers && circle.centre.allFinite()) {
-    std::copy(points_.begin(), points_.begin() + static_cast<std::ptrdiff_t>(n), raw_.begin());
-    for (int pass = 0; pass < 2; ++pass) {
-      drift_normal = refine_drift(raw_.data(), tau_.data(), inlier_.data(), n, fixed_radius,
-                                  options_.refine_iterations, lambda, circle, drift);
-      for (std::size_t i = 0; i < n; ++i) points_[i] = raw_[i] - drift * tau_[i];
-      std::copy(inlier_.begin(), inlier_.begin() + static_cast<std::ptrdiff_t>(n), was_inlier_.begin());
-      inliers = select_inliers(circle);
-      if (inliers < options_.min_inliers ||
-          std::equal(inlier_.begin(), inlier_.begin() + static_cast<std::ptrdiff_t>(n), was_inlier_.begin()))
-        break;
-    }
+  const auto n = static_cast<std::ptrdiff_t>(point_count);
+  std::size_t inliers = 0;
+  std::copy(points_.begin(), points_.begin() + n, raw_.begin());
+  for (int pass = 0; pass < 2; ++pass) {
+    drift_normal = refine_drift(raw_.data(), tau_.data(), inlier_.data(), point_count, fixed_radius,
+                                options_.refine_iterations, lambda, circle, drift);
+    for (std::size_t i = 0; i < point_count; ++i) points_[i] = raw_[i] - drift * tau_[i];
+    std::copy(inlier_.begin(), inlier_.begin() + n, was_inlier_.begin());
+    inliers = select_inliers(circle, point_count);
+    if (inliers < options_.min_inliers ||
+        std::equal(inlier_.begin(), inlier_.begin() + n, was_inlier_.begin()))
+      break;
   }
-  if (!circle.centre.allFinite() || !std::isfinite(circle.radius) || !(circle.radius > 0.0) ||
-      !inside(circle)) {
-    out.status = CircleFitStatus::Degenerate;
-    return out;
-  }
-  out.inliers = inliers;
-  if (inliers < options_.min_inliers) {
-    out.status = CircleFitStatus::TooFewPoints;
-    fallback_median();
-    return out;
-  }
+  return inliers;
+}
 
-  // --- Residuals, arc and covariance sigma^2 (J^T J)^-1 (the centre block).
+// --- Residuals and arc of the final inliers, and J^T J for the covariance.
+SweepCircleFitter::InlierResiduals SweepCircleFitter::inlier_residuals(const Circle& circle,
+                                                                       std::size_t point_count,
+                                                                       CircleFit& out) {
+  // Locals, not the result's fields: the stores to directions_ could otherwise alias them.
+  const Circle c = circle;
   Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
   double rss = 0.0;
-  std::size_t m = 0;
-  for (std::size_t i = 0; i < n; ++i) {
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < point_count; ++i) {
     if (!inlier_[i]) continue;
-    const Eigen::Vector2d diff = points_[i] - circle.centre;
+    const Eigen::Vector2d diff = points_[i] - c.centre;
     const double dist = diff.norm();
-    const double rho = dist - circle.radius;
+    const double rho = dist - c.radius;
     rss += rho * rho;
     const Eigen::Vector3d j(-diff.x() / dist, -diff.y() / dist, -1.0);
     jtj += j * j.transpose();
-    directions_[m++] = diff;
+    directions_[count++] = diff;
   }
-  const std::size_t params = fixed_radius ? 2 : 3;
-  out.rms_m = std::sqrt(rss / static_cast<double>(m));
+  out.rms_m = std::sqrt(rss / static_cast<double>(count));
   const double max_gap = max_angular_gap_rad(
-      m, [&](std::size_t k) { return directions_[k]; }, angle_order_.data());
+      count, [&](std::size_t k) { return directions_[k]; }, angle_order_.data());
   out.arc_deg = (2.0 * std::numbers::pi - max_gap) * 180.0 / std::numbers::pi;
+  return {jtj, rss, count};
+}
 
-  const double dof = m > params ? static_cast<double>(m - params) : 1.0;
-  const double sigma = std::max(std::sqrt(rss / dof), options_.residual_sigma_floor_m);
+double SweepCircleFitter::residual_sigma(const InlierResiduals& res) const {
+  const std::size_t params = options_.radius_m.has_value() ? 2 : 3;
+  const double dof = res.count > params ? static_cast<double>(res.count - params) : 1.0;
+  return std::max(std::sqrt(res.rss / dof), options_.residual_sigma_floor_m);
+}
+
+// The centre's covariance sigma^2 (J^T J)^-1 (its block), level frame.
+Eigen::Matrix2d SweepCircleFitter::level_covariance(const InlierResiduals& res,
+                                                    const Eigen::Matrix<double, 5, 5>& drift_normal,
+                                                    double sigma) const {
+  const bool fixed_radius = options_.radius_m.has_value();
   Eigen::Matrix2d cov_level;
   if (options_.estimate_drift) {
     // The centre's marginal under the drift: the normal matrix rescaled from the prior's floor sigma.
@@ -595,58 +715,63 @@ CircleFit SweepCircleFitter::fit(const SectionPose& now,
                     ? Eigen::Matrix2d(drift_normal.topLeftCorner<4, 4>().inverse().topLeftCorner<2, 2>())
                     : Eigen::Matrix2d(drift_normal.inverse().topLeftCorner<2, 2>());
   } else if (fixed_radius) {
-    cov_level = jtj.topLeftCorner<2, 2>().inverse();
+    cov_level = res.jtj.topLeftCorner<2, 2>().inverse();
   } else {
-    cov_level = jtj.inverse().topLeftCorner<2, 2>();
+    cov_level = res.jtj.inverse().topLeftCorner<2, 2>();
   }
   cov_level *= sigma * sigma;
-  if (!cov_level.allFinite() || !(cov_level(0, 0) > 0.0) || !(cov_level(1, 1) > 0.0)) {
-    out.status = CircleFitStatus::Degenerate;
-    return out;
-  }
-  // --- Mirror ambiguity: reflect the centre across the inliers' principal line; if the mirror circle
-  // also holds the robot and fits nearly as well, the covariance must cover both (mixture MSE).
-  {
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    for (std::size_t i = 0; i < n; ++i)
-      if (inlier_[i]) mean += points_[i];
-    mean /= static_cast<double>(m);
-    Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
-    for (std::size_t i = 0; i < n; ++i)
-      if (inlier_[i]) scatter += (points_[i] - mean) * (points_[i] - mean).transpose();
-    // Principal direction of a symmetric 2x2 in closed form.
-    const double angle = 0.5 * std::atan2(2.0 * scatter(0, 1), scatter(0, 0) - scatter(1, 1));
-    const Eigen::Vector2d axis(std::cos(angle), std::sin(angle));
-    const Eigen::Vector2d v = circle.centre - mean;
-    Circle mirror{mean + 2.0 * v.dot(axis) * axis - v, circle.radius};
-    // A wide arc puts the inliers' mean near the centre, and its mirror on top of it: one hypothesis.
-    if (inside(mirror) && (mirror.centre - circle.centre).norm() > thr) {
-      double rss_mirror = 0.0;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (!inlier_[i]) continue;
-        const double rho = (points_[i] - mirror.centre).norm() - mirror.radius;
-        rss_mirror += rho * rho;
-      }
-      const double log_ratio = std::min((rss_mirror - rss) / (2.0 * sigma * sigma), 700.0);
-      out.mirror_probability = 1.0 / (1.0 + std::exp(log_ratio));
-      const Eigen::Vector2d d = mirror.centre - circle.centre;
-      cov_level += out.mirror_probability * (d * d.transpose());
-    }
-  }
+  return cov_level;
+}
 
-  // To the body frame at `now`: body = R^T level, so C_body = R^T C R with R the roll rotation.
+// --- Mirror ambiguity: reflect the centre across the inliers' principal line; if the mirror circle
+// also holds the robot and fits nearly as well, the covariance must cover both (mixture MSE).
+void SweepCircleFitter::add_mirror_ambiguity(const Circle& circle, std::size_t point_count,
+                                             const InlierResiduals& res, double sigma,
+                                             const Eigen::Vector2d& robot, CircleFit& out,
+                                             Eigen::Matrix2d& cov_level) const {
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < point_count; ++i)
+    if (inlier_[i]) mean += points_[i];
+  mean /= static_cast<double>(res.count);
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (std::size_t i = 0; i < point_count; ++i)
+    if (inlier_[i]) scatter += (points_[i] - mean) * (points_[i] - mean).transpose();
+  // Principal direction of a symmetric 2x2 in closed form.
+  const double angle = 0.5 * std::atan2(2.0 * scatter(0, 1), scatter(0, 0) - scatter(1, 1));
+  const Eigen::Vector2d axis(std::cos(angle), std::sin(angle));
+  const Eigen::Vector2d v = circle.centre - mean;
+  Circle mirror{mean + 2.0 * v.dot(axis) * axis - v, circle.radius};
+  // A wide arc puts the inliers' mean near the centre, and its mirror on top of it: one hypothesis.
+  if (!holds_robot(mirror, robot, options_.inside_margin_m) ||
+      !((mirror.centre - circle.centre).norm() > options_.inlier_threshold_m))
+    return;
+  double rss_mirror = 0.0;
+  for (std::size_t i = 0; i < point_count; ++i) {
+    if (!inlier_[i]) continue;
+    const double rho = (points_[i] - mirror.centre).norm() - mirror.radius;
+    rss_mirror += rho * rho;
+  }
+  const double log_ratio = std::min((rss_mirror - res.rss) / (2.0 * sigma * sigma), 700.0);
+  out.mirror_probability = 1.0 / (1.0 + std::exp(log_ratio));
+  const Eigen::Vector2d d = mirror.centre - circle.centre;
+  cov_level += out.mirror_probability * (d * d.transpose());
+}
+
+// To the body frame at `now`: body = R^T level, so C_body = R^T C R with R the roll rotation.
+void SweepCircleFitter::to_body(const SectionPose& now, double now_s, const Circle& circle,
+                                const Eigen::Vector2d& drift, const Eigen::Matrix2d& cov_level,
+                                std::size_t point_count, CircleFit& out) {
   Eigen::Matrix2d rot;
   rot.col(0) = body_to_level(Eigen::Vector2d::UnitX(), now.roll_rad);
   rot.col(1) = body_to_level(Eigen::Vector2d::UnitY(), now.roll_rad);
-  out.centre_body_m = level_to_body(circle.centre - robot, now.roll_rad);
+  out.centre_body_m = level_to_body(circle.centre - now.position_m, now.roll_rad);
   out.radius_m = circle.radius;
   out.covariance_m2 = rot.transpose() * cov_level * rot;
   out.drift_m_s = level_to_body(drift, now.roll_rad);
-  out.median_distance_m = sector_median_distance(points_.data(), n, circle.centre, angles_.data());
+  out.median_distance_m = sector_median_distance(points_.data(), point_count, circle.centre, angles_.data());
   out.status = out.arc_deg < options_.min_arc_deg ? CircleFitStatus::SmallArc : CircleFitStatus::Ok;
   if (options_.warm_start_inlier_fraction <= 1.0)
     state_.last_fit = SweepCircleFitState::LastFit{circle.centre, drift, circle.radius, now_s};
-  return out;
 }
 
 }  // namespace pipescan::core

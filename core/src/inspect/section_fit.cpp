@@ -25,6 +25,17 @@ constexpr double kTaperRidge_m2 = 1e-4;
 // A taper is applied when it exceeds this many of its standard errors (3: 0.3 % of straight, round
 // sections get one by chance).
 constexpr double kTaperSignificance = 3.0;
+// An ellipse has five parameters: six points are the fewest that over-determine it.
+constexpr std::size_t kMinEllipsePoints = 6;
+// A believable ellipse against the circle's radius r, bounds far outside any real deformation:
+// past them the IRLS weights have lost the wall, and the previous iterate is kept.
+constexpr double kMinSemiMinorFraction = 0.2;    // semi-minor axis >= 0.2 r
+constexpr double kMaxSemiMajorFraction = 2.0;    // semi-major axis <= 2 r
+constexpr double kMaxCentreShiftFraction = 0.5;  // centre within 0.5 r of the circle's
+// |det| of the conic's quadratic part below this: no unique centre (a parabola), so no ellipse.
+constexpr double kSingularConicDeterminant = 1e-300;
+// Noise part of E[(a - b)^2]: 16 sigma^2 / N (axis_diameters).
+constexpr double kAxisNoiseFactor = 16.0;
 
 double clock_of(const Eigen::Vector2d& d) {
   double a = std::atan2(d.x(), d.y());
@@ -169,7 +180,7 @@ std::optional<FittedEllipse> fit_ellipse_direct(const Eigen::Vector2d* p, const 
     wsum += wi;
     ++used;
   }
-  if (used < 6 || !(wsum > 0.0)) return std::nullopt;
+  if (used < kMinEllipsePoints || !(wsum > 0.0)) return std::nullopt;
   mean /= wsum;
   double spread = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -214,7 +225,7 @@ std::optional<FittedEllipse> fit_ellipse_direct(const Eigen::Vector2d* p, const 
   const double A = (*a1)(0), B = (*a1)(1), C = (*a1)(2), D = a2(0), E = a2(1), F = a2(2);
   Eigen::Matrix2d h;
   h << 2.0 * A, B, B, 2.0 * C;
-  if (std::abs(h.determinant()) < 1e-300) return std::nullopt;
+  if (std::abs(h.determinant()) < kSingularConicDeterminant) return std::nullopt;
   const Eigen::Vector2d c = h.inverse() * Eigen::Vector2d(-D, -E);
   const double f0 = F + 0.5 * (D * c.x() + E * c.y());
   Eigen::Matrix2d qm;
@@ -273,331 +284,444 @@ SectionFitter::SectionFitter(const SectionFitOptions& options) : options_(option
   }
 }
 
-SectionFit SectionFitter::fit(const Section& s, const SectionBase& base) {
-  SectionFit f;
-  f.index = s.index;
-  f.station_m = s.station_m;
-  f.station_start_m = s.station_start_m;
-  f.station_end_m = s.station_end_m;
-  f.t_start_s = s.t_start_s;
-  f.t_end_s = s.t_end_s;
-  f.points = s.point_count;
-  f.flags = s.flags;
-  f.resize_bins(options_.bins);
-  constexpr SectionFlags kNoFit = static_cast<SectionFlags>(SectionFlag::TooFewPoints) |
-                                  static_cast<SectionFlags>(SectionFlag::CoverageGap) |
-                                  static_cast<SectionFlags>(SectionFlag::CentreTrackGap) |
-                                  static_cast<SectionFlags>(SectionFlag::TimeGap);
-  const std::size_t n = s.point_count;
-  if ((s.flags & kNoFit) != 0 || n < 6) {
-    if (n < 6) f.flags |= static_cast<SectionFlags>(SectionFlag::TooFewPoints);
-    apply_base(f, base, options_.nominal_diameter_m);
-    return f;
-  }
-  for (std::size_t i = 0; i < n; ++i) xy_[i] = s.points[i].pipe_m;
-  double* r = residual_.data();
-  double* w = weight_.data();
-  double* scratch = scratch_.data();
+namespace {
 
-  // --- Robust circle: start at the track centre with the median radius, Tukey IRLS Gauss-Newton.
-  Eigen::Vector2d c = Eigen::Vector2d::Zero();
-  for (std::size_t i = 0; i < n; ++i) r[i] = xy_[i].norm();
-  double radius = median(r, n, scratch);
-  bool ok = radius > 0.0;
-  for (int it = 0; ok && it < options_.iterations; ++it) {
-    for (std::size_t i = 0; i < n; ++i) r[i] = (xy_[i] - c).norm() - radius;
-    const double sigma = robust_scale(r, nullptr, n, scratch, options_.residual_scale_floor_m);
-    Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
-    for (std::size_t i = 0; i < n; ++i) {
-      w[i] = tukey(r[i], options_.tukey_c * sigma);
-      if (w[i] <= 0.0) continue;
-      const Eigen::Vector2d d = xy_[i] - c;
-      const double dn = d.norm();
-      if (dn <= 0.0) continue;
-      const Eigen::Vector3d j(-d.x() / dn, -d.y() / dn, -1.0);
-      jtj.noalias() += w[i] * j * j.transpose();
-      jtr.noalias() += w[i] * j * r[i];
-    }
-    const Eigen::LDLT<Eigen::Matrix3d> ldlt(jtj);
-    if (ldlt.info() != Eigen::Success) {
-      ok = false;
-      break;
-    }
-    const Eigen::Vector3d step = -ldlt.solve(jtr);
-    if (!step.allFinite()) {
-      ok = false;
-      break;
-    }
-    c += step.head<2>();
-    radius += step(2);
-    if (step.norm() < options_.convergence_m) break;
-  }
-  if (!ok || !(radius > 0.0) || !c.allFinite() || c.norm() > radius) {
-    f.flags |= static_cast<SectionFlags>(SectionFlag::FitFailed);
-    apply_base(f, base, options_.nominal_diameter_m);
-    return f;
-  }
-  f.circle = {c, radius};
-  {
-    double sw = 0.0, swr = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      r[i] = (xy_[i] - c).norm() - radius;
-      sw += w[i];
-      swr += w[i] * r[i] * r[i];
-    }
-    f.circle_rms_m = sw > 0.0 ? std::sqrt(swr / sw) : 0.0;
-  }
-  // --- Taper: the window is a helix along the pipe (speed x turn time long), so a section that
-  // narrows or widens along it shows a radius drifting with station: R(s) = R(s_mean) + g (s - s_mean).
-  // Over one turn, station is nearly linear in angle, so its smooth part is indistinguishable from a
-  // centre offset or an oval; only what is left after projecting out harmonics 0..2 of the angle (the
-  // jump at the window's seam) measures g. ds_perp holds that part; g is regressed on it below and the
-  // points are moved to s_mean by -g (s - s_mean). A ridge keeps g defined when the vehicle hovers.
-  double s_mean = 0.0;
-  for (std::size_t i = 0; i < n; ++i) s_mean += s.points[i].station_m;
-  s_mean /= static_cast<double>(n);
-  double* ds = ds_.data();
-  double* ds_perp = ds_perp_.data();
-  {
-    Eigen::Matrix<double, 5, 5> ata = Eigen::Matrix<double, 5, 5>::Zero();
-    Eigen::Matrix<double, 5, 1> atb = Eigen::Matrix<double, 5, 1>::Zero();
-    // Harmonics of the clock angle t from the unit direction (sin t, cos t) = (x, z) / |d|.
-    auto harmonics = [&](std::size_t i) {
-      const Eigen::Vector2d d = xy_[i] - c;
-      const double dn = d.norm();
-      return dn > 0.0 ? detail::harmonics(d.x() / dn, d.y() / dn) : detail::harmonics(0.0, 1.0);
-    };
-    for (std::size_t i = 0; i < n; ++i) {
-      ds[i] = s.points[i].station_m - s_mean;
-      const Eigen::Matrix<double, 5, 1> h = harmonics(i);
-      ata.noalias() += h * h.transpose();
-      atb.noalias() += h * ds[i];
-    }
-    const Eigen::Matrix<double, 5, 1> coef = ata.ldlt().solve(atb);
-    for (std::size_t i = 0; i < n; ++i) {
-      ds_perp[i] = coef.allFinite() ? ds[i] - harmonics(i).dot(coef) : 0.0;
-    }
-  }
-  double taper = 0.0;
-  const double gross_out = options_.gross_outlier_fraction * radius;
-  // Points kept for the profile: everything but gross outward outliers (multipath lands outside the
-  // wall, never inside it; inward points may be a deep dent).
-  std::array<bool, SectionBuilderOptions::kMaxPings>& keep = keep_;
-  for (std::size_t i = 0; i < n; ++i) keep[i] = r[i] < gross_out;
+// Builder flags that leave a section unfitted (too little data to fit).
+constexpr SectionFlags kNotFittedFlags = static_cast<SectionFlags>(SectionFlag::TooFewPoints) |
+                                         static_cast<SectionFlags>(SectionFlag::CoverageGap) |
+                                         static_cast<SectionFlags>(SectionFlag::CentreTrackGap) |
+                                         static_cast<SectionFlags>(SectionFlag::TimeGap);
 
-  // --- Ellipse: start from the points near the circle (a 2-sided gate), IRLS on radial residuals.
-  // The taper is re-estimated from the ellipse's residuals each round (the circle's estimate is
-  // biased when the circle cannot follow an oval): regress them on station, move the points.
-  for (std::size_t i = 0; i < n; ++i) {
-    raw_[i] = s.points[i].pipe_m;
-    w[i] = std::abs(r[i]) < gross_out ? 1.0 : 0.0;
-  }
-  std::optional<FittedEllipse> ellipse;
-  double sigma_e = options_.residual_scale_floor_m;
-  auto move_to_station = [&](double g) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector2d d = raw_[i] - c;
-      const double dn = d.norm();
-      xy_[i] = dn > 0.0 ? Eigen::Vector2d(c + d * ((dn - g * ds[i]) / dn)) : raw_[i];
-    }
-  };
-  for (int it = 0; it < options_.iterations; ++it) {
-    const auto e = fit_ellipse_direct(xy_.data(), w, n);
-    if (!e || e->semi_minor_m < 0.2 * radius || e->semi_major_m > 2.0 * radius ||
-        (e->centre_m - c).norm() > 0.5 * radius)
-      break;  // keep the previous iterate: a wild ellipse means the weights lost the shape
-    const bool converged = ellipse && (e->centre_m - ellipse->centre_m).norm() < options_.convergence_m &&
-                           std::abs(e->semi_major_m - ellipse->semi_major_m) < options_.convergence_m &&
-                           std::abs(e->semi_minor_m - ellipse->semi_minor_m) < options_.convergence_m;
-    ellipse = e;
-    if (converged) break;  // the residuals, weights and taper would not change either
-    const Eigen::Vector2d axis = e->major_axis();
-    double swd = 0.0, swdd = 0.0, sw = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector2d d = xy_[i] - e->centre_m;
-      r[i] = d.norm() - e->radius_toward(d, axis);
-      swd += w[i] * r[i] * ds_perp[i];
-      swdd += w[i] * ds_perp[i] * ds_perp[i];
-      sw += w[i];
-    }
-    sigma_e = robust_scale(r, w, n, scratch, options_.residual_scale_floor_m);
-    for (std::size_t i = 0; i < n; ++i) w[i] = keep[i] ? tukey(r[i], options_.tukey_c * sigma_e) : 0.0;
-    if (it + 1 < options_.iterations) {
-      // Apply the taper only where it stands out of its own noise (sigma / sqrt(sum w ds_perp^2)):
-      // a noisy g would inject a sawtooth, i.e. false ovality, into a straight round pipe.
-      const double estimate = taper + swd / (swdd + kTaperRidge_m2 * sw);
-      const double sigma_g = sigma_e / std::sqrt(swdd + kTaperRidge_m2 * sw);
-      const double applied = std::abs(estimate) > kTaperSignificance * sigma_g ? estimate : 0.0;
-      if (applied != taper) {
-        taper = applied;
-        move_to_station(taper);
-      }
-    }
-  }
-  if (ellipse) {  // residuals of the final points against the refitted ellipse
-    const auto refit = fit_ellipse_direct(xy_.data(), w, n);
-    if (refit && refit->semi_minor_m >= 0.2 * radius && refit->semi_major_m <= 2.0 * radius) ellipse = refit;
-    const Eigen::Vector2d axis = ellipse->major_axis();
-    for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector2d d = xy_[i] - ellipse->centre_m;
-      r[i] = d.norm() - ellipse->radius_toward(d, axis);
-    }
-  }
-  f.taper = taper;
-  f.ellipse_ok = ellipse.has_value();
-  if (ellipse) f.ellipse = *ellipse;
-  const Eigen::Vector2d centre = ellipse ? ellipse->centre_m : c;
-  const Eigen::Vector2d major_axis = ellipse ? ellipse->major_axis() : Eigen::Vector2d::UnitY();
-  auto shape_radius = [&](const Eigen::Vector2d& direction) {
-    return ellipse ? ellipse->radius_toward(direction, major_axis) : radius;
-  };
-  if (!ellipse) {
-    for (std::size_t i = 0; i < n; ++i) r[i] = (xy_[i] - c).norm() - radius;
-    sigma_e = robust_scale(r, nullptr, n, scratch, options_.residual_scale_floor_m);
-    for (std::size_t i = 0; i < n; ++i) w[i] = keep[i] ? tukey(r[i], options_.tukey_c * sigma_e) : 0.0;
-  }
-  f.residual_sigma_m = sigma_e;
-  {
-    double sw = 0.0, swr = 0.0;
-    std::size_t inl = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      sw += w[i];
-      swr += w[i] * r[i] * r[i];
-      if (w[i] > 0.0) ++inl;
-    }
-    f.ellipse_rms_m = sw > 0.0 ? std::sqrt(swr / sw) : 0.0;
-    f.inliers = inl;
-  }
+// The section's identity from the builder, with zeroed per-bin vectors.
+SectionFit start_fit(const Section& section, std::size_t bins) {
+  SectionFit result;
+  result.index = section.index;
+  result.station_m = section.station_m;
+  result.station_start_m = section.station_start_m;
+  result.station_end_m = section.station_end_m;
+  result.t_start_s = section.t_start_s;
+  result.t_end_s = section.t_end_s;
+  result.points = section.point_count;
+  result.flags = section.flags;
+  result.resize_bins(bins);
+  return result;
+}
 
-  // --- Radial profile about the fitted centre, from the points the fit kept plus the rejected ones
-  // that form a run of inward_support_points angular neighbours on the same side (a real feature: a
-  // dent or a bulge); an isolated rejected point is a spike and stays out, else one short range
-  // would pull D_mean and the area.
-  std::size_t m = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!keep[i]) continue;
-    angle_[i] = clock_of(xy_[i] - centre);
-    order_[m++] = i;
-  }
-  std::sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(m),
-            [&](std::size_t a, std::size_t b) { return angle_[a] < angle_[b]; });
-  {
-    const std::size_t support = std::min(options_.inward_support_points, m);
-    auto side = [&](std::size_t q) {  // -1 rejected inward, +1 rejected outward, 0 kept
-      const std::size_t i = order_[q % m];
-      return w[i] > 0.0 ? 0 : (r[i] < 0.0 ? -1 : 1);
-    };
-    std::size_t kept = 0;
-    for (std::size_t q = 0; q < m; ++q) {
-      bool use = side(q) == 0;
-      // In a run of `support` same-side rejections that contains q?
-      for (std::size_t start = 0; !use && start < support; ++start) {
-        const std::size_t first = q + m - start;
-        bool run = true;
-        for (std::size_t k = 0; run && k < support; ++k) run = side(first + k) == side(q);
-        use = run;
-      }
-      keep_profile_[q] = use;
-    }
-    for (std::size_t q = 0; q < m; ++q)
-      if (keep_profile_[q]) order_[kept++] = order_[q];
-    m = kept;
-  }
-  if (m < 6) {
-    f.flags |= static_cast<SectionFlags>(SectionFlag::TooFewPoints);
-    apply_base(f, base, options_.nominal_diameter_m);
-    return f;
-  }
-  const std::size_t bins = options_.bins;
+// Outside the believable bounds above (kMinSemiMinorFraction and the next two).
+bool wild_ellipse(const FittedEllipse& e, const FittedCircle& circle) {
+  const double radius = circle.radius_m;
+  return e.semi_minor_m < kMinSemiMinorFraction * radius || e.semi_major_m > kMaxSemiMajorFraction * radius ||
+         (e.centre_m - circle.centre_m).norm() > kMaxCentreShiftFraction * radius;
+}
+
+// The taper re-estimated from the weighted sums of the residuals r on ds_perp, applied only where it
+// stands out of its own noise (sigma / sqrt(sum w ds_perp^2)): a noisy g would inject a sawtooth,
+// i.e. false ovality, into a straight round pipe.
+double significant_taper(double taper, double swd, double swdd, double sw, double sigma) {
+  const double estimate = taper + swd / (swdd + kTaperRidge_m2 * sw);
+  const double sigma_g = sigma / std::sqrt(swdd + kTaperRidge_m2 * sw);
+  return std::abs(estimate) > kTaperSignificance * sigma_g ? estimate : 0.0;
+}
+
+// D_mean, the area, the calipers and the clock diameters from the resampled profile.
+void profile_diameters(std::size_t bins, SectionFit& result) {
   const double dtheta = kTwoPi / static_cast<double>(bins);
-  auto rho = [&](std::size_t j) { return (xy_[order_[j]] - centre).norm(); };
-  std::size_t j = 0;  // first sorted point with angle > bin angle
-  for (std::size_t k = 0; k < bins; ++k) {
-    const double phi = dtheta * static_cast<double>(k);
-    while (j < m && angle_[order_[j]] <= phi) ++j;
-    const std::size_t lo = (j + m - 1) % m, hi = j % m;
-    double a_lo = angle_[order_[lo]], a_hi = angle_[order_[hi]];
-    if (j == 0) a_lo -= kTwoPi;
-    if (j == m) a_hi += kTwoPi;
-    const double span = a_hi - a_lo;
-    const double u = span > 0.0 ? (phi - a_lo) / span : 0.5;
-    f.radius_m[k] = (1.0 - u) * rho(lo) + u * rho(hi);
-    f.bin_station_m[k] = (1.0 - u) * s.points[order_[lo]].station_m + u * s.points[order_[hi]].station_m;
-    f.local_deviation_m[k] = f.radius_m[k] - shape_radius(bin_direction_[k]);
-  }
   double sum_r = 0.0, area2 = 0.0;
   for (std::size_t k = 0; k < bins; ++k) {
-    sum_r += f.radius_m[k];
-    area2 += f.radius_m[k] * f.radius_m[(k + 1) % bins];
+    sum_r += result.radius_m[k];
+    area2 += result.radius_m[k] * result.radius_m[(k + 1) % bins];
   }
-  f.d_mean_m = 2.0 * sum_r / static_cast<double>(bins);
-  f.area_m2 = 0.5 * area2 * std::sin(dtheta);
+  result.d_mean_m = 2.0 * sum_r / static_cast<double>(bins);
+  result.area_m2 = 0.5 * area2 * std::sin(dtheta);
   const std::size_t half = bins / 2, quarter = bins / 4;
-  f.d_min_caliper_m = std::numeric_limits<double>::infinity();
-  f.d_max_caliper_m = 0.0;
+  result.d_min_caliper_m = std::numeric_limits<double>::infinity();
+  result.d_max_caliper_m = 0.0;
   for (std::size_t k = 0; k < half; ++k) {
-    const double d = f.radius_m[k] + f.radius_m[k + half];
-    f.d_min_caliper_m = std::min(f.d_min_caliper_m, d);
-    f.d_max_caliper_m = std::max(f.d_max_caliper_m, d);
+    const double d = result.radius_m[k] + result.radius_m[k + half];
+    result.d_min_caliper_m = std::min(result.d_min_caliper_m, d);
+    result.d_max_caliper_m = std::max(result.d_max_caliper_m, d);
   }
   auto around = [&](std::size_t k) {
-    return (f.radius_m[(k + bins - 1) % bins] + f.radius_m[k] + f.radius_m[(k + 1) % bins]) / 3.0;
+    return (result.radius_m[(k + bins - 1) % bins] + result.radius_m[k] + result.radius_m[(k + 1) % bins]) /
+           3.0;
   };
-  f.d_vertical_m = around(0) + around(half);
-  f.d_horizontal_m = around(quarter) + around(3 * quarter);
+  result.d_vertical_m = around(0) + around(half);
+  result.d_horizontal_m = around(quarter) + around(3 * quarter);
+}
+
+// D_min and D_max from the ellipse's axes (the calipers without one), then the ovality.
+void axis_diameters(const std::optional<FittedEllipse>& ellipse, bool debias, SectionFit& result) {
   if (ellipse) {
     // Noise makes a - b positive even for a round pipe: with N points of radial noise sigma, each
     // component of the fitted second harmonic carries variance 2 sigma^2 / N, so E[(a - b)^2] =
     // (a - b)_true^2 + 16 sigma^2 / N. Remove that (Rice-style) and keep (a + b) / 2.
     double half_sum = ellipse->semi_major_m + ellipse->semi_minor_m;
     double diff = ellipse->semi_major_m - ellipse->semi_minor_m;
-    if (options_.debias_axes && f.inliers > 0) {
-      const double noise2 = 16.0 * f.residual_sigma_m * f.residual_sigma_m / static_cast<double>(f.inliers);
+    if (debias && result.inliers > 0) {
+      const double noise2 = kAxisNoiseFactor * result.residual_sigma_m * result.residual_sigma_m /
+                            static_cast<double>(result.inliers);
       diff = std::sqrt(std::max(0.0, diff * diff - noise2));
     }
-    f.d_min_m = half_sum - diff;
-    f.d_max_m = half_sum + diff;
-    f.minor_axis_clock_rad = std::fmod(ellipse->major_clock_rad + 0.5 * std::numbers::pi, std::numbers::pi);
+    result.d_min_m = half_sum - diff;
+    result.d_max_m = half_sum + diff;
+    result.minor_axis_clock_rad =
+        std::fmod(ellipse->major_clock_rad + 0.5 * std::numbers::pi, std::numbers::pi);
   } else {
-    f.d_min_m = f.d_min_caliper_m;
-    f.d_max_m = f.d_max_caliper_m;
+    result.d_min_m = result.d_min_caliper_m;
+    result.d_max_m = result.d_max_caliper_m;
   }
-  f.ovality_pct = 100.0 * std::max(f.d_mean_m - f.d_min_m, f.d_max_m - f.d_mean_m) / f.d_mean_m;
+  result.ovality_pct =
+      100.0 * std::max(result.d_mean_m - result.d_min_m, result.d_max_m - result.d_mean_m) / result.d_mean_m;
+}
 
-  // --- Dent measure: the deepest local inward deviation that inward_support_points angular
-  // neighbours all share (the least deep of them), so one or two spikes cannot make a dent.
-  for (std::size_t q = 0; q < m; ++q) {
-    const std::size_t a = order_[q];
-    residual_[q] = (xy_[a] - centre).norm() - shape_radius(xy_[a] - centre);
+}  // namespace
+
+SectionFitter::Shape::Shape(const std::optional<FittedEllipse>& fitted, const FittedCircle& fallback)
+    : ellipse(fitted),
+      circle(fallback),
+      centre_m(fitted ? fitted->centre_m : fallback.centre_m),
+      major_axis(fitted ? fitted->major_axis() : Eigen::Vector2d::UnitY()) {}
+
+double SectionFitter::Shape::radius_toward(const Eigen::Vector2d& direction) const {
+  return ellipse ? ellipse->radius_toward(direction, major_axis) : circle.radius_m;
+}
+
+SectionFit SectionFitter::fit(const Section& section, const SectionBase& base) {
+  SectionFit result = start_fit(section, options_.bins);
+  const std::size_t point_count = section.point_count;
+  if ((section.flags & kNotFittedFlags) != 0 || point_count < kMinEllipsePoints) {
+    if (point_count < kMinEllipsePoints) result.flags |= static_cast<SectionFlags>(SectionFlag::TooFewPoints);
+    apply_base(result, base, options_.nominal_diameter_m);
+    return result;
   }
-  const std::size_t support = std::min(options_.inward_support_points, m);
-  double deepest = 0.0;
-  for (std::size_t q = 0; q < m; ++q) {
-    double shared = std::numeric_limits<double>::infinity();
-    for (std::size_t k = 0; k < support; ++k) shared = std::min(shared, -residual_[(q + k) % m]);
-    if (shared > deepest) {
-      deepest = shared;
-      const std::size_t mid = order_[(q + support / 2) % m];
-      f.inward_clock_rad = angle_[mid];
-      f.inward_station_m = s.points[mid].station_m;
+  const std::optional<FittedCircle> circle = fit_circle(section);
+  if (!circle) {
+    result.flags |= static_cast<SectionFlags>(SectionFlag::FitFailed);
+    apply_base(result, base, options_.nominal_diameter_m);
+    return result;
+  }
+  result.circle = *circle;
+  result.circle_rms_m = circle_residuals(*circle, point_count);
+  station_offsets(section, circle->centre_m);
+  const EllipseFit ellipse_fit = fit_ellipse(section, *circle);
+  const Shape shape(ellipse_fit.ellipse, *circle);
+  result.taper = ellipse_fit.taper;
+  result.ellipse_ok = shape.ellipse.has_value();
+  if (shape.ellipse) result.ellipse = *shape.ellipse;
+  result.residual_sigma_m =
+      shape.ellipse ? ellipse_fit.residual_sigma_m : reweight_about_circle(*circle, point_count);
+  score_weights(point_count, result);
+
+  const std::size_t profile_count = drop_lone_rejections(sort_kept_by_angle(shape.centre_m, point_count));
+  if (profile_count < kMinEllipsePoints) {
+    result.flags |= static_cast<SectionFlags>(SectionFlag::TooFewPoints);
+    apply_base(result, base, options_.nominal_diameter_m);
+    return result;
+  }
+  resample_profile(section, shape, profile_count, result);
+  profile_diameters(options_.bins, result);
+  axis_diameters(shape.ellipse, options_.debias_axes, result);
+  measure_dent(section, shape, profile_count, result);
+  flag_reliability(circle->radius_m, point_count, result);
+  result.fitted = true;
+  apply_base(result, base, options_.nominal_diameter_m);
+  return result;
+}
+
+// --- Robust circle: start at the track centre with the median radius, Tukey IRLS Gauss-Newton.
+std::optional<FittedCircle> SectionFitter::fit_circle(const Section& section) {
+  const std::size_t point_count = section.point_count;
+  for (std::size_t i = 0; i < point_count; ++i) xy_[i] = section.points[i].pipe_m;
+  double* residual = residual_.data();
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  for (std::size_t i = 0; i < point_count; ++i) residual[i] = xy_[i].norm();
+  double radius = median(residual, point_count, scratch_.data());
+  if (!(radius > 0.0)) return std::nullopt;
+  for (int it = 0; it < options_.iterations; ++it) {
+    const std::optional<Eigen::Vector3d> step = circle_step(centre, radius, point_count);
+    if (!step) return std::nullopt;
+    centre += step->head<2>();
+    radius += (*step)(2);
+    if (step->norm() < options_.convergence_m) break;
+  }
+  if (!(radius > 0.0) || !centre.allFinite() || centre.norm() > radius) return std::nullopt;
+  return FittedCircle{centre, radius};
+}
+
+std::optional<Eigen::Vector3d> SectionFitter::circle_step(const Eigen::Vector2d& centre, double radius,
+                                                          std::size_t point_count) {
+  double* residual = residual_.data();
+  double* weight = weight_.data();
+  for (std::size_t i = 0; i < point_count; ++i) residual[i] = (xy_[i] - centre).norm() - radius;
+  const double sigma =
+      robust_scale(residual, nullptr, point_count, scratch_.data(), options_.residual_scale_floor_m);
+  Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < point_count; ++i) {
+    weight[i] = tukey(residual[i], options_.tukey_c * sigma);
+    if (weight[i] <= 0.0) continue;
+    const Eigen::Vector2d d = xy_[i] - centre;
+    const double dn = d.norm();
+    if (dn <= 0.0) continue;
+    const Eigen::Vector3d j(-d.x() / dn, -d.y() / dn, -1.0);
+    jtj.noalias() += weight[i] * j * j.transpose();
+    jtr.noalias() += weight[i] * j * residual[i];
+  }
+  const Eigen::LDLT<Eigen::Matrix3d> ldlt(jtj);
+  if (ldlt.info() != Eigen::Success) return std::nullopt;
+  const Eigen::Vector3d step = -ldlt.solve(jtr);
+  if (!step.allFinite()) return std::nullopt;
+  return step;
+}
+
+double SectionFitter::circle_residuals(const FittedCircle& circle, std::size_t point_count) {
+  double* residual = residual_.data();
+  const double* weight = weight_.data();
+  double sw = 0.0, swr = 0.0;
+  for (std::size_t i = 0; i < point_count; ++i) {
+    residual[i] = (xy_[i] - circle.centre_m).norm() - circle.radius_m;
+    sw += weight[i];
+    swr += weight[i] * residual[i] * residual[i];
+  }
+  return sw > 0.0 ? std::sqrt(swr / sw) : 0.0;
+}
+
+// --- Taper: the window is a helix along the pipe (speed x turn time long), so a section that
+// narrows or widens along it shows a radius drifting with station: R(s) = R(s_mean) + g (s - s_mean).
+// Over one turn, station is nearly linear in angle, so its smooth part is indistinguishable from a
+// centre offset or an oval; only what is left after projecting out harmonics 0..2 of the angle (the
+// jump at the window's seam) measures g. ds_perp holds that part; g is regressed on it in
+// fit_ellipse and the points are moved to s_mean by -g (s - s_mean). A ridge keeps g defined when
+// the vehicle hovers.
+void SectionFitter::station_offsets(const Section& section, const Eigen::Vector2d& centre) {
+  const std::size_t point_count = section.point_count;
+  double mean_station_m = 0.0;
+  for (std::size_t i = 0; i < point_count; ++i) mean_station_m += section.points[i].station_m;
+  mean_station_m /= static_cast<double>(point_count);
+  double* ds = ds_.data();
+  double* ds_perp = ds_perp_.data();
+  Eigen::Matrix<double, 5, 5> ata = Eigen::Matrix<double, 5, 5>::Zero();
+  Eigen::Matrix<double, 5, 1> atb = Eigen::Matrix<double, 5, 1>::Zero();
+  // Harmonics of the clock angle t from the unit direction (sin t, cos t) = (x, z) / |d|.
+  auto harmonics = [&](std::size_t i) {
+    const Eigen::Vector2d d = xy_[i] - centre;
+    const double dn = d.norm();
+    return dn > 0.0 ? detail::harmonics(d.x() / dn, d.y() / dn) : detail::harmonics(0.0, 1.0);
+  };
+  for (std::size_t i = 0; i < point_count; ++i) {
+    ds[i] = section.points[i].station_m - mean_station_m;
+    const Eigen::Matrix<double, 5, 1> h = harmonics(i);
+    ata.noalias() += h * h.transpose();
+    atb.noalias() += h * ds[i];
+  }
+  const Eigen::Matrix<double, 5, 1> coef = ata.ldlt().solve(atb);
+  for (std::size_t i = 0; i < point_count; ++i) {
+    ds_perp[i] = coef.allFinite() ? ds[i] - harmonics(i).dot(coef) : 0.0;
+  }
+}
+
+// --- Ellipse: start from the points near the circle (a 2-sided gate), IRLS on radial residuals.
+// The taper is re-estimated from the ellipse's residuals each round (the circle's estimate is
+// biased when the circle cannot follow an oval): regress them on station, move the points.
+SectionFitter::EllipseFit SectionFitter::fit_ellipse(const Section& section, const FittedCircle& circle) {
+  const std::size_t point_count = section.point_count;
+  double* residual = residual_.data();
+  double* weight = weight_.data();
+  const double gross_out = options_.gross_outlier_fraction * circle.radius_m;
+  // Points kept for the profile: everything but gross outward outliers (multipath lands outside the
+  // wall, never inside it; inward points may be a deep dent).
+  for (std::size_t i = 0; i < point_count; ++i) keep_[i] = residual[i] < gross_out;
+  for (std::size_t i = 0; i < point_count; ++i) {
+    raw_[i] = section.points[i].pipe_m;
+    weight[i] = std::abs(residual[i]) < gross_out ? 1.0 : 0.0;
+  }
+  EllipseFit out;
+  out.residual_sigma_m = options_.residual_scale_floor_m;
+  for (int it = 0; it < options_.iterations; ++it) {
+    const auto iterate = fit_ellipse_direct(xy_.data(), weight, point_count);
+    if (!iterate || wild_ellipse(*iterate, circle)) break;  // keep the previous iterate
+    const bool converged =
+        out.ellipse && (iterate->centre_m - out.ellipse->centre_m).norm() < options_.convergence_m &&
+        std::abs(iterate->semi_major_m - out.ellipse->semi_major_m) < options_.convergence_m &&
+        std::abs(iterate->semi_minor_m - out.ellipse->semi_minor_m) < options_.convergence_m;
+    out.ellipse = iterate;
+    if (converged) break;  // the residuals, weights and taper would not change either
+    const TaperSums sums = ellipse_residuals(*iterate, point_count);
+    out.residual_sigma_m =
+        robust_scale(residual, weight, point_count, scratch_.data(), options_.residual_scale_floor_m);
+    for (std::size_t i = 0; i < point_count; ++i)
+      weight[i] = keep_[i] ? tukey(residual[i], options_.tukey_c * out.residual_sigma_m) : 0.0;
+    if (it + 1 < options_.iterations) {
+      const double applied = significant_taper(out.taper, sums.swd, sums.swdd, sums.sw, out.residual_sigma_m);
+      if (applied != out.taper) {
+        out.taper = applied;
+        move_to_station(circle.centre_m, out.taper, point_count);
+      }
     }
   }
-  f.inward_depth_m = deepest;
+  if (out.ellipse) refit_ellipse(out.ellipse, circle.radius_m, point_count);
+  return out;
+}
 
-  // --- Reliability of the fit itself.
+SectionFitter::TaperSums SectionFitter::ellipse_residuals(const FittedEllipse& ellipse,
+                                                          std::size_t point_count) {
+  double* residual = residual_.data();
+  const double* weight = weight_.data();
+  const double* ds_perp = ds_perp_.data();
+  const Eigen::Vector2d axis = ellipse.major_axis();
+  double swd = 0.0, swdd = 0.0, sw = 0.0;
+  for (std::size_t i = 0; i < point_count; ++i) {
+    const Eigen::Vector2d d = xy_[i] - ellipse.centre_m;
+    residual[i] = d.norm() - ellipse.radius_toward(d, axis);
+    swd += weight[i] * residual[i] * ds_perp[i];
+    swdd += weight[i] * ds_perp[i] * ds_perp[i];
+    sw += weight[i];
+  }
+  return {swd, swdd, sw};
+}
+
+void SectionFitter::move_to_station(const Eigen::Vector2d& centre, double taper, std::size_t point_count) {
+  const double* ds = ds_.data();
+  for (std::size_t i = 0; i < point_count; ++i) {
+    const Eigen::Vector2d d = raw_[i] - centre;
+    const double dn = d.norm();
+    xy_[i] = dn > 0.0 ? Eigen::Vector2d(centre + d * ((dn - taper * ds[i]) / dn)) : raw_[i];
+  }
+}
+
+void SectionFitter::refit_ellipse(std::optional<FittedEllipse>& ellipse, double radius,
+                                  std::size_t point_count) {
+  const auto refit = fit_ellipse_direct(xy_.data(), weight_.data(), point_count);
+  if (refit && refit->semi_minor_m >= kMinSemiMinorFraction * radius &&
+      refit->semi_major_m <= kMaxSemiMajorFraction * radius)
+    ellipse = refit;
+  double* residual = residual_.data();
+  const Eigen::Vector2d axis = ellipse->major_axis();
+  for (std::size_t i = 0; i < point_count; ++i) {
+    const Eigen::Vector2d d = xy_[i] - ellipse->centre_m;
+    residual[i] = d.norm() - ellipse->radius_toward(d, axis);
+  }
+}
+
+double SectionFitter::reweight_about_circle(const FittedCircle& circle, std::size_t point_count) {
+  double* residual = residual_.data();
+  double* weight = weight_.data();
+  for (std::size_t i = 0; i < point_count; ++i)
+    residual[i] = (xy_[i] - circle.centre_m).norm() - circle.radius_m;
+  const double sigma =
+      robust_scale(residual, nullptr, point_count, scratch_.data(), options_.residual_scale_floor_m);
+  for (std::size_t i = 0; i < point_count; ++i)
+    weight[i] = keep_[i] ? tukey(residual[i], options_.tukey_c * sigma) : 0.0;
+  return sigma;
+}
+
+void SectionFitter::score_weights(std::size_t point_count, SectionFit& result) const {
+  double sw = 0.0, swr = 0.0;
+  std::size_t inliers = 0;
+  for (std::size_t i = 0; i < point_count; ++i) {
+    sw += weight_[i];
+    swr += weight_[i] * residual_[i] * residual_[i];
+    if (weight_[i] > 0.0) ++inliers;
+  }
+  result.ellipse_rms_m = sw > 0.0 ? std::sqrt(swr / sw) : 0.0;
+  result.inliers = inliers;
+}
+
+// --- Radial profile about the fitted centre, from the points the fit kept plus the rejected ones
+// that form a run of inward_support_points angular neighbours on the same side (a real feature: a
+// dent or a bulge); an isolated rejected point is a spike and stays out, else one short range
+// would pull D_mean and the area.
+std::size_t SectionFitter::sort_kept_by_angle(const Eigen::Vector2d& centre, std::size_t point_count) {
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < point_count; ++i) {
+    if (!keep_[i]) continue;
+    angle_[i] = clock_of(xy_[i] - centre);
+    order_[count++] = i;
+  }
+  std::sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(count),
+            [&](std::size_t a, std::size_t b) { return angle_[a] < angle_[b]; });
+  return count;
+}
+
+std::size_t SectionFitter::drop_lone_rejections(std::size_t count) {
+  const std::size_t support = std::min(options_.inward_support_points, count);
+  auto side = [&](std::size_t q) {  // -1 rejected inward, +1 rejected outward, 0 kept
+    const std::size_t i = order_[q % count];
+    return weight_[i] > 0.0 ? 0 : (residual_[i] < 0.0 ? -1 : 1);
+  };
+  for (std::size_t q = 0; q < count; ++q) {
+    bool use = side(q) == 0;
+    // In a run of `support` same-side rejections that contains q?
+    for (std::size_t start = 0; !use && start < support; ++start) {
+      const std::size_t first = q + count - start;
+      bool run = true;
+      for (std::size_t k = 0; run && k < support; ++k) run = side(first + k) == side(q);
+      use = run;
+    }
+    keep_profile_[q] = use;
+  }
+  std::size_t kept = 0;
+  for (std::size_t q = 0; q < count; ++q)
+    if (keep_profile_[q]) order_[kept++] = order_[q];
+  return kept;
+}
+
+void SectionFitter::resample_profile(const Section& section, const Shape& shape, std::size_t count,
+                                     SectionFit& result) const {
+  const std::size_t bins = options_.bins;
+  const double dtheta = kTwoPi / static_cast<double>(bins);
+  auto rho = [&](std::size_t j) { return (xy_[order_[j]] - shape.centre_m).norm(); };
+  std::size_t j = 0;  // first sorted point with angle > bin angle
+  for (std::size_t k = 0; k < bins; ++k) {
+    const double phi = dtheta * static_cast<double>(k);
+    while (j < count && angle_[order_[j]] <= phi) ++j;
+    const std::size_t lo = (j + count - 1) % count, hi = j % count;
+    double a_lo = angle_[order_[lo]], a_hi = angle_[order_[hi]];
+    if (j == 0) a_lo -= kTwoPi;
+    if (j == count) a_hi += kTwoPi;
+    const double span = a_hi - a_lo;
+    const double u = span > 0.0 ? (phi - a_lo) / span : 0.5;
+    result.radius_m[k] = (1.0 - u) * rho(lo) + u * rho(hi);
+    result.bin_station_m[k] =
+        (1.0 - u) * section.points[order_[lo]].station_m + u * section.points[order_[hi]].station_m;
+    result.local_deviation_m[k] = result.radius_m[k] - shape.radius_toward(bin_direction_[k]);
+  }
+}
+
+// --- Dent measure: the deepest local inward deviation that inward_support_points angular
+// neighbours all share (the least deep of them), so one or two spikes cannot make a dent.
+void SectionFitter::measure_dent(const Section& section, const Shape& shape, std::size_t count,
+                                 SectionFit& result) {
+  for (std::size_t q = 0; q < count; ++q) {
+    const std::size_t a = order_[q];
+    residual_[q] = (xy_[a] - shape.centre_m).norm() - shape.radius_toward(xy_[a] - shape.centre_m);
+  }
+  const std::size_t support = std::min(options_.inward_support_points, count);
+  double deepest = 0.0;
+  for (std::size_t q = 0; q < count; ++q) {
+    double shared = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < support; ++k) shared = std::min(shared, -residual_[(q + k) % count]);
+    if (shared > deepest) {
+      deepest = shared;
+      const std::size_t mid = order_[(q + support / 2) % count];
+      result.inward_clock_rad = angle_[mid];
+      result.inward_station_m = section.points[mid].station_m;
+    }
+  }
+  result.inward_depth_m = deepest;
+}
+
+// --- Reliability of the fit itself.
+void SectionFitter::flag_reliability(double radius, std::size_t point_count, SectionFit& result) const {
   if (options_.nominal_diameter_m) {
     const double nominal_r = 0.5 * *options_.nominal_diameter_m;
     if (std::abs(radius / nominal_r - 1.0) > options_.max_radius_error_fraction)
-      f.flags |= static_cast<SectionFlags>(SectionFlag::RadiusMismatch);
+      result.flags |= static_cast<SectionFlags>(SectionFlag::RadiusMismatch);
   }
-  if (f.residual_sigma_m > options_.max_residual_fraction * radius)
-    f.flags |= static_cast<SectionFlags>(SectionFlag::HighResidual);
-  if (static_cast<double>(f.inliers) < options_.min_inlier_fraction * static_cast<double>(n))
-    f.flags |= static_cast<SectionFlags>(SectionFlag::TooManyOutliers);
-  f.fitted = true;
-  apply_base(f, base, options_.nominal_diameter_m);
-  return f;
+  if (result.residual_sigma_m > options_.max_residual_fraction * radius)
+    result.flags |= static_cast<SectionFlags>(SectionFlag::HighResidual);
+  if (static_cast<double>(result.inliers) < options_.min_inlier_fraction * static_cast<double>(point_count))
+    result.flags |= static_cast<SectionFlags>(SectionFlag::TooManyOutliers);
 }
 
 }  // namespace pipescan::core

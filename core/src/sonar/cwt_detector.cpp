@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include "pipescan/core/options_check.h"
 #include "sonar/edge_stage.h"
@@ -172,6 +173,12 @@ double score_at_percentile(std::vector<double>& v, std::size_t n, double p) {
   return (detail::rounded_product(lo, wl) + detail::rounded_product(hi, wh)) / (wl + wh);
 }
 
+// A candidate's ridge: +k is active[k - 1], -k is done[k - 1].
+const detail::Ridge& ridge_of(const detail::CwtWorkspace& w, std::int32_t cand) {
+  return cand > 0 ? w.active[static_cast<std::size_t>(cand - 1)]
+                  : w.done[static_cast<std::size_t>(-cand - 1)];
+}
+
 }  // namespace
 
 RangeDetection CwtDetector::detect(const SonarProfile& profile, BinMapping mapping) {
@@ -191,17 +198,31 @@ RangeDetection CwtDetector::detect(const SonarProfile& profile, BinMapping mappi
   stage_->ensure_edge(n);
   w.n = n;
 
-  // The rectified edge response, zero-padded (scipy convolve 'same' pads with zeros).
+  const float* x = rectify_edge(n);
+  const std::optional<std::size_t> top_row = transform(x, n);
+  if (!top_row) return RangeDetection{};
+  trace_ridges(*top_row, n);
+  diagnostics_.last_ridges = w.active.size() + w.done.size();
+  collect_candidates();
+  return select_peak(profile, mapping, n);
+}
+
+// The rectified edge response, zero-padded (scipy convolve 'same' pads with zeros).
+const float* CwtDetector::rectify_edge(std::size_t n) {
+  detail::CwtWorkspace& w = *work_;
   const float inv = 1.0f / static_cast<float>(edge_options_.edge_window_bins - 1);
   float* x = w.signal.data() + w.pad;
   for (std::size_t c = 0; c < n; ++c) {
     x[c] = static_cast<float>(std::max(stage_->edge_scaled(c), std::int32_t{0})) * inv;
   }
   std::fill(x + n, x + n + w.pad, 0.0f);
+  return x;
+}
 
-  // CWT rows and their strict relative maxima (argrelmax, mode 'clip': ends never qualify).
-  std::size_t top_row_with_max = 0;
-  bool any_max = false;
+// CWT rows and their strict relative maxima (argrelmax, mode 'clip': ends never qualify).
+std::optional<std::size_t> CwtDetector::transform(const float* x, std::size_t n) {
+  detail::CwtWorkspace& w = *work_;
+  std::optional<std::size_t> top_row_with_max;
   for (std::size_t i = 0; i < w.rows; ++i) {
     const float* kernel = w.kernels[i].data();
     std::size_t points = w.points[i];
@@ -218,75 +239,77 @@ RangeDetection CwtDetector::detect(const SonarProfile& profile, BinMapping mappi
       if (row[c] > row[c - 1] && row[c] > row[c + 1]) maxima[count++] = static_cast<std::int32_t>(c);
     }
     w.maxima_count[i] = count;
-    if (count > 0) {
-      top_row_with_max = i;
-      any_max = true;
-    }
+    if (count > 0) top_row_with_max = i;
   }
-  RangeDetection out;
-  if (!any_max) return out;
+  return top_row_with_max;
+}
 
-  // Ridge lines (scipy _identify_ridge_lines): start at the largest-scale row with maxima, walk
-  // down; each maximum joins the active ridge whose last column is nearest (first in list order on
-  // ties) if within max_distances[row], else starts a ridge; ridges idle > gap_thresh rows retire.
-  {
-    const std::int32_t* m = w.row_maxima(top_row_with_max);
-    for (std::size_t q = 0; q < w.maxima_count[top_row_with_max]; ++q) {
-      w.active.push_back({static_cast<std::int32_t>(top_row_with_max), m[q], 0, 1});
-    }
+// Ridge lines (scipy _identify_ridge_lines): start at the largest-scale row with maxima, walk
+// down; each maximum joins the active ridge whose last column is nearest (first in list order on
+// ties) if within max_distances[row], else starts a ridge; ridges idle > gap_thresh rows retire.
+void CwtDetector::trace_ridges(std::size_t top_row, std::size_t n) {
+  detail::CwtWorkspace& w = *work_;
+  const std::int32_t* m = w.row_maxima(top_row);
+  for (std::size_t q = 0; q < w.maxima_count[top_row]; ++q) {
+    w.active.push_back({static_cast<std::int32_t>(top_row), m[q], 0, 1});
   }
-  for (std::size_t ri = top_row_with_max; ri-- > 0;) {
-    const std::int32_t row = static_cast<std::int32_t>(ri);
-    const std::size_t snapshot = w.active.size();
-    for (std::size_t a = 0; a < snapshot; ++a) {
-      ++w.active[a].gap;
-      std::int32_t& owner = w.col_owner[static_cast<std::size_t>(w.active[a].col)];
-      if (owner == detail::kNoRidge) owner = static_cast<std::int32_t>(a);
-    }
-    const double max_distance = options_.max_distance_factor * options_.widths_bins[ri];
-    const std::int32_t reach = static_cast<std::int32_t>(std::floor(max_distance));
-    const std::int32_t* m = w.row_maxima(ri);
-    const std::int32_t last_col = static_cast<std::int32_t>(n) - 1;
-    for (std::size_t q = 0; q < w.maxima_count[ri]; ++q) {
-      const std::int32_t col = m[q];
-      std::int32_t chosen = detail::kNoRidge;
-      for (std::int32_t dist = 0; dist <= reach && chosen == detail::kNoRidge; ++dist) {
-        const std::int32_t lo = col - dist;
-        const std::int32_t hi = col + dist;
-        const std::int32_t a = lo >= 0 ? w.col_owner[static_cast<std::size_t>(lo)] : detail::kNoRidge;
-        const std::int32_t b =
-            hi <= last_col && dist > 0 ? w.col_owner[static_cast<std::size_t>(hi)] : detail::kNoRidge;
-        if (a != detail::kNoRidge && b != detail::kNoRidge) {
-          chosen = std::min(a, b);
-        } else {
-          chosen = a != detail::kNoRidge ? a : b;
-        }
-      }
-      if (chosen != detail::kNoRidge) {
-        detail::Ridge& r = w.active[static_cast<std::size_t>(chosen)];
-        r.row = row;
-        r.col = col;
-        r.gap = 0;
-        ++r.length;
-      } else {
-        w.active.push_back({row, col, 0, 1});
-      }
-    }
-    // The owners describe this row's snapshot only (ridges moved meanwhile): clear them all.
-    std::fill(w.col_owner.begin(), w.col_owner.begin() + static_cast<std::ptrdiff_t>(n), detail::kNoRidge);
-    std::size_t keep = 0;
-    for (std::size_t a = 0; a < w.active.size(); ++a) {
-      if (static_cast<double>(w.active[a].gap) > options_.gap_threshold) {
-        w.done.push_back(w.active[a]);
-      } else {
-        w.active[keep++] = w.active[a];
-      }
-    }
-    w.active.resize(keep);
-  }
-  diagnostics_.last_ridges = w.active.size() + w.done.size();
+  for (std::size_t ri = top_row; ri-- > 0;) extend_ridges(ri, n);
+}
 
-  // Filter (scipy _filter_ridge_lines) and select: nearest ridge peak with d >= tau and SNR ok.
+void CwtDetector::extend_ridges(std::size_t ri, std::size_t n) {
+  detail::CwtWorkspace& w = *work_;
+  const std::int32_t row = static_cast<std::int32_t>(ri);
+  const std::size_t snapshot = w.active.size();
+  for (std::size_t a = 0; a < snapshot; ++a) {
+    ++w.active[a].gap;
+    std::int32_t& owner = w.col_owner[static_cast<std::size_t>(w.active[a].col)];
+    if (owner == detail::kNoRidge) owner = static_cast<std::int32_t>(a);
+  }
+  const double max_distance = options_.max_distance_factor * options_.widths_bins[ri];
+  const std::int32_t reach = static_cast<std::int32_t>(std::floor(max_distance));
+  const std::int32_t* m = w.row_maxima(ri);
+  const std::int32_t last_col = static_cast<std::int32_t>(n) - 1;
+  for (std::size_t q = 0; q < w.maxima_count[ri]; ++q) {
+    const std::int32_t col = m[q];
+    std::int32_t chosen = detail::kNoRidge;
+    for (std::int32_t dist = 0; dist <= reach && chosen == detail::kNoRidge; ++dist) {
+      const std::int32_t lo = col - dist;
+      const std::int32_t hi = col + dist;
+      const std::int32_t a = lo >= 0 ? w.col_owner[static_cast<std::size_t>(lo)] : detail::kNoRidge;
+      const std::int32_t b =
+          hi <= last_col && dist > 0 ? w.col_owner[static_cast<std::size_t>(hi)] : detail::kNoRidge;
+      if (a != detail::kNoRidge && b != detail::kNoRidge) {
+        chosen = std::min(a, b);
+      } else {
+        chosen = a != detail::kNoRidge ? a : b;
+      }
+    }
+    if (chosen != detail::kNoRidge) {
+      detail::Ridge& r = w.active[static_cast<std::size_t>(chosen)];
+      r.row = row;
+      r.col = col;
+      r.gap = 0;
+      ++r.length;
+    } else {
+      w.active.push_back({row, col, 0, 1});
+    }
+  }
+  // The owners describe this row's snapshot only (ridges moved meanwhile): clear them all.
+  std::fill(w.col_owner.begin(), w.col_owner.begin() + static_cast<std::ptrdiff_t>(n), detail::kNoRidge);
+  std::size_t keep = 0;
+  for (std::size_t a = 0; a < w.active.size(); ++a) {
+    if (static_cast<double>(w.active[a].gap) > options_.gap_threshold) {
+      w.done.push_back(w.active[a]);
+    } else {
+      w.active[keep++] = w.active[a];
+    }
+  }
+  w.active.resize(keep);
+}
+
+// Filter (scipy _filter_ridge_lines): long enough ridges whose peak has d >= tau, by column.
+void CwtDetector::collect_candidates() {
+  detail::CwtWorkspace& w = *work_;
   w.candidates.clear();
   const auto consider = [&](const std::vector<detail::Ridge>& ridges, std::int32_t tag) {
     for (std::size_t a = 0; a < ridges.size(); ++a) {
@@ -298,12 +321,13 @@ RangeDetection CwtDetector::detect(const SonarProfile& profile, BinMapping mappi
   };
   consider(w.active, 1);
   consider(w.done, -1);
-  const auto ridge_of = [&](std::int32_t cand) -> const detail::Ridge& {
-    return cand > 0 ? w.active[static_cast<std::size_t>(cand - 1)]
-                    : w.done[static_cast<std::size_t>(-cand - 1)];
-  };
   std::sort(w.candidates.begin(), w.candidates.end(),
-            [&](std::int32_t a, std::int32_t b) { return ridge_of(a).col < ridge_of(b).col; });
+            [&](std::int32_t a, std::int32_t b) { return ridge_of(w, a).col < ridge_of(w, b).col; });
+}
+
+// Select: the nearest candidate whose SNR passes.
+RangeDetection CwtDetector::select_peak(const SonarProfile& profile, BinMapping mapping, std::size_t n) {
+  detail::CwtWorkspace& w = *work_;
   const std::size_t ws = options_.window_size_bins > 0
                              ? static_cast<std::size_t>(options_.window_size_bins)
                              : static_cast<std::size_t>(std::ceil(static_cast<double>(n) / 20.0));
@@ -311,7 +335,7 @@ RangeDetection CwtDetector::detect(const SonarProfile& profile, BinMapping mappi
   const std::size_t odd = ws % 2;
   const float* row0 = w.row(0);
   for (const std::int32_t cand : w.candidates) {
-    const detail::Ridge& r = ridge_of(cand);
+    const detail::Ridge& r = ridge_of(w, cand);
     const std::size_t c = static_cast<std::size_t>(r.col);
     const std::size_t start = c >= half ? c - half : 0;
     const std::size_t end = std::min(c + half + odd, n);
@@ -323,6 +347,7 @@ RangeDetection CwtDetector::detect(const SonarProfile& profile, BinMapping mappi
     const PeakPlateau peak{c, c, c};
     const MappedRange mapped =
         map_edge_peak(mapping, peak, edge_options_.first_bin, edge_options_.edge_window_bins, profile);
+    RangeDetection out;
     out.status = RangeStatus::Ok;
     out.range_m = mapped.range_m;
     out.bin = mapped.bin;
@@ -333,7 +358,7 @@ RangeDetection CwtDetector::detect(const SonarProfile& profile, BinMapping mappi
     out.confidence = std::clamp(edge_conf * persistence, 0.0, 1.0);
     return out;
   }
-  return out;
+  return RangeDetection{};
 }
 
 std::vector<std::size_t> CwtDetector::last_ridge_peaks() const {

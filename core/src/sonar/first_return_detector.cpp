@@ -403,6 +403,25 @@ std::size_t FirstReturnDetector::pings_that_saw(double range_m, std::size_t ping
 RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
   const ProfileFault fault = detail::check_profile(profile, min_samples());
   if (fault != ProfileFault::None) return detail::bad_profile(fault);
+  begin_ping(profile);
+  prepare(profile);
+  const double step = profile.range_step_m();
+  tolerance_bins_ = options_.multipath_tolerance_m / step;
+  std::array<Onset, kMaxCandidates> candidates{};
+  const std::size_t count = collect_candidates(candidates);
+  Pick pick = options_.track && track_m_ ? follow_track(profile, candidates, count, step)
+                                         : acquire(candidates, count, step);
+  if (pick.onset) prefer_first_return(pick, step);
+  remember_candidates(candidates, count, step);
+  if (!pick.onset) {
+    ++track_age_;
+    return RangeDetection{};
+  }
+  return report(profile, pick);
+}
+
+// A seek or a paused log drops the track and the scan's history; so does a track gone stale.
+void FirstReturnDetector::begin_ping(const SonarProfile& profile) {
   if (last_t_s_ && std::abs(profile.t_s - *last_t_s_) > options_.max_gap_s) {
     predictor_.reset();
     track_m_.reset();
@@ -411,151 +430,166 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
   }
   last_t_s_ = profile.t_s;
   if (track_m_ && track_age_ > options_.max_track_age) track_m_.reset();
+}
 
-  prepare(profile);
-  const double step = profile.range_step_m();
-  tolerance_bins_ = options_.multipath_tolerance_m / step;
-  std::array<Onset, kMaxCandidates> candidates{};
-  const std::size_t count = collect_candidates(candidates);
-  std::optional<Onset> found;
-  bool confirming = false;
-  bool scan_fits = false;  // the gate came from a qualifying fit of the last turn
-  bool tentative = false;  // acquired on this ping alone: reported, but no track yet
-  if (options_.track && track_m_) {
-    const double gate = (options_.gate_m + options_.gate_growth_m * track_age_) / step;
-    // Prediction along the scan: the wall range changes smoothly with the head angle (by at most
-    // the vehicle's offset from the axis per radian), so the last confirmed range is carried on
-    // with the slope between the last two confirmed ones.
-    const double turned = std::remainder(profile.angle_rad - track_angle_rad_, 2.0 * std::numbers::pi);
-    // With the scan's fit (recency-weighted over the last turn): while the last confirmed range is
-    // fresh (at most kAnchorMaxAge pings old) it is carried on by the fit's change between its head
-    // angle and this one; an older one is stale and the fit's own value is the centre.
-    std::optional<ScanRangeFit> scan;
-    if (options_.predict_along_scan) scan = predictor_.fit();
-    if (scan) ++diagnostics_.predicted_gates;
-    scan_fits = scan.has_value();
-    double centre_m = *track_m_ + slope_m_per_rad_ * turned;
-    // A second centre: the fit's own value, while the gate is anchored on the last range. When that
-    // range was a wrong pick (an interference ping's), the gate still covers where the turn says the
-    // wall is; the gate spans both centres.
-    double other_m = centre_m;
-    // The pick's prior spread about the nearer centre, with the fit: its rms on top of
-    // gate_prior_sd_m. Without one (no pipe wall seen over the last turn) the expected range is only
-    // the last one, and the gate's largest z is taken (no prior: 0).
-    double prior_sd_m = 0.0;
-    if (scan) {
-      other_m = scan->at(profile.angle_rad);
-      centre_m = track_age_ <= kAnchorMaxAge ? *track_m_ + other_m - scan->at(track_angle_rad_) : other_m;
-      prior_sd_m = std::hypot(options_.gate_prior_sd_m, scan->rms_m);
+FirstReturnDetector::Gate FirstReturnDetector::track_gate(const SonarProfile& profile, double step) {
+  Gate gate;
+  gate.half_width = (options_.gate_m + options_.gate_growth_m * track_age_) / step;
+  // Prediction along the scan: the wall range changes smoothly with the head angle (by at most
+  // the vehicle's offset from the axis per radian), so the last confirmed range is carried on
+  // with the slope between the last two confirmed ones.
+  const double turned = std::remainder(profile.angle_rad - track_angle_rad_, 2.0 * std::numbers::pi);
+  // With the scan's fit (recency-weighted over the last turn): while the last confirmed range is
+  // fresh (at most kAnchorMaxAge pings old) it is carried on by the fit's change between its head
+  // angle and this one; an older one is stale and the fit's own value is the centre.
+  if (options_.predict_along_scan) gate.scan = predictor_.fit();
+  if (gate.scan) ++diagnostics_.predicted_gates;
+  double centre_m = *track_m_ + slope_m_per_rad_ * turned;
+  // A second centre: the fit's own value, while the gate is anchored on the last range. When that
+  // range was a wrong pick (an interference ping's), the gate still covers where the turn says the
+  // wall is; the gate spans both centres.
+  double other_m = centre_m;
+  // The pick's prior spread about the nearer centre, with the fit: its rms on top of
+  // gate_prior_sd_m. Without one (no pipe wall seen over the last turn) the expected range is only
+  // the last one, and the gate's largest z is taken (no prior: 0).
+  if (gate.scan) {
+    other_m = gate.scan->at(profile.angle_rad);
+    centre_m = track_age_ <= kAnchorMaxAge ? *track_m_ + other_m - gate.scan->at(track_angle_rad_) : other_m;
+    gate.prior_sd_m = std::hypot(options_.gate_prior_sd_m, gate.scan->rms_m);
+  }
+  gate.centre = std::min(centre_m, other_m) / step;
+  gate.centre_far = std::max(centre_m, other_m) / step;
+  gate.lo = std::max(0.0, std::floor(gate.centre - gate.half_width));
+  return gate;
+}
+
+FirstReturnDetector::Pick FirstReturnDetector::follow_track(
+    const SonarProfile& profile, const std::array<Onset, kMaxCandidates>& candidates, std::size_t count,
+    double step) {
+  const Gate gate = track_gate(profile, step);
+  Pick pick;
+  pick.scan_fits = gate.scan.has_value();
+  // Multipath copies only ever come after the first return: a nearer return that the previous
+  // ping saw too means the track is on a copy, or the wall came closer. A return of one ping
+  // alone, however strong, is not taken over the track (interference).
+  // A fainter one (candidate strength) that both previous pings saw: a wall that persists three
+  // pings (the track on a far wall's echo or a late copy, taken while the near wall was faint).
+  for (std::size_t k = 0; k < count && !pick.onset && candidates[k].edge_bin < gate.lo; ++k) {
+    const double r = candidates[k].edge_bin * step;
+    if ((candidates[k].peak_z >= options_.acquire_threshold && pings_that_saw(r, 1) > 0) ||
+        (candidates[k].peak_z >= options_.candidate_threshold &&
+         pings_that_saw(r, kRememberedPings) == kRememberedPings)) {
+      pick.onset = candidates[k];
+      pick.confirming = true;
+      ++diagnostics_.jumps;
     }
-    const double centre = std::min(centre_m, other_m) / step;
-    const double centre_far = std::max(centre_m, other_m) / step;
-    const double lo = std::max(0.0, std::floor(centre - gate));
-    // Multipath copies only ever come after the first return: a nearer return that the previous
-    // ping saw too means the track is on a copy, or the wall came closer. A return of one ping
-    // alone, however strong, is not taken over the track (interference).
-    // A fainter one (candidate strength) that both previous pings saw: a wall that persists three
-    // pings (the track on a far wall's echo or a late copy, taken while the near wall was faint).
-    for (std::size_t k = 0; k < count && !found && candidates[k].edge_bin < lo; ++k) {
-      const double r = candidates[k].edge_bin * step;
-      if ((candidates[k].peak_z >= options_.acquire_threshold && pings_that_saw(r, 1) > 0) ||
-          (candidates[k].peak_z >= options_.candidate_threshold &&
-           pings_that_saw(r, kRememberedPings) == kRememberedPings)) {
-        found = candidates[k];
-        confirming = true;
+  }
+  if (!pick.onset) {
+    // The lower threshold only where the fit's prior weighs the pick (no prior: the gate's largest z).
+    const bool predicted = pick.scan_fits && options_.gate_prior_sd_m > 0.0;
+    const GatePrior prior{gate.centre, gate.centre_far,
+                          options_.gate_prior_sd_m > 0.0 ? gate.prior_sd_m / step : 0.0};
+    pick.onset =
+        strongest_in(static_cast<std::size_t>(gate.lo),
+                     static_cast<std::size_t>(std::max(0.0, gate.centre_far + gate.half_width)) + 1,
+                     predicted ? options_.predicted_gated_threshold : options_.gated_threshold, prior);
+    if (pick.onset) {
+      ++diagnostics_.gated;
+      pick.confirming = pick.onset->peak_z >= options_.candidate_threshold;
+    }
+  }
+  // A strong return of two pings beyond the gate: the wall moved, or the track was lost on
+  // interference. Not while the last turn's ranges make one smooth wall (the scan fit): then the
+  // gate keeps looking until the track is dropped (max_track_age) and acquisition starts over.
+  if (!pick.onset && !gate.scan) {
+    for (std::size_t k = 0; k < count; ++k) {
+      if (candidates[k].peak_z >= options_.strong_threshold &&
+          pings_that_saw(candidates[k].edge_bin * step, 1) > 0) {
+        pick.onset = candidates[k];
+        pick.confirming = true;
         ++diagnostics_.jumps;
-      }
-    }
-    if (!found) {
-      // The lower threshold only where the fit's prior weighs the pick (no prior: the gate's largest z).
-      const bool predicted = scan_fits && options_.gate_prior_sd_m > 0.0;
-      const GatePrior prior{centre, centre_far, options_.gate_prior_sd_m > 0.0 ? prior_sd_m / step : 0.0};
-      found = strongest_in(static_cast<std::size_t>(lo),
-                           static_cast<std::size_t>(std::max(0.0, centre_far + gate)) + 1,
-                           predicted ? options_.predicted_gated_threshold : options_.gated_threshold, prior);
-      if (found) {
-        ++diagnostics_.gated;
-        confirming = found->peak_z >= options_.candidate_threshold;
-      }
-    }
-    // A strong return of two pings beyond the gate: the wall moved, or the track was lost on
-    // interference. Not while the last turn's ranges make one smooth wall (the scan fit): then the
-    // gate keeps looking until the track is dropped (max_track_age) and acquisition starts over.
-    if (!found && !scan) {
-      for (std::size_t k = 0; k < count; ++k) {
-        if (candidates[k].peak_z >= options_.strong_threshold &&
-            pings_that_saw(candidates[k].edge_bin * step, 1) > 0) {
-          found = candidates[k];
-          confirming = true;
-          ++diagnostics_.jumps;
-          break;
-        }
-      }
-    }
-  } else {
-    // Acquisition: the first candidate that is strong on its own or that one of the two previous
-    // pings saw too (a faint wall seldom clears candidate_threshold in consecutive pings; interference
-    // at the same range two pings apart is as rare as in consecutive ones).
-    for (std::size_t k = 0; k < count && !found; ++k) {
-      const double r = candidates[k].edge_bin * step;
-      // A return of this ping alone is reported but starts no track: the gate's low threshold
-      // would follow noise about a lone far echo or burst for up to max_track_age pings.
-      const bool seen_before = pings_that_saw(r, kRememberedPings) > 0;
-      if (candidates[k].peak_z >= options_.acquire_threshold || seen_before) {
-        found = candidates[k];
-        confirming = true;
-        tentative = !seen_before;
-        ++diagnostics_.acquired;
+        break;
       }
     }
   }
-  if (found) {
-    // A copy's first return: while the last turn's fit says where the wall is (the gate came from
-    // it), a return at half or a third of the pick that this ping alone has is an interference spike
-    // there, not the wall (taking it would also put a wrong point into the fit).
-    const auto wall = first_return_of_copy(found->edge_bin);
-    if (wall && (!scan_fits || pings_that_saw(wall->edge_bin * step, 1) > 0)) {
-      found = wall;
-      confirming = true;
-      ++diagnostics_.multipath;
+  return pick;
+}
+
+// Acquisition: the first candidate that is strong on its own or that one of the two previous
+// pings saw too (a faint wall seldom clears candidate_threshold in consecutive pings; interference
+// at the same range two pings apart is as rare as in consecutive ones).
+FirstReturnDetector::Pick FirstReturnDetector::acquire(const std::array<Onset, kMaxCandidates>& candidates,
+                                                       std::size_t count, double step) {
+  Pick pick;
+  for (std::size_t k = 0; k < count && !pick.onset; ++k) {
+    const double r = candidates[k].edge_bin * step;
+    // A return of this ping alone is reported but starts no track: the gate's low threshold
+    // would follow noise about a lone far echo or burst for up to max_track_age pings.
+    const bool seen_before = pings_that_saw(r, kRememberedPings) > 0;
+    if (candidates[k].peak_z >= options_.acquire_threshold || seen_before) {
+      pick.onset = candidates[k];
+      pick.confirming = true;
+      pick.tentative = !seen_before;
+      ++diagnostics_.acquired;
     }
   }
+  return pick;
+}
+
+// A copy's first return: while the last turn's fit says where the wall is (the gate came from
+// it), a return at half or a third of the pick that this ping alone has is an interference spike
+// there, not the wall (taking it would also put a wrong point into the fit).
+void FirstReturnDetector::prefer_first_return(Pick& pick, double step) {
+  const auto wall = first_return_of_copy(pick.onset->edge_bin);
+  if (wall && (!pick.scan_fits || pings_that_saw(wall->edge_bin * step, 1) > 0)) {
+    pick.onset = wall;
+    pick.confirming = true;
+    ++diagnostics_.multipath;
+  }
+}
+
+void FirstReturnDetector::remember_candidates(const std::array<Onset, kMaxCandidates>& candidates,
+                                              std::size_t count, double step) {
   previous_m_[1] = previous_m_[0];
   previous_count_[1] = previous_count_[0];
   previous_count_[0] = count;
   for (std::size_t k = 0; k < count; ++k) previous_m_[0][k] = candidates[k].edge_bin * step;
-  if (!found) {
-    ++track_age_;
-    return RangeDetection{};
-  }
+}
+
+RangeDetection FirstReturnDetector::report(const SonarProfile& profile, const Pick& pick) {
+  const Onset& found = *pick.onset;
   RangeDetection out;
   out.status = RangeStatus::Ok;
-  out.bin = std::clamp(found->edge_bin, 0.0, static_cast<double>(n_ - 1));
+  out.bin = std::clamp(found.edge_bin, 0.0, static_cast<double>(n_ - 1));
   out.range_m = profile.sample_range_m(*out.bin);
-  out.strength = found->peak_z;
-  out.confidence = std::clamp(found->peak_z / (2.0 * options_.acquire_threshold), 0.0, 1.0);
+  out.strength = found.peak_z;
+  out.confidence = std::clamp(found.peak_z / (2.0 * options_.acquire_threshold), 0.0, 1.0);
   // Only a return of candidate strength moves the track: weak gated returns are reported but do
   // not drag the gate (a chain of noise picks would walk it off the wall); the gate still widens
   // by gate_growth_m per ping until a strong return confirms the wall again.
-  if (!tentative && (confirming || !track_m_)) {
-    const double turned = std::remainder(profile.angle_rad - track_angle_rad_, 2.0 * std::numbers::pi);
-    // A slope only from two confirmed ranges a few steps apart (a head step is 0.01-0.2 rad).
-    // Averaged with the previous slope: two ranges a step apart give a noisy difference.
-    // Only between two returns of acquisition strength: weak ones are too noisy to give a slope.
-    const bool strong = found->peak_z >= options_.acquire_threshold;
-    if (track_m_ && strong && track_strong_ && std::abs(turned) > 1e-6 &&
-        std::abs(turned) <= options_.max_slope_span_rad)
-      slope_m_per_rad_ = std::clamp(0.5 * (slope_m_per_rad_ + (*out.range_m - *track_m_) / turned),
-                                    -options_.max_slope_m_per_rad, options_.max_slope_m_per_rad);
-    else
-      slope_m_per_rad_ = 0.0;
-    track_m_ = *out.range_m;
-    track_angle_rad_ = profile.angle_rad;
-    if (confirming) predictor_.add(profile.angle_rad, *out.range_m);
-    track_strong_ = strong;
-  }
-  track_age_ = confirming ? 0 : track_age_ + 1;
+  if (!pick.tentative && (pick.confirming || !track_m_))
+    move_track(profile, *out.range_m, found.peak_z, pick.confirming);
+  track_age_ = pick.confirming ? 0 : track_age_ + 1;
   return out;
+}
+
+void FirstReturnDetector::move_track(const SonarProfile& profile, double range_m, double peak_z,
+                                     bool confirming) {
+  const double turned = std::remainder(profile.angle_rad - track_angle_rad_, 2.0 * std::numbers::pi);
+  // A slope only from two confirmed ranges a few steps apart (a head step is 0.01-0.2 rad).
+  // Averaged with the previous slope: two ranges a step apart give a noisy difference.
+  // Only between two returns of acquisition strength: weak ones are too noisy to give a slope.
+  const bool strong = peak_z >= options_.acquire_threshold;
+  if (track_m_ && strong && track_strong_ && std::abs(turned) > 1e-6 &&
+      std::abs(turned) <= options_.max_slope_span_rad)
+    slope_m_per_rad_ = std::clamp(0.5 * (slope_m_per_rad_ + (range_m - *track_m_) / turned),
+                                  -options_.max_slope_m_per_rad, options_.max_slope_m_per_rad);
+  else
+    slope_m_per_rad_ = 0.0;
+  track_m_ = range_m;
+  track_angle_rad_ = profile.angle_rad;
+  if (confirming) predictor_.add(profile.angle_rad, range_m);
+  track_strong_ = strong;
 }
 
 }  // namespace pipescan::core

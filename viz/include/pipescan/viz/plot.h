@@ -77,13 +77,34 @@ class Plot {
   QPointF to_pixel(double x, double y) const;
 
  private:
+  // Where data lands: the drawn limits (x_min, x_max, y_min, y_max) and the plot area in pixels.
+  struct Frame {
+    std::array<double, 4> limits;
+    QRectF area;
+    QPointF px(double x, double y) const;
+  };
   QRectF plot_area(const QRectF& area) const;
+  // render()'s layers, bottom to top.
+  void draw_underlay(QPainter& painter, const Frame& frame) const;  // raster and bands
+  void draw_grid(QPainter& painter, const Frame& frame, const std::vector<double>& xt,
+                 const std::vector<double>& yt) const;  // and the horizontal lines
+  void draw_line(QPainter& painter, const Frame& frame, const PlotSeries& series) const;
+  void draw_points(QPainter& painter, const Frame& frame, const PlotSeries& series) const;
+  void draw_axes(QPainter& painter, const QRectF& area, const Frame& frame, const std::vector<double>& xt,
+                 const std::vector<double>& yt) const;
+  void draw_colour_bar(QPainter& painter, const Frame& frame) const;
+  void draw_title(QPainter& painter, const QRectF& area, const QFont& font) const;
+  void draw_legend(QPainter& painter, const Frame& frame) const;
   PlotOptions options_;
   std::vector<PlotSeries> series_;
   std::vector<PlotBand> bands_;
   std::optional<PlotRaster> raster_;
   std::optional<ColourBar> colour_bar_;
-  struct HLine { double y; QColor colour; std::string label; };
+  struct HLine {
+    double y;
+    QColor colour;
+    std::string label;
+  };
   std::vector<HLine> hlines_;
 };
 

@@ -156,6 +156,10 @@ struct SweepCircleFitState {
   std::optional<LastFit> last_fit;
 };
 
+namespace detail {
+struct SweepCircle;  // a hypothesis: centre (level frame, m) and radius
+}  // namespace detail
+
 class SweepCircleFitter {
  public:
   // Throws std::invalid_argument when validate(options) is not empty.
@@ -176,6 +180,43 @@ class SweepCircleFitter {
   const SweepCircleFitOptions& options() const { return options_; }
 
  private:
+  // Sums over the final inliers that the covariance and the mirror test share.
+  struct InlierResiduals {
+    Eigen::Matrix3d jtj;  // J^T J of (centre, radius)
+    double rss = 0.0;
+    std::size_t count = 0;
+  };
+
+  // fit()'s steps, in order; each works on the scratch arrays below, point_count entries.
+  // The newest samples within window_points and max_age_s into points_ and tau_; returns their count.
+  std::size_t load_window(double now_s);
+  // MSAC, warm-started from the last fit (which it clears); false when no circle holds the robot.
+  bool find_consensus(std::size_t point_count, const Eigen::Vector2d& robot,
+                      const std::optional<Eigen::Vector2d>& prior, double now_s, detail::SweepCircle& best,
+                      double& best_cost);
+  detail::SweepCircle carried_last_fit(std::size_t point_count, double now_s) const;
+  // On a failed fit of a full window: the median distance about a free algebraic fit.
+  void fallback_median(std::size_t point_count, CircleFit& out);
+  std::size_t select_inliers(const detail::SweepCircle& circle, std::size_t point_count);  // count
+  detail::SweepCircle algebraic_start(const detail::SweepCircle& best, double best_cost,
+                                      std::size_t point_count, const Eigen::Vector2d& robot);
+  std::size_t refine_geometric(detail::SweepCircle& circle, std::size_t point_count, CircleFit& out);
+  // estimate_drift: moves points_ to `now` by the fitted drift; returns the inlier count.
+  std::size_t fit_drift(detail::SweepCircle& circle, std::size_t point_count, Eigen::Vector2d& drift,
+                        Eigen::Matrix<double, 5, 5>& drift_normal);
+  InlierResiduals inlier_residuals(const detail::SweepCircle& circle, std::size_t point_count,
+                                   CircleFit& out);  // sets rms_m and arc_deg
+  double residual_sigma(const InlierResiduals& residuals) const;
+  Eigen::Matrix2d level_covariance(const InlierResiduals& residuals,
+                                   const Eigen::Matrix<double, 5, 5>& drift_normal, double sigma) const;
+  void add_mirror_ambiguity(const detail::SweepCircle& circle, std::size_t point_count,
+                            const InlierResiduals& residuals, double sigma, const Eigen::Vector2d& robot,
+                            CircleFit& out, Eigen::Matrix2d& cov_level) const;
+  // Fills out in the body frame at `now` and remembers the fit for the next warm start.
+  void to_body(const SectionPose& now, double now_s, const detail::SweepCircle& circle,
+               const Eigen::Vector2d& drift, const Eigen::Matrix2d& cov_level, std::size_t point_count,
+               CircleFit& out);
+
   SweepCircleFitOptions options_;
   SweepCircleFitState state_;
   // Scratch (sized once): the window's points in the level frame, and inlier flags.

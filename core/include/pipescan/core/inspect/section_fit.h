@@ -194,6 +194,53 @@ class SectionFitter {
   const SectionFitOptions& options() const { return options_; }
 
  private:
+  // The shape the profile is measured against: the ellipse when it held, else the circle.
+  struct Shape {
+    Shape(const std::optional<FittedEllipse>& fitted, const FittedCircle& fallback);
+    double radius_toward(const Eigen::Vector2d& direction) const;  // any nonzero length
+    std::optional<FittedEllipse> ellipse;
+    FittedCircle circle;
+    Eigen::Vector2d centre_m;
+    Eigen::Vector2d major_axis;  // unit; +z without an ellipse
+  };
+  struct EllipseFit {
+    std::optional<FittedEllipse> ellipse;  // the last iterate that kept the shape
+    double taper = 0.0;
+    double residual_sigma_m = 0.0;
+  };
+  // Weighted sums of the taper regression: w r ds_perp, w ds_perp^2 and w.
+  struct TaperSums {
+    double swd = 0.0, swdd = 0.0, sw = 0.0;
+  };
+
+  // Each step reads and writes the scratch arrays below, in the order fit() calls them.
+  // nullopt: the Gauss-Newton failed or the circle leaves the vehicle outside.
+  std::optional<FittedCircle> fit_circle(const Section& section);
+  // One Tukey-weighted Gauss-Newton step (centre, radius); nullopt when singular.
+  std::optional<Eigen::Vector3d> circle_step(const Eigen::Vector2d& centre, double radius,
+                                             std::size_t point_count);
+  // Residuals to the circle; returns their weighted rms.
+  double circle_residuals(const FittedCircle& circle, std::size_t point_count);
+  // ds_ (station - mean) and ds_perp_ (its part orthogonal to harmonics 0..2 of the angle).
+  void station_offsets(const Section& section, const Eigen::Vector2d& centre);
+  EllipseFit fit_ellipse(const Section& section, const FittedCircle& circle);
+  TaperSums ellipse_residuals(const FittedEllipse& ellipse, std::size_t point_count);
+  // Moves the raw points radially to the section's station by -taper ds.
+  void move_to_station(const Eigen::Vector2d& centre, double taper, std::size_t point_count);
+  // Refits on the final weights (kept when plausible); leaves the residuals to the result.
+  void refit_ellipse(std::optional<FittedEllipse>& ellipse, double radius, std::size_t point_count);
+  // Without an ellipse: residuals and weights about the circle; returns their robust scale.
+  double reweight_about_circle(const FittedCircle& circle, std::size_t point_count);
+  void score_weights(std::size_t point_count, SectionFit& result) const;  // rms and inliers
+  // order_ = the kept points by clock angle (angle_ set); returns their count.
+  std::size_t sort_kept_by_angle(const Eigen::Vector2d& centre, std::size_t point_count);
+  // Drops the rejected points of order_ that no same-side run supports; returns the count left.
+  std::size_t drop_lone_rejections(std::size_t count);
+  void resample_profile(const Section& section, const Shape& shape, std::size_t count,
+                        SectionFit& result) const;
+  void measure_dent(const Section& section, const Shape& shape, std::size_t count, SectionFit& result);
+  void flag_reliability(double radius, std::size_t point_count, SectionFit& result) const;
+
   SectionFitOptions options_;
   std::array<Eigen::Vector2d, SectionBuilderOptions::kMaxPings> xy_{};
   std::array<double, SectionBuilderOptions::kMaxPings> weight_{};

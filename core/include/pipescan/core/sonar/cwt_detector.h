@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -96,6 +97,15 @@ class CwtDetector {
   const CwtDetectorDiagnostics& diagnostics() const { return diagnostics_; }
 
  private:
+  // detect()'s steps, in order, on the workspace; n edge-response samples.
+  const float* rectify_edge(std::size_t n);  // the padded signal x
+  // CWT rows and their maxima; returns the largest-scale row with maxima (nullopt: none has).
+  std::optional<std::size_t> transform(const float* x, std::size_t n);
+  void trace_ridges(std::size_t top_row, std::size_t n);
+  void extend_ridges(std::size_t row, std::size_t n);  // one row down from row + 1
+  void collect_candidates();
+  RangeDetection select_peak(const SonarProfile& profile, BinMapping mapping, std::size_t n);
+
   CwtDetectorOptions options_;
   PaperDetectorOptions edge_options_;
   CwtDetectorDiagnostics diagnostics_;

@@ -271,6 +271,35 @@ class FirstReturnDetector {
   // Where y crosses floor + edge_fraction (y[peak] - floor) going back from peak (not below lowest).
   double rising_edge(std::size_t peak, std::size_t lowest, double floor) const;
 
+  // detect()'s pick and how it bears on the track.
+  struct Pick {
+    std::optional<Onset> onset;
+    bool confirming = false;  // moves the track and feeds the scan predictor
+    bool scan_fits = false;   // the gate came from a qualifying fit of the last turn
+    bool tentative = false;   // acquired on this ping alone: reported, but no track yet
+  };
+  // This ping's track gate (bins of the current profile) and the scan fit behind it, if any.
+  struct Gate {
+    double half_width = 0.0;
+    double centre = 0.0, centre_far = 0.0;  // the nearer and the farther of the two centres
+    double lo = 0.0;                        // first bin searched
+    double prior_sd_m = 0.0;                // the pick's prior spread with the fit (0: none)
+    std::optional<ScanRangeFit> scan;
+  };
+  // detect()'s steps, in order.
+  void begin_ping(const SonarProfile& profile);
+  Gate track_gate(const SonarProfile& profile, double step);
+  // With a track: a nearer confirmed return, else the gate's best, else a strong jump.
+  Pick follow_track(const SonarProfile& profile, const std::array<Onset, kMaxCandidates>& candidates,
+                    std::size_t count, double step);
+  Pick acquire(const std::array<Onset, kMaxCandidates>& candidates, std::size_t count, double step);
+  // Replaces a double/triple-bounce pick by its first return.
+  void prefer_first_return(Pick& pick, double step);
+  void remember_candidates(const std::array<Onset, kMaxCandidates>& candidates, std::size_t count,
+                           double step);
+  RangeDetection report(const SonarProfile& profile, const Pick& pick);  // updates the track
+  void move_track(const SonarProfile& profile, double range_m, double peak_z, bool confirming);
+
   FirstReturnDetectorOptions options_;
   FirstReturnDetectorDiagnostics diagnostics_;
   std::vector<std::uint8_t> padded_;           // the profile with its edge samples repeated (prepare)
