@@ -75,7 +75,8 @@ std::optional<pipeline::InspectionOptions> inspection_options(const InspectionAr
     // the estimator tables again in the analysis, over the defaults it sets from the radius.
     auto errors = io::read_pipeline_options(*file, o.ranges, o.tracker, o.timeline.nav);
     // [inspect...]: the sections, their fit, the base diameter and the defect rules.
-    for (auto& e : io::read_inspect_options(*file, {o.sections, o.fit, o.base, o.defects}, 2.0 * o.radius_m))
+    for (auto& e : io::read_inspect_options(*file, {o.centre_smoothing, o.sections, o.fit, o.base, o.defects},
+                                            2.0 * o.radius_m))
       errors.push_back(std::move(e));
     for (const auto& e : errors) std::cerr << who << e << "\n";
     if (!errors.empty()) return std::nullopt;

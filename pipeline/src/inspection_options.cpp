@@ -23,7 +23,7 @@ void apply_session(const io::Session& session, InspectionOptions& o, bool radius
 }
 
 io::Result<ResolvedOptions> resolve(const InspectionOptions& o, bool depth_known) {
-  ResolvedOptions r{o.ranges, o.tracker, o.sections, o.fit, o.base, o.defects};
+  ResolvedOptions r{o.ranges, o.tracker, o.centre_smoothing, o.sections, o.fit, o.base, o.defects};
   r.tracker.estimator = o.estimator == core::CentreMethod::TwoPointFilter
                             ? core::paper_estimator_options(o.radius_m)
                             : core::ours_tracking_options(o.radius_m);

@@ -75,6 +75,7 @@ InspectionPipeline::InspectionPipeline(const InspectionOptions& o, ResolvedOptio
       resolved_(std::move(r)),
       extractor_(resolved_.ranges),
       tracker_(resolved_.tracker),
+      smoother_(resolved_.centre_smoothing),
       builder_(resolved_.sections),
       fitter_(resolved_.fit),
       base_(resolved_.base),
@@ -115,8 +116,8 @@ void InspectionPipeline::add_ping360(const io::timeline::TimelineEvent& e) {
   if (est.initialised && out_.wall_body_m)
     out_.wall_pipe_m =
         core::body_to_level(*out_.wall_body_m - est.centre_body_m, out_.nav.roll_rad.value_or(0.0));
-  out_.section.reset();
-  out_.closed_defects = {};
+  out_.sections.clear();
+  out_.closed_defects.clear();
   if (!track_only_) add_to_sections(e);
 }
 
@@ -130,12 +131,19 @@ void InspectionPipeline::add_to_sections(const io::timeline::TimelineEvent& e) {
   sp.wall_body_m = out_.wall_body_m;
   if (est.initialised) sp.centre_body_m = est.centre_body_m;
   sp.roll_rad = out_.nav.roll_rad.value_or(0.0);
-  if (!builder_.add(sp)) return;
-  SectionOutput& s = out_.section.emplace();
-  s.fit = fitter_.fit(builder_.section(), base_.current());
-  base_.add(s.fit);
-  out_.closed_defects = detector_.update(s.fit, &s.verdict);
-  ++sections_closed_;
+  build_sections(smoother_.add(sp), out_.sections, out_.closed_defects);
+}
+
+void InspectionPipeline::build_sections(std::size_t ready, std::vector<SectionOutput>& sections,
+                                        std::vector<core::Defect>& defects) {
+  for (std::size_t k = 0; k < ready; ++k) {
+    if (!builder_.add(smoother_.ready(k))) continue;
+    SectionOutput& s = sections.emplace_back();
+    s.fit = fitter_.fit(builder_.section(), base_.current());
+    base_.add(s.fit);
+    for (const auto& d : detector_.update(s.fit, &s.verdict)) defects.push_back(d);
+    ++sections_closed_;
+  }
 }
 
 const core::StationSource& InspectionPipeline::stations_at_first_ping(double t_s) {
@@ -150,12 +158,12 @@ std::string InspectionPipeline::station_description() const {
 PipelineTotals InspectionPipeline::finish() {
   PipelineTotals t;
   if (!track_only_) {
-    const auto closed = detector_.finish();
-    t.closed_defects.assign(closed.begin(), closed.end());
+    build_sections(smoother_.finish(), t.sections, t.closed_defects);
+    for (const auto& d : detector_.finish()) t.closed_defects.push_back(d);
   }
   t.ping360 = ping360_;
   t.pings_wall_hidden = pings_wall_hidden_;
-  t.sections = sections_closed_;
+  t.sections_closed = sections_closed_;
   if (ping360_ > 0 && static_cast<double>(pings_wall_hidden_) >=
                           hidden_wall_warning_fraction_ * static_cast<double>(ping360_)) {
     t.warnings.push_back(hidden_wall_warning());
@@ -177,13 +185,24 @@ std::string InspectionPipeline::hidden_wall_warning() const {
 }
 
 PipelineSnapshot InspectionPipeline::snapshot() const {
-  return {extractor_.state(), tracker_.state(), builder_.state(),   base_.state(),   detector_.state(),
-          first_ping_t_s_,    ping360_,         pings_wall_hidden_, sections_closed_};
+  PipelineSnapshot s;
+  s.ranges = extractor_.state();
+  s.tracker = tracker_.state();
+  s.centres = smoother_.state();
+  s.sections = builder_.state();
+  s.base = base_.state();
+  s.defects = detector_.state();
+  s.first_ping_t_s = first_ping_t_s_;
+  s.ping360 = ping360_;
+  s.pings_wall_hidden = pings_wall_hidden_;
+  s.sections_closed = sections_closed_;
+  return s;
 }
 
 void InspectionPipeline::restore(const PipelineSnapshot& s) {
   extractor_.restore(s.ranges);
   tracker_.restore(s.tracker);
+  smoother_.restore(s.centres);
   builder_.restore(s.sections);
   base_.restore(s.base);
   detector_.restore(s.defects);

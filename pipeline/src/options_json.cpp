@@ -98,7 +98,8 @@ json options_json(const InspectionOptions& o) {
   j["stages"] = {{"ranges", table_json(r->ranges)},
                  {"track", track},
                  {"inspect",
-                  {{"sections", table_json(r->sections)},
+                  {{"centre_smoothing", table_json(r->centre_smoothing)},
+                   {"sections", table_json(r->sections)},
                    {"section_fit", table_json(r->fit)},
                    {"base_diameter", table_json(r->base)},
                    {"defects", table_json(r->defects)}}}};

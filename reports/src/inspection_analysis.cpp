@@ -157,16 +157,11 @@ class ResultCollector final : public pipeline::PipelineObserver {
                   ping.range.filtered_range_m, ping.station.station_m,
                   est.initialised ? est.centre_body_m : Eigen::Vector2d::Zero());
     }
-    for (const auto& d : ping.closed_defects) result_.defects.push_back(d);
-    if (ping.section) {
-      SectionRecord s{std::move(ping.section->fit), ping.section->verdict};
-      result_.section_profiles.take(s.fit);  // to the spool: only the summary stays in memory
-      result_.sections.push_back(std::move(s));
-    }
+    take_sections(ping.sections, ping.closed_defects);
   }
 
   void on_finish(pipeline::PipelineTotals& totals, const io::timeline::TimelineStats&) override {
-    for (const auto& d : totals.closed_defects) result_.defects.push_back(d);
+    take_sections(totals.sections, totals.closed_defects);
     for (auto& w : totals.warnings) result_.warnings.push_back(std::move(w));
     if (unlisted_warnings_ > 0)
       result_.warnings.push_back(std::to_string(unlisted_warnings_) +
@@ -187,6 +182,16 @@ class ResultCollector final : public pipeline::PipelineObserver {
       result_.warnings.push_back(std::move(w));
     else
       ++unlisted_warnings_;
+  }
+
+  void take_sections(std::vector<pipeline::SectionOutput>& sections,
+                     const std::vector<core::Defect>& defects) {
+    for (const auto& d : defects) result_.defects.push_back(d);
+    for (auto& section : sections) {
+      SectionRecord s{std::move(section.fit), section.verdict};
+      result_.section_profiles.take(s.fit);  // to the spool: only the summary stays in memory
+      result_.sections.push_back(std::move(s));
+    }
   }
 
   PingRecord record_of(const pipeline::PingOutput& ping) const {

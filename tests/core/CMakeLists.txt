@@ -27,5 +27,6 @@ pipescan_add_test(core/sonar/window_sums LIBS pipescan::core)
 # A private header of core (the detector's prefix sums), tested on its own.
 target_include_directories(test_core_sonar_window_sums PRIVATE ${PIPESCAN_SOURCE_DIR}/core/src)
 pipescan_add_test(core/inspect/section_builder LIBS pipescan::core)
+pipescan_add_test(core/inspect/centre_smoother LIBS pipescan::core)
 pipescan_add_test(core/centre/centre_tracker LIBS pipescan::core)
 pipescan_add_test(core/inspect/defect_detector LIBS pipescan::core)

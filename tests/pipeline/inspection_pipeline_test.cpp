@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <vector>
 
 #include "pipescan/pipeline/timeline_setup.h"
@@ -75,8 +76,8 @@ std::vector<double> digest(const PingOutput* out) {
        out->wall_pipe_m ? out->wall_pipe_m->y() : -9.0,
        out->station.station_m,
        static_cast<double>(out->closed_defects.size())};
-  if (out->section) {
-    const core::SectionFit& f = out->section->fit;
+  for (const auto& section : out->sections) {
+    const core::SectionFit& f = section.fit;
     for (double v :
          {static_cast<double>(f.index), static_cast<double>(f.flags), static_cast<double>(f.points),
           f.d_mean_m, f.d_min_m, f.d_max_m, f.circle_rms_m, f.taper})
@@ -96,10 +97,7 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
-class SnapshotReplay : public testing::TestWithParam<core::CentreMethod> {};
-
-TEST_P(SnapshotReplay, RestoredSnapshotReplaysBitIdentically) {
-  const InspectionOptions o = session_options("dent_and_constriction", GetParam());
+void check_replay(const InspectionOptions& o) {
   bool depth_known = false;
   const auto events = read_events(o, depth_known);
   ASSERT_GT(events.size(), 400u);
@@ -114,7 +112,7 @@ TEST_P(SnapshotReplay, RestoredSnapshotReplaysBitIdentically) {
   for (std::size_t k = 0; k < events.size(); ++k) {
     const PingOutput* out = reference->add(events[k].event);
     outputs.push_back(digest(out));
-    sections += out && out->section;
+    sections += out ? out->sections.size() : 0;
     if (std::find(at.begin(), at.end(), k) != at.end()) snapshots.push_back(reference->snapshot());
   }
   ASSERT_GT(sections, 5u);
@@ -136,6 +134,19 @@ TEST_P(SnapshotReplay, RestoredSnapshotReplaysBitIdentically) {
   reference->restore(snapshots[1]);
   for (std::size_t k = at[1] + 1; k < events.size(); ++k)
     ASSERT_TRUE(same_bits(digest(reference->add(events[k].event)), outputs[k])) << "seek back, event " << k;
+}
+
+class SnapshotReplay : public testing::TestWithParam<core::CentreMethod> {};
+
+TEST_P(SnapshotReplay, RestoredSnapshotReplaysBitIdentically) {
+  check_replay(session_options("dent_and_constriction", GetParam()));
+}
+
+// With the sections' centre a turn's mean, the smoother's pings in flight are part of the snapshot.
+TEST(InspectionPipeline, RestoredSnapshotReplaysBitIdenticallyWithTheCentreSmoothed) {
+  InspectionOptions o = session_options("dent_and_constriction", core::CentreMethod::SweepCircleFit);
+  o.centre_smoothing.window_rad = 2.0 * std::numbers::pi;
+  check_replay(o);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothEstimators, SnapshotReplay,
@@ -170,12 +181,12 @@ TEST(InspectionPipeline, TrackOnlyMakesNoSections) {
     const PingOutput* out = p->add(e.event);
     if (!out) continue;
     ++pings;
-    EXPECT_FALSE(out->section);
+    EXPECT_TRUE(out->sections.empty());
     centred += out->track.output.estimate.initialised;
   }
   EXPECT_GT(pings, 400u);
   EXPECT_GT(centred, pings * 9 / 10);
-  EXPECT_EQ(p->finish().sections, 0u);
+  EXPECT_EQ(p->finish().sections_closed, 0u);
 }
 
 TEST(InspectionPipeline, ABadStationTableIsAnErrorNamingTheLine) {

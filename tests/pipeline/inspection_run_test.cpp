@@ -23,11 +23,11 @@ struct Recorder final : PipelineObserver {
   void on_ping(PingOutput& p, const InspectionPipeline&) override {
     if (calls.back() != "ping") calls.push_back("ping");
     ranges.push_back(p.range.filtered_range_m.value_or(-1.0));
-    sections += p.section.has_value();
+    sections += p.sections.size();
   }
   void on_finish(PipelineTotals& totals, const io::timeline::TimelineStats&) override {
     calls.push_back("finish");
-    EXPECT_EQ(totals.sections, sections);
+    EXPECT_EQ(totals.sections_closed, sections + totals.sections.size());
     EXPECT_EQ(totals.ping360, ranges.size());
   }
 };

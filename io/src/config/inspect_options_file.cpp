@@ -7,6 +7,7 @@ namespace pipescan::io {
 std::vector<std::string> read_inspect_options(const ConfigFile& file, const InspectStageOptions& o,
                                               double nominal_diameter_m) {
   std::vector<std::string> errors;
+  OptionsReader::read_table(file, "inspect.centre_smoothing", o.centre_smoothing, errors);
   OptionsReader::read_table(file, "inspect.sections", o.sections, errors);
   o.fit.nominal_diameter_m = nominal_diameter_m;
   const std::size_t before_fit = errors.size();

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "pipescan/core/inspect/base_diameter.h"
+#include "pipescan/core/inspect/centre_smoother.h"
 #include "pipescan/core/inspect/defect_detector.h"
 #include "pipescan/core/inspect/section_builder.h"
 #include "pipescan/core/inspect/section_fit.h"
@@ -15,22 +16,18 @@
 namespace pipescan::io {
 namespace {
 
-// Every table the readers read, from the options' field lists: [ranges...], [track...] and the four
+// Every table the readers read, from the options' field lists: [ranges...], [track...] and the
 // [inspect...] tables (test PipelineTables.*).
 std::vector<std::string> known_tables() {
   std::vector<std::string> tables;
-  core::RangeExtractorOptions ranges;
-  collect_tables("ranges", ranges, tables);
-  core::CentreTrackerOptions tracker;
-  collect_tables("track", tracker, tables);
-  core::SectionBuilderOptions sections;
-  collect_tables("inspect.sections", sections, tables);
-  core::SectionFitOptions fit;
-  collect_tables("inspect.section_fit", fit, tables);
-  core::BaseDiameterOptions base;
-  collect_tables("inspect.base_diameter", base, tables);
-  core::DefectDetectorOptions defects;
-  collect_tables("inspect.defects", defects, tables);
+  auto add = [&tables](const char* table, auto options) { collect_tables(table, options, tables); };
+  add("ranges", core::RangeExtractorOptions{});
+  add("track", core::CentreTrackerOptions{});
+  add("inspect.centre_smoothing", core::CentreSmootherOptions{});
+  add("inspect.sections", core::SectionBuilderOptions{});
+  add("inspect.section_fit", core::SectionFitOptions{});
+  add("inspect.base_diameter", core::BaseDiameterOptions{});
+  add("inspect.defects", core::DefectDetectorOptions{});
   return tables;
 }
 

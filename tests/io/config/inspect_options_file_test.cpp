@@ -13,6 +13,7 @@ namespace pipescan::io {
 namespace {
 
 struct Stages {
+  core::CentreSmootherOptions smoothing;
   core::SectionBuilderOptions sections;
   core::SectionFitOptions fit;
   core::BaseDiameterOptions base;
@@ -21,7 +22,7 @@ struct Stages {
     const auto file = ConfigFile::parse(text, "inspect.toml");
     EXPECT_TRUE(file);
     if (!file) return {"unparsed"};
-    return read_inspect_options(*file, {sections, fit, base, defects}, 0.46);
+    return read_inspect_options(*file, {smoothing, sections, fit, base, defects}, 0.46);
   }
 };
 

@@ -12,6 +12,7 @@
 
 #include "pipescan/core/centre/centre_tracker.h"
 #include "pipescan/core/inspect/base_diameter.h"
+#include "pipescan/core/inspect/centre_smoother.h"
 #include "pipescan/core/inspect/defect_detector.h"
 #include "pipescan/core/inspect/section_builder.h"
 #include "pipescan/core/inspect/section_fit.h"
@@ -54,6 +55,9 @@ std::map<std::string, std::vector<std::string>> all_keys() {
   KeyCollector t("track", keys);
   visit_fields(t, tracker);
   visit_fields(t, nav);
+  core::CentreSmootherOptions smoothing;
+  KeyCollector c("inspect.centre_smoothing", keys);
+  visit_fields(c, smoothing);
   core::SectionBuilderOptions sections;
   KeyCollector s("inspect.sections", keys);
   visit_fields(s, sections);

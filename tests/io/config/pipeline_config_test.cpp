@@ -32,11 +32,12 @@ TEST(PipelineTables, EveryTableTheReadersReadIsKnown) {
   const auto track_errors = read_track_options(*file, tracker, nav);
   EXPECT_TRUE(range_errors.empty()) << range_errors.front();
   EXPECT_TRUE(track_errors.empty()) << track_errors.front();
+  core::CentreSmootherOptions smoothing;
   core::SectionBuilderOptions sections;
   core::SectionFitOptions fit;
   core::BaseDiameterOptions base;
   core::DefectDetectorOptions defects;
-  const auto inspect_errors = read_inspect_options(*file, {sections, fit, base, defects}, 0.46);
+  const auto inspect_errors = read_inspect_options(*file, {smoothing, sections, fit, base, defects}, 0.46);
   EXPECT_TRUE(inspect_errors.empty()) << inspect_errors.front();
   EXPECT_EQ(fit.bins, 36u);
   EXPECT_EQ(tracker.estimator.fit_every_updates, 2);

@@ -10,6 +10,7 @@
 
 #include "pipescan/core/centre/centre_tracker.h"
 #include "pipescan/core/inspect/base_diameter.h"
+#include "pipescan/core/inspect/centre_smoother.h"
 #include "pipescan/core/inspect/defect_detector.h"
 #include "pipescan/core/inspect/section_builder.h"
 #include "pipescan/core/inspect/section_fit.h"
@@ -43,6 +44,7 @@ struct InspectionOptions {
   TrackRange track_range = TrackRange::Filtered;
   // Ranges and the centre only (`track`): no stations, sections or defects.
   bool track_only = false;
+  core::CentreSmootherOptions centre_smoothing;  // the sections' centre; window 0: the causal track
   core::SectionBuilderOptions sections;
   core::SectionFitOptions fit;
   core::BaseDiameterOptions base;
@@ -63,6 +65,7 @@ void apply_session(const io::Session& session, InspectionOptions& options, bool 
 struct ResolvedOptions {
   core::RangeExtractorOptions ranges;
   core::CentreTrackerOptions tracker;
+  core::CentreSmootherOptions centre_smoothing;
   core::SectionBuilderOptions sections;
   core::SectionFitOptions fit;
   core::BaseDiameterOptions base;

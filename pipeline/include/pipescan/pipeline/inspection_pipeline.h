@@ -1,9 +1,10 @@
 #pragma once
 // One inspection, one timeline event at a time: wall range (core RangeExtractor) -> pipe centre
 // (CentreTracker) -> station -> cross-sections (SectionBuilder, SectionFitter, BaseDiameterTracker)
-// -> defects (DefectDetector). Every front end (track, inspect, report, the desktop app, the live
-// loop) drives this object; snapshot() and restore() let a viewer seek. Reads no file after create()
-// and no clock; allocation-free per ping but for a section's fit and warnings. Not thread-safe.
+// -> defects (DefectDetector), the sections about a turn's mean of the centre (CentreSmoother). Every front
+// end (track, inspect, report, the desktop app, the live loop) drives this object; snapshot() and restore()
+// let a viewer seek. Reads no file after create() and no clock; allocation-free per ping but for a section's
+// fit and warnings. Not thread-safe.
 #include <Eigen/Core>
 #include <cstddef>
 #include <optional>
@@ -13,6 +14,7 @@
 
 #include "pipescan/core/centre/centre_tracker.h"
 #include "pipescan/core/inspect/base_diameter.h"
+#include "pipescan/core/inspect/centre_smoother.h"
 #include "pipescan/core/inspect/defect_detector.h"
 #include "pipescan/core/inspect/section_builder.h"
 #include "pipescan/core/inspect/section_fit.h"
@@ -24,7 +26,7 @@
 
 namespace pipescan::pipeline {
 
-// A cross-section that closed at this ping: its fit against the base and the rules' verdict.
+// A cross-section that closed: its fit against the base and the rules' verdict.
 struct SectionOutput {
   core::SectionFit fit;
   core::SectionVerdict verdict;
@@ -39,18 +41,19 @@ struct PingOutput {
   core::TrackNav nav;
   core::TrackRow track;  // centre with covariance, weights, flags, warnings
   double beam_clock_rad = 0.0;
-  std::optional<Eigen::Vector2d> wall_body_m;    // the wall point in the body section (mounting.h)
-  std::optional<Eigen::Vector2d> wall_pipe_m;    // about the centre, rolled level (core::body_to_level)
-  bool wall_hidden = false;                      // the ring-down reaches the pipe radius
-  core::Station station;                         // not with track_only
-  std::optional<SectionOutput> section;          // when a section closed at this ping
-  std::span<const core::Defect> closed_defects;  // valid until the next event
+  std::optional<Eigen::Vector2d> wall_body_m;  // the wall point in the body section (mounting.h)
+  std::optional<Eigen::Vector2d> wall_pipe_m;  // about the centre, rolled level (core::body_to_level)
+  bool wall_hidden = false;                    // the ring-down reaches the pipe radius
+  core::Station station;                       // not with track_only
+  std::vector<SectionOutput> sections;       // the sections that closed at this ping (most often none or one)
+  std::vector<core::Defect> closed_defects;  // the defects that closed with them
 };
 
 // Everything the pipeline remembers: restore() it and replay the events after it to seek.
 struct PipelineSnapshot {
   core::RangeExtractorState ranges;
   core::CentreTrackerState tracker;
+  core::CentreSmootherState centres;
   core::SectionBuilderState sections;
   core::BaseDiameterState base;
   core::DefectDetectorState defects;
@@ -60,10 +63,11 @@ struct PipelineSnapshot {
 
 // What finish() adds after the last event.
 struct PipelineTotals {
-  std::vector<core::Defect> closed_defects;  // the defects still open at the end
+  std::vector<SectionOutput> sections;       // those the last pings closed (the centre's look-ahead)
+  std::vector<core::Defect> closed_defects;  // with them, and the defects still open at the end
   std::vector<std::string> warnings;         // the hidden-wall warning, the tracker's short episodes
   core::SectionBase base;                    // the final base diameter
-  std::size_t ping360 = 0, pings_wall_hidden = 0, sections = 0;
+  std::size_t ping360 = 0, pings_wall_hidden = 0, sections_closed = 0;  // sections in all
 };
 
 class InspectionPipeline {
@@ -86,6 +90,9 @@ class InspectionPipeline {
                      std::optional<core::StationSource> table_stations);
   void add_ping360(const io::timeline::TimelineEvent& event);
   void add_to_sections(const io::timeline::TimelineEvent& event);
+  // The smoothed pings the centre smoother gave, into the builder; each section that closes is fitted.
+  void build_sections(std::size_t ready, std::vector<SectionOutput>& sections,
+                      std::vector<core::Defect>& defects);
   const core::StationSource& stations_at_first_ping(double t_s);
   std::string hidden_wall_warning() const;
 
@@ -97,6 +104,7 @@ class InspectionPipeline {
   ResolvedOptions resolved_;
   core::RangeExtractor extractor_;
   core::CentreTracker tracker_;
+  core::CentreSmoother smoother_;
   core::SectionBuilder builder_;
   core::SectionFitter fitter_;
   core::BaseDiameterTracker base_;

@@ -18,7 +18,7 @@ class PipelineObserver {
   // The clocks are joined and the pipeline made (its resolved options), before the first event.
   virtual void on_start(const TimelineSetup& /*setup*/, const InspectionPipeline& /*pipeline*/) {}
   virtual void on_problem(const io::IoError& /*problem*/) {}
-  // A Ping360 ping's outputs; an observer may take the section's fit out of it.
+  // A Ping360 ping's outputs; an observer may take the sections' fits out of it.
   virtual void on_ping(PingOutput& /*ping*/, const InspectionPipeline& /*pipeline*/) {}
   virtual void on_finish(PipelineTotals& /*totals*/, const io::timeline::TimelineStats& /*stats*/) {}
 };

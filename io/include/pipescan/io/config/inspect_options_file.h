@@ -1,13 +1,15 @@
 #pragma once
 // Reads the inspection stages' options from the project config (TOML), keys = field names of
-// SectionBuilderOptions [inspect.sections], SectionFitOptions [inspect.section_fit],
-// BaseDiameterOptions [inspect.base_diameter] and DefectDetectorOptions [inspect.defects]
-// (grade_limits_pct: four numbers); not keys: the nominal diameters (the pipe's) and the base's bins
-// (the fit's). Returns every problem ("file:line: section.key ...", unknown keys, each validate()).
+// CentreSmootherOptions [inspect.centre_smoothing], SectionBuilderOptions [inspect.sections],
+// SectionFitOptions [inspect.section_fit], BaseDiameterOptions [inspect.base_diameter] and
+// DefectDetectorOptions [inspect.defects] (grade_limits_pct: four numbers); not keys: the nominal diameters
+// (the pipe's) and the base's bins (the fit's). Returns every problem ("file:line: section.key ...", unknown
+// keys, each validate()).
 #include <string>
 #include <vector>
 
 #include "pipescan/core/inspect/base_diameter.h"
+#include "pipescan/core/inspect/centre_smoother.h"
 #include "pipescan/core/inspect/defect_detector.h"
 #include "pipescan/core/inspect/section_builder.h"
 #include "pipescan/core/inspect/section_fit.h"
@@ -16,6 +18,7 @@
 namespace pipescan::io {
 
 struct InspectStageOptions {
+  core::CentreSmootherOptions& centre_smoothing;
   core::SectionBuilderOptions& sections;
   core::SectionFitOptions& fit;
   core::BaseDiameterOptions& base;

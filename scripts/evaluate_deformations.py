@@ -1,0 +1,230 @@
+#!/usr/bin/env python3
+"""End-to-end deformation evaluation: seeded simulated traversals through deformed pipes, each run
+through every stage as `pipescan inspect` runs it (rendered profiles -> ranges -> centre -> sections
+-> metrics -> defects, stations from the simulator's truth table), scored against the simulator's
+geometry at each section's station.
+
+Usage: scripts/evaluate_deformations.py PIPESCAN [--cases N] [--work DIR] [--json OUT] [--config TOML]
+Prints one row per seeded defect and a summary against the goals of docs/inspection.md.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import random
+import subprocess
+import sys
+import tempfile
+
+GRAD_PER_TURN = 400.0
+MAX_PITCH_M = 1.2  # the longest helix pitch (pipe per head turn) a traversal is planned with
+
+
+def ping_rate_hz(range_m):
+    # The Ping360 pings slower at longer ranges (more samples to wait for): about 15 Hz at 1 m.
+    return {1.0: 15.0, 2.0: 10.0, 3.0: 7.0}[range_m]
+
+
+def scenario(case, rng):
+    """One traversal: pipe, deformations, vehicle and sonar settings drawn from the goal's ranges."""
+    radius = rng.choice([0.15, 0.23, 0.30, 0.40, 0.50])
+    range_m = 1.0 if radius <= 0.3 else rng.choice([2.0, 3.0])
+    if radius <= 0.3 and rng.random() < 0.3:
+        range_m = 2.0
+    samples = rng.choice([666, 1200]) if range_m == 1.0 else 1200
+    step = rng.choice([2, 4, 5, 8, 10, 20])
+    # An inspection sweeps at least a turn per MAX_PITCH_M of pipe: the speed is capped by the turn time.
+    turn_s = (GRAD_PER_TURN / step) / ping_rate_hz(range_m)
+    speed = min(rng.choice([0.1, 0.2, 0.3, 0.4, 0.5]), round(MAX_PITCH_M / turn_s, 3))
+    kind = ["oval", "dent", "constriction"][case % 3]
+    length = 16.0
+    defects = []
+    if kind == "oval":
+        ovality = rng.choice([0.05, 0.08, 0.12, 0.20])
+        # ASTM ovality of an equal-area ellipse with a / b = k is close to (sqrt(k) - 1): k = (1 + q)^2.
+        k = (1.0 + ovality) ** 2
+        defects.append({"table": "ellipse", "start_m": 4.0, "end_m": 12.0, "ramp_m": 1.0,
+                        "aspect_ratio": round(k, 4), "major_axis_clock_h": rng.choice([12.0, 1.0, 2.0, 3.0, 4.0, 5.0])})
+    elif kind == "dent":
+        depth_frac = rng.choice([0.10, 0.20, 0.30, 0.40])
+        width_deg = rng.choice([30, 45, 60, 90])
+        defects.append({"table": "dent", "station_m": 8.0, "depth_m": round(depth_frac * radius, 4),
+                        "axial_width_m": rng.choice([1.0, 1.5, 2.0]), "angular_width_rad": round(math.radians(width_deg), 4),
+                        "clock_h": float(rng.choice(range(1, 13)))})
+    else:
+        defects.append({"table": "constriction", "start_m": 6.0, "end_m": 6.0 + rng.choice([1.5, 2.0, 3.0]),
+                        "ramp_m": 0.3, "radius_loss_fraction": rng.choice([0.05, 0.10, 0.15, 0.25, 0.40])})
+    bend = rng.random() < 0.4
+    wander = rng.choice([0.02, 0.04, 0.06, 0.08]) * min(1.0, radius / 0.23)
+    start = 1.0
+    duration = (length - 2.5 - start) / speed
+    lines = ["[sim]", f"seed = {1000 + case}", f"duration_s = {duration:.1f}", "",
+             "[sim.pipe]", f"radius_m = {radius}", f"length_m = {length}", ""]
+    for d in defects:
+        lines.append(f"[[sim.pipe.{d['table']}]]")
+        lines += [f"{k} = {v}" for k, v in d.items() if k != "table"]
+        lines.append("")
+    if bend:
+        lines += ["[[sim.pipe.bend]]", "start_m = 2.0", "end_m = 14.0", f"lateral_offset_m = {0.5 * radius:.3f}",
+                  "vertical_offset_m = 0.0", ""]
+    lines += ["[sim.trajectory]", f"start_station_m = {start}", f"forward_speed_m_s = {speed}",
+              f"speed_wander_m_s = {0.1 * speed:.3f}", f"lateral_wander_m = {wander:.3f}",
+              f"vertical_wander_m = {0.75 * wander:.3f}", f"max_offset_m = {min(0.08, 2 * wander):.3f}",
+              "roll_wander_rad = 0.03", "pitch_wander_rad = 0.02", "yaw_wander_rad = 0.02", "",
+              "[sim.ping360]", f"range_m = {range_m}", f"number_of_samples = {samples}", f"step_grad = {step}",
+              f"ping_rate_hz = {ping_rate_hz(range_m)}", f"gain_setting = {rng.choice([0, 1])}", ""]
+    meta = {"case": case, "kind": kind, "radius_m": radius, "range_m": range_m, "samples": samples,
+            "step_grad": step, "speed_m_s": speed, "pitch_m": speed * turn_s, "bend": bend, "wander_m": wander, "defect": defects[0],
+            "travel_m": speed * duration}
+    return "\n".join(lines), meta
+
+
+def read_sections(folder):
+    with open(os.path.join(folder, "sections.csv")) as f:
+        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+
+
+def read_defects(folder):
+    with open(os.path.join(folder, "defects.json")) as f:
+        j = json.load(f)
+    return j if isinstance(j, list) else j.get("defects", [])
+
+
+def ellipse_truth(radius, k):
+    a, b = radius * math.sqrt(k), radius / math.sqrt(k)
+    n = 3600
+    rs = [a * b / math.sqrt((b * math.cos(t)) ** 2 + (a * math.sin(t)) ** 2) for t in
+          (2 * math.pi * i / n for i in range(n))]
+    d_mean = 2 * sum(rs) / n
+    return 2 * b, 2 * a, 100 * max(d_mean - 2 * b, 2 * a - d_mean) / d_mean
+
+
+def clock_error_h(a, b):
+    d = abs(a - b) % 12
+    return min(d, 12 - d)
+
+
+def median(values):
+    v = sorted(values)
+    return v[len(v) // 2] if v else float("nan")
+
+
+def score(meta, sections, flagged):
+    d = meta["defect"]
+    r = meta["radius_m"]
+    reliable = [s for s in sections if s["reliable"] == "1"]
+    row = {"case": meta["case"], "kind": meta["kind"], "r": r, "step": meta["step_grad"], "v": meta["speed_m_s"],
+           "pitch": meta["pitch_m"],
+           "range": meta["range_m"], "samples": meta["samples"], "sections": len(sections), "reliable": len(reliable)}
+    def inside(lo, hi):
+        return [s for s in reliable if lo <= float(s["station_m"]) <= hi]
+    if meta["kind"] == "oval":
+        d_min, d_max, q = ellipse_truth(r, d["aspect_ratio"])
+        plateau = inside(d["start_m"] + d["ramp_m"] + 0.5, d["end_m"] - d["ramp_m"] - 0.5)
+        row.update(truth=f"q {q:.1f} % Dmin {d_min:.3f} Dmax {d_max:.3f}",
+                   d_min_err_pct=100 * (median([float(s["d_min_m"]) for s in plateau]) / d_min - 1),
+                   d_max_err_pct=100 * (median([float(s["d_max_m"]) for s in plateau]) / d_max - 1),
+                   ovality_err_pp=median([float(s["ovality_pct"]) for s in plateau]) - q)
+        kinds = {"deformation_elliptical"}
+        lo, hi = d["start_m"], d["end_m"]
+    elif meta["kind"] == "dent":
+        half = d["axial_width_m"] / 2
+        near = inside(d["station_m"] - half, d["station_m"] + half)
+        depth = max([float(s["max_inward_deviation_m"]) for s in near], default=0.0)
+        best = max(near, key=lambda s: float(s["max_inward_deviation_m"]), default=None)
+        row.update(truth=f"depth {d['depth_m']:.3f} m at {d['clock_h']:.0f} h",
+                   depth_m=depth, depth_err_pct=100 * (depth / d["depth_m"] - 1),
+                   clock_err_h=clock_error_h(float(best["max_inward_clock"]), d["clock_h"]) if best else float("nan"))
+        kinds = {"deformation_inward_bulge", "constriction"}
+        lo, hi = d["station_m"] - half, d["station_m"] + half
+    else:
+        loss = 100 * (1 - (1 - d["radius_loss_fraction"]) ** 2)
+        plateau = inside(d["start_m"] + d["ramp_m"] + 0.3, d["end_m"] - d["ramp_m"] - 0.3)
+        row.update(truth=f"area loss {loss:.1f} %",
+                   area_loss_err_pp=median([float(s["area_loss_pct"]) for s in plateau]) - loss,
+                   plateau_sections=len(plateau))
+        kinds = {"constriction"}
+        lo, hi = d["start_m"], d["end_m"]
+    hits = [f for f in flagged if f["type"] in kinds and f["start_m"] <= hi + 0.5 and f["end_m"] >= lo - 0.5]
+    row["detected"] = bool(hits)
+    if meta["kind"] == "constriction" and hits:
+        row["start_err_m"] = min(abs(h["start_m"] - d["start_m"]) for h in hits)
+        row["end_err_m"] = min(abs(h["end_m"] - d["end_m"]) for h in hits)
+    row["false_flags"] = sum(1 for f in flagged if f["end_m"] < lo - 1.0 or f["start_m"] > hi + 1.0)
+    return row
+
+
+def run_case(pipescan, work, case, rng, extra):
+    text, meta = scenario(case, rng)
+    folder = os.path.join(work, f"case_{case:02d}")
+    os.makedirs(folder, exist_ok=True)
+    config = os.path.join(folder, "scenario.toml")
+    with open(config, "w") as f:
+        f.write(text)
+    sim = os.path.join(folder, "sim")
+    subprocess.run([pipescan, "simulate", config, "--out", sim], check=True, capture_output=True)
+    out = os.path.join(folder, "inspect")
+    subprocess.run([pipescan, "inspect", sim, "--out", out, "--radius", str(meta["radius_m"]), "--station", "truth",
+                    "--station-table", os.path.join(sim, "truth_pings.csv")] + extra, check=True, capture_output=True)
+    return score(meta, read_sections(out), read_defects(out)), meta
+
+
+def fmt(v):
+    if isinstance(v, float):
+        return "nan" if math.isnan(v) else f"{v:.2f}"
+    return str(v)
+
+
+def p95_abs(values):
+    v = sorted(abs(x) for x in values if not math.isnan(x))
+    return v[min(len(v) - 1, int(math.ceil(0.95 * len(v))) - 1)] if v else float("nan")
+
+
+# (kind, column, goal, unit): the goals of docs/inspection.md, "End-to-end evaluation".
+GOALS = [("oval", "d_min_err_pct", 1.5, "%"), ("oval", "d_max_err_pct", 1.5, "%"),
+         ("oval", "ovality_err_pp", 1.0, "pp"), ("dent", "depth_err_pct", 15.0, "%"),
+         ("constriction", "area_loss_err_pp", 2.0, "pp"), ("constriction", "start_err_m", 0.25, "m"),
+         ("constriction", "end_err_m", 0.25, "m")]
+
+
+def print_goals(rows):
+    print("\ngoal                          p95 |error|   goal    cases")
+    for kind, column, goal, unit in GOALS:
+        values = [r[column] for r in rows if r["kind"] == kind and column in r]
+        p = p95_abs(values)
+        print(f"{kind + ' ' + column:30s} {fmt(p):>8s} {unit:2s} {goal:6.2f} {unit:2s} {len(values):4d}"
+              f"  {'met' if p <= goal else 'NOT met'}")
+    for kind in ("oval", "dent", "constriction"):
+        of = [r for r in rows if r["kind"] == kind]
+        print(f"detected {kind}: {sum(r['detected'] for r in of)} of {len(of)}")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("pipescan")
+    parser.add_argument("--cases", type=int, default=24)
+    parser.add_argument("--work", default=None)
+    parser.add_argument("--json", default=None)
+    parser.add_argument("--config", default=None, help="a pipescan config for inspect (to compare settings)")
+    args = parser.parse_args()
+    work = args.work or tempfile.mkdtemp(prefix="pipescan-deform-")
+    rng = random.Random(20261218)
+    rows, travel = [], 0.0
+    for case in range(args.cases):
+        row, meta = run_case(args.pipescan, work, case, rng, ["--config", args.config] if args.config else [])
+        rows.append(row)
+        travel += meta["travel_m"]
+        print(" ".join(f"{k}={fmt(v)}" for k, v in row.items()), flush=True)
+    print_goals(rows)
+    detected = sum(r["detected"] for r in rows)
+    false_flags = sum(r["false_flags"] for r in rows)
+    print(f"\ndetected {detected} of {len(rows)} seeded defects; {false_flags} false flags over {travel:.0f} m "
+          f"({100 * false_flags / travel:.2f} per 100 m); work folder {work}")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"rows": rows, "travel_m": travel}, f, indent=1)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
