@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <numeric>
 
+#include "auto_transmit_log.h"
+
 namespace pipescan::reports {
 namespace {
 
@@ -99,6 +101,32 @@ TEST(InspectionAnalysis, WithoutFigureDataTheAnalysisIsTheSame) {
     EXPECT_EQ(s.fit.radius_m, t.fit.radius_m) << k;
   }
   EXPECT_EQ(a->defects.size(), b->defects.size());
+}
+
+// An auto-transmit log (auto_device_data 2301) fills the report's waterfall as a device_data log
+// does: its first pass sizes the grid from both messages (it read 2300 only, leaving it empty).
+TEST(InspectionAnalysis, AutoTransmitLogFillsTheWaterfall) {
+  const auto dir = std::filesystem::temp_directory_path() / "pipescan_analysis_2301";
+  std::filesystem::create_directories(dir);
+  io::Session session = bundled_session("straight_clean");
+  const auto original = *session.ping360;
+  session.ping360 = dir / "ping360_auto.bin";
+  ASSERT_GT(test::write_auto_transmit_copy(original, *session.ping360), 400u);
+  pipeline::InspectionOptions options;
+  pipeline::apply_session(session, options, false);
+  auto auto_result = analyse_inspection(session, options);
+  session.ping360 = original;
+  pipeline::apply_session(session, options, false);
+  auto device_result = analyse_inspection(session, options);
+  ASSERT_TRUE(auto_result && device_result);
+  auto finite = [](const Waterfall& w) {
+    return std::count_if(w.cells.begin(), w.cells.end(), [](float v) { return std::isfinite(v); });
+  };
+  EXPECT_GT(finite(auto_result->waterfall), 1000);
+  EXPECT_EQ(finite(auto_result->waterfall), finite(device_result->waterfall));
+  EXPECT_EQ(auto_result->waterfall.max_range_m, device_result->waterfall.max_range_m);
+  EXPECT_EQ(auto_result->waterfall.t1_s, device_result->waterfall.t1_s);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
