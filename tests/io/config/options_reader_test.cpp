@@ -47,29 +47,18 @@ class KeyCollector {
 
 std::map<std::string, std::vector<std::string>> all_keys() {
   std::map<std::string, std::vector<std::string>> keys;
-  core::RangeExtractorOptions ranges;
-  KeyCollector r("ranges", keys);
-  visit_fields(r, ranges);
-  core::CentreTrackerOptions tracker;
-  timeline::NavInterpolatorOptions nav;
-  KeyCollector t("track", keys);
-  visit_fields(t, tracker);
-  visit_fields(t, nav);
-  core::CentreSmootherOptions smoothing;
-  KeyCollector c("inspect.centre_smoothing", keys);
-  visit_fields(c, smoothing);
-  core::SectionBuilderOptions sections;
-  KeyCollector s("inspect.sections", keys);
-  visit_fields(s, sections);
-  core::SectionFitOptions fit;
-  KeyCollector f("inspect.section_fit", keys);
-  visit_fields(f, fit);
-  core::BaseDiameterOptions base;
-  KeyCollector b("inspect.base_diameter", keys);
-  visit_fields(b, base);
-  core::DefectDetectorOptions defects;
-  KeyCollector d("inspect.defects", keys);
-  visit_fields(d, defects);
+  auto add = [&keys](const char* table, auto options) {
+    KeyCollector c(table, keys);
+    visit_fields(c, options);
+  };
+  add("ranges", core::RangeExtractorOptions{});
+  add("track", core::CentreTrackerOptions{});
+  add("track", timeline::NavInterpolatorOptions{});  // [track] holds the interpolation's keys too
+  add("inspect.centre_smoothing", core::CentreSmootherOptions{});
+  add("inspect.sections", core::SectionBuilderOptions{});
+  add("inspect.section_fit", core::SectionFitOptions{});
+  add("inspect.base_diameter", core::BaseDiameterOptions{});
+  add("inspect.defects", core::DefectDetectorOptions{});
   return keys;
 }
 
