@@ -152,11 +152,16 @@ io::Result<void> write_stamp(const std::filesystem::path& out_dir, const std::st
 io::Result<void> write_index(const std::filesystem::path& out_dir, const std::vector<IndexEntry>& entries) {
   std::ofstream csv(out_dir / "index.csv");
   csv << "id,input,status,reason,length_m,worst_defect,report\n";
+  // One line an entry (read_index reads lines): a line break in a reason becomes a space.
+  auto cell = [](std::string text) {
+    std::replace_if(
+        text.begin(), text.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
+    return io::csv_cell(text);
+  };
   for (const auto& e : entries) {
-    csv << io::csv_cell(e.id) << ',' << io::csv_cell(e.input) << ',' << io::csv_cell(e.status) << ','
-        << io::csv_cell(e.reason) << ',';
+    csv << cell(e.id) << ',' << cell(e.input) << ',' << cell(e.status) << ',' << cell(e.reason) << ',';
     if (e.length_m) csv << *e.length_m;
-    csv << ',' << io::csv_cell(e.worst_defect) << ',' << io::csv_cell(e.report) << '\n';
+    csv << ',' << cell(e.worst_defect) << ',' << cell(e.report) << '\n';
   }
   std::ofstream page(out_dir / "index.html");
   page << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>pipescan batch</title>\n"
@@ -203,11 +208,13 @@ io::Result<std::size_t> merge_indexes(const std::filesystem::path& out_dir,
   std::vector<IndexEntry> merged;
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
-  const auto out_abs = std::filesystem::absolute(out_dir);
+  const auto out_abs = std::filesystem::weakly_canonical(std::filesystem::absolute(out_dir), ec);
   for (const auto& dir : dirs) {
     auto entries = read_index(dir);
     if (!entries) return tl::unexpected(entries.error());
-    const auto relative = std::filesystem::absolute(dir).lexically_relative(out_abs);
+    const auto dir_abs = std::filesystem::weakly_canonical(std::filesystem::absolute(dir), ec);
+    auto relative = dir_abs.lexically_relative(out_abs);
+    if (relative.empty()) relative = dir_abs;  // no relative path between them: link absolutely
     for (auto& e : *entries) {
       if (!e.report.empty()) e.report = (relative / e.report).lexically_normal().generic_string();
       const auto same =

@@ -96,6 +96,31 @@ TEST(Batch, StampChangesWithTheInputOrAnyOption) {
   EXPECT_FALSE(up_to_date(out, inspection_stamp((*inputs)[0], base, "0.1.0")));
 }
 
+// The joined index reads back what write_index wrote, a reason with a line break and quotes included,
+// and links each report from the joined folder.
+TEST(Batch, MergedIndexesReadBackEveryEntryAndRelinkTheReports) {
+  const auto root = std::filesystem::temp_directory_path() / "pipescan_batch_merge";
+  std::filesystem::remove_all(root);
+  std::filesystem::create_directories(root / "shard-1");
+  std::filesystem::create_directories(root / "shard-2");
+  ASSERT_TRUE(write_index(root / "shard-1", {{"a", "in/a", "ok", "", 12.5,
+                                              "DFE severity 2 at 3.20 m, 12 o'clock", "a/report.pdf"}}));
+  ASSERT_TRUE(write_index(root / "shard-2",
+                          {{"b", "in/b", "failed", "line one\nline \"two\"", std::nullopt, "", ""}}));
+  const auto n = merge_indexes(root / "joined" / ".." / "joined", {root / "shard-1", root / "shard-2"});
+  ASSERT_TRUE(n) << io::to_string(n.error());
+  EXPECT_EQ(*n, 2u);
+  const auto entries = read_index(root / "joined");
+  ASSERT_TRUE(entries);
+  ASSERT_EQ(entries->size(), 2u);
+  EXPECT_EQ((*entries)[0].report, "../shard-1/a/report.pdf");
+  EXPECT_EQ((*entries)[0].worst_defect, "DFE severity 2 at 3.20 m, 12 o'clock");
+  EXPECT_EQ((*entries)[0].length_m, 12.5);
+  EXPECT_EQ((*entries)[1].reason, "line one line \"two\"");
+  EXPECT_FALSE((*entries)[1].length_m);
+  std::filesystem::remove_all(root);
+}
+
 TEST(Batch, IndexListsEveryInspectionAndLinksItsReport) {
   const auto out = std::filesystem::temp_directory_path() / "pipescan_batch_index";
   std::filesystem::create_directories(out);

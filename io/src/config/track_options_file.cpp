@@ -7,10 +7,12 @@ namespace pipescan::io {
 std::vector<std::string> read_track_options(const ConfigFile& file, core::CentreTrackerOptions& t,
                                             timeline::NavInterpolatorOptions& nav) {
   std::vector<std::string> errors;
-  OptionsReader reader(file, "track");  // [track] holds the tracker's and the interpolation's keys
+  // [track] holds the tracker's and the interpolation's keys; the caller validates them all, after
+  // its command-line overrides.
+  OptionsReader reader(file, "track", false);
   visit_fields(reader, t);
   visit_fields(reader, nav);
-  reader.finish(t, errors, false);  // the caller validates (after its command-line overrides)
+  reader.finish(t, errors);
   return errors;
 }
 

@@ -1,5 +1,6 @@
 #include "pipescan/io/labels/ground_truth.h"
 
+#include <cmath>
 #include <fstream>
 #include <vector>
 
@@ -40,7 +41,9 @@ std::optional<Result<GroundTruth>> read_sim_truth(const std::filesystem::path& f
     const auto index = parse_csv_number(cell("index"));
     const auto time = parse_csv_number(cell("time_s"));
     const auto angle = parse_csv_number(cell("angle_grad"));
-    if (!index || *index < 0) return fail("index", "'" + cell("index") + "' is not a ping index");
+    constexpr double kMaxIndex = 1e15;  // far beyond any log, well inside size_t and exact in a double
+    if (!index || *index < 0 || *index > kMaxIndex || *index != std::floor(*index))
+      return fail("index", "'" + cell("index") + "' is not a ping index");
     if (!time) return fail("time_s", "'" + cell("time_s") + "' is not a finite number");
     if (!angle) return fail("angle_grad", "'" + cell("angle_grad") + "' is not a finite number");
     t.time_s = *time;

@@ -32,6 +32,7 @@ Result<std::vector<RangeLabel>> read_range_labels(const std::filesystem::path& f
   };
   while (std::getline(in, line)) {
     ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF
     if (line.empty() || line[0] == '#') continue;
     const auto cells = split_csv_line(line);
     if (column.empty()) {

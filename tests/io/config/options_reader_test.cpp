@@ -123,5 +123,28 @@ TEST(OptionsReader, DerivedFieldsAreNotKeysAndArraysHaveTheirLength) {
   EXPECT_NE(errors[1].find("grade_limits_pct: 2 values, expected 4"), std::string::npos) << errors[1];
 }
 
+// [track]'s tables are read without their rules (the caller checks them after the command line), and
+// an optional number is off only at 0: a negative one stays for validate() to refuse.
+TEST(OptionsReader, TrackTablesAreCheckedByTheCallerAndOptionalNumbersOffOnlyAtZero) {
+  auto file = ConfigFile::parse(
+      "[track.circle_fit]\nmax_age_s = -2.0\n[track.estimator]\nfit_every_updates = 0\n", "t.toml");
+  ASSERT_TRUE(file);
+  core::CentreTrackerOptions tracker;
+  timeline::NavInterpolatorOptions nav;
+  std::vector<std::string> errors;
+  OptionsReader reader(*file, "track", false);
+  visit_fields(reader, tracker);
+  visit_fields(reader, nav);
+  reader.finish(tracker, errors);
+  EXPECT_TRUE(errors.empty()) << errors.front();
+  ASSERT_TRUE(tracker.estimator.circle_fit.max_age_s);
+  EXPECT_EQ(*tracker.estimator.circle_fit.max_age_s, -2.0);
+  EXPECT_FALSE(core::validate(tracker).empty());
+  auto off = ConfigFile::parse("[track.circle_fit]\nmax_age_s = 0\n", "o.toml");
+  ASSERT_TRUE(off);
+  OptionsReader::read_table(*off, "track.circle_fit", tracker.estimator.circle_fit, errors, false);
+  EXPECT_FALSE(tracker.estimator.circle_fit.max_age_s);
+}
+
 }  // namespace
 }  // namespace pipescan::io

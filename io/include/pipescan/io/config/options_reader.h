@@ -24,8 +24,9 @@ concept HasValidate = requires(const S& s) {
 
 class OptionsReader {
  public:
-  OptionsReader(const ConfigFile& file, std::string table)
-      : file_(file), section_(file.section(table)), table_(table) {}
+  // check: whether this table's and its nested tables' validate() rules are applied here.
+  OptionsReader(const ConfigFile& file, std::string table, bool check = true)
+      : file_(file), section_(file.section(table)), table_(table), check_(check) {}
 
   template <class T>
   void operator()(std::string_view key, T& field) {
@@ -48,15 +49,15 @@ class OptionsReader {
   template <class S>
   void table(std::string_view name, S& nested) {
     nested_ = true;
-    read_table(file_, table_ + "." + std::string(name), nested, nested_errors_);
+    read_table(file_, table_ + "." + std::string(name), nested, nested_errors_, check_);
   }
 
   // The table's own problems (validate()'s too, for a table without nested ones), then the nested
   // tables', appended to errors.
   template <class S>
-  void finish(const S& options, std::vector<std::string>& errors, bool check = true) {
+  void finish(const S& options, std::vector<std::string>& errors) {
     if constexpr (HasValidate<S>) {
-      if (check && !nested_) section_.add_errors(validate(options));
+      if (check_ && !nested_) section_.add_errors(validate(options));
     }
     section_.append_errors_to(errors);
     for (auto& e : nested_errors_) errors.push_back(std::move(e));
@@ -65,9 +66,9 @@ class OptionsReader {
   template <class S>
   static void read_table(const ConfigFile& file, const std::string& table, S& options,
                          std::vector<std::string>& errors, bool check = true) {
-    OptionsReader reader(file, table);
+    OptionsReader reader(file, table, check);
     visit_fields(reader, options);
-    reader.finish(options, errors, check);
+    reader.finish(options, errors);
   }
 
  private:
@@ -76,11 +77,11 @@ class OptionsReader {
     if (value) field = *value;
     return value.has_value();
   }
-  // A positive number sets it; 0 turns it off (nullopt).
+  // A number sets it; 0 turns it off (nullopt). A negative one is kept for validate() to refuse.
   void read_optional(std::string_view key, std::optional<double>& field) {
     double value = field.value_or(0.0);
     section_.read(key, value);
-    field = value > 0.0 ? std::optional<double>(value) : std::nullopt;
+    field = value != 0.0 ? std::optional<double>(value) : std::nullopt;
   }
   template <std::size_t N>
   void read_array(std::string_view key, std::array<double, N>& field) {
@@ -97,6 +98,7 @@ class OptionsReader {
   const ConfigFile& file_;
   ConfigSection section_;
   std::string table_;
+  bool check_ = true;
   bool nested_ = false;
   std::vector<std::string> nested_errors_;
 };
