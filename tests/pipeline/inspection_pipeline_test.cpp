@@ -93,8 +93,10 @@ std::vector<double> digest(const PingOutput* out) {
   return d;
 }
 
+// memcmp of two empty vectors would pass it null pointers (undefined): an empty digest is a Ping1D event.
 bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+  if (a.size() != b.size()) return false;
+  return a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
 void check_replay(const InspectionOptions& o) {
