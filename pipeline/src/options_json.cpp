@@ -86,23 +86,24 @@ json inputs_json(const InspectionOptions& o) {
 }  // namespace
 
 json options_json(const InspectionOptions& o) {
-  json j{{"inputs", inputs_json(o)}};
   const auto r = resolve(o, o.timeline.telemetry.has_value());
-  if (!r) {
-    j["error"] = io::to_string(r.error());
-    return j;
-  }
-  json track = table_json(r->tracker);
+  if (r) return options_json(o, *r);
+  return json{{"inputs", inputs_json(o)}, {"error", io::to_string(r.error())}};
+}
+
+json options_json(const InspectionOptions& o, const ResolvedOptions& resolved) {
+  json j{{"inputs", inputs_json(o)}};
+  json track = table_json(resolved.tracker);
   const json nav = table_json(o.timeline.nav);  // [track] holds the interpolation's keys too
   for (const auto& [key, value] : nav.items()) track[key] = value;
-  j["stages"] = {{"ranges", table_json(r->ranges)},
+  j["stages"] = {{"ranges", table_json(resolved.ranges)},
                  {"track", track},
                  {"inspect",
-                  {{"centre_smoothing", table_json(r->centre_smoothing)},
-                   {"sections", table_json(r->sections)},
-                   {"section_fit", table_json(r->fit)},
-                   {"base_diameter", table_json(r->base)},
-                   {"defects", table_json(r->defects)}}}};
+                  {{"centre_smoothing", table_json(resolved.centre_smoothing)},
+                   {"sections", table_json(resolved.sections)},
+                   {"section_fit", table_json(resolved.fit)},
+                   {"base_diameter", table_json(resolved.base)},
+                   {"defects", table_json(resolved.defects)}}}};
   return j;
 }
 

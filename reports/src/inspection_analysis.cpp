@@ -127,6 +127,7 @@ class ResultCollector final : public pipeline::PipelineObserver {
 
   void on_start(const pipeline::TimelineSetup& setup, const pipeline::InspectionPipeline& p) override {
     for (const auto& n : setup.notes) result_.warnings.push_back(n);
+    result_.options = pipeline::options_json(options_, p.options());  // what the stages were built with
     result_.section_bins = p.options().fit.bins;
     result_.section_profiles = SectionProfiles(p.options().fit.bins);
     if (figures_.enabled || progress_)
@@ -262,7 +263,6 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session,
   result.speed_of_sound_m_s = options.timeline.speed_of_sound_m_s;
   result.estimator = std::string(core::to_string(options.estimator));
   result.detector = std::string(core::to_string(options.ranges.detector));
-  result.options = pipeline::options_json(options);
   ResultCollector collector(result, options, figures, progress);
   if (auto ok = pipeline::run_inspection(options, collector); !ok) return tl::unexpected(ok.error());
   if (progress) progress(1.0);

@@ -11,5 +11,7 @@ namespace pipescan::pipeline {
 
 // "inputs" and, when the options resolve, "stages" (ranges, track, inspect); else "error".
 nlohmann::json options_json(const InspectionOptions& options);
+// The same with the stages as a pipeline was built with them (InspectionPipeline::options()).
+nlohmann::json options_json(const InspectionOptions& options, const ResolvedOptions& resolved);
 
 }  // namespace pipescan::pipeline
