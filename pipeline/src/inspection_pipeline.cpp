@@ -131,6 +131,7 @@ void InspectionPipeline::add_to_sections(const io::timeline::TimelineEvent& e) {
   sp.wall_body_m = out_.wall_body_m;
   if (est.initialised) sp.centre_body_m = est.centre_body_m;
   sp.roll_rad = out_.nav.roll_rad.value_or(0.0);
+  sp.depth_m = out_.nav.depth_m;
   build_sections(smoother_.add(sp), out_.sections, out_.closed_defects);
 }
 

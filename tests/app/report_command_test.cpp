@@ -241,7 +241,11 @@ TEST(InspectCommand, ReadsTheTrackerTablesOfTheConfig) {
   const auto bad_value = out / "bad_value.toml", bad_key = out / "bad_key.toml", good = out / "good.toml";
   std::ofstream(bad_value) << "[track.estimator]\nfit_every_updates = 0\n";
   std::ofstream(bad_key) << "[track.circle_fit]\nwindow_pointz = 40\n";
-  std::ofstream(good) << "[track.estimator]\nfit_every_updates = 1\n";
+  // The sections stand on the tracker's centre only with the offline smoother off.
+  const auto causal = out / "causal.toml";
+  std::ofstream(causal) << "[inspect.centre_smoothing]\nlag_rad = 0\n";
+  std::ofstream(good)
+      << "[track.estimator]\nfit_every_updates = 1\n[inspect.centre_smoothing]\nlag_rad = 0\n";
   std::string log = run(exe + (out / "a").string() + " --config " + bad_value.string(), &status);
   EXPECT_NE(status, 0);
   EXPECT_NE(log.find("CentreEstimatorOptions::fit_every_updates = 0: must be >= 1"), std::string::npos)
@@ -258,7 +262,7 @@ TEST(InspectCommand, ReadsTheTrackerTablesOfTheConfig) {
       << log;
   log = run(exe + (out / "c").string() + " --config " + good.string(), &status);
   ASSERT_EQ(status, 0) << log;
-  log = run(exe + (out / "d").string(), &status);
+  log = run(exe + (out / "d").string() + " --config " + causal.string(), &status);
   ASSERT_EQ(status, 0) << log;
   EXPECT_NE(slurp(out / "c" / "sections.csv"), slurp(out / "d" / "sections.csv"));
 }

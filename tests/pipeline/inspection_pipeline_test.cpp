@@ -144,10 +144,10 @@ TEST_P(SnapshotReplay, RestoredSnapshotReplaysBitIdentically) {
   check_replay(session_options("dent_and_constriction", GetParam()));
 }
 
-// With the sections' centre a turn's mean, the smoother's pings in flight are part of the snapshot.
-TEST(InspectionPipeline, RestoredSnapshotReplaysBitIdenticallyWithTheCentreSmoothed) {
+// With the sections on the causal centre (the live module's), the replay holds without the smoother.
+TEST(InspectionPipeline, RestoredSnapshotReplaysBitIdenticallyOnTheCausalCentre) {
   InspectionOptions o = session_options("dent_and_constriction", core::CentreMethod::SweepCircleFit);
-  o.centre_smoothing.window_rad = 2.0 * std::numbers::pi;
+  o.centre_smoothing.lag_rad = 0.0;
   check_replay(o);
 }
 

@@ -3,21 +3,79 @@
 #include <cmath>
 #include <numbers>
 
+#include "pipescan/core/centre/sweep_circle_fit.h"  // body_to_level, level_to_body
 #include "pipescan/core/options_check.h"
 
 namespace pipescan::core {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-// Rotations are sums of float steps: a ping exactly half a turn away must count as inside.
+// Rotations are sums of float steps: a ping exactly a lag away must count as ready.
 constexpr double kRotationTolerance_rad = 1e-9;
+// A wall point this close to the centre estimate has no direction to update along.
+constexpr double kMinRadius_m = 1e-6;
+// Pings come out in blocks of this fraction of the lag: the backward pass then runs over
+// (1 + fraction) / fraction pings per ping out.
+constexpr double kBlockFraction = 0.5;
+// State indices: offset (x, z), its velocity, axis depth, mean radius, then (cos, sin) of orders 2...
+constexpr int kCx = 0, kCz = 1, kVx = 2, kVz = 3, kAxisDepth = 4, kRadius = 5, kShape = 6;
+
+bool finite_point(const SectionPing& p) {
+  return p.wall_body_m && p.wall_body_m->allFinite() && std::isfinite(p.roll_rad);
+}
+
+// The wander's damping ratio, and the longest sub-step of its integration (s).
+constexpr double kDamping = 0.7071067811865476;
+constexpr double kSubStep_s = 0.05;
+// Beyond this many periods a gap has forgotten its start: the step is the stationary one.
+constexpr double kMemoryPeriods = 3.0;
+
+bool finite_depth(const SectionPing& p) { return p.depth_m && std::isfinite(*p.depth_m); }
+
+// The pipe centre relative to the body origin, level frame.
+Eigen::Vector2d offset(const SmootherVector& x) { return {x(kCx), x(kCz)}; }
+
+struct OscillatorStep {
+  Eigen::Matrix2d transition = Eigen::Matrix2d::Identity();  // (offset, velocity)
+  Eigen::Matrix2d noise = Eigen::Matrix2d::Zero();
+};
+
+// c'' = -w^2 c - 2 zeta w c' + white noise (stationary sd `sd`), integrated over dt by symplectic
+// Euler sub-steps: cheap, and exact enough at w h < 0.05.
+OscillatorStep oscillator_step(double dt, double period_s, double sd) {
+  const double w = 2.0 * std::numbers::pi / period_s;
+  const double q = 4.0 * kDamping * w * w * w * sd * sd;  // noise density giving the stationary sd
+  const double span = std::min(dt, kMemoryPeriods * period_s);
+  const int steps = std::max(1, static_cast<int>(std::ceil(span / kSubStep_s)));
+  const double h = span / steps;
+  Eigen::Matrix2d sub;
+  sub << 1.0 - w * w * h * h, h * (1.0 - 2.0 * kDamping * w * h), -w * w * h, 1.0 - 2.0 * kDamping * w * h;
+  OscillatorStep out;
+  for (int i = 0; i < steps; ++i) {
+    out.transition = sub * out.transition;
+    out.noise = sub * out.noise * sub.transpose();
+    out.noise(1, 1) += q * h;
+  }
+  return out;
+}
 
 }  // namespace
 
 std::vector<std::string> validate(const CentreSmootherOptions& o) {
   detail::OptionsCheck check("CentreSmootherOptions");
-  check.rule("window_rad", o.window_rad, o.window_rad >= 0.0 && o.window_rad <= kTwoPi + 1e-12,
-             "in [0, 2 pi]");
+  check.rule("lag_rad", o.lag_rad, o.lag_rad >= 0.0 && o.lag_rad <= 2.0 * kTwoPi, "in [0, 4 pi]");
+  const auto positive = [&](const char* name, double v) {
+    check.rule(name, v, std::isfinite(v) && v > 0.0, "finite and > 0");
+  };
+  positive("range_sd_m", o.range_sd_m);
+  positive("offset_sd_m", o.offset_sd_m);
+  positive("wander_period_s", o.wander_period_s);
+  positive("depth_sd_m", o.depth_sd_m);
+  positive("axis_depth_walk_m", o.axis_depth_walk_m);
+  positive("radius_walk_m", o.radius_walk_m);
+  positive("shape_walk_m", o.shape_walk_m);
+  positive("gate_sigmas", o.gate_sigmas);
+  positive("initial_sd_m", o.initial_sd_m);
   return check.messages();
 }
 
@@ -30,76 +88,182 @@ std::size_t CentreSmoother::index(std::size_t k) const {
   return (state_.head + kCap - state_.count + k) % kCap;
 }
 
-// The mean centre of the pings within half the window of ping k (in head rotation), half-open so that
-// a whole turn of evenly stepped pings counts each angle once. A ping without a centre keeps none.
-SectionPing CentreSmoother::smoothed(std::size_t k) const {
-  SectionPing p = state_.ring[index(k)];
-  if (!p.centre_body_m || options_.window_rad <= 0.0) return p;
-  const double half = 0.5 * options_.window_rad;
-  const double at = state_.rotation[index(k)];
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  int n = 0;
-  for (std::size_t i = 0; i < state_.count; ++i) {
-    const std::size_t j = index(i);
-    const double d = state_.rotation[j] - at;
-    if (d < -half - kRotationTolerance_rad || d >= half - kRotationTolerance_rad ||
-        !state_.ring[j].centre_body_m)
-      continue;
-    sum += *state_.ring[j].centre_body_m;
-    ++n;
+// The first wall point: offset from the causal track (else 0), radius from the point, wide priors.
+void CentreSmoother::start(SmootherEntry& e) {
+  const SectionPing& p = e.ping;
+  SmootherVector& x = e.predicted;
+  x.setZero();
+  if (p.centre_body_m && p.centre_body_m->allFinite()) {
+    const Eigen::Vector2d c = body_to_level(*p.centre_body_m, p.roll_rad);
+    x(kCx) = c.x();
+    x(kCz) = c.y();
   }
-  p.centre_body_m = sum / static_cast<double>(n);  // n >= 1: ping k itself
-  return p;
+  // Vehicle depth = axis depth + the centre's height above the body.
+  if (finite_depth(p)) x(kAxisDepth) = *p.depth_m - x(kCz);
+  x(kRadius) = (body_to_level(*p.wall_body_m, p.roll_rad) - offset(x)).norm();
+  e.predicted_cov = SmootherMatrix::Identity() * (options_.initial_sd_m * options_.initial_sd_m);
+  e.transition.setIdentity();
+  e.started = state_.started = true;
+}
+
+// The wander as a damped oscillator per axis, wall states as random walks in station: the newest
+// posterior moved to `to`'s time. Only the (offset, velocity) block of the transition is not identity.
+void CentreSmoother::predict(SmootherEntry& to, double dt_s, double ds_m) {
+  const OscillatorStep step = oscillator_step(dt_s, options_.wander_period_s, options_.offset_sd_m);
+  const Eigen::Matrix2d& t = step.transition;
+  Eigen::Matrix4d a = Eigen::Matrix4d::Zero();  // on (x, z, vx, vz)
+  for (int axis = 0; axis < 2; ++axis) {
+    a(kCx + axis, kCx + axis) = t(0, 0);
+    a(kCx + axis, kVx + axis) = t(0, 1);
+    a(kVx + axis, kCx + axis) = t(1, 0);
+    a(kVx + axis, kVx + axis) = t(1, 1);
+  }
+  constexpr int kRest = kSmootherStates - 4;
+  const SmootherMatrix& pf = state_.covariance;
+  SmootherMatrix& pp = to.predicted_cov;
+  pp = pf;
+  pp.topLeftCorner<4, 4>() = a * pf.topLeftCorner<4, 4>() * a.transpose();
+  pp.topRightCorner<4, kRest>() = a * pf.topRightCorner<4, kRest>();
+  pp.bottomLeftCorner<kRest, 4>() = pp.topRightCorner<4, kRest>().transpose();
+  for (int axis = 0; axis < 2; ++axis) {
+    const int c = kCx + axis, v = kVx + axis;
+    pp(c, c) += step.noise(0, 0);
+    pp(c, v) += step.noise(0, 1);
+    pp(v, c) += step.noise(1, 0);
+    pp(v, v) += step.noise(1, 1);
+  }
+  pp(kAxisDepth, kAxisDepth) += options_.axis_depth_walk_m * options_.axis_depth_walk_m * ds_m;
+  pp(kRadius, kRadius) += options_.radius_walk_m * options_.radius_walk_m * ds_m;
+  for (int i = kShape; i < kSmootherStates; ++i)
+    pp(i, i) += options_.shape_walk_m * options_.shape_walk_m * ds_m;
+  to.predicted = state_.mean;
+  to.predicted.head<4>() = a * state_.mean.head<4>();
+  to.transition = t;
+}
+
+void CentreSmoother::apply(SmootherEntry& e, const SmootherVector& h, double innovation, double noise_var) {
+  SmootherMatrix& pm = state_.covariance;
+  const SmootherVector ph = pm * h;
+  const double s_total = h.dot(ph) + noise_var;
+  SmootherUpdate& u = e.updates[static_cast<std::size_t>(e.update_count++)];
+  u.jacobian = h;
+  u.gain = ph / s_total;
+  u.weighted_innovation = innovation / s_total;
+  state_.mean += u.gain * innovation;
+  pm -= u.gain * ph.transpose();
+  pm = 0.5 * (pm + pm.transpose());
+}
+
+// Vehicle depth = axis depth + the centre's height above the body.
+void CentreSmoother::update_depth(SmootherEntry& e) {
+  SmootherVector h = SmootherVector::Zero();
+  h(kAxisDepth) = h(kCz) = 1.0;
+  const double innovation = *e.ping.depth_m - state_.mean(kAxisDepth) - state_.mean(kCz);
+  apply(e, h, innovation, options_.depth_sd_m * options_.depth_sd_m);
+}
+
+// One wall point against ||q - c|| = R(clock), R = radius + sum of orders 2..5; Huber-weighted.
+void CentreSmoother::update_wall(SmootherEntry& e) {
+  const SmootherVector& x = state_.mean;
+  const Eigen::Vector2d p = body_to_level(*e.ping.wall_body_m, e.ping.roll_rad) - offset(x);
+  const double rho = p.norm();
+  if (rho < kMinRadius_m) return;
+  const double sin1 = p.x() / rho, cos1 = p.y() / rho;  // clock angle: x = sin, z = cos
+  SmootherVector h = SmootherVector::Zero();
+  h(kCx) = -sin1;
+  h(kCz) = -cos1;
+  h(kRadius) = -1.0;
+  double wall = x(kRadius), c = cos1, s = sin1;
+  for (int i = kShape; i < kSmootherStates; i += 2) {
+    const double cn = c * cos1 - s * sin1, sn = s * cos1 + c * sin1;
+    c = cn;
+    s = sn;
+    h(i) = -c;
+    h(i + 1) = -s;
+    wall += x(i) * c + x(i + 1) * s;
+  }
+  const double innovation = wall - rho;
+  double noise = options_.range_sd_m * options_.range_sd_m;
+  const double z = std::abs(innovation) / std::sqrt(h.dot(state_.covariance * h) + noise);
+  if (z > options_.gate_sigmas) noise *= z / options_.gate_sigmas;  // Huber: weight gate / z
+  apply(e, h, innovation, noise);
+}
+
+// Modified Bryson-Frazier: the adjoint runs back from the newest ping (0 there), through each
+// measurement and transition; the smoothed state is the prior plus its covariance times the adjoint.
+std::size_t CentreSmoother::release(std::size_t n, std::size_t at) {
+  SmootherVector adjoint = SmootherVector::Zero();
+  for (std::size_t k = state_.count; k-- > 0;) {
+    const SmootherEntry& e = entry(k);
+    if (!e.started) {
+      adjoint.setZero();
+      continue;
+    }
+    for (int i = e.update_count; i-- > 0;) {
+      const SmootherUpdate& u = e.updates[static_cast<std::size_t>(i)];
+      adjoint += u.jacobian * (u.weighted_innovation - u.gain.dot(adjoint));
+    }
+    if (k < n) smoothed_[k] = e.predicted + e.predicted_cov * adjoint;
+    for (int axis = 0; axis < 2; ++axis) {  // adjoint <- F' adjoint
+      const double lc = adjoint(kCx + axis), lv = adjoint(kVx + axis);
+      adjoint(kCx + axis) = e.transition(0, 0) * lc + e.transition(1, 0) * lv;
+      adjoint(kVx + axis) = e.transition(0, 1) * lc + e.transition(1, 1) * lv;
+    }
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const SmootherEntry& e = entry(k);
+    SectionPing& out = out_[at + k];
+    out = e.ping;
+    if (e.started) out.centre_body_m = level_to_body(offset(smoothed_[k]), e.ping.roll_rad);
+  }
+  state_.count -= n;
+  return at + n;
 }
 
 std::size_t CentreSmoother::add(const SectionPing& ping) {
   constexpr std::size_t kCap = CentreSmootherState::kCapacity;
-  std::size_t ready = 0;
-  if (state_.count == kCap) {  // full: the oldest goes now, whatever it has seen (a stalled head)
-    if (state_.emitted == 0) {
-      out_[ready++] = smoothed(0);
-      ++state_.emitted;
-    }
-    --state_.count;
-    --state_.emitted;
+  if (options_.lag_rad <= 0.0) {
+    out_[0] = ping;
+    return 1;
   }
+  // A stalled head fills the ring: the oldest then goes with the look-ahead there is.
+  const std::size_t stalled = state_.count == kCap ? release(1, 0) : 0;
   if (state_.last_clock_rad)
     state_.cumulative_rad +=
         std::abs(std::remainder(ping.beam_clock_body_rad - *state_.last_clock_rad, kTwoPi));
   state_.last_clock_rad = ping.beam_clock_body_rad;
-  state_.ring[state_.head] = ping;
-  state_.rotation[state_.head] = state_.cumulative_rad;
+  SmootherEntry& e = state_.ring[state_.head];
+  e.ping = ping;
+  e.rotation_rad = state_.cumulative_rad;
+  e.started = false;
+  e.update_count = 0;
+  if (state_.started && state_.count > 0) {
+    const SectionPing& previous = entry(state_.count - 1).ping;
+    predict(e, std::max(0.0, ping.t_s - previous.t_s), std::abs(ping.station_m - previous.station_m));
+    e.started = true;
+  } else if (!state_.started && finite_point(ping)) {
+    start(e);
+  }
   state_.head = (state_.head + 1) % kCap;
   ++state_.count;
-  const double half = 0.5 * options_.window_rad;
-  while (state_.emitted < state_.count &&
-         state_.rotation[index(state_.emitted)] + half - kRotationTolerance_rad <= state_.cumulative_rad) {
-    out_[ready++] = smoothed(state_.emitted);
-    ++state_.emitted;
+  if (e.started) {
+    state_.mean = e.predicted;
+    state_.covariance = e.predicted_cov;
+    if (finite_depth(ping)) update_depth(e);
+    if (finite_point(ping)) update_wall(e);
   }
-  drop_old();
-  return ready;
+  // Out in blocks: once the oldest has seen lag + a block, every ping that has seen the lag.
+  const double lag = options_.lag_rad - kRotationTolerance_rad;
+  if (state_.cumulative_rad - entry(0).rotation_rad < lag * (1.0 + kBlockFraction)) return stalled;
+  std::size_t n = 0;
+  while (n < state_.count && state_.cumulative_rad - entry(n).rotation_rad >= lag) ++n;
+  return release(n, stalled);
 }
 
 std::size_t CentreSmoother::finish() {
-  std::size_t ready = 0;
-  while (state_.emitted < state_.count) {
-    out_[ready++] = smoothed(state_.emitted);
-    ++state_.emitted;
-  }
-  state_.count = state_.emitted = 0;
-  return ready;
-}
-
-// Emitted pings older than half a window before the oldest one still to come are no longer needed.
-void CentreSmoother::drop_old() {
-  const double half = 0.5 * options_.window_rad;
-  const double keep_from = state_.emitted < state_.count ? state_.rotation[index(state_.emitted)] - half
-                                                         : state_.cumulative_rad - half;
-  while (state_.emitted > 0 && state_.rotation[index(0)] < keep_from - kRotationTolerance_rad) {
-    --state_.count;
-    --state_.emitted;
-  }
+  if (options_.lag_rad <= 0.0 || state_.count == 0) return 0;
+  state_.started = false;  // pings after the end start a new track
+  return release(state_.count, 0);
 }
 
 }  // namespace pipescan::core

@@ -1,6 +1,6 @@
-// The sections' offline centre: a turn's mean of the centre track cancels what repeats with the sweep
-// (here the 2nd and 3rd harmonics an oval pulls into the track) and keeps the vehicle's slow drift;
-// every ping comes out once, in order, half a turn late; 0 passes the causal centre through.
+// The sections' offline centre: on an oval wall the smoother finds the vehicle's true offset where a
+// track that assumes a circle is pulled toward the long axis; every ping comes out once, in order,
+// after a turn of look-ahead; the depth sensor carries the vertical motion; lag 0 passes through.
 #include "pipescan/core/inspect/centre_smoother.h"
 
 #include <gtest/gtest.h>
@@ -9,28 +9,54 @@
 #include <numbers>
 #include <vector>
 
+#include "pipescan/core/centre/sweep_circle_fit.h"
+
 namespace pipescan::core {
 namespace {
 
-constexpr double kStep = 2.0 * std::numbers::pi / 40.0;  // 10 gradians
-const CentreSmootherOptions kTurn{2.0 * std::numbers::pi};
+constexpr double kPi = std::numbers::pi;
+constexpr double kStep = 2.0 * kPi / 40.0;  // 10 gradians
+constexpr double kRate_hz = 15.0;
+constexpr double kSpeed_m_s = 0.2;
 
-SectionPing ping(int k) {
-  SectionPing p;
-  p.t_s = k / 15.0;
-  p.station_m = 0.02 * k;
-  p.beam_clock_body_rad = std::remainder(k * kStep, 2.0 * std::numbers::pi);
-  p.wall_body_m = Eigen::Vector2d(0.2 * std::cos(k * kStep), 0.2 * std::sin(k * kStep));
-  const double drift = 0.001 * k;  // the vehicle: 1 mm a ping, straight
-  const double theta = k * kStep;
-  p.centre_body_m = Eigen::Vector2d(drift + 0.01 * std::cos(2 * theta), -drift + 0.008 * std::sin(3 * theta));
-  return p;
-}
+struct World {
+  double semi_x_m = 0.23, semi_z_m = 0.23;  // the wall: an ellipse about the pipe axis
+  double wander_m = 0.03, wander_period_s = 9.0;
+  double heave_m = 0.0, heave_period_s = 5.0;  // vertical motion, seen by the depth sensor
+  double step_rad = kStep;
+  // The pipe centre relative to the vehicle (level frame, no roll) at time t.
+  Eigen::Vector2d centre(double t) const {
+    return {wander_m * std::sin(2.0 * kPi * t / wander_period_s),
+            0.5 * wander_m * std::cos(2.0 * kPi * t / (1.3 * wander_period_s)) +
+                heave_m * std::sin(2.0 * kPi * t / heave_period_s)};
+  }
+  // Where the beam from the vehicle along clock angle theta meets the wall.
+  Eigen::Vector2d wall(double theta, const Eigen::Vector2d& c) const {
+    const Eigen::Vector2d u(std::sin(theta), std::cos(theta));
+    const double a = u.x() * u.x() / (semi_x_m * semi_x_m) + u.y() * u.y() / (semi_z_m * semi_z_m);
+    const double b = -2.0 * (u.x() * c.x() / (semi_x_m * semi_x_m) + u.y() * c.y() / (semi_z_m * semi_z_m));
+    const double k = c.x() * c.x() / (semi_x_m * semi_x_m) + c.y() * c.y() / (semi_z_m * semi_z_m) - 1.0;
+    return u * ((-b + std::sqrt(b * b - 4.0 * a * k)) / (2.0 * a));
+  }
+  SectionPing ping(int k) const {
+    SectionPing p;
+    p.t_s = k / kRate_hz;
+    p.station_m = kSpeed_m_s * p.t_s;
+    const double theta = std::remainder(k * step_rad, 2.0 * kPi);
+    p.beam_clock_body_rad = theta;
+    const Eigen::Vector2d c = centre(p.t_s);
+    p.wall_body_m = wall(theta, c);
+    p.centre_body_m = Eigen::Vector2d(0.05, -0.05);  // a causal track far off: only the start uses it
+    p.depth_m = 10.0 + c.y();                        // deeper below the axis as the centre rises above
+    return p;
+  }
+};
 
-std::vector<SectionPing> run(CentreSmoother& s, int pings, std::vector<int>* ready_at = nullptr) {
+std::vector<SectionPing> run(CentreSmoother& s, const World& w, int pings,
+                             std::vector<int>* ready_at = nullptr) {
   std::vector<SectionPing> out;
   for (int k = 0; k < pings; ++k) {
-    const std::size_t n = s.add(ping(k));
+    const std::size_t n = s.add(w.ping(k));
     for (std::size_t i = 0; i < n; ++i) out.push_back(s.ready(i));
     if (ready_at) ready_at->push_back(static_cast<int>(n));
   }
@@ -39,65 +65,107 @@ std::vector<SectionPing> run(CentreSmoother& s, int pings, std::vector<int>* rea
   return out;
 }
 
-TEST(CentreSmoother, ATurnsMeanCancelsTheSweepHarmonicsAndKeepsTheDrift) {
-  CentreSmoother s(kTurn);
-  const auto out = run(s, 200);
-  ASSERT_EQ(out.size(), 200u);
-  for (int k = 20; k < 180; ++k) {            // a full turn either side
-    const double drift = 0.001 * k - 0.0005;  // the mean of the half-open window [k - 20, k + 20)
-    EXPECT_NEAR(out[k].centre_body_m->x(), drift, 1e-12) << k;
-    EXPECT_NEAR(out[k].centre_body_m->y(), -drift, 1e-12) << k;
-    EXPECT_EQ(out[k].t_s, ping(k).t_s);
-    EXPECT_EQ(out[k].station_m, ping(k).station_m);
-    EXPECT_EQ(*out[k].wall_body_m, *ping(k).wall_body_m);
-  }
+// Largest |estimate - truth| after the first two turns and before the last (no look-ahead there), m.
+double worst_error_m(const World& w, const std::vector<SectionPing>& out, int axis) {
+  double worst = 0.0;
+  for (std::size_t k = 80; k + 40 < out.size(); ++k)
+    worst = std::max(worst, std::abs((*out[k].centre_body_m)(axis)-w.centre(out[k].t_s)(axis)));
+  return worst;
 }
 
-TEST(CentreSmoother, PingsComeOutHalfATurnLateAndAllOfThemAtTheEnd) {
-  CentreSmoother s(kTurn);
+TEST(CentreSmoother, OnAnOvalWallTheCentreIsTheVehiclesAndNotPulledToTheLongAxis) {
+  World w;
+  w.semi_x_m = 0.23 * 1.12;  // the 12 % oval: a circle-based track swings by centimetres
+  w.semi_z_m = 0.23 * 0.88;
+  CentreSmoother s;
+  const auto out = run(s, w, 900);
+  ASSERT_EQ(out.size(), 900u);
+  EXPECT_LT(worst_error_m(w, out, 0), 0.004);
+  EXPECT_LT(worst_error_m(w, out, 1), 0.004);
+}
+
+TEST(CentreSmoother, InARoundPipeTheWanderIsFollowedToAFewMillimetres) {
+  const World w;
+  CentreSmoother s;
+  const auto out = run(s, w, 900);
+  EXPECT_LT(worst_error_m(w, out, 0), 0.003);
+  EXPECT_LT(worst_error_m(w, out, 1), 0.003);
+}
+
+TEST(CentreSmoother, TheDepthCarriesTheVerticalMotionTheSlowSweepCannotSee) {
+  World w;
+  w.step_rad = 2.0 * kPi / 200.0;  // 2 gradians: a turn every 13 s, longer than the 5 s heave
+  w.heave_m = 0.03;
+  w.wander_m = 0.0;
+  CentreSmoother s;
+  const auto out = run(s, w, 1200);
+  EXPECT_LT(worst_error_m(w, out, 1), 0.003);
+}
+
+TEST(CentreSmoother, EveryPingComesOutOnceInOrderAfterATurnOfLookAhead) {
+  const World w;
+  CentreSmoother s;
   std::vector<int> ready_at;
-  const auto out = run(s, 100, &ready_at);
-  ASSERT_EQ(out.size(), 100u);
-  for (int k = 0; k < 20; ++k) EXPECT_EQ(ready_at[k], 0) << k;  // the first comes with ping 20
-  for (int k = 20; k < 100; ++k) EXPECT_EQ(ready_at[k], 1) << k;
-  for (int k = 0; k < 100; ++k) EXPECT_EQ(out[k].t_s, ping(k).t_s);
+  const auto out = run(s, w, 300, &ready_at);
+  ASSERT_EQ(out.size(), 300u);
+  for (int k = 0; k < 300; ++k) EXPECT_EQ(out[k].t_s, w.ping(k).t_s) << k;
+  int emitted = 0;
+  for (int k = 0; k < 300; ++k) {
+    emitted += ready_at[k];
+    EXPECT_LE(emitted, std::max(0, k - 40 + 1)) << k;  // ping j waits for a turn: 40 pings
+  }
+  EXPECT_GT(emitted, 200);  // most came out before finish()
 }
 
-TEST(CentreSmoother, WindowZeroPassesTheCausalCentreThrough) {
-  CentreSmoother s(CentreSmootherOptions{0.0});
+TEST(CentreSmoother, LagZeroPassesTheCausalCentreThrough) {
+  const World w;
+  CentreSmootherOptions o;
+  o.lag_rad = 0.0;
+  CentreSmoother s(o);
   for (int k = 0; k < 50; ++k) {
-    ASSERT_EQ(s.add(ping(k)), 1u);
-    EXPECT_EQ(*s.ready(0).centre_body_m, *ping(k).centre_body_m);
+    ASSERT_EQ(s.add(w.ping(k)), 1u);
+    EXPECT_EQ(*s.ready(0).centre_body_m, *w.ping(k).centre_body_m);
   }
   EXPECT_EQ(s.finish(), 0u);
 }
 
-TEST(CentreSmoother, APingWithoutACentreKeepsNoneAndIsLeftOutOfTheMeans) {
-  CentreSmoother s(kTurn);
+TEST(CentreSmoother, PingsBeforeTheFirstWallPointKeepTheirOwnCentre) {
+  const World w;
+  CentreSmoother s;
   std::vector<SectionPing> out;
-  for (int k = 0; k < 100; ++k) {
-    SectionPing p = ping(k);
-    if (k == 50) p.centre_body_m.reset();
+  for (int k = 0; k < 200; ++k) {
+    SectionPing p = w.ping(k);
+    if (k < 5) p.wall_body_m.reset();
     const std::size_t n = s.add(p);
     for (std::size_t i = 0; i < n; ++i) out.push_back(s.ready(i));
   }
-  EXPECT_FALSE(out[50].centre_body_m);
-  EXPECT_TRUE(out[49].centre_body_m && out[51].centre_body_m);
+  ASSERT_GT(out.size(), 6u);
+  EXPECT_EQ(*out[0].centre_body_m, *w.ping(0).centre_body_m);
+  EXPECT_NE(*out[5].centre_body_m, *w.ping(5).centre_body_m);
 }
 
 TEST(CentreSmoother, RestoredStateContinuesIdentically) {
-  CentreSmoother a(kTurn), b(kTurn);
-  for (int k = 0; k < 60; ++k) a.add(ping(k));
+  const World w;
+  CentreSmoother a, b;
+  for (int k = 0; k < 70; ++k) a.add(w.ping(k));
   b.restore(a.state());
-  for (int k = 60; k < 120; ++k) {
-    const std::size_t n = a.add(ping(k));
-    ASSERT_EQ(b.add(ping(k)), n);
+  for (int k = 70; k < 200; ++k) {
+    const std::size_t n = a.add(w.ping(k));
+    ASSERT_EQ(b.add(w.ping(k)), n);
     for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(*a.ready(i).centre_body_m, *b.ready(i).centre_body_m);
   }
 }
 
-TEST(CentreSmoother, RefusesAWindowOverATurn) {
-  EXPECT_THROW(CentreSmoother(CentreSmootherOptions{7.0}), std::invalid_argument);
+TEST(CentreSmoother, RefusesALagOverTwoTurnsAndNonPositiveNoise) {
+  CentreSmootherOptions o;
+  o.lag_rad = 13.0;
+  EXPECT_THROW(CentreSmoother{o}, std::invalid_argument);
+  o = {};
+  o.range_sd_m = 0.0;
+  EXPECT_THROW(CentreSmoother{o}, std::invalid_argument);
+  o = {};
+  o.wander_period_s = std::nan("");
+  EXPECT_FALSE(validate(o).empty());
   EXPECT_TRUE(validate(CentreSmootherOptions{}).empty());
 }
 

@@ -44,7 +44,7 @@ struct InspectionOptions {
   TrackRange track_range = TrackRange::Filtered;
   // Ranges and the centre only (`track`): no stations, sections or defects.
   bool track_only = false;
-  core::CentreSmootherOptions centre_smoothing;  // the sections' centre; window 0: the causal track
+  core::CentreSmootherOptions centre_smoothing;  // the sections' centre; lag 0: the causal track
   core::SectionBuilderOptions sections;
   core::SectionFitOptions fit;
   core::BaseDiameterOptions base;

@@ -1,7 +1,7 @@
 #pragma once
 // One inspection, one timeline event at a time: wall range (core RangeExtractor) -> pipe centre
 // (CentreTracker) -> station -> cross-sections (SectionBuilder, SectionFitter, BaseDiameterTracker)
-// -> defects (DefectDetector), the sections about a turn's mean of the centre (CentreSmoother). Every front
+// -> defects (DefectDetector), the sections about the offline centre (CentreSmoother). Every front
 // end (track, inspect, report, the desktop app, the live loop) drives this object; snapshot() and restore()
 // let a viewer seek. Reads no file after create() and no clock; allocation-free per ping but for a section's
 // fit and warnings. Not thread-safe.

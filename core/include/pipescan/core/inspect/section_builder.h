@@ -45,6 +45,7 @@ struct SectionPing {
   std::optional<Eigen::Vector2d> wall_body_m;    // wall point (mounting.h); nullopt = no range
   std::optional<Eigen::Vector2d> centre_body_m;  // pipe centre relative to the body (e_x, e_z); nullopt = gap
   double roll_rad = 0.0;                         // + = starboard down (IMU)
+  std::optional<double> depth_m;                 // vehicle depth, + down (the offline centre's input)
 };
 
 // A motion-compensated wall point: pipe frame (level, origin = the centre track's centre), m.
