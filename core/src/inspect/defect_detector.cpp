@@ -28,6 +28,13 @@ double radius_around(const SectionFit& f, double clock_rad) {
 }
 
 int opposite_hour(int h) { return (h + 5) % 12 + 1; }
+// Distance between the run's last section span and this section's (0 when they overlap), m.
+double span_gap_m(const DefectRun& run, const SectionFit& f) {
+  const double lo = std::min(f.station_start_m, f.station_end_m);
+  const double hi = std::max(f.station_start_m, f.station_end_m);
+  return std::max({0.0, lo - run.last_end_m, run.last_start_m - hi});
+}
+
 }  // namespace
 
 std::string_view to_string(DefectKind kind) {
@@ -89,6 +96,9 @@ std::vector<std::string> validate(const DefectDetectorOptions& o) {
     add_error(e, "DefectDetectorOptions", "inward_min_depth_pct", o.inward_min_depth_pct, "must be > 0");
   if (!(o.inward_noise_sigmas >= 0.0))
     add_error(e, "DefectDetectorOptions", "inward_noise_sigmas", o.inward_noise_sigmas, "must be >= 0");
+  if (!(o.elliptical_min_turns >= 0.0 && o.elliptical_min_turns <= 100.0))
+    add_error(e, "DefectDetectorOptions", "elliptical_min_turns", o.elliptical_min_turns,
+              "must be in [0, 100]");
   if (!(o.merge_gap_m >= 0.0))
     add_error(e, "DefectDetectorOptions", "merge_gap_m", o.merge_gap_m, "must be >= 0");
   for (std::size_t i = 1; i < o.grade_limits_pct.size(); ++i)
@@ -103,11 +113,13 @@ std::string describe_rules(const DefectDetectorOptions& o) {
       << " or (deflection_pct >= " << o.constriction_deflection_pct << " and ovality_pct < "
       << o.elliptical_ovality_pct << "), length >= " << o.constriction_min_length_m
       << " m; deformation_elliptical (DFE): ovality_pct >= " << o.elliptical_ovality_pct
-      << " with symmetric minor-axis lobes, length >= " << o.elliptical_min_length_m
-      << " m; deformation_inward_bulge (DFBI): two neighbouring points inside the section's shape by >= max("
+      << " with symmetric minor-axis lobes, length >= max(" << o.elliptical_min_length_m << " m, "
+      << o.elliptical_min_turns
+      << " head turns of pipe); deformation_inward_bulge (DFBI): two neighbouring points inside the "
+         "section's shape by >= max("
       << o.inward_min_depth_pct << " % of D_base, " << o.inward_noise_sigmas << " sigma); merged within "
-      << o.merge_gap_m << " m; severity 1..5 at " << o.grade_limits_pct[0] << "/" << o.grade_limits_pct[1]
-      << "/" << o.grade_limits_pct[2] << "/" << o.grade_limits_pct[3] << " %";
+      << o.merge_gap_m << " m of the last section's span; severity 1..5 at " << o.grade_limits_pct[0] << "/"
+      << o.grade_limits_pct[1] << "/" << o.grade_limits_pct[2] << "/" << o.grade_limits_pct[3] << " %";
   return out.str();
 }
 
@@ -167,7 +179,7 @@ SectionVerdict DefectDetector::judge(const SectionFit& f) const {
 void DefectDetector::extend(DefectKind kind, const SectionFit& f) {
   Run& run = state_.runs[slot(kind)];
   const double station = kind == DefectKind::InwardBulge ? f.inward_station_m : f.station_m;
-  if (run.open && std::abs(station - run.last_station_m) > options_.merge_gap_m) close(kind);
+  if (run.open && span_gap_m(run, f) > options_.merge_gap_m) close(kind);
   double value = 0.0;
   int clock = 12, opposite = 0;
   switch (kind) {
@@ -192,6 +204,7 @@ void DefectDetector::extend(DefectKind kind, const SectionFit& f) {
     d.kind = kind;
     d.start_m = d.end_m = station;
     d.max_value = -1.0;
+    run.span_sum_m = 0.0;
   }
   d.start_m = std::min(d.start_m, station);
   d.end_m = std::max(d.end_m, station);
@@ -204,7 +217,9 @@ void DefectDetector::extend(DefectKind kind, const SectionFit& f) {
     d.clock = clock;
     d.clock_opposite = opposite;
   }
-  run.last_station_m = station;
+  run.last_start_m = std::min(f.station_start_m, f.station_end_m);
+  run.last_end_m = std::max(f.station_start_m, f.station_end_m);
+  run.span_sum_m += run.last_end_m - run.last_start_m;
 }
 
 void DefectDetector::close(DefectKind kind) {
@@ -212,9 +227,12 @@ void DefectDetector::close(DefectKind kind) {
   if (!run.open) return;
   run.open = false;
   Defect d = run.defect;
-  const double min_length = kind == DefectKind::Constriction ? options_.constriction_min_length_m
-                            : kind == DefectKind::Elliptical ? options_.elliptical_min_length_m
-                                                             : 0.0;
+  const double turn_m = d.sections > 0 ? run.span_sum_m / static_cast<double>(d.sections) : 0.0;
+  const double min_length =
+      kind == DefectKind::Constriction ? options_.constriction_min_length_m
+      : kind == DefectKind::Elliptical
+          ? std::max(options_.elliptical_min_length_m, options_.elliptical_min_turns * turn_m)
+          : 0.0;
   if (d.end_m - d.start_m < min_length) return;
   d.severity = grade(d.max_value);
   if (closed_count_ < closed_.size()) closed_[closed_count_++] = d;
@@ -229,8 +247,7 @@ std::span<const Defect> DefectDetector::update(const SectionFit& fit, SectionVer
     const auto kind = static_cast<DefectKind>(k);
     if (flagged[k]) {
       extend(kind, fit);
-    } else if (state_.runs[k].open &&
-               std::abs(fit.station_m - state_.runs[k].last_station_m) > options_.merge_gap_m) {
+    } else if (state_.runs[k].open && span_gap_m(state_.runs[k], fit) > options_.merge_gap_m) {
       close(kind);
     }
   }

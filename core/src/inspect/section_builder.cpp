@@ -65,8 +65,12 @@ std::vector<std::string> validate(const SectionBuilderOptions& o) {
     add_error(e, "SectionBuilderOptions", "stride_rad", o.stride_rad, "must be in (0, window_rad]");
   if (!(o.min_points >= 6 && o.min_points <= SectionBuilderOptions::kMaxPings))
     add_error(e, "SectionBuilderOptions", "min_points", o.min_points, "must be in [6, kMaxPings]");
+  if (!(o.min_point_fraction >= 0.0 && o.min_point_fraction <= 1.0))
+    add_error(e, "SectionBuilderOptions", "min_point_fraction", o.min_point_fraction, "must be in [0, 1]");
   if (!(o.max_gap_rad > 0.0 && o.max_gap_rad <= kTwoPi))
     add_error(e, "SectionBuilderOptions", "max_gap_rad", o.max_gap_rad, "must be in (0, 2 pi]");
+  if (!(o.max_gap_steps >= 1.0 && o.max_gap_steps <= 1e3))
+    add_error(e, "SectionBuilderOptions", "max_gap_steps", o.max_gap_steps, "must be in [1, 1000]");
   if (!(o.max_centre_gap_fraction >= 0.0 && o.max_centre_gap_fraction <= 1.0))
     add_error(e, "SectionBuilderOptions", "max_centre_gap_fraction", o.max_centre_gap_fraction,
               "must be in [0, 1]");
@@ -162,13 +166,22 @@ void SectionBuilder::build() {
   s.station_m = s.point_count > 0
                     ? station_sum / static_cast<double>(s.point_count)
                     : ping_station_sum / static_cast<double>(std::max<std::size_t>(state_.count, 1));
-  if (s.point_count < options_.min_points) s.flags |= static_cast<SectionFlags>(SectionFlag::TooFewPoints);
+  const double min_points = std::max(static_cast<double>(options_.min_points),
+                                     options_.min_point_fraction * static_cast<double>(s.pings));
+  if (static_cast<double>(s.point_count) < min_points)
+    s.flags |= static_cast<SectionFlags>(SectionFlag::TooFewPoints);
   if (static_cast<double>(s.pings_without_centre) >
       options_.max_centre_gap_fraction * static_cast<double>(s.pings))
     s.flags |= static_cast<SectionFlags>(SectionFlag::CentreTrackGap);
   s.max_gap_rad =
       max_angular_gap_rad(s.points.data(), s.point_count, Eigen::Vector2d::Zero(), scratch_.data());
-  if (s.max_gap_rad > options_.max_gap_rad) s.flags |= static_cast<SectionFlags>(SectionFlag::CoverageGap);
+  const std::size_t oldest = (state_.head + kCap - state_.count) % kCap;
+  const std::size_t newest = (state_.head + kCap - 1) % kCap;
+  s.step_rad = state_.count > 1 ? (state_.rotation[newest] - state_.rotation[oldest]) /
+                                      static_cast<double>(state_.count - 1)
+                                : 0.0;
+  if (s.max_gap_rad > std::max(options_.max_gap_rad, options_.max_gap_steps * s.step_rad))
+    s.flags |= static_cast<SectionFlags>(SectionFlag::CoverageGap);
 }
 
 }  // namespace pipescan::core

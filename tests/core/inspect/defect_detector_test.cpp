@@ -133,6 +133,38 @@ TEST(DefectDetector, NeighboursMergeAcrossShortGapsAndUnreliableSections) {
   EXPECT_NEAR(out[0].end_m, 3.0, 0.07);
 }
 
+// Sections every 0.3 m whose windows span a 1.2 m helix pitch (a fast pass with a slow head).
+std::vector<Defect> run_long_pitch(double a, double b, const Shape& inside) {
+  DefectDetector det;
+  std::vector<Defect> out;
+  unsigned seed = 1;
+  for (double s = 0.0; s <= 8.0; s += 0.3) {
+    SectionFit f = fitted(s, s >= a && s <= b ? inside : round(0.23), seed++);
+    f.station_start_m = s - 0.6;
+    f.station_end_m = s + 0.6;
+    for (const Defect& d : det.update(f)) out.push_back(d);
+  }
+  for (const Defect& d : det.finish()) out.push_back(d);
+  return out;
+}
+
+TEST(DefectDetector, SectionsFartherApartThanTheMergeGapStillMergeWhenTheirWindowsOverlap) {
+  const auto defects = run_long_pitch(2.0, 4.0, round(0.23 * 0.9));
+  ASSERT_EQ(defects.size(), 1u);
+  EXPECT_EQ(defects[0].kind, DefectKind::Constriction);
+  EXPECT_NEAR(defects[0].start_m, 2.0, 0.3);
+  EXPECT_NEAR(defects[0].end_m, 4.0, 0.3);
+}
+
+TEST(DefectDetector, AnOvalShorterThanATurnOfPipeIsNotADeformation) {
+  const double k = 1.15;
+  const Shape ellipse = oval(0.23 * std::sqrt(k), 0.23 / std::sqrt(k), kPi / 2);
+  EXPECT_TRUE(run_long_pitch(2.0, 2.7, ellipse).empty());  // 3 sections over 0.6 m, the pitch 1.2 m
+  const auto defects = run_long_pitch(2.0, 5.0, ellipse);
+  ASSERT_EQ(defects.size(), 1u);
+  EXPECT_EQ(defects[0].kind, DefectKind::Elliptical);
+}
+
 TEST(DefectDetector, GradesFollowTheLimits) {
   DefectDetector det;
   EXPECT_EQ(det.grade(2.0), 1);
@@ -169,9 +201,10 @@ TEST(BaseDiameter, CleanSectionsReplaceTheNominalOnceEnoughWereSeen) {
   EXPECT_EQ(base.current().source, BaseSource::Nominal);
   EXPECT_NEAR(base.current().area_m2, polygon_area_m2(kD, 72), 1e-15);
   // The pipe is really 0.454 m (1.3 % under nominal): clean, so it becomes the base.
-  for (int i = 0; i < 5; ++i) EXPECT_TRUE(base.add(fitted(0.1 * i, round(0.227), static_cast<unsigned>(i + 1))));
-  EXPECT_FALSE(base.add(fitted(1.0, round(0.20))));                              // constricted: not clean
-  EXPECT_FALSE(base.add(fitted(1.1, oval(0.25, 0.21, 0.0))));                    // oval: not clean
+  for (int i = 0; i < 5; ++i)
+    EXPECT_TRUE(base.add(fitted(0.1 * i, round(0.227), static_cast<unsigned>(i + 1))));
+  EXPECT_FALSE(base.add(fitted(1.0, round(0.20))));            // constricted: not clean
+  EXPECT_FALSE(base.add(fitted(1.1, oval(0.25, 0.21, 0.0))));  // oval: not clean
   const SectionBase b = base.current();
   EXPECT_EQ(b.source, BaseSource::CleanSections);
   EXPECT_NEAR(b.diameter_m, 0.454, 0.002);

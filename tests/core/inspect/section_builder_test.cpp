@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -17,11 +18,12 @@ constexpr double kPi = std::numbers::pi;
 // Ping k of a 9 deg-step scan in a round pipe of radius r, the vehicle at `offset` from the axis
 // (level frame) and rolled by roll_rad, moving 0.1 m/s at 15 Hz.
 SectionPing ping_in_pipe(std::size_t k, double r = 0.23, Eigen::Vector2d offset = {0.05, -0.03},
-                         double roll_rad = 0.0) {
+                         double roll_rad = 0.0, std::size_t pings_per_turn = 40) {
   SectionPing p;
   p.t_s = static_cast<double>(k) / 15.0;
   p.station_m = 0.1 * p.t_s;
-  p.beam_clock_body_rad = std::fmod(static_cast<double>(k) * 2.0 * kPi / 40.0, 2.0 * kPi);
+  p.beam_clock_body_rad =
+      std::fmod(static_cast<double>(k) * 2.0 * kPi / static_cast<double>(pings_per_turn), 2.0 * kPi);
   p.roll_rad = roll_rad;
   // Beam direction in the level frame, then intersect the circle |offset + t u| = r.
   const Eigen::Vector2d u_body(std::sin(p.beam_clock_body_rad), std::cos(p.beam_clock_body_rad));
@@ -85,6 +87,28 @@ TEST(SectionBuilder, CoverageGapWhenASectorIsMissing) {
   ASSERT_TRUE(got);
   EXPECT_EQ(reasons_string(builder.section().flags), "coverage_gap");
   EXPECT_NEAR(builder.section().max_gap_rad, 6.0 * 2.0 * kPi / 40.0, 1e-9);
+}
+
+// At 20-gradian steps a turn has 20 pings: the point bar and the gap bar follow the step.
+SectionFlags coarse_section_flags(const std::vector<std::size_t>& missing) {
+  SectionBuilder builder;
+  bool got = false;
+  for (std::size_t k = 0; k < 20; ++k) {
+    SectionPing p = ping_in_pipe(k, 0.23, Eigen::Vector2d::Zero(), 0.0, 20);
+    if (std::find(missing.begin(), missing.end(), k) != missing.end()) p.wall_body_m.reset();
+    got = builder.add(p);
+  }
+  EXPECT_TRUE(got);
+  EXPECT_NEAR(builder.section().step_rad, 2.0 * kPi / 20.0, 1e-12);
+  return builder.section().flags;
+}
+
+TEST(SectionBuilder, OnACoarseScanTheBarsFollowTheStep) {
+  EXPECT_EQ(reasons_string(coarse_section_flags({})), "ok");
+  EXPECT_EQ(reasons_string(coarse_section_flags({3, 4, 9, 15})), "ok");        // 16 of 20, a 54 deg gap
+  EXPECT_EQ(reasons_string(coarse_section_flags({3, 4, 5})), "coverage_gap");  // 72 deg unseen
+  EXPECT_EQ(reasons_string(coarse_section_flags({0, 1, 3, 4, 6, 8, 10, 12, 14, 16, 18})),
+            "too_few_points");  // 9 of 20, no gap over 54 deg
 }
 
 TEST(SectionBuilder, CentreTrackGapAndTimeGapAreReasons) {

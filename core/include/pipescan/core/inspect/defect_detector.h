@@ -40,8 +40,11 @@ struct DefectDetectorOptions {
   // Elliptical deformation: ASTM F1216 ovality (%) at or above which a section is oval. Noise alone
   // gives ~0.5 % at 3 mm range noise over 40 points. > 0.
   double elliptical_ovality_pct = 3.0;
-  // Shortest elliptical deformation reported (m). >= 0.
+  // Shortest elliptical deformation reported: the larger of this (m) and this many head turns of pipe
+  // (one section's station span), between the first and last flagged section. The vehicle's wander
+  // within a slow turn looks oval for about one turn; a deformed pipe stays oval. >= 0.
   double elliptical_min_length_m = 0.3;
+  double elliptical_min_turns = 1.0;
   // The two minor-axis lobes must agree: |inward depth at one end - at the other| <= this fraction of
   // their mean (or 3 residual sigmas if larger). A one-sided push (a dent) is not an ellipse. (0, 2].
   double elliptical_lobe_asymmetry = 0.6;
@@ -51,7 +54,8 @@ struct DefectDetectorOptions {
   // ... and at least this many residual sigmas of the section (noise-adaptive: a noisier sonar needs a
   // deeper dent to be sure). >= 0.
   double inward_noise_sigmas = 4.0;
-  // Flagged sections of one type closer than this (m) belong to one defect. >= 0.
+  // Flagged sections of one type whose station spans (start..end of the window) are closer than this
+  // (m) belong to one defect; overlapping windows always do, so a long helix pitch splits nothing. >= 0.
   double merge_gap_m = 0.3;
   // Severity grade 1..5 from max_value (%): grade g+2 from grade_limits_pct[g]. Ours, PACP-like
   // (PACP publishes no deformation-% grade table): < 5 -> 1, 5-10 -> 2, 10-20 -> 3, 20-30 -> 4, >= 30 -> 5.
@@ -68,6 +72,7 @@ void visit_fields(V& v, DefectDetectorOptions& o) {
   v("constriction_min_length_m", o.constriction_min_length_m);
   v("elliptical_ovality_pct", o.elliptical_ovality_pct);
   v("elliptical_min_length_m", o.elliptical_min_length_m);
+  v("elliptical_min_turns", o.elliptical_min_turns);
   v("elliptical_lobe_asymmetry", o.elliptical_lobe_asymmetry);
   v("inward_min_depth_pct", o.inward_min_depth_pct);
   v("inward_noise_sigmas", o.inward_noise_sigmas);
@@ -105,7 +110,8 @@ struct SectionVerdict {
 struct DefectRun {
   bool open = false;
   Defect defect;
-  double last_station_m = 0.0;
+  double last_start_m = 0.0, last_end_m = 0.0;  // the last flagged section's station span
+  double span_sum_m = 0.0;                      // of the flagged sections' station spans
 };
 // Everything the detector remembers between sections; state() and restore() for playback seeks.
 struct DefectDetectorState {

@@ -22,8 +22,8 @@ namespace pipescan::core {
 // Why a section is not trusted; a bit set, several at once. The builder sets the first four, the fit
 // (section_fit.h) the others.
 enum class SectionFlag : std::uint32_t {
-  TooFewPoints = 1u << 0,     // fewer than min_points wall points in the window
-  CoverageGap = 1u << 1,      // an angular gap between wall points (about the centre) > max_gap_rad
+  TooFewPoints = 1u << 0,     // fewer wall points in the window than the options' bar
+  CoverageGap = 1u << 1,      // an angular gap between wall points (about the centre) over the bar
   CentreTrackGap = 1u << 2,   // too many pings in the window without a centre-track value
   TimeGap = 1u << 3,          // two consecutive pings further apart in time than max_ping_gap_s
   RadiusMismatch = 1u << 4,   // fitted radius far from the nominal one (fit: max_radius_error_fraction)
@@ -64,13 +64,16 @@ struct SectionBuilderOptions {
   // Head rotation between two sections, rad: pi/2 gives four overlapping sections per turn, so
   // defect ends are located to a quarter of the helix pitch. (0, window_rad].
   double stride_rad = 1.5707963267948966;
-  // Fewest wall points for a section; fewer is TooFewPoints and the section is not fitted. A circle
-  // plus an ellipse have 5 parameters, and a shape needs ~4 points per parameter against outliers. >= 6.
-  std::size_t min_points = 20;
-  // Largest angular gap between neighbouring wall points about the centre, rad; wider is CoverageGap
-  // (no fit: an ellipse through a 60 deg hole is unconstrained). 30 deg = three missing 9 deg pings.
-  // (0, 2 pi].
+  // Fewest wall points for a section: the larger of min_points and min_point_fraction of the window's
+  // pings (so the bar follows the scan step: 20 of 40 pings at 9 deg, 10 of 20 at 18 deg); fewer is
+  // TooFewPoints and the section is not fitted. A circle plus an ellipse have 5 parameters. >= 6; [0, 1].
+  std::size_t min_points = 8;
+  double min_point_fraction = 0.5;
+  // Largest angular gap between neighbouring wall points about the centre: the larger of max_gap_rad
+  // and max_gap_steps head steps (two pings missing in a row); wider is CoverageGap (no fit: an ellipse
+  // through a wide hole is unconstrained). 30 deg = three missing 9 deg pings. (0, 2 pi]; >= 1.
   double max_gap_rad = 0.5235987755982988;
+  double max_gap_steps = 3.0;
   // Largest fraction of the window's pings without a centre-track value before CentreTrackGap (points
   // without a centre are dropped: they cannot be compensated). [0, 1].
   double max_centre_gap_fraction = 0.2;
@@ -85,7 +88,9 @@ void visit_fields(V& v, SectionBuilderOptions& o) {
   v("window_rad", o.window_rad);
   v("stride_rad", o.stride_rad);
   v("min_points", o.min_points);
+  v("min_point_fraction", o.min_point_fraction);
   v("max_gap_rad", o.max_gap_rad);
+  v("max_gap_steps", o.max_gap_steps);
   v("max_centre_gap_fraction", o.max_centre_gap_fraction);
   v("max_ping_gap_s", o.max_ping_gap_s);
 }
@@ -103,6 +108,7 @@ struct Section {
   std::size_t pings_without_range = 0;
   std::size_t pings_without_centre = 0;
   double max_gap_rad = 0.0;  // largest angular gap between points about the track centre
+  double step_rad = 0.0;     // mean head step between the window's pings
   SectionFlags flags = 0;    // builder's flags (0 = nothing against it yet)
   std::size_t point_count = 0;
   std::array<SectionPoint, SectionBuilderOptions::kMaxPings> points{};
