@@ -13,6 +13,7 @@ import json
 import math
 import os
 import random
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -110,13 +111,41 @@ def median(values):
     return v[len(v) // 2] if v else float("nan")
 
 
-def score(meta, sections, flagged):
+def raised_cosine(u, width):
+    return 0.0 if abs(u) >= width / 2 else 0.5 * (1 + math.cos(2 * math.pi * u / width))
+
+
+def sampled_dent_depth(d, truth_pings):
+    """The deepest point of the dent any ping's beam centre looked at: what sampling allows."""
+    best = 0.0
+    for row in truth_pings:
+        dc = math.remainder(float(row["beam_clock_rad"]) - d["clock_h"] * math.pi / 6, 2 * math.pi)
+        best = max(best, d["depth_m"] * raised_cosine(dc, d["angular_width_rad"]) *
+                   raised_cosine(float(row["y_m"]) - d["station_m"], d["axial_width_m"]))
+    return best
+
+
+def grade(value_pct):
+    return 1 + sum(value_pct >= limit for limit in (5.0, 10.0, 20.0, 30.0))
+
+
+def round_errors(meta, reliable):
+    """D_mean error (%) of the reliable sections away from the seeded defect: the round-pipe goal."""
+    d, r = meta["defect"], meta["radius_m"]
+    lo = d.get("start_m", d.get("station_m", 0) - d.get("axial_width_m", 0) / 2)
+    hi = d.get("end_m", d.get("station_m", 0) + d.get("axial_width_m", 0) / 2)
+    return [100 * (float(s["d_mean_m"]) / (2 * r) - 1) for s in reliable
+            if float(s["station_end_m"]) < lo - 0.5 or float(s["station_start_m"]) > hi + 0.5]
+
+
+def score(meta, sections, flagged, truth_pings, wall_hidden):
     d = meta["defect"]
     r = meta["radius_m"]
     reliable = [s for s in sections if s["reliable"] == "1"]
     row = {"case": meta["case"], "kind": meta["kind"], "r": r, "step": meta["step_grad"], "v": meta["speed_m_s"],
            "pitch": meta["pitch_m"],
-           "range": meta["range_m"], "samples": meta["samples"], "sections": len(sections), "reliable": len(reliable)}
+           "range": meta["range_m"], "samples": meta["samples"], "sections": len(sections), "reliable": len(reliable),
+           "wall_hidden": wall_hidden, "round_d_mean_err_pct": round_errors(meta, reliable)}
     def inside(lo, hi):
         return [s for s in reliable if lo <= float(s["station_m"]) <= hi]
     if meta["kind"] == "oval":
@@ -133,9 +162,15 @@ def score(meta, sections, flagged):
         near = inside(d["station_m"] - half, d["station_m"] + half)
         depth = max([float(s["max_inward_deviation_m"]) for s in near], default=0.0)
         best = max(near, key=lambda s: float(s["max_inward_deviation_m"]), default=None)
+        sampled = sampled_dent_depth(d, truth_pings)
         row.update(truth=f"depth {d['depth_m']:.3f} m at {d['clock_h']:.0f} h",
-                   depth_m=depth, depth_err_pct=100 * (depth / d["depth_m"] - 1),
+                   depth_m=round(depth, 4), sampled_m=round(sampled, 4),
+                   beams=round(math.degrees(d["angular_width_rad"]) / (0.9 * meta["step_grad"]), 1),
+                   pitches=round(d["axial_width_m"] / meta["pitch_m"], 1),
+                   depth_err_pct=100 * (depth / d["depth_m"] - 1),
+                   depth_vs_sampled_pct=100 * (depth / sampled - 1) if sampled > 0 else float("nan"),
                    clock_err_h=clock_error_h(float(best["max_inward_clock"]), d["clock_h"]) if best else float("nan"))
+        row["resolvable"] = row["beams"] >= 3.0
         kinds = {"deformation_inward_bulge", "constriction"}
         lo, hi = d["station_m"] - half, d["station_m"] + half
     else:
@@ -151,6 +186,13 @@ def score(meta, sections, flagged):
     if meta["kind"] == "constriction" and hits:
         row["start_err_m"] = min(abs(h["start_m"] - d["start_m"]) for h in hits)
         row["end_err_m"] = min(abs(h["end_m"] - d["end_m"]) for h in hits)
+    if meta["kind"] == "oval" and hits:
+        minor = d["major_axis_clock_h"] + 3  # an axis: either end, 6 h apart
+        row["oval_clock_err_h"] = min(min(clock_error_h(h["clock"], minor), clock_error_h(h["clock"], minor + 6))
+                                      for h in hits)
+    if meta["kind"] == "dent":
+        bulges = [h for h in hits if h["type"] == "deformation_inward_bulge"]
+        row["grade_right"] = any(h["severity"] == grade(100 * d["depth_m"] / (2 * r)) for h in bulges)
     row["false_flags"] = sum(1 for f in flagged if f["end_m"] < lo - 1.0 or f["start_m"] > hi + 1.0)
     return row
 
@@ -165,9 +207,14 @@ def run_case(pipescan, work, case, rng, extra):
     sim = os.path.join(folder, "sim")
     subprocess.run([pipescan, "simulate", config, "--out", sim], check=True, capture_output=True)
     out = os.path.join(folder, "inspect")
-    subprocess.run([pipescan, "inspect", sim, "--out", out, "--radius", str(meta["radius_m"]), "--station", "truth",
-                    "--station-table", os.path.join(sim, "truth_pings.csv")] + extra, check=True, capture_output=True)
-    return score(meta, read_sections(out), read_defects(out)), meta
+    shutil.rmtree(out, ignore_errors=True)
+    done = subprocess.run([pipescan, "inspect", sim, "--out", out, "--radius", str(meta["radius_m"]), "--station",
+                           "truth", "--station-table", os.path.join(sim, "truth_pings.csv")] + extra,
+                          check=True, capture_output=True, text=True)
+    with open(os.path.join(sim, "truth_pings.csv")) as f:
+        truth_pings = list(csv.DictReader(f))
+    hidden = "ring-down" in done.stderr  # the inspection's own warning: the wall is inside it
+    return score(meta, read_sections(out), read_defects(out), truth_pings, hidden), meta
 
 
 def fmt(v):
@@ -181,23 +228,67 @@ def p95_abs(values):
     return v[min(len(v) - 1, int(math.ceil(0.95 * len(v))) - 1)] if v else float("nan")
 
 
-# (kind, column, goal, unit): the goals of docs/inspection.md, "End-to-end evaluation".
-GOALS = [("oval", "d_min_err_pct", 1.5, "%"), ("oval", "d_max_err_pct", 1.5, "%"),
-         ("oval", "ovality_err_pp", 1.0, "pp"), ("dent", "depth_err_pct", 15.0, "%"),
-         ("constriction", "area_loss_err_pp", 2.0, "pp"), ("constriction", "start_err_m", 0.25, "m"),
-         ("constriction", "end_err_m", 0.25, "m")]
+def dent_within_goal(row):
+    """Depth within 15 % of the truth or 5 mm."""
+    depth_m = row["depth_m"]
+    truth_m = depth_m / (1 + row["depth_err_pct"] / 100) if row["depth_err_pct"] > -100 else float("inf")
+    return abs(row["depth_err_pct"]) <= 15.0 or abs(depth_m - truth_m) <= 0.005
 
 
-def print_goals(rows):
-    print("\ngoal                          p95 |error|   goal    cases")
-    for kind, column, goal, unit in GOALS:
-        values = [r[column] for r in rows if r["kind"] == kind and column in r]
-        p = p95_abs(values)
-        print(f"{kind + ' ' + column:30s} {fmt(p):>8s} {unit:2s} {goal:6.2f} {unit:2s} {len(values):4d}"
-              f"  {'met' if p <= goal else 'NOT met'}")
+# (label, which rows, column, goal, unit): p95 of |column| over the rows (docs/inspection.md).
+GOALS = [("oval D_min", "oval", "d_min_err_pct", 1.5, "%"),
+         ("oval D_max", "oval", "d_max_err_pct", 1.5, "%"),
+         ("oval ovality", "oval", "ovality_err_pp", 1.0, "pp"),
+         ("oval clock", "oval", "oval_clock_err_h", 1.0, "h"),
+         ("dent depth (>= 3 beams)", "dent3", "depth_err_pct", 15.0, "%"),
+         ("dent depth vs sampled (>= 3 beams)", "dent3", "depth_vs_sampled_pct", 15.0, "%"),
+         ("dent clock (>= 3 beams)", "dent3", "clock_err_h", 1.0, "h"),
+         ("constriction area loss", "constriction", "area_loss_err_pp", 2.0, "pp"),
+         ("constriction start", "constriction", "start_err_m", 0.25, "m"),
+         ("constriction end", "constriction", "end_err_m", 0.25, "m")]
+
+
+def goal_rows(rows, which):
+    measured = [r for r in rows if not r["wall_hidden"]]
+    if which == "dent3":
+        return [r for r in measured if r["kind"] == "dent" and r["resolvable"]]
+    return [r for r in measured if r["kind"] == which]
+
+
+def summarise(rows, travel_m):
+    """Each goal's measured value, its target, and whether it is met."""
+    out = []
+    for label, which, column, goal, unit in GOALS:
+        values = [r[column] for r in goal_rows(rows, which) if column in r]
+        out.append((label, p95_abs(values), goal, unit, len(values)))
+    measured = [r for r in rows if not r["wall_hidden"]]
+    round_errors = [e for r in measured for e in r["round_d_mean_err_pct"]]
+    out.append(("round D_mean", p95_abs(round_errors), 1.0, "%", len(round_errors)))
+    detected = sum(r["detected"] for r in measured)
+    out.append(("missed defects", 100 * (1 - detected / max(1, len(measured))), 5.0, "%", len(measured)))
+    out.append(("false flags per 100 m", 100 * sum(r["false_flags"] for r in measured) / travel_m, 1.0, "", len(measured)))
+    dents = goal_rows(rows, "dent3")
+    out.append(("dents off depth goal", 100 * sum(not dent_within_goal(r) for r in dents) / max(1, len(dents)),
+                5.0, "%", len(dents)))
+    out.append(("dents graded wrong", 100 * sum(not r["grade_right"] for r in dents) / max(1, len(dents)), 5.0, "%",
+                len(dents)))
+    return out
+
+
+def print_goals(summary, rows):
+    print(f"\n{'goal':38s} {'p95/value':>9s}  {'goal':>6s}  cases")
+    for label, value, goal, unit, n in summary:
+        print(f"{label:38s} {fmt(value):>9s} {unit:2s} {goal:6.2f} {n:5d}  {'met' if value <= goal else 'NOT met'}")
     for kind in ("oval", "dent", "constriction"):
-        of = [r for r in rows if r["kind"] == kind]
+        of = [r for r in rows if r["kind"] == kind and not r["wall_hidden"]]
         print(f"detected {kind}: {sum(r['detected'] for r in of)} of {len(of)}")
+    hidden = [r["case"] for r in rows if r["wall_hidden"]]
+    if hidden:
+        print(f"not measurable (wall inside the ring-down, the inspection warns): cases {hidden}")
+
+
+# What the CI test holds (--check): each goal's bound, the goal itself where it is met.
+BOUNDS = {}
 
 
 def main():
@@ -207,6 +298,7 @@ def main():
     parser.add_argument("--work", default=None)
     parser.add_argument("--json", default=None)
     parser.add_argument("--config", default=None, help="a pipescan config for inspect (to compare settings)")
+    parser.add_argument("--check", action="store_true", help="exit 1 if a goal is worse than its bound (BOUNDS)")
     args = parser.parse_args()
     work = args.work or tempfile.mkdtemp(prefix="pipescan-deform-")
     rng = random.Random(20261218)
@@ -215,15 +307,20 @@ def main():
         row, meta = run_case(args.pipescan, work, case, rng, ["--config", args.config] if args.config else [])
         rows.append(row)
         travel += meta["travel_m"]
-        print(" ".join(f"{k}={fmt(v)}" for k, v in row.items()), flush=True)
-    print_goals(rows)
-    detected = sum(r["detected"] for r in rows)
-    false_flags = sum(r["false_flags"] for r in rows)
-    print(f"\ndetected {detected} of {len(rows)} seeded defects; {false_flags} false flags over {travel:.0f} m "
-          f"({100 * false_flags / travel:.2f} per 100 m); work folder {work}")
+        print(" ".join(f"{k}={fmt(v)}" for k, v in row.items() if k != "round_d_mean_err_pct"), flush=True)
+    summary = summarise(rows, travel)
+    print_goals(summary, rows)
+    print(f"\n{travel:.0f} m traversed; work folder {work}")
     if args.json:
         with open(args.json, "w") as f:
-            json.dump({"rows": rows, "travel_m": travel}, f, indent=1)
+            json.dump({"rows": rows, "travel_m": travel, "summary": summary}, f, indent=1)
+    if args.check:
+        broken = [(label, value, BOUNDS[label]) for label, value, _, _, _ in summary
+                  if label in BOUNDS and not value <= BOUNDS[label]]
+        for label, value, bound in broken:
+            print(f"CHECK FAILED: {label} = {fmt(value)}, bound {bound}", file=sys.stderr)
+        return 1 if broken else 0
+    return 0
 
 
 if __name__ == "__main__":

@@ -27,6 +27,8 @@ constexpr double kTaperRidge_m2 = 1e-4;
 constexpr double kTaperSignificance = 3.0;
 // An ellipse has five parameters: six points are the fewest that over-determine it.
 constexpr std::size_t kMinEllipsePoints = 6;
+// A dent's run left out of the shape covers less than a third of the points (a wider one is the shape).
+constexpr std::size_t kDentMaxShareDivisor = 3;
 // A believable ellipse against the circle's radius r, bounds far outside any real deformation:
 // past them the IRLS weights have lost the wall, and the previous iterate is kept.
 constexpr double kMinSemiMinorFraction = 0.2;    // semi-minor axis >= 0.2 r
@@ -98,6 +100,12 @@ constexpr std::pair<std::string_view, std::string_view> kConventions[] = {
 
 std::vector<std::string> validate(const SectionFitOptions& o) {
   std::vector<std::string> e;
+  if (!(o.dent_exclusion_sigmas > 0.0 && std::isfinite(o.dent_exclusion_sigmas)))
+    add_error(e, "SectionFitOptions", "dent_exclusion_sigmas", o.dent_exclusion_sigmas,
+              "must be finite and > 0");
+  if (!(o.dent_edge_sigmas > 0.0 && o.dent_edge_sigmas <= o.dent_exclusion_sigmas))
+    add_error(e, "SectionFitOptions", "dent_edge_sigmas", o.dent_edge_sigmas,
+              "must be in (0, dent_exclusion_sigmas]");
   if (!(o.bins >= 8 && o.bins <= SectionFitOptions::kMaxBins && o.bins % 4 == 0))
     add_error(e, "SectionFitOptions", "bins", o.bins, "must be a multiple of 4 in [8, kMaxBins]");
   if (o.nominal_diameter_m && !(*o.nominal_diameter_m > 0.0))
@@ -394,16 +402,25 @@ SectionFit SectionFitter::fit(const Section& section, const SectionBase& base) {
     apply_base(result, base, options_.nominal_diameter_m);
     return result;
   }
-  const std::optional<FittedCircle> circle = fit_circle(section);
-  if (!circle) {
+  std::fill_n(excluded_.begin(), point_count, false);
+  std::optional<ShapeFit> fitted = fit_shape(section);
+  if (fitted && exclude_dent(Shape(fitted->ellipse.ellipse, fitted->circle), point_count)) {
+    std::optional<ShapeFit> refit = fit_shape(section);
+    if (!refit) {  // the rest cannot hold the shape: keep the first fit
+      std::fill_n(excluded_.begin(), point_count, false);
+      refit = fit_shape(section);
+    }
+    fitted = refit;
+  }
+  if (!fitted) {
     result.flags |= static_cast<SectionFlags>(SectionFlag::FitFailed);
     apply_base(result, base, options_.nominal_diameter_m);
     return result;
   }
+  const FittedCircle* circle = &fitted->circle;
+  const EllipseFit& ellipse_fit = fitted->ellipse;
   result.circle = *circle;
-  result.circle_rms_m = circle_residuals(*circle, point_count);
-  station_offsets(section, circle->centre_m);
-  const EllipseFit ellipse_fit = fit_ellipse(section, *circle);
+  result.circle_rms_m = fitted->circle_rms_m;
   const Shape shape(ellipse_fit.ellipse, *circle);
   result.taper = ellipse_fit.taper;
   result.ellipse_ok = shape.ellipse.has_value();
@@ -426,6 +443,52 @@ SectionFit SectionFitter::fit(const Section& section, const SectionBase& base) {
   result.fitted = true;
   apply_base(result, base, options_.nominal_diameter_m);
   return result;
+}
+
+std::optional<SectionFitter::ShapeFit> SectionFitter::fit_shape(const Section& section) {
+  const std::optional<FittedCircle> circle = fit_circle(section);
+  if (!circle) return std::nullopt;
+  ShapeFit out;
+  out.circle = *circle;
+  out.circle_rms_m = circle_residuals(*circle, section.point_count);
+  station_offsets(section, circle->centre_m);
+  out.ellipse = fit_ellipse(section, *circle);
+  return out;
+}
+
+// --- A dent's run: around the deepest point (by clock angle about the shape), the neighbours deeper
+// than the edge bar; only when the deepest is past the exclusion bar and the run is narrow enough.
+bool SectionFitter::exclude_dent(const Shape& shape, std::size_t point_count) {
+  double* residual = residual_.data();
+  for (std::size_t i = 0; i < point_count; ++i) {
+    const Eigen::Vector2d d = xy_[i] - shape.centre_m;
+    residual[i] = d.norm() - shape.radius_toward(d);
+    angle_[i] = clock_of(d);
+    order_[i] = i;
+  }
+  const double sigma =
+      robust_scale(residual, nullptr, point_count, scratch_.data(), options_.residual_scale_floor_m);
+  std::sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(point_count),
+            [&](std::size_t a, std::size_t b) { return angle_[a] < angle_[b]; });
+  std::size_t deepest = 0;
+  for (std::size_t q = 1; q < point_count; ++q)
+    if (residual[order_[q]] < residual[order_[deepest]]) deepest = q;
+  if (!(residual[order_[deepest]] < -options_.dent_exclusion_sigmas * sigma)) return false;
+  const double edge = -options_.dent_edge_sigmas * sigma;
+  const std::size_t most = point_count / kDentMaxShareDivisor;
+  std::size_t before = 0, after = 0;  // run = deepest - before .. deepest + after (circular)
+  auto at = [&](std::size_t q) { return residual[order_[q % point_count]]; };
+  while (before + after + 1 < most && at(deepest + point_count - before - 1) < edge) ++before;
+  while (before + after + 1 < most && at(deepest + after + 1) < edge) ++after;
+  if (before + after + 1 >= most) return false;
+  // A dent, not a spike among noise: inward_support_points of the run are half the bar deep.
+  std::size_t deep = 0;
+  for (std::size_t k = 0; k <= before + after; ++k)
+    deep += at(deepest + point_count - before + k) < -0.5 * options_.dent_exclusion_sigmas * sigma;
+  if (deep < options_.inward_support_points) return false;
+  for (std::size_t k = 0; k <= before + after; ++k)
+    excluded_[order_[(deepest + point_count - before + k) % point_count]] = true;
+  return true;
 }
 
 // --- Robust circle: start at the track centre with the median radius, Tukey IRLS Gauss-Newton.
@@ -458,7 +521,7 @@ std::optional<Eigen::Vector3d> SectionFitter::circle_step(const Eigen::Vector2d&
   Eigen::Matrix3d jtj = Eigen::Matrix3d::Zero();
   Eigen::Vector3d jtr = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < point_count; ++i) {
-    weight[i] = tukey(residual[i], options_.tukey_c * sigma);
+    weight[i] = excluded_[i] ? 0.0 : tukey(residual[i], options_.tukey_c * sigma);
     if (weight[i] <= 0.0) continue;
     const Eigen::Vector2d d = xy_[i] - centre;
     const double dn = d.norm();
@@ -533,7 +596,7 @@ SectionFitter::EllipseFit SectionFitter::fit_ellipse(const Section& section, con
   for (std::size_t i = 0; i < point_count; ++i) keep_[i] = residual[i] < gross_out;
   for (std::size_t i = 0; i < point_count; ++i) {
     raw_[i] = section.points[i].pipe_m;
-    weight[i] = std::abs(residual[i]) < gross_out ? 1.0 : 0.0;
+    weight[i] = std::abs(residual[i]) < gross_out && !excluded_[i] ? 1.0 : 0.0;
   }
   EllipseFit out;
   out.residual_sigma_m = options_.residual_scale_floor_m;
@@ -550,7 +613,8 @@ SectionFitter::EllipseFit SectionFitter::fit_ellipse(const Section& section, con
     out.residual_sigma_m =
         robust_scale(residual, weight, point_count, scratch_.data(), options_.residual_scale_floor_m);
     for (std::size_t i = 0; i < point_count; ++i)
-      weight[i] = keep_[i] ? tukey(residual[i], options_.tukey_c * out.residual_sigma_m) : 0.0;
+      weight[i] =
+          keep_[i] && !excluded_[i] ? tukey(residual[i], options_.tukey_c * out.residual_sigma_m) : 0.0;
     if (it + 1 < options_.iterations) {
       const double applied = significant_taper(out.taper, sums.swd, sums.swdd, sums.sw, out.residual_sigma_m);
       if (applied != out.taper) {
@@ -611,7 +675,7 @@ double SectionFitter::reweight_about_circle(const FittedCircle& circle, std::siz
   const double sigma =
       robust_scale(residual, nullptr, point_count, scratch_.data(), options_.residual_scale_floor_m);
   for (std::size_t i = 0; i < point_count; ++i)
-    weight[i] = keep_[i] ? tukey(residual[i], options_.tukey_c * sigma) : 0.0;
+    weight[i] = keep_[i] && !excluded_[i] ? tukey(residual[i], options_.tukey_c * sigma) : 0.0;
   return sigma;
 }
 

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -216,6 +217,26 @@ TEST(SectionFitter, DentIsMeasuredAtItsClockAndDepth) {
   EXPECT_LT(f.inward_depth_m, 0.045);
   EXPECT_NEAR(f.circle.radius_m, 0.23, 0.003);  // the dent is down-weighted, not averaged in
   EXPECT_EQ(clock_hour(f.max_inward_clock_rad), 4);
+}
+
+// A narrow deep dent (30 deg, 40 % of r, four beams at 7.2 deg) reads at the depth of its deepest
+// sampled point against the base, and the shape keeps the undented wall's centre.
+TEST(SectionFitter, ANarrowDeepDentReadsAtItsDeepestSampledPoint) {
+  const double width = kPi / 6.0, depth = 0.06;
+  double sampled = 0.0;  // the deepest point the 50 beams hit
+  const auto dented = [&](double t, double) {
+    const double d = std::remainder(t, 2.0 * kPi);
+    const double inward =
+        std::abs(d) < width / 2 ? depth * 0.5 * (1.0 + std::cos(2.0 * kPi * d / width)) : 0.0;
+    sampled = std::max(sampled, inward);
+    return 0.15 - inward;
+  };
+  const Section s = make_section(50, dented, Eigen::Vector2d::Zero(), 0.002);
+  const SectionFit f = SectionFitter().fit(s, nominal_base(0.30));
+  ASSERT_TRUE(f.fitted);
+  EXPECT_NEAR(f.max_inward_deviation_m, sampled, 0.004);
+  EXPECT_EQ(clock_hour(f.max_inward_clock_rad), 12);
+  EXPECT_LT(f.circle.centre_m.norm(), 0.002);
 }
 
 TEST(SectionFitter, TaperAlongTheHelixIsRemovedAndTheSectionReportedAtItsMeanStation) {

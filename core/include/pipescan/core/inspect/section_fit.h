@@ -61,6 +61,12 @@ struct SectionFitOptions {
   bool debias_axes = true;
   // TooManyOutliers when fewer than this fraction of the points carry weight in the final fit. (0, 1].
   double min_inlier_fraction = 0.6;
+  // A dent pulls the fitted shape toward itself, so it reads shallower. When the deepest point lies this
+  // many residual sigmas inside the shape and inward_support_points of its run (neighbours deeper than
+  // dent_edge_sigmas, under a third of the points) half as deep, the run is left out and the shape
+  // refitted; the dent stays in the profile. > 0.
+  double dent_exclusion_sigmas = 4.0;
+  double dent_edge_sigmas = 1.0;
 };
 
 // The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
@@ -79,6 +85,8 @@ void visit_fields(V& v, SectionFitOptions& o) {
   v("max_residual_fraction", o.max_residual_fraction);
   v("debias_axes", o.debias_axes);
   v("min_inlier_fraction", o.min_inlier_fraction);
+  v("dent_exclusion_sigmas", o.dent_exclusion_sigmas);
+  v("dent_edge_sigmas", o.dent_edge_sigmas);
 }
 
 std::vector<std::string> validate(const SectionFitOptions& options);  // empty = valid
@@ -213,7 +221,16 @@ class SectionFitter {
     double swd = 0.0, swdd = 0.0, sw = 0.0;
   };
 
+  struct ShapeFit {
+    FittedCircle circle;
+    double circle_rms_m = 0.0;
+    EllipseFit ellipse;
+  };
   // Each step reads and writes the scratch arrays below, in the order fit() calls them.
+  // Circle, then the ellipse (and taper) about it; nullopt when the circle fails.
+  std::optional<ShapeFit> fit_shape(const Section& section);
+  // Marks the deepest inward run of points in excluded_ (true) when it is a dent by the options.
+  bool exclude_dent(const Shape& shape, std::size_t point_count);
   // nullopt: the Gauss-Newton failed or the circle leaves the vehicle outside.
   std::optional<FittedCircle> fit_circle(const Section& section);
   // One Tukey-weighted Gauss-Newton step (centre, radius); nullopt when singular.
@@ -249,6 +266,7 @@ class SectionFitter {
   std::array<double, SectionBuilderOptions::kMaxPings> angle_{};
   std::array<std::size_t, SectionBuilderOptions::kMaxPings> order_{};
   std::array<bool, SectionBuilderOptions::kMaxPings> keep_{};
+  std::array<bool, SectionBuilderOptions::kMaxPings> excluded_{};  // a dent's points: no weight
   std::array<bool, SectionBuilderOptions::kMaxPings> keep_profile_{};
   std::array<Eigen::Vector2d, SectionBuilderOptions::kMaxPings> raw_{};
   std::array<double, SectionBuilderOptions::kMaxPings> ds_{};
