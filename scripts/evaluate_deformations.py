@@ -287,8 +287,13 @@ def print_goals(summary, rows):
         print(f"not measurable (wall inside the ring-down, the inspection warns): cases {hidden}")
 
 
-# What the CI test holds (--check): each goal's bound, the goal itself where it is met.
-BOUNDS = {}
+# What the CI test holds (--check): each goal's bound, the goal itself where it is met, else the level
+# measured when it was last changed plus a margin (docs/inspection.md has the measured table).
+BOUNDS = {"oval D_min": 2.2, "oval D_max": 3.6, "oval ovality": 1.6, "oval clock": 1.0,
+          "dent depth (>= 3 beams)": 80.0, "dent depth vs sampled (>= 3 beams)": 80.0, "dent clock (>= 3 beams)": 2.0,
+          "constriction area loss": 2.0, "constriction start": 0.45, "constriction end": 1.8, "round D_mean": 2.6,
+          "missed defects": 18.0, "false flags per 100 m": 2.0, "dents off depth goal": 75.0,
+          "dents graded wrong": 86.0}
 
 
 def main():

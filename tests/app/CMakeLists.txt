@@ -13,3 +13,11 @@ pipescan_add_app_test(evaluate_command LIBS pipescan::io)
 pipescan_add_app_test(track_command LIBS pipescan::io)
 pipescan_add_app_test(report_command LIBS Qt6::Gui pipescan::io)
 pipescan_add_app_test(auto_transmit LIBS pipescan::io)
+
+# The end-to-end deformation evaluation: 24 rendered traversals through every stage, each goal held
+# at its goal where it is met and at its measured level otherwise (BOUNDS in the script).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME DeformationEvaluation.EndToEndHoldsEachGoalAtItsMeasuredLevel
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/evaluate_deformations.py
+                 $<TARGET_FILE:pipescan> --check --work ${CMAKE_CURRENT_BINARY_DIR}/deformation_evaluation)
+set_tests_properties(DeformationEvaluation.EndToEndHoldsEachGoalAtItsMeasuredLevel PROPERTIES TIMEOUT 600)
