@@ -33,8 +33,8 @@ TEST(InspectionAnalysis, SpoolsPingsAndSectionProfilesAndReadsThemBackWhole) {
   pipeline::apply_session(session, options, false);
   auto result = analyse_inspection(session, options);
   ASSERT_TRUE(result) << io::to_string(result.error());
-  // All the pings, in time order (451 records of 72 bytes fit the first 64 KiB chunk: in memory).
-  EXPECT_EQ(result->pings.size(), 451u);
+  // All the pings, in time order (901 records of 72 bytes fit the first 64 KiB chunk: in memory).
+  EXPECT_EQ(result->pings.size(), 901u);
   double last_t = -INFINITY;
   std::size_t seen = 0, with_range = 0;
   result->pings.for_each([&](const PingRecord& p) {
@@ -43,8 +43,8 @@ TEST(InspectionAnalysis, SpoolsPingsAndSectionProfilesAndReadsThemBackWhole) {
     ++seen;
     with_range += std::isfinite(p.range_m) ? 1 : 0;
   });
-  EXPECT_EQ(seen, 451u);
-  EXPECT_GT(with_range, 440u);
+  EXPECT_EQ(seen, 901u);
+  EXPECT_GT(with_range, 880u);
   // Summaries hold no profile; section(k) brings it back, and it is the section's own: D_mean is
   // twice the mean of its radial profile.
   ASSERT_GT(result->sections.size(), 5u);
