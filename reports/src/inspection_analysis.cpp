@@ -1,6 +1,7 @@
 #include "pipescan/reports/inspection_analysis.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -148,12 +149,14 @@ class ResultCollector final : public pipeline::PipelineObserver {
     for (const auto& w : ping.track.warnings) add_warning(w);
     result_.pings.push_back(record_of(ping));
     const core::CentreEstimate& est = ping.track.output.estimate;
+    const core::SonarProfile& profile = *ping.profile;
+    const double step =
+        last_angle_ ? std::abs(std::remainder(profile.angle_rad - *last_angle_, kTwoPi)) : 0.0;
+    last_angle_ = profile.angle_rad;
+    if (step > 0.0)
+      ++step_counts_[std::min(kStepBins - 1, static_cast<std::size_t>(std::lround(step / kGrad_rad)))];
     if (figures_.enabled) {
-      const core::SonarProfile& profile = *ping.profile;
       add_to_waterfall(result_.waterfall, profile);
-      const double step =
-          last_angle_ ? std::abs(std::remainder(profile.angle_rad - *last_angle_, kTwoPi)) : 0.0;
-      last_angle_ = profile.angle_rad;
       sweeps_.add(profile, step > 0 ? step : kTwoPi / io::ping::kPing360GradPerTurn,
                   ping.range.filtered_range_m, ping.station.station_m,
                   est.initialised ? est.centre_body_m : Eigen::Vector2d::Zero());
@@ -169,6 +172,7 @@ class ResultCollector final : public pipeline::PipelineObserver {
                                  " further warnings not listed (the first " +
                                  std::to_string(kMaxListedWarnings) + " are)");
     result_.base = totals.base;
+    measure_resolution();
     result_.sweeps = sweeps_.take();
     match_sweeps_to_sections();
   }
@@ -241,8 +245,33 @@ class ResultCollector final : public pipeline::PipelineObserver {
     }
   }
 
+  // The median head step (from the steps' histogram, in gradians) and the median section span.
+  void measure_resolution() {
+    std::size_t total = 0, seen = 0;
+    for (std::size_t c : step_counts_) total += c;
+    for (std::size_t k = 0; k < kStepBins && total > 0; ++k) {
+      seen += step_counts_[k];
+      if (2 * seen >= total) {
+        result_.resolution.angular_step_rad = static_cast<double>(k) * kGrad_rad;
+        break;
+      }
+    }
+    std::vector<double> spans;
+    spans.reserve(result_.sections.size());
+    for (const auto& s : result_.sections)
+      spans.push_back(std::abs(s.fit.station_end_m - s.fit.station_start_m));
+    if (spans.empty()) return;
+    std::nth_element(spans.begin(), spans.begin() + static_cast<std::ptrdiff_t>(spans.size() / 2),
+                     spans.end());
+    result_.resolution.helix_pitch_m = spans[spans.size() / 2];
+  }
+
+  static constexpr double kGrad_rad = kTwoPi / io::ping::kPing360GradPerTurn;
+  static constexpr std::size_t kStepBins = static_cast<std::size_t>(io::ping::kPing360GradPerTurn) + 1;
+
   InspectionResult& result_;
   const pipeline::InspectionOptions& options_;
+  std::array<std::size_t, kStepBins> step_counts_{};  // head steps seen, by whole gradians
   FigureDataOptions figures_;
   const std::function<void(double)>& progress_;
   SweepKeeper sweeps_;

@@ -93,6 +93,9 @@ json summary_json(const InspectionResult& r) {
            {"station_source", r.station_source}}}};
   if (m.nominal_diameter_m) j["nominal_diameter_m"] = *m.nominal_diameter_m;
   j["worst_defect"] = worst_defect_text(r);  // read back for the index when the report is up to date
+  j["resolution"] = {{"helix_pitch_m", r.resolution.helix_pitch_m},
+                     {"angular_step_deg", r.resolution.angular_step_rad * 180.0 / std::numbers::pi},
+                     {"note", resolution_note(r.resolution)}};
   j["options"] = r.options;
   json conventions = json::object();
   for (const auto& [field, convention] : core::section_conventions())

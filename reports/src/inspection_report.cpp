@@ -94,6 +94,7 @@ io::Result<void> write_report(const std::filesystem::path& out, const Inspection
               {0.08, 0.3, 0.1, 0.1, 0.24, 0.08, 0.1});
   }
   pdf.paragraph(core::describe_rules(o.rules));
+  pdf.paragraph(resolution_note(r.resolution));
   pdf.heading("Figures", 2);
   for (const auto& f : figures)
     pdf.image(f.image, f.caption, f.image.width() == f.image.height() ? 0.6 : 1.0);

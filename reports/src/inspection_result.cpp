@@ -2,8 +2,27 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <numbers>
+#include <sstream>
 
 namespace pipescan::reports {
+
+std::string resolution_note(const ScanResolution& r) {
+  constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+  // A dent reads its full depth (within 15 %) when the nearest pass is within an eighth of its length.
+  constexpr double kFullDepthTurns = 4.0;
+  constexpr double kMeasuredBeams = 2.0;
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(2) << "Scan resolution: one head turn covers " << r.helix_pitch_m
+      << " m of pipe, so a dent or ring shorter than that can fall between the passes at its clock, and a "
+         "dent reads its full depth only when it is about "
+      << kFullDepthTurns * r.helix_pitch_m << " m long or more; around the pipe one ping every "
+      << std::setprecision(1) << r.angular_step_rad * kDegPerRad << " deg, so a dent narrower than "
+      << kMeasuredBeams * r.angular_step_rad * kDegPerRad
+      << " deg (two beams) is not measured. Inspect slower, or with a finer step, to resolve smaller ones.";
+  return out.str();
+}
 
 double InspectionResult::length_m() const {
   double lo = INFINITY, hi = -INFINITY;

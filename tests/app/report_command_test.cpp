@@ -83,6 +83,13 @@ TEST(ReportCommand, OneSessionGivesAPdfFiguresPlyAndJsonWithTheRightContent) {
   // The constriction of this case (8.0-9.5 m of pipe; the traversal starts at 1.0 m, constant speed from
   // 0) shows as area loss beyond the 5 % band near its end.
   EXPECT_GT(summary["worst_area_loss_pct"].get<double>(), 8.0);
+  // Both dents and the ring are found (the case is slow enough for the helix to cross each dent).
+  EXPECT_EQ(summary["defects_by_type"].value("deformation_inward_bulge", 0), 2);
+  EXPECT_EQ(summary["defects_by_type"].value("constriction", 0), 1);
+  // The scan's resolution: 10-gradian steps, a turn in 2.67 s at the default 0.25 m/s stations.
+  EXPECT_NEAR(summary["resolution"]["angular_step_deg"].get<double>(), 9.0, 1e-9);
+  EXPECT_NEAR(summary["resolution"]["helix_pitch_m"].get<double>(), 0.25 * 39.0 / 15.0, 0.02);
+  EXPECT_NE(text.find("Scan resolution: one head turn covers 0.65 m"), std::string::npos);
   // PNGs: sizes, and the polar image of a round pipe puts the detected wall points (red) on a ring at
   // the wall's pixel radius: 640 px image, 2.5 r range at the edge -> r at 320 / 2.5 = 128 px.
   const QImage waterfall(QString::fromStdString((dir / "waterfall.png").string()));

@@ -93,6 +93,16 @@ struct Waterfall {
       std::vector<float>(static_cast<std::size_t>(kTimeBins) * kRangeBins, NAN);  // [range][time]
 };
 
+// What the scan resolves: the pipe one head turn covers (a feature shorter than it can fall between
+// the passes at its clock) and the head step (a dent narrower than two beams is not measured).
+struct ScanResolution {
+  double helix_pitch_m = 0.0;     // median station span of the sections, each one turn long
+  double angular_step_rad = 0.0;  // median head step between consecutive pings
+};
+
+// The report's note on it: what falls between the passes, what is too narrow to measure.
+std::string resolution_note(const ScanResolution& resolution);
+
 struct InspectionResult {
   std::string id;
   io::Session session;  // inputs and metadata (metadata may be empty for a bare log)
@@ -112,6 +122,7 @@ struct InspectionResult {
   std::size_t section_bins = 72;
   std::vector<SweepSnapshot> sweeps;
   Waterfall waterfall;
+  ScanResolution resolution;
 
   double length_m() const;                             // station span covered by sections (or pings)
   SectionRecord section(std::size_t k) const;          // sections[k] with its profile
