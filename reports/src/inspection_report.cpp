@@ -24,6 +24,9 @@ std::string worst_defect_text(const InspectionResult& r) {
       worst = &d;
   }
   if (!worst) return "none";
+  if (worst->kind == core::DefectKind::InsideNotMeasured)
+    return std::string(core::to_string(worst->kind)) + " " + fmt(worst->max_value, 1) + " % at " +
+           fmt(worst->start_m, 2) + "-" + fmt(worst->end_m, 2) + " m";
   return std::string(core::pacp_code(worst->kind)) + " severity " + std::to_string(worst->severity) + " at " +
          fmt(worst->max_station_m, 2) + " m, " + std::to_string(worst->clock) + " o'clock";
 }
@@ -58,7 +61,7 @@ io::Result<void> write_report(const std::filesystem::path& out, const Inspection
       {0.3, 0.7});
   pdf.heading("Summary", 2);
   std::map<std::string, int> by_code;
-  for (const auto& d : r.defects) by_code[std::string(core::pacp_code(d.kind))]++;
+  for (const auto& d : r.defects) by_code[or_dash(std::string(core::pacp_code(d.kind)))]++;
   std::string counts;
   for (const auto& [code, n] : by_code)
     counts += (counts.empty() ? "" : ", ") + code + ": " + std::to_string(n);
@@ -85,7 +88,7 @@ io::Result<void> write_report(const std::filesystem::path& out, const Inspection
   } else {
     std::vector<std::vector<std::string>> rows;
     for (const auto& d : r.defects) {
-      rows.push_back({std::string(core::pacp_code(d.kind)), std::string(core::to_string(d.kind)),
+      rows.push_back({or_dash(std::string(core::pacp_code(d.kind))), std::string(core::to_string(d.kind)),
                       fmt(d.start_m, 2), fmt(d.end_m, 2),
                       fmt(d.max_value, 1) + " (" + std::string(core::value_name(d.kind)) + ")",
                       std::to_string(d.clock), std::to_string(d.severity)});

@@ -28,6 +28,8 @@ double radius_around(const SectionFit& f, double clock_rad) {
 }
 
 int opposite_hour(int h) { return (h + 5) % 12 + 1; }
+// Fewest points whose median radius says where an unfitted section's wall is.
+constexpr std::size_t kMinPointsForMedian = 6;
 // Distance between the run's last section span and this section's (0 when they overlap), m.
 double span_gap_m(const DefectRun& run, const SectionFit& f) {
   const double lo = std::min(f.station_start_m, f.station_end_m);
@@ -45,6 +47,8 @@ std::string_view to_string(DefectKind kind) {
       return "deformation_elliptical";
     case DefectKind::InwardBulge:
       return "deformation_inward_bulge";
+    case DefectKind::InsideNotMeasured:
+      return "wall_inside_not_measured";
   }
   return "unknown";
 }
@@ -57,6 +61,8 @@ std::string_view pacp_code(DefectKind kind) {
       return "DFE";
     case DefectKind::InwardBulge:
       return "DFBI";
+    case DefectKind::InsideNotMeasured:
+      return "";
   }
   return "";
 }
@@ -69,6 +75,8 @@ std::string_view value_name(DefectKind kind) {
       return "ovality_pct";
     case DefectKind::InwardBulge:
       return "local_deflection_pct";
+    case DefectKind::InsideNotMeasured:
+      return "median_radius_loss_pct";
   }
   return "";
 }
@@ -118,8 +126,12 @@ std::string describe_rules(const DefectDetectorOptions& o) {
       << " head turns of pipe); deformation_inward_bulge (DFBI): two neighbouring points inside the "
          "section's shape by >= max("
       << o.inward_min_depth_pct << " % of D_base, " << o.inward_noise_sigmas << " sigma); merged within "
-      << o.merge_gap_m << " m of the last section's span; severity 1..5 at " << o.grade_limits_pct[0] << "/"
-      << o.grade_limits_pct[1] << "/" << o.grade_limits_pct[2] << "/" << o.grade_limits_pct[3] << " %";
+      << o.merge_gap_m
+      << " m of the last section's span; wall_inside_not_measured: sections too thin in "
+         "coverage to fit whose points' median radius is inside the base by the constriction's area loss; "
+         "severity 1..5 at "
+      << o.grade_limits_pct[0] << "/" << o.grade_limits_pct[1] << "/" << o.grade_limits_pct[2] << "/"
+      << o.grade_limits_pct[3] << " %";
   return out.str();
 }
 
@@ -140,9 +152,20 @@ int DefectDetector::grade(double value_pct) const {
   return g;
 }
 
+// An unreliable section still says where its points are: inside the base circle by the radius loss
+// of the constriction threshold, the stretch is flagged as not measured.
+bool DefectDetector::inside_not_measured(const SectionFit& f) const {
+  if (f.base.diameter_m <= 0.0 || f.points < kMinPointsForMedian) return false;
+  const double area_kept = std::max(0.0, 1.0 - options_.constriction_area_loss_pct / 100.0);
+  return f.points_median_radius_m < 0.5 * f.base.diameter_m * std::sqrt(area_kept);
+}
+
 SectionVerdict DefectDetector::judge(const SectionFit& f) const {
   SectionVerdict v;
-  if (!f.reliable() || !f.fitted) return v;
+  if (!f.reliable() || !f.fitted) {
+    v.inside_not_measured = inside_not_measured(f);
+    return v;
+  }
   const double d_ref = f.base.diameter_m > 0.0 ? f.base.diameter_m : f.d_mean_m;
   const double inward_threshold = std::max(options_.inward_min_depth_pct / 100.0 * d_ref,
                                            options_.inward_noise_sigmas * f.residual_sigma_m);
@@ -196,6 +219,9 @@ void DefectDetector::extend(DefectKind kind, const SectionFit& f) {
       value = 100.0 * f.inward_depth_m / (f.base.diameter_m > 0.0 ? f.base.diameter_m : f.d_mean_m);
       clock = clock_hour(f.inward_clock_rad);
       break;
+    case DefectKind::InsideNotMeasured:
+      value = 100.0 * (1.0 - 2.0 * f.points_median_radius_m / f.base.diameter_m);
+      break;
   }
   Defect& d = run.defect;
   if (!run.open) {
@@ -229,7 +255,8 @@ void DefectDetector::close(DefectKind kind) {
   Defect d = run.defect;
   const double turn_m = d.sections > 0 ? run.span_sum_m / static_cast<double>(d.sections) : 0.0;
   const double min_length =
-      kind == DefectKind::Constriction ? options_.constriction_min_length_m
+      kind == DefectKind::Constriction || kind == DefectKind::InsideNotMeasured
+          ? options_.constriction_min_length_m
       : kind == DefectKind::Elliptical
           ? std::max(options_.elliptical_min_length_m, options_.elliptical_min_turns * turn_m)
           : 0.0;
@@ -242,7 +269,7 @@ std::span<const Defect> DefectDetector::update(const SectionFit& fit, SectionVer
   closed_count_ = 0;
   const SectionVerdict v = judge(fit);
   if (verdict) *verdict = v;
-  const bool flagged[kDefectKinds] = {v.constricted, v.elliptical, v.inward_bulge};
+  const bool flagged[kDefectKinds] = {v.constricted, v.elliptical, v.inward_bulge, v.inside_not_measured};
   for (std::size_t k = 0; k < kDefectKinds; ++k) {
     const auto kind = static_cast<DefectKind>(k);
     if (flagged[k]) {

@@ -397,6 +397,9 @@ double SectionFitter::Shape::radius_toward(const Eigen::Vector2d& direction) con
 SectionFit SectionFitter::fit(const Section& section, const SectionBase& base) {
   SectionFit result = start_fit(section, options_.bins);
   const std::size_t point_count = section.point_count;
+  for (std::size_t i = 0; i < point_count; ++i) residual_[i] = section.points[i].pipe_m.norm();
+  result.points_median_radius_m =
+      point_count > 0 ? median(residual_.data(), point_count, scratch_.data()) : 0.0;
   if ((section.flags & kNotFittedFlags) != 0 || point_count < kMinEllipsePoints) {
     if (point_count < kMinEllipsePoints) result.flags |= static_cast<SectionFlags>(SectionFlag::TooFewPoints);
     apply_base(result, base, options_.nominal_diameter_m);

@@ -165,6 +165,45 @@ TEST(DefectDetector, AnOvalShorterThanATurnOfPipeIsNotADeformation) {
   EXPECT_EQ(defects[0].kind, DefectKind::Elliptical);
 }
 
+// A section too thin in coverage to fit (a coverage gap) whose points lie on a circle of radius r.
+SectionFit unfitted(double station_m, double r) {
+  Section s;
+  s.point_count = s.pings = 20;
+  s.station_m = station_m;
+  s.station_start_m = station_m - 0.2;
+  s.station_end_m = station_m + 0.2;
+  s.flags = static_cast<SectionFlags>(SectionFlag::CoverageGap);
+  for (std::size_t i = 0; i < 20; ++i) {
+    const double t = kPi * (static_cast<double>(i) + 0.5) / 20.0;  // one half of the wall only
+    s.points[i].pipe_m = r * Eigen::Vector2d(std::sin(t), std::cos(t));
+    s.points[i].station_m = station_m;
+  }
+  SectionFitOptions o;
+  o.nominal_diameter_m = kD;
+  return SectionFitter(o).fit(s, {kD, polygon_area_m2(kD, 72), BaseSource::Nominal});
+}
+
+TEST(DefectDetector, AStretchTooThinToMeasureInsideTheBaseIsFlaggedWithHowFar) {
+  DefectDetector det;
+  std::vector<Defect> out;
+  for (double s = 0.0; s <= 6.0; s += 0.1) {
+    const bool inside = s >= 2.0 && s <= 3.0;
+    const SectionFit f = inside               ? unfitted(s, 0.23 * 0.85)
+                         : s > 1.0 && s < 4.0 ? unfitted(s, 0.23)
+                                              : fitted(s, round(0.23));
+    ASSERT_FALSE(inside && f.reliable());
+    for (const Defect& d : det.update(f)) out.push_back(d);
+  }
+  for (const Defect& d : det.finish()) out.push_back(d);
+  ASSERT_EQ(out.size(), 1u);  // the unfitted stretch at the nominal radius is not flagged
+  EXPECT_EQ(out[0].kind, DefectKind::InsideNotMeasured);
+  EXPECT_EQ(to_string(out[0].kind), "wall_inside_not_measured");
+  EXPECT_NEAR(out[0].start_m, 2.0, 0.1);
+  EXPECT_NEAR(out[0].end_m, 3.0, 0.1);
+  EXPECT_NEAR(out[0].max_value, 15.0, 0.5);  // the median point radius 15 % inside
+  EXPECT_EQ(value_name(out[0].kind), "median_radius_loss_pct");
+}
+
 TEST(DefectDetector, GradesFollowTheLimits) {
   DefectDetector det;
   EXPECT_EQ(det.grade(2.0), 1);

@@ -16,15 +16,19 @@
 
 namespace pipescan::core {
 
-enum class DefectKind { Constriction, Elliptical, InwardBulge };
-constexpr std::size_t kDefectKinds = 3;
+// InsideNotMeasured: sections too thin in coverage to fit whose points lie inside the base circle; the
+// stretch is flagged (where, how far) rather than dropped.
+enum class DefectKind { Constriction, Elliptical, InwardBulge, InsideNotMeasured };
+constexpr std::size_t kDefectKinds = 4;
 
-std::string_view to_string(
-    DefectKind kind);  // "constriction", "deformation_elliptical", "deformation_inward_bulge"
+// "constriction", "deformation_elliptical", "deformation_inward_bulge", "wall_inside_not_measured"
+std::string_view to_string(DefectKind kind);
 // PACP code: DFE (deformed flexible, elliptical), DFBI (bulging, inverse curvature), MSC (shape/size
-// change: PACP has no deformation code for a round, uniform reduction; see docs/inspection.md).
+// change: PACP has no deformation code for a round, uniform reduction; see docs/inspection.md); none
+// ("") for a stretch not measured.
 std::string_view pacp_code(DefectKind kind);
-// The metric max_value holds: "area_loss_pct", "ovality_pct", "local_deflection_pct".
+// The metric max_value holds: "area_loss_pct", "ovality_pct", "local_deflection_pct",
+// "median_radius_loss_pct" (100 (r_base - median point radius) / r_base).
 std::string_view value_name(DefectKind kind);
 
 struct DefectDetectorOptions {
@@ -104,6 +108,7 @@ struct SectionVerdict {
   bool constricted = false;
   bool elliptical = false;
   bool inward_bulge = false;
+  bool inside_not_measured = false;
 };
 
 // A defect being extended, section by section, until the rule stops holding.
@@ -137,6 +142,7 @@ class DefectDetector {
  private:
   using Run = DefectRun;
   void extend(DefectKind kind, const SectionFit& fit);
+  bool inside_not_measured(const SectionFit& fit) const;
   void close(DefectKind kind);
   DefectDetectorOptions options_;
   DefectDetectorState state_;

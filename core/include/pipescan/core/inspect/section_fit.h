@@ -131,6 +131,7 @@ struct SectionFit {
   double station_m = 0.0, station_start_m = 0.0, station_end_m = 0.0;
   double t_start_s = 0.0, t_end_s = 0.0;
   std::size_t points = 0;
+  double points_median_radius_m = 0.0;  // of the points about the section's origin, fitted or not
   // Builder's and fit's flags; reliable() when none.
   SectionFlags flags = 0;
   bool reliable() const { return flags == 0; }
