@@ -122,7 +122,8 @@ void CentreSmoother::predict(SmootherEntry& to, double dt_s, double ds_m) {
   const SmootherMatrix& pf = state_.covariance;
   SmootherMatrix& pp = to.predicted_cov;
   pp = pf;
-  pp.topLeftCorner<4, 4>() = a * pf.topLeftCorner<4, 4>() * a.transpose();
+  const Eigen::Matrix4d top = a * pf.topLeftCorner<4, 4>() * a.transpose();
+  pp.topLeftCorner<4, 4>() = 0.5 * (top + top.transpose());
   pp.topRightCorner<4, kRest>() = a * pf.topRightCorner<4, kRest>();
   pp.bottomLeftCorner<kRest, 4>() = pp.topRightCorner<4, kRest>().transpose();
   for (int axis = 0; axis < 2; ++axis) {
@@ -150,8 +151,8 @@ void CentreSmoother::apply(SmootherEntry& e, const SmootherVector& h, double inn
   u.gain = ph / s_total;
   u.weighted_innovation = innovation / s_total;
   state_.mean += u.gain * innovation;
-  pm -= u.gain * ph.transpose();
-  pm = 0.5 * (pm + pm.transpose());
+  const SmootherVector g = ph / std::sqrt(s_total);  // g g' is symmetric to the last bit
+  pm.noalias() -= g * g.transpose();
 }
 
 // Vehicle depth = axis depth + the centre's height above the body.
