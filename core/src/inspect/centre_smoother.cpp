@@ -19,14 +19,17 @@ constexpr double kMinRadius_m = 1e-6;
 constexpr double kBlockFraction = 0.5;
 // State indices: offset (x, z), its velocity, axis depth, mean radius, then (cos, sin) of orders 2...
 constexpr int kCx = 0, kCz = 1, kVx = 2, kVz = 3, kAxisDepth = 4, kRadius = 5, kShape = 6;
+static_assert(kCz == kCx + 1 && kVz == kVx + 1, "the loops over the two axes step by one");
 
 bool finite_point(const SectionPing& p) {
   return p.wall_body_m && p.wall_body_m->allFinite() && std::isfinite(p.roll_rad);
 }
 
-// The wander's damping ratio, and the longest sub-step of its integration (s).
+// The wander's damping ratio, and the longest sub-step of its integration: in time (s) and in phase
+// (w h, rad), so that any period integrates accurately.
 constexpr double kDamping = 0.7071067811865476;
 constexpr double kSubStep_s = 0.05;
+constexpr double kMaxPhaseStep_rad = 0.05;
 // Beyond this many periods a gap has forgotten its start: the step is the stationary one.
 constexpr double kMemoryPeriods = 3.0;
 
@@ -41,12 +44,13 @@ struct OscillatorStep {
 };
 
 // c'' = -w^2 c - 2 zeta w c' + white noise (stationary sd `sd`), integrated over dt by symplectic
-// Euler sub-steps: cheap, and exact enough at w h < 0.05.
+// Euler sub-steps: cheap, and exact enough at w h <= kMaxPhaseStep_rad.
 OscillatorStep oscillator_step(double dt, double period_s, double sd) {
   const double w = 2.0 * std::numbers::pi / period_s;
   const double q = 4.0 * kDamping * w * w * w * sd * sd;  // noise density giving the stationary sd
   const double span = std::min(dt, kMemoryPeriods * period_s);
-  const int steps = std::max(1, static_cast<int>(std::ceil(span / kSubStep_s)));
+  const double longest = std::min(kSubStep_s, kMaxPhaseStep_rad / w);
+  const int steps = std::max(1, static_cast<int>(std::ceil(span / longest)));
   const double h = span / steps;
   Eigen::Matrix2d sub;
   sub << 1.0 - w * w * h * h, h * (1.0 - 2.0 * kDamping * w * h), -w * w * h, 1.0 - 2.0 * kDamping * w * h;
