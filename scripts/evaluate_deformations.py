@@ -138,49 +138,50 @@ def round_errors(meta, reliable):
             if float(s["station_end_m"]) < lo - 0.5 or float(s["station_start_m"]) > hi + 0.5]
 
 
-def score(meta, sections, flagged, truth_pings, wall_hidden):
+def score_oval(row, meta, inside):
+    """Shape on the plateau; returns the defect types that detect it and its extent."""
+    d, r = meta["defect"], meta["radius_m"]
+    d_min, d_max, q = ellipse_truth(r, d["aspect_ratio"])
+    plateau = inside(d["start_m"] + d["ramp_m"] + 0.5, d["end_m"] - d["ramp_m"] - 0.5)
+    row.update(truth=f"q {q:.1f} % Dmin {d_min:.3f} Dmax {d_max:.3f}",
+               d_min_err_pct=100 * (median([float(s["d_min_m"]) for s in plateau]) / d_min - 1),
+               d_max_err_pct=100 * (median([float(s["d_max_m"]) for s in plateau]) / d_max - 1),
+               ovality_err_pp=median([float(s["ovality_pct"]) for s in plateau]) - q)
+    return {"deformation_elliptical"}, d["start_m"], d["end_m"]
+
+
+def score_dent(row, meta, inside, truth_pings):
+    """The deepest inward deviation over the dent, against the truth and what the beams sampled."""
     d = meta["defect"]
-    r = meta["radius_m"]
-    reliable = [s for s in sections if s["reliable"] == "1"]
-    row = {"case": meta["case"], "kind": meta["kind"], "r": r, "step": meta["step_grad"], "v": meta["speed_m_s"],
-           "pitch": meta["pitch_m"],
-           "range": meta["range_m"], "samples": meta["samples"], "sections": len(sections), "reliable": len(reliable),
-           "wall_hidden": wall_hidden, "round_d_mean_err_pct": round_errors(meta, reliable)}
-    def inside(lo, hi):
-        return [s for s in reliable if lo <= float(s["station_m"]) <= hi]
-    if meta["kind"] == "oval":
-        d_min, d_max, q = ellipse_truth(r, d["aspect_ratio"])
-        plateau = inside(d["start_m"] + d["ramp_m"] + 0.5, d["end_m"] - d["ramp_m"] - 0.5)
-        row.update(truth=f"q {q:.1f} % Dmin {d_min:.3f} Dmax {d_max:.3f}",
-                   d_min_err_pct=100 * (median([float(s["d_min_m"]) for s in plateau]) / d_min - 1),
-                   d_max_err_pct=100 * (median([float(s["d_max_m"]) for s in plateau]) / d_max - 1),
-                   ovality_err_pp=median([float(s["ovality_pct"]) for s in plateau]) - q)
-        kinds = {"deformation_elliptical"}
-        lo, hi = d["start_m"], d["end_m"]
-    elif meta["kind"] == "dent":
-        half = d["axial_width_m"] / 2
-        near = inside(d["station_m"] - half, d["station_m"] + half)
-        depth = max([float(s["max_inward_deviation_m"]) for s in near], default=0.0)
-        best = max(near, key=lambda s: float(s["max_inward_deviation_m"]), default=None)
-        sampled = sampled_dent_depth(d, truth_pings)
-        row.update(truth=f"depth {d['depth_m']:.3f} m at {d['clock_h']:.0f} h",
-                   depth_m=round(depth, 4), sampled_m=round(sampled, 4),
-                   beams=round(math.degrees(d["angular_width_rad"]) / (0.9 * meta["step_grad"]), 1),
-                   pitches=round(d["axial_width_m"] / meta["pitch_m"], 1),
-                   depth_err_pct=100 * (depth / d["depth_m"] - 1),
-                   depth_vs_sampled_pct=100 * (depth / sampled - 1) if sampled > 0 else float("nan"),
-                   clock_err_h=clock_error_h(float(best["max_inward_clock"]), d["clock_h"]) if best else float("nan"))
-        row["resolvable"] = row["beams"] >= 3.0
-        kinds = {"deformation_inward_bulge", "constriction"}
-        lo, hi = d["station_m"] - half, d["station_m"] + half
-    else:
-        loss = 100 * (1 - (1 - d["radius_loss_fraction"]) ** 2)
-        plateau = inside(d["start_m"] + d["ramp_m"] + 0.3, d["end_m"] - d["ramp_m"] - 0.3)
-        row.update(truth=f"area loss {loss:.1f} %",
-                   area_loss_err_pp=median([float(s["area_loss_pct"]) for s in plateau]) - loss,
-                   plateau_sections=len(plateau))
-        kinds = {"constriction"}
-        lo, hi = d["start_m"], d["end_m"]
+    half = d["axial_width_m"] / 2
+    near = inside(d["station_m"] - half, d["station_m"] + half)
+    depth = max([float(s["max_inward_deviation_m"]) for s in near], default=0.0)
+    best = max(near, key=lambda s: float(s["max_inward_deviation_m"]), default=None)
+    sampled = sampled_dent_depth(d, truth_pings)
+    row.update(truth=f"depth {d['depth_m']:.3f} m at {d['clock_h']:.0f} h",
+               depth_m=round(depth, 4), sampled_m=round(sampled, 4),
+               beams=round(math.degrees(d["angular_width_rad"]) / (0.9 * meta["step_grad"]), 1),
+               pitches=round(d["axial_width_m"] / meta["pitch_m"], 1),
+               depth_err_pct=100 * (depth / d["depth_m"] - 1),
+               depth_vs_sampled_pct=100 * (depth / sampled - 1) if sampled > 0 else float("nan"),
+               clock_err_h=clock_error_h(float(best["max_inward_clock"]), d["clock_h"]) if best else float("nan"))
+    row["resolvable"] = row["beams"] >= 3.0
+    return {"deformation_inward_bulge", "constriction"}, d["station_m"] - half, d["station_m"] + half
+
+
+def score_constriction(row, meta, inside):
+    d = meta["defect"]
+    loss = 100 * (1 - (1 - d["radius_loss_fraction"]) ** 2)
+    plateau = inside(d["start_m"] + d["ramp_m"] + 0.3, d["end_m"] - d["ramp_m"] - 0.3)
+    row.update(truth=f"area loss {loss:.1f} %",
+               area_loss_err_pp=median([float(s["area_loss_pct"]) for s in plateau]) - loss,
+               plateau_sections=len(plateau))
+    return {"constriction"}, d["start_m"], d["end_m"]
+
+
+def score_flags(row, meta, flagged, kinds, lo, hi):
+    """Detection, the flagged extent and clock, the grade, and the flags away from the defect."""
+    d, r = meta["defect"], meta["radius_m"]
     hits = [f for f in flagged if f["type"] in kinds and f["start_m"] <= hi + 0.5 and f["end_m"] >= lo - 0.5]
     row["detected"] = bool(hits)
     if meta["kind"] == "constriction" and hits:
@@ -194,6 +195,24 @@ def score(meta, sections, flagged, truth_pings, wall_hidden):
         bulges = [h for h in hits if h["type"] == "deformation_inward_bulge"]
         row["grade_right"] = any(h["severity"] == grade(100 * d["depth_m"] / (2 * r)) for h in bulges)
     row["false_flags"] = sum(1 for f in flagged if f["end_m"] < lo - 1.0 or f["start_m"] > hi + 1.0)
+
+
+def score(meta, sections, flagged, truth_pings, wall_hidden):
+    reliable = [s for s in sections if s["reliable"] == "1"]
+    row = {"case": meta["case"], "kind": meta["kind"], "r": meta["radius_m"], "step": meta["step_grad"],
+           "v": meta["speed_m_s"], "pitch": meta["pitch_m"], "range": meta["range_m"], "samples": meta["samples"],
+           "sections": len(sections), "reliable": len(reliable), "wall_hidden": wall_hidden,
+           "round_d_mean_err_pct": round_errors(meta, reliable)}
+
+    def inside(lo, hi):
+        return [s for s in reliable if lo <= float(s["station_m"]) <= hi]
+    if meta["kind"] == "oval":
+        kinds, lo, hi = score_oval(row, meta, inside)
+    elif meta["kind"] == "dent":
+        kinds, lo, hi = score_dent(row, meta, inside, truth_pings)
+    else:
+        kinds, lo, hi = score_constriction(row, meta, inside)
+    score_flags(row, meta, flagged, kinds, lo, hi)
     return row
 
 
