@@ -8,6 +8,10 @@
 #include "commands.h"
 #include "pipescan/io/io_error.h"
 
+namespace {
+constexpr int kUsageError = 2;
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"pipescan: in-pipe inspection from Ping360 and Ping1D sonar logs"};
   app.require_subcommand(1);
@@ -16,7 +20,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; every usage error exits 2, as the help says (not CLI11's codes).
+    return app.exit(e) == 0 ? 0 : kUsageError;
   }
   for (const auto& command : commands) {
     if (command.cli->parsed()) {
@@ -27,9 +32,9 @@ int main(int argc, char** argv) {
         return 1;
       } catch (const std::exception& e) {
         std::cerr << "pipescan " << command.cli->get_name() << ": " << e.what() << "\n";
-        return 2;
+        return kUsageError;
       }
     }
   }
-  return 2;
+  return kUsageError;
 }

@@ -25,7 +25,8 @@ Process run(const std::string& args) { return pipescan::test::run_pipescan(args)
 
 TEST(InfoCommand, JsonOnARealRecordingWithChecksumFailures) {
   const auto log = kData / "robosub-ros" / "10meterdata.bin";
-  ASSERT_TRUE(std::filesystem::is_regular_file(log)) << log << " is missing: the real recordings are required";
+  ASSERT_TRUE(std::filesystem::is_regular_file(log))
+      << log << " is missing: the real recordings are required";
   const Process r = run("info --json " + quote(log.string()));
   ASSERT_EQ(r.status, 0) << r.err;
   const auto all = nlohmann::json::parse(r.out);
@@ -59,7 +60,8 @@ TEST(InfoCommand, JsonOnARealRecordingWithChecksumFailures) {
 
 TEST(InfoCommand, JsonOnARecordingWithAPersianNameAndATruncatedLastRecord) {
   const auto log = kData / "Ping-Reader" / "۲۰۲۴۰۸۱۴-۱۰۳۷۰۷۷۵۵.bin";
-  ASSERT_TRUE(std::filesystem::is_regular_file(log)) << log << " is missing: the real recordings are required";
+  ASSERT_TRUE(std::filesystem::is_regular_file(log))
+      << log << " is missing: the real recordings are required";
   const Process r = run("info --json " + quote(log.string()));
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out).at(0);
@@ -87,7 +89,8 @@ TEST(InfoCommand, TextOutputForSeveralFiles) {
 }
 
 TEST(InfoCommand, NonLogFileFailsWithAOneLineReason) {
-  const auto path = std::filesystem::temp_directory_path() / ("pipescan_info_not_a_log_" + std::to_string(::getpid()));
+  const auto path =
+      std::filesystem::temp_directory_path() / ("pipescan_info_not_a_log_" + std::to_string(::getpid()));
   std::ofstream(path) << "this is not a sonar log\n";
   const Process r = run("info " + quote(path.string()));
   EXPECT_NE(r.status, 0);
@@ -107,8 +110,19 @@ TEST(InfoCommand, NonLogFileFailsWithAOneLineReason) {
 
 TEST(InfoCommand, MissingFileIsAUsageError) {
   const Process r = run("info /nonexistent/pipescan/none.bin");
-  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.status, 2);  // CLI11's own code was 105
   EXPECT_FALSE(r.err.empty());
+}
+
+// Every usage error exits 2, as the help documents (CLI11 returns 104, 105, 106, 109 ...).
+TEST(InfoCommand, UsageErrorsExitTwo) {
+  for (const char* args :
+       {"", "no_such_command", "info --no-such-flag x.bin", "inspect", "track --radius x y"}) {
+    const Process r = run(args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    EXPECT_FALSE(r.err.empty()) << args;
+  }
+  EXPECT_EQ(run("--version").status, 0);
 }
 
 TEST(InfoCommand, HelpWorks) {
