@@ -10,7 +10,7 @@ endif()
 set(pipescan_fuzz_flags -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
 set(io_dir ${PROJECT_SOURCE_DIR}/io)
 file(GLOB fuzzed_sources CONFIGURE_DEPENDS ${io_dir}/src/ping_protocol/*.cpp ${io_dir}/src/pingviewer/*.cpp
-     ${io_dir}/src/mavlink/*.cpp ${io_dir}/src/io_error.cpp)
+     ${io_dir}/src/mavlink/*.cpp ${io_dir}/src/output/*.cpp ${io_dir}/src/io_error.cpp)
 add_library(pipescan_io_fuzzed STATIC ${fuzzed_sources})
 target_include_directories(pipescan_io_fuzzed PUBLIC ${io_dir}/include PRIVATE ${io_dir}/src)
 target_link_libraries(pipescan_io_fuzzed PUBLIC pipescan::core tl::expected PRIVATE pipescan_warnings)

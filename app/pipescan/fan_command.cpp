@@ -9,6 +9,7 @@
 #include "headless_gui.h"
 #include "pipescan/io/ping_protocol/ping360_units.h"
 #include "pipescan/io/pingviewer/log_reader.h"
+#include "pipescan/viz/png_file.h"
 #include "pipescan/viz/sonar_fan.h"
 
 namespace pipescan::app {
@@ -71,8 +72,8 @@ Command add_fan_command(CLI::App& app) {
       std::cerr << "pipescan fan: " << args->log << ": no Ping360 profile after " << args->from_s << " s\n";
       return 1;
     }
-    if (!fan.render().save(QString::fromStdString(args->out), "PNG")) {
-      std::cerr << "pipescan fan: cannot write " << args->out << "\n";
+    if (auto ok = viz::write_png(fan.render(), args->out); !ok) {
+      std::cerr << "pipescan fan: " << io::to_string(ok.error()) << "\n";
       return 1;
     }
     std::cout << "wrote " << args->out << " (" << drawn << " profiles, range " << fan.max_range_m()

@@ -3,7 +3,9 @@
 
 #include "commands.h"
 #include "inspection_cli.h"
+#include "pipescan/io/output/folder_lock.h"
 #include "pipescan/io/session/session_folder.h"
+#include "pipescan/pipeline/output_folder.h"
 #include "pipescan/reports/inspection_analysis.h"
 #include "pipescan/reports/inspection_files.h"
 
@@ -62,6 +64,12 @@ Command add_inspect_command(CLI::App& app) {
       }
     }
     pipeline::apply_session(session, *options, args->inspection.radius_m.has_value());
+    auto folder_ok = pipeline::check_output_folder(args->out, session, *options);
+    auto lock = folder_ok ? io::FolderLock::acquire(args->out) : tl::unexpected(folder_ok.error());
+    if (!lock) {
+      std::cerr << who << io::to_string(lock.error()) << "\n";
+      return 1;
+    }
     reports::FigureDataOptions figures;
     figures.enabled = false;  // no figures here: no waterfall, no kept sweeps
     auto result = reports::analyse_inspection(session, *options, figures);

@@ -7,9 +7,20 @@
 
 #include "commands.h"
 #include "pipescan/io/io_error.h"
+#include "pipescan/io/output/output_file.h"
 
 namespace {
 constexpr int kUsageError = 2;
+constexpr int kFailure = 1;
+
+// What a command printed must have reached standard output: a full disk or a closed pipe is a failure.
+int checked_stdout(int rc, const std::string& command) {
+  std::string reason;
+  if (pipescan::io::flush_stdout(reason) && std::cout.good()) return rc;
+  std::cerr << "pipescan " << command
+            << ": cannot write to standard output: " << (reason.empty() ? "write failed" : reason) << "\n";
+  return rc == 0 ? kFailure : rc;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -26,10 +37,10 @@ int main(int argc, char** argv) {
   for (const auto& command : commands) {
     if (command.cli->parsed()) {
       try {
-        return command.run();
+        return checked_stdout(command.run(), command.cli->get_name());
       } catch (const pipescan::io::EnvironmentError& e) {
         std::cerr << "pipescan " << command.cli->get_name() << ": " << e.what() << "\n";
-        return 1;
+        return kFailure;
       } catch (const std::exception& e) {
         std::cerr << "pipescan " << command.cli->get_name() << ": " << e.what() << "\n";
         return kUsageError;

@@ -4,13 +4,13 @@
 // reason and empty ranges. Damage in the log (checksums, truncated records) is reported on stderr with
 // its offset and the run goes on. Options: defaults < --config < --method < --mapping.
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <optional>
 #include <sstream>
 #include <string>
 
 #include "commands.h"
+#include "output_target.h"
 #include "pipescan/core/sonar/range_extractor.h"
 #include "pipescan/io/config/config_file.h"
 #include "pipescan/io/config/pipeline_config.h"
@@ -115,15 +115,12 @@ Command add_ranges_command(CLI::App& app) {
       std::cerr << "pipescan ranges: " << io::to_string(reader.error()) << "\n";
       return 1;
     }
-    std::ofstream file;
-    if (args->csv != "-") {
-      file.open(args->csv);
-      if (!file) {
-        std::cerr << "pipescan ranges: cannot write " << args->csv << "\n";
-        return 1;
-      }
+    auto target = OutputTarget::open(args->csv);
+    if (!target) {
+      std::cerr << "pipescan ranges: " << io::to_string(target.error()) << "\n";
+      return 1;
     }
-    std::ostream& out = args->csv == "-" ? std::cout : file;
+    std::ostream& out = target->stream();
     out << "ping_index,message_index,time_s,angle_grad,samples,range_raw_m,range_m,bin,confidence,detector,"
            "mapping,status\n";
     const std::string detector(core::to_string(options.detector));
@@ -172,10 +169,17 @@ Command add_ranges_command(CLI::App& app) {
         handle(*a, (*item)->t_s);
       }
     }
-    out.flush();
     std::cerr << "pipescan ranges: " << args->log << ": " << messages << " Ping360 profiles (" << usable
               << " usable), " << ok << " with a range, detector " << detector
               << (mapped ? ", mapping " + mapping : std::string()) << ", " << problems << " parse problems\n";
+    if (messages == 0) {
+      std::cerr << "pipescan ranges: " << args->log << ": no Ping360 profile in the log\n";
+      return 1;
+    }
+    if (auto written = target->commit(); !written) {
+      std::cerr << "pipescan ranges: " << io::to_string(written.error()) << "\n";
+      return 1;
+    }
     return 0;
   };
   return {cli, run};

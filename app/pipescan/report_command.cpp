@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "headless_gui.h"
 #include "inspection_cli.h"
+#include "pipescan/io/output/folder_lock.h"
 #include "pipescan/reports/batch.h"
 #include "pipescan/reports/batch_runner.h"
 
@@ -81,12 +82,7 @@ Command add_report_command(CLI::App& app) {
     auto base_options = inspection_options(args->inspection, "report");
     if (!base_options) return 2;
     std::vector<std::filesystem::path> paths(args->inputs.begin(), args->inputs.end());
-    auto found = reports::discover_inputs(paths);
-    if (!found) {
-      std::cerr << who << io::to_string(found.error()) << "\n";
-      return 1;
-    }
-    std::vector<reports::BatchInput> inputs = std::move(*found);
+    std::vector<reports::BatchInput> inputs = reports::discover_inputs(paths);
     if (!args->shard.empty()) {
       const auto shard = reports::parse_shard(args->shard);
       if (!shard) {
@@ -99,8 +95,12 @@ Command add_report_command(CLI::App& app) {
       std::cerr << who << "no inspection found among the inputs\n";
       return 1;
     }
+    auto lock = io::FolderLock::acquire(args->out);  // held until the index is written
+    if (!lock) {
+      std::cerr << who << io::to_string(lock.error()) << "\n";
+      return 1;
+    }
     const auto gui = make_headless_gui();
-    std::filesystem::create_directories(args->out);
     reports::BatchRunOptions batch;
     batch.out = args->out;
     batch.jobs = args->jobs;

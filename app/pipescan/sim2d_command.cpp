@@ -6,7 +6,9 @@
 #include "commands.h"
 #include "headless_gui.h"
 #include "pipescan/core/centre/sim2d.h"
+#include "pipescan/io/io_error.h"
 #include "pipescan/viz/plot.h"
+#include "pipescan/viz/png_file.h"
 
 namespace pipescan::app {
 namespace {
@@ -29,8 +31,8 @@ json estimator_json(const core::Sim2dEstimatorResult& r) {
 
 viz::Plot convergence_plot(const core::Sim2dResult& r) {
   viz::PlotOptions o;
-  o.title = "Distance to the pipe centre, mean of " + std::to_string(r.options.runs) + " runs (r = " +
-            QString::number(r.options.radius_m, 'g', 3).toStdString() + " m)";
+  o.title = "Distance to the pipe centre, mean of " + std::to_string(r.options.runs) +
+            " runs (r = " + QString::number(r.options.radius_m, 'g', 3).toStdString() + " m)";
   o.x_label = "update step (one Ping360 ping)";
   o.y_label = "distance to centre (m)";
   o.y_min = 0.0;
@@ -105,14 +107,18 @@ Command add_sim2d_command(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cli = app.add_subcommand(
       "sim2d",
-      "The paper's 2-D experiment: a point robot in a circle, one downward ray and one ray swept in 9 deg steps,\n"
-      "uniform noise on the intersection coordinates, runs from random starts, three sweeps each, moved by the\n"
+      "The paper's 2-D experiment: a point robot in a circle, one downward ray and one ray swept in 9 deg "
+      "steps,\n"
+      "uniform noise on the intersection coordinates, runs from random starts, three sweeps each, moved by "
+      "the\n"
       "confidence-weighted controller. Reports mean steps to come within 0.05 m of the centre and the\n"
       "steady-state error for the paper's estimator and ours; writes convergence.png and variance.png.");
-  cli->add_option("--radius", args->radius_m, "Circle radius (m); the paper's pipe is 0.23 m")->capture_default_str();
+  cli->add_option("--radius", args->radius_m, "Circle radius (m); the paper's pipe is 0.23 m")
+      ->capture_default_str();
   cli->add_option("--runs", args->runs, "Runs from random starts")->capture_default_str();
   cli->add_option("--sweeps", args->sweeps, "Sweeps per run")->capture_default_str();
-  cli->add_option("--noise", args->noise_m, "Half-width of the uniform coordinate noise (m)")->capture_default_str();
+  cli->add_option("--noise", args->noise_m, "Half-width of the uniform coordinate noise (m)")
+      ->capture_default_str();
   cli->add_option("--seed", args->seed, "Random seed")->capture_default_str();
   cli->add_option("--out", args->out_dir, "Folder for convergence.png and variance.png (none if absent)");
   cli->add_flag("--json", args->json_out, "Print the figures as JSON");
@@ -132,11 +138,11 @@ Command add_sim2d_command(CLI::App& app) {
     if (!args->out_dir.empty()) {
       const auto gui = make_headless_gui();
       std::filesystem::create_directories(args->out_dir);
-      for (const auto& [name, plot] : {std::pair{"convergence.png", convergence_plot(r)},
-                                       std::pair{"variance.png", variance_plot(r)}}) {
+      for (const auto& [name, plot] :
+           {std::pair{"convergence.png", convergence_plot(r)}, std::pair{"variance.png", variance_plot(r)}}) {
         const auto path = std::filesystem::path(args->out_dir) / name;
-        if (!plot.render().save(QString::fromStdString(path.string()), "PNG")) {
-          std::cerr << "pipescan sim2d: cannot write " << path << "\n";
+        if (auto ok = viz::write_png(plot.render(), path); !ok) {
+          std::cerr << "pipescan sim2d: " << io::to_string(ok.error()) << "\n";
           return 1;
         }
       }
@@ -145,14 +151,20 @@ Command add_sim2d_command(CLI::App& app) {
       json j{{"paper", estimator_json(r.paper)},
              {"ours", estimator_json(r.ours)},
              {"settings",
-              {{"radius_m", o.radius_m}, {"runs", o.runs}, {"sweeps", o.sweeps}, {"step_deg", o.step_deg},
-               {"noise_half_width_m", o.noise_half_width_m}, {"seed", o.seed}, {"steps_per_run", r.steps_per_run},
-               {"converge_radius_m", o.converge_radius_m}, {"ours_lateral_odometry", o.ours_lateral_odometry},
+              {{"radius_m", o.radius_m},
+               {"runs", o.runs},
+               {"sweeps", o.sweeps},
+               {"step_deg", o.step_deg},
+               {"noise_half_width_m", o.noise_half_width_m},
+               {"seed", o.seed},
+               {"steps_per_run", r.steps_per_run},
+               {"converge_radius_m", o.converge_radius_m},
+               {"ours_lateral_odometry", o.ours_lateral_odometry},
                {"odometry_noise_fraction", o.odometry_noise_fraction}}}};
       std::cout << j.dump(2) << "\n";
     } else {
-      std::cout << "sim2d r = " << o.radius_m << " m, " << o.runs << " runs x " << o.sweeps << " sweeps, noise +-"
-                << o.noise_half_width_m << " m\n";
+      std::cout << "sim2d r = " << o.radius_m << " m, " << o.runs << " runs x " << o.sweeps
+                << " sweeps, noise +-" << o.noise_half_width_m << " m\n";
       for (const auto* e : {&r.paper, &r.ours}) {
         std::cout << "  " << e->name << ": " << e->mean_steps_to_converge << " steps to 0.05 m (median "
                   << e->median_steps_to_converge << ", " << e->runs_converged << "/" << e->runs

@@ -15,11 +15,15 @@ Command add_simulate_command(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cli = app.add_subcommand(
       "simulate",
-      "Simulate a traversal of a pipe (geometry, deformations, vehicle motion, Ping360 and Ping1D acoustics,\n"
-      "depth and IMU) from a TOML scenario, and write ping360.bin and ping1d.bin (Ping Viewer logs) with the\n"
+      "Simulate a traversal of a pipe (geometry, deformations, vehicle motion, Ping360 and Ping1D "
+      "acoustics,\n"
+      "depth and IMU) from a TOML scenario, and write ping360.bin and ping1d.bin (Ping Viewer logs) with "
+      "the\n"
       "ground truth (truth_pings.csv, truth_ping1d.csv, truth_nav.csv, defects.csv/json, scenario.json).\n"
       "Seeded: the same scenario gives byte-identical files. Keys and columns: docs/simulator.md.");
-  cli->add_option("config", args->config, "Scenario file (TOML, [sim.*] sections)")->required()->check(CLI::ExistingFile);
+  cli->add_option("config", args->config, "Scenario file (TOML, [sim.*] sections)")
+      ->required()
+      ->check(CLI::ExistingFile);
   cli->add_option("--out", args->out, "Folder to write (created if needed)")->required();
   cli->add_option("--seed", args->seed, "Override the scenario's seed");
   auto run = [args]() {

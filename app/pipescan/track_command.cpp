@@ -4,7 +4,6 @@
 // The pipeline's first half (pipeline/inspection_run.h) with the clocks joined as for `inspect`
 // (docs/telemetry.md, "Aligning telemetry with sonar logs"). Warnings go to stderr with the time.
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -13,6 +12,7 @@
 
 #include "commands.h"
 #include "inspection_cli.h"
+#include "output_target.h"
 #include "pipescan/pipeline/inspection_run.h"
 
 namespace pipescan::app {
@@ -117,23 +117,18 @@ Command add_track_command(CLI::App& app) {
     options->timeline.logs.assign(args->logs.begin(), args->logs.end());
     options->track_only = true;
     options->track_range = args->range == "raw" ? pipeline::TrackRange::Raw : pipeline::TrackRange::Filtered;
-    std::ofstream file;
-    if (args->csv != "-") {
-      file.open(args->csv);
-      if (!file) {
-        std::cerr << kName << "cannot write " << args->csv << "\n";
-        return 1;
-      }
+    auto target = OutputTarget::open(args->csv);
+    if (!target) {
+      std::cerr << kName << io::to_string(target.error()) << "\n";
+      return 1;
     }
-    std::ostream& out = args->csv == "-" ? std::cout : file;
-    TrackCsv csv(out);
+    TrackCsv csv(target->stream());
     if (auto ok = pipeline::run_inspection(*options, csv); !ok) {
       std::cerr << kName << io::to_string(ok.error()) << "\n";
       return 1;
     }
-    out.flush();
-    if (!out) {
-      std::cerr << kName << "writing " << args->csv << " failed (disk full?)\n";
+    if (auto written = target->commit(); !written) {
+      std::cerr << kName << io::to_string(written.error()) << "\n";
       return 1;
     }
     return 0;

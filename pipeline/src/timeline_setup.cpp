@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "pipescan/io/pingviewer/log_reader.h"
+#include "pipescan/io/session/session_folder.h"
 #include "pipescan/io/timeline/clock_alignment.h"
 
 namespace pipescan::pipeline {
@@ -61,12 +62,25 @@ io::Result<TimelineSetup> set_up_timeline(const TimelineInputs& in) {
   TimelineSetup setup;
   std::vector<std::filesystem::path> ping360, ping1d;
   for (const auto& log : in.logs) {
-    auto reader = io::pingviewer::LogReader::open(log);
-    if (!reader) return tl::unexpected(reader.error());
-    const auto& h = (*reader)->header();
-    (h.present && h.sensor_type == io::pingviewer::SensorType::Ping1D ? ping1d : ping360).push_back(log);
+    switch (io::recording_kind(log)) {
+      case io::RecordingKind::Ping360Log:
+        ping360.push_back(log);
+        break;
+      case io::RecordingKind::Ping1dLog:
+        ping1d.push_back(log);
+        break;
+      default: {
+        auto reader = io::pingviewer::LogReader::open(log);  // its error says why, when it has one
+        if (!reader) return tl::unexpected(reader.error());
+        return tl::unexpected(io::file_error(log, "inputs", "neither a Ping360 nor a Ping1D log"));
+      }
+    }
   }
-  if (in.ping1d) ping1d.push_back(*in.ping1d);
+  if (in.ping1d) {
+    if (io::recording_kind(*in.ping1d) != io::RecordingKind::Ping1dLog)
+      return tl::unexpected(io::file_error(*in.ping1d, "--ping1d", "not a Ping1D log"));
+    ping1d.push_back(*in.ping1d);
+  }
   if (ping360.empty())
     return tl::unexpected(io::IoError{{}, 0, std::nullopt, "inputs", "no Ping360 log among the inputs"});
   setup.ping360_logs = ping360.size();

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "pipescan/io/labels/csv_line.h"
+#include "pipescan/io/output/output_file.h"
 #include "pipescan/io/session/session_folder.h"
 
 namespace pipescan::reports {
@@ -28,10 +29,14 @@ bool holds_ping360(const std::filesystem::path& folder) {
   return false;
 }
 
-io::Result<BatchInput> session_input(const std::filesystem::path& folder, const std::string& id) {
+// A session folder that cannot be read is still an input: the index lists it as failed.
+BatchInput session_input(const std::filesystem::path& folder, const std::string& id) {
   auto session = io::read_session(folder);
-  if (!session) return tl::unexpected(session.error());
-  BatchInput input{id, folder, true, {}};
+  BatchInput input{id, folder, true, {}, {}};
+  if (!session) {
+    input.problem = io::to_string(session.error());
+    return input;
+  }
   for (const auto& f : {session->ping360, session->ping1d, session->telemetry}) {
     if (f) input.files.push_back(*f);
   }
@@ -65,24 +70,27 @@ std::string html(const std::string& s) {
 
 }  // namespace
 
-io::Result<std::vector<BatchInput>> discover_inputs(const std::vector<std::filesystem::path>& inputs) {
+std::vector<BatchInput> discover_inputs(const std::vector<std::filesystem::path>& inputs) {
   std::vector<BatchInput> found;
   for (const auto& input : inputs) {
     std::error_code ec;
     if (std::filesystem::is_regular_file(input, ec)) {
-      if (io::recording_kind(input) != io::RecordingKind::Ping360Log) {
-        return tl::unexpected(io::IoError{input, 0, std::nullopt, "input", "not a Ping360 log"});
-      }
-      found.push_back({id_of(input.stem()), input, false, {input}});
+      BatchInput log{id_of(input.stem()), input, false, {input}, {}};
+      if (io::recording_kind(input) != io::RecordingKind::Ping360Log)
+        log.problem = io::to_string(io::file_error(input, "input", "not a Ping360 log"));
+      found.push_back(std::move(log));
       continue;
     }
     if (!std::filesystem::is_directory(input, ec)) {
-      return tl::unexpected(io::IoError{input, 0, std::nullopt, "input", "no such file or folder"});
+      found.push_back({id_of(input.stem()),
+                       input,
+                       false,
+                       {},
+                       io::to_string(io::file_error(input, "input", "no such file or folder"))});
+      continue;
     }
     if (std::filesystem::exists(input / io::kSessionFileName) || holds_ping360(input)) {
-      auto s = session_input(input, id_of(std::filesystem::absolute(input).filename()));
-      if (!s) return tl::unexpected(s.error());
-      found.push_back(*s);
+      found.push_back(session_input(input, id_of(std::filesystem::absolute(input).filename())));
       continue;
     }
     // Search: every folder below that is a session, in sorted order.
@@ -93,8 +101,7 @@ io::Result<std::vector<BatchInput>> discover_inputs(const std::vector<std::files
     std::sort(folders.begin(), folders.end());
     for (const auto& folder : folders) {
       if (!std::filesystem::exists(folder / io::kSessionFileName) && !holds_ping360(folder)) continue;
-      auto s = session_input(folder, id_of(folder.lexically_relative(input)));
-      if (s) found.push_back(*s);
+      found.push_back(session_input(folder, id_of(folder.lexically_relative(input))));
     }
   }
   // Unique ids: a repeated id gets -2, -3, ...
@@ -142,15 +149,20 @@ bool up_to_date(const std::filesystem::path& out_dir, const std::string& stamp) 
 }
 
 io::Result<void> write_stamp(const std::filesystem::path& out_dir, const std::string& stamp) {
-  std::ofstream out(out_dir / kStampFile);
-  out << stamp;
-  if (!out)
-    return tl::unexpected(io::IoError{out_dir / kStampFile, 0, std::nullopt, "stamp", "write failed"});
+  return io::write_file(out_dir / kStampFile, stamp);
+}
+
+io::Result<void> remove_stamp(const std::filesystem::path& out_dir) {
+  const auto file = out_dir / kStampFile;
+  std::error_code ec;
+  std::filesystem::remove(file, ec);
+  if (ec) return tl::unexpected(io::file_error(file, "stamp", "cannot remove", ec.value()));
   return {};
 }
 
-io::Result<void> write_index(const std::filesystem::path& out_dir, const std::vector<IndexEntry>& entries) {
-  std::ofstream csv(out_dir / "index.csv");
+namespace {
+
+void write_index_csv(std::ostream& csv, const std::vector<IndexEntry>& entries) {
   csv << "id,input,status,reason,length_m,worst_defect,report\n";
   // One line an entry (read_index reads lines): a line break in a reason becomes a space.
   auto cell = [](std::string text) {
@@ -163,7 +175,9 @@ io::Result<void> write_index(const std::filesystem::path& out_dir, const std::ve
     if (e.length_m) csv << *e.length_m;
     csv << ',' << cell(e.worst_defect) << ',' << cell(e.report) << '\n';
   }
-  std::ofstream page(out_dir / "index.html");
+}
+
+void write_index_html(std::ostream& page, const std::vector<IndexEntry>& entries) {
   page << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>pipescan batch</title>\n"
        << "<style>body{font-family:sans-serif}table{border-collapse:collapse}td,th{border:1px solid #aaa;"
        << "padding:4px 8px}th{background:#e6ecf5}.failed{color:#b00}</style></head><body>\n"
@@ -179,8 +193,15 @@ io::Result<void> write_index(const std::filesystem::path& out_dir, const std::ve
     page << "</td></tr>\n";
   }
   page << "</table>\n</body></html>\n";
-  if (!csv || !page) return tl::unexpected(io::IoError{out_dir, 0, std::nullopt, "index", "write failed"});
-  return {};
+}
+
+}  // namespace
+
+io::Result<void> write_index(const std::filesystem::path& out_dir, const std::vector<IndexEntry>& entries) {
+  auto csv =
+      io::write_file_with(out_dir / "index.csv", [&](std::ostream& o) { write_index_csv(o, entries); });
+  if (!csv) return csv;
+  return io::write_file_with(out_dir / "index.html", [&](std::ostream& o) { write_index_html(o, entries); });
 }
 
 io::Result<std::vector<IndexEntry>> read_index(const std::filesystem::path& dir) {

@@ -9,8 +9,10 @@
 #include <stdexcept>
 #include <thread>
 
+#include "pipescan/io/output/folder_lock.h"
 #include "pipescan/io/session/session_folder.h"
 #include "pipescan/pipeline/options_json.h"
+#include "pipescan/pipeline/output_folder.h"
 #include "pipescan/reports/inspection_analysis.h"
 #include "pipescan/reports/inspection_report.h"
 
@@ -49,15 +51,23 @@ void read_kept_summary(const std::filesystem::path& out, IndexEntry& e) {
     e.worst_defect = j["worst_defect"].get<std::string>();
 }
 
+void check(const io::Result<void>& ok) {
+  if (!ok) throw std::runtime_error(io::to_string(ok.error()));
+}
+
 IndexEntry run_one(const BatchInput& input, const BatchRunOptions& options) {
   IndexEntry e;
   e.id = input.id;
   e.input = input.path.string();
   const auto out = options.out / input.id;
   try {
+    if (!input.problem.empty()) throw std::runtime_error(input.problem);
     const io::Session session = session_of(input);
     pipeline::InspectionOptions o = options.inspection;
     pipeline::apply_session(session, o, options.radius_given);
+    check(pipeline::check_output_folder(out, session, o));
+    auto lock = io::FolderLock::acquire(out);
+    check(lock ? io::Result<void>{} : tl::unexpected(lock.error()));
     const std::string stamp = inspection_stamp(input, o, options.version);
     if (!options.force && up_to_date(out, stamp)) {
       e.status = "skipped (up to date)";
@@ -65,6 +75,7 @@ IndexEntry run_one(const BatchInput& input, const BatchRunOptions& options) {
       read_kept_summary(out, e);
       return e;
     }
+    check(remove_stamp(out));  // from here until the new stamp, the folder is never up to date
     auto result = analyse_inspection(session, o);
     if (!result) throw std::runtime_error(io::to_string(result.error()));
     result->id = input.id;
@@ -72,8 +83,8 @@ IndexEntry run_one(const BatchInput& input, const BatchRunOptions& options) {
     ro.rules = o.defects;
     ro.ping360_zero_clock_hour = o.tracker.mounting.ping360.zero_clock_hour;
     ro.ping360_clockwise = !o.tracker.mounting.ping360.counter_clockwise;
-    if (auto ok = write_report(out, *result, ro); !ok) throw std::runtime_error(io::to_string(ok.error()));
-    if (auto ok = write_stamp(out, stamp); !ok) throw std::runtime_error(io::to_string(ok.error()));
+    check(write_report(out, *result, ro));
+    check(write_stamp(out, stamp));
     e.status = "ok";
     e.length_m = result->length_m();
     e.worst_defect = worst_defect_text(*result);

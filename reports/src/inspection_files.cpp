@@ -3,10 +3,10 @@
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <numbers>
 #include <system_error>
 
+#include "pipescan/io/output/output_file.h"
 #include "pipescan/reports/inspection_report.h"
 #include "pipescan/viz/colour_map.h"
 
@@ -28,12 +28,6 @@ std::string fixed(double v, int decimals) {
   const auto end =
       std::to_chars(buffer.data(), buffer.data() + buffer.size(), v, std::chars_format::fixed, decimals);
   return end.ec == std::errc{} ? std::string(buffer.data(), end.ptr) : std::string();
-}
-
-io::Result<void> check(std::ofstream& out, const std::filesystem::path& file) {
-  out.flush();
-  if (!out) return tl::unexpected(io::IoError{file, 0, std::nullopt, "output", "write failed"});
-  return {};
 }
 
 }  // namespace
@@ -105,55 +99,54 @@ json summary_json(const InspectionResult& r) {
 }
 
 io::Result<void> write_sections_csv(const std::filesystem::path& file, const InspectionResult& r) {
-  std::ofstream out(file);
-  out << "# pipescan sections of " << r.id << "; station source: " << r.station_source << "; base "
-      << fixed(r.base.diameter_m, 4) << " m (" << core::to_string(r.base.source) << ")\n";
-  for (const auto& [field, convention] : core::section_conventions())
-    out << "# " << field << ": " << convention << "\n";
-  out << "index,station_m,station_start_m,station_end_m,t_start_s,t_end_s,points,d_mean_m,d_min_m,d_max_m,"
-         "d_horizontal_m,d_vertical_m,ovality_pct,out_of_roundness_pct,deflection_pct,area_m2,area_loss_pct,"
-         "circle_x_m,circle_z_m,circle_radius_m,residual_sigma_m,max_inward_deviation_m,max_inward_clock,"
-         "constricted,elliptical,inward_bulge,reliable,reasons\n";
-  for (const auto& s : r.sections) {
-    const core::SectionFit& f = s.fit;
-    out << f.index << ',' << fixed(f.station_m, 3) << ',' << fixed(f.station_start_m, 3) << ','
-        << fixed(f.station_end_m, 3) << ',' << fixed(f.t_start_s, 3) << ',' << fixed(f.t_end_s, 3) << ','
-        << f.points << ',' << fixed(f.d_mean_m, 4) << ',' << fixed(f.d_min_m, 4) << ',' << fixed(f.d_max_m, 4)
-        << ',' << fixed(f.d_horizontal_m, 4) << ',' << fixed(f.d_vertical_m, 4) << ','
-        << fixed(f.ovality_pct, 2) << ',' << fixed(f.out_of_roundness_pct, 2) << ','
-        << fixed(f.deflection_pct, 2) << ',' << fixed(f.area_m2, 5) << ',' << fixed(f.area_loss_pct, 2) << ','
-        << fixed(f.circle.centre_m.x(), 4) << ',' << fixed(f.circle.centre_m.y(), 4) << ','
-        << fixed(f.circle.radius_m, 4) << ',' << fixed(f.residual_sigma_m, 4) << ','
-        << fixed(f.max_inward_deviation_m, 4) << ',' << core::clock_hour(f.max_inward_clock_rad) << ','
-        << int{s.verdict.constricted} << ',' << int{s.verdict.elliptical} << ','
-        << int{s.verdict.inward_bulge} << ',' << int{f.reliable()} << ',' << f.reasons() << '\n';
-  }
-  return check(out, file);
+  return io::write_file_with(file, [&](std::ostream& out) {
+    out << "# pipescan sections of " << r.id << "; station source: " << r.station_source << "; base "
+        << fixed(r.base.diameter_m, 4) << " m (" << core::to_string(r.base.source) << ")\n";
+    for (const auto& [field, convention] : core::section_conventions())
+      out << "# " << field << ": " << convention << "\n";
+    out << "index,station_m,station_start_m,station_end_m,t_start_s,t_end_s,points,"
+           "d_mean_m,d_min_m,d_max_m,d_horizontal_m,d_vertical_m,"
+           "ovality_pct,out_of_roundness_pct,deflection_pct,area_m2,area_loss_pct,"
+           "circle_x_m,circle_z_m,circle_radius_m,residual_sigma_m,"
+           "max_inward_deviation_m,max_inward_clock,"
+           "constricted,elliptical,inward_bulge,reliable,reasons\n";
+    for (const auto& s : r.sections) {
+      const core::SectionFit& f = s.fit;
+      out << f.index << ',' << fixed(f.station_m, 3) << ',' << fixed(f.station_start_m, 3) << ','
+          << fixed(f.station_end_m, 3) << ',' << fixed(f.t_start_s, 3) << ',' << fixed(f.t_end_s, 3) << ','
+          << f.points << ',' << fixed(f.d_mean_m, 4) << ',' << fixed(f.d_min_m, 4) << ','
+          << fixed(f.d_max_m, 4) << ',' << fixed(f.d_horizontal_m, 4) << ',' << fixed(f.d_vertical_m, 4)
+          << ',' << fixed(f.ovality_pct, 2) << ',' << fixed(f.out_of_roundness_pct, 2) << ','
+          << fixed(f.deflection_pct, 2) << ',' << fixed(f.area_m2, 5) << ',' << fixed(f.area_loss_pct, 2)
+          << ',' << fixed(f.circle.centre_m.x(), 4) << ',' << fixed(f.circle.centre_m.y(), 4) << ','
+          << fixed(f.circle.radius_m, 4) << ',' << fixed(f.residual_sigma_m, 4) << ','
+          << fixed(f.max_inward_deviation_m, 4) << ',' << core::clock_hour(f.max_inward_clock_rad) << ','
+          << int{s.verdict.constricted} << ',' << int{s.verdict.elliptical} << ','
+          << int{s.verdict.inward_bulge} << ',' << int{f.reliable()} << ',' << f.reasons() << '\n';
+    }
+  });
 }
 
 io::Result<void> write_defects_files(const std::filesystem::path& csv, const std::filesystem::path& json_file,
                                      const InspectionResult& r) {
-  std::ofstream out(csv);
-  out << "# pipescan defects of " << r.id << "; station source: " << r.station_source << "\n";
-  out << "type,code,start_m,end_m,max_station_m,max_value,value_name,clock,clock_opposite,severity,"
-         "max_deflection_pct,max_area_loss_pct,sections\n";
-  for (const auto& d : r.defects) {
-    out << core::to_string(d.kind) << ',' << core::pacp_code(d.kind) << ',' << fixed(d.start_m, 3) << ','
-        << fixed(d.end_m, 3) << ',' << fixed(d.max_station_m, 3) << ',' << fixed(d.max_value, 2) << ','
-        << core::value_name(d.kind) << ',' << d.clock << ',' << d.clock_opposite << ',' << d.severity << ','
-        << fixed(d.max_deflection_pct, 2) << ',' << fixed(d.max_area_loss_pct, 2) << ',' << d.sections
-        << '\n';
-  }
-  if (auto ok = check(out, csv); !ok) return ok;
-  std::ofstream j(json_file);
-  j << defects_json(r).dump(2) << "\n";
-  return check(j, json_file);
+  auto written = io::write_file_with(csv, [&](std::ostream& out) {
+    out << "# pipescan defects of " << r.id << "; station source: " << r.station_source << "\n";
+    out << "type,code,start_m,end_m,max_station_m,max_value,value_name,clock,clock_opposite,severity,"
+           "max_deflection_pct,max_area_loss_pct,sections\n";
+    for (const auto& d : r.defects) {
+      out << core::to_string(d.kind) << ',' << core::pacp_code(d.kind) << ',' << fixed(d.start_m, 3) << ','
+          << fixed(d.end_m, 3) << ',' << fixed(d.max_station_m, 3) << ',' << fixed(d.max_value, 2) << ','
+          << core::value_name(d.kind) << ',' << d.clock << ',' << d.clock_opposite << ',' << d.severity << ','
+          << fixed(d.max_deflection_pct, 2) << ',' << fixed(d.max_area_loss_pct, 2) << ',' << d.sections
+          << '\n';
+    }
+  });
+  if (!written) return written;
+  return io::write_file(json_file, defects_json(r).dump(2) + "\n");
 }
 
 io::Result<void> write_summary_json(const std::filesystem::path& file, const InspectionResult& r) {
-  std::ofstream out(file);
-  out << summary_json(r).dump(2) << "\n";
-  return check(out, file);
+  return io::write_file(file, summary_json(r).dump(2) + "\n");
 }
 
 io::Result<void> write_wall_ply(const std::filesystem::path& cloud_file,

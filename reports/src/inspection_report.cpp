@@ -3,16 +3,29 @@
 #include <QString>
 #include <algorithm>
 #include <map>
+#include <set>
 
 #include "pipescan/reports/inspection_files.h"
 #include "pipescan/reports/pdf_document.h"
 #include "pipescan/reports/report_figures.h"
+#include "pipescan/viz/png_file.h"
 
 namespace pipescan::reports {
 namespace {
 
 std::string fmt(double v, int decimals) { return QString::number(v, 'f', decimals).toStdString(); }
 std::string or_dash(const std::string& s) { return s.empty() ? "-" : s; }
+
+// A redo draws as many fan and section figures as its data gives: PNGs of an earlier run go.
+void remove_other_figures(const std::filesystem::path& out, const std::vector<Figure>& figures) {
+  std::set<std::string> written;
+  for (const auto& f : figures) written.insert(f.file);
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(out, ec)) {
+    const auto name = entry.path().filename().string();
+    if (entry.path().extension() == ".png" && !written.count(name)) std::filesystem::remove(entry.path(), ec);
+  }
+}
 
 }  // namespace
 
@@ -37,9 +50,7 @@ io::Result<void> write_report(const std::filesystem::path& out, const Inspection
   if (!o.figures) return {};
   const auto figures = all_figures(r, o.rules, o.ping360_zero_clock_hour, o.ping360_clockwise);
   for (const auto& f : figures) {
-    if (!f.image.save(QString::fromStdString((out / f.file).string()), "PNG")) {
-      return tl::unexpected(io::IoError{out / f.file, 0, std::nullopt, "figure", "cannot write the PNG"});
-    }
+    if (auto ok = viz::write_png(f.image, out / f.file); !ok) return ok;
   }
   const auto& m = r.session.metadata;
   PdfDocument pdf(out / "report.pdf", {"pipescan inspection report: " + r.id, 150, 15.0, 10});
@@ -108,7 +119,9 @@ io::Result<void> write_report(const std::filesystem::path& out, const Inspection
     if (r.warnings.size() > 40) notes += "... " + std::to_string(r.warnings.size() - 40) + " more\n";
     pdf.paragraph(notes);
   }
-  return pdf.finish();
+  if (auto ok = pdf.finish(); !ok) return ok;
+  remove_other_figures(out, figures);
+  return {};
 }
 
 }  // namespace pipescan::reports

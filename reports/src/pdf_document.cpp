@@ -1,12 +1,18 @@
 #include "pipescan/reports/pdf_document.h"
 
-#include <QFile>
+#include <QBuffer>
+#include <QByteArray>
+#include <QDateTime>
 #include <QPageLayout>
 #include <QPageSize>
 #include <QPainter>
 #include <QPdfWriter>
 #include <QTextOption>
 #include <algorithm>
+#include <cstdlib>
+#include <string_view>
+
+#include "pipescan/io/output/output_file.h"
 
 namespace pipescan::reports {
 namespace {
@@ -15,11 +21,33 @@ constexpr double kMmPerInch = 25.4;
 constexpr double kPointsPerInch = 72.0;
 constexpr double kCellPaddingPt = 3.0;
 constexpr double kParagraphGapPt = 6.0;
+constexpr std::string_view kCreationDateKey = "/CreationDate (D:";
+
+// With SOURCE_DATE_EPOCH set, Qt's creation date (the run's clock) becomes that time, so equal
+// inputs give equal bytes. The new date keeps the old one's length: the xref offsets stay valid.
+void apply_source_date(QByteArray& pdf) {
+  const char* epoch = std::getenv("SOURCE_DATE_EPOCH");
+  if (!epoch || !*epoch) return;
+  char* end = nullptr;
+  const long long seconds = std::strtoll(epoch, &end, 10);
+  if (*end != '\0') return;
+  const qsizetype at = pdf.indexOf(kCreationDateKey.data());
+  if (at < 0) return;
+  const qsizetype first = at + static_cast<qsizetype>(kCreationDateKey.size());
+  const qsizetype close = pdf.indexOf(')', first);
+  if (close < 0) return;
+  QByteArray date = QDateTime::fromSecsSinceEpoch(seconds, Qt::UTC).toString("yyyyMMddHHmmss").toLatin1();
+  const qsizetype zone = (close - first) - date.size();  // Qt wrote "Z" or "+HH'mm'"
+  date += zone == 1 ? QByteArray("Z") : QByteArray("+00'00'").left(zone);
+  if (date.size() == close - first) pdf.replace(first, date.size(), date);
+}
 
 }  // namespace
 
 struct PdfDocument::Impl {
   std::filesystem::path file;
+  QByteArray bytes;  // the PDF is built in memory and written whole through io::OutputFile
+  QBuffer buffer{&bytes};
   PdfDocumentOptions options;
   std::unique_ptr<QPdfWriter> writer;
   std::unique_ptr<QPainter> painter;
@@ -80,7 +108,8 @@ PdfDocument::PdfDocument(const std::filesystem::path& file, const PdfDocumentOpt
     : impl_(std::make_unique<Impl>()) {
   impl_->file = file;
   impl_->options = options;
-  impl_->writer = std::make_unique<QPdfWriter>(QString::fromStdString(file.string()));
+  impl_->buffer.open(QIODevice::WriteOnly);
+  impl_->writer = std::make_unique<QPdfWriter>(&impl_->buffer);
   impl_->writer->setResolution(options.resolution_dpi);
   impl_->writer->setPageSize(QPageSize(QPageSize::A4));
   impl_->writer->setPageMargins(QMarginsF(0, 0, 0, 0));
@@ -97,7 +126,8 @@ PdfDocument::~PdfDocument() {
 
 void PdfDocument::heading(const std::string& text, int level) {
   if (impl_->failed) return;
-  const QFont f = impl_->font(level <= 1 ? impl_->options.body_font_pt + 6 : impl_->options.body_font_pt + 2, true);
+  const QFont f =
+      impl_->font(level <= 1 ? impl_->options.body_font_pt + 6 : impl_->options.body_font_pt + 2, true);
   const QString t = QString::fromStdString(text);
   const double h = impl_->text_height(t, f, impl_->text_width());
   impl_->ensure(h + impl_->px(40));  // keep a heading with what follows
@@ -118,7 +148,8 @@ void PdfDocument::paragraph(const std::string& text) {
   impl_->y += h + impl_->px(kParagraphGapPt);
 }
 
-void PdfDocument::table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows,
+void PdfDocument::table(const std::vector<std::string>& header,
+                        const std::vector<std::vector<std::string>>& rows,
                         const std::vector<double>& widths) {
   if (impl_->failed || header.empty()) return;
   const std::size_t n = header.size();
@@ -202,16 +233,14 @@ void PdfDocument::page_break() {
 int PdfDocument::pages() const { return impl_->page; }
 
 io::Result<void> PdfDocument::finish() {
-  if (impl_->failed) {
-    return tl::unexpected(io::IoError{impl_->file, 0, std::nullopt, "report.pdf", "cannot write the PDF"});
-  }
+  if (impl_->failed) return tl::unexpected(io::file_error(impl_->file, "pdf", "Qt could not start the PDF"));
   impl_->footer();
   impl_->painter->end();
   impl_->writer.reset();
-  if (!QFile::exists(QString::fromStdString(impl_->file.string()))) {
-    return tl::unexpected(io::IoError{impl_->file, 0, std::nullopt, "report.pdf", "the PDF was not written"});
-  }
-  return {};
+  impl_->buffer.close();
+  apply_source_date(impl_->bytes);
+  return io::write_file(
+      impl_->file, std::string_view(impl_->bytes.constData(), static_cast<std::size_t>(impl_->bytes.size())));
 }
 
 }  // namespace pipescan::reports

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <variant>
@@ -12,6 +11,7 @@
 #include "pipescan/io/mavlink/telemetry_units.h"
 #include "pipescan/io/mavlink/tlog_record.h"
 #include "pipescan/io/mavlink/tlog_writer.h"
+#include "pipescan/io/output/output_file.h"
 #include "pipescan/io/ping_protocol/messages.h"
 #include "pipescan/io/pingviewer/log_writer.h"
 #include "pipescan/sim/simulation_config.h"
@@ -44,23 +44,6 @@ std::int16_t to_int16(double v) {
 
 std::string num(double v) { return detail::format_fixed(v, kDecimals); }
 std::string opt(const std::optional<double>& v) { return v ? num(*v) : std::string(); }
-
-io::IoError write_error(const std::filesystem::path& file, const std::string& what) {
-  io::IoError e;
-  e.file = file;
-  e.field = "sim.dataset";
-  e.what = what;
-  return e;
-}
-
-io::Result<void> write_text(const std::filesystem::path& file, const std::string& text) {
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  if (!out) return tl::unexpected(write_error(file, "cannot create the file"));
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  out.close();
-  if (!out) return tl::unexpected(write_error(file, "write failed"));
-  return {};
-}
 
 void append_pose(std::string& row, const VehiclePose& p) {
   for (double v : {p.position_world_m.x(), p.position_world_m.y(), p.position_world_m.z(), p.roll_rad,
@@ -344,7 +327,8 @@ io::Result<DatasetSummary> write_dataset(const SimulationOptions& options,
   Simulation sim(options);  // throws on invalid options
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
-  if (ec) return tl::unexpected(write_error(out_dir, "cannot create the folder: " + ec.message()));
+  if (ec)
+    return tl::unexpected(io::file_error(out_dir, "sim.dataset", "cannot create the folder", ec.value()));
 
   DatasetSummary summary;
   auto logs = create_logs(out_dir, summary.files);
@@ -364,7 +348,7 @@ io::Result<DatasetSummary> write_dataset(const SimulationOptions& options,
       {"defects.json", defects.json},   {"scenario.json", scenario_json(options)}};
   for (const auto& [name, text] : texts) {
     summary.files.push_back(out_dir / name);
-    if (auto ok = write_text(summary.files.back(), text); !ok) return tl::unexpected(ok.error());
+    if (auto ok = io::write_file(summary.files.back(), text); !ok) return tl::unexpected(ok.error());
   }
   return summary;
 }

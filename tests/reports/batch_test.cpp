@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -34,26 +35,46 @@ std::filesystem::path tree() {
 
 TEST(Batch, DiscoversSessionsRecursivelyWithUniqueIds) {
   const auto root = tree();
-  auto inputs = discover_inputs({root});
-  ASSERT_TRUE(inputs) << io::to_string(inputs.error());
-  ASSERT_EQ(inputs->size(), 3u);
+  const auto inputs = discover_inputs({root});
+  ASSERT_EQ(inputs.size(), 3u);
   std::set<std::string> ids;
-  for (const auto& i : *inputs) {
+  for (const auto& i : inputs) {
     ids.insert(i.id);
     EXPECT_TRUE(i.session);
     EXPECT_FALSE(i.files.empty());
+    EXPECT_EQ(i.problem, "");
   }
   EXPECT_EQ(ids, (std::set<std::string>{"2025_dive_a", "2026_dive_a", "2026_dive_b"}));
-  // A single log file is an inspection too; a non-log file is an error naming it.
-  auto single = discover_inputs({root / "2026" / "dive_a" / "sonar.bin"});
-  ASSERT_TRUE(single);
-  EXPECT_EQ((*single)[0].id, "sonar");
-  EXPECT_FALSE(discover_inputs({root / "2026" / "readme.txt"}));
+  // A single log file is an inspection too; a non-log file is an input with a problem naming it.
+  const auto single = discover_inputs({root / "2026" / "dive_a" / "sonar.bin"});
+  ASSERT_EQ(single.size(), 1u);
+  EXPECT_EQ(single[0].id, "sonar");
+  const auto text = discover_inputs({root / "2026" / "readme.txt"});
+  ASSERT_EQ(text.size(), 1u);
+  EXPECT_NE(text[0].problem.find("readme.txt"), std::string::npos) << text[0].problem;
+  EXPECT_NE(text[0].problem.find("not a Ping360 log"), std::string::npos) << text[0].problem;
+}
+
+// A session folder whose session.toml cannot be read is listed with the reason, not dropped, and
+// one bad explicit input does not hide the good ones beside it.
+TEST(Batch, UnreadableSessionsAreInputsWithTheirProblem) {
+  const auto root = tree();
+  std::ofstream(root / "2026" / "dive_b" / "session.toml") << "[session]\nformat_version = 2\n";
+  std::filesystem::create_directories(root / "2026" / "dive_c");
+  std::ofstream(root / "2026" / "dive_c" / "session.toml") << "[session\nbroken";
+  const auto inputs = discover_inputs({root, root / "missing.bin"});
+  ASSERT_EQ(inputs.size(), 5u);
+  std::map<std::string, std::string> problem;
+  for (const auto& i : inputs) problem[i.id] = i.problem;
+  EXPECT_EQ(problem["2026_dive_a"], "");
+  EXPECT_NE(problem["2026_dive_b"].find("format_version"), std::string::npos) << problem["2026_dive_b"];
+  EXPECT_NE(problem["2026_dive_c"].find("session.toml"), std::string::npos) << problem["2026_dive_c"];
+  EXPECT_NE(problem["missing"].find("no such file"), std::string::npos) << problem["missing"];
 }
 
 TEST(Batch, ShardsCoverEveryInspectionExactlyOnce) {
   std::vector<BatchInput> inputs;
-  for (int k = 0; k < 23; ++k) inputs.push_back({"id" + std::to_string(100 + k), "", false, {}});
+  for (int k = 0; k < 23; ++k) inputs.push_back({"id" + std::to_string(100 + k), "", false, {}, {}});
   std::multiset<std::string> covered;
   for (int i = 1; i <= 4; ++i) {
     const auto shard = parse_shard(std::to_string(i) + "/4");
@@ -71,17 +92,17 @@ TEST(Batch, ShardsCoverEveryInspectionExactlyOnce) {
 // sound speed or station speed must redo the report.
 TEST(Batch, StampChangesWithTheInputOrAnyOption) {
   const auto root = tree();
-  auto inputs = discover_inputs({root / "2026" / "dive_a"});
-  ASSERT_TRUE(inputs);
+  const auto inputs = discover_inputs({root / "2026" / "dive_a"});
+  ASSERT_EQ(inputs.size(), 1u);
   const auto out = root / "out";
   std::filesystem::create_directories(out);
   const pipeline::InspectionOptions base;
-  const std::string stamp = inspection_stamp((*inputs)[0], base, "0.1.0");
+  const std::string stamp = inspection_stamp(inputs[0], base, "0.1.0");
   EXPECT_FALSE(up_to_date(out, stamp));
   ASSERT_TRUE(write_stamp(out, stamp));
   EXPECT_TRUE(up_to_date(out, stamp));
-  EXPECT_TRUE(up_to_date(out, inspection_stamp((*inputs)[0], base, "0.1.0")));
-  EXPECT_FALSE(up_to_date(out, inspection_stamp((*inputs)[0], base, "0.2.0")));
+  EXPECT_TRUE(up_to_date(out, inspection_stamp(inputs[0], base, "0.1.0")));
+  EXPECT_FALSE(up_to_date(out, inspection_stamp(inputs[0], base, "0.2.0")));
   std::vector<pipeline::InspectionOptions> changed(6, base);
   changed[0].radius_m = 0.3;
   changed[1].tracker.mounting.ping360.zero_clock_hour = 3.0;
@@ -90,10 +111,9 @@ TEST(Batch, StampChangesWithTheInputOrAnyOption) {
   changed[4].station.speed_m_s = 0.3;
   changed[5].ranges.first_return.gate_m = 0.03;
   for (std::size_t k = 0; k < changed.size(); ++k)
-    EXPECT_FALSE(up_to_date(out, inspection_stamp((*inputs)[0], changed[k], "0.1.0")))
-        << "option change " << k;
+    EXPECT_FALSE(up_to_date(out, inspection_stamp(inputs[0], changed[k], "0.1.0"))) << "option change " << k;
   std::ofstream(root / "2026" / "dive_a" / "sonar.bin", std::ios::app) << "more bytes";
-  EXPECT_FALSE(up_to_date(out, inspection_stamp((*inputs)[0], base, "0.1.0")));
+  EXPECT_FALSE(up_to_date(out, inspection_stamp(inputs[0], base, "0.1.0")));
 }
 
 // The joined index reads back what write_index wrote, a reason with a line break and quotes included,

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "pipescan/io/labels/csv_line.h"
+#include "pipescan/io/output/output_file.h"
 
 namespace pipescan::io {
 namespace {
@@ -69,18 +70,15 @@ Result<std::vector<RangeLabel>> read_range_labels(const std::filesystem::path& f
 }
 
 Result<void> write_range_labels(const std::filesystem::path& file, const std::vector<RangeLabel>& labels) {
-  std::ofstream out(file);
-  if (!out) return tl::unexpected(IoError{file, 0, std::nullopt, "labels", "cannot create the file"});
-  out << "log,ping_index,time_s,angle_grad,range_m,labeler\n";
-  out.precision(9);
-  for (const RangeLabel& l : labels) {
-    out << csv_cell(l.log) << ',' << l.ping_index << ',' << l.time_s << ',' << l.angle_grad << ',';
-    if (l.range_m) out << *l.range_m;
-    out << ',' << csv_cell(l.labeler) << '\n';
-  }
-  out.flush();
-  if (!out) return tl::unexpected(IoError{file, 0, std::nullopt, "labels", "write failed"});
-  return {};
+  return write_file_with(file, [&](std::ostream& out) {
+    out << "log,ping_index,time_s,angle_grad,range_m,labeler\n";
+    out.precision(9);
+    for (const RangeLabel& l : labels) {
+      out << csv_cell(l.log) << ',' << l.ping_index << ',' << l.time_s << ',' << l.angle_grad << ',';
+      if (l.range_m) out << *l.range_m;
+      out << ',' << csv_cell(l.labeler) << '\n';
+    }
+  });
 }
 
 }  // namespace pipescan::io

@@ -19,6 +19,8 @@ using detail::read_u32_be;
 constexpr std::uint32_t kMinTimeBytes = 2;
 constexpr std::uint32_t kMaxTimeBytes = 64;
 constexpr std::size_t kMaxHeaderString = 4096;  // bytes; real header strings are < 100
+// How far past a damaged header the first record is looked for: real headers are < 400 bytes.
+constexpr std::uint64_t kHeaderSearchBytes = 4 * kMaxHeaderString;
 
 bool is_time_char(char32_t c) { return c == U':' || c == U'.' || detail::unicode_digit_value(c).has_value(); }
 
@@ -64,7 +66,8 @@ struct LogReader::Impl {
   LogReaderStats stats;
   ping::StreamParser parser;
   bool parser_finished = false;
-  bool header_done = false;  // past the header: errors name a record
+  bool header_done = false;        // past the header: errors name a record
+  std::optional<IoError> pending;  // a damaged header, reported by the first next()
 
   enum class State { RecordStart, Data, Done };
   State state = State::RecordStart;
@@ -123,6 +126,8 @@ struct LogReader::Impl {
     return s ? s->file_data_offset + (stream_offset - s->stream_start) : offset();
   }
 
+  // The v1 header, or none (a headerless log opens with a record). A damaged header is not the end of
+  // the log: the records after it are found by scanning, as after damage inside the file.
   Result<void> read_header() {
     stats.file_size = from_memory ? memory.size() : stats.file_size;
     const std::size_t avail = ensure(4);
@@ -133,11 +138,15 @@ struct LogReader::Impl {
     const std::uint8_t* p = win.data() + win_pos;
     const std::size_t have = win.size() - win_pos;
     if (have >= 4 && read_u32_be(p) == magic16.size()) {
-      if (have < magic_bytes || std::memcmp(p + 4, magic16.data(), magic16.size()) != 0) {
-        return tl::unexpected(error(4, "pingviewer.header.magic", "not \"PingViewer sensor log file\""));
-      }
+      if (have < magic_bytes || std::memcmp(p + 4, magic16.data(), magic16.size()) != 0)
+        return recover_header(error(4, "pingviewer.header.magic", "not \"PingViewer sensor log file\""));
       win_pos += magic_bytes;
-      return read_v1_fields();
+      auto fields = read_v1_fields();
+      if (fields) {
+        stats.header_bytes = offset();
+        return {};
+      }
+      return recover_header(fields.error());
     }
     if (recognises({p, have})) {
       header = LogHeader{};
@@ -148,11 +157,28 @@ struct LogReader::Impl {
     char first[64];
     std::snprintf(first, sizeof first, "%02x %02x %02x %02x", p[0], have > 1 ? p[1] : 0, have > 2 ? p[2] : 0,
                   have > 3 ? p[3] : 0);
-    return tl::unexpected(error(0, "pingviewer.header",
+    return recover_header(error(0, "pingviewer.header",
                                 std::string("not a Ping Viewer log: starts ") + first +
                                     ", neither the header string nor a record time"));
   }
 
+  // After a damaged header: the first plausible record within kHeaderSearchBytes, read as a headerless
+  // log; none there and the file is not a Ping Viewer log (the error stands).
+  Result<void> recover_header(const IoError& damage) {
+    header = LogHeader{};
+    header.present = false;
+    header.sensor_type = SensorType::Unknown;
+    if (win_offset != 0) return tl::unexpected(damage);  // the window no longer holds the start
+    ensure(kHeaderSearchBytes);
+    std::optional<IoError> found;
+    if (!resync(0, found, "damaged header", kHeaderSearchBytes)) {
+      win_pos = 0;
+      return tl::unexpected(damage);
+    }
+    pending = damage;
+    pending->what += "; " + found->what.substr(found->what.find("skipped"));
+    return {};
+  }
   Result<std::uint32_t> read_u32(const char* field) {
     if (ensure(4) < 4) return tl::unexpected(error(offset(), field, "file ends inside the header"));
     const std::uint32_t v = read_u32_be(win.data() + win_pos);
@@ -205,11 +231,13 @@ struct LogReader::Impl {
     return {};
   }
 
-  // Looks for the next plausible record start after a damaged one; returns false at the end.
-  bool resync(std::uint64_t damaged_at, std::optional<IoError>& problem, const std::string& why) {
+  // Looks for the next plausible record start after a damaged one, within `limit` bytes; returns false
+  // at the end (or the limit). The bytes passed over are counted as unread.
+  bool resync(std::uint64_t damaged_at, std::optional<IoError>& problem, const std::string& why,
+              std::uint64_t limit = UINT64_MAX) {
     const std::uint64_t from = damaged_at;
     win_pos = static_cast<std::size_t>(damaged_at - win_offset) + 1;
-    for (;;) {
+    for (; offset() - from < limit;) {
       const std::size_t avail = ensure(4 + kMaxTimeBytes + 4);
       if (avail < 8) break;
       const std::uint8_t* p = win.data() + win_pos;
@@ -221,12 +249,17 @@ struct LogReader::Impl {
           problem = error(from, "pingviewer.record",
                           why + "; skipped " + std::to_string(offset() - from) +
                               " bytes to the next record at " + std::to_string(offset()));
+          stats.unread_bytes += offset() - from;
           return true;
         }
       }
       ++win_pos;
     }
-    problem = error(from, "pingviewer.record", why + "; no further record found");
+    problem = error(
+        from, "pingviewer.record",
+        why + "; no further record found in the " + std::to_string(remaining_after(from)) + " bytes left");
+    if (limit != UINT64_MAX) return false;  // the caller decides what the bytes are
+    stats.unread_bytes += remaining_after(from);
     win_pos = win.size();
     return false;
   }
@@ -261,6 +294,7 @@ struct LogReader::Impl {
     if (avail < 4) {
       state = State::Done;
       win_pos = win.size();
+      stats.unread_bytes += avail;
       return error(start, "pingviewer.record.time",
                    "file ends " + std::to_string(avail) + " bytes into a record");
     }
@@ -284,6 +318,7 @@ struct LogReader::Impl {
     if (have < 4 + time_bytes + 4) {
       state = State::Done;
       win_pos = win.size();
+      stats.unread_bytes += have;
       return error(start, "pingviewer.record",
                    "truncated record: file ends " + std::to_string(have) + " bytes into the record's header");
     }
@@ -313,6 +348,7 @@ struct LogReader::Impl {
       return problem;
     }
     win_pos += 8 + time_bytes;
+    stats.framing_bytes += 8 + time_bytes;
     const std::uint64_t left = remaining_after(data_at);
     spans.push_back(
         {parser.stream_end(), parser.stream_end() + data_length, data_at, record_index, record_t_s});
@@ -371,6 +407,12 @@ struct LogReader::Impl {
   }
 
   std::optional<Result<LogMessage>> next() {
+    if (pending) {
+      stats.problems++;
+      IoError damage = std::move(*pending);
+      pending.reset();
+      return tl::unexpected(std::move(damage));
+    }
     for (;;) {
       const std::uint64_t oldest = parser.oldest_pending_offset();
       while (spans.size() > 1 && spans[1].stream_start <= oldest) spans.pop_front();

@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
+#include "pipescan/io/output/output_file.h"
 #include "qdatastream.h"
 
 namespace pipescan::io::pingviewer {
@@ -52,14 +54,17 @@ std::string format_elapsed(double elapsed_s) {
 
 struct LogWriter::Impl {
   std::filesystem::path file;
-  std::ofstream out;
+  std::optional<OutputFile> out;  // renamed into place by close()
   std::vector<std::uint8_t> scratch;
   std::uint64_t records = 0;
   std::uint64_t offset = 0;
 
   Result<void> put(const std::vector<std::uint8_t>& bytes) {
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    if (!out) return tl::unexpected(IoError{file, offset, std::nullopt, "pingviewer.write", "write failed"});
+    if (!out) return tl::unexpected(file_error(file, "pingviewer.write", "the log is closed"));
+    out->stream().write(reinterpret_cast<const char*>(bytes.data()),
+                        static_cast<std::streamsize>(bytes.size()));
+    if (!out->stream())
+      return tl::unexpected(IoError{file, offset, std::nullopt, "pingviewer.write", "write failed"});
     offset += bytes.size();
     return {};
   }
@@ -68,15 +73,14 @@ struct LogWriter::Impl {
 LogWriter::LogWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 LogWriter::LogWriter(LogWriter&&) noexcept = default;
 LogWriter& LogWriter::operator=(LogWriter&&) noexcept = default;
-LogWriter::~LogWriter() {
-  if (impl_ && impl_->out.is_open()) impl_->out.close();
-}
+LogWriter::~LogWriter() = default;
 
 Result<LogWriter> LogWriter::create(const std::filesystem::path& file, const LogHeader& header) {
   auto impl = std::make_unique<Impl>();
   impl->file = file;
-  impl->out.open(file, std::ios::binary | std::ios::trunc);
-  if (!impl->out) return tl::unexpected(IoError{file, 0, std::nullopt, "pingviewer.create", "cannot create the file"});
+  auto out = OutputFile::create(file);
+  if (!out) return tl::unexpected(out.error());
+  impl->out.emplace(std::move(*out));
   if (header.present) {
     append_header(impl->scratch, header);
     if (auto ok = impl->put(impl->scratch); !ok) return tl::unexpected(ok.error());
@@ -98,11 +102,10 @@ Result<void> LogWriter::write_record(double elapsed_s, std::span<const std::uint
 }
 
 Result<void> LogWriter::close() {
-  impl_->out.flush();
-  const bool good = static_cast<bool>(impl_->out);
-  impl_->out.close();
-  if (!good) return tl::unexpected(IoError{impl_->file, impl_->offset, std::nullopt, "pingviewer.close", "flush failed"});
-  return {};
+  if (!impl_->out) return {};
+  auto ok = impl_->out->commit();
+  impl_->out.reset();
+  return ok;
 }
 
 std::uint64_t LogWriter::records_written() const { return impl_->records; }

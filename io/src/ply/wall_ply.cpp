@@ -10,7 +10,6 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <fstream>
 #include <string>
 #include <utility>
 
@@ -44,23 +43,22 @@ POINT_CLOUD_REGISTER_POINT_STRUCT(pipescan::io::detail::PlyWallPoint,
 
 namespace pipescan::io {
 
-WallCloudWriter::WallCloudWriter(std::filesystem::path file, std::size_t points, PlyEncoding encoding)
-    : file_(std::move(file)),
-      expected_(points),
-      encoding_(encoding),
-      out_(file_, std::ios::binary | std::ios::trunc) {}
+WallCloudWriter::WallCloudWriter(OutputFile out, std::size_t points, PlyEncoding encoding)
+    : out_(std::move(out)), expected_(points), encoding_(encoding) {}
 
 Result<WallCloudWriter> WallCloudWriter::open(const std::filesystem::path& file, std::size_t points,
                                               PlyEncoding encoding) {
-  WallCloudWriter w(file, points, encoding);
-  if (!w.out_) return tl::unexpected(IoError{file, 0, std::nullopt, "ply.cloud", "cannot open for writing"});
+  auto out = OutputFile::create(file);
+  if (!out) return tl::unexpected(out.error());
+  WallCloudWriter w(std::move(*out), points, encoding);
+  std::ostream& o = w.out_.stream();
   // PCL's header for a cloud of this point type, less its obj_info lines (PCL-only metadata).
-  w.out_ << "ply\nformat " << (encoding == PlyEncoding::Binary ? "binary_little_endian" : "ascii")
-         << " 1.0\ncomment pipescan wall cloud\nelement vertex " << points << "\n";
+  o << "ply\nformat " << (encoding == PlyEncoding::Binary ? "binary_little_endian" : "ascii")
+    << " 1.0\ncomment pipescan wall cloud\nelement vertex " << points << "\n";
   for (const char* name : {"x", "y", "z", "intensity", "range", "angle", "station", "deviation"})
-    w.out_ << "property float " << name << "\n";
-  w.out_ << "end_header\n";
-  w.out_.precision(9);  // float round trip in ASCII
+    o << "property float " << name << "\n";
+  o << "end_header\n";
+  o.precision(9);  // float round trip in ASCII
   return w;
 }
 
@@ -70,22 +68,20 @@ void WallCloudWriter::add(const WallPoint& p) {
                                p.range_m, p.angle_rad, p.station_m, p.deviation_m};
   if (encoding_ == PlyEncoding::Binary) {
     static_assert(std::endian::native == std::endian::little, "the binary PLY is written as little-endian");
-    out_.write(reinterpret_cast<const char*>(v.data()), sizeof v);
+    out_.stream().write(reinterpret_cast<const char*>(v.data()), sizeof v);
   } else {
-    for (std::size_t k = 0; k < v.size(); ++k) out_ << (k ? " " : "") << v[k];
-    out_ << '\n';
+    for (std::size_t k = 0; k < v.size(); ++k) out_.stream() << (k ? " " : "") << v[k];
+    out_.stream() << '\n';
   }
 }
 
 Result<void> WallCloudWriter::finish() {
-  out_.flush();
   if (written_ != expected_) {
-    return tl::unexpected(
-        IoError{file_, 0, std::nullopt, "ply.cloud",
-                std::to_string(written_) + " points written, the header says " + std::to_string(expected_)});
+    return tl::unexpected(file_error(
+        out_.path(), "ply.cloud",
+        std::to_string(written_) + " points written, the header says " + std::to_string(expected_)));
   }
-  if (!out_) return tl::unexpected(IoError{file_, 0, std::nullopt, "ply.cloud", "write failed (disk full?)"});
-  return {};
+  return out_.commit();
 }
 
 Result<void> write_wall_cloud(const std::filesystem::path& file, std::span<const WallPoint> points,
@@ -150,8 +146,9 @@ Result<void> write_wall_mesh(const std::filesystem::path& file, int rows, int co
   const std::int32_t vertex_count =
       for_each_triangle([&](std::int32_t, std::int32_t, std::int32_t) { ++faces; });
 
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  if (!out) return tl::unexpected(IoError{file, 0, std::nullopt, "ply.mesh", "cannot open for writing"});
+  auto file_out = OutputFile::create(file);
+  if (!file_out) return tl::unexpected(file_out.error());
+  std::ostream& out = file_out->stream();
   const bool binary = encoding == PlyEncoding::Binary;
   out << "ply\nformat " << (binary ? "binary_little_endian" : "ascii") << " 1.0\ncomment pipescan wall mesh\n"
       << "element vertex " << vertex_count << "\nproperty float x\nproperty float y\nproperty float z\n"
@@ -202,9 +199,7 @@ Result<void> write_wall_mesh(const std::filesystem::path& file, int rows, int co
     if (buffer.size() >= kFlushBytes) flush();
   });
   flush();
-  out.flush();
-  if (!out) return tl::unexpected(IoError{file, 0, std::nullopt, "ply.mesh", "write failed (disk full?)"});
-  return {};
+  return file_out->commit();
 }
 
 Result<void> write_wall_mesh(const std::filesystem::path& file, const WallMesh& mesh, PlyEncoding encoding) {

@@ -3,15 +3,18 @@
 #include <algorithm>
 #include <array>
 #include <fstream>
+#include <variant>
 
 #include "pipescan/io/config/config_file.h"
 #include "pipescan/io/mavlink/tlog_reader.h"
+#include "pipescan/io/output/output_file.h"
 #include "pipescan/io/pingviewer/log_reader.h"
 
 namespace pipescan::io {
 namespace {
 
 constexpr std::size_t kHeadBytes = 512;  // enough for a Ping Viewer header and a few tlog records
+constexpr int kSniffItems = 256;         // messages (or problems) read to tell a headerless log's sensor
 
 std::vector<std::uint8_t> head_of(const std::filesystem::path& file) {
   std::vector<std::uint8_t> head(kHeadBytes);
@@ -34,21 +37,41 @@ std::string toml_string(const std::string& s) {
   return out + "\"";
 }
 
+// A log without a readable header is known by the sensor its first messages come from.
+RecordingKind kind_by_content(pingviewer::LogReader& reader) {
+  for (int k = 0; k < kSniffItems; ++k) {
+    auto item = reader.next();
+    if (!item) break;
+    if (!*item) continue;
+    const ping::Message& m = (*item)->message;
+    if (std::holds_alternative<ping::Ping360DeviceData>(m) ||
+        std::holds_alternative<ping::Ping360AutoDeviceData>(m))
+      return RecordingKind::Ping360Log;
+    if (std::holds_alternative<ping::Ping1dDistanceSimple>(m) ||
+        std::holds_alternative<ping::Ping1dDistance>(m) || std::holds_alternative<ping::Ping1dProfile>(m))
+      return RecordingKind::Ping1dLog;
+  }
+  return RecordingKind::PingViewerLogOtherSensor;
+}
+
 }  // namespace
 
 RecordingKind recording_kind(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) return RecordingKind::Unknown;
   const auto head = head_of(file);
-  if (pingviewer::LogReader::recognises(head)) {
-    auto reader = pingviewer::LogReader::open(file);
-    if (!reader) return RecordingKind::Unknown;
-    switch ((*reader)->header().sensor_type) {
-      case pingviewer::SensorType::Ping360: return RecordingKind::Ping360Log;
-      case pingviewer::SensorType::Ping1D: return RecordingKind::Ping1dLog;
-      default: return RecordingKind::PingViewerLogOtherSensor;
-    }
+  const bool intact_start = pingviewer::LogReader::recognises(head);
+  if (!intact_start && mavlink::TlogReader::recognises(head)) return RecordingKind::Tlog;
+  auto reader = pingviewer::LogReader::open(file);  // a damaged header is searched past
+  if (!reader) return RecordingKind::Unknown;
+  switch ((*reader)->header().sensor_type) {
+    case pingviewer::SensorType::Ping360:
+      return RecordingKind::Ping360Log;
+    case pingviewer::SensorType::Ping1D:
+      return RecordingKind::Ping1dLog;
+    default:
+      return kind_by_content(**reader);
   }
-  if (mavlink::TlogReader::recognises(head)) return RecordingKind::Tlog;
-  return RecordingKind::Unknown;
 }
 
 Result<Session> read_session(const std::filesystem::path& folder) {
@@ -91,7 +114,8 @@ Result<Session> read_session(const std::filesystem::path& folder) {
     for (const ConfigSection* section : {&s, &files, &sonar}) {
       for (auto& e : section->errors()) errors.push_back(std::move(e));
     }
-    if (!errors.empty()) return tl::unexpected(IoError{described, 0, std::nullopt, "session", errors.front()});
+    if (!errors.empty())
+      return tl::unexpected(IoError{described, 0, std::nullopt, "session", errors.front()});
     auto resolve = [&](const std::string& name, std::optional<std::filesystem::path>& out,
                        const char* field) -> Result<void> {
       if (name.empty()) return {};
@@ -114,21 +138,29 @@ Result<Session> read_session(const std::filesystem::path& folder) {
     if (entry.is_regular_file()) files.push_back(entry.path());
   }
   std::sort(files.begin(), files.end());
-  auto take = [&](std::optional<std::filesystem::path>& slot, const std::filesystem::path& file, const char* what) {
+  auto take = [&](std::optional<std::filesystem::path>& slot, const std::filesystem::path& file,
+                  const char* what) {
     if (!slot) {
       slot = std::filesystem::absolute(file);
     } else {
-      session.warnings.push_back(std::string("more than one ") + what + " log: using " + slot->filename().string() +
-                                 ", not " + file.filename().string());
+      session.warnings.push_back(std::string("more than one ") + what + " log: using " +
+                                 slot->filename().string() + ", not " + file.filename().string());
     }
   };
   for (const auto& file : files) {
     if (file.filename() == kSessionFileName) continue;
     switch (recording_kind(file)) {
-      case RecordingKind::Ping360Log: take(session.ping360, file, "Ping360"); break;
-      case RecordingKind::Ping1dLog: take(session.ping1d, file, "Ping1D"); break;
-      case RecordingKind::Tlog: take(session.telemetry, file, "telemetry"); break;
-      default: break;
+      case RecordingKind::Ping360Log:
+        take(session.ping360, file, "Ping360");
+        break;
+      case RecordingKind::Ping1dLog:
+        take(session.ping1d, file, "Ping1D");
+        break;
+      case RecordingKind::Tlog:
+        take(session.telemetry, file, "telemetry");
+        break;
+      default:
+        break;
     }
   }
   if (!session.ping360) {
@@ -138,27 +170,24 @@ Result<Session> read_session(const std::filesystem::path& folder) {
 }
 
 Result<void> write_session(const Session& session) {
-  const auto file = session.folder / kSessionFileName;
-  std::ofstream out(file);
-  if (!out) return tl::unexpected(IoError{file, 0, std::nullopt, "session", "cannot create the file"});
   const SessionMetadata& m = session.metadata;
-  out << "# pipescan session: one inspection's recordings (docs/formats.md, \"Session folders\").\n";
-  out << "[session]\nformat_version = " << kSessionFormatVersion << "\n";
-  out << "pipe_id = " << toml_string(m.pipe_id) << "\n";
-  if (m.nominal_diameter_m) out << "nominal_diameter_m = " << *m.nominal_diameter_m << "\n";
-  out << "material = " << toml_string(m.material) << "\ndate = " << toml_string(m.date) << "\n";
-  out << "location = " << toml_string(m.location) << "\nnotes = " << toml_string(m.notes) << "\n";
-  out << "\n[session.files]\n";
   auto rel = [&](const std::optional<std::filesystem::path>& p) {
     return p ? p->lexically_relative(session.folder).generic_string() : std::string();
   };
-  if (session.ping360) out << "ping360 = " << toml_string(rel(session.ping360)) << "\n";
-  if (session.ping1d) out << "ping1d = " << toml_string(rel(session.ping1d)) << "\n";
-  if (session.telemetry) out << "telemetry = " << toml_string(rel(session.telemetry)) << "\n";
-  if (m.speed_of_sound_m_s) out << "\n[session.sonar]\nspeed_of_sound_m_s = " << *m.speed_of_sound_m_s << "\n";
-  out.flush();
-  if (!out) return tl::unexpected(IoError{file, 0, std::nullopt, "session", "write failed"});
-  return {};
+  return write_file_with(session.folder / kSessionFileName, [&](std::ostream& out) {
+    out << "# pipescan session: one inspection's recordings (docs/formats.md, \"Session folders\").\n";
+    out << "[session]\nformat_version = " << kSessionFormatVersion << "\n";
+    out << "pipe_id = " << toml_string(m.pipe_id) << "\n";
+    if (m.nominal_diameter_m) out << "nominal_diameter_m = " << *m.nominal_diameter_m << "\n";
+    out << "material = " << toml_string(m.material) << "\ndate = " << toml_string(m.date) << "\n";
+    out << "location = " << toml_string(m.location) << "\nnotes = " << toml_string(m.notes) << "\n";
+    out << "\n[session.files]\n";
+    if (session.ping360) out << "ping360 = " << toml_string(rel(session.ping360)) << "\n";
+    if (session.ping1d) out << "ping1d = " << toml_string(rel(session.ping1d)) << "\n";
+    if (session.telemetry) out << "telemetry = " << toml_string(rel(session.telemetry)) << "\n";
+    if (m.speed_of_sound_m_s)
+      out << "\n[session.sonar]\nspeed_of_sound_m_s = " << *m.speed_of_sound_m_s << "\n";
+  });
 }
 
 }  // namespace pipescan::io

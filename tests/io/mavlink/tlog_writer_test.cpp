@@ -58,7 +58,8 @@ TEST(TlogWriter, WritesRecordsVerbatim) {
 TEST(TlogWriter, UncreatableFileIsAnError) {
   const auto w = TlogWriter::create("/nonexistent/dir/x.tlog");
   ASSERT_FALSE(w);
-  EXPECT_EQ(w.error().field, "tlog.create");
+  EXPECT_EQ(to_string(w.error()),
+            "/nonexistent/dir/x.tlog: output: cannot create: No such file or directory");
 }
 
 }  // namespace

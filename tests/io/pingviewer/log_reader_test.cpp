@@ -5,6 +5,7 @@
 #include "pipescan/io/pingviewer/log_reader.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cstdlib>
@@ -13,7 +14,6 @@
 #include <new>
 #include <random>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "pipescan/io/ping_protocol/frame.h"
@@ -43,17 +43,26 @@ void* tracked_alloc(std::size_t n) {
 void tracked_free(void* p) noexcept {
   if (!p) return;
   char* base = static_cast<char*>(p) - kPrefix;
-  if (g_tracking.load(std::memory_order_relaxed)) g_live -= static_cast<long long>(*reinterpret_cast<std::size_t*>(base));
+  if (g_tracking.load(std::memory_order_relaxed))
+    g_live -= static_cast<long long>(*reinterpret_cast<std::size_t*>(base));
   std::free(base);
 }
 }  // namespace
 void* operator new(std::size_t n) { return tracked_alloc(n); }
 void* operator new[](std::size_t n) { return tracked_alloc(n); }
 void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  try { return tracked_alloc(n); } catch (...) { return nullptr; }
+  try {
+    return tracked_alloc(n);
+  } catch (...) {
+    return nullptr;
+  }
 }
 void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  try { return tracked_alloc(n); } catch (...) { return nullptr; }
+  try {
+    return tracked_alloc(n);
+  } catch (...) {
+    return nullptr;
+  }
 }
 void operator delete(void* p) noexcept { tracked_free(p); }
 void operator delete[](void* p) noexcept { tracked_free(p); }
@@ -160,9 +169,20 @@ Frames random_frames(std::mt19937& rng, int n) {
       payload = {2, 67, 3, 1, 1, 0};
     } else if (id == 2300) {
       const std::uint16_t n_samples = static_cast<std::uint16_t>(rng() % 200);
-      payload = {1, 0, static_cast<std::uint8_t>(i), 0, 11, 0, 88, 0, 0xee, 0x02,
-                 static_cast<std::uint8_t>(n_samples), static_cast<std::uint8_t>(n_samples >> 8),
-                 static_cast<std::uint8_t>(n_samples), static_cast<std::uint8_t>(n_samples >> 8)};
+      payload = {1,
+                 0,
+                 static_cast<std::uint8_t>(i),
+                 0,
+                 11,
+                 0,
+                 88,
+                 0,
+                 0xee,
+                 0x02,
+                 static_cast<std::uint8_t>(n_samples),
+                 static_cast<std::uint8_t>(n_samples >> 8),
+                 static_cast<std::uint8_t>(n_samples),
+                 static_cast<std::uint8_t>(n_samples >> 8)};
       for (int k = 0; k < n_samples; ++k) payload.push_back(static_cast<std::uint8_t>(rng()));
     } else if (id == 3) {
       payload = {'B', 'R', 'x', static_cast<std::uint8_t>('a' + i % 26)};
@@ -291,7 +311,8 @@ TEST(LogReader, WriterRoundTripKeepsHeaderTimesAndMessages) {
     std::size_t at = 0;
     for (std::size_t i = 0; i < 3; ++i) {
       const std::size_t end = i < 2 ? frames.frames[i + 1].stream_offset : frames.stream.size();
-      ASSERT_TRUE(writer->write_record(times[i], std::span<const std::uint8_t>(frames.stream).subspan(at, end - at)));
+      ASSERT_TRUE(
+          writer->write_record(times[i], std::span<const std::uint8_t>(frames.stream).subspan(at, end - at)));
       at = end;
     }
     EXPECT_EQ(writer->records_written(), 3u);
@@ -417,9 +438,12 @@ TEST(LogReader, RecordTimesInPersianAndArabicIndicDigits) {
     return Bytes(frames.stream.begin() + static_cast<std::ptrdiff_t>(i * size),
                  frames.stream.begin() + static_cast<std::ptrdiff_t>((i + 1) * size));
   };
-  log.add_record("\u06f0\u06f0:\u06f0\u06f0:\u06f0\u06f1.\u06f2\u06f5\u06f0", 1.25, part(0));  // Persian ۰۰:۰۰:۰۱.۲۵۰
-  log.add_record("\u0660\u0660:\u0660\u0661:\u0660\u0662.\u0660\u0660\u0663", 62.003, part(1));  // Arabic-Indic
-  log.add_record("\u06f1\u06f2:\u06f3\u06f4:\u06f5\u06f6.\u06f7\u06f8\u06f9", 12 * 3600 + 34 * 60 + 56.789, part(2));
+  log.add_record("\u06f0\u06f0:\u06f0\u06f0:\u06f0\u06f1.\u06f2\u06f5\u06f0", 1.25,
+                 part(0));  // Persian ۰۰:۰۰:۰۱.۲۵۰
+  log.add_record("\u0660\u0660:\u0660\u0661:\u0660\u0662.\u0660\u0660\u0663", 62.003,
+                 part(1));  // Arabic-Indic
+  log.add_record("\u06f1\u06f2:\u06f3\u06f4:\u06f5\u06f6.\u06f7\u06f8\u06f9", 12 * 3600 + 34 * 60 + 56.789,
+                 part(2));
   log.add_record("00:00:09.000", 9.0, part(3));  // times need not increase
   frames.locate(log);
   const Read r = read_memory(log.bytes);
@@ -433,8 +457,9 @@ TEST(LogReader, RecordTimesInPersianAndArabicIndicDigits) {
 }
 
 TEST(LogStartTime, ParsedFromPersianAndAsciiFileNames) {
-  const auto persian = parse_start_time_from_name("\u06f2\u06f0\u06f2\u06f1\u06f0\u06f8\u06f2\u06f9-"
-                                                  "\u06f0\u06f0\u06f0\u06f2\u06f2\u06f0\u06f3\u06f4\u06f6-1.bin");
+  const auto persian = parse_start_time_from_name(
+      "\u06f2\u06f0\u06f2\u06f1\u06f0\u06f8\u06f2\u06f9-"
+      "\u06f0\u06f0\u06f0\u06f2\u06f2\u06f0\u06f3\u06f4\u06f6-1.bin");
   ASSERT_TRUE(persian);  // ۲۰۲۱۰۸۲۹-۰۰۰۲۲۰۳۴۶-1.bin
   EXPECT_EQ(persian->iso8601(), "2021-08-29T00:02:20.346");
   EXPECT_EQ(persian->year, 2021);
@@ -442,8 +467,9 @@ TEST(LogStartTime, ParsedFromPersianAndAsciiFileNames) {
   const auto ascii = parse_start_time_from_name("20200926-110158491.bin");
   ASSERT_TRUE(ascii);
   EXPECT_EQ(ascii->iso8601(), "2020-09-26T11:01:58.491");
-  const auto arabic = parse_start_time_from_name("\u0662\u0660\u0662\u0664\u0660\u0668\u0661\u0664-"
-                                                 "\u0660\u0669\u0664\u0662\u0665\u0663\u0661\u0666\u0662.bin");
+  const auto arabic = parse_start_time_from_name(
+      "\u0662\u0660\u0662\u0664\u0660\u0668\u0661\u0664-"
+      "\u0660\u0669\u0664\u0662\u0665\u0663\u0661\u0666\u0662.bin");
   ASSERT_TRUE(arabic);
   EXPECT_EQ(arabic->iso8601(), "2024-08-14T09:42:53.162");
   for (const char* bad : {"", "log.bin", "10meterdata.bin", "2020092-110158491.bin", "20200926_110158491.bin",
@@ -481,16 +507,31 @@ TEST(LogReaderConformance, WrongMagic) {
   EXPECT_FALSE(LogReader::recognises(bytes));
 }
 
-TEST(LogReaderConformance, WrongVersion) {
+// A damaged header field (here the version) is damage like any other: it is reported with its
+// offset, and the records after the header are found and read.
+TEST(LogReaderConformance, WrongVersionIsReportedAndTheRecordsStillRead) {
   LogHeader h = test_header();
   h.version = 2;
   BuiltLog log = with_header(h);
-  log.add_record(0.0, Bytes{1, 2, 3});
+  const Bytes frame = ping::encode(ping::DeviceInformation{2, 67, 3, 1, 1, 0});
+  log.add_record(1.5, frame);
   auto reader = LogReader::open_memory(log.bytes);
-  ASSERT_FALSE(reader);
-  EXPECT_EQ(reader.error().offset, 56u);  // after the 4 + 52 bytes of the magic QString
-  EXPECT_EQ(reader.error().field, "pingviewer.header.version");
-  EXPECT_NE(reader.error().what.find("2"), std::string::npos);
+  ASSERT_TRUE(reader) << to_string(reader.error());
+  EXPECT_FALSE((*reader)->header().present);
+  auto first = (*reader)->next();
+  ASSERT_TRUE(first && !*first);
+  EXPECT_EQ(first->error().offset, 56u);  // after the 4 + 52 bytes of the magic QString
+  EXPECT_EQ(first->error().field, "pingviewer.header.version");
+  EXPECT_NE(first->error().what.find("= 2"), std::string::npos) << first->error().what;
+  EXPECT_NE(first->error().what.find("skipped"), std::string::npos) << first->error().what;
+  auto message = (*reader)->next();
+  ASSERT_TRUE(message && *message);
+  EXPECT_DOUBLE_EQ((**message).t_s, 1.5);
+  EXPECT_TRUE(std::holds_alternative<ping::DeviceInformation>((**message).message));
+  EXPECT_FALSE((*reader)->next());
+  const auto& st = (*reader)->stats();
+  EXPECT_EQ(st.header_bytes + st.framing_bytes + st.stream_bytes + st.unread_bytes, st.file_size);
+  EXPECT_EQ(st.unread_bytes, log.bytes.size() - st.framing_bytes - frame.size());
 }
 
 TEST(LogReaderConformance, NotALog) {
@@ -501,7 +542,8 @@ TEST(LogReaderConformance, NotALog) {
   std::mt19937 rng(3);
   Bytes random(1000);
   for (auto& b : random) b = static_cast<std::uint8_t>(rng());
-  for (const Bytes& bytes : {Bytes(text.begin(), text.end()), png, raw_ping, random, Bytes{0}, Bytes{0, 0, 0}}) {
+  for (const Bytes& bytes :
+       {Bytes(text.begin(), text.end()), png, raw_ping, random, Bytes{0}, Bytes{0, 0, 0}}) {
     EXPECT_FALSE(LogReader::recognises(bytes));
     auto reader = LogReader::open_memory(bytes);
     ASSERT_FALSE(reader);
@@ -571,7 +613,8 @@ TEST(LogReaderConformance, FlippedBytesAtEveryOffset) {
     // Every delivered frame is one of the file's, at its own offset.
     std::size_t next = 0;
     for (std::size_t i = 0; i < r.messages.size(); ++i) {
-      while (next < frames.frames.size() && frames.frames[next].file_offset != r.messages[i].file_offset) ++next;
+      while (next < frames.frames.size() && frames.frames[next].file_offset != r.messages[i].file_offset)
+        ++next;
       ASSERT_LT(next, frames.frames.size()) << "false frame at " << r.messages[i].file_offset;
       EXPECT_EQ(r.payloads[i], frames.frames[next].payload);
     }
@@ -595,7 +638,8 @@ TEST(LogReaderConformance, FlippedBytesAtEveryOffset) {
       std::size_t before = 0;
       for (const auto& f : frames.frames) before += f.file_end <= damaged->start ? 1 : 0;
       ASSERT_GE(r.messages.size(), before);
-      for (std::size_t i = 0; i < before; ++i) EXPECT_EQ(r.messages[i].file_offset, frames.frames[i].file_offset);
+      for (std::size_t i = 0; i < before; ++i)
+        EXPECT_EQ(r.messages[i].file_offset, frames.frames[i].file_offset);
     }
   }
 }
@@ -607,7 +651,8 @@ Bytes one_frame(std::uint8_t tag) {
 }
 
 void put_u32(Bytes& bytes, std::size_t at, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) bytes[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(v >> (24 - 8 * i));
+  for (int i = 0; i < 4; ++i)
+    bytes[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(v >> (24 - 8 * i));
 }
 
 TEST(LogReaderConformance, AbsurdRecordTimeLengthResynchronises) {
@@ -714,7 +759,8 @@ TEST(LogReader, UndecodableFrameIsReportedAtTheFieldsFileOffset) {
   frames.add(1, {8, 0});
   BuiltLog log = with_header();
   const std::size_t split = frames.frames[1].stream_offset + 8 + 5;  // 5 payload bytes in the first record
-  log.add_record(1.0, Bytes(frames.stream.begin(), frames.stream.begin() + static_cast<std::ptrdiff_t>(split)));
+  log.add_record(1.0,
+                 Bytes(frames.stream.begin(), frames.stream.begin() + static_cast<std::ptrdiff_t>(split)));
   log.add_record(2.0, Bytes(frames.stream.begin() + static_cast<std::ptrdiff_t>(split), frames.stream.end()));
   const Read r = read_memory(log.bytes);
   ASSERT_EQ(r.messages.size(), 2u);

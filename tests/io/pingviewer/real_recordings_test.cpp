@@ -19,6 +19,7 @@
 #include "pipescan/io/ping_protocol/messages.h"
 #include "pipescan/io/pingviewer/log_reader.h"
 #include "pipescan/io/pingviewer/log_summary.h"
+#include "pipescan/io/pingviewer/log_writer.h"
 
 namespace pipescan::io::pingviewer {
 namespace {
@@ -40,24 +41,69 @@ struct Recording {
 
 // Expected values: output of scripts/independent_log_count.py over these files.
 const std::vector<Recording> kRecordings = {
-    {"Ping-Reader/20200926-110158491.bin", {{4, 22}, {2300, 1207}}, {{1, 1206}}, {{1200, 1207}}, 0, false,
+    {"Ping-Reader/20200926-110158491.bin",
+     {{4, 22}, {2300, 1207}},
+     {{1, 1206}},
+     {{1200, 1207}},
+     0,
+     false,
      "2020-09-26T11:01:58.491"},
-    {"Ping-Reader/۲۰۲۱۰۶۱۹-۲۱۳۳۳۸۴۹۲.bin", {{4, 22}, {2300, 2131}}, {{-1, 649}, {1, 1481}},
-     {{666, 758}, {1200, 1373}}, 0, false, "2021-06-19T21:33:38.492"},
-    {"Ping-Reader/۲۰۲۱۰۸۲۹-۰۰۰۲۲۰۳۴۶-1.bin", {{4, 22}, {2300, 164}}, {{-63, 1}, {-1, 66}, {1, 96}},
-     {{1200, 164}}, 0, false, "2021-08-29T00:02:20.346"},
-    {"Ping-Reader/۲۰۲۱۰۸۲۹-۰۰۲۰۲۳۹۷۵.bin", {{4, 22}, {2300, 1989}}, {{1, 1988}}, {{1200, 1989}}, 0, false,
+    {"Ping-Reader/۲۰۲۱۰۶۱۹-۲۱۳۳۳۸۴۹۲.bin",
+     {{4, 22}, {2300, 2131}},
+     {{-1, 649}, {1, 1481}},
+     {{666, 758}, {1200, 1373}},
+     0,
+     false,
+     "2021-06-19T21:33:38.492"},
+    {"Ping-Reader/۲۰۲۱۰۸۲۹-۰۰۰۲۲۰۳۴۶-1.bin",
+     {{4, 22}, {2300, 164}},
+     {{-63, 1}, {-1, 66}, {1, 96}},
+     {{1200, 164}},
+     0,
+     false,
+     "2021-08-29T00:02:20.346"},
+    {"Ping-Reader/۲۰۲۱۰۸۲۹-۰۰۲۰۲۳۹۷۵.bin",
+     {{4, 22}, {2300, 1989}},
+     {{1, 1988}},
+     {{1200, 1989}},
+     0,
+     false,
      "2021-08-29T00:20:23.975"},
-    {"Ping-Reader/۲۰۲۱۰۸۲۹-۰۰۵۵۱۶۶۶۶.bin", {{4, 22}, {2300, 395}}, {{-1, 200}, {0, 2}, {1, 192}},
-     {{1200, 395}}, 0, false, "2021-08-29T00:55:16.666"},
-    {"Ping-Reader/۲۰۲۴۰۸۱۴-۰۹۴۲۵۳۱۶۲.bin", {{4, 22}, {2300, 145}}, {{1, 144}}, {{1200, 145}}, 0, false,
+    {"Ping-Reader/۲۰۲۱۰۸۲۹-۰۰۵۵۱۶۶۶۶.bin",
+     {{4, 22}, {2300, 395}},
+     {{-1, 200}, {0, 2}, {1, 192}},
+     {{1200, 395}},
+     0,
+     false,
+     "2021-08-29T00:55:16.666"},
+    {"Ping-Reader/۲۰۲۴۰۸۱۴-۰۹۴۲۵۳۱۶۲.bin",
+     {{4, 22}, {2300, 145}},
+     {{1, 144}},
+     {{1200, 145}},
+     0,
+     false,
      "2024-08-14T09:42:53.162"},
-    {"Ping-Reader/۲۰۲۴۰۸۱۴-۱۰۳۷۰۷۷۵۵.bin", {{4, 22}, {2300, 378}}, {{-70, 1}, {-1, 156}, {0, 1}, {1, 219}},
-     {{666, 3}, {1200, 375}}, 0, true, "2024-08-14T10:37:07.755"},
-    {"robosub-ros/10meterdata.bin", {{4, 22}, {2300, 1153}}, {{0, 4}, {1, 1148}}, {{1200, 1153}}, 4, false,
+    {"Ping-Reader/۲۰۲۴۰۸۱۴-۱۰۳۷۰۷۷۵۵.bin",
+     {{4, 22}, {2300, 378}},
+     {{-70, 1}, {-1, 156}, {0, 1}, {1, 219}},
+     {{666, 3}, {1200, 375}},
+     0,
+     true,
+     "2024-08-14T10:37:07.755"},
+    {"robosub-ros/10meterdata.bin",
+     {{4, 22}, {2300, 1153}},
+     {{0, 4}, {1, 1148}},
+     {{1200, 1153}},
+     4,
+     false,
      std::nullopt},
-    {"robosub-ros/SampleTylerData.bin", {{4, 22}, {2300, 505}}, {{-1, 252}, {0, 3}, {1, 249}}, {{1200, 505}}, 3,
-     false, std::nullopt},
+    {"robosub-ros/SampleTylerData.bin",
+     {{4, 22}, {2300, 505}},
+     {{-1, 252}, {0, 3}, {1, 249}},
+     {{1200, 505}},
+     3,
+     false,
+     std::nullopt},
 };
 
 Bytes read_file(const std::filesystem::path& path) {
@@ -66,7 +112,8 @@ Bytes read_file(const std::filesystem::path& path) {
 }
 
 std::uint32_t be32(const Bytes& b, std::uint64_t at) {
-  return (std::uint32_t{b[at]} << 24) | (std::uint32_t{b[at + 1]} << 16) | (std::uint32_t{b[at + 2]} << 8) | b[at + 3];
+  return (std::uint32_t{b[at]} << 24) | (std::uint32_t{b[at + 1]} << 16) | (std::uint32_t{b[at + 2]} << 8) |
+         b[at + 3];
 }
 
 // The record layout, walked independently of the reader (as scripts/independent_log_count.py does).
@@ -118,7 +165,8 @@ struct Layout {
     const Record& r = record_at_file(file_offset);
     return stream_to_file(r.stream_start + (file_offset - r.data_at) + size - 1) + 1;
   }
-  bool in_a_record_header(std::uint64_t a, std::uint64_t b) const {  // [a, b] meets some record's 32-odd header bytes
+  bool in_a_record_header(std::uint64_t a,
+                          std::uint64_t b) const {  // [a, b] meets some record's 32-odd header bytes
     for (const auto& r : records) {
       if (a <= r.data_at && r.start <= b) return true;
     }
@@ -131,7 +179,8 @@ void PrintTo(const Recording& r, std::ostream* os) { *os << r.path; }
 class RealRecording : public testing::TestWithParam<Recording> {};
 
 TEST(RealRecordings, TheDatasetFolderIsThere) {
-  ASSERT_TRUE(std::filesystem::is_directory(kData)) << kData << " is missing: the real recordings are required";
+  ASSERT_TRUE(std::filesystem::is_directory(kData))
+      << kData << " is missing: the real recordings are required";
   for (const auto& r : kRecordings) EXPECT_TRUE(std::filesystem::is_regular_file(kData / r.path)) << r.path;
 }
 
@@ -203,16 +252,19 @@ TEST_P(RealRecording, EveryMessageReEncodesToItsFrameAndSitsWhereTheReaderSays) 
     if (!*item) continue;
     const LogMessage& m = **item;
     Bytes frame;
-    ping::append_frame(frame, m.frame.message_id, m.frame.payload, m.frame.src_device_id, m.frame.dst_device_id);
+    ping::append_frame(frame, m.frame.message_id, m.frame.payload, m.frame.src_device_id,
+                       m.frame.dst_device_id);
     EXPECT_EQ(ping::encode(m.message, m.frame.src_device_id, m.frame.dst_device_id), frame);
     // Its header and checksum bytes are in the file where the reader says (mapped through the
     // independently walked records, since a frame may span them), and its record holds its last byte.
     const Layout::Record& first = layout.record_at_file(m.file_offset);
     const std::uint64_t s0 = first.stream_start + (m.file_offset - first.data_at);
     for (std::size_t i : {0, 1, 2, 3, 4, 5, 6, 7}) {
-      EXPECT_EQ(bytes[layout.stream_to_file(s0 + i)], frame[i]) << "frame " << frames << " at " << m.file_offset;
+      EXPECT_EQ(bytes[layout.stream_to_file(s0 + i)], frame[i])
+          << "frame " << frames << " at " << m.file_offset;
     }
-    for (std::size_t i : {frame.size() - 2, frame.size() - 1}) EXPECT_EQ(bytes[layout.stream_to_file(s0 + i)], frame[i]);
+    for (std::size_t i : {frame.size() - 2, frame.size() - 1})
+      EXPECT_EQ(bytes[layout.stream_to_file(s0 + i)], frame[i]);
     const Layout::Record& last = layout.record_at_file(layout.frame_end(m.file_offset, frame.size()) - 1);
     EXPECT_EQ(m.record, static_cast<std::size_t>(&last - layout.records.data()));
     EXPECT_GE(m.t_s, last_t - 1e-9);  // elapsed time never goes back in these files
@@ -318,7 +370,9 @@ TEST_P(RealRecording, RandomCorruptionLosesOnlyFramesNearTheDamage) {
     const Bytes damaged = corrupt(clean, ops, origin);
     std::string what;
     for (const Op& op : ops) {
-      what += std::string(op.kind == Op::Flip ? " flip " : op.kind == Op::Cut ? " cut " : " insert ") +
+      what += std::string(op.kind == Op::Flip  ? " flip "
+                          : op.kind == Op::Cut ? " cut "
+                                               : " insert ") +
               std::to_string(op.length) + "@" + std::to_string(op.at);
     }
     SCOPED_TRACE("trial " + std::to_string(trial) + ":" + what);
@@ -338,11 +392,15 @@ TEST_P(RealRecording, RandomCorruptionLosesOnlyFramesNearTheDamage) {
       const std::int64_t original = origin[m.file_offset];
       ASSERT_GE(original, 0) << "a frame delivered from inserted garbage at " << m.file_offset;
       auto it = by_offset.find(static_cast<std::uint64_t>(original));
-      ASSERT_NE(it, by_offset.end()) << "false frame at " << m.file_offset << " (original " << original << ")";
+      ASSERT_NE(it, by_offset.end()) << "false frame at " << m.file_offset << " (original " << original
+                                     << ")";
       EXPECT_EQ(Bytes(m.frame.payload.begin(), m.frame.payload.end()), clean_frames[it->second].payload);
       delivered[it->second] = true;
     }
     EXPECT_GT(errors, 0u);
+    const LogReaderStats& st = (*reader)->stats();
+    EXPECT_EQ(st.header_bytes + st.framing_bytes + st.stream_bytes + st.unread_bytes, damaged.size())
+        << "every byte is header, record framing, sensor data or unread";
 
     std::size_t lost_far = 0, checked = 0;
     for (std::size_t f = 0; f < clean_frames.size(); ++f) {
@@ -352,7 +410,8 @@ TEST_P(RealRecording, RandomCorruptionLosesOnlyFramesNearTheDamage) {
         const std::uint64_t span = op.kind == Op::Insert ? 0 : op.length;
         const bool header_hit = layout.in_a_record_header(op.at, op.at + span);
         std::uint64_t window = 0;
-        if (header_hit || op.kind != Op::Flip) window = options.max_record_size + 2 * layout.max_record_bytes + 64;
+        if (header_hit || op.kind != Op::Flip)
+          window = options.max_record_size + 2 * layout.max_record_bytes + 64;
         near = near || (cf.offset < op.at + std::max<std::uint64_t>(span, 1) + window && op.at < cf.end);
       }
       if (near) continue;
@@ -365,6 +424,52 @@ TEST_P(RealRecording, RandomCorruptionLosesOnlyFramesNearTheDamage) {
     }
     EXPECT_GT(checked, 0u);
   }
+}
+
+// A v1 header as LogWriter writes it, in front of a headerless log's records.
+Bytes with_written_header(const Bytes& records, const std::filesystem::path& source) {
+  const auto file =
+      std::filesystem::temp_directory_path() / ("pipescan_header_" + source.filename().string());
+  LogHeader header;
+  header.build_hash = "36168c2";
+  header.os_name = "Debian GNU/Linux 12";
+  auto writer = LogWriter::create(file, header);
+  EXPECT_TRUE(writer && writer->close());
+  Bytes bytes = read_file(file);
+  std::filesystem::remove(file);
+  bytes.insert(bytes.end(), records.begin(), records.end());
+  return bytes;
+}
+
+// One bit flipped in each byte of the header in turn: the log stays readable (the damage is
+// reported, the records after the header are found) and every byte is accounted for.
+TEST_P(RealRecording, EveryHeaderBitFlipLeavesTheRecordsReadable) {
+  const auto path = kData / GetParam().path;
+  ASSERT_TRUE(std::filesystem::is_regular_file(path)) << path << " is missing";
+  Bytes clean = read_file(path);
+  if (!Layout(clean).header_size) clean = with_written_header(clean, path);  // a headerless log gets one
+  const Layout layout(clean);
+  ASSERT_GT(layout.header_size, 0u);
+  constexpr std::size_t kItems = 400;  // enough to meet the first records' messages
+  std::size_t unreadable = 0;
+  for (std::size_t at = 0; at < layout.header_size; ++at) {
+    Bytes damaged = clean;
+    damaged[at] ^= static_cast<std::uint8_t>(1u << (at % 8));
+    auto reader = LogReader::open_memory(damaged, path);
+    if (!reader) {
+      ++unreadable;
+      ADD_FAILURE() << "flip at " << at << ": " << to_string(reader.error());
+      continue;
+    }
+    std::size_t messages = 0;
+    for (std::size_t k = 0; k < kItems; ++k) {
+      auto item = (*reader)->next();
+      if (!item) break;
+      messages += item->has_value();
+    }
+    EXPECT_GT(messages, 0u) << "flip at " << at;
+  }
+  EXPECT_EQ(unreadable, 0u) << "of " << layout.header_size << " header bytes";
 }
 
 INSTANTIATE_TEST_SUITE_P(PublicDatasets, RealRecording, testing::ValuesIn(kRecordings),

@@ -10,12 +10,14 @@
 
 namespace pipescan::io {
 
+inline constexpr std::uint64_t kWholeFile = UINT64_MAX;  // an offset that is not printed
+
 struct IoError {
-  std::filesystem::path file;         // empty for an in-memory source or a wire
-  std::uint64_t offset = 0;           // first byte that was wrong (file offset, or stream offset)
-  std::optional<std::size_t> record;  // record index in the file, when past the header
-  std::string field;                  // e.g. "pingviewer.record.time"
-  std::string what;                   // e.g. "length 4294967000 exceeds the 3172 bytes left"
+  std::filesystem::path file;                      // empty for an in-memory source or a wire
+  std::uint64_t offset = 0;                        // first byte that was wrong, or kWholeFile
+  std::optional<std::size_t> record;               // record index in the file, when past the header
+  std::string field;                               // e.g. "pingviewer.record.time"
+  std::string what;                                // e.g. "length 4294967000 exceeds the 3172 bytes left"
   std::optional<std::size_t> line = std::nullopt;  // 1-based line of a text file (CSV, TOML); offset unused
 };
 
@@ -28,6 +30,10 @@ class EnvironmentError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// An error about a whole file (open, write, rename), with errno's text when errno_value is not 0.
+IoError file_error(const std::filesystem::path& file, std::string field, std::string what,
+                   int errno_value = 0);
 
 // "dive3.bin @ 0x1a2f0 (record 812): field: what", or "table.csv:12: field: what" for a line"
 std::string to_string(const IoError& error);

@@ -22,11 +22,13 @@ struct BatchInput {
   std::filesystem::path path;  // a log file or a session folder
   bool session = false;
   std::vector<std::filesystem::path> files;  // what the inspection reads (for the stamp)
+  std::string problem;                       // why it cannot be inspected; empty when it can
 };
 
-// Finds the inspections; unreadable or unrecognised explicit inputs are errors, unrecognised files met
-// while searching a directory are skipped.
-io::Result<std::vector<BatchInput>> discover_inputs(const std::vector<std::filesystem::path>& inputs);
+// Finds the inspections. An explicit input that is not a Ping360 log or a folder, and a session
+// folder whose session.toml cannot be read, are inputs with a problem (failed in the index); other
+// files met while searching a directory are skipped.
+std::vector<BatchInput> discover_inputs(const std::vector<std::filesystem::path>& inputs);
 
 struct Shard {
   int index = 0;  // 0-based
@@ -39,6 +41,8 @@ std::vector<BatchInput> select_shard(std::vector<BatchInput> inputs, const Shard
 // The stamp's text is batch_runner.h's inspection_stamp().
 bool up_to_date(const std::filesystem::path& out_dir, const std::string& stamp);
 io::Result<void> write_stamp(const std::filesystem::path& out_dir, const std::string& stamp);
+// Before a redo: a folder without a stamp is never taken as up to date.
+io::Result<void> remove_stamp(const std::filesystem::path& out_dir);
 inline constexpr const char* kStampFile = ".pipescan-stamp";
 
 // One line of the index: an inspection's outcome and its worst finding.

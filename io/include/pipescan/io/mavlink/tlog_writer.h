@@ -1,8 +1,8 @@
 #pragma once
 // Writes a MAVLink telemetry log (.tlog) that MAVProxy, QGroundControl and tlog_reader.h read:
 // per record an 8-byte big-endian timestamp (us since the Unix epoch), then one whole frame. Used by
-// the simulator and the live module to record telemetry, and by tests. The file is flushed on
-// close() and on destruction; a failed write is reported, never ignored. Not thread-safe.
+// the simulator to record telemetry, and by tests. The log appears under its name on close()
+// (io::OutputFile); dropped unclosed, it never appears. A failed write is reported. Not thread-safe.
 #include <cstdint>
 #include <filesystem>
 #include <memory>

@@ -4,7 +4,8 @@
 // elapsed time of the record that holds its last byte. Memory stays bounded by one read chunk
 // plus one frame, whatever the file's size. Damage (a truncated record, a garbage length, a cut or
 // corrupted frame) comes out as an IoError naming the file offset; reading goes on after it and
-// every intact message is still delivered. Not thread-safe; one reader per file.
+// every intact message is still delivered. A damaged header is such damage: the records after it are
+// found by scanning. Not thread-safe; one reader per file.
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -28,21 +29,25 @@ struct LogReaderOptions {
 };
 
 struct LogMessage {
-  double t_s = 0.0;             // elapsed seconds since the recording started
-  std::size_t record = 0;       // record holding the frame's last byte
+  double t_s = 0.0;               // elapsed seconds since the recording started
+  std::size_t record = 0;         // record holding the frame's last byte
   std::uint64_t file_offset = 0;  // file offset of the frame's first byte
-  ping::FrameView frame;        // borrows the reader's buffer until the next call
-  ping::Message message;        // decoded; arrays borrow the same buffer
+  ping::FrameView frame;          // borrows the reader's buffer until the next call
+  ping::Message message;          // decoded; arrays borrow the same buffer
 };
 
+// At the end, header + framing + stream + unread bytes = file_size: every byte is accounted for.
 struct LogReaderStats {
   std::uint64_t file_size = 0;
   std::uint64_t records = 0;
-  std::uint64_t stream_bytes = 0;
+  std::uint64_t header_bytes = 0;   // an intact v1 header
+  std::uint64_t framing_bytes = 0;  // the records' time strings and length words
+  std::uint64_t stream_bytes = 0;   // the records' data: the sensor's bytes
+  std::uint64_t unread_bytes = 0;   // in no record: a damaged header, damage between records, a cut tail
   std::map<std::uint16_t, std::uint64_t> frames_by_id;  // intact frames per message id
-  std::uint64_t decode_failures = 0;  // intact frames whose payload did not decode
+  std::uint64_t decode_failures = 0;                    // intact frames whose payload did not decode
   std::uint64_t checksum_failures = 0;
-  std::uint64_t bytes_skipped = 0;
+  std::uint64_t bytes_skipped = 0;  // stream bytes that were not in an intact frame
   std::uint64_t problems = 0;
   std::optional<double> first_t_s, last_t_s;  // record times seen
 };

@@ -1,11 +1,10 @@
 #pragma once
 // Writes a Ping Viewer v1 sensor log (.bin) that Ping Viewer can replay: the header, then records of
 // (QString elapsed "hh:mm:ss.zzz", QByteArray bytes). Each record holds the bytes of one or more
-// complete Ping protocol frames as the sensor would have sent them. The file is flushed on close()
-// and on destruction; a failed write is reported, never ignored.
+// complete Ping protocol frames as the sensor would have sent them. The log appears under its name
+// on close() (io::OutputFile); dropped unclosed, it never appears. A failed write is reported.
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <span>
 

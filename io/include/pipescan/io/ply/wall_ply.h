@@ -12,12 +12,12 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <span>
 #include <vector>
 
 #include "pipescan/io/io_error.h"
+#include "pipescan/io/output/output_file.h"
 
 namespace pipescan::io {
 
@@ -40,7 +40,7 @@ struct WallMesh {
 };
 
 // The cloud point by point: open with the number of points that will follow (the PLY header comes
-// first), add() each, finish() checks the count and the write.
+// first), add() each, finish() checks the count and commits the file.
 class WallCloudWriter {
  public:
   static Result<WallCloudWriter> open(const std::filesystem::path& file, std::size_t points,
@@ -49,11 +49,10 @@ class WallCloudWriter {
   Result<void> finish();
 
  private:
-  WallCloudWriter(std::filesystem::path file, std::size_t points, PlyEncoding encoding);
-  std::filesystem::path file_;
+  WallCloudWriter(OutputFile out, std::size_t points, PlyEncoding encoding);
+  OutputFile out_;
   std::size_t expected_ = 0, written_ = 0;
   PlyEncoding encoding_;
-  std::ofstream out_;
 };
 
 Result<void> write_wall_cloud(const std::filesystem::path& file, std::span<const WallPoint> points,

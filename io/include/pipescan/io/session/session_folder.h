@@ -23,7 +23,7 @@ struct SessionMetadata {
   std::string pipe_id;
   std::optional<double> nominal_diameter_m;
   std::string material;
-  std::string date;      // ISO 8601 date of the inspection
+  std::string date;  // ISO 8601 date of the inspection
   std::string location;
   std::string notes;
   std::optional<double> speed_of_sound_m_s;
@@ -37,7 +37,8 @@ struct Session {
   std::vector<std::string> warnings;  // e.g. two Ping360 logs found, the first taken
 };
 
-// What kind of recording a file is, from its first bytes.
+// What kind of recording a file is: a Ping Viewer log's sensor from its header, or (headerless or
+// damaged) from its first messages; a .tlog from its first records. Not a regular file: Unknown.
 enum class RecordingKind { Unknown, Ping360Log, Ping1dLog, PingViewerLogOtherSensor, Tlog };
 RecordingKind recording_kind(const std::filesystem::path& file);
 

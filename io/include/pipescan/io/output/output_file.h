@@ -1,0 +1,49 @@
+#pragma once
+// One way to write a file: bytes go to a temporary beside the final name; commit() checks every
+// write and the close, fsyncs, renames over the final name and fsyncs the folder. Dropped without a
+// commit (an error, an exception), the temporary is removed and any old file stays whole.
+// Errors name the path and the reason (the errno text).
+#include <filesystem>
+#include <memory>
+#include <ostream>
+#include <string_view>
+
+#include "pipescan/io/io_error.h"
+
+namespace pipescan::io {
+
+class OutputFile {
+ public:
+  static Result<OutputFile> create(const std::filesystem::path& file);
+  OutputFile(OutputFile&&) noexcept;
+  OutputFile& operator=(OutputFile&&) noexcept;
+  ~OutputFile();
+
+  std::ostream& stream();  // buffered; a failed write latches and commit() reports it
+  const std::filesystem::path& path() const;
+  Result<void> commit();
+
+ private:
+  struct Impl;
+  explicit OutputFile(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// The whole file at once, through OutputFile: the bytes, or what fill(std::ostream&) writes.
+Result<void> write_file(const std::filesystem::path& file, std::string_view bytes);
+template <class Fill>
+Result<void> write_file_with(const std::filesystem::path& file, Fill&& fill) {
+  auto out = OutputFile::create(file);
+  if (!out) return tl::unexpected(out.error());
+  fill(out->stream());
+  return out->commit();
+}
+
+// Temporaries left by a killed run (their names start with '.' and hold kTemporaryTag).
+void remove_stale_temporaries(const std::filesystem::path& folder);
+inline constexpr std::string_view kTemporaryTag = ".pipescan-tmp-";
+
+// Flushes standard output; false (with errno's text in reason) when a write to it failed.
+bool flush_stdout(std::string& reason);
+
+}  // namespace pipescan::io
