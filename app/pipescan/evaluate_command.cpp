@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "pipescan/io/labels/ground_truth.h"
 #include "pipescan/io/ping_protocol/ping360_units.h"
@@ -70,7 +71,7 @@ Command add_evaluate_command(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cli->add_option("--speed-of-sound", args->speed_of_sound_m_s, "Speed of sound (m/s); it is not in the log")
       ->capture_default_str()
-      ->check(CLI::Range(1000.0, 2000.0));
+      ->check(finite_in(io::ping::kMinSpeedOfSound_m_s, io::ping::kMaxSpeedOfSound_m_s));
   cli->add_flag("--json", args->json, "Print one JSON object instead of the table");
 
   auto run = [args]() {

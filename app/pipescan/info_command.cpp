@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "pipescan/io/mavlink/tlog_summary.h"
 #include "pipescan/io/ping_protocol/messages.h"
@@ -258,7 +259,7 @@ Command add_info_command(CLI::App& app) {
   cli->add_option("--speed-of-sound", args->speed_of_sound_m_s,
                   "Speed of sound (m/s) for the implied Ping360 range; it is not in the log")
       ->capture_default_str()
-      ->check(CLI::Range(1000.0, 2000.0));
+      ->check(finite_in(io::ping::kMinSpeedOfSound_m_s, io::ping::kMaxSpeedOfSound_m_s));
   cli->add_option("--max-problems", args->max_problems, "Problems listed per file in the text output")
       ->capture_default_str();
   auto run = [args]() {

@@ -63,7 +63,7 @@ Command add_inspect_command(CLI::App& app) {
         }
       }
     }
-    pipeline::apply_session(session, *options, args->inspection.radius_m.has_value());
+    pipeline::apply_session(session, *options);
     auto folder_ok = pipeline::check_output_folder(args->out, session, *options);
     auto lock = folder_ok ? io::FolderLock::acquire(args->out) : tl::unexpected(folder_ok.error());
     if (!lock) {

@@ -4,11 +4,16 @@
 #include <sstream>
 #include <utility>
 
+#include "cli_checks.h"
 #include "pipescan/io/config/config_file.h"
 #include "pipescan/io/config/inspect_options_file.h"
 #include "pipescan/io/config/pipeline_config.h"
 
 namespace pipescan::app {
+namespace {
+constexpr double kHoursOnTheClock = 12.0;
+}  // namespace
+
 std::optional<Eigen::Vector3d> parse_xyz(const std::string& text) {
   Eigen::Vector3d v;
   char c1 = 0, c2 = 0;
@@ -23,25 +28,28 @@ std::optional<Eigen::Vector3d> parse_xyz(const std::string& text) {
 void add_inspection_options(CLI::App& cli, InspectionArgs& a, bool stations) {
   cli.add_option("--radius", a.radius_m,
                  "Nominal pipe radius (m); default: the session's diameter / 2, else 0.23")
-      ->check(CLI::Range(0.01, 10.0));
+      ->check(finite_in(io::kMinPipeDiameter_m / 2, io::kMaxPipeDiameter_m / 2));
   cli.add_option("--estimator", a.estimator,
                  "Centre estimator: sweep_circle_fit (default, the most accurate; also 'ours') or\n"
                  "two_point_filter (the paper's two-point Kalman filter, needs a Ping1D; also 'paper')")
       ->check(CLI::IsMember(kEstimatorNames));
   cli.add_option("--ping360-zero", a.ping360_zero,
-                 "Clock hour of Ping360 head angle 0 seen from behind (default 12)");
+                 "Clock hour of Ping360 head angle 0 seen from behind (default 12)")
+      ->check(finite_in(0.0, kHoursOnTheClock));
   cli.add_flag("--ping360-ccw", a.ping360_ccw, "Ping360 head angles grow counter-clockwise seen from behind");
   cli.add_option("--ping360-offset", a.ping360_offset, "Ping360 position X,Y,Z in the body frame (m)");
   cli.add_option("--ping1d-offset", a.ping1d_offset, "Ping1D position X,Y,Z in the body frame (m)");
   cli.add_option("--telemetry", a.telemetry, "MAVLink .tlog with depth and attitude")
       ->check(CLI::ExistingFile);
   cli.add_option("--ping1d", a.ping1d, "Ping1D Ping Viewer log")->check(CLI::ExistingFile);
-  cli.add_option("--telemetry-offset", a.telemetry_offset_s, "Seconds added to the telemetry's Unix times");
+  cli.add_option("--telemetry-offset", a.telemetry_offset_s, "Seconds added to the telemetry's Unix times")
+      ->check(finite());
   cli.add_option("--start-time", a.start_time, "Unix time or UTC ISO 8601 time of the Ping360 log's start");
-  cli.add_option("--ping1d-time-offset", a.ping1d_time_offset_s, "Seconds added to the Ping1D log's times");
-  cli.add_option("--speed-of-sound", a.speed_of_sound_m_s, "Speed of sound in the water (m/s)")
-      ->capture_default_str()
-      ->check(CLI::Range(1000.0, 2000.0));
+  cli.add_option("--ping1d-time-offset", a.ping1d_time_offset_s, "Seconds added to the Ping1D log's times")
+      ->check(finite());
+  cli.add_option("--speed-of-sound", a.speed_of_sound_m_s,
+                 "Speed of sound in the water (m/s); default: the session's, else 1500")
+      ->check(finite_in(io::ping::kMinSpeedOfSound_m_s, io::ping::kMaxSpeedOfSound_m_s));
   cli.add_option("--config", a.config,
                  "TOML config with [ranges...], [track...] and [inspect...] tables (docs/formats.md)")
       ->check(CLI::ExistingFile);
@@ -50,10 +58,13 @@ void add_inspection_options(CLI::App& cli, InspectionArgs& a, bool stations) {
       ->capture_default_str()
       ->check(CLI::IsMember({"constant_speed", "known_length", "odometer", "truth"}));
   cli.add_option("--speed", a.speed_m_s, "constant_speed: forward speed (m/s) from the first ping")
-      ->capture_default_str();
-  cli.add_option("--length", a.length_m, "known_length: pipe length (m) between --entry and --exit");
-  cli.add_option("--entry", a.entry_s, "known_length: entry time (s on the Ping360 log's clock)");
-  cli.add_option("--exit", a.exit_s, "known_length: exit time (s)");
+      ->capture_default_str()
+      ->check(finite_in(pipeline::kMinTraverseSpeed_m_s, pipeline::kMaxTraverseSpeed_m_s));
+  cli.add_option("--length", a.length_m, "known_length: pipe length (m) between --entry and --exit")
+      ->check(finite_in(pipeline::kMinPipeLength_m, pipeline::kMaxPipeLength_m));
+  cli.add_option("--entry", a.entry_s, "known_length: entry time (s on the Ping360 log's clock)")
+      ->check(finite());
+  cli.add_option("--exit", a.exit_s, "known_length: exit time (s)")->check(finite());
   cli.add_option("--station-table", a.station_table,
                  "odometer: CSV of t_s,distance_m; truth: the simulator's truth_pings.csv (time_s, y_m)")
       ->check(CLI::ExistingFile);
@@ -64,6 +75,7 @@ std::optional<pipeline::InspectionOptions> inspection_options(const InspectionAr
   const std::string who = "pipescan " + command + ": ";
   pipeline::InspectionOptions o;
   if (a.radius_m) o.radius_m = *a.radius_m;
+  o.given.radius_m = a.radius_m.has_value();
   o.estimator = core::parse_centre_method(a.estimator).value_or(core::CentreMethod::SweepCircleFit);
   if (!a.config.empty()) {
     auto file = io::ConfigFile::load(a.config);
@@ -100,7 +112,8 @@ std::optional<pipeline::InspectionOptions> inspection_options(const InspectionAr
   if (!a.ping1d.empty()) o.timeline.ping1d = a.ping1d;
   o.timeline.telemetry_offset_s = a.telemetry_offset_s;
   o.timeline.ping1d_time_offset_s = a.ping1d_time_offset_s;
-  o.timeline.speed_of_sound_m_s = a.speed_of_sound_m_s;
+  if (a.speed_of_sound_m_s) o.timeline.speed_of_sound_m_s = *a.speed_of_sound_m_s;
+  o.given.speed_of_sound_m_s = a.speed_of_sound_m_s.has_value();
   if (!a.start_time.empty()) {
     o.timeline.start_time_unix_s = pipeline::parse_start_time(a.start_time);
     if (!o.timeline.start_time_unix_s) {
@@ -114,6 +127,10 @@ std::optional<pipeline::InspectionOptions> inspection_options(const InspectionAr
   if (o.station.kind == core::StationSourceKind::KnownLength) {
     if (!a.length_m || !a.entry_s || !a.exit_s) {
       std::cerr << who << "--station known_length needs --length, --entry and --exit\n";
+      return std::nullopt;
+    }
+    if (!(*a.exit_s > *a.entry_s)) {
+      std::cerr << who << "--exit " << *a.exit_s << " must come after --entry " << *a.entry_s << "\n";
       return std::nullopt;
     }
     o.station.length_m = *a.length_m;

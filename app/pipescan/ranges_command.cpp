@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "output_target.h"
 #include "pipescan/core/sonar/range_extractor.h"
@@ -77,7 +78,7 @@ Command add_ranges_command(CLI::App& app) {
           std::string(core::to_string(defaults.mapping)) + ")");
   cli->add_option("--speed-of-sound", args->speed_of_sound_m_s, "Speed of sound (m/s); it is not in the log")
       ->capture_default_str()
-      ->check(CLI::Range(1000.0, 2000.0));
+      ->check(finite_in(io::ping::kMinSpeedOfSound_m_s, io::ping::kMaxSpeedOfSound_m_s));
   cli->add_option("--csv", args->csv, "CSV file to write, - for stdout")->required();
 
   auto run = [args]() {

@@ -107,7 +107,6 @@ Command add_report_command(CLI::App& app) {
     batch.force = args->force;
     batch.version = kVersion;
     batch.inspection = *base_options;
-    batch.radius_given = args->inspection.radius_m.has_value();
     Progress progress(inputs.size());
     const auto entries = reports::run_batch(inputs, batch, [&](const reports::IndexEntry& e) {
       if (e.status == "failed") std::cerr << "\n" << who << e.id << ": " << e.reason << "\n";

@@ -13,6 +13,7 @@ IoError file_error(const std::filesystem::path& file, std::string field, std::st
 std::string to_string(const IoError& error) {
   // A whole-file error names the path as given; a located one the file's name, then where.
   const bool whole = error.offset == kWholeFile;
+  if (whole && error.file.empty() && error.field.empty()) return error.what;  // a message that says where
   std::string text = error.file.empty() ? std::string("<stream>")
                      : whole            ? error.file.string()
                                         : error.file.filename().string();

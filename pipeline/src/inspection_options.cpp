@@ -11,14 +11,14 @@ constexpr double kDepthKnownVerticalDriftSd_m_s = 0.01;
 
 }  // namespace
 
-void apply_session(const io::Session& session, InspectionOptions& o, bool radius_given) {
+void apply_session(const io::Session& session, InspectionOptions& o) {
   o.timeline.logs.clear();
   if (session.ping360) o.timeline.logs.push_back(*session.ping360);
   if (session.ping1d) o.timeline.logs.push_back(*session.ping1d);
   if (session.telemetry && !o.timeline.telemetry) o.timeline.telemetry = *session.telemetry;
-  if (!radius_given && session.metadata.nominal_diameter_m)
+  if (!o.given.radius_m && session.metadata.nominal_diameter_m)
     o.radius_m = *session.metadata.nominal_diameter_m / 2.0;
-  if (session.metadata.speed_of_sound_m_s)
+  if (!o.given.speed_of_sound_m_s && session.metadata.speed_of_sound_m_s)
     o.timeline.speed_of_sound_m_s = *session.metadata.speed_of_sound_m_s;
 }
 
@@ -31,8 +31,7 @@ io::Result<ResolvedOptions> resolve(const InspectionOptions& o, bool depth_known
     r.tracker.estimator.circle_fit.vertical_drift_prior_sd_m_s = kDepthKnownVerticalDriftSd_m_s;
   if (o.config) {
     const auto errors = io::read_track_estimator_options(*o.config, r.tracker.estimator);
-    if (!errors.empty())
-      return tl::unexpected(io::IoError{o.config->file(), 0, std::nullopt, "config", errors.front()});
+    if (!errors.empty()) return tl::unexpected(io::located_message(errors.front()));
   }
   const double diameter_m = 2.0 * o.radius_m;
   r.fit.nominal_diameter_m = diameter_m;

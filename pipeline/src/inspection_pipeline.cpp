@@ -32,7 +32,7 @@ io::Result<std::optional<core::StationSource>> stations_before_first_ping(const 
       }
     }
   } catch (const std::invalid_argument& e) {
-    return tl::unexpected(io::IoError{spec.table, 0, std::nullopt, "station", e.what()});
+    return tl::unexpected(io::file_error(spec.table, "station", e.what()));
   }
   return tl::unexpected(io::IoError{{}, 0, std::nullopt, "station", "unknown station source"});
 }

@@ -6,8 +6,9 @@ io::Result<void> run_inspection(const InspectionOptions& options, PipelineObserv
   auto setup = set_up_timeline(options.timeline);
   if (!setup) return tl::unexpected(setup.error());
   if (options.estimator == core::CentreMethod::TwoPointFilter && setup->sonar.size() == setup->ping360_logs)
-    setup->notes.push_back(
-        "warning: the paper's two-point filter needs a Ping1D; without one it gives no centre");
+    return tl::unexpected(io::file_error(setup->sonar.front().file, "--estimator",
+                                         "the two-point filter needs a Ping1D log (--ping1d, or one in the "
+                                         "session); without one it gives no centre"));
   auto pipeline = InspectionPipeline::create(options, setup->telemetry.has_value());
   if (!pipeline) return tl::unexpected(pipeline.error());
 
@@ -27,6 +28,9 @@ io::Result<void> run_inspection(const InspectionOptions& options, PipelineObserv
     if (PingOutput* ping = pipeline->add(**item)) observer.on_ping(*ping, *pipeline);
   }
   PipelineTotals totals = pipeline->finish();
+  if (totals.ping360 == 0)  // a log of damage or of another sensor's messages: nothing was inspected
+    return tl::unexpected(
+        io::file_error(setup->sonar.front().file, "ping360", "no usable Ping360 ping in the log"));
   observer.on_finish(totals, (*timeline)->stats());
   return {};
 }

@@ -41,8 +41,7 @@ io::Result<StoredLog> read_pings(const std::filesystem::path& log, double speed_
   for (auto& p : s.pings)
     p.profile.intensity = std::span(s.samples).subspan(p.offset, p.profile.intensity.size());
   if (s.pings.empty())
-    return tl::unexpected(
-        io::IoError{log, 0, std::nullopt, "ping360", "no usable Ping360 profile in the log"});
+    return tl::unexpected(io::file_error(log, "ping360", "no usable Ping360 profile in the log"));
   return s;
 }
 

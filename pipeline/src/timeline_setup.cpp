@@ -150,7 +150,7 @@ io::Result<TimelineSetup> set_up_timeline(const TimelineInputs& in) {
     }
     if (a.method == io::timeline::AlignmentMethod::None) {
       return tl::unexpected(
-          io::IoError{t.file, 0, std::nullopt, "telemetry",
+          io::IoError{t.file, io::kWholeFile, std::nullopt, "telemetry",
                       "cannot align it with the sonar logs: give a telemetry offset or a start time"});
     }
     t.offset_s = a.offset_s;

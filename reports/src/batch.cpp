@@ -1,6 +1,7 @@
 #include "pipescan/reports/batch.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <fstream>
 #include <set>
@@ -207,7 +208,7 @@ io::Result<void> write_index(const std::filesystem::path& out_dir, const std::ve
 io::Result<std::vector<IndexEntry>> read_index(const std::filesystem::path& dir) {
   const auto file = dir / "index.csv";
   std::ifstream in(file);
-  if (!in) return tl::unexpected(io::IoError{file, 0, std::nullopt, "index", "cannot open the file"});
+  if (!in) return tl::unexpected(io::file_error(file, "index", "cannot open the file", errno));
   std::vector<IndexEntry> entries;
   std::string line;
   std::size_t line_no = 0;

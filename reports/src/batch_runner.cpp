@@ -64,7 +64,7 @@ IndexEntry run_one(const BatchInput& input, const BatchRunOptions& options) {
     if (!input.problem.empty()) throw std::runtime_error(input.problem);
     const io::Session session = session_of(input);
     pipeline::InspectionOptions o = options.inspection;
-    pipeline::apply_session(session, o, options.radius_given);
+    pipeline::apply_session(session, o);
     check(pipeline::check_output_folder(out, session, o));
     auto lock = io::FolderLock::acquire(out);
     check(lock ? io::Result<void>{} : tl::unexpected(lock.error()));

@@ -30,7 +30,7 @@ io::Session bundled_session(const std::string& name) {
 TEST(InspectionAnalysis, SpoolsPingsAndSectionProfilesAndReadsThemBackWhole) {
   const io::Session session = bundled_session("dent_and_constriction");
   pipeline::InspectionOptions options;
-  pipeline::apply_session(session, options, false);
+  pipeline::apply_session(session, options);
   auto result = analyse_inspection(session, options);
   ASSERT_TRUE(result) << io::to_string(result.error());
   // All the pings, in time order (901 records of 72 bytes fit the first 64 KiB chunk: in memory).
@@ -72,7 +72,7 @@ TEST(InspectionAnalysis, SpoolsPingsAndSectionProfilesAndReadsThemBackWhole) {
 TEST(InspectionAnalysis, WithoutFigureDataTheAnalysisIsTheSame) {
   const io::Session session = bundled_session("dent_and_constriction");
   pipeline::InspectionOptions options;
-  pipeline::apply_session(session, options, false);
+  pipeline::apply_session(session, options);
   FigureDataOptions no_figures;
   no_figures.enabled = false;
   auto a = analyse_inspection(session, options);
@@ -113,10 +113,10 @@ TEST(InspectionAnalysis, AutoTransmitLogFillsTheWaterfall) {
   session.ping360 = dir / "ping360_auto.bin";
   ASSERT_GT(test::write_auto_transmit_copy(original, *session.ping360), 400u);
   pipeline::InspectionOptions options;
-  pipeline::apply_session(session, options, false);
+  pipeline::apply_session(session, options);
   auto auto_result = analyse_inspection(session, options);
   session.ping360 = original;
-  pipeline::apply_session(session, options, false);
+  pipeline::apply_session(session, options);
   auto device_result = analyse_inspection(session, options);
   ASSERT_TRUE(auto_result && device_result);
   auto finite = [](const Waterfall& w) {

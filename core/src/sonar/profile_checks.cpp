@@ -66,7 +66,9 @@ ProfileFault check_profile(const SonarProfile& profile, std::size_t min_samples)
 std::size_t first_sample_at(const SonarProfile& profile, double min_range_m) {
   if (min_range_m <= 0.0) return 0;
   const double bins = std::ceil(min_range_m / profile.range_step_m() - 1e-9);
-  return static_cast<std::size_t>(bins);
+  // Past the profile (a huge min_range_m included, which would overflow the cast): its size.
+  const auto samples = static_cast<double>(profile.intensity.size());
+  return bins < samples ? static_cast<std::size_t>(bins) : profile.intensity.size();
 }
 
 }  // namespace detail

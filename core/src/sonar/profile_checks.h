@@ -28,7 +28,7 @@ inline RangeDetection detection_at_sample(const SonarProfile& profile, std::size
   return out;
 }
 
-// First sample at or beyond min_range_m (ceil(min_range_m / range_step)).
+// First sample at or beyond min_range_m (ceil(min_range_m / range_step)), at most the sample count.
 std::size_t first_sample_at(const SonarProfile& profile, double min_range_m);
 
 }  // namespace pipescan::core::detail

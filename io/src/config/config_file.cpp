@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <fstream>
 #include <limits>
 #include <optional>
@@ -48,7 +49,7 @@ Result<ConfigFile> ConfigFile::parse(std::string_view text, const std::filesyste
 Result<ConfigFile> ConfigFile::load(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) {
-    return tl::unexpected(IoError{file, 0, std::nullopt, "config", "cannot open the file"});
+    return tl::unexpected(file_error(file, "config", "cannot open the file", errno));
   }
   std::stringstream text;
   text << in.rdbuf();
@@ -106,6 +107,17 @@ void ConfigSection::read(std::string_view key, double& value) {
   read_node(impl_->root, name_ + "." + std::string(key), [&](const toml::node& node) {
     if (node.is_number()) {
       value = node.value<double>().value_or(value);
+    } else {
+      errors_.push_back(where(key) + ": expected a number");
+    }
+  });
+}
+
+void ConfigSection::read(std::string_view key, std::optional<double>& value) {
+  read_keys_.emplace_back(key);
+  read_node(impl_->root, name_ + "." + std::string(key), [&](const toml::node& node) {
+    if (node.is_number()) {
+      value = node.value<double>();
     } else {
       errors_.push_back(where(key) + ": expected a number");
     }

@@ -1,5 +1,6 @@
 #include "pipescan/io/labels/range_labels.h"
 
+#include <cerrno>
 #include <charconv>
 #include <fstream>
 #include <map>
@@ -22,7 +23,7 @@ bool parse_number(const std::string& text, T& value) {
 
 Result<std::vector<RangeLabel>> read_range_labels(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in) return tl::unexpected(IoError{file, 0, std::nullopt, "labels", "cannot open the file"});
+  if (!in) return tl::unexpected(file_error(file, "labels", "cannot open the file", errno));
   const char* required[] = {"log", "ping_index", "time_s", "angle_grad", "range_m", "labeler"};
   std::map<std::string, std::size_t> column;
   std::vector<RangeLabel> labels;
@@ -53,15 +54,17 @@ Result<std::vector<RangeLabel>> read_range_labels(const std::filesystem::path& f
     label.labeler = cell("labeler");
     if (!parse_number(cell("ping_index"), label.ping_index))
       return fail("ping_index", "\"" + cell("ping_index") + "\" is not a count");
-    if (!parse_number(cell("time_s"), label.time_s))
-      return fail("time_s", "\"" + cell("time_s") + "\" is not a number");
-    if (!parse_number(cell("angle_grad"), label.angle_grad))
-      return fail("angle_grad", "\"" + cell("angle_grad") + "\" is not a number");
+    const auto time_s = parse_csv_number(cell("time_s"));
+    if (!time_s || *time_s < 0.0)
+      return fail("time_s", "\"" + cell("time_s") + "\" is not a time (finite, >= 0)");
+    label.time_s = *time_s;
+    const auto angle = parse_csv_number(cell("angle_grad"));
+    if (!angle) return fail("angle_grad", "\"" + cell("angle_grad") + "\" is not a finite number");
+    label.angle_grad = *angle;
     if (!cell("range_m").empty()) {
-      double r = 0.0;
-      if (!parse_number(cell("range_m"), r) || !(r >= 0.0))
-        return fail("range_m", "\"" + cell("range_m") + "\" is not a range");
-      label.range_m = r;
+      const auto r = parse_csv_number(cell("range_m"));
+      if (!r || *r < 0.0) return fail("range_m", "\"" + cell("range_m") + "\" is not a range (finite, >= 0)");
+      label.range_m = *r;
     }
     labels.push_back(std::move(label));
   }

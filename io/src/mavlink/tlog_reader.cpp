@@ -266,7 +266,7 @@ Result<void> check_options(const std::filesystem::path& file, const TlogReaderOp
   if (problems.empty()) return {};
   std::string what;
   for (const auto& p : problems) what += (what.empty() ? "" : "; ") + p;
-  return tl::unexpected(IoError{file, 0, std::nullopt, "options", what});
+  return tl::unexpected(file_error(file, "options", what));
 }
 }  // namespace
 
@@ -279,9 +279,9 @@ Result<std::unique_ptr<TlogReader>> TlogReader::open(const std::filesystem::path
   detail::sort_by_msgid(impl->options.additional_crc_extras);
   std::error_code ec;
   const auto size = std::filesystem::file_size(file, ec);
-  if (ec) return tl::unexpected(IoError{file, 0, std::nullopt, "file", ec.message()});
+  if (ec) return tl::unexpected(file_error(file, "file", ec.message()));
   impl->in.open(file, std::ios::binary);
-  if (!impl->in) return tl::unexpected(IoError{file, 0, std::nullopt, "file", "cannot open for reading"});
+  if (!impl->in) return tl::unexpected(file_error(file, "file", "cannot open for reading"));
   impl->stats.file_size = size;
   impl->win.reserve(impl->options.chunk_size + kLookahead);
   return std::unique_ptr<TlogReader>(new TlogReader(std::move(impl)));

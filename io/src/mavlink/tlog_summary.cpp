@@ -9,7 +9,7 @@ Result<TlogSummary> summarize_tlog(const std::filesystem::path& file, const Tlog
   if (!unit_problems.empty()) {
     std::string what;
     for (const auto& p : unit_problems) what += (what.empty() ? "" : "; ") + p;
-    return tl::unexpected(IoError{file, 0, std::nullopt, "options", what});
+    return tl::unexpected(file_error(file, "options", what));
   }
   auto reader = TlogReader::open(file, options.reader);
   if (!reader) return tl::unexpected(reader.error());

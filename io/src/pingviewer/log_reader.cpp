@@ -459,9 +459,9 @@ Result<std::unique_ptr<LogReader>> LogReader::open(const std::filesystem::path& 
   impl->options = options;
   std::error_code ec;
   const auto size = std::filesystem::file_size(file, ec);
-  if (ec) return tl::unexpected(IoError{file, 0, std::nullopt, "file", ec.message()});
+  if (ec) return tl::unexpected(file_error(file, "file", ec.message()));
   impl->in.open(file, std::ios::binary);
-  if (!impl->in) return tl::unexpected(IoError{file, 0, std::nullopt, "file", "cannot open for reading"});
+  if (!impl->in) return tl::unexpected(file_error(file, "file", "cannot open for reading"));
   impl->stats.file_size = size;
   if (auto ok = impl->read_header(); !ok) return tl::unexpected(ok.error());
   impl->header_done = true;

@@ -96,7 +96,7 @@ Result<std::vector<WallPoint>> read_wall_cloud(const std::filesystem::path& file
   pcl::PointCloud<detail::PlyWallPoint> cloud;
   pcl::PLYReader reader;
   if (reader.read(file.string(), cloud) != 0) {
-    return tl::unexpected(IoError{file, 0, std::nullopt, "ply", "PCL could not read the cloud"});
+    return tl::unexpected(file_error(file, "ply", "PCL could not read the cloud"));
   }
   std::vector<WallPoint> points;
   points.reserve(cloud.size());
@@ -112,7 +112,7 @@ Result<std::vector<WallPoint>> read_wall_cloud(const std::filesystem::path& file
 Result<void> write_wall_mesh(const std::filesystem::path& file, int rows, int columns, const WallMeshRow& row,
                              PlyEncoding encoding) {
   if (rows < 0 || columns < 0)
-    return tl::unexpected(IoError{file, 0, std::nullopt, "ply.mesh", "rows and columns must be >= 0"});
+    return tl::unexpected(file_error(file, "ply.mesh", "rows and columns must be >= 0"));
   const auto cols = static_cast<std::size_t>(columns);
   std::vector<std::array<float, 3>> vertices(cols);
   std::vector<std::array<std::uint8_t, 3>> colours(cols);
@@ -205,8 +205,7 @@ Result<void> write_wall_mesh(const std::filesystem::path& file, int rows, int co
 Result<void> write_wall_mesh(const std::filesystem::path& file, const WallMesh& mesh, PlyEncoding encoding) {
   const std::size_t n = static_cast<std::size_t>(mesh.rows) * static_cast<std::size_t>(mesh.columns);
   if (mesh.rows < 0 || mesh.columns < 0 || mesh.vertices_m.size() != n || mesh.colours.size() != n) {
-    return tl::unexpected(
-        IoError{file, 0, std::nullopt, "ply.mesh", "vertices and colours must be rows x columns"});
+    return tl::unexpected(file_error(file, "ply.mesh", "vertices and colours must be rows x columns"));
   }
   const auto cols = static_cast<std::size_t>(mesh.columns);
   return write_wall_mesh(

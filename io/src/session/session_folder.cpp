@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <fstream>
+#include <sstream>
 #include <variant>
 
 #include "pipescan/io/config/config_file.h"
 #include "pipescan/io/mavlink/tlog_reader.h"
 #include "pipescan/io/output/output_file.h"
+#include "pipescan/io/ping_protocol/ping360_units.h"
 #include "pipescan/io/pingviewer/log_reader.h"
 
 namespace pipescan::io {
@@ -35,6 +37,15 @@ std::string toml_string(const std::string& s) {
     out.push_back(c);
   }
   return out + "\"";
+}
+
+// A value outside [low, high] (NaN included) is an error naming the key.
+void check_range(ConfigSection& section, const char* key, const std::optional<double>& value, double low,
+                 double high, const char* unit) {
+  if (!value || (*value >= low && *value <= high)) return;
+  std::ostringstream what;
+  what << key << " = " << *value << ": must lie in [" << low << ", " << high << "] " << unit;
+  section.add_errors({what.str()});
 }
 
 // A log without a readable header is known by the sensor its first messages come from.
@@ -77,7 +88,7 @@ RecordingKind recording_kind(const std::filesystem::path& file) {
 Result<Session> read_session(const std::filesystem::path& folder) {
   std::error_code ec;
   if (!std::filesystem::is_directory(folder, ec)) {
-    return tl::unexpected(IoError{folder, 0, std::nullopt, "session", "not a folder"});
+    return tl::unexpected(file_error(folder, "session", "not a folder"));
   }
   Session session;
   session.folder = std::filesystem::absolute(folder);
@@ -90,38 +101,38 @@ Result<Session> read_session(const std::filesystem::path& folder) {
     int version = kSessionFormatVersion;
     s.read("format_version", version);
     if (version != kSessionFormatVersion) {
-      return tl::unexpected(IoError{described, 0, std::nullopt, "session.format_version",
+      return tl::unexpected(IoError{described, kWholeFile, std::nullopt, "session.format_version",
                                     "= " + std::to_string(version) + ", this reader knows version 1"});
     }
-    double diameter = 0.0;
     s.read("pipe_id", session.metadata.pipe_id);
-    s.read("nominal_diameter_m", diameter);
+    s.read("nominal_diameter_m", session.metadata.nominal_diameter_m);
     s.read("material", session.metadata.material);
     s.read("date", session.metadata.date);
     s.read("location", session.metadata.location);
     s.read("notes", session.metadata.notes);
-    if (diameter > 0.0) session.metadata.nominal_diameter_m = diameter;
+    check_range(s, "nominal_diameter_m", session.metadata.nominal_diameter_m, kMinPipeDiameter_m,
+                kMaxPipeDiameter_m, "m");
     ConfigSection files = config->section("session.files");
     std::string ping360, ping1d, telemetry;
     files.read("ping360", ping360);
     files.read("ping1d", ping1d);
     files.read("telemetry", telemetry);
     ConfigSection sonar = config->section("session.sonar");
-    double c = 0.0;
-    sonar.read("speed_of_sound_m_s", c);
-    if (c > 0.0) session.metadata.speed_of_sound_m_s = c;
+    sonar.read("speed_of_sound_m_s", session.metadata.speed_of_sound_m_s);
+    check_range(sonar, "speed_of_sound_m_s", session.metadata.speed_of_sound_m_s, ping::kMinSpeedOfSound_m_s,
+                ping::kMaxSpeedOfSound_m_s, "m/s");
     std::vector<std::string> errors;
     for (const ConfigSection* section : {&s, &files, &sonar}) {
       for (auto& e : section->errors()) errors.push_back(std::move(e));
     }
-    if (!errors.empty())
-      return tl::unexpected(IoError{described, 0, std::nullopt, "session", errors.front()});
+    if (!errors.empty()) return tl::unexpected(located_message(errors.front()));
     auto resolve = [&](const std::string& name, std::optional<std::filesystem::path>& out,
                        const char* field) -> Result<void> {
       if (name.empty()) return {};
       const auto path = session.folder / name;
       if (!std::filesystem::exists(path)) {
-        return tl::unexpected(IoError{described, 0, std::nullopt, std::string("session.files.") + field,
+        return tl::unexpected(IoError{described, kWholeFile, std::nullopt,
+                                      std::string("session.files.") + field,
                                       "\"" + name + "\" does not exist in the folder"});
       }
       out = path;
@@ -164,7 +175,7 @@ Result<Session> read_session(const std::filesystem::path& folder) {
     }
   }
   if (!session.ping360) {
-    return tl::unexpected(IoError{folder, 0, std::nullopt, "session", "no Ping360 log in the folder"});
+    return tl::unexpected(file_error(folder, "session", "no Ping360 log in the folder"));
   }
   return session;
 }

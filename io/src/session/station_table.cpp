@@ -1,5 +1,6 @@
 #include "pipescan/io/session/station_table.h"
 
+#include <cerrno>
 #include <fstream>
 #include <optional>
 #include <string>
@@ -23,7 +24,7 @@ Result<std::vector<core::DistanceSample>> read_station_table(
     const std::filesystem::path& file, std::initializer_list<const char*> time_columns,
     std::initializer_list<const char*> distance_columns) {
   std::ifstream in(file);
-  if (!in) return tl::unexpected(IoError{file, 0, std::nullopt, "station table", "cannot open the file"});
+  if (!in) return tl::unexpected(file_error(file, "station table", "cannot open the file", errno));
   std::optional<std::size_t> t_col, d_col;
   std::vector<core::DistanceSample> rows;
   std::string line;

@@ -178,7 +178,7 @@ Result<std::unique_ptr<Timeline>> Timeline::open(const std::vector<SonarLogInput
   auto impl = std::make_unique<Impl>(options);
   for (const SonarLogInput& input : sonar_logs) {
     if (!std::isfinite(input.offset_s))
-      return tl::unexpected(IoError{input.file, 0, std::nullopt, "timeline.offset_s", "not finite"});
+      return tl::unexpected(file_error(input.file, "timeline.offset_s", "not finite"));
     Impl::Source s;
     s.input = input;
     if (input.decoded && input.decoded->complete() && input.decoded->file() == input.file) {
@@ -192,7 +192,7 @@ Result<std::unique_ptr<Timeline>> Timeline::open(const std::vector<SonarLogInput
   }
   if (telemetry) {
     if (!std::isfinite(telemetry->offset_s))
-      return tl::unexpected(IoError{telemetry->file, 0, std::nullopt, "timeline.offset_s", "not finite"});
+      return tl::unexpected(file_error(telemetry->file, "timeline.offset_s", "not finite"));
     const auto& decoded = telemetry->decoded;
     if (decoded && decoded->complete() && decoded->file() == telemetry->file &&
         decoded->units() == options.telemetry_units) {

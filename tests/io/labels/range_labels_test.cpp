@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 namespace pipescan::io {
 namespace {
@@ -60,6 +61,28 @@ TEST(RangeLabels, ErrorsNameTheLineAndColumn) {
   EXPECT_NE(bad.error().field.find("range_m"), std::string::npos);
 
   EXPECT_FALSE(read_range_labels(std::filesystem::temp_directory_path() / "no_such_labels.csv"));
+}
+
+// A label is a measurement people score against: no infinite range, no NaN time or angle, and a
+// CRLF file (a spreadsheet's) reads the same as an LF one.
+TEST(RangeLabels, NonFiniteValuesAreErrorsAndCrlfIsAccepted) {
+  const std::string head = "log,ping_index,time_s,angle_grad,range_m,labeler\n";
+  for (const auto& [row, field] :
+       {std::pair{"a,0,0.1,10,inf,x", "range_m"}, std::pair{"a,0,nan,10,0.2,x", "time_s"},
+        std::pair{"a,0,0.1,nan,0.2,x", "angle_grad"}, std::pair{"a,0,-1,10,0.2,x", "time_s"},
+        std::pair{"a,0,0.1,10,1e999,x", "range_m"}}) {
+    auto labels = read_range_labels(temp_file("labels_nonfinite.csv", head + row + "\n"));
+    ASSERT_FALSE(labels) << row;
+    EXPECT_EQ(labels.error().line, 2u) << row;
+    EXPECT_NE(labels.error().field.find(field), std::string::npos)
+        << row << ": " << to_string(labels.error());
+  }
+  auto crlf = read_range_labels(temp_file(
+      "labels_crlf.csv", "log,ping_index,time_s,angle_grad,range_m,labeler\r\na,3,0.5,7,0.25,x\r\n"));
+  ASSERT_TRUE(crlf) << to_string(crlf.error());
+  ASSERT_EQ(crlf->size(), 1u);
+  EXPECT_EQ((*crlf)[0].labeler, "x");
+  EXPECT_DOUBLE_EQ(*(*crlf)[0].range_m, 0.25);
 }
 
 }  // namespace

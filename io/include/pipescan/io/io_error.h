@@ -35,6 +35,11 @@ class EnvironmentError : public std::runtime_error {
 IoError file_error(const std::filesystem::path& file, std::string field, std::string what,
                    int errno_value = 0);
 
+// A config reader's message, which names its file and line itself.
+inline IoError located_message(std::string what) {
+  return IoError{{}, kWholeFile, std::nullopt, {}, std::move(what)};
+}
+
 // "dive3.bin @ 0x1a2f0 (record 812): field: what", or "table.csv:12: field: what" for a line"
 std::string to_string(const IoError& error);
 

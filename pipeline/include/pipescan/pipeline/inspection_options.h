@@ -23,6 +23,11 @@
 
 namespace pipescan::pipeline {
 
+// Bounds of a traversal a front end accepts: a crawl of 1 mm/s to a BlueROV2's top speed with margin,
+// and the longest pipe one dive reaches.
+inline constexpr double kMinTraverseSpeed_m_s = 1e-3, kMaxTraverseSpeed_m_s = 5.0;
+inline constexpr double kMinPipeLength_m = 0.1, kMaxPipeLength_m = 1e5;
+
 // Where the stations come from (core/inspect/station_source.h).
 struct StationSpec {
   core::StationSourceKind kind = core::StationSourceKind::ConstantSpeed;
@@ -35,8 +40,16 @@ struct StationSpec {
 // Which range the centre tracker and the sections take from the extractor.
 enum class TrackRange { Filtered, Raw };
 
+// Values a person gave for this run (the command line): a session's own values do not replace them.
+// The order: defaults < session.toml < config < command line.
+struct GivenValues {
+  bool radius_m = false;
+  bool speed_of_sound_m_s = false;
+};
+
 struct InspectionOptions {
   double radius_m = 0.23;  // nominal pipe radius (the session's diameter / 2 if it has one)
+  GivenValues given;
   core::RangeExtractorOptions ranges;
   core::CentreTrackerOptions tracker;  // its estimator is made by resolve() from radius_m and `estimator`
   core::CentreMethod estimator = core::CentreMethod::SweepCircleFit;
@@ -57,9 +70,9 @@ struct InspectionOptions {
   double hidden_wall_warning_fraction = 0.5;
 };
 
-// Fills options.timeline from a session (its logs and telemetry), the radius from its nominal
-// diameter when the caller gave none, and its speed of sound.
-void apply_session(const io::Session& session, InspectionOptions& options, bool radius_given);
+// Fills options.timeline from a session (its logs and telemetry), and the radius and the speed of
+// sound from its values where options.given says the caller gave none.
+void apply_session(const io::Session& session, InspectionOptions& options);
 
 // The options the stages are built with.
 struct ResolvedOptions {

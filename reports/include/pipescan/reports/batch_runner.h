@@ -18,8 +18,7 @@ struct BatchRunOptions {
   int jobs = 1;                            // inspections in parallel, >= 1
   bool force = false;                      // redo up-to-date inspections
   std::string version;                     // pipescan's, in every stamp
-  pipeline::InspectionOptions inspection;  // the command line's; each session's values go on top
-  bool radius_given = false;               // the command line's radius beats the session's
+  pipeline::InspectionOptions inspection;  // the command line's; a session's go under what it gave
 };
 
 // The stamp of one inspection: the version, the identity (name, size, modification time) of every

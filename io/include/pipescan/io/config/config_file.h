@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -51,6 +52,7 @@ class ConfigSection {
   // Each read leaves `value` unchanged when the key is absent, and records an error when the
   // key holds the wrong type. Integers read into double; doubles never read into int.
   void read(std::string_view key, double& value);
+  void read(std::string_view key, std::optional<double>& value);  // set when the key is present
   void read(std::string_view key, int& value);
   void read(std::string_view key, std::size_t& value);  // a non-negative integer
   void read(std::string_view key, bool& value);

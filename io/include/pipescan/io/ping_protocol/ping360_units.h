@@ -15,6 +15,9 @@ namespace pipescan::io::ping {
 inline constexpr double kPing360GradPerTurn = 400.0;
 inline constexpr double kSamplePeriodTick_s = 25e-9;
 inline constexpr double kDefaultSpeedOfSound_m_s = 1500.0;
+// Water of any salinity and temperature a pipe holds lies well inside these bounds; outside them
+// a value is a typo or a unit slip (km/s, ft/s).
+inline constexpr double kMinSpeedOfSound_m_s = 1000.0, kMaxSpeedOfSound_m_s = 2000.0;
 
 double grad_to_rad(double angle_grad);
 double rad_to_grad(double angle_rad);

@@ -19,6 +19,9 @@ namespace pipescan::io {
 inline constexpr const char* kSessionFileName = "session.toml";
 inline constexpr int kSessionFormatVersion = 1;
 
+// The pipes pipescan inspects: a diver-sized culvert down to a small drain (a radius of 1 cm to 10 m).
+inline constexpr double kMinPipeDiameter_m = 0.02, kMaxPipeDiameter_m = 20.0;
+
 struct SessionMetadata {
   std::string pipe_id;
   std::optional<double> nominal_diameter_m;

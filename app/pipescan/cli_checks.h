@@ -1,0 +1,29 @@
+#pragma once
+// Numeric option checks: a value must be a finite number within bounds. CLI::Range alone lets NaN
+// through (every comparison with NaN is false), so every numeric option uses these.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+namespace pipescan::app {
+
+inline CLI::Validator finite_in(double low, double high) {
+  std::ostringstream description;
+  description << "FINITE in [" << low << ", " << high << "]";
+  return CLI::Validator(
+      [low, high, text = description.str()](std::string& value) -> std::string {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(value, v)) return "'" + value + "' is not a number";
+        if (!std::isfinite(v) || v < low || v > high) return value + " is not " + text;
+        return {};
+      },
+      description.str());
+}
+
+inline CLI::Validator finite() {
+  return finite_in(-std::numeric_limits<double>::max(), std::numeric_limits<double>::max());
+}
+
+}  // namespace pipescan::app
