@@ -97,7 +97,7 @@ int fsync_folder(const std::filesystem::path& folder) {
 }  // namespace
 
 struct OutputFile::Impl {
-  std::filesystem::path file, temporary;
+  std::filesystem::path file, temporary;  // temporary empty: written in place (a device or a pipe)
   int fd = -1;
   FdBuffer buffer;
   std::ostream stream;
@@ -112,6 +112,17 @@ struct OutputFile::Impl {
 };
 
 Result<OutputFile> OutputFile::create(const std::filesystem::path& file) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(file, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    if (std::filesystem::is_directory(status))
+      return tl::unexpected(file_error(file, std::string(kField), "is a folder"));
+    // Not a regular file (/dev/stdout, /dev/full, a FIFO): written in place, since renaming over it
+    // would replace the device or the pipe with a file.
+    const int fd = ::open(file.c_str(), O_WRONLY | O_CLOEXEC);
+    if (fd < 0) return tl::unexpected(file_error(file, std::string(kField), "cannot open", errno));
+    return OutputFile(std::make_unique<Impl>(file, std::filesystem::path(), fd));
+  }
   if (file.filename().empty())
     return tl::unexpected(file_error(file, std::string(kField), "not a file name"));
   std::string pattern =
@@ -140,10 +151,14 @@ Result<void> OutputFile::commit() {
   if (f.buffer.error() != 0)
     return tl::unexpected(file_error(f.file, field, "write failed", f.buffer.error()));
   if (!f.stream) return tl::unexpected(file_error(f.file, field, "write failed"));
-  if (::fsync(f.fd) != 0) return tl::unexpected(file_error(f.file, field, "fsync failed", errno));
+  const bool in_place = f.temporary.empty();
+  // A pipe or a terminal cannot be fsynced (EINVAL): their bytes are the reader's now.
+  if (::fsync(f.fd) != 0 && !(in_place && (errno == EINVAL || errno == EROFS)))
+    return tl::unexpected(file_error(f.file, field, "fsync failed", errno));
   const int fd = f.fd;
   f.fd = -1;
   if (::close(fd) != 0) return tl::unexpected(file_error(f.file, field, "close failed", errno));
+  if (in_place) return {};
   if (::rename(f.temporary.c_str(), f.file.c_str()) != 0)
     return tl::unexpected(file_error(f.file, field, "cannot rename the temporary into place", errno));
   f.temporary.clear();

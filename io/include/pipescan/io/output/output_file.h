@@ -2,6 +2,7 @@
 // One way to write a file: bytes go to a temporary beside the final name; commit() checks every
 // write and the close, fsyncs, renames over the final name and fsyncs the folder. Dropped without a
 // commit (an error, an exception), the temporary is removed and any old file stays whole.
+// A target that is not a regular file (/dev/stdout, a FIFO) is written in place, never replaced.
 // Errors name the path and the reason (the errno text).
 #include <filesystem>
 #include <memory>
