@@ -5,7 +5,7 @@
 #   scripts/run_fuzzers.sh 60                   # one minute each
 #   scripts/run_fuzzers.sh --runs 10000000      # the campaign: ten million executions each
 #   KEEP_CORPUS=1 scripts/run_fuzzers.sh ...    # merge what grew into fuzz/corpus (minimised)
-#   BUILD_DIR=build-fuzz JOBS=1 scripts/run_fuzzers.sh 600
+#   TARGETS=log_reader BUILD_DIR=build-fuzz JOBS=1 scripts/run_fuzzers.sh 600
 set -euo pipefail
 if [ "${1:-}" = "--runs" ]; then
   limit=(-runs="${2:?usage: scripts/run_fuzzers.sh --runs N}")
@@ -15,7 +15,7 @@ fi
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD_DIR:-$root/build-fuzz}
 jobs=${JOBS:-1}
-targets=(stream_parser log_reader mavlink_parser)
+read -r -a targets <<< "${TARGETS:-stream_parser log_reader mavlink_parser}"
 
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja \
   -DPIPESCAN_FUZZ=ON -DPIPESCAN_TESTS=OFF -DPIPESCAN_BENCH=OFF >/dev/null
@@ -39,7 +39,8 @@ for t in "${targets[@]}"; do
       mkdir -p "$work/$t/merged"
       "$build/fuzz/fuzz_$t" -merge=1 "$work/$t/merged" "$root/fuzz/corpus/$t" "$work/$t/corpus" \
         >"$work/$t/merge.txt" 2>&1
-      rm -f "$root/fuzz/corpus/$t/"*
+      # The named seeds (make_corpus.py, reproducers) stay; the merged units replace the hashed ones.
+      find "$root/fuzz/corpus/$t" -regextype egrep -regex '.*/[0-9a-f]{40}' -delete
       cp "$work/$t/merged/"* "$root/fuzz/corpus/$t/"
       echo "   corpus kept: $(ls "$root/fuzz/corpus/$t" | wc -l) files"
     fi

@@ -22,6 +22,16 @@ inline CLI::Validator finite_in(double low, double high) {
       description.str());
 }
 
+// A log argument: an existing path, or "-" for standard input (input_spool.h).
+inline CLI::Validator log_input() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        if (value == "-") return {};
+        return CLI::ExistingPath(value);
+      },
+      "PATH or -");
+}
+
 inline CLI::Validator finite() {
   return finite_in(-std::numeric_limits<double>::max(), std::numeric_limits<double>::max());
 }

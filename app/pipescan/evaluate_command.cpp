@@ -11,6 +11,7 @@
 
 #include "cli_checks.h"
 #include "commands.h"
+#include "input_spool.h"
 #include "pipescan/io/labels/ground_truth.h"
 #include "pipescan/io/ping_protocol/ping360_units.h"
 #include "pipescan/pipeline/range_evaluation.h"
@@ -60,9 +61,7 @@ Command add_evaluate_command(CLI::App& app) {
       "rate\n"
       "and false detections, on each ping's raw range and on the filtered one. Labels match pings by\n"
       "ping_index; time/angle disagreements are reported. Exit status 0, 1 when an input cannot be read.");
-  cli->add_option("log", args->log, "Ping Viewer .bin log of a Ping360")
-      ->required()
-      ->check(CLI::ExistingFile);
+  cli->add_option("log", args->log, "Ping Viewer .bin log of a Ping360")->required()->check(log_input());
   cli->add_option("--labels", args->labels, "Labels CSV or the simulator's truth_pings.csv")
       ->required()
       ->check(CLI::ExistingFile);
@@ -75,6 +74,8 @@ Command add_evaluate_command(CLI::App& app) {
   cli->add_flag("--json", args->json, "Print one JSON object instead of the table");
 
   auto run = [args]() {
+    InputSpool spool;
+    if (!spool.take_in_place(args->log, "pipescan evaluate: ")) return 1;
     core::RangeExtractorOptions base;
     const auto errors = read_range_config(args->config, base);
     for (const auto& e : errors) std::cerr << "pipescan evaluate: " << e << "\n";

@@ -5,8 +5,10 @@
 #include <iostream>
 #include <numbers>
 
+#include "cli_checks.h"
 #include "commands.h"
 #include "headless_gui.h"
+#include "input_spool.h"
 #include "pipescan/io/ping_protocol/ping360_units.h"
 #include "pipescan/io/pingviewer/log_reader.h"
 #include "pipescan/viz/png_file.h"
@@ -26,9 +28,7 @@ Command add_fan_command(CLI::App& app) {
   auto args = std::make_shared<Args>();
   CLI::App* cli =
       app.add_subcommand("fan", "Draw the Ping360 polar image (fan) of a log's profiles as a PNG.");
-  cli->add_option("log", args->log, "Ping Viewer .bin log of a Ping360")
-      ->required()
-      ->check(CLI::ExistingFile);
+  cli->add_option("log", args->log, "Ping Viewer .bin log of a Ping360")->required()->check(log_input());
   cli->add_option("--out", args->out, "PNG file to write")->required();
   cli->add_option("--from", args->from_s, "Start at this elapsed time (s)")->capture_default_str();
   cli->add_option("--pings", args->pings, "Profiles to draw (400 = a full turn at 1-gradian steps)")
@@ -43,6 +43,8 @@ Command add_fan_command(CLI::App& app) {
   cli->add_option("--speed-of-sound", args->speed_of_sound_m_s, "m/s (not in the log)")
       ->capture_default_str();
   auto run = [args]() {
+    InputSpool spool;
+    if (!spool.take_in_place(args->log, "pipescan fan: ")) return 1;
     if (!viz::parse(args->colour_map, args->fan.colour_map)) {
       std::cerr << "pipescan fan: --colour-map " << args->colour_map << ": not one of ocean, viridis, gray\n";
       return 2;

@@ -7,6 +7,7 @@
 
 #include "cli_checks.h"
 #include "commands.h"
+#include "input_spool.h"
 #include "pipescan/io/mavlink/tlog_summary.h"
 #include "pipescan/io/ping_protocol/messages.h"
 #include "pipescan/io/ping_protocol/ping360_units.h"
@@ -61,6 +62,11 @@ json summary_json(const LogSummary& s, double c) {
          {"checksum_failures", s.stats.checksum_failures},
          {"decode_failures", s.stats.decode_failures},
          {"bytes_skipped", s.stats.bytes_skipped},
+         {"bytes",
+          {{"header", s.stats.header_bytes},
+           {"framing", s.stats.framing_bytes},
+           {"stream", s.stats.stream_bytes},
+           {"unread", s.stats.unread_bytes}}},
          {"problems_total", s.problems_total}};
   if (s.header.present) {
     j["header"] = {{"version", s.header.version},
@@ -165,6 +171,9 @@ void print_text(std::ostream& out, const LogSummary& s, std::size_t max_problems
   out << "  problems    " << s.problems_total << " (checksum failures " << s.stats.checksum_failures
       << ", undecodable frames " << s.stats.decode_failures << ", bytes skipped " << s.stats.bytes_skipped
       << ")\n";
+  out << "  bytes       " << s.stats.header_bytes << " header, " << s.stats.framing_bytes
+      << " record framing, " << s.stats.stream_bytes << " sensor data, " << s.stats.unread_bytes
+      << " in no record\n";
   for (std::size_t i = 0; i < s.problems.size() && i < max_problems; ++i) {
     out << "    " << io::to_string(s.problems[i]) << "\n";
   }
@@ -254,7 +263,7 @@ Command add_info_command(CLI::App& app) {
                          "0 when every input was readable, 1 when one was not (with a one-line reason).");
   cli->add_option("logs", args->logs, "Ping Viewer logs, .tlog files or session folders")
       ->required()
-      ->check(CLI::ExistingPath);
+      ->check(log_input());
   cli->add_flag("--json", args->json, "Print a JSON array, one object per file");
   cli->add_option("--speed-of-sound", args->speed_of_sound_m_s,
                   "Speed of sound (m/s) for the implied Ping360 range; it is not in the log")
@@ -263,6 +272,8 @@ Command add_info_command(CLI::App& app) {
   cli->add_option("--max-problems", args->max_problems, "Problems listed per file in the text output")
       ->capture_default_str();
   auto run = [args]() {
+    InputSpool spool;
+    if (!spool.take_all(args->logs, "pipescan info: ")) return 1;
     int status = 0;
     json all = json::array();
     io::pingviewer::LogSummaryOptions options;

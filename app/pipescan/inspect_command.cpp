@@ -1,7 +1,9 @@
 // pipescan inspect LOG|SESSION --out DIR: cross-sections, metrics, defects and the wall as PLY.
 #include <iostream>
 
+#include "cli_checks.h"
 #include "commands.h"
+#include "input_spool.h"
 #include "inspection_cli.h"
 #include "pipescan/io/output/folder_lock.h"
 #include "pipescan/io/session/session_folder.h"
@@ -28,12 +30,14 @@ Command add_inspect_command(CLI::App& app) {
       "Inputs: Ping Viewer logs (a Ping360 log and optionally a Ping1D log) or one session folder.");
   cli->add_option("inputs", args->inputs, "Ping Viewer logs, or a session folder")
       ->required()
-      ->check(CLI::ExistingPath);
+      ->check(log_input());
   cli->add_option("--out", args->out, "Folder for the outputs")->required();
   cli->add_flag("--ply-ascii", args->ascii, "Write ASCII PLY (default binary)");
   add_inspection_options(*cli, args->inspection);
   auto run = [args]() {
     const std::string who = "pipescan inspect: ";
+    InputSpool spool;
+    if (!spool.take_all(args->inputs, who)) return 1;
     auto options = inspection_options(args->inspection, "inspect");
     if (!options) return 2;
     io::Session session;

@@ -14,16 +14,15 @@ constexpr int kUsageError = 2;
 constexpr int kFailure = 1;
 
 // What a command printed must have reached standard output: a full disk or a closed pipe is a failure.
-int checked_stdout(int rc, const std::string& command) {
+int checked_stdout(int rc, const std::string& who) {
   std::string reason;
   if (pipescan::io::flush_stdout(reason) && std::cout.good()) return rc;
-  std::cerr << "pipescan " << command
-            << ": cannot write to standard output: " << (reason.empty() ? "write failed" : reason) << "\n";
+  std::cerr << who << ": cannot write to standard output: " << (reason.empty() ? "write failed" : reason)
+            << "\n";
   return rc == 0 ? kFailure : rc;
 }
-}  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv, std::string& who) {
   CLI::App app{"pipescan: in-pipe inspection from Ping360 and Ping1D sonar logs"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("pipescan ") + pipescan::app::kVersion);
@@ -37,7 +36,8 @@ int main(int argc, char** argv) {
   for (const auto& command : commands) {
     if (command.cli->parsed()) {
       try {
-        return checked_stdout(command.run(), command.cli->get_name());
+        who += " " + command.cli->get_name();
+        return command.run();
       } catch (const pipescan::io::EnvironmentError& e) {
         std::cerr << "pipescan " << command.cli->get_name() << ": " << e.what() << "\n";
         return kFailure;
@@ -48,4 +48,12 @@ int main(int argc, char** argv) {
     }
   }
   return kUsageError;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::cout.rdbuf(pipescan::io::stdout_buffer());  // buffered, and its write errors kept
+  std::string who = "pipescan";
+  const int rc = run(argc, argv, who);
+  return checked_stdout(rc, who);
 }

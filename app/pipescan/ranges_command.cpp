@@ -11,6 +11,7 @@
 
 #include "cli_checks.h"
 #include "commands.h"
+#include "input_spool.h"
 #include "output_target.h"
 #include "pipescan/core/sonar/range_extractor.h"
 #include "pipescan/io/config/config_file.h"
@@ -63,9 +64,7 @@ Command add_ranges_command(CLI::App& app) {
           "' (the most accurate on the simulated cases, docs/range-extraction.md); --method paper is the\n"
           "published pipeline exactly (published mapping, Kalman filter). Exit status 0, 1 when the log or\n"
           "config cannot be read.");
-  cli->add_option("log", args->log, "Ping Viewer .bin log of a Ping360")
-      ->required()
-      ->check(CLI::ExistingFile);
+  cli->add_option("log", args->log, "Ping Viewer .bin log of a Ping360")->required()->check(log_input());
   cli->add_option("--config", args->config, "TOML config with [ranges] sections (docs/formats.md)")
       ->check(CLI::ExistingFile);
   cli->add_option("--method", args->method,
@@ -82,6 +81,8 @@ Command add_ranges_command(CLI::App& app) {
   cli->add_option("--csv", args->csv, "CSV file to write, - for stdout")->required();
 
   auto run = [args]() {
+    InputSpool spool;
+    if (!spool.take_in_place(args->log, "pipescan ranges: ")) return 1;
     core::RangeExtractorOptions options;
     const auto errors = read_range_config(args->config, options);
     for (const auto& e : errors) std::cerr << "pipescan ranges: " << e << "\n";

@@ -10,7 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "cli_checks.h"
 #include "commands.h"
+#include "input_spool.h"
 #include "inspection_cli.h"
 #include "output_target.h"
 #include "pipescan/pipeline/inspection_run.h"
@@ -104,7 +106,7 @@ Command add_track_command(CLI::App& app) {
   cli->add_option("log", args->logs,
                   "Ping Viewer .bin logs (Ping360; a Ping1D log is recognised by its header)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(log_input());
   add_inspection_options(*cli, args->inspection, false);
   cli->get_option("--radius")->required()->description("Pipe radius (m)");
   cli->add_option("--range", args->range, "Ping360 range used: filtered (the range filter's, default) or raw")
@@ -112,6 +114,8 @@ Command add_track_command(CLI::App& app) {
   cli->add_option("--csv", args->csv, "CSV file to write, - for stdout (default)");
 
   auto run = [args]() {
+    InputSpool spool;
+    if (!spool.take_all(args->logs, kName)) return 1;
     auto options = inspection_options(args->inspection, "track");
     if (!options) return 2;
     options->timeline.logs.assign(args->logs.begin(), args->logs.end());

@@ -13,6 +13,7 @@ pipescan_add_app_test(evaluate_command LIBS pipescan::io)
 pipescan_add_app_test(track_command LIBS pipescan::io)
 pipescan_add_app_test(report_command LIBS Qt6::Gui pipescan::io)
 pipescan_add_app_test(auto_transmit LIBS pipescan::io)
+pipescan_add_app_test(fault_injection LIBS pipescan::io)
 
 # The end-to-end deformation evaluation: 24 rendered traversals through every stage, each goal held
 # at its goal where it is met and at its measured level otherwise (BOUNDS in the script).

@@ -25,12 +25,12 @@ inline std::string quote(const std::string& s) {
   return q + "'";
 }
 
-// `pipescan ARGS` (ARGS already quoted where needed).
-inline Process run_pipescan(const std::string& args) {
+// A shell command line (sh -c), its standard error captured apart.
+inline Process run_command(const std::string& command_line) {
   static int n = 0;
   const auto err_path = std::filesystem::temp_directory_path() /
                         ("pipescan_test_" + std::to_string(::getpid()) + "_" + std::to_string(n++) + ".err");
-  const std::string command = quote(PIPESCAN_EXE) + " " + args + " 2>" + quote(err_path.string());
+  const std::string command = "{ " + command_line + "; } 2>" + quote(err_path.string());
   Process r;
   FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) return r;
@@ -43,6 +43,14 @@ inline Process run_pipescan(const std::string& args) {
   r.err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   std::filesystem::remove(err_path);
   return r;
+}
+
+// `pipescan ARGS` (ARGS already quoted where needed).
+inline Process run_pipescan(const std::string& args) { return run_command(quote(PIPESCAN_EXE) + " " + args); }
+
+// A shell script with $PIPESCAN set to the executable: limits, pipes, background runs.
+inline Process run_script(const std::string& script) {
+  return run_command("PIPESCAN=" + quote(PIPESCAN_EXE) + "; " + script);
 }
 
 }  // namespace pipescan::test

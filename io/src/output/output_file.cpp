@@ -183,11 +183,23 @@ void remove_stale_temporaries(const std::filesystem::path& folder) {
   }
 }
 
+namespace {
+FdBuffer& stdout_fd_buffer() {
+  static FdBuffer buffer(STDOUT_FILENO);
+  return buffer;
+}
+}  // namespace
+
+std::streambuf* stdout_buffer() { return &stdout_fd_buffer(); }
+
 bool flush_stdout(std::string& reason) {
+  FdBuffer& buffer = stdout_fd_buffer();
+  buffer.pubsync();
   errno = 0;
-  std::fflush(stdout);  // std::cout is synced with stdio: its bytes are in stdout's buffer
-  if (!std::ferror(stdout)) return true;
-  reason = errno != 0 ? std::generic_category().message(errno) : "write failed";
+  std::fflush(stdout);  // anything printed through stdio
+  const int error = buffer.error() != 0 ? buffer.error() : (std::ferror(stdout) ? errno : 0);
+  if (error == 0 && !std::ferror(stdout)) return true;
+  reason = error != 0 ? std::generic_category().message(error) : "write failed";
   return false;
 }
 

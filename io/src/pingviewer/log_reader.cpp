@@ -84,6 +84,18 @@ struct LogReader::Impl {
 
   std::uint64_t offset() const { return win_offset + win_pos; }
 
+  // Back to the first byte of the source, the window empty (the header may have slid it).
+  void rewind() {
+    win.clear();
+    win_pos = 0;
+    win_offset = 0;
+    source_pos = 0;
+    if (!from_memory) {
+      in.clear();
+      in.seekg(0);
+    }
+  }
+
   // Makes at least n unconsumed bytes available if the file has them; returns how many are.
   std::size_t ensure(std::size_t n) {
     std::size_t avail = win.size() - win_pos;
@@ -168,7 +180,7 @@ struct LogReader::Impl {
     header = LogHeader{};
     header.present = false;
     header.sensor_type = SensorType::Unknown;
-    if (win_offset != 0) return tl::unexpected(damage);  // the window no longer holds the start
+    rewind();
     ensure(kHeaderSearchBytes);
     std::optional<IoError> found;
     if (!resync(0, found, "damaged header", kHeaderSearchBytes)) {

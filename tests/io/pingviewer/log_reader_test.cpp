@@ -515,23 +515,29 @@ TEST(LogReaderConformance, WrongVersionIsReportedAndTheRecordsStillRead) {
   BuiltLog log = with_header(h);
   const Bytes frame = ping::encode(ping::DeviceInformation{2, 67, 3, 1, 1, 0});
   log.add_record(1.5, frame);
-  auto reader = LogReader::open_memory(log.bytes);
-  ASSERT_TRUE(reader) << to_string(reader.error());
-  EXPECT_FALSE((*reader)->header().present);
-  auto first = (*reader)->next();
-  ASSERT_TRUE(first && !*first);
-  EXPECT_EQ(first->error().offset, 56u);  // after the 4 + 52 bytes of the magic QString
-  EXPECT_EQ(first->error().field, "pingviewer.header.version");
-  EXPECT_NE(first->error().what.find("= 2"), std::string::npos) << first->error().what;
-  EXPECT_NE(first->error().what.find("skipped"), std::string::npos) << first->error().what;
-  auto message = (*reader)->next();
-  ASSERT_TRUE(message && *message);
-  EXPECT_DOUBLE_EQ((**message).t_s, 1.5);
-  EXPECT_TRUE(std::holds_alternative<ping::DeviceInformation>((**message).message));
-  EXPECT_FALSE((*reader)->next());
-  const auto& st = (*reader)->stats();
-  EXPECT_EQ(st.header_bytes + st.framing_bytes + st.stream_bytes + st.unread_bytes, st.file_size);
-  EXPECT_EQ(st.unread_bytes, log.bytes.size() - st.framing_bytes - frame.size());
+  // Small read chunks slide the window while the header is parsed: the search starts from byte 0.
+  for (const std::size_t chunk : {std::size_t{7}, std::size_t{64}, std::size_t{1} << 16}) {
+    SCOPED_TRACE("chunk " + std::to_string(chunk));
+    LogReaderOptions options;
+    options.chunk_size = chunk;
+    auto reader = LogReader::open_memory(log.bytes, "<memory>", options);
+    ASSERT_TRUE(reader) << to_string(reader.error());
+    EXPECT_FALSE((*reader)->header().present);
+    auto first = (*reader)->next();
+    ASSERT_TRUE(first && !*first);
+    EXPECT_EQ(first->error().offset, 56u);  // after the 4 + 52 bytes of the magic QString
+    EXPECT_EQ(first->error().field, "pingviewer.header.version");
+    EXPECT_NE(first->error().what.find("= 2"), std::string::npos) << first->error().what;
+    EXPECT_NE(first->error().what.find("skipped"), std::string::npos) << first->error().what;
+    auto message = (*reader)->next();
+    ASSERT_TRUE(message && *message);
+    EXPECT_DOUBLE_EQ((**message).t_s, 1.5);
+    EXPECT_TRUE(std::holds_alternative<ping::DeviceInformation>((**message).message));
+    EXPECT_FALSE((*reader)->next());
+    const auto& st = (*reader)->stats();
+    EXPECT_EQ(st.header_bytes + st.framing_bytes + st.stream_bytes + st.unread_bytes, st.file_size);
+    EXPECT_EQ(st.unread_bytes, log.bytes.size() - st.framing_bytes - frame.size());
+  }
 }
 
 TEST(LogReaderConformance, NotALog) {

@@ -44,7 +44,9 @@ Result<void> write_file_with(const std::filesystem::path& file, Fill&& fill) {
 void remove_stale_temporaries(const std::filesystem::path& folder);
 inline constexpr std::string_view kTemporaryTag = ".pipescan-tmp-";
 
-// Flushes standard output; false (with errno's text in reason) when a write to it failed.
+// Standard output with its errors kept: main() points std::cout at this buffer (fd 1, buffered), and
+// flush_stdout() flushes it; false (with the errno text in reason) when any write to it failed.
+std::streambuf* stdout_buffer();
 bool flush_stdout(std::string& reason);
 
 }  // namespace pipescan::io
