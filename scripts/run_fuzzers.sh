@@ -6,6 +6,7 @@
 #   scripts/run_fuzzers.sh --runs 10000000      # the campaign: ten million executions each
 #   KEEP_CORPUS=1 scripts/run_fuzzers.sh ...    # merge what grew into fuzz/corpus (minimised)
 #   TARGETS=log_reader BUILD_DIR=build-fuzz JOBS=1 scripts/run_fuzzers.sh 600
+#   FUZZ_ARGS=-max_len=1024 scripts/run_fuzzers.sh ...   # more libFuzzer flags
 set -euo pipefail
 if [ "${1:-}" = "--runs" ]; then
   limit=(-runs="${2:?usage: scripts/run_fuzzers.sh --runs N}")
@@ -29,7 +30,7 @@ for t in "${targets[@]}"; do
   echo "== fuzz_$t ${limit[*]} (work dir $work/$t)"
   start=$(date +%s)
   if ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    "$build/fuzz/fuzz_$t" "${limit[@]}" -print_final_stats=1 -artifact_prefix="$work/$t/artifacts/" \
+    "$build/fuzz/fuzz_$t" "${limit[@]}" ${FUZZ_ARGS:-} -print_final_stats=1 -artifact_prefix="$work/$t/artifacts/" \
     "$work/$t/corpus" >"$work/$t/log.txt" 2>&1; then
     echo "   $(($(date +%s) - start)) s"
     grep -E "^(#[0-9]+ +DONE|stat::number_of_executed_units|stat::average_exec_per_sec|stat::peak_rss_mb)" \

@@ -302,6 +302,12 @@ Command add_info_command(CLI::App& app) {
       }
       auto summary = io::pingviewer::summarize_log(log, options);
       if (!summary) return fail(log, summary.error());
+      // Damage and not one intact message: a log nothing can use is a failure, not a description.
+      const auto& st = summary->stats;
+      if (st.frames_by_id.empty() && st.unread_bytes + st.bytes_skipped > 0) {
+        std::cerr << "pipescan info: " << log << ": no intact message in " << st.file_size << " bytes\n";
+        status = 1;
+      }
       if (args->json) {
         all.push_back(summary_json(*summary, args->speed_of_sound_m_s));
       } else {

@@ -329,7 +329,8 @@ TEST(FaultInjection, AHeaderFollowedByGarbageIsNotAnInspection) {
   EXPECT_EQ(inspect.status, 1) << inspect.err;
   EXPECT_NE(inspect.err.find("no usable Ping360 ping"), std::string::npos) << inspect.err;
   const Process info = run_pipescan("info " + quote((dir / "garbage.bin").string()) + " --json");
-  ASSERT_EQ(info.status, 0) << info.err;
+  EXPECT_EQ(info.status, 1) << info.err;
+  EXPECT_NE(info.err.find("no intact message"), std::string::npos) << info.err;
   const auto j = nlohmann::json::parse(info.out)[0];
   EXPECT_EQ(j["bytes"]["header"].get<std::uint64_t>(), header_bytes) << j.dump(2);
   EXPECT_EQ(j["bytes"]["unread"].get<std::uint64_t>() + j["bytes"]["header"].get<std::uint64_t>() +
