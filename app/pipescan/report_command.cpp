@@ -66,9 +66,9 @@ Command add_report_command(CLI::App& app) {
                                      "index.csv and index.html. Inputs whose\n"
                                      "outputs are up to date are skipped (--force redoes them). Exit status "
                                      "0 when every inspection succeeded.");
-  cli->add_option("inputs", args->inputs, "Logs, session folders or folders of them")
-      ->required()
-      ->check(CLI::ExistingPath);
+  // Not checked here: an input that is missing or unreadable is a failed row of the index, and the
+  // others go on.
+  cli->add_option("inputs", args->inputs, "Logs, session folders or folders of them")->required();
   cli->add_option("--out", args->out, "Folder for the reports")->required();
   cli->add_option("-j,--jobs", args->jobs, "Inspections in parallel")
       ->capture_default_str()

@@ -230,17 +230,18 @@ TEST(FaultInjection, ABatchListsTheSessionsItCannotRead) {
   const auto bad = copy_session("batch_inputs/bad");
   std::ofstream(bad / "session.toml") << "[session]\nformat_version = 2\n";
   const auto out = fresh("batch_out");
-  const Process r = run_pipescan("report " + quote(root.string()) + " " + quote((root / "missing").string()) +
-                                 " --out " + quote(out.string()));
-  EXPECT_EQ(r.status, 2) << r.err;  // a missing explicit input is a usage error
-  const Process batch = run_pipescan("report " + quote(root.string()) + " --out " + quote(out.string()));
+  const Process batch =
+      run_pipescan("report " + quote(root.string()) + " " + quote((root / "missing.bin").string()) +
+                   " --out " + quote(out.string()));
   EXPECT_EQ(batch.status, 1) << batch.err;
   std::map<std::string, std::vector<std::string>> by_id;
   for (auto& row : index_rows(out)) by_id[row[0]] = row;
-  ASSERT_EQ(by_id.size(), 2u);
+  ASSERT_EQ(by_id.size(), 3u);
   EXPECT_EQ(by_id["good"][2], "ok");
   EXPECT_EQ(by_id["bad"][2], "failed");
   EXPECT_NE(by_id["bad"][3].find("format_version"), std::string::npos) << by_id["bad"][3];
+  EXPECT_EQ(by_id["missing"][2], "failed");
+  EXPECT_NE(by_id["missing"][3].find("no such file or folder"), std::string::npos) << by_id["missing"][3];
 }
 
 // The documented order, key by key: defaults < session.toml < command line.

@@ -23,8 +23,9 @@ void write_ping360_log(const std::filesystem::path& file) {
   ASSERT_TRUE(writer->close());
 }
 
-std::filesystem::path tree() {
-  const auto root = std::filesystem::temp_directory_path() / "pipescan_batch_tree";
+// A tree of sessions under a folder of its own per test (ctest runs tests side by side).
+std::filesystem::path tree(const std::string& name) {
+  const auto root = std::filesystem::temp_directory_path() / ("pipescan_batch_tree_" + name);
   std::filesystem::remove_all(root);
   write_ping360_log(root / "2026" / "dive_a" / "sonar.bin");
   write_ping360_log(root / "2026" / "dive_b" / "ping360.bin");
@@ -34,7 +35,7 @@ std::filesystem::path tree() {
 }
 
 TEST(Batch, DiscoversSessionsRecursivelyWithUniqueIds) {
-  const auto root = tree();
+  const auto root = tree("discover");
   const auto inputs = discover_inputs({root});
   ASSERT_EQ(inputs.size(), 3u);
   std::set<std::string> ids;
@@ -58,7 +59,7 @@ TEST(Batch, DiscoversSessionsRecursivelyWithUniqueIds) {
 // A session folder whose session.toml cannot be read is listed with the reason, not dropped, and
 // one bad explicit input does not hide the good ones beside it.
 TEST(Batch, UnreadableSessionsAreInputsWithTheirProblem) {
-  const auto root = tree();
+  const auto root = tree("unreadable");
   std::ofstream(root / "2026" / "dive_b" / "session.toml") << "[session]\nformat_version = 2\n";
   std::filesystem::create_directories(root / "2026" / "dive_c");
   std::ofstream(root / "2026" / "dive_c" / "session.toml") << "[session\nbroken";
@@ -91,7 +92,7 @@ TEST(Batch, ShardsCoverEveryInspectionExactlyOnce) {
 // The stamp covers every option, not only the radius and the config: a change of mounting, clock,
 // sound speed or station speed must redo the report.
 TEST(Batch, StampChangesWithTheInputOrAnyOption) {
-  const auto root = tree();
+  const auto root = tree("stamp");
   const auto inputs = discover_inputs({root / "2026" / "dive_a"});
   ASSERT_EQ(inputs.size(), 1u);
   const auto out = root / "out";
