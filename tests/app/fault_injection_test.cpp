@@ -188,6 +188,15 @@ TEST(FaultInjection, ACsvIntoAFullDiskLeavesNoPartialFile) {
         << r.err;
     EXPECT_FALSE(fs::exists(csv)) << command;
   }
+  // The simulator's logs and truth: the one that does not fit is named, none is left cut short.
+  const auto sim = dir / "sim";
+  const Process r = run_script("ulimit -f 8; trap '' XFSZ; $PIPESCAN simulate " +
+                               quote((kSession.parent_path() / "straight_clean.toml").string()) + " --out " +
+                               quote(sim.string()));
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+  for (const char* name : {"ping360.bin", "ping1d.bin", "telemetry.tlog"})
+    EXPECT_FALSE(fs::exists(sim / name)) << name;
   EXPECT_TRUE(temporaries(dir).empty());
 }
 

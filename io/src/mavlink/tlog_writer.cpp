@@ -37,7 +37,7 @@ Result<void> TlogWriter::write_frame(std::uint64_t timestamp_us, std::span<const
   s.out->stream().write(reinterpret_cast<const char*>(s.scratch.data()),
                         static_cast<std::streamsize>(s.scratch.size()));
   if (!s.out->stream())
-    return tl::unexpected(IoError{s.file, s.offset, s.records, "tlog.write", "write failed"});
+    return tl::unexpected(IoError{s.file, s.offset, s.records, "tlog.write", s.out->write_failure()});
   s.offset += s.scratch.size();
   s.records++;
   return {};

@@ -143,6 +143,11 @@ OutputFile::~OutputFile() = default;
 std::ostream& OutputFile::stream() { return impl_->stream; }
 const std::filesystem::path& OutputFile::path() const { return impl_->file; }
 
+std::string OutputFile::write_failure() const {
+  const int e = impl_->buffer.error();
+  return e != 0 ? "write failed: " + std::generic_category().message(e) : std::string("write failed");
+}
+
 Result<void> OutputFile::commit() {
   Impl& f = *impl_;
   const std::string field(kField);

@@ -64,7 +64,7 @@ struct LogWriter::Impl {
     out->stream().write(reinterpret_cast<const char*>(bytes.data()),
                         static_cast<std::streamsize>(bytes.size()));
     if (!out->stream())
-      return tl::unexpected(IoError{file, offset, std::nullopt, "pingviewer.write", "write failed"});
+      return tl::unexpected(IoError{file, offset, std::nullopt, "pingviewer.write", out->write_failure()});
     offset += bytes.size();
     return {};
   }

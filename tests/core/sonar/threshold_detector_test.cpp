@@ -23,6 +23,17 @@ TEST(ThresholdDetector, FirstSampleAtThresholdBeyondTheMinimumRange) {
   EXPECT_EQ(det.confidence, 0.0);
 }
 
+// A minimum range past the profile (1e300 m overflowed a size_t conversion) is a too-short profile.
+TEST(ThresholdDetector, AMinimumRangeBeyondTheProfileIsTooShortNotOverflow) {
+  for (const double min_range_m : {5.0, 1e17, 1e300}) {
+    ThresholdDetectorOptions o;
+    o.min_range_m = min_range_m;
+    const RangeDetection det = ThresholdDetector(o).detect(make_profile(ring_and_return(300, 250)));
+    EXPECT_EQ(det.status, RangeStatus::BadProfile) << min_range_m;
+    EXPECT_EQ(det.fault, ProfileFault::TooShort) << min_range_m;
+  }
+}
+
 TEST(ThresholdDetector, RingDownPastTheMinimumRangeIsTakenForTheWall) {
   // The weakness the paper's method fixes: a static threshold stops at the first bright sample.
   ThresholdDetectorOptions o;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 #include <ostream>
+#include <string>
 #include <string_view>
 
 #include "pipescan/io/io_error.h"
@@ -22,6 +23,7 @@ class OutputFile {
 
   std::ostream& stream();  // buffered; a failed write latches and commit() reports it
   const std::filesystem::path& path() const;
+  std::string write_failure() const;  // "write failed: <errno text>" once a write failed
   Result<void> commit();
 
  private:
