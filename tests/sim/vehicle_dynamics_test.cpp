@@ -131,6 +131,25 @@ TEST(RovDynamics, TurningWhileMovingCouplesSwayAndRunsACircle) {
   EXPECT_EQ(one.velocity, two.velocity);
 }
 
+// With no thrust and trimmed neutral, a steady current carries the vehicle along at its own speed.
+// Head-on it turns nothing; across it the flow's Munk moment (unequal added masses) turns the body
+// while it is carried, and the drift still ends at the current's speed.
+TEST(RovDynamics, ACurrentCarriesAnUnpoweredVehicleAtItsSpeed) {
+  const RovDynamics rov;
+  const Eigen::Vector3d current(0.3, 0.0, 0.0);  // 0.3 m/s north, along the pipe
+  for (const double heading : {0.0, 0.5}) {
+    RovState s;
+    s.pose[5] = heading;
+    for (int k = 0; k < 120; ++k) rov.advance(s, -rov.restoring(s.pose), 0.5, current);
+    const Eigen::Vector3d world = rotation_world_body(s.pose[3], s.pose[4], s.pose[5]) * s.velocity.head<3>();
+    EXPECT_NEAR(world.x(), 0.3, 1e-3) << heading;
+    EXPECT_NEAR(world.y(), 0.0, 1e-3) << heading;
+    if (heading == 0.0) {
+      EXPECT_EQ(s.pose[5], 0.0);
+    }
+  }
+}
+
 TEST(RovDynamics, InvalidOptionsAreRejected) {
   RovDynamicsOptions o;
   o.step_s = 0.01;  // 100 Hz

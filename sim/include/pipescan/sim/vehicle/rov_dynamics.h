@@ -1,6 +1,7 @@
 #pragma once
-// The BlueROV2 Heavy as a 6-DOF rigid body in Fossen's form, M nu' + C(nu) nu + D(nu) nu + g(eta) = tau,
+// The BlueROV2 Heavy as a 6-DOF rigid body in Fossen's form, M nu' + C(nu) nu + D(nu_r) nu_r + g(eta) = tau,
 // with Wu's (2018) public parameters; integrated by fixed-step RK4. World NED, body FRD, Euler ZYX.
+// nu_r is the velocity through the water: the body's less a steady, uniform current.
 // Deterministic; time is the caller's (no clock). docs/simulator.md, "Vehicle dynamics".
 #include <Eigen/Core>
 #include <string>
@@ -35,16 +36,19 @@ class RovDynamics {
   explicit RovDynamics(const RovDynamicsOptions& options = {});  // throws std::invalid_argument
   // Advances the state by duration_s (whole steps and one partial one) under a body wrench held
   // for that time: thrust plus anything outside (tether, contact), all in body FRD.
-  void advance(RovState& state, const Vector6d& wrench_body, double duration_s) const;
-  // nu' for a state and a body wrench.
-  Vector6d acceleration(const RovState& state, const Vector6d& wrench_body) const;
+  void advance(RovState& state, const Vector6d& wrench_body, double duration_s,
+               const Eigen::Vector3d& current_ned_m_s = Eigen::Vector3d::Zero()) const;
+  // nu' for a state, a body wrench and the water's velocity (NED).
+  Vector6d acceleration(const RovState& state, const Vector6d& wrench_body,
+                        const Eigen::Vector3d& current_ned_m_s = Eigen::Vector3d::Zero()) const;
   // Weight and buoyancy as a body wrench at this attitude.
   Vector6d restoring(const Vector6d& pose) const;
   const RovDynamicsOptions& options() const { return options_; }
 
  private:
-  RovState derivative(const RovState& state, const Vector6d& wrench_body) const;
-  void rk4(RovState& state, const Vector6d& wrench_body, double h) const;
+  RovState derivative(const RovState& state, const Vector6d& wrench_body,
+                      const Eigen::Vector3d& current) const;
+  void rk4(RovState& state, const Vector6d& wrench_body, const Eigen::Vector3d& current, double h) const;
   RovDynamicsOptions options_;
   Vector6d mass_;  // rigid body plus added mass, diagonal
 };
