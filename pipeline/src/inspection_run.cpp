@@ -21,6 +21,8 @@ io::Result<void> run_inspection(const InspectionOptions& options, PipelineObserv
 
   observer.on_start(*setup, *pipeline);
   while (auto item = (*timeline)->next()) {
+    if (!observer.keep_going())
+      return tl::unexpected(io::file_error(setup->sonar.front().file, "analysis", "cancelled"));
     if (!*item) {
       observer.on_problem(item->error());
       continue;

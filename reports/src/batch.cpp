@@ -253,4 +253,12 @@ io::Result<std::size_t> merge_indexes(const std::filesystem::path& out_dir,
   return merged.size();
 }
 
+io::Result<io::Session> session_of(const BatchInput& input) {
+  if (input.session) return io::read_session(input.path);
+  io::Session session;
+  session.folder = input.path.parent_path();
+  session.ping360 = input.path;
+  return session;
+}
+
 }  // namespace pipescan::reports

@@ -19,18 +19,6 @@
 namespace pipescan::reports {
 namespace {
 
-io::Session session_of(const BatchInput& input) {
-  if (!input.session) {
-    io::Session session;
-    session.folder = input.path.parent_path();
-    session.ping360 = input.path;
-    return session;
-  }
-  auto s = io::read_session(input.path);
-  if (!s) throw std::runtime_error(io::to_string(s.error()));
-  return *s;
-}
-
 // Every file an inspection reads, beyond the batch input's own.
 std::vector<std::filesystem::path> option_files(const pipeline::InspectionOptions& o) {
   std::vector<std::filesystem::path> files(o.timeline.logs.begin(), o.timeline.logs.end());
@@ -62,7 +50,9 @@ IndexEntry run_one(const BatchInput& input, const BatchRunOptions& options) {
   const auto out = options.out / input.id;
   try {
     if (!input.problem.empty()) throw std::runtime_error(input.problem);
-    const io::Session session = session_of(input);
+    const auto read = session_of(input);
+    if (!read) throw std::runtime_error(io::to_string(read.error()));
+    const io::Session& session = *read;
     pipeline::InspectionOptions o = options.inspection;
     pipeline::apply_session(session, o);
     check(pipeline::check_output_folder(out, session, o));

@@ -119,7 +119,7 @@ void size_waterfall(Waterfall& w, const io::timeline::SonarLogInput& log, double
 class ResultCollector final : public pipeline::PipelineObserver {
  public:
   ResultCollector(InspectionResult& result, const pipeline::InspectionOptions& options,
-                  const FigureDataOptions& figures, const std::function<void(double)>& progress)
+                  const FigureDataOptions& figures, const AnalysisProgress& progress)
       : result_(result),
         options_(options),
         figures_(figures),
@@ -144,7 +144,7 @@ class ResultCollector final : public pipeline::PipelineObserver {
 
   void on_ping(pipeline::PingOutput& ping, const pipeline::InspectionPipeline& p) override {
     if (progress_ && (++events_ % kProgressEvery) == 0)
-      progress_(std::clamp((ping.t_s - result_.waterfall.t0_s) / duration_s_, 0.0, 1.0));
+      go_on_ = progress_(std::clamp((ping.t_s - result_.waterfall.t0_s) / duration_s_, 0.0, 1.0));
     if (result_.station_source.empty()) result_.station_source = p.station_description();
     for (const auto& w : ping.track.warnings) add_warning(w);
     result_.pings.push_back(record_of(ping));
@@ -163,6 +163,8 @@ class ResultCollector final : public pipeline::PipelineObserver {
     }
     take_sections(ping.sections, ping.closed_defects);
   }
+
+  bool keep_going() const override { return go_on_; }
 
   void on_finish(pipeline::PipelineTotals& totals, const io::timeline::TimelineStats&) override {
     take_sections(totals.sections, totals.closed_defects);
@@ -206,7 +208,9 @@ class ResultCollector final : public pipeline::PipelineObserver {
     rec.angle_rad = static_cast<float>(profile.angle_rad);
     rec.beam_clock_rad = static_cast<float>(ping.beam_clock_rad);
     if (ping.range.filtered_range_m) rec.range_m = static_cast<float>(*ping.range.filtered_range_m);
+    if (ping.range.detection.range_m) rec.raw_range_m = static_cast<float>(*ping.range.detection.range_m);
     rec.confidence = static_cast<float>(ping.range.detection.confidence);
+    rec.strength = static_cast<float>(ping.range.detection.strength);
     if (ping.range.detection.bin) {
       const auto bin = static_cast<std::size_t>(
           std::clamp(*ping.range.detection.bin, 0.0, static_cast<double>(profile.intensity.size() - 1)));
@@ -273,7 +277,8 @@ class ResultCollector final : public pipeline::PipelineObserver {
   const pipeline::InspectionOptions& options_;
   std::array<std::size_t, kStepBins> step_counts_{};  // head steps seen, by whole gradians
   FigureDataOptions figures_;
-  const std::function<void(double)>& progress_;
+  const AnalysisProgress& progress_;
+  bool go_on_ = true;
   SweepKeeper sweeps_;
   std::optional<double> last_angle_;
   double duration_s_ = 1e-3;
@@ -285,7 +290,7 @@ class ResultCollector final : public pipeline::PipelineObserver {
 io::Result<InspectionResult> analyse_inspection(const io::Session& session,
                                                 const pipeline::InspectionOptions& options,
                                                 const FigureDataOptions& figures,
-                                                const std::function<void(double)>& progress) {
+                                                const AnalysisProgress& progress) {
   InspectionResult result;
   result.session = session;
   result.radius_m = options.radius_m;

@@ -98,7 +98,8 @@ json summary_json(const InspectionResult& r) {
   return j;
 }
 
-io::Result<void> write_sections_csv(const std::filesystem::path& file, const InspectionResult& r) {
+io::Result<void> write_sections_csv(const std::filesystem::path& file, const InspectionResult& r,
+                                    const TimeWindow& window) {
   return io::write_file_with(file, [&](std::ostream& out) {
     out << "# pipescan sections of " << r.id << "; station source: " << r.station_source << "; base "
         << fixed(r.base.diameter_m, 4) << " m (" << core::to_string(r.base.source) << ")\n";
@@ -112,6 +113,7 @@ io::Result<void> write_sections_csv(const std::filesystem::path& file, const Ins
            "constricted,elliptical,inward_bulge,reliable,reasons\n";
     for (const auto& s : r.sections) {
       const core::SectionFit& f = s.fit;
+      if (f.t_end_s < window.from_s || f.t_start_s > window.to_s) continue;
       out << f.index << ',' << fixed(f.station_m, 3) << ',' << fixed(f.station_start_m, 3) << ','
           << fixed(f.station_end_m, 3) << ',' << fixed(f.t_start_s, 3) << ',' << fixed(f.t_end_s, 3) << ','
           << f.points << ',' << fixed(f.d_mean_m, 4) << ',' << fixed(f.d_min_m, 4) << ','
@@ -124,6 +126,26 @@ io::Result<void> write_sections_csv(const std::filesystem::path& file, const Ins
           << int{s.verdict.constricted} << ',' << int{s.verdict.elliptical} << ','
           << int{s.verdict.inward_bulge} << ',' << int{f.reliable()} << ',' << f.reasons() << '\n';
     }
+  });
+}
+
+io::Result<void> write_pings_csv(const std::filesystem::path& file, const InspectionResult& r,
+                                 const TimeWindow& window) {
+  return io::write_file_with(file, [&](std::ostream& out) {
+    out << "# pipescan pings of " << r.id << "; detector " << r.detector << ", estimator " << r.estimator
+        << "; an empty cell = none\n";
+    out << "t_s,angle_rad,beam_clock_rad,range_m,raw_range_m,confidence,strength,intensity,station_m,e_x_m,e_"
+           "z_m,"
+           "var_x_m2,var_z_m2,w_x,w_z,roll_rad,pipe_x_m,pipe_z_m,track_flags\n";
+    r.pings.for_each([&](const PingRecord& p) {
+      if (p.t_s < window.from_s || p.t_s > window.to_s) return;
+      out << fixed(p.t_s, 3);
+      for (const float v : {p.angle_rad, p.beam_clock_rad, p.range_m, p.raw_range_m, p.confidence, p.strength,
+                            p.intensity, p.station_m, p.e_x_m, p.e_z_m, p.var_x_m2, p.var_z_m2, p.w_x, p.w_z,
+                            p.roll_rad, p.pipe_x_m, p.pipe_z_m})
+        out << ',' << fixed(v, 6);
+      out << ',' << p.track_flags << '\n';
+    });
   });
 }
 

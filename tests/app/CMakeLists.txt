@@ -37,3 +37,17 @@ add_test(NAME LiveApp.DrivesTheEmulatorAndRecordsASessionThatReports
                  $<TARGET_FILE:pipescan-emulator> $<TARGET_FILE:pipescan-live> $<TARGET_FILE:pipescan>
                  ${CMAKE_CURRENT_BINARY_DIR}/live_with_emulator)
 set_tests_properties(LiveApp.DrivesTheEmulatorAndRecordsASessionThatReports PROPERTIES TIMEOUT 120)
+
+# The desktop app's classes driven in-process (QTest, offscreen), and once more in a real X server.
+find_package(Qt6 REQUIRED COMPONENTS Test)
+pipescan_add_test(app/view/view_interaction LIBS pipescan_view_app Qt6::Test)
+pipescan_add_test(app/view/labeling LIBS pipescan_view_app Qt6::Test)
+pipescan_add_test(app/view/labeling_crash LIBS pipescan_view_app Qt6::Test)
+# The same window in a real X server (Xvfb, Qt's xcb platform), read back from the screen.
+find_program(XVFB_RUN xvfb-run REQUIRED)
+add_test(NAME ViewAppOnScreen.InARealXServer
+         COMMAND ${XVFB_RUN} -a -s "-screen 0 1920x1200x24"
+                 env QT_QPA_PLATFORM=xcb PIPESCAN_EXPECT_PLATFORM=xcb
+                 $<TARGET_FILE:test_app_view_view_interaction> --gtest_filter=ViewAppOnScreen.*)
+set_tests_properties(ViewAppOnScreen.InARealXServer PROPERTIES TIMEOUT 120
+                     PASS_REGULAR_EXPRESSION "\\[  PASSED  \\] 1 test")

@@ -2,3 +2,6 @@
 pipescan_add_test(pipeline/inspection_pipeline LIBS pipescan::pipeline)
 pipescan_add_test(pipeline/inspection_run LIBS pipescan::pipeline)
 pipescan_add_test(pipeline/live_closed_loop LIBS pipescan::pipeline pipescan::sim)
+pipescan_add_test(pipeline/review/profile_index LIBS pipescan::pipeline)
+pipescan_add_test(pipeline/review/label_session LIBS pipescan::pipeline)
+pipescan_add_test(pipeline/options_toml LIBS pipescan::pipeline)

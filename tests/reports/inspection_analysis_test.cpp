@@ -27,13 +27,31 @@ io::Session bundled_session(const std::string& name) {
   return session;
 }
 
+// A viewer's cancel: progress answering false stops the run with "cancelled"; true lets it finish.
+TEST(InspectionAnalysis, ProgressCanCancelTheRun) {
+  const io::Session session = bundled_session("dent_and_constriction");
+  pipeline::InspectionOptions options;
+  pipeline::apply_session(session, options);
+  std::vector<double> seen;
+  auto stopped = analyse_inspection(session, options, {}, [&](double f) {
+    seen.push_back(f);
+    return seen.size() < 2;
+  });
+  ASSERT_FALSE(stopped);
+  EXPECT_NE(stopped.error().what.find("cancelled"), std::string::npos);
+  EXPECT_EQ(seen.size(), 2U);
+  EXPECT_LT(seen.back(), 0.6);
+  auto finished = analyse_inspection(session, options, {}, [](double) { return true; });
+  EXPECT_TRUE(finished);
+}
+
 TEST(InspectionAnalysis, SpoolsPingsAndSectionProfilesAndReadsThemBackWhole) {
   const io::Session session = bundled_session("dent_and_constriction");
   pipeline::InspectionOptions options;
   pipeline::apply_session(session, options);
   auto result = analyse_inspection(session, options);
   ASSERT_TRUE(result) << io::to_string(result.error());
-  // All the pings, in time order (901 records of 72 bytes fit the first 64 KiB chunk: in memory).
+  // All the pings, in time order.
   EXPECT_EQ(result->pings.size(), 901u);
   double last_t = -INFINITY;
   std::size_t seen = 0, with_range = 0;
@@ -87,7 +105,7 @@ TEST(InspectionAnalysis, WithoutFigureDataTheAnalysisIsTheSame) {
                           [](float v) { return std::isfinite(v); }),
             0);
   ASSERT_EQ(a->pings.size(), b->pings.size());
-  static_assert(sizeof(PingRecord) == sizeof(double) + 16 * sizeof(float),
+  static_assert(sizeof(PingRecord) == sizeof(double) + 18 * sizeof(float),
                 "no padding: memcmp sees fields only");
   for (std::size_t k = 0; k < a->pings.size(); ++k) {
     const PingRecord p = a->pings[k], q = b->pings[k];

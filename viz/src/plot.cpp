@@ -114,6 +114,13 @@ QPointF Plot::to_pixel(double x, double y) const {
           a.bottom() - (y - l[2]) / (l[3] - l[2]) * a.height()};
 }
 
+QPointF Plot::from_pixel(QPointF pixel) const {
+  const auto l = limits();
+  const QRectF a = plot_area(QRectF(0, 0, options_.width_px, options_.height_px));
+  return {l[0] + (pixel.x() - a.left()) / a.width() * (l[1] - l[0]),
+          l[2] + (a.bottom() - pixel.y()) / a.height() * (l[3] - l[2])};
+}
+
 QImage Plot::render() const {
   QImage image(options_.width_px, options_.height_px, QImage::Format_RGB32);
   image.fill(Qt::white);

@@ -420,6 +420,25 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
   return report(profile, pick);
 }
 
+FirstReturnStages FirstReturnDetector::stages(const SonarProfile& profile) {
+  FirstReturnStages s;
+  if (detail::check_profile(profile, min_samples()) != ProfileFault::None) return s;
+  prepare(profile);
+  tolerance_bins_ = options_.multipath_tolerance_m / profile.range_step_m();
+  std::array<Onset, kMaxCandidates> candidates{};
+  const std::size_t count = collect_candidates(candidates);
+  s.start = start_;
+  for (std::size_t i = start_; i < n_; ++i) {
+    s.smoothed.push_back(smoothed_[i]);
+    s.floor_mean.push_back(floor_mean_[i]);
+    s.candidate_level.push_back(floor_mean_[i] + options_.candidate_threshold * floor_sd_[i]);
+    s.acquire_level.push_back(floor_mean_[i] + options_.acquire_threshold * floor_sd_[i]);
+  }
+  s.far_level = far_level_;
+  for (std::size_t k = 0; k < count; ++k) s.candidate_bins.push_back(candidates[k].edge_bin);
+  return s;
+}
+
 // A seek or a paused log drops the track and the scan's history; so does a track gone stale.
 void FirstReturnDetector::begin_ping(const SonarProfile& profile) {
   if (last_t_s_ && std::abs(profile.t_s - *last_t_s_) > options_.max_gap_s) {

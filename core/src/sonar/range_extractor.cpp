@@ -108,6 +108,31 @@ RangeEstimate RangeExtractor::process(const SonarProfile& profile) {
   return out;
 }
 
+DetectorStages RangeExtractor::stages(const SonarProfile& profile) {
+  DetectorStages s;
+  if (auto* d = std::get_if<FirstReturnDetector>(&detector_)) {
+    FirstReturnStages f = d->stages(profile);
+    s.start = f.start;
+    s.smoothed = std::move(f.smoothed);
+    s.floor = std::move(f.floor_mean);
+    s.threshold = std::move(f.candidate_level);
+    s.strong = std::move(f.acquire_level);
+    s.candidate_bins = std::move(f.candidate_bins);
+  } else if (options_.detector == Detector::Paper || options_.detector == Detector::Cwt) {
+    PaperDetector edges(options_.paper);
+    if (profile.intensity.size() < edges.min_samples()) return s;
+    const PaperStages p = edges.stages(profile.intensity);
+    s.start = static_cast<std::size_t>(options_.paper.first_bin);
+    s.smoothed.assign(p.smoothed.begin(), p.smoothed.end());
+    s.response_start = s.start;
+    s.response = p.edge_response;
+    s.response_threshold = options_.paper.edge_threshold;
+  } else if (options_.detector == Detector::Threshold) {
+    s.threshold.assign(profile.intensity.size(), static_cast<double>(options_.threshold.threshold));
+  }
+  return s;
+}
+
 RangeExtractorState RangeExtractor::state() const {
   RangeExtractorState s;
   s.filter = filter_.state();

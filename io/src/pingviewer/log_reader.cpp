@@ -77,6 +77,7 @@ struct LogReader::Impl {
 
   struct RecordSpan {
     std::uint64_t stream_start = 0, stream_end = 0, file_data_offset = 0;
+    std::uint64_t file_record_offset = 0;  // the record's first byte (its time string's length)
     std::size_t index = 0;
     double t_s = 0.0;
   };
@@ -363,7 +364,7 @@ struct LogReader::Impl {
     stats.framing_bytes += 8 + time_bytes;
     const std::uint64_t left = remaining_after(data_at);
     spans.push_back(
-        {parser.stream_end(), parser.stream_end() + data_length, data_at, record_index, record_t_s});
+        {parser.stream_end(), parser.stream_end() + data_length, data_at, start, record_index, record_t_s});
     if (!stats.first_t_s) stats.first_t_s = record_t_s;
     stats.last_t_s = std::max(stats.last_t_s.value_or(record_t_s), record_t_s);
     stats.records++;
@@ -389,6 +390,8 @@ struct LogReader::Impl {
     LogMessage message;
     message.frame = frame;
     message.file_offset = file_offset_of(frame.offset);
+    const RecordSpan* first = span_of(frame.offset);
+    message.record_offset = first ? first->file_record_offset : message.file_offset;
     message.record = last ? last->index : 0;
     message.t_s = last ? last->t_s : 0.0;
     auto decoded = ping::decode(frame);

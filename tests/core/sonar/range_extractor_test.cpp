@@ -41,6 +41,29 @@ TEST(RangeExtractor, EveryDetectorFindsACleanWall) {
   }
 }
 
+// The A-scan's stages: first_return's candidates hold the wall it picks, the threshold lies above the
+// floor, the paper's edge response crosses its threshold at the wall; taking them leaves the track be.
+TEST(RangeExtractor, StagesShowWhatTheDetectorSawWithoutTouchingItsTrack) {
+  const auto samples = step(300);
+  RangeExtractor fr{RangeExtractorOptions{}};
+  const DetectorStages s = fr.stages(make_profile(samples));
+  ASSERT_FALSE(s.smoothed.empty());
+  EXPECT_EQ(s.smoothed.size(), s.floor.size());
+  EXPECT_EQ(s.smoothed.size(), samples.size() - s.start);
+  ASSERT_FALSE(s.candidate_bins.empty());
+  EXPECT_NEAR(s.candidate_bins.front(), 300.0, 2.0);
+  for (std::size_t i = 0; i < s.floor.size(); ++i) EXPECT_GE(s.threshold[i], s.floor[i]);
+  EXPECT_FALSE(fr.state().first_return.track_m);
+  RangeExtractorOptions paper;
+  paper.detector = Detector::Paper;
+  RangeExtractor pe(paper);
+  const DetectorStages p = pe.stages(make_profile(samples));
+  ASSERT_FALSE(p.response.empty());
+  const auto peak = std::max_element(p.response.begin(), p.response.end());
+  EXPECT_GT(*peak, p.response_threshold);
+  EXPECT_NEAR(static_cast<double>(p.response_start + (peak - p.response.begin())), 300.0, 20.0);
+}
+
 TEST(RangeExtractor, DefaultsAreFirstReturnWithoutFilterAndThePublishedPipelineIsThePaper) {
   const RangeExtractorOptions o;
   EXPECT_EQ(o.detector, Detector::FirstReturn);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "pipescan/io/io_error.h"
+#include "pipescan/io/session/session_folder.h"
 
 namespace pipescan::reports {
 
@@ -29,6 +30,9 @@ struct BatchInput {
 // folder whose session.toml cannot be read, are inputs with a problem (failed in the index); other
 // files met while searching a directory are skipped.
 std::vector<BatchInput> discover_inputs(const std::vector<std::filesystem::path>& inputs);
+
+// The session of one input: a bare log's folder holds it alone; a session folder's session.toml.
+io::Result<io::Session> session_of(const BatchInput& input);
 
 struct Shard {
   int index = 0;  // 0-based

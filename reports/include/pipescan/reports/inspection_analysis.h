@@ -21,10 +21,12 @@ struct FigureDataOptions {
   std::size_t max_sweeps_kept = 6;  // raw sweeps kept for polar images (spread along the pipe)
 };
 
-// progress(fraction 0..1) is called now and then (by the time reached).
+// Called now and then with the fraction of the time span reached; false stops the analysis, which
+// then fails with "cancelled" (a viewer's cancel).
+using AnalysisProgress = std::function<bool(double)>;
 io::Result<InspectionResult> analyse_inspection(const io::Session& session,
                                                 const pipeline::InspectionOptions& options,
                                                 const FigureDataOptions& figures = {},
-                                                const std::function<void(double)>& progress = {});
+                                                const AnalysisProgress& progress = {});
 
 }  // namespace pipescan::reports

@@ -7,6 +7,7 @@
 //   summary.json   length, base diameter, worst ovality and area loss, defects, settings
 // Every file names the conventions and sources behind its numbers. Deterministic: the same result
 // gives the same bytes.
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -20,7 +21,16 @@ nlohmann::json defect_json(const core::Defect& defect);
 nlohmann::json defects_json(const InspectionResult& result);
 nlohmann::json summary_json(const InspectionResult& result);
 
-io::Result<void> write_sections_csv(const std::filesystem::path& file, const InspectionResult& result);
+// A span of the timeline (s) an export keeps: the sections that overlap it, the pings inside it.
+struct TimeWindow {
+  double from_s = -INFINITY, to_s = INFINITY;
+};
+io::Result<void> write_sections_csv(const std::filesystem::path& file, const InspectionResult& result,
+                                    const TimeWindow& window = {});
+// One row per Ping360 ping: time, angle, range, confidence, station, centre, variances, weights,
+// the wall point in the pipe frame and the tracker's flags (the viewer's CSV export).
+io::Result<void> write_pings_csv(const std::filesystem::path& file, const InspectionResult& result,
+                                 const TimeWindow& window = {});
 io::Result<void> write_defects_files(const std::filesystem::path& csv, const std::filesystem::path& json,
                                      const InspectionResult& result);
 io::Result<void> write_summary_json(const std::filesystem::path& file, const InspectionResult& result);

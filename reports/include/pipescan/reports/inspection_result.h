@@ -26,8 +26,10 @@ struct PingRecord {
   double t_s = 0.0;
   float angle_rad = 0.0f;       // head angle (device zero and sense)
   float beam_clock_rad = 0.0f;  // beam direction in the body section (mounting)
-  float range_m = NAN;          // wall range; NaN = no return
+  float range_m = NAN;          // wall range (filtered, when the filter is on); NaN = no return
+  float raw_range_m = NAN;      // this ping's own detection, before the filter
   float confidence = 0.0f;
+  float strength = 0.0f;   // the detector's score at the pick, in its own units
   float intensity = 0.0f;  // echo strength at the detected bin
   float station_m = 0.0f;
   float e_x_m = NAN, e_z_m = NAN;  // pipe centre in the body frame (NaN before the first estimate)

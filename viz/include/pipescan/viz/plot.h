@@ -73,8 +73,11 @@ class Plot {
   void render(QPainter& painter, const QRectF& area) const;
   // Data range after margins (x_min, x_max, y_min, y_max), as drawn.
   std::array<double, 4> limits() const;
-  // Where a data point lands in an image from render() (for tests and overlays).
+  // Where a data point lands in an image from render() (for tests and overlays), and back.
   QPointF to_pixel(double x, double y) const;
+  QPointF from_pixel(QPointF pixel) const;
+  // The options, to resize or zoom a plot already built (a viewer's window).
+  PlotOptions& options() { return options_; }
 
  private:
   // Where data lands: the drawn limits (x_min, x_max, y_min, y_max) and the plot area in pixels.

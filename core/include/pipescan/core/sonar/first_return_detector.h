@@ -213,6 +213,15 @@ struct FirstReturnDetectorState {
   ScanRangePredictor predictor;
 };
 
+// Every intermediate signal of one profile, for the viewer's A-scan (allocates). Counts, per sample
+// from start (the first searched); the candidates are rising-edge bins of the whole profile.
+struct FirstReturnStages {
+  std::size_t start = 0;
+  std::vector<double> smoothed, floor_mean, candidate_level, acquire_level;
+  double far_level = 0.0;  // the profile-wide level a candidate's peak must reach
+  std::vector<double> candidate_bins;
+};
+
 class FirstReturnDetector {
  public:
   static constexpr std::size_t kDefaultCapacitySamples = 2048;
@@ -225,6 +234,8 @@ class FirstReturnDetector {
   // One profile in, one detection out; updates the track. Allocates only for a profile longer than
   // any before (diagnostics().buffer_growths).
   RangeDetection detect(const SonarProfile& profile);
+  // The stages of detect() on this profile (the track and its gate excepted); the track is not touched.
+  FirstReturnStages stages(const SonarProfile& profile);
   // Forgets the track (a new log, a seek).
   void reset();
   FirstReturnDetectorState state() const;

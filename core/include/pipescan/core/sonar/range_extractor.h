@@ -98,6 +98,17 @@ struct RangeExtractorState {
   FirstReturnDetectorState first_return;
 };
 
+// What the viewer's A-scan overlays on one profile under the extractor's detector (allocates). Levels
+// are counts per sample from `start`; the edge response (paper, cwt) has its own units and start.
+struct DetectorStages {
+  std::size_t start = 0;
+  std::vector<double> smoothed, floor, threshold, strong;  // empty where the detector has none
+  std::size_t response_start = 0;
+  std::vector<double> response;
+  double response_threshold = 0.0;
+  std::vector<double> candidate_bins;  // first_return's candidates
+};
+
 class RangeExtractor {
  public:
   static constexpr std::size_t kDefaultCapacitySamples = 2048;
@@ -108,6 +119,8 @@ class RangeExtractor {
 
   RangeEstimate process(const SonarProfile& profile);
 
+  // The stages of this profile's detection; the filter and the track are not touched.
+  DetectorStages stages(const SonarProfile& profile);
   void reset();  // the filter (and first_return's track) back to the initial state; counters kept
   RangeFilterState filter_state() const { return filter_.state(); }
   void restore_filter(const RangeFilterState& state) { filter_.restore(state); }

@@ -32,8 +32,11 @@ struct LogMessage {
   double t_s = 0.0;               // elapsed seconds since the recording started
   std::size_t record = 0;         // record holding the frame's last byte
   std::uint64_t file_offset = 0;  // file offset of the frame's first byte
-  ping::FrameView frame;          // borrows the reader's buffer until the next call
-  ping::Message message;          // decoded; arrays borrow the same buffer
+  // File offset of the record holding that byte: a reader of the file from there (open_memory of
+  // the bytes, as a headerless log) meets this frame again (a viewer's on-demand decode).
+  std::uint64_t record_offset = 0;
+  ping::FrameView frame;  // borrows the reader's buffer until the next call
+  ping::Message message;  // decoded; arrays borrow the same buffer
 };
 
 // At the end, header + framing + stream + unread bytes = file_size: every byte is accounted for.

@@ -1,0 +1,5 @@
+# What the executables share: the CLI's entry point, option checks, and the inspection options that
+# `inspect`, `report` and pipescan-view declare the same way.
+add_library(pipescan_app_common STATIC inspection_cli.cpp)
+target_include_directories(pipescan_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pipescan_app_common PUBLIC pipescan::pipeline CLI11::CLI11 PRIVATE pipescan_warnings)

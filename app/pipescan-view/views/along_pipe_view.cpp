@@ -1,0 +1,69 @@
+#include "along_pipe_view.h"
+
+#include <QPainter>
+
+#include "pipescan/reports/report_figures.h"
+
+namespace pipescan::view {
+namespace {
+
+const QColor kDefectBand(214, 39, 40, 50);
+constexpr double kMinBandPx = 3.0;
+
+}  // namespace
+
+AlongPipeView::AlongPipeView(Document& document, QWidget* parent) : PlotView(document, parent) {
+  metric_ = new QComboBox(this);
+  metric_->addItem(tr("Mean diameter"), "d_mean_m");
+  metric_->addItem(tr("Ovality"), "ovality_pct");
+  metric_->addItem(tr("Area loss"), "area_loss_pct");
+  metric_->addItem(tr("Deviation map"), "deviation_map");
+  metric_->move(4, 2);
+  connect(metric_, &QComboBox::currentIndexChanged, this, [this] { invalidate(); });
+}
+
+void AlongPipeView::set_metric(const QString& metric) {
+  const int i = metric_->findData(metric);
+  if (i >= 0) metric_->setCurrentIndex(i);
+}
+
+QString AlongPipeView::metric() const { return metric_->currentData().toString(); }
+
+std::optional<viz::Plot> AlongPipeView::build() {
+  const auto* r = document_.result();
+  if (!r || r->sections.empty()) return std::nullopt;
+  if (metric() == "deviation_map") return reports::deviation_map_plot(*r);
+  return reports::metric_plot(*r, metric().toStdString(), document_.options().defects);
+}
+
+void AlongPipeView::decorate(QPainter& painter, QSize size) {
+  const auto* r = document_.result();
+  if (!r) return;
+  for (const core::Defect& d : r->defects) {
+    const auto a = pixel_of({d.start_m, 0.0}), b = pixel_of({d.end_m, 0.0});
+    if (!a || !b) continue;
+    const double x0 = std::min(a->x(), b->x()), w = std::max(kMinBandPx, std::abs(b->x() - a->x()));
+    painter.fillRect(QRectF(x0, 0, w, size.height()), kDefectBand);
+  }
+}
+
+void AlongPipeView::clicked(QPointF at) {
+  if (const auto t = document_.time_at_station(at.x())) document_.set_cursor(*t);
+}
+
+QString AlongPipeView::readout(QPointF at) const {
+  const auto* r = document_.result();
+  const auto t = document_.time_at_station(at.x());
+  if (!r || !t) return tr("station %1 m").arg(at.x(), 0, 'f', 2);
+  const auto k = document_.section_at(*t);
+  const auto& f = r->sections[*k].fit;
+  return tr("station %1 m: section %2, D_mean %3 mm, ovality %4 %, area loss %5 %%6")
+      .arg(f.station_m, 0, 'f', 2)
+      .arg(f.index)
+      .arg(f.d_mean_m * 1e3, 0, 'f', 1)
+      .arg(f.ovality_pct, 0, 'f', 2)
+      .arg(f.area_loss_pct, 0, 'f', 2)
+      .arg(f.reliable() ? QString() : tr(" (unreliable: %1)").arg(QString::fromStdString(f.reasons())));
+}
+
+}  // namespace pipescan::view

@@ -1,0 +1,54 @@
+#pragma once
+// The Ping360 polar image of the head turn (or sector sweep) that ends at the cursor, as Ping Viewer
+// draws it, with range rings, the detected wall points, the nominal circle and the fitted section's
+// circle about the estimated centre, and the centre with its 2-sigma confidence ellipse. Palette,
+// gain and contrast are settable; hover reads angle, range and intensity; a right-drag is a ruler.
+#include <QImage>
+#include <QWidget>
+#include <optional>
+
+#include "../document.h"
+#include "pipescan/viz/colour_map.h"
+#include "pipescan/viz/sonar_fan.h"
+
+namespace pipescan::view {
+
+struct FanLook {
+  viz::ColourMap palette = viz::ColourMap::Ocean;
+  double gain = 1.0;      // intensity multiplier after the contrast offset
+  double contrast = 0.0;  // counts taken off before the gain
+};
+
+class FanView : public QWidget {
+  Q_OBJECT
+ public:
+  explicit FanView(Document& document, QWidget* parent = nullptr);
+  void set_look(const FanLook& look);
+  const FanLook& look() const { return look_; }
+  QImage render_image(QSize size);
+  // Where head angle and range land in an image of render_image(size) (tests, overlays).
+  std::optional<QPointF> pixel_of(double angle_rad, double range_m, QSize size);
+  double max_range_m() const;
+
+ signals:
+  void hovered(const QString& readout);
+
+ protected:
+  void paintEvent(QPaintEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mousePressEvent(QMouseEvent* event) override;
+
+ private:
+  viz::SonarFan make_fan(int size_px) const;
+  QImage draw(int size_px);
+  void draw_centre(QPainter& painter, const viz::SonarFan& fan, const reports::PingRecord& rec) const;
+  QPointF offset(QSize size, int side) const;
+  QString readout(QPointF display_m);
+  Document& document_;
+  FanLook look_;
+  QImage cache_;
+  long long cache_key_ = -1;
+  std::optional<QPointF> ruler_from_, ruler_to_;  // display metres
+};
+
+}  // namespace pipescan::view

@@ -1,0 +1,330 @@
+// The desktop app driven as a person would, on Qt's offscreen platform: open a session, play, step
+// and seek with the keys Ping Viewer's users asked for, jump to a defect from the list, export; the
+// picture after a seek equals the picture reached by playing; the views' pixels show the wall ring
+// at its radius, the defect bands and a 3D view that is not blank. Damaged logs open with their
+// problems listed.
+#include <QApplication>
+#include <QComboBox>
+#include <QImage>
+#include <QScreen>
+#include <QSpinBox>
+#include <QTest>
+#include <cmath>
+#include <fstream>
+
+#include "playback.h"
+#include "timeline_bar.h"
+#include "tuning_panel.h"
+#include "view_fixture.h"
+#include "views/along_pipe_view.h"
+#include "views/cloud_view.h"
+#include "views/defect_table.h"
+#include "views/fan_view.h"
+
+namespace pipescan::view {
+namespace {
+
+using test::kSim;
+using test::open_window;
+
+constexpr double kStep_s = 10.0;
+
+TEST(ViewApp, OpensASessionWithEveryProfileIndexedAndAnalysed) {
+  auto w = open_window(kSim / "dent_and_constriction");
+  const Document& d = w->document;
+  ASSERT_GT(d.index().size(), 500U);
+  EXPECT_EQ(d.result()->pings.size(), d.index().size());
+  EXPECT_EQ(d.result()->defects.size(), 3U);
+  // The cursor starts at the end of the first turn: a full fan at once.
+  EXPECT_GT(d.cursor_s(), d.start_s());
+  const auto first = d.index().turn_start(*d.cursor_ping());
+  EXPECT_EQ(first, 0U);
+  // Every record matches its profile's time.
+  for (std::size_t i = 0; i < d.index().size(); i += 37)
+    EXPECT_EQ(d.record(i)->t_s, d.index().entries()[i].t_s);
+}
+
+TEST(ViewApp, KeysStepSeekAndPlayWhereverTheFocusIs) {
+  auto w = open_window(kSim / "dent_and_constriction");
+  Document& d = w->document;
+  w->window.show();
+  w->window.activateWindow();
+  ASSERT_TRUE(QTest::qWaitForWindowActive(&w->window));
+  {
+    d.set_cursor(20.0);
+    const auto ping = *d.cursor_ping();
+    QTest::keyClick(&w->window, Qt::Key_Right, Qt::ShiftModifier);
+    EXPECT_EQ(*d.cursor_ping(), ping + 1);
+    QTest::keyClick(&w->window, Qt::Key_Left, Qt::ShiftModifier);
+    QTest::keyClick(&w->window, Qt::Key_Left, Qt::ShiftModifier);
+    EXPECT_EQ(*d.cursor_ping(), ping - 1);
+    d.set_cursor(20.0);
+    QTest::keyClick(&w->window, Qt::Key_Right);
+    EXPECT_DOUBLE_EQ(d.cursor_s(), 20.0 + kStep_s);
+    QTest::keyClick(&w->window, Qt::Key_Left, Qt::ControlModifier);
+    EXPECT_DOUBLE_EQ(d.cursor_s(), 29.0);
+    QTest::keyClick(&w->window, Qt::Key_End);
+    EXPECT_DOUBLE_EQ(d.cursor_s(), d.end_s());
+    QTest::keyClick(&w->window, Qt::Key_Home);
+    EXPECT_DOUBLE_EQ(d.cursor_s(), d.start_s());
+  }
+  // The keys reach the window with the focus in a child (the defect table).
+  w->window.view("defects")->setFocus();
+  QTest::keyClick(w->window.view("defects"), Qt::Key_Space);
+  EXPECT_TRUE(w->window.playback().playing());
+  QTest::keyClick(w->window.view("defects"), Qt::Key_Space);
+  EXPECT_FALSE(w->window.playback().playing());
+  Playback& p = w->window.playback();
+  for (int i = 0; i < 9; ++i) QTest::keyClick(&w->window, Qt::Key_Plus);
+  EXPECT_NEAR(p.speed(), 1.9, 1e-9);
+  p.set_speed(100);
+  EXPECT_EQ(p.speed(), Playback::kMaxSpeed);
+  p.set_speed(2.0);
+  d.set_cursor(10.0);
+  p.advance(1.5);
+  EXPECT_NEAR(d.cursor_s(), 13.0, 1e-9);
+  p.set_loop(12.0, 14.0);
+  p.advance(1.5);
+  EXPECT_NEAR(d.cursor_s(), 12.0, 1e-9);  // past the loop's end: back to its start
+}
+
+TEST(ViewApp, TheJumpFieldTakesSecondsOrAStation) {
+  auto w = open_window(kSim / "dent_and_constriction");
+  auto* bar = w->window.findChild<TimelineBar*>();
+  ASSERT_NE(bar, nullptr);
+  EXPECT_TRUE(bar->jump("33.5"));
+  EXPECT_DOUBLE_EQ(w->document.cursor_s(), 33.5);
+  EXPECT_TRUE(bar->jump("12 m"));
+  EXPECT_NEAR(*w->document.station_at(w->document.cursor_s()), 12.0, 0.7);
+  EXPECT_FALSE(bar->jump("soon"));
+}
+
+TEST(ViewApp, ADefectInTheListMovesTheCursorToIt) {
+  auto w = open_window(kSim / "dent_and_constriction");
+  auto* table = qobject_cast<DefectTable*>(w->window.view("defects"));
+  ASSERT_EQ(table->rowCount(), 3);
+  for (int row = 0; row < 3; ++row) {
+    table->go_to(row);
+    const core::Defect& d = w->document.result()->defects[static_cast<std::size_t>(row)];
+    const double station = *w->document.station_at(w->document.cursor_s());
+    EXPECT_NEAR(station, d.max_station_m, 0.7) << row;  // within one section's span
+  }
+}
+
+TEST(ViewApp, ThePictureAfterASeekEqualsThePictureReachedByPlaying) {
+  auto w = open_window(kSim / "dent_and_constriction");
+  Document& d = w->document;
+  const QSize size(500, 500);
+  d.set_cursor(d.start_s());
+  Playback& p = w->window.playback();
+  p.set_speed(16.0);
+  for (int i = 0; i < 60; ++i) p.advance(1.0 / 30);
+  const double reached = d.cursor_s();
+  const QImage played = w->window.render("fan", size), played_ascan = w->window.render("ascan", size);
+  d.set_cursor(d.end_s());
+  (void)w->window.render("fan", size);
+  d.set_cursor(reached);
+  EXPECT_EQ(w->window.render("fan", size), played);
+  EXPECT_EQ(w->window.render("ascan", size), played_ascan);
+}
+
+// Pixels with the fan's wall-point red at each detected point's place; none far inside the ring.
+TEST(ViewApp, TheFanShowsTheWallRingAtItsPixelRadius) {
+  auto w = open_window(kSim / "straight_clean");
+  auto* fan = qobject_cast<FanView*>(w->window.view("fan"));
+  const QSize size(600, 600);
+  w->document.set_cursor(20.0);
+  const QImage image = fan->render_image(size);
+  const auto is_red = [](QRgb c) { return qRed(c) > 200 && qGreen(c) < 110 && qBlue(c) < 110; };
+  const double ring_px = w->document.options().radius_m / fan->max_range_m() * 300.0;
+  std::size_t on_ring = 0, inside = 0;
+  for (int y = 0; y < size.height(); ++y)
+    for (int x = 0; x < size.width(); ++x) {
+      if (!is_red(image.pixel(x, y))) continue;
+      const double r = std::hypot(x - 300.0, y - 300.0);
+      if (std::abs(r - ring_px) < 0.15 * ring_px)
+        ++on_ring;
+      else if (r < 0.8 * ring_px)
+        ++inside;
+    }
+  EXPECT_GT(on_ring, 200U);
+  EXPECT_EQ(inside, 0U);
+}
+
+TEST(ViewApp, TheAlongPipePlotShadesEachDefectAndThe3dViewIsNotBlank) {
+  auto w = open_window(kSim / "dent_and_constriction");
+  auto* along = qobject_cast<AlongPipeView*>(w->window.view("along"));
+  const QSize size(900, 400);
+  along->resize(size);  // pixel_of() maps in the widget's own size
+  const QImage image = along->render_image(size);
+  const core::Defect& constriction = w->document.result()->defects.back();
+  const auto px = along->pixel_of({0.5 * (constriction.start_m + constriction.end_m), 0.0});
+  ASSERT_TRUE(px);
+  const QRgb band = image.pixel(static_cast<int>(px->x()), 40);
+  EXPECT_GT(qRed(band), qGreen(band) + 20) << "no defect band at the constriction";
+  const auto clear = along->pixel_of({1.0, 0.0});
+  const QRgb plain = image.pixel(static_cast<int>(clear->x()), 40);
+  EXPECT_EQ(qRed(plain), qGreen(plain));
+  auto* cloud = qobject_cast<CloudView*>(w->window.view("3d"));
+  EXPECT_GT(cloud->points(), 500U);
+  const QImage c = cloud->render_image(QSize(400, 300));
+  std::size_t lit = 0;
+  for (int y = 30; y < c.height(); ++y)
+    for (int x = 0; x < c.width(); ++x) lit += qGray(c.pixel(x, y)) > 100 ? 1 : 0;
+  EXPECT_GT(lit, 500U);
+}
+
+TEST(ViewApp, TheAscanNamesTheDetectorAndDrawsItsStages) {
+  auto w = open_window(kSim / "straight_clean");
+  w->document.set_cursor(20.0);
+  const auto stages = w->document.stages(*w->document.cursor_ping());
+  EXPECT_FALSE(stages.smoothed.empty());
+  EXPECT_FALSE(stages.candidate_bins.empty());
+  const QImage a = w->window.render("ascan", QSize(700, 400));
+  std::size_t blue = 0;  // the smoothed profile's colour
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) blue += a.pixel(x, y) == QColor(31, 119, 180).rgb() ? 1 : 0;
+  EXPECT_GT(blue, 100U);
+}
+
+TEST(ViewApp, ExportsPngAndTheSelectionsCsv) {
+  auto w = open_window(kSim / "dent_and_constriction");
+  const auto dir = std::filesystem::temp_directory_path() / "view_export";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  w->window.playback().set_loop(10.0, 20.0);
+  ASSERT_TRUE(w->window.export_csv_to(QString::fromStdString(dir.string())));
+  ASSERT_TRUE(
+      w->window.export_png_to("fan", QSize(800, 800), QString::fromStdString((dir / "fan.png").string())));
+  std::ifstream pings(dir / "pings.csv");
+  std::string line;
+  std::size_t rows = 0;
+  double first_t = -1, last_t = -1;
+  while (std::getline(pings, line)) {
+    if (line.empty() || line[0] == '#' || line.rfind("t_s", 0) == 0) continue;
+    const double t = std::stod(line.substr(0, line.find(',')));
+    if (first_t < 0) first_t = t;
+    last_t = t;
+    ++rows;
+  }
+  EXPECT_GT(rows, 100U);
+  EXPECT_GE(first_t, 10.0);
+  EXPECT_LE(last_t, 20.0);
+  EXPECT_TRUE(std::filesystem::file_size(dir / "sections.csv") > 200);
+  const QImage png(QString::fromStdString((dir / "fan.png").string()));
+  EXPECT_EQ(png.size(), QSize(800, 800));
+}
+
+TEST(ViewApp, ADamagedLogOpensWithItsProblemsListed) {
+  test::ensure_app();
+  const auto dir = std::filesystem::temp_directory_path() / "view_damaged";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::ifstream in(kSim / "straight_clean" / "ping360.bin", std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (std::size_t i = bytes.size() / 3; i < bytes.size() / 3 + 900; ++i) bytes[i] = '\x5a';
+  bytes.resize(bytes.size() - 333);  // and cut
+  std::ofstream(dir / "ping360.bin", std::ios::binary) << bytes;
+  auto w = open_window(dir / "ping360.bin");
+  EXPECT_GT(w->document.index().size(), 300U);
+  const QStringList problems = w->document.problems();
+  EXPECT_TRUE(std::any_of(problems.begin(), problems.end(), [](const QString& p) {
+    return p.contains("@ 0x");
+  })) << problems.join("\n").toStdString();
+  QString error;
+  Document other;
+  EXPECT_FALSE(other.open(dir / "missing.bin", {}, &error));
+  EXPECT_TRUE(error.contains("missing.bin")) << error.toStdString();
+}
+
+}  // namespace
+}  // namespace pipescan::view
+
+namespace pipescan::view {
+namespace {
+
+// The window as the screen shows it (QScreen::grabWindow: under Xvfb, the X server's pixels): the
+// fan's wall ring, the along-pipe plot's defect band and a lit 3D view where those views are.
+TEST(ViewAppOnScreen, TheWindowShowsTheWallRingTheDefectBandAndThe3dView) {
+  auto w = open_window(kSim / "dent_and_constriction");
+  if (const char* want = std::getenv("PIPESCAN_EXPECT_PLATFORM")) {
+    ASSERT_EQ(QGuiApplication::platformName().toStdString(), want);
+  }
+  MainWindow& window = w->window;
+  window.show();
+  window.arrange(QSize(1600, 1000));
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&window));
+  w->document.set_cursor(40.0);
+  QTest::qWait(200);
+  const QImage screen = window.screen()->grabWindow(window.winId()).toImage();
+  ASSERT_FALSE(screen.isNull());
+  const auto area = [&](const QString& name) {
+    QWidget* v = window.view(name);
+    return QRect(v->mapTo(&window, QPoint(0, 0)), v->size());
+  };
+  const auto count = [&](const QRect& r, auto&& test) {
+    std::size_t n = 0;
+    for (int y = r.top(); y <= r.bottom(); ++y)
+      for (int x = r.left(); x <= r.right(); ++x) n += test(screen.pixel(x, y)) ? 1 : 0;
+    return n;
+  };
+  const QRect fan = area("fan");
+  const auto red = [](QRgb c) { return qRed(c) > 200 && qGreen(c) < 110 && qBlue(c) < 110; };
+  EXPECT_GT(count(fan, red), 150U) << "no wall points in the fan";
+  auto* along = qobject_cast<AlongPipeView*>(window.view("along"));
+  const core::Defect& constriction = w->document.result()->defects.back();
+  const auto band_px = along->pixel_of({0.5 * (constriction.start_m + constriction.end_m), 0.0});
+  ASSERT_TRUE(band_px);
+  const QPoint at = area("along").topLeft() + QPoint(static_cast<int>(band_px->x()), 30);
+  EXPECT_GT(qRed(screen.pixel(at)), qGreen(screen.pixel(at)) + 20) << "no defect band on screen";
+  EXPECT_GT(count(area("3d"), [](QRgb c) { return qGray(c) > 100; }), 300U) << "the 3D view is blank";
+}
+
+}  // namespace
+}  // namespace pipescan::view
+
+namespace pipescan::view {
+namespace {
+
+// Tuning: a threshold changed in the form re-analyses in the worker and the ranges change; an
+// invalid value is refused with the stage's rule; every key has its header comment as tooltip; the
+// saved config loads back.
+TEST(ViewTuning, AChangedDetectorReanalysesAndTheRangesChange) {
+  auto w = open_window(kSim / "low_snr_interference");
+  TuningPanel& t = w->window.tuning();
+  const auto keys = t.form().keys();
+  ASSERT_GT(keys.size(), 80U);
+  for (const auto& [key, tip] : keys) EXPECT_GT(tip.size(), static_cast<qsizetype>(key.size() + 10)) << key;
+  const auto ranged = [&] {
+    std::size_t n = 0;
+    w->document.result()->pings.for_each(
+        [&](const reports::PingRecord& p) { n += std::isfinite(p.raw_range_m); });
+    return n;
+  };
+  const std::size_t before = ranged();
+  auto* detector = qobject_cast<QComboBox*>(t.form().editor("ranges.detector"));
+  ASSERT_NE(detector, nullptr);
+  detector->setCurrentText("threshold");
+  auto* threshold = qobject_cast<QSpinBox*>(t.form().editor("ranges.threshold.threshold"));
+  ASSERT_NE(threshold, nullptr);
+  threshold->setValue(-5);
+  EXPECT_FALSE(t.apply());
+  EXPECT_TRUE(t.status().contains("threshold")) << t.status().toStdString();
+  threshold->setValue(250);
+  ASSERT_TRUE(t.apply());
+  EXPECT_TRUE(w->document.analysing());
+  w->document.wait_until_ready();
+  ASSERT_NE(w->document.result(), nullptr);
+  ASSERT_NE(w->document.previous_result(), nullptr);
+  EXPECT_EQ(w->document.options().ranges.detector, core::Detector::Threshold);
+  EXPECT_NE(ranged(), before);
+  const auto file = std::filesystem::temp_directory_path() / "view_tuning.toml";
+  ASSERT_TRUE(t.save(QString::fromStdString(file.string())));
+  detector->setCurrentText("paper");
+  ASSERT_TRUE(t.load(QString::fromStdString(file.string())));
+  EXPECT_EQ(detector->currentText(), "threshold");
+  EXPECT_EQ(threshold->value(), 250);
+}
+
+}  // namespace
+}  // namespace pipescan::view
