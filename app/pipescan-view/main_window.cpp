@@ -17,6 +17,7 @@
 #include <QVBoxLayout>
 
 #include "label_panel.h"
+#include "pipescan/pipeline/review/label_comparison.h"
 #include "pipescan/reports/inspection_files.h"
 #include "pipescan/viz/png_file.h"
 #include "timeline_bar.h"
@@ -140,6 +141,15 @@ void MainWindow::build_menus() {
   file->addSeparator();
   file->addAction(tr("Export view as &PNG…"), this, &MainWindow::export_png);
   file->addAction(tr("Export &CSV…"), this, &MainWindow::export_csv);
+  file->addAction(tr("Compare &labels…"), this, [this] {
+    const QStringList files =
+        QFileDialog::getOpenFileNames(this, tr("Two labels files"), {}, tr("CSV (*.csv)"));
+    if (files.size() != 2) return;
+    QMessageBox box(QMessageBox::Information, tr("Agreement between labelers"),
+                    compare_labels(files[0], files[1]), QMessageBox::Ok, this);
+    box.setStyleSheet("QLabel { font-family: monospace; }");
+    box.exec();
+  });
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, qApp, &QApplication::quit);
   QMenu* viewMenu = menuBar()->addMenu(tr("&View"));
@@ -278,6 +288,12 @@ void MainWindow::export_csv() {
   const QString dir = QFileDialog::getExistingDirectory(this, tr("Export pings.csv and sections.csv into"));
   if (!dir.isEmpty() && !export_csv_to(dir))
     QMessageBox::warning(this, tr("Export failed"), tr("See the problems list."));
+}
+
+QString MainWindow::compare_labels(const QString& a, const QString& b) {
+  const std::string log = document_.session().ping360 ? document_.session().ping360->filename().string() : "";
+  const auto c = pipeline::compare_labels(a.toStdString(), b.toStdString(), log);
+  return QString::fromStdString(c ? pipeline::comparison_text(*c) : io::to_string(c.error()));
 }
 
 LabelPanel& MainWindow::enter_labeling() {

@@ -36,6 +36,9 @@ class MainWindow : public QMainWindow {
   // loop range, else everything), and one view as a PNG. False with the error in the problems list.
   bool export_csv_to(const QString& folder);
   bool export_png_to(const QString& name, QSize size, const QString& file);
+  // Two labelers' files for the open log compared (kappa, range differences), as text; the error
+  // text when one cannot be read.
+  QString compare_labels(const QString& a, const QString& b);
   // The first layout at a window size: the docks' shares of it.
   void arrange(QSize size);
 

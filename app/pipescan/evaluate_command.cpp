@@ -1,7 +1,8 @@
-// pipescan evaluate LOG --labels FILE: accuracy of every range detector on one Ping360 log against
-// ground truth: a labels CSV (io/labels/range_labels.h) or the simulator's truth_pings.csv
+// pipescan evaluate LOG --labels FILE [--labels FILE2...]: accuracy of every range detector on one Ping360
+// log against ground truth: a labels CSV (io/labels/range_labels.h) or the simulator's truth_pings.csv
 // (io/labels/ground_truth.h). The scoring is pipeline/range_evaluation.h; this prints it. Errors are
 // computed on each ping's raw range (range_raw_m of `pipescan ranges`); the filtered range is scored too.
+// Further labels files are compared with the first (pipeline/review/label_comparison.h).
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -15,6 +16,7 @@
 #include "pipescan/io/labels/ground_truth.h"
 #include "pipescan/io/ping_protocol/ping360_units.h"
 #include "pipescan/pipeline/range_evaluation.h"
+#include "pipescan/pipeline/review/label_comparison.h"
 
 namespace pipescan::app {
 
@@ -49,7 +51,8 @@ std::string mm(const std::optional<double>& v) {
 
 Command add_evaluate_command(CLI::App& app) {
   struct Args {
-    std::string log, labels, config;
+    std::string log, config;
+    std::vector<std::string> labels;  // the first is scored; the others are compared with it
     double speed_of_sound_m_s = io::ping::kDefaultSpeedOfSound_m_s;
     bool json = false;
   };
@@ -60,9 +63,14 @@ Command add_evaluate_command(CLI::App& app) {
       "truth_pings.csv): pings, RMSE, MAE, 95th-percentile absolute error, mean error (bias), detection "
       "rate\n"
       "and false detections, on each ping's raw range and on the filtered one. Labels match pings by\n"
-      "ping_index; time/angle disagreements are reported. Exit status 0, 1 when an input cannot be read.");
+      "ping_index; time/angle disagreements are reported. Given --labels more than once, the detectors are\n"
+      "scored on the first and each other file is compared with it: Cohen's kappa for wall / no wall, the\n"
+      "RMSE and mean of the range differences, the largest per-profile differences. Exit status 0, 1 when "
+      "an\n"
+      "input cannot be read.");
   cli->add_option("log", args->log, "Ping Viewer .bin log of a Ping360")->required()->check(log_input());
-  cli->add_option("--labels", args->labels, "Labels CSV or the simulator's truth_pings.csv")
+  cli->add_option("--labels", args->labels,
+                  "Labels CSV or the simulator's truth_pings.csv (again: another labeler's)")
       ->required()
       ->check(CLI::ExistingFile);
   cli->add_option("--config", args->config,
@@ -82,7 +90,7 @@ Command add_evaluate_command(CLI::App& app) {
     if (!errors.empty()) return 1;
 
     const std::string log_name = std::filesystem::path(args->log).filename().string();
-    auto truth = io::read_ground_truth(args->labels, log_name);
+    auto truth = io::read_ground_truth(args->labels.front(), log_name);
     if (!truth) {
       std::cerr << "pipescan evaluate: " << io::to_string(truth.error()) << "\n";
       return 1;
@@ -110,6 +118,16 @@ Command add_evaluate_command(CLI::App& app) {
       std::cerr << "pipescan evaluate: " << e.beyond_log << " labels beyond the log's " << e.log_pings
                 << " pings\n";
 
+    std::vector<pipeline::LabelComparison> comparisons;
+    for (std::size_t i = 1; i < args->labels.size(); ++i) {
+      auto c = pipeline::compare_labels(args->labels.front(), args->labels[i], log_name);
+      if (!c) {
+        std::cerr << "pipescan evaluate: " << io::to_string(c.error()) << "\n";
+        return 1;
+      }
+      comparisons.push_back(std::move(*c));
+    }
+
     json results = json::array();
     std::ostringstream table;
     table << "detector                         pings  det.rate  false  RMSE mm   MAE mm   p95 mm  bias mm | "
@@ -134,7 +152,7 @@ Command add_evaluate_command(CLI::App& app) {
 
     if (args->json) {
       json out{{"log", args->log},
-               {"labels", args->labels},
+               {"labels", args->labels.front()},
                {"labels_kind", truth->kind},
                {"log_pings", e.log_pings},
                {"log_bad_profiles", e.bad_profiles},
@@ -145,13 +163,20 @@ Command add_evaluate_command(CLI::App& app) {
                {"angle_mismatches", e.angle_mismatches},
                {"default_detector", core::to_string(base.detector)},
                {"detectors", results}};
+      if (!comparisons.empty()) {
+        json agreement = json::array();
+        for (const auto& c : comparisons) agreement.push_back(pipeline::comparison_json(c));
+        out["agreement"] = agreement;
+      }
       std::cout << out.dump(2) << "\n";
     } else {
-      std::cout << args->log << " against " << truth->kind << " " << args->labels << "\n"
+      std::cout << args->log << " against " << truth->kind << " " << args->labels.front() << "\n"
                 << "  " << e.log_pings << " usable Ping360 profiles (" << e.bad_profiles << " unusable, "
                 << e.problems << " parse problems), " << truth->pings.size() << " labelled\n"
                 << "  errors on each ping's raw range (range_raw_m); bias = mean(estimate - truth)\n\n"
                 << table.str();
+      for (const auto& c : comparisons)
+        std::cout << "\nAgreement between labelers\n" << pipeline::comparison_text(c);
     }
     return 0;
   };

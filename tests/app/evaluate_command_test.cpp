@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,9 +16,8 @@
 #include <sstream>
 #include <string>
 
-#include "pipescan_process.h"
-
 #include "pipescan/io/labels/range_labels.h"
+#include "pipescan_process.h"
 
 namespace {
 
@@ -27,8 +27,6 @@ using pipescan::test::quote;
 namespace fs = std::filesystem;
 using nlohmann::json;
 const fs::path kSim = fs::path(PIPESCAN_SOURCE_DIR) / "datasets" / "sim";
-
-
 
 fs::path temp(const std::string& name) {
   return fs::temp_directory_path() / ("pipescan_evaluate_test_" + std::to_string(::getpid()) + "_" + name);
@@ -66,7 +64,8 @@ TEST(EvaluateCommand, DefaultDetectorMeetsTheGoalOnStraightClean) {
   EXPECT_GE(d["detection_rate"].get<double>(), 0.98);
   EXPECT_EQ(d["false_detections"], 0);
   // Every detector is scored; the published mapping's bias is positive (past the edge).
-  for (const char* name : {"paper (published", "paper (edge_centre", "cwt", "threshold", "strongest", "first_return"}) {
+  for (const char* name :
+       {"paper (published", "paper (edge_centre", "cwt", "threshold", "strongest", "first_return"}) {
     EXPECT_EQ(entry(r, name)["raw"]["pings"], 451) << name;
   }
   EXPECT_GT(entry(r, "paper (published")["raw"]["mean_error_m"].get<double>(), 0.003);
@@ -139,11 +138,44 @@ TEST(EvaluateCommand, ALabelsFileGivesTheSameNumbersAsTheTruth) {
   fs::remove(file);
 }
 
-TEST(EvaluateCommand, TextTableListsEveryDetector) {
-  const Process r = run("evaluate " + quote((kSim / "straight_clean" / "ping360.bin").string()) + " --labels " +
-                        quote((kSim / "straight_clean" / "truth_pings.csv").string()));
+// Two labelers: the second moves ten walls by 5 mm and calls five walls none; the agreement is reported
+// beside the detectors' scores (on the first file), in JSON and in the text.
+TEST(EvaluateCommand, TwoLabelersFilesGiveTheirAgreement) {
+  std::vector<pipescan::io::RangeLabel> a, b;
+  for (std::size_t i = 0; i < 100; ++i) {
+    pipescan::io::RangeLabel l{"ping360.bin", i, 0.1 * static_cast<double>(i), 0.0, 0.2, "alice"};
+    a.push_back(l);
+    l.labeler = "bob";
+    if (i < 10) *l.range_m += 0.005;
+    if (i >= 90 && i < 95) l.range_m.reset();
+    b.push_back(l);
+  }
+  const fs::path fa = temp("alice.csv"), fb = temp("bob.csv");
+  ASSERT_TRUE(pipescan::io::write_range_labels(fa, a));
+  ASSERT_TRUE(pipescan::io::write_range_labels(fb, b));
+  const std::string log = quote((kSim / "straight_clean" / "ping360.bin").string());
+  const Process r = run("evaluate " + log + " --labels " + quote(fa.string()) + " --labels " +
+                        quote(fb.string()) + " --json");
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const char* name : {"paper (published mapping)", "cwt", "threshold", "strongest", "first_return", "default"}) {
+  const json j = json::parse(r.out);
+  ASSERT_EQ(j["agreement"].size(), 1U);
+  const json& g = j["agreement"][0];
+  EXPECT_EQ(g["common"], 100);
+  EXPECT_EQ(g["a_wall_only"], 5);
+  EXPECT_NEAR(g["rmse_m"].get<double>(), 0.005 * std::sqrt(10.0 / 95.0), 1e-9);
+  EXPECT_EQ(g["differences"].size(), 100U);
+  EXPECT_FALSE(j["detectors"].empty());
+  const Process text =
+      run("evaluate " + log + " --labels " + quote(fa.string()) + " --labels " + quote(fb.string()));
+  EXPECT_NE(text.out.find("Cohen's kappa"), std::string::npos) << text.out;
+}
+
+TEST(EvaluateCommand, TextTableListsEveryDetector) {
+  const Process r = run("evaluate " + quote((kSim / "straight_clean" / "ping360.bin").string()) +
+                        " --labels " + quote((kSim / "straight_clean" / "truth_pings.csv").string()));
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* name :
+       {"paper (published mapping)", "cwt", "threshold", "strongest", "first_return", "default"}) {
     EXPECT_NE(r.out.find(name), std::string::npos) << r.out;
   }
 }

@@ -1,5 +1,6 @@
 # Tests of the core layer: one pipescan_add_test line per test file.
 pipescan_add_test(core/eval/range_metrics LIBS pipescan::core)
+pipescan_add_test(core/eval/label_agreement LIBS pipescan::core)
 pipescan_add_test(core/sonar/peak_finder LIBS pipescan::core)
 pipescan_add_test(core/sonar/scan_range_predictor LIBS pipescan::core)
 pipescan_add_test(core/sonar/paper_detector LIBS pipescan::core)

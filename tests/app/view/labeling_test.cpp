@@ -93,6 +93,23 @@ TEST(ViewLabeling, ThirtyProfilesByKeysAndClicksScoreAsTheirLabelsSay) {
   EXPECT_EQ(e->time_mismatches + e->angle_mismatches, 0U);
 }
 
+// Two labelers on the same profiles: the app's comparison gives their agreement.
+TEST(ViewLabeling, TwoLabelersAgreementIsShownInTheApp) {
+  const auto first = fresh_labels("first.csv"), second = fresh_labels("second.csv");
+  {
+    Labeling l = start(first);
+    for (int i = 0; i < 20; ++i) key(l, Qt::Key_Return);
+  }
+  Labeling l = start(second);
+  for (int i = 0; i < 15; ++i) key(l, Qt::Key_Return);
+  for (int i = 0; i < 5; ++i) key(l, Qt::Key_N);
+  const QString text = l.w->window.compare_labels(QString::fromStdString(first.string()),
+                                                  QString::fromStdString(second.string()));
+  EXPECT_TRUE(text.contains("labelled by both 20")) << text.toStdString();
+  EXPECT_TRUE(text.contains("A only 5")) << text.toStdString();
+  EXPECT_TRUE(text.contains("RMSE 0.0 mm")) << text.toStdString();
+}
+
 TEST(ViewLabeling, AHundredProfilesByKeyboardAloneAtMoreThanTwentyAMinute) {
   const auto file = fresh_labels("hundred.csv");
   pipeline::LabelSessionOptions o;
