@@ -33,6 +33,7 @@ add_subdirectory(sim)
 add_subdirectory(viz)
 add_subdirectory(reports)
 add_subdirectory(app)
+add_subdirectory(packaging)
 
 if(PIPESCAN_TESTS)
   enable_testing()

@@ -51,3 +51,9 @@ add_test(NAME ViewAppOnScreen.InARealXServer
                  $<TARGET_FILE:test_app_view_view_interaction> --gtest_filter=ViewAppOnScreen.*)
 set_tests_properties(ViewAppOnScreen.InARealXServer PROPERTIES TIMEOUT 120
                      PASS_REGULAR_EXPRESSION "\\[  PASSED  \\] 1 test")
+
+# The .deb: built by cpack, its dependencies declared, unpacked and run.
+add_test(NAME Package.TheDebDeclaresItsDependenciesAndItsProgramsRunUnpacked
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tests/app/package_deb.py ${CMAKE_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/package_deb)
+set_tests_properties(Package.TheDebDeclaresItsDependenciesAndItsProgramsRunUnpacked PROPERTIES TIMEOUT 300)

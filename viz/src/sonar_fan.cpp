@@ -53,6 +53,12 @@ struct SonarFan::Impl {
     QColor colour;
   };
   std::vector<Circle> circles;
+  // Each pixel's polar bin and range (m; negative outside the disc), for the range limit they were
+  // made at: the atan2 and hypot of a pixel are paid once, not per render.
+  std::vector<std::uint32_t> pixel_bin;
+  std::vector<double> pixel_range_m;
+  double pixel_limit_m = -1.0;
+  void map_pixels(double limit);
 
   double range_limit() const { return options.max_range_m > 0.0 ? options.max_range_m : largest_range_m; }
   // Clock angle (clockwise from up, rad) of a head angle.
@@ -61,6 +67,36 @@ struct SonarFan::Impl {
     return options.clockwise ? zero + angle_rad : zero - angle_rad;
   }
 };
+
+void SonarFan::Impl::map_pixels(double limit) {
+  if (limit == pixel_limit_m) return;
+  const int size = options.size_px;
+  const double half = size / 2.0;
+  const double m_per_px = limit / half;
+  pixel_bin.resize(static_cast<std::size_t>(size) * size);
+  pixel_range_m.resize(pixel_bin.size());
+  for (int row = 0; row < size; ++row) {
+    for (int col = 0; col < size; ++col) {
+      const auto i = static_cast<std::size_t>(row) * size + col;
+      const double x = (col + 0.5 - half) * m_per_px;
+      const double z = (half - row - 0.5) * m_per_px;
+      const double r = std::hypot(x, z);
+      double phi = std::atan2(x, z);
+      if (phi < 0) phi += kTwoPi;
+      pixel_bin[i] = static_cast<std::uint32_t>(
+          std::min<double>(phi / kTwoPi * options.angle_bins, options.angle_bins - 1));
+      pixel_range_m[i] = r > limit ? -1.0 : r;
+    }
+  }
+  pixel_limit_m = limit;
+}
+
+void SonarFan::clear() {
+  for (auto& ray : impl_->rays) ray.filled = false;
+  impl_->points.clear();
+  impl_->circles.clear();
+  impl_->largest_range_m = 0.0;
+}
 
 SonarFan::SonarFan(const SonarFanOptions& options) : impl_(std::make_unique<Impl>()) {
   core::detail::throw_if_invalid(validate(options));
@@ -118,20 +154,14 @@ QImage SonarFan::render() const {
   const double limit = impl_->range_limit();
   if (limit > 0.0) {
     // Inverse mapping: each pixel looks up its polar bin (nearest), so no holes at any size.
-    const double half = o.size_px / 2.0;
-    const double m_per_px = limit / half;
+    impl_->map_pixels(limit);
     for (int row = 0; row < o.size_px; ++row) {
       auto* line = reinterpret_cast<QRgb*>(image.scanLine(row));
+      const std::size_t first = static_cast<std::size_t>(row) * o.size_px;
       for (int col = 0; col < o.size_px; ++col) {
-        const double x = (col + 0.5 - half) * m_per_px;
-        const double z = (half - row - 0.5) * m_per_px;
-        const double r = std::hypot(x, z);
-        if (r > limit) continue;
-        double phi = std::atan2(x, z);
-        if (phi < 0) phi += kTwoPi;
-        const auto bin =
-            static_cast<std::size_t>(std::min<double>(phi / kTwoPi * o.angle_bins, o.angle_bins - 1));
-        const Impl::Ray& ray = impl_->rays[bin];
+        const double r = impl_->pixel_range_m[first + col];
+        if (r < 0.0) continue;
+        const Impl::Ray& ray = impl_->rays[impl_->pixel_bin[first + col]];
         if (!ray.filled || ray.range_step_m <= 0.0) continue;
         const auto sample = static_cast<std::size_t>(r / ray.range_step_m);
         if (sample < ray.intensity.size()) line[col] = table[ray.intensity[sample]];

@@ -22,18 +22,18 @@ AlongPipeView::AlongPipeView(Document& document, QWidget* parent) : PlotView(doc
   connect(metric_, &QComboBox::currentIndexChanged, this, [this] { invalidate(); });
 }
 
-void AlongPipeView::set_metric(const QString& metric) {
+void AlongPipeView::set_metric_name(const QString& metric) {
   const int i = metric_->findData(metric);
   if (i >= 0) metric_->setCurrentIndex(i);
 }
 
-QString AlongPipeView::metric() const { return metric_->currentData().toString(); }
+QString AlongPipeView::metric_name() const { return metric_->currentData().toString(); }
 
 std::optional<viz::Plot> AlongPipeView::build() {
   const auto* r = document_.result();
   if (!r || r->sections.empty()) return std::nullopt;
-  if (metric() == "deviation_map") return reports::deviation_map_plot(*r);
-  return reports::metric_plot(*r, metric().toStdString(), document_.options().defects);
+  if (metric_name() == "deviation_map") return reports::deviation_map_plot(*r);
+  return reports::metric_plot(*r, metric_name().toStdString(), document_.options().defects);
 }
 
 void AlongPipeView::decorate(QPainter& painter, QSize size) {

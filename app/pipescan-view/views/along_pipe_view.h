@@ -13,8 +13,8 @@ class AlongPipeView : public PlotView {
  public:
   AlongPipeView(Document& document, QWidget* parent = nullptr);
   // "d_mean_m", "ovality_pct", "area_loss_pct" or "deviation_map".
-  void set_metric(const QString& metric);
-  QString metric() const;
+  void set_metric_name(const QString& metric);
+  QString metric_name() const;
 
  protected:
   std::optional<viz::Plot> build() override;

@@ -34,12 +34,14 @@ FanView::FanView(Document& document, QWidget* parent) : QWidget(parent), documen
   setMouseTracking(true);
   setMinimumSize(240, 240);
   connect(&document_, &Document::cursorChanged, this, [this] { update(); });
+  connect(&document_, &Document::opened, this, [this] { fan_.reset(); });
   for (auto signal : {&Document::analysisChanged, &Document::indexChanged})
     connect(&document_, signal, this, [this] { update(); });
 }
 
 void FanView::set_look(const FanLook& look) {
   look_ = look;
+  fan_.reset();
   cache_key_ = -1;
   update();
 }
@@ -56,8 +58,17 @@ viz::SonarFan FanView::make_fan(int size_px) const {
   return viz::SonarFan(o);
 }
 
+viz::SonarFan& FanView::frame_fan(int size_px) {
+  if (!fan_ || fan_side_px_ != size_px) {
+    fan_ = make_fan(size_px);
+    fan_side_px_ = size_px;
+  }
+  fan_->clear();
+  return *fan_;
+}
+
 QImage FanView::draw(int size_px) {
-  viz::SonarFan fan = make_fan(size_px);
+  viz::SonarFan& fan = frame_fan(size_px);
   const auto last = document_.cursor_ping();
   std::optional<reports::PingRecord> last_record;
   if (last) {

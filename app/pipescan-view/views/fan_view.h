@@ -40,6 +40,7 @@ class FanView : public QWidget {
 
  private:
   viz::SonarFan make_fan(int size_px) const;
+  viz::SonarFan& frame_fan(int size_px);  // fan_, emptied, for this size and look
   QImage draw(int size_px);
   void draw_centre(QPainter& painter, const viz::SonarFan& fan, const reports::PingRecord& rec) const;
   QPointF offset(QSize size, int side) const;
@@ -47,6 +48,8 @@ class FanView : public QWidget {
   Document& document_;
   FanLook look_;
   QImage cache_;
+  std::optional<viz::SonarFan> fan_;  // kept between frames: its pixel mapping is made once
+  int fan_side_px_ = 0;
   long long cache_key_ = -1;
   std::optional<QPointF> ruler_from_, ruler_to_;  // display metres
 };

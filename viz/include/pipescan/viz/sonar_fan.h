@@ -39,6 +39,9 @@ class SonarFan {
   SonarFan(SonarFan&&) noexcept;
   SonarFan& operator=(SonarFan&&) noexcept;
 
+  // Forgets the profiles, points and circles, keeping the options and the pixel mapping (a viewer
+  // draws a fan per frame with one SonarFan).
+  void clear();
   // Draws the profile across [angle - width/2, angle + width/2].
   void add_profile(const core::SonarProfile& profile, double angle_width_rad);
   // A marker at head angle and range (a detected wall point).
