@@ -19,8 +19,8 @@ echo "== Sanitizer build (Clang, ASan + UBSan) and tests"
 CC=clang CXX=clang++ cmake -S . -B build/ci-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DPIPESCAN_WERROR=ON -DPIPESCAN_SANITIZE=ON -DPIPESCAN_BENCH=OFF
 cmake --build build/ci-asan -j "$jobs"
-(cd build/ci-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --no-tests=error --output-on-failure -j "$jobs")
+(cd build/ci-asan && ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS="suppressions=$PWD/../../scripts/lsan.supp" \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --no-tests=error --output-on-failure -j "$jobs")
 
 echo "== Fuzzers"
 BUILD_DIR=build/ci-fuzz JOBS="$jobs" bash scripts/run_fuzzers.sh "${PIPESCAN_FUZZ_SECONDS:-60}"

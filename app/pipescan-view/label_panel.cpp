@@ -26,6 +26,8 @@ LabelPanel::LabelPanel(Document& document, QWidget* parent) : QWidget(parent), d
   column->addLayout(row, 1);
   column->addWidget(status_);
   connect(ascan_, &AscanView::rangePicked, this, &LabelPanel::label_range);
+  fan_->set_labeling(true);
+  connect(fan_, &FanView::rangePicked, this, &LabelPanel::label_range);
   const std::pair<QKeySequence, void (LabelPanel::*)()> keys[] = {
       {Qt::Key_Return, &LabelPanel::accept},
       {Qt::Key_Enter, &LabelPanel::accept},

@@ -1,8 +1,8 @@
 #pragma once
 // Labeling mode: walks the log's profiles in the chosen order with the detector's suggestion shown
-// and pre-selected. Click or drag on the A-scan labels the range, Enter accepts the suggestion,
-// N = no wall, U = unsure, Backspace = back, Ctrl+Z / Ctrl+Shift+Z undo and redo; the fan shows the
-// turn around the profile. Every label is on disk at once (pipeline/review/label_session.h).
+// and pre-selected. Click or drag on the A-scan (or click on the fan) labels the range, Enter accepts the
+// suggestion, N = no wall, U = unsure, Backspace = back, Ctrl+Z / Ctrl+Shift+Z undo and redo; the fan shows
+// the turn around the profile. Every label is on disk at once (pipeline/review/label_session.h).
 #include <QElapsedTimer>
 #include <QLabel>
 #include <QWidget>

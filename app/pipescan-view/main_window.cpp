@@ -17,6 +17,7 @@
 #include <QVBoxLayout>
 
 #include "label_panel.h"
+#include "open_dialog.h"
 #include "pipescan/pipeline/review/label_comparison.h"
 #include "pipescan/reports/inspection_files.h"
 #include "pipescan/viz/png_file.h"
@@ -135,6 +136,17 @@ void MainWindow::build_menus() {
   file->addAction(tr("Open session &folder…"), this, [this] {
     const QString p = QFileDialog::getExistingDirectory(this, tr("Open a session folder"));
     if (!p.isEmpty()) open_path(p);
+  });
+  file->addAction(tr("Open &with options…"), this, [this] {
+    OpenDialog dialog(this);
+    while (dialog.exec() == QDialog::Accepted) {
+      if (const auto options = dialog.options()) {
+        base_ = *options;
+        open_path(dialog.path());
+        return;
+      }
+      QMessageBox::warning(this, tr("Invalid options"), dialog.error());
+    }
   });
   recent_ = file->addMenu(tr("Open &recent"));
   add_recent({});

@@ -28,6 +28,8 @@ class MainWindow : public QMainWindow {
   // One view (or the whole window, name "window") drawn at a size.
   QImage render(const QString& name, QSize size);
   bool open_path(const QString& path);
+  // Options for what is opened next (File > Open with options sets them).
+  void set_base_options(const pipeline::InspectionOptions& base) { base_ = base; }
   // Turns the window into labeling mode (the label panel replaces the fan in the middle).
   LabelPanel& enter_labeling();
   QString status_text() const;

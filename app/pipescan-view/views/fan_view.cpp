@@ -1,7 +1,9 @@
 #include "fan_view.h"
 
+#include <QMenu>
 #include <QMouseEvent>
 #include <QPainter>
+#include <QToolButton>
 #include <algorithm>
 #include <cmath>
 
@@ -12,6 +14,9 @@ namespace {
 
 // The fan shows 2.5 pipe radii, as the report's polar images do.
 constexpr double kRangeRadii = 2.5;
+constexpr double kMinRange_m = 0.1;
+constexpr double kGains[] = {0.5, 1.0, 2.0, 4.0};
+constexpr double kContrasts[] = {0.0, 10.0, 20.0, 40.0};
 constexpr double kSigmas = 2.0;  // the confidence ellipse
 constexpr double kMaxCount = 255.0;
 constexpr double kDefaultStepsPerTurn = 400.0;  // a 1-grad step, when the log gives no step
@@ -33,10 +38,49 @@ double head_step_rad(const pipeline::ProfileIndex& index, std::size_t i) {
 FanView::FanView(Document& document, QWidget* parent) : QWidget(parent), document_(document) {
   setMouseTracking(true);
   setMinimumSize(240, 240);
+  build_look_menu();
   connect(&document_, &Document::cursorChanged, this, [this] { update(); });
   connect(&document_, &Document::opened, this, [this] { fan_.reset(); });
   for (auto signal : {&Document::analysisChanged, &Document::indexChanged})
     connect(&document_, signal, this, [this] { update(); });
+}
+
+// The look button in the corner: palette, gain, contrast, range.
+void FanView::build_look_menu() {
+  auto* button = new QToolButton(this);
+  button->setText(tr("Look"));
+  button->setPopupMode(QToolButton::InstantPopup);
+  auto* menu = new QMenu(button);
+  QMenu* palettes = menu->addMenu(tr("Palette"));
+  for (const auto map : {viz::ColourMap::Ocean, viz::ColourMap::Viridis, viz::ColourMap::Gray})
+    palettes->addAction(QString::fromStdString(viz::to_string(map)), this, [this, map] {
+      FanLook l = look_;
+      l.palette = map;
+      set_look(l);
+    });
+  QMenu* gains = menu->addMenu(tr("Gain"));
+  for (const double g : kGains)
+    gains->addAction(QString("×%1").arg(g), this, [this, g] {
+      FanLook l = look_;
+      l.gain = g;
+      set_look(l);
+    });
+  QMenu* contrasts = menu->addMenu(tr("Contrast (counts off)"));
+  for (const double c : kContrasts)
+    contrasts->addAction(QString::number(c), this, [this, c] {
+      FanLook l = look_;
+      l.contrast = c;
+      set_look(l);
+    });
+  QAction* fit = menu->addAction(tr("Fit the pipe (2.5 radii)"));
+  fit->setCheckable(true);
+  connect(fit, &QAction::toggled, this, [this](bool on) {
+    FanLook l = look_;
+    l.fit_pipe = on;
+    set_look(l);
+  });
+  button->setMenu(menu);
+  button->move(4, 4);
 }
 
 void FanView::set_look(const FanLook& look) {
@@ -46,9 +90,15 @@ void FanView::set_look(const FanLook& look) {
   update();
 }
 
-double FanView::max_range_m() const { return std::max(0.1, kRangeRadii * document_.options().radius_m); }
+double FanView::max_range_m() {
+  const double pipe_m = std::max(kMinRange_m, kRangeRadii * document_.options().radius_m);
+  if (look_.fit_pipe) return pipe_m;
+  const auto ping = document_.cursor_ping();
+  const auto p = ping ? document_.profile(*ping) : nullptr;
+  return p ? std::max(kMinRange_m, p->view().max_range_m()) : pipe_m;
+}
 
-viz::SonarFan FanView::make_fan(int size_px) const {
+viz::SonarFan FanView::make_fan(int size_px) {
   viz::SonarFanOptions o;
   o.size_px = size_px;
   o.max_range_m = max_range_m();
@@ -59,7 +109,7 @@ viz::SonarFan FanView::make_fan(int size_px) const {
 }
 
 viz::SonarFan& FanView::frame_fan(int size_px) {
-  if (!fan_ || fan_side_px_ != size_px) {
+  if (!fan_ || fan_side_px_ != size_px || fan_->max_range_m() != max_range_m()) {
     fan_ = make_fan(size_px);
     fan_side_px_ = size_px;
   }
@@ -216,11 +266,13 @@ void FanView::mouseMoveEvent(QMouseEvent* event) {
 }
 
 void FanView::mousePressEvent(QMouseEvent* event) {
-  if (event->button() != Qt::RightButton) return;
   const int side = std::min(width(), height());
   const QPointF p = event->position() - offset(size(), side);
   const double scale = max_range_m() / (side / 2.0);
-  ruler_from_ = QPointF((p.x() - side / 2.0) * scale, (side / 2.0 - p.y()) * scale);
+  const QPointF m((p.x() - side / 2.0) * scale, (side / 2.0 - p.y()) * scale);
+  if (event->button() == Qt::LeftButton && labeling_) emit rangePicked(std::hypot(m.x(), m.y()));
+  if (event->button() != Qt::RightButton) return;
+  ruler_from_ = m;
   ruler_to_ = ruler_from_;
 }
 

@@ -17,6 +17,7 @@ struct FanLook {
   viz::ColourMap palette = viz::ColourMap::Ocean;
   double gain = 1.0;      // intensity multiplier after the contrast offset
   double contrast = 0.0;  // counts taken off before the gain
+  bool fit_pipe = false;  // show 2.5 pipe radii instead of the profiles' whole range
 };
 
 class FanView : public QWidget {
@@ -24,14 +25,17 @@ class FanView : public QWidget {
  public:
   explicit FanView(Document& document, QWidget* parent = nullptr);
   void set_look(const FanLook& look);
+  // Labeling: a left click picks the range from the sonar to the point (rangePicked).
+  void set_labeling(bool on) { labeling_ = on; }
   const FanLook& look() const { return look_; }
   QImage render_image(QSize size);
   // Where head angle and range land in an image of render_image(size) (tests, overlays).
   std::optional<QPointF> pixel_of(double angle_rad, double range_m, QSize size);
-  double max_range_m() const;
+  double max_range_m();  // what the fan's edge shows
 
  signals:
   void hovered(const QString& readout);
+  void rangePicked(double range_m);
 
  protected:
   void paintEvent(QPaintEvent* event) override;
@@ -39,14 +43,16 @@ class FanView : public QWidget {
   void mousePressEvent(QMouseEvent* event) override;
 
  private:
-  viz::SonarFan make_fan(int size_px) const;
+  viz::SonarFan make_fan(int size_px);
   viz::SonarFan& frame_fan(int size_px);  // fan_, emptied, for this size and look
   QImage draw(int size_px);
   void draw_centre(QPainter& painter, const viz::SonarFan& fan, const reports::PingRecord& rec) const;
   QPointF offset(QSize size, int side) const;
+  void build_look_menu();
   QString readout(QPointF display_m);
   Document& document_;
   FanLook look_;
+  bool labeling_ = false;
   QImage cache_;
   std::optional<viz::SonarFan> fan_;  // kept between frames: its pixel mapping is made once
   int fan_side_px_ = 0;

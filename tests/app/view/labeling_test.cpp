@@ -93,6 +93,23 @@ TEST(ViewLabeling, ThirtyProfilesByKeysAndClicksScoreAsTheirLabelsSay) {
   EXPECT_EQ(e->time_mismatches + e->angle_mismatches, 0U);
 }
 
+// A click on the fan labels the range from the sonar to the clicked point.
+TEST(ViewLabeling, AClickOnTheFanLabelsItsRange) {
+  const auto file = fresh_labels("fan_click.csv");
+  Labeling l = start(file);
+  auto* fan = l.panel->findChild<FanView*>();
+  ASSERT_NE(fan, nullptr);
+  const auto* c = l.panel->session()->current();
+  const auto profile = l.w->document.profile(c->ping_index);
+  const auto px = fan->pixel_of(profile->meta.angle_rad, 0.2, fan->size());
+  ASSERT_TRUE(px);
+  QTest::mouseClick(fan, Qt::LeftButton, {}, px->toPoint());
+  const auto label = l.panel->session()->label_of(0);
+  ASSERT_TRUE(label && label->range_m);
+  const double px_m = fan->max_range_m() / (std::min(fan->width(), fan->height()) / 2.0);
+  EXPECT_NEAR(*label->range_m, 0.2, 2 * px_m);
+}
+
 // Two labelers on the same profiles: the app's comparison gives their agreement.
 TEST(ViewLabeling, TwoLabelersAgreementIsShownInTheApp) {
   const auto first = fresh_labels("first.csv"), second = fresh_labels("second.csv");

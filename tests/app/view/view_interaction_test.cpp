@@ -12,6 +12,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "open_dialog.h"
 #include "playback.h"
 #include "timeline_bar.h"
 #include "tuning_panel.h"
@@ -26,6 +27,7 @@ namespace {
 
 using test::kSim;
 using test::open_window;
+using test::OpenWindow;
 
 constexpr double kStep_s = 10.0;
 
@@ -324,6 +326,40 @@ TEST(ViewTuning, AChangedDetectorReanalysesAndTheRangesChange) {
   ASSERT_TRUE(t.load(QString::fromStdString(file.string())));
   EXPECT_EQ(detector->currentText(), "threshold");
   EXPECT_EQ(threshold->value(), 250);
+}
+
+}  // namespace
+}  // namespace pipescan::view
+
+namespace pipescan::view {
+namespace {
+
+// File > Open with options: the fields parse as the CLI's options (its validators, its messages) and
+// the log opens with them.
+TEST(ViewOpenDialog, FieldsAreTheCommandLinesOptions) {
+  test::ensure_app();
+  OpenDialog dialog;
+  dialog.set_field("path", QString::fromStdString((kSim / "straight_clean").string()));
+  dialog.set_field("--radius", "-1");
+  EXPECT_FALSE(dialog.options());
+  EXPECT_TRUE(dialog.error().contains("--radius")) << dialog.error().toStdString();
+  dialog.set_field("--radius", "0.3");
+  dialog.set_field("--ping360-ccw", "true");
+  dialog.set_field("--station", "known_length");
+  EXPECT_FALSE(dialog.options());
+  EXPECT_TRUE(dialog.error().contains("--length")) << dialog.error().toStdString();
+  dialog.set_field("--station", "constant_speed");
+  dialog.set_field("--speed", "0.4");
+  const auto o = dialog.options();
+  ASSERT_TRUE(o) << dialog.error().toStdString();
+  EXPECT_DOUBLE_EQ(o->radius_m, 0.3);
+  EXPECT_TRUE(o->tracker.mounting.ping360.counter_clockwise);
+  OpenWindow w;
+  w.window.set_base_options(*o);
+  ASSERT_TRUE(w.window.open_path(dialog.path()));
+  w.document.wait_until_ready();
+  EXPECT_DOUBLE_EQ(w.document.options().radius_m, 0.3);  // given: the session's value does not replace it
+  EXPECT_DOUBLE_EQ(w.document.options().station.speed_m_s, 0.4);
 }
 
 }  // namespace
