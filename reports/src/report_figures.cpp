@@ -79,6 +79,59 @@ viz::Plot waterfall_plot(const InspectionResult& r) {
   return plot;
 }
 
+namespace {
+
+// 8 grad an angle bin: about one head step of the paper's sweep (and finer for finer steps).
+constexpr int kAngleBins = 50;
+
+// The detected range by (angle bin, time bin), row 0 the largest angle; each angle keeps its last
+// range until the head comes round again, a bin the head's step jumps over takes its neighbours' mean.
+std::vector<double> angle_range_grid(const InspectionResult& r) {
+  constexpr int kTimeBins = Waterfall::kTimeBins;
+  const Waterfall& w = r.waterfall;
+  const double span_s = std::max(w.t1_s - w.t0_s, 1e-9);
+  std::vector<double> v(static_cast<std::size_t>(kTimeBins) * kAngleBins, NAN);
+  r.pings.for_each([&](const PingRecord& p) {
+    if (!std::isfinite(p.range_m)) return;
+    const int col = std::clamp(static_cast<int>((p.t_s - w.t0_s) / span_s * kTimeBins), 0, kTimeBins - 1);
+    double a = std::fmod(p.angle_rad / kTwoPi, 1.0);
+    if (a < 0) a += 1.0;
+    const int row = kAngleBins - 1 - std::clamp(static_cast<int>(a * kAngleBins), 0, kAngleBins - 1);
+    v[static_cast<std::size_t>(row) * kTimeBins + col] = p.range_m;
+  });
+  for (int row = 0; row < kAngleBins; ++row)
+    for (int col = 1; col < kTimeBins; ++col) {
+      double& cell = v[static_cast<std::size_t>(row) * kTimeBins + col];
+      if (std::isnan(cell)) cell = v[static_cast<std::size_t>(row) * kTimeBins + col - 1];
+    }
+  for (int col = 0; col < kTimeBins; ++col)
+    for (int row = 1; row + 1 < kAngleBins; ++row) {
+      const auto at = [&](int rr) -> double& { return v[static_cast<std::size_t>(rr) * kTimeBins + col]; };
+      if (std::isnan(at(row)) && std::isfinite(at(row - 1)) && std::isfinite(at(row + 1)))
+        at(row) = 0.5 * (at(row - 1) + at(row + 1));
+    }
+  return v;
+}
+
+}  // namespace
+
+viz::Plot angle_waterfall_plot(const InspectionResult& r) {
+  const Waterfall& w = r.waterfall;
+  const std::vector<double> v = angle_range_grid(r);
+  viz::PlotOptions o;
+  o.title = "Detected wall range by head angle over time";
+  o.x_label = "time (s)";
+  o.y_label = "head angle (grad)";
+  o.legend = false;
+  viz::Plot plot(o);
+  const double high = 2.0 * r.radius_m;
+  plot.set_raster({viz::colourise(v, kAngleBins, Waterfall::kTimeBins, viz::ColourMap::Viridis, 0.0, high,
+                                  QColor(0, 0, 0)),
+                   w.t0_s, w.t1_s, 0.0, io::ping::kPing360GradPerTurn});
+  plot.set_colour_bar({viz::ColourMap::Viridis, 0.0, high, "wall range (m)"});
+  return plot;
+}
+
 viz::Plot ranges_plot(const InspectionResult& r) {
   viz::PlotOptions o;
   o.title = "Wall range per ping (" + r.detector + " detector)";

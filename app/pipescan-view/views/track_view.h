@@ -1,6 +1,9 @@
 #pragma once
-// The centre track over time: e_x, e_z with their spread (the report's figure), the cursor as a line;
-// a click seeks. The hover readout gives the ping's estimate, weights and flags.
+// The centre track over time: e_x, e_z with their spread, or the control confidence weights (the
+// report's figures), the cursor as a line; a click seeks. The hover readout gives the ping's
+// estimate, variances, weights and flags by name.
+#include <QComboBox>
+
 #include "plot_view.h"
 
 namespace pipescan::view {
@@ -8,11 +11,15 @@ namespace pipescan::view {
 class TrackView : public PlotView {
   Q_OBJECT
  public:
-  using PlotView::PlotView;
+  TrackView(Document& document, QWidget* parent = nullptr);
+  void set_weights(bool on);
 
  protected:
   std::optional<viz::Plot> build() override;
   QString readout(QPointF at) const override;
+
+ private:
+  QComboBox* mode_;
 };
 
 }  // namespace pipescan::view

@@ -21,6 +21,8 @@
 #include "views/cloud_view.h"
 #include "views/defect_table.h"
 #include "views/fan_view.h"
+#include "views/track_view.h"
+#include "views/waterfall_view.h"
 
 namespace pipescan::view {
 namespace {
@@ -360,6 +362,39 @@ TEST(ViewOpenDialog, FieldsAreTheCommandLinesOptions) {
   w.document.wait_until_ready();
   EXPECT_DOUBLE_EQ(w.document.options().radius_m, 0.3);  // given: the session's value does not replace it
   EXPECT_DOUBLE_EQ(w.document.options().station.speed_m_s, 0.4);
+}
+
+}  // namespace
+}  // namespace pipescan::view
+
+namespace pipescan::view {
+namespace {
+
+// The waterfall's second mode (range by angle over time) and the track's (confidence weights) draw
+// data, not an empty frame.
+TEST(ViewApp, TheWaterfallByAngleAndTheWeightsShowData) {
+  auto w = open_window(kSim / "oval_and_bend");
+  auto* waterfall = qobject_cast<WaterfallView*>(w->window.view("waterfall"));
+  waterfall->set_by_angle(true);
+  const QImage a = waterfall->render_image(QSize(900, 300));
+  std::size_t coloured = 0;  // viridis cells: more green or blue than red, and bright
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) {
+      const QRgb c = a.pixel(x, y);
+      coloured += qGreen(c) > 80 && qRed(c) < qGreen(c) && qGray(c) < 230 ? 1 : 0;
+    }
+  EXPECT_GT(coloured, 20000U);
+  auto* track = qobject_cast<TrackView*>(w->window.view("track"));
+  track->set_weights(true);
+  const QImage t = track->render_image(QSize(700, 250));
+  std::size_t drawn = 0;  // w_x blue or w_z orange (equal weights overlap)
+  for (int y = 0; y < t.height(); ++y)
+    for (int x = 0; x < t.width(); ++x)
+      drawn += (qBlue(t.pixel(x, y)) > 150 && qRed(t.pixel(x, y)) < 90) ||
+                       (qRed(t.pixel(x, y)) > 220 && qBlue(t.pixel(x, y)) < 90)
+                   ? 1
+                   : 0;
+  EXPECT_GT(drawn, 300U);
 }
 
 }  // namespace

@@ -25,6 +25,9 @@ QImage fan_figure(const InspectionResult& r, const SweepSnapshot& sweep, double 
                   bool clockwise);
 viz::Plot waterfall_plot(const InspectionResult& r);
 viz::Plot ranges_plot(const InspectionResult& r);
+// The detected wall range by head angle over time (a cell per time and angle bin, the last ping's):
+// an off-centre vehicle draws a sine along the angle axis, a deformation a band across it.
+viz::Plot angle_waterfall_plot(const InspectionResult& r);
 viz::Plot centre_track_plot(const InspectionResult& r);
 viz::Plot confidence_plot(const InspectionResult& r);
 viz::Plot section_plot(const InspectionResult& r, const SectionRecord& section, const std::string& title);
