@@ -1,6 +1,8 @@
 #include "along_pipe_view.h"
 
 #include <QPainter>
+#include <algorithm>
+#include <string>
 
 #include "pipescan/reports/report_figures.h"
 
@@ -8,26 +10,22 @@ namespace pipescan::view {
 namespace {
 
 const QColor kDefectBand(214, 39, 40, 50);
+// The modes' metrics, in the chooser's order (reports::metric_plot's names, then the map).
+const std::string kMetrics[] = {"d_mean_m", "ovality_pct", "area_loss_pct", "deviation_map"};
 constexpr double kMinBandPx = 3.0;
 
 }  // namespace
 
 AlongPipeView::AlongPipeView(Document& document, QWidget* parent) : PlotView(document, parent) {
-  metric_ = new QComboBox(this);
-  metric_->addItem(tr("Mean diameter"), "d_mean_m");
-  metric_->addItem(tr("Ovality"), "ovality_pct");
-  metric_->addItem(tr("Area loss"), "area_loss_pct");
-  metric_->addItem(tr("Deviation map"), "deviation_map");
-  metric_->move(4, 2);
-  connect(metric_, &QComboBox::currentIndexChanged, this, [this] { invalidate(); });
+  set_modes({tr("Mean diameter"), tr("Ovality"), tr("Area loss"), tr("Deviation map")});
 }
 
 void AlongPipeView::set_metric_name(const QString& metric) {
-  const int i = metric_->findData(metric);
-  if (i >= 0) metric_->setCurrentIndex(i);
+  const auto it = std::find(std::begin(kMetrics), std::end(kMetrics), metric.toStdString());
+  if (it != std::end(kMetrics)) set_mode(static_cast<int>(it - std::begin(kMetrics)));
 }
 
-QString AlongPipeView::metric_name() const { return metric_->currentData().toString(); }
+QString AlongPipeView::metric_name() const { return QString::fromStdString(kMetrics[mode()]); }
 
 std::optional<viz::Plot> AlongPipeView::build() {
   const auto* r = document_.result();

@@ -2,8 +2,6 @@
 // A section metric along the pipe (D_mean, ovality, area loss, or the unrolled deviation map) with
 // the defect rules' bands, as the report draws it; the cursor at its station; a click jumps to the
 // section nearest the clicked station.
-#include <QComboBox>
-
 #include "plot_view.h"
 
 namespace pipescan::view {
@@ -22,9 +20,6 @@ class AlongPipeView : public PlotView {
   void clicked(QPointF at) override;
   QString readout(QPointF at) const override;
   void decorate(QPainter& painter, QSize size) override;  // the defects' station bands
-
- private:
-  QComboBox* metric_;
 };
 
 }  // namespace pipescan::view

@@ -10,6 +10,7 @@ namespace {
 const QColor kCursorColour(255, 140, 0);
 const QColor kRulerColour(220, 0, 220);
 constexpr double kCursorWidthPx = 2.0;
+constexpr int kChooserMarginPx = 2;
 
 }  // namespace
 
@@ -101,6 +102,19 @@ std::optional<QPointF> PlotView::data_at(QPointF pixel) const {
 std::optional<QPointF> PlotView::pixel_of(QPointF at) const {
   if (!plot_) return std::nullopt;
   return plot_->to_pixel(at.x(), at.y());
+}
+
+void PlotView::set_modes(const QStringList& names) {
+  modes_ = new QComboBox(this);
+  modes_->addItems(names);
+  modes_->move(kChooserMarginPx, kChooserMarginPx);
+  connect(modes_, &QComboBox::currentIndexChanged, this, [this] { invalidate(); });
+}
+
+int PlotView::mode() const { return modes_ ? modes_->currentIndex() : 0; }
+
+void PlotView::set_mode(int index) {
+  if (modes_) modes_->setCurrentIndex(index);
 }
 
 QString PlotView::readout(QPointF at) const {

@@ -3,6 +3,7 @@
 // A-scan): the plot is rebuilt when the analysis or the view's key changes and rendered at the
 // widget's size; the cursor is a line on it; a click seeks; a right-drag is a ruler; the hover
 // readout is emitted for the status bar.
+#include <QComboBox>
 #include <QImage>
 #include <QWidget>
 #include <optional>
@@ -38,6 +39,10 @@ class PlotView : public QWidget {
   virtual void decorate(QPainter& /*painter*/, QSize /*size*/) {}
   // Pixels kept free at the right of the plot for decorate()'s side table.
   virtual int side_px() const { return 0; }
+  // A view that draws one of several plots: a chooser in its corner, and which one it shows.
+  void set_modes(const QStringList& names);
+  int mode() const;
+  void set_mode(int index);
   void invalidate();
 
   void paintEvent(QPaintEvent* event) override;
@@ -56,6 +61,7 @@ class PlotView : public QWidget {
   bool stale_ = true;
   long long built_key_ = -1;
   std::optional<QPointF> ruler_from_, ruler_to_;  // data coordinates
+  QComboBox* modes_ = nullptr;
 };
 
 }  // namespace pipescan::view

@@ -7,18 +7,13 @@
 namespace pipescan::view {
 
 TrackView::TrackView(Document& document, QWidget* parent) : PlotView(document, parent) {
-  mode_ = new QComboBox(this);
-  mode_->addItems({tr("Centre"), tr("Confidence weights")});
-  mode_->move(4, 2);
-  connect(mode_, &QComboBox::currentIndexChanged, this, [this] { invalidate(); });
+  set_modes({tr("Centre"), tr("Confidence weights")});
 }
-
-void TrackView::set_weights(bool on) { mode_->setCurrentIndex(on ? 1 : 0); }
 
 std::optional<viz::Plot> TrackView::build() {
   const auto* r = document_.result();
   if (!r) return std::nullopt;
-  return mode_->currentIndex() == 1 ? reports::confidence_plot(*r) : reports::centre_track_plot(*r);
+  return mode() == 1 ? reports::confidence_plot(*r) : reports::centre_track_plot(*r);
 }
 
 QString TrackView::readout(QPointF at) const {

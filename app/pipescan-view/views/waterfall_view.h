@@ -1,8 +1,6 @@
 #pragma once
 // Echo intensity by range over time with the detected ranges (the report's waterfall), or the
 // detected range by head angle over time; the cursor as a line; a click seeks to that time.
-#include <QComboBox>
-
 #include "plot_view.h"
 
 namespace pipescan::view {
@@ -11,14 +9,11 @@ class WaterfallView : public PlotView {
   Q_OBJECT
  public:
   WaterfallView(Document& document, QWidget* parent = nullptr);
-  void set_by_angle(bool on);
+  void set_by_angle(bool on) { set_mode(on ? 1 : 0); }
 
  protected:
   std::optional<viz::Plot> build() override;
   QString readout(QPointF at) const override;
-
- private:
-  QComboBox* mode_;
 };
 
 }  // namespace pipescan::view

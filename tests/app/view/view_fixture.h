@@ -5,6 +5,7 @@
 
 #include <QApplication>
 #include <QDockWidget>
+#include <QImage>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -31,6 +32,16 @@ struct OpenWindow {
   Document document;
   MainWindow window{document, pipeline::InspectionOptions{}};
 };
+
+// Pixels of image (within area, or all of it) for which test(QRgb) holds.
+template <class Test>
+std::size_t count_pixels(const QImage& image, Test&& test, QRect area = {}) {
+  if (area.isNull()) area = image.rect();
+  std::size_t n = 0;
+  for (int y = area.top(); y <= area.bottom(); ++y)
+    for (int x = area.left(); x <= area.right(); ++x) n += test(image.pixel(x, y)) ? 1 : 0;
+  return n;
+}
 
 // A window on a session, indexed and analysed.
 inline std::unique_ptr<OpenWindow> open_window(const std::filesystem::path& path) {

@@ -172,10 +172,10 @@ TEST(ViewApp, TheAlongPipePlotShadesEachDefectAndThe3dViewIsNotBlank) {
   auto* cloud = qobject_cast<CloudView*>(w->window.view("3d"));
   EXPECT_GT(cloud->points(), 500U);
   const QImage c = cloud->render_image(QSize(400, 300));
-  std::size_t lit = 0;
-  for (int y = 30; y < c.height(); ++y)
-    for (int x = 0; x < c.width(); ++x) lit += qGray(c.pixel(x, y)) > 100 ? 1 : 0;
-  EXPECT_GT(lit, 500U);
+  const QRect below_title(0, 30, c.width(), c.height() - 30);
+  EXPECT_GT(test::count_pixels(
+                c, [](QRgb p) { return qGray(p) > 100; }, below_title),
+            500U);
 }
 
 TEST(ViewApp, TheAscanNamesTheDetectorAndDrawsItsStages) {
@@ -185,10 +185,8 @@ TEST(ViewApp, TheAscanNamesTheDetectorAndDrawsItsStages) {
   EXPECT_FALSE(stages.smoothed.empty());
   EXPECT_FALSE(stages.candidate_bins.empty());
   const QImage a = w->window.render("ascan", QSize(700, 400));
-  std::size_t blue = 0;  // the smoothed profile's colour
-  for (int y = 0; y < a.height(); ++y)
-    for (int x = 0; x < a.width(); ++x) blue += a.pixel(x, y) == QColor(31, 119, 180).rgb() ? 1 : 0;
-  EXPECT_GT(blue, 100U);
+  // The smoothed profile's colour.
+  EXPECT_GT(test::count_pixels(a, [](QRgb p) { return p == QColor(31, 119, 180).rgb(); }), 100U);
 }
 
 TEST(ViewApp, ExportsPngAndTheSelectionsCsv) {
@@ -266,12 +264,7 @@ TEST(ViewAppOnScreen, TheWindowShowsTheWallRingTheDefectBandAndThe3dView) {
     QWidget* v = window.view(name);
     return QRect(v->mapTo(&window, QPoint(0, 0)), v->size());
   };
-  const auto count = [&](const QRect& r, auto&& test) {
-    std::size_t n = 0;
-    for (int y = r.top(); y <= r.bottom(); ++y)
-      for (int x = r.left(); x <= r.right(); ++x) n += test(screen.pixel(x, y)) ? 1 : 0;
-    return n;
-  };
+  const auto count = [&](const QRect& r, auto&& test) { return test::count_pixels(screen, test, r); };
   const QRect fan = area("fan");
   const auto red = [](QRgb c) { return qRed(c) > 200 && qGreen(c) < 110 && qBlue(c) < 110; };
   EXPECT_GT(count(fan, red), 150U) << "no wall points in the fan";
@@ -377,24 +370,17 @@ TEST(ViewApp, TheWaterfallByAngleAndTheWeightsShowData) {
   auto* waterfall = qobject_cast<WaterfallView*>(w->window.view("waterfall"));
   waterfall->set_by_angle(true);
   const QImage a = waterfall->render_image(QSize(900, 300));
-  std::size_t coloured = 0;  // viridis cells: more green or blue than red, and bright
-  for (int y = 0; y < a.height(); ++y)
-    for (int x = 0; x < a.width(); ++x) {
-      const QRgb c = a.pixel(x, y);
-      coloured += qGreen(c) > 80 && qRed(c) < qGreen(c) && qGray(c) < 230 ? 1 : 0;
-    }
-  EXPECT_GT(coloured, 20000U);
+  // Viridis cells: more green than red, and not the white background.
+  const auto viridis = [](QRgb c) { return qGreen(c) > 80 && qRed(c) < qGreen(c) && qGray(c) < 230; };
+  EXPECT_GT(test::count_pixels(a, viridis), 20000U);
   auto* track = qobject_cast<TrackView*>(w->window.view("track"));
   track->set_weights(true);
   const QImage t = track->render_image(QSize(700, 250));
-  std::size_t drawn = 0;  // w_x blue or w_z orange (equal weights overlap)
-  for (int y = 0; y < t.height(); ++y)
-    for (int x = 0; x < t.width(); ++x)
-      drawn += (qBlue(t.pixel(x, y)) > 150 && qRed(t.pixel(x, y)) < 90) ||
-                       (qRed(t.pixel(x, y)) > 220 && qBlue(t.pixel(x, y)) < 90)
-                   ? 1
-                   : 0;
-  EXPECT_GT(drawn, 300U);
+  // w_x blue or w_z orange (equal weights overlap).
+  const auto line = [](QRgb c) {
+    return (qBlue(c) > 150 && qRed(c) < 90) || (qRed(c) > 220 && qBlue(c) < 90);
+  };
+  EXPECT_GT(test::count_pixels(t, line), 300U);
 }
 
 }  // namespace
