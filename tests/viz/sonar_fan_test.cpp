@@ -6,6 +6,8 @@
 #include <numbers>
 #include <vector>
 
+#include "headless_gui.h"
+
 namespace pipescan::viz {
 namespace {
 
@@ -16,6 +18,35 @@ std::vector<std::uint8_t> ring_profile(std::size_t samples, std::size_t echo) {
   std::vector<std::uint8_t> v(samples, 0);
   for (std::size_t i = echo; i < echo + 6 && i < samples; ++i) v[i] = 255;
   return v;
+}
+
+// Range rings stand at round ranges: 0.575 m at the edge gives rings at 0.2 and 0.4 m, none between.
+// Reusing one fan (clear()) draws what a fresh one draws.
+TEST(SonarFan, RangeRingsStandAtRoundRangesAndClearStartsAfresh) {
+  test::ensure_headless_gui();
+  SonarFanOptions options;
+  options.size_px = 400;
+  options.max_range_m = 0.575;
+  SonarFan fan(options);
+  const QImage image = fan.render();
+  const auto lit_at = [&](double r_m) {
+    const int col = 200 + static_cast<int>(std::lround(r_m / 0.575 * 200.0));
+    int lit = 0;
+    for (int c = col - 1; c <= col + 1; ++c) lit = std::max(lit, qGray(image.pixel(std::min(c, 399), 200)));
+    return lit;
+  };
+  EXPECT_GT(lit_at(0.2), 40);
+  EXPECT_GT(lit_at(0.4), 40);
+  EXPECT_LT(lit_at(0.3), 10);
+  EXPECT_LT(lit_at(0.144), 10);  // where a quarter of the edge range would have put one
+  const auto data = ring_profile(400, 200);
+  core::SonarProfile p;
+  p.sample_period_s = 2e-6;
+  p.intensity = data;
+  fan.add_profile(p, 0.3);
+  fan.add_point(0.0, 0.1);
+  fan.clear();
+  EXPECT_EQ(fan.render(), image);
 }
 
 TEST(SonarFan, AFullTurnWithOneEchoDrawsARingAtThatRange) {
@@ -61,7 +92,7 @@ TEST(SonarFan, HeadAngleZeroIsDrawnAtTheConfiguredClockHour) {
   fan.add_profile(p, 0.1);
   const QImage image = fan.render();
   EXPECT_GT(qGray(image.pixel(151, 100)), 200);  // to the right of the centre
-  EXPECT_LT(qGray(image.pixel(100, 49)), 30);     // not above it
+  EXPECT_LT(qGray(image.pixel(100, 49)), 30);    // not above it
   double x = 0, z = 0;
   fan.to_display(kPi / 2, 1.0, x, z);  // clockwise quarter turn from 3 o'clock: 6 o'clock
   EXPECT_NEAR(x, 0.0, 1e-12);

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "pipescan/core/options_check.h"
+#include "pipescan/viz/plot.h"
 
 namespace pipescan::viz {
 namespace {
@@ -177,9 +178,10 @@ QImage SonarFan::render() const {
     QFont font = painter.font();
     font.setPixelSize(std::max(10, o.size_px / 48));
     painter.setFont(font);
-    for (int k = 1; k <= o.ring_count; ++k) {
-      const double r_m = limit * k / o.ring_count;
-      const double r_px = (o.size_px / 2.0) * k / o.ring_count;
+    // Rings at round ranges (1, 2, 5 x 10^k m), about ring_count of them.
+    for (const double r_m : nice_ticks(0.0, limit, o.ring_count)) {
+      if (r_m <= 0.0) continue;
+      const double r_px = (o.size_px / 2.0) * r_m / limit;
       painter.drawEllipse(QPointF(cx, cy), r_px, r_px);
       painter.drawText(QPointF(cx + kLabelMarginPx, cy - r_px + font.pixelSize() + kLabelMarginPx),
                        QString::number(r_m, 'g', 3) + " m");

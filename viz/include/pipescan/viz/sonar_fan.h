@@ -27,7 +27,7 @@ struct SonarFanOptions {
   // Where head angle 0 is drawn (clock hour, 12 = up) and which way angles grow.
   double zero_clock_hour = 12.0;
   bool clockwise = true;
-  // Range rings (0 = none), drawn with their labels in metres.
+  // About this many range rings at round ranges (0 = none), drawn with their labels in metres.
   int ring_count = 4;
 };
 std::vector<std::string> validate(const SonarFanOptions& options);
