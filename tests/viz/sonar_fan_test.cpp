@@ -27,6 +27,7 @@ TEST(SonarFan, RangeRingsStandAtRoundRangesAndClearStartsAfresh) {
   SonarFanOptions options;
   options.size_px = 400;
   options.max_range_m = 0.575;
+  options.ring_count = 4;
   SonarFan fan(options);
   const QImage image = fan.render();
   const auto lit_at = [&](double r_m) {

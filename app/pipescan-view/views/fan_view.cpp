@@ -15,6 +15,7 @@ namespace {
 // The fan shows 2.5 pipe radii, as the report's polar images do.
 constexpr double kRangeRadii = 2.5;
 constexpr double kMinRange_m = 0.1;
+constexpr int kRings = 6;  // about this many, at round ranges
 constexpr double kGains[] = {0.5, 1.0, 2.0, 4.0};
 constexpr double kContrasts[] = {0.0, 10.0, 20.0, 40.0};
 constexpr double kSigmas = 2.0;  // the confidence ellipse
@@ -103,6 +104,7 @@ viz::SonarFan FanView::make_fan(int size_px) {
   o.size_px = size_px;
   o.max_range_m = max_range_m();
   o.colour_map = look_.palette;
+  o.ring_count = kRings;
   o.zero_clock_hour = document_.options().tracker.mounting.ping360.zero_clock_hour;
   o.clockwise = !document_.options().tracker.mounting.ping360.counter_clockwise;
   return viz::SonarFan(o);
