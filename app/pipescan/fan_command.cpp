@@ -39,14 +39,16 @@ Command add_fan_command(CLI::App& app) {
   cli->add_option("--size", args->fan.size_px, "Image size (px)")->capture_default_str();
   cli->add_option("--zero-hour", args->fan.zero_clock_hour, "Clock hour where head angle 0 is drawn")
       ->capture_default_str();
-  cli->add_option("--colour-map", args->colour_map, "ocean, viridis or gray")->capture_default_str();
+  cli->add_option("--colour-map", args->colour_map, "ocean, thermal, viridis, inferno or gray")
+      ->capture_default_str();
   cli->add_option("--speed-of-sound", args->speed_of_sound_m_s, "m/s (not in the log)")
       ->capture_default_str();
   auto run = [args]() {
     InputSpool spool;
     if (!spool.take_in_place(args->log, "pipescan fan: ")) return 1;
     if (!viz::parse(args->colour_map, args->fan.colour_map)) {
-      std::cerr << "pipescan fan: --colour-map " << args->colour_map << ": not one of ocean, viridis, gray\n";
+      std::cerr << "pipescan fan: --colour-map " << args->colour_map
+                << ": not one of ocean, thermal, viridis, inferno, gray\n";
       return 2;
     }
     auto reader = io::pingviewer::LogReader::open(args->log);

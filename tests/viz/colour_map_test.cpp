@@ -6,7 +6,8 @@ namespace pipescan::viz {
 namespace {
 
 TEST(ColourMap, NamesRoundTrip) {
-  for (ColourMap m : {ColourMap::Ocean, ColourMap::Viridis, ColourMap::Gray, ColourMap::Diverging}) {
+  for (ColourMap m : {ColourMap::Ocean, ColourMap::Viridis, ColourMap::Gray, ColourMap::Diverging,
+                      ColourMap::Thermal, ColourMap::Inferno}) {
     ColourMap back = ColourMap::Gray;
     ASSERT_TRUE(parse(to_string(m), back));
     EXPECT_EQ(back, m);
@@ -24,7 +25,7 @@ TEST(ColourMap, DivergingIsBlueWhiteRed) {
 }
 
 TEST(ColourMap, SonarMapsGetBrighterWithIntensity) {
-  for (ColourMap m : {ColourMap::Ocean, ColourMap::Viridis, ColourMap::Gray}) {
+  for (ColourMap m : kSonarColourMaps) {
     const ColourTable& t = colour_table(m);
     EXPECT_LT(qGray(t[0]), qGray(t[128])) << to_string(m);
     EXPECT_LT(qGray(t[128]), qGray(t[255])) << to_string(m);

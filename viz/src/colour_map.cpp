@@ -39,16 +39,25 @@ ColourTable gray() {
 
 std::string to_string(ColourMap map) {
   switch (map) {
-    case ColourMap::Ocean: return "ocean";
-    case ColourMap::Viridis: return "viridis";
-    case ColourMap::Gray: return "gray";
-    case ColourMap::Diverging: return "diverging";
+    case ColourMap::Ocean:
+      return "ocean";
+    case ColourMap::Viridis:
+      return "viridis";
+    case ColourMap::Gray:
+      return "gray";
+    case ColourMap::Diverging:
+      return "diverging";
+    case ColourMap::Thermal:
+      return "thermal";
+    case ColourMap::Inferno:
+      return "inferno";
   }
   return "ocean";
 }
 
 bool parse(std::string_view name, ColourMap& map) {
-  for (ColourMap m : {ColourMap::Ocean, ColourMap::Viridis, ColourMap::Gray, ColourMap::Diverging}) {
+  for (ColourMap m : {ColourMap::Ocean, ColourMap::Viridis, ColourMap::Gray, ColourMap::Diverging,
+                      ColourMap::Thermal, ColourMap::Inferno}) {
     if (name == to_string(m)) {
       map = m;
       return true;
@@ -62,11 +71,21 @@ const ColourTable& colour_table(ColourMap map) {
   static const ColourTable viridis = from_opencv(cv::COLORMAP_VIRIDIS);
   static const ColourTable grays = gray();
   static const ColourTable div = diverging();
+  static const ColourTable thermal = from_opencv(cv::COLORMAP_HOT);
+  static const ColourTable inferno = from_opencv(cv::COLORMAP_INFERNO);
   switch (map) {
-    case ColourMap::Ocean: return ocean;
-    case ColourMap::Viridis: return viridis;
-    case ColourMap::Gray: return grays;
-    case ColourMap::Diverging: return div;
+    case ColourMap::Ocean:
+      return ocean;
+    case ColourMap::Viridis:
+      return viridis;
+    case ColourMap::Gray:
+      return grays;
+    case ColourMap::Diverging:
+      return div;
+    case ColourMap::Thermal:
+      return thermal;
+    case ColourMap::Inferno:
+      return inferno;
   }
   return ocean;
 }

@@ -53,7 +53,7 @@ void FanView::build_look_menu() {
   button->setPopupMode(QToolButton::InstantPopup);
   auto* menu = new QMenu(button);
   QMenu* palettes = menu->addMenu(tr("Palette"));
-  for (const auto map : {viz::ColourMap::Ocean, viz::ColourMap::Viridis, viz::ColourMap::Gray})
+  for (const auto map : viz::kSonarColourMaps)
     palettes->addAction(QString::fromStdString(viz::to_string(map)), this, [this, map] {
       FanLook l = look_;
       l.palette = map;

@@ -3,16 +3,19 @@
 // Sonar views use Ping Viewer's look by default (dark blue to yellow-white, "Ocean"-like); deviation
 // maps are diverging (blue inward, white zero, red outward) so that the sign reads at a glance.
 // Pure values, thread-safe.
+#include <QColor>
 #include <array>
 #include <cstdint>
 #include <string>
 #include <string_view>
 
-#include <QColor>
-
 namespace pipescan::viz {
 
-enum class ColourMap { Ocean, Viridis, Gray, Diverging };
+// Ocean (Ping Viewer's default look), Thermal (black-red-yellow-white, like its thermal palettes),
+// the perceptual Viridis and Inferno, Gray, and Diverging for signed deviations.
+enum class ColourMap { Ocean, Viridis, Gray, Diverging, Thermal, Inferno };
+inline constexpr ColourMap kSonarColourMaps[] = {ColourMap::Ocean, ColourMap::Thermal, ColourMap::Viridis,
+                                                 ColourMap::Inferno, ColourMap::Gray};
 std::string to_string(ColourMap map);
 bool parse(std::string_view name, ColourMap& map);
 
