@@ -75,9 +75,10 @@ void BM_LiveLoopPerProfile(benchmark::State& state) {
       const core::Sticks s = core::to_sticks(controller.update(in, 0.05), sticks);
       benchmark::DoNotOptimize(s);
       const auto t1 = std::chrono::steady_clock::now();
+      const std::size_t after = g_allocations.load();  // before the bench's own vector grows
       if (i < warm) continue;
+      allocations += after - before;
       latencies_us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-      allocations += g_allocations.load() - before;
       ++measured;
     }
   }

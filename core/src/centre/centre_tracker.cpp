@@ -144,12 +144,20 @@ void CentreTracker::add_ping1d(double t_s, double distance_m, int confidence_pct
     good_ping1d_ = ping1d_;
 }
 
+void CentreTracker::warn(std::vector<std::string>& warnings, double t_s, std::string_view text,
+                         std::string_view more) const {
+  if (!options_.text_warnings) return;
+  std::string line = at_time(t_s);
+  line.append(text).append(more);
+  warnings.push_back(std::move(line));
+}
+
 void CentreTracker::episode(std::uint32_t flags, TrackFlag flag, double t_s, const char* start,
                             const char* end, std::vector<std::string>& warnings) {
   const bool now = (flags & bit(flag)) != 0;
   const bool before = (last_flags_ & bit(flag)) != 0;
-  if (now && !before) warnings.push_back(at_time(t_s) + start);
-  if (!now && before && end != nullptr) warnings.push_back(at_time(t_s) + end);
+  if (now && !before) warn(warnings, t_s, start);
+  if (!now && before && end != nullptr) warn(warnings, t_s, end);
 }
 
 namespace {
@@ -178,7 +186,7 @@ void CentreTracker::sensor_episode(EpisodeKind kind, bool now, double t_s,
     e.last_t_s = t_s;
     if (!e.warned && t_s - *e.start_s >= options_.episode_min_s) {
       e.warned = true;
-      warnings.push_back(at_time(*e.start_s) + text.start);
+      warn(warnings, *e.start_s, text.start);
     }
     return;
   }
@@ -186,7 +194,7 @@ void CentreTracker::sensor_episode(EpisodeKind kind, bool now, double t_s,
   const double lasted_s = t_s - *e.start_s;
   if (e.warned) {
     std::snprintf(buffer, sizeof buffer, " after %.1f s", lasted_s);
-    warnings.push_back(at_time(t_s) + text.end + buffer);
+    warn(warnings, t_s, text.end, buffer);
   } else {
     ++e.short_count;
     e.short_total_s += lasted_s;
@@ -229,7 +237,7 @@ TrackRow CentreTracker::add_ping360(double t_s, double head_angle_rad, const std
       char buffer[96];
       std::snprintf(buffer, sizeof buffer, "no Ping360 ping for %.2f s: fit restarted, last centre held",
                     dt_s);
-      row.warnings.push_back(at_time(t_s) + buffer);
+      warn(row.warnings, t_s, buffer);
     }
   }
   last_ping_t_s_ = t_s;
@@ -290,10 +298,10 @@ TrackRow CentreTracker::add_ping360(double t_s, double head_angle_rad, const std
         "the wall points contradict the radius (median distance %.3f m, radius %.3f m): last centre "
         "held",
         row.output.circle_fit.median_distance_m, options_.estimator.two_point.radius_m);
-    row.warnings.push_back(at_time(t_s) + buffer);
+    warn(row.warnings, t_s, buffer);
   }
   if (!(flags & bit(TrackFlag::RadiusContradicted)) && (last_flags_ & bit(TrackFlag::RadiusContradicted)))
-    row.warnings.push_back(at_time(t_s) + "the wall points fit the radius again");
+    warn(row.warnings, t_s, "the wall points fit the radius again");
   episode(flags, TrackFlag::Stale, t_s, "no centre measurement for a while: estimate held, variance growing",
           "tracking again", row.warnings);
   row.flags = flags;

@@ -67,6 +67,24 @@ TEST(CentreTracker, TracksASwayingCentreWithoutOdometry) {
   }
 }
 
+// Without text warnings (the live loop) a gap is flagged the same and nothing is written.
+TEST(CentreTracker, WithoutTextWarningsTheFlagsStayAndNoTextIsMade) {
+  CentreTrackerOptions quiet;
+  quiet.text_warnings = false;
+  Scenario a{CentreTrackerOptions{}}, b{quiet};
+  for (int i = 0; i < 100; ++i) {
+    a.step();
+    b.step();
+  }
+  a.ping += 45;
+  b.ping += 45;
+  const TrackRow loud = a.step(), silent = b.step();
+  EXPECT_FALSE(loud.warnings.empty());
+  EXPECT_TRUE(silent.warnings.empty());
+  EXPECT_EQ(silent.flags, loud.flags);
+  EXPECT_EQ(silent.output.estimate.centre_body_m, loud.output.estimate.centre_body_m);
+}
+
 TEST(CentreTracker, AGapIsFlaggedWarnedAndRecovered) {
   Scenario run{CentreTrackerOptions{}};
   for (int i = 0; i < 100; ++i) run.step();

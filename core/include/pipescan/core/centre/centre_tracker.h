@@ -47,6 +47,9 @@ struct CentreTrackerOptions {
   // give two warnings a flicker, thousands an hour. The per-ping flags are set either way. 0 warns
   // at once. >= 0.
   double episode_min_s = 1.0;
+  // Write those warnings as text into TrackRow::warnings. The live loop turns it off: a text is an
+  // allocation, and its recording keeps the flags, from which a replay writes the same warnings.
+  bool text_warnings = true;
 };
 
 // The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
@@ -60,6 +63,7 @@ void visit_fields(V& v, CentreTrackerOptions& o) {
   v("radius_tolerance_fraction", o.radius_tolerance_fraction);
   v("stale_after_s", o.stale_after_s);
   v("episode_min_s", o.episode_min_s);
+  v.derived("text_warnings", o.text_warnings);
   v.table("ping360", o.mounting.ping360);
   v.table("ping1d", o.mounting.ping1d);
   v.table("estimator", o.estimator);
@@ -149,6 +153,9 @@ class CentreTracker {
   enum EpisodeKind { kNoTelemetry, kPing1dLowConfidence, kPing1dStale, kEpisodeKinds };
   static_assert(kEpisodeKinds == CentreTrackerState::kEpisodeKinds);
   void sensor_episode(EpisodeKind kind, bool now, double t_s, std::vector<std::string>& warnings);
+  // "t = ... s: " + text + more into warnings, unless text_warnings is off.
+  void warn(std::vector<std::string>& warnings, double t_s, std::string_view text,
+            std::string_view more = {}) const;
   void episode(std::uint32_t flags, TrackFlag flag, double t_s, const char* start, const char* end,
                std::vector<std::string>& warnings);
 
