@@ -18,6 +18,7 @@ void read_link_section(const io::ConfigFile& config, LiveOptions& o, std::vector
   s.read("mode", mode);
   o.mode = static_cast<std::uint32_t>(std::max(0, mode));
   s.read("forward_speed_m_s", o.forward_speed_m_s);
+  s.read("back_off_effort", o.back_off_effort);
   s.append_errors_to(errors);
 }
 
@@ -59,6 +60,8 @@ void read_sticks_and_watchdog(const io::ConfigFile& config, LiveOptions& o,
                                    {"confidence_floor", &v.confidence_floor},
                                    {"confidence_grace_s", &v.confidence_grace_s},
                                    {"wall_clearance_m", &v.wall_clearance_m},
+                                   {"back_off_margin_m", &v.back_off_margin_m},
+                                   {"back_off_s", &v.back_off_s},
                                    {"max_run_s", &v.max_run_s},
                                    {"max_distance_m", &v.max_distance_m},
                                    {"max_depth_excursion_m", &v.max_depth_excursion_m},

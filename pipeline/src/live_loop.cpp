@@ -54,6 +54,8 @@ std::vector<std::string> validate(const LiveOptions& o) {
              "in [5, 50] (ArduSub's pilot failsafe wants a steady stream)");
   check.rule("forward_speed_m_s", o.forward_speed_m_s, o.forward_speed_m_s > 0.0 && o.forward_speed_m_s < 3.0,
              "in (0, 3)");
+  check.rule("back_off_effort", o.back_off_effort, o.back_off_effort > 0.0 && o.back_off_effort <= 1.0,
+             "in (0, 1]");
   check.rule("mode", o.mode,
              o.mode == mav::sub_mode::kAltHold || o.mode == mav::sub_mode::kStabilize ||
                  o.mode == mav::sub_mode::kManual,
@@ -78,7 +80,13 @@ struct LiveLoop::Impl {
   double ping1d_speed_of_sound_m_s = ping::kDefaultSpeedOfSound_m_s;
   double next_command_s = 0.0;
   bool started = false, disarm_due = false, disarm_sent = false, sonar_stopped = false;
-  std::array<std::pair<double, double>, kClearanceBins> clearance{};  // (time, clearance) per clock bin
+  // The latest wall point per clock bin of the beam, and its clearance to the hull.
+  struct WallBin {
+    std::optional<double> t_s;
+    double clearance_m = 0.0;
+    Eigen::Vector2d wall_body_m = Eigen::Vector2d::Zero();
+  };
+  std::array<WallBin, kClearanceBins> clearance{};
 
   Impl(const LiveOptions& o, io::AutopilotLink m, io::Ping360Link p, io::Ping1dLink d, LiveEstimator e)
       : options(o),
@@ -94,6 +102,7 @@ struct LiveLoop::Impl {
   void on_ping1d(double t_s, const ping::Message& m);
   void take_telemetry();
   std::optional<double> wall_clearance(double t_s) const;
+  std::optional<Eigen::Vector2d> nearest_wall(double t_s) const;  // the point of that clearance
   core::CentringCommand control(double dt_s);
   void command(double t_s);
   void record(double t_s, bool sent);
@@ -126,7 +135,6 @@ io::Result<std::unique_ptr<LiveLoop>> LiveLoop::create(const LiveOptions& o, Liv
       recorder->mavlink_frame(t, f);
     };
   }
-  for (auto& [t, c] : s->clearance) t = -std::numeric_limits<double>::infinity();
   return std::unique_ptr<LiveLoop>(new LiveLoop(std::move(impl)));
 }
 
@@ -144,7 +152,7 @@ void LiveLoop::Impl::on_ping360(double t_s, const ping::Message& m) {
     const double turn = out->beam_clock_rad / (2.0 * M_PI);
     const auto bin =
         static_cast<std::size_t>(std::clamp(turn - std::floor(turn), 0.0, 0.999999) * kClearanceBins);
-    clearance[bin] = {t_s, clearance_to_box(*out->wall_body_m, options.hull_half_size_m)};
+    clearance[bin] = {t_s, clearance_to_box(*out->wall_body_m, options.hull_half_size_m), *out->wall_body_m};
   }
 }
 
@@ -177,9 +185,18 @@ void LiveLoop::Impl::take_telemetry() {
 
 std::optional<double> LiveLoop::Impl::wall_clearance(double t_s) const {
   std::optional<double> nearest;
-  for (const auto& [t, c] : clearance)
-    if (t_s - t <= kClearanceWindow_s) nearest = std::min(nearest.value_or(c), c);
+  for (const auto& c : clearance)
+    if (c.t_s && t_s - *c.t_s <= kClearanceWindow_s)
+      nearest = std::min(nearest.value_or(c.clearance_m), c.clearance_m);
   return nearest;
+}
+
+std::optional<Eigen::Vector2d> LiveLoop::Impl::nearest_wall(double t_s) const {
+  const WallBin* nearest = nullptr;
+  for (const auto& c : clearance)
+    if (c.t_s && t_s - *c.t_s <= kClearanceWindow_s && (!nearest || c.clearance_m < nearest->clearance_m))
+      nearest = &c;
+  return nearest ? std::optional<Eigen::Vector2d>(nearest->wall_body_m) : std::nullopt;
 }
 
 core::CentringCommand LiveLoop::Impl::control(double dt_s) {
@@ -201,7 +218,11 @@ void LiveLoop::Impl::command(double t_s) {
   const double dt_s = last_command_s ? t_s - *last_command_s : 1.0 / options.command_rate_hz;
   last_command_s = t_s;
   status.command = control(dt_s);
-  const bool drive = status.decision.drive;
+  const auto wall = nearest_wall(t_s);
+  status.backing_off = status.decision.back_off && wall;
+  if (status.backing_off)
+    status.command = core::back_off_command(wall->x(), wall->y(), options.back_off_effort);
+  const bool drive = status.decision.drive || status.backing_off;
   status.sticks = drive ? core::to_sticks(status.command, options.sticks) : core::kNeutralSticks;
   if (drive && status.command.forward_enabled) status.distance_m += options.forward_speed_m_s * dt_s;
   const bool send = started && !options.dry_run;

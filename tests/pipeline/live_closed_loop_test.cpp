@@ -165,3 +165,39 @@ TEST(LiveClosedLoop, NeverArmsWithoutBeingAsked) {
 
 }  // namespace
 }  // namespace pipescan::pipeline
+
+namespace pipescan::pipeline {
+namespace {
+
+// A wall too close: the vehicle is pushed away from it, towards the true centre, for at most
+// back_off_s, then holds neutral. A touchy clearance (15 mm) trips while it swims, without a fault.
+TEST(LiveClosedLoop, AWallTooCloseBacksAwayThenHoldsNeutral) {
+  Rig rig(world("straight.toml", 1), [](LiveOptions& o) { o.supervisor.wall_clearance_m = 0.015; });
+  rig.run_until([&] { return rig.live->status().decision.back_off; }, 60.0);
+  ASSERT_EQ(rig.live->status().decision.reason, core::LiveReason::WallClose);
+  ASSERT_TRUE(rig.live->status().decision.back_off);
+  const double trip_s = rig.t;
+  rig.run_until([&] { return rig.live->status().backing_off; }, trip_s + 0.2);  // the next command cycle
+  ASSERT_TRUE(rig.live->status().backing_off);
+  const auto& c = rig.live->status().command;
+  const Eigen::Vector2d push(c.sway, c.heave);
+  // The true pipe centre seen from the vehicle (body section): where the push should point.
+  const Eigen::Vector2d centre = sim::centre_offset_body_m(rig.emu->pipe(), rig.emu->world().pose());
+  std::printf(
+      "wall close at %.1f s, %.1f mm off the axis: push (%.2f, %.2f), %.0f deg from the centre's "
+      "direction\n",
+      trip_s, 1000 * centre.norm(), push.x(), push.y(),
+      std::acos(push.normalized().dot(centre.normalized())) * 180 / M_PI);
+  EXPECT_NEAR(push.norm(), 0.15, 1e-9);
+  // Within 90 degrees of the centre: the step shortens the distance to the axis (a push straight
+  // away from a corner-near wall point need not aim at the axis itself).
+  EXPECT_GT(push.normalized().dot(centre.normalized()), 0.0) << "pushed towards the wall";
+  rig.run_until([&] { return !rig.live->status().decision.back_off; }, trip_s + 2.0);
+  EXPECT_LE(rig.t - trip_s, 0.5 + 0.06);
+  rig.run_until([&] { return rig.sticks_neutral(); }, rig.t + 0.2);
+  EXPECT_TRUE(rig.sticks_neutral());
+  EXPECT_EQ(rig.live->status().decision.state, core::LiveState::Holding);
+}
+
+}  // namespace
+}  // namespace pipescan::pipeline

@@ -22,6 +22,9 @@ std::vector<std::string> validate(const LiveSupervisorOptions& o) {
              "in [0, 1)");
   check.rule("wall_clearance_m", o.wall_clearance_m,
              std::isfinite(o.wall_clearance_m) && o.wall_clearance_m >= 0.0, ">= 0");
+  check.rule("back_off_margin_m", o.back_off_margin_m,
+             std::isfinite(o.back_off_margin_m) && o.back_off_margin_m >= 0.0, ">= 0");
+  check.rule("back_off_s", o.back_off_s, std::isfinite(o.back_off_s) && o.back_off_s >= 0.0, ">= 0");
   return check.messages();
 }
 
@@ -117,6 +120,15 @@ void LiveSupervisor::stop(double t_s) {
   stop_s_ = t_s;
 }
 
+CentringCommand back_off_command(double wall_x_m, double wall_z_m, double effort) {
+  CentringCommand c;
+  const double n = std::hypot(wall_x_m, wall_z_m);
+  if (n <= 0.0) return c;
+  c.sway = -effort * wall_x_m / n;
+  c.heave = -effort * wall_z_m / n;
+  return c;
+}
+
 LiveReason LiveSupervisor::tripped(const LiveReadings& r) {
   const LiveSupervisorOptions& o = options_;
   auto silent = [&](const std::optional<double>& last, double timeout) {
@@ -152,13 +164,17 @@ LiveDecision LiveSupervisor::update(const LiveReadings& r) {
     if (const LiveReason why = tripped(r); why != LiveReason::None) {
       state_ = LiveState::Holding;
       reason_ = why;
+      held_s_ = r.t_s;
     }
   }
   if (state_ == LiveState::Stopping && (disarm_pending_ || r.t_s - stop_s_ >= options_.stop_neutral_s)) {
     state_ = LiveState::Stopped;
     disarm_pending_ = true;
   }
-  LiveDecision d{state_, reason_, state_ == LiveState::Running, false};
+  LiveDecision d{state_, reason_, state_ == LiveState::Running, false, false};
+  d.back_off = state_ == LiveState::Holding && reason_ == LiveReason::WallClose && r.wall_clearance_m &&
+               *r.wall_clearance_m < options_.wall_clearance_m + options_.back_off_margin_m &&
+               r.t_s - held_s_ < options_.back_off_s;
   if (disarm_pending_ && !disarm_sent_) {
     d.disarm = true;
     disarm_sent_ = true;

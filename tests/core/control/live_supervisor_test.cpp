@@ -52,6 +52,42 @@ TEST(LiveSupervisor, EachWatchdogHoldsNeutralWithItsReasonUntilTheOperatorResume
   }
 }
 
+// Held for a close wall: back off while the clearance is within the margin past the watchdog's, for
+// back_off_s at most, then neutral; only that watchdog backs off; the push points from wall to hull.
+TEST(LiveSupervisor, AWallTooCloseBacksOffUntilTheMarginThenHolds) {
+  LiveSupervisor s;  // clearance 5 mm, margin 10 mm
+  s.start(0.0);
+  s.update(healthy(0.5));
+  LiveReadings close = healthy(1.0);
+  close.wall_clearance_m = 0.002;
+  LiveDecision d = s.update(close);
+  EXPECT_EQ(d.reason, LiveReason::WallClose);
+  EXPECT_FALSE(d.drive);
+  EXPECT_TRUE(d.back_off);
+  close.wall_clearance_m = 0.012;  // past the watchdog, within the margin
+  close.t_s = 1.2;
+  EXPECT_TRUE(s.update(close).back_off);
+  close.wall_clearance_m = 0.016;
+  d = s.update(close);
+  EXPECT_FALSE(d.back_off);
+  EXPECT_EQ(d.state, LiveState::Holding);
+  close.wall_clearance_m = 0.002;
+  close.t_s = 1.6;  // back_off_s (0.5 s) after the trip: neutral however close
+  EXPECT_FALSE(s.update(close).back_off);
+  LiveSupervisor other;
+  other.start(0.0);
+  LiveReadings silent = healthy(5.0);
+  silent.last_ping1d_s = 3.0;
+  silent.wall_clearance_m = 0.001;
+  EXPECT_FALSE(other.update(silent).back_off) << "a silent Ping1D holds neutral";
+  const CentringCommand c = back_off_command(0.2, 0.0, 0.15);  // wall to starboard
+  EXPECT_DOUBLE_EQ(c.sway, -0.15);
+  EXPECT_DOUBLE_EQ(c.heave, 0.0);
+  EXPECT_DOUBLE_EQ(c.surge, 0.0);
+  const CentringCommand below = back_off_command(0.0, -0.2, 0.15);  // wall below: up
+  EXPECT_DOUBLE_EQ(below.heave, 0.15);
+}
+
 TEST(LiveSupervisor, LowConfidenceTripsAfterItsGrace) {
   LiveSupervisor s;
   s.start(0.0);

@@ -43,6 +43,8 @@ struct LiveOptions {
   // The along-pipe distance is dead-reckoned: this speed while the forward command is on (no odometer).
   double forward_speed_m_s = 0.35;
   Eigen::Vector2d hull_half_size_m{0.169, 0.127};  // half width, half height: the wall clearance
+  // Held for a close wall, the push away from it (a share of full thrust; supervisor.back_off_margin_m).
+  double back_off_effort = 0.15;
 };
 std::vector<std::string> validate(const LiveOptions& options);  // empty = valid
 
@@ -52,6 +54,7 @@ struct LiveStatus {
   io::AutopilotState vehicle;
   std::optional<PingOutput> estimate;
   core::CentringCommand command;
+  bool backing_off = false;  // the last command was the push away from a close wall
   core::Sticks sticks;
   double distance_m = 0.0;
   std::optional<double> wall_clearance_m;

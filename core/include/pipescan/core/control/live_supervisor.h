@@ -9,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include "pipescan/core/centre/centring_controller.h"
+
 namespace pipescan::core {
 
 struct LiveSupervisorOptions {
@@ -19,6 +21,11 @@ struct LiveSupervisorOptions {
   double confidence_grace_s = 1.0;   // ... for this long: neutral
   double wall_clearance_m =
       0.005;  // the nearest wall point closer to the hull than this (a centred Heavy in 46 cm: 19 mm)
+  // Held for a close wall, back away from it until the clearance is this much beyond wall_clearance_m
+  // or for back_off_s at most (the wall points are a turn old: the push must not cross the pipe),
+  // then neutral; 0 holds neutral at once. >= 0.
+  double back_off_margin_m = 0.01;
+  double back_off_s = 0.5;
   double max_run_s = 600.0;
   double max_distance_m = 100.0;
   double max_depth_excursion_m = 0.5;  // from the depth at the start
@@ -59,8 +66,14 @@ struct LiveDecision {
   LiveState state = LiveState::Idle;
   LiveReason reason = LiveReason::None;  // why it is not Running (the first cause)
   bool drive = false;                    // send the controller's commands
+  bool back_off = false;                 // held for a close wall: push away from it (back_off_command)
   bool disarm = false;                   // send a disarm now (once)
 };
+
+// The push away from the nearest wall point (body section: x starboard, z up, about the hull's
+// centre): sway and heave of `effort` (a share of full thrust) along the direction from the wall to the
+// hull, nothing else. A wall point at the hull's centre gives no push.
+CentringCommand back_off_command(double wall_x_m, double wall_z_m, double effort);
 
 class LiveSupervisor {
  public:
@@ -81,6 +94,7 @@ class LiveSupervisor {
   LiveReason reason_ = LiveReason::None;
   double start_s_ = 0.0, stop_s_ = 0.0;
   std::optional<double> start_depth_m_, low_confidence_since_s_;
+  double held_s_ = 0.0;  // when the last watchdog tripped
   bool disarm_pending_ = false, disarm_sent_ = false;
 };
 
