@@ -1,0 +1,138 @@
+// The live module's traversal goal over many seeds of the closed-loop world (a 20 m pipe with
+// deformations, a bend and a 0.2 m/s current): every seed reaches the end with a centring RMSE within
+// 2 cm. PIPESCAN_LIVE_SEEDS seeds (10 in CI; the documented suite runs 50); it writes live_seeds.csv
+// (one row a seed), live_error_along_pipe.csv and .png (the error's RMS and worst by metre of pipe) into
+// the working folder. Wall contact is counted and written, not yet held to zero (docs/live.md).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include "headless_gui.h"
+#include "pipescan/pipeline/live_loop.h"
+#include "pipescan/sim/emulator/emulator.h"
+#include "pipescan/sim/emulator/world_config.h"
+#include "pipescan/sim/simulation.h"
+#include "pipescan/viz/plot.h"
+#include "pipescan/viz/png_file.h"
+
+namespace pipescan::pipeline {
+namespace {
+
+// The error counts from kSettle_s: the arm (0.5 s after the start) and the estimate's first turns.
+constexpr double kTick_s = 0.005, kSettle_s = 5.0, kLength_m = 20.0, kLimit_s = 200.0;
+constexpr int kDefaultSeeds = 10;
+constexpr std::size_t kBins = 20;  // one a metre
+
+struct SeedResult {
+  int seed = 0;
+  double time_s = 0.0, distance_m = 0.0, rmse_m = 0.0, max_m = 0.0;
+  std::size_t contacts = 0;
+  std::vector<double> bin_sum_sq = std::vector<double>(kBins, 0.0), bin_max = std::vector<double>(kBins, 0.0);
+  std::vector<std::size_t> bin_n = std::vector<std::size_t>(kBins, 0);
+};
+
+SeedResult traverse(int seed) {
+  auto w = sim::load_emulator_options(std::filesystem::path(PIPESCAN_SOURCE_DIR) / "datasets" / "worlds" /
+                                      "deformed_bend_flow.toml");
+  EXPECT_TRUE(w);
+  w->seed = seed;
+  w->ports.mavlink = w->ports.ping360 = w->ports.ping1d = 0;
+  auto emu = std::move(*sim::Emulator::create(*w));
+  LiveOptions o;
+  o.mavlink = "udpout:" + io::to_string(emu->mavlink_endpoint());
+  o.ping360 = "udpout:" + io::to_string(emu->ping360_endpoint());
+  o.ping1d = "udpout:" + io::to_string(emu->ping1d_endpoint());
+  o.arm = true;
+  o.estimator.radius_m = w->pipe.radius_m;
+  o.supervisor.wall_clearance_m = 0.0;  // no operator to resume: contacts are counted instead
+  auto live = std::move(*LiveLoop::create(o));
+  const double start = emu->world().station_m();
+  SeedResult r;
+  r.seed = seed;
+  double t = 0.0, sum_sq = 0.0;
+  std::size_t n = 0, contacts_at_settle = 0;
+  live->start(t);
+  while (emu->world().station_m() - start < kLength_m && t < kLimit_s) {
+    emu->receive(t);
+    live->poll(t);
+    t += kTick_s;
+    emu->advance_to(t);
+    if (t < kSettle_s) {
+      contacts_at_settle = emu->world().contacts().size();
+      continue;
+    }
+    const double e = sim::centre_offset_body_m(emu->pipe(), emu->world().pose()).norm();
+    sum_sq += e * e;
+    r.max_m = std::max(r.max_m, e);
+    ++n;
+    const double along = std::clamp(emu->world().station_m() - start, 0.0, kLength_m - 1e-9);
+    const auto bin = static_cast<std::size_t>(along / kLength_m * kBins);
+    r.bin_sum_sq[bin] += e * e;
+    r.bin_max[bin] = std::max(r.bin_max[bin], e);
+    ++r.bin_n[bin];
+  }
+  r.time_s = t;
+  r.distance_m = emu->world().station_m() - start;
+  r.rmse_m = n ? std::sqrt(sum_sq / static_cast<double>(n)) : 0.0;
+  r.contacts = emu->world().contacts().size() - contacts_at_settle;
+  return r;
+}
+
+void write_along_pipe(const std::vector<SeedResult>& results) {
+  std::ofstream csv("live_error_along_pipe.csv");
+  csv << "station_from_m,station_to_m,rms_error_mm,max_error_mm\n";
+  viz::PlotOptions po;
+  po.title = "pipescan-live against the emulator: centring error along the pipe, " +
+             std::to_string(results.size()) + " seeds";
+  po.x_label = "distance along the pipe (m)";
+  po.y_label = "true centring error (mm)";
+  viz::Plot plot(po);
+  viz::PlotSeries rms{"RMS over the seeds", {}, {}, QColor(31, 119, 180)},
+      worst{"worst", {}, {}, QColor(214, 39, 40)};
+  for (std::size_t b = 0; b < kBins; ++b) {
+    double s = 0.0, mx = 0.0;
+    std::size_t n = 0;
+    for (const auto& r : results) s += r.bin_sum_sq[b], n += r.bin_n[b], mx = std::max(mx, r.bin_max[b]);
+    const double from = kLength_m * static_cast<double>(b) / kBins, to = from + kLength_m / kBins;
+    const double rms_mm = n ? 1000.0 * std::sqrt(s / static_cast<double>(n)) : NAN;
+    const double max_mm = n ? 1000.0 * mx : NAN;
+    csv << from << ',' << to << ',' << rms_mm << ',' << max_mm << '\n';
+    for (auto* series : {&rms, &worst}) series->x.push_back(0.5 * (from + to));
+    rms.y.push_back(rms_mm);
+    worst.y.push_back(max_mm);
+  }
+  plot.add_series(rms);
+  plot.add_series(worst);
+  plot.add_hline(20.0, QColor(120, 120, 120), "goal: RMSE 20 mm");
+  EXPECT_TRUE(viz::write_png(plot.render(), "live_error_along_pipe.png"));
+}
+
+TEST(LiveSeeds, EverySeedReachesTheEndCentredWithin2cm) {
+  test::ensure_headless_gui();
+  const char* env = std::getenv("PIPESCAN_LIVE_SEEDS");
+  const int seeds = env ? std::max(1, std::atoi(env)) : kDefaultSeeds;
+  std::vector<SeedResult> results;
+  std::ofstream csv("live_seeds.csv");
+  csv << "seed,time_s,distance_m,rmse_mm,max_error_mm,contact_steps\n";
+  for (int seed = 1; seed <= seeds; ++seed) {
+    results.push_back(traverse(seed));
+    const SeedResult& r = results.back();
+    csv << r.seed << ',' << r.time_s << ',' << r.distance_m << ',' << 1000 * r.rmse_m << ',' << 1000 * r.max_m
+        << ',' << r.contacts << '\n';
+    EXPECT_GE(r.distance_m, kLength_m) << "seed " << seed;
+    EXPECT_LE(r.rmse_m, 0.02) << "seed " << seed;
+  }
+  write_along_pipe(results);
+  std::size_t touched = 0;
+  for (const auto& r : results) touched += r.contacts > 0 ? 1 : 0;
+  std::printf("%d seeds: %zu touched the wall\n", seeds, touched);
+}
+
+}  // namespace
+}  // namespace pipescan::pipeline
