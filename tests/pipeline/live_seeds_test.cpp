@@ -32,6 +32,7 @@ constexpr std::size_t kBins = 20;  // one a metre
 struct SeedResult {
   int seed = 0;
   double time_s = 0.0, distance_m = 0.0, rmse_m = 0.0, max_m = 0.0;
+  double rmse_x_m = 0.0, rmse_z_m = 0.0;  // lateral and vertical parts
   std::size_t contacts = 0;
   std::vector<double> bin_sum_sq = std::vector<double>(kBins, 0.0), bin_max = std::vector<double>(kBins, 0.0);
   std::vector<std::size_t> bin_n = std::vector<std::size_t>(kBins, 0);
@@ -55,7 +56,7 @@ SeedResult traverse(int seed) {
   const double start = emu->world().station_m();
   SeedResult r;
   r.seed = seed;
-  double t = 0.0, sum_sq = 0.0;
+  double t = 0.0, sum_sq = 0.0, sum_sq_x = 0.0, sum_sq_z = 0.0;
   std::size_t n = 0, contacts_at_settle = 0;
   live->start(t);
   while (emu->world().station_m() - start < kLength_m && t < kLimit_s) {
@@ -67,8 +68,11 @@ SeedResult traverse(int seed) {
       contacts_at_settle = emu->world().contacts().size();
       continue;
     }
-    const double e = sim::centre_offset_body_m(emu->pipe(), emu->world().pose()).norm();
+    const Eigen::Vector2d offset = sim::centre_offset_body_m(emu->pipe(), emu->world().pose());
+    const double e = offset.norm();
     sum_sq += e * e;
+    sum_sq_x += offset.x() * offset.x();
+    sum_sq_z += offset.y() * offset.y();
     r.max_m = std::max(r.max_m, e);
     ++n;
     const double along = std::clamp(emu->world().station_m() - start, 0.0, kLength_m - 1e-9);
@@ -80,6 +84,8 @@ SeedResult traverse(int seed) {
   r.time_s = t;
   r.distance_m = emu->world().station_m() - start;
   r.rmse_m = n ? std::sqrt(sum_sq / static_cast<double>(n)) : 0.0;
+  r.rmse_x_m = n ? std::sqrt(sum_sq_x / static_cast<double>(n)) : 0.0;
+  r.rmse_z_m = n ? std::sqrt(sum_sq_z / static_cast<double>(n)) : 0.0;
   r.contacts = emu->world().contacts().size() - contacts_at_settle;
   return r;
 }
@@ -119,12 +125,13 @@ TEST(LiveSeeds, EverySeedReachesTheEndCentredWithin2cm) {
   const int seeds = env ? std::max(1, std::atoi(env)) : kDefaultSeeds;
   std::vector<SeedResult> results;
   std::ofstream csv("live_seeds.csv");
-  csv << "seed,time_s,distance_m,rmse_mm,max_error_mm,contact_steps\n";
+  csv << "seed,time_s,distance_m,rmse_mm,rmse_x_mm,rmse_z_mm,max_error_mm,contact_steps\n";
   for (int seed = 1; seed <= seeds; ++seed) {
     results.push_back(traverse(seed));
     const SeedResult& r = results.back();
-    csv << r.seed << ',' << r.time_s << ',' << r.distance_m << ',' << 1000 * r.rmse_m << ',' << 1000 * r.max_m
-        << ',' << r.contacts << '\n';
+    csv << r.seed << ',' << r.time_s << ',' << r.distance_m << ',' << 1000 * r.rmse_m << ','
+        << 1000 * r.rmse_x_m << ',' << 1000 * r.rmse_z_m << ',' << 1000 * r.max_m << ',' << r.contacts
+        << '\n';
     EXPECT_GE(r.distance_m, kLength_m) << "seed " << seed;
     EXPECT_LE(r.rmse_m, 0.02) << "seed " << seed;
   }
