@@ -18,5 +18,9 @@ set_target_properties(pipescan_view_app PROPERTIES AUTOMOC ON)
 target_include_directories(pipescan_view_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pipescan_view_app PUBLIC pipescan::reports pipescan::viz pipescan_app_common Qt6::Widgets
                       PRIVATE pipescan_warnings)
+# Qt Widgets, CLI11, Eigen and the options and result headers dominate every file's compile time:
+# precompiled once.
+target_precompile_headers(pipescan_view_app PRIVATE <QtWidgets> <CLI/CLI.hpp> <Eigen/Core>
+                          <pipescan/pipeline/inspection_options.h> <pipescan/reports/inspection_result.h>)
 add_executable(pipescan-view main.cpp)
 target_link_libraries(pipescan-view PRIVATE pipescan_view_app pipescan_warnings)

@@ -4,6 +4,7 @@
 #include <QMetaObject>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "pipescan/reports/batch.h"
 #include "pipescan/reports/inspection_analysis.h"
@@ -72,6 +73,11 @@ bool Document::open(const std::filesystem::path& path, const pipeline::Inspectio
   problems_.clear();
   for (const auto& w : session_.warnings) problems_ << QString::fromStdString(w);
   cursor_s_ = 0.0;
+  cursor_ping_.reset();
+  unreadable_.clear();
+  pending_options_.reset();
+  pending_extractor_.reset();
+  analysis_error_.clear();
   start_index();
   start_analysis();
   emit opened();
@@ -99,7 +105,10 @@ void Document::start_index() {
         index_.append(chunk);
         for (const auto& p : problems) problems_ << "index: " + text_of(p);
         if (!problems.empty()) emit problemsChanged();
-        if (was_empty && index_.size() > 0) cursor_s_ = index_.entries()[index_.turn_end(0)].t_s;
+        if (was_empty && index_.size() > 0) {
+          cursor_ping_ = index_.turn_end(0);
+          cursor_s_ = index_.entries()[*cursor_ping_].t_s;
+        }
         emit progressChanged(tr("Indexing"), fraction);
         emit indexChanged();
       });
@@ -118,7 +127,8 @@ void Document::start_index() {
 void Document::start_analysis() {
   analysing_ = true;
   const int generation = analysis_generation_;
-  analysis_worker_ = std::thread([this, session = session_, options = options_, generation] {
+  analysis_worker_ = std::thread([this, session = session_, options = pending_options_.value_or(options_),
+                                  generation] {
     auto result = reports::analyse_inspection(session, options, {}, [this](double fraction) {
       QMetaObject::invokeMethod(this, [this, fraction] { emit progressChanged(tr("Analysing"), fraction); });
       return !stop_analysis_.load();
@@ -133,9 +143,16 @@ void Document::start_analysis() {
       if (generation != analysis_generation_) return;
       analysing_ = false;
       if (shared) {
+        if (result_) previous_ = result_;
         result_ = shared;
+        if (pending_options_) options_ = *std::exchange(pending_options_, std::nullopt);
+        if (pending_extractor_) extractor_ = std::move(pending_extractor_);
+        analysis_error_.clear();
         for (const auto& w : shared->warnings) problems_ << QString::fromStdString(w);
       } else {
+        pending_options_.reset();
+        pending_extractor_.reset();
+        analysis_error_ = error;
         problems_ << "analysis: " + error;
       }
       emit problemsChanged();
@@ -153,9 +170,8 @@ void Document::reanalyse(const pipeline::InspectionOptions& options) {
   }
   cancel_analysis();
   ++analysis_generation_;
-  if (result_) previous_ = result_;
-  options_ = options;
-  extractor_ = std::make_unique<core::RangeExtractor>(resolved->ranges);
+  pending_options_ = options;
+  pending_extractor_ = std::make_unique<core::RangeExtractor>(resolved->ranges);
   start_analysis();
   emit analysisChanged();
 }
@@ -173,14 +189,19 @@ void Document::wait_until_ready() {
 }
 
 std::shared_ptr<const pipeline::DecodedProfile> Document::profile(std::size_t ping) {
-  if (!source_ || ping >= index_.size()) return nullptr;
+  if (!source_ || ping >= index_.size() || unreadable_.count(ping)) return nullptr;
   auto p = source_->read(ping, index_.entries()[ping]);
   if (!p) {
-    problems_ << text_of(p.error());
-    emit problemsChanged();
+    unreadable_.insert(ping);
+    add_problem(text_of(p.error()));
     return nullptr;
   }
   return *p;
+}
+
+void Document::add_problem(const QString& problem) {
+  problems_ << problem;
+  emit problemsChanged();
 }
 
 std::optional<reports::PingRecord> Document::record(std::size_t ping) const {
@@ -239,17 +260,27 @@ double Document::end_s() const { return index_.size() ? index_.max_t_s() : 0.0; 
 
 void Document::set_cursor(double t_s) {
   const double t = std::clamp(t_s, start_s(), end_s());
-  if (t == cursor_s_) return;
+  const auto ping = index_.at_time(t);
+  if (t == cursor_s_ && ping == cursor_ping_) return;
   cursor_s_ = t;
+  cursor_ping_ = ping;
   emit cursorChanged(t);
+}
+
+void Document::set_cursor_ping(std::size_t ping) {
+  if (ping >= index_.size()) return;
+  if (cursor_ping_ == ping) return;
+  cursor_ping_ = ping;
+  cursor_s_ = index_.entries()[ping].t_s;
+  emit cursorChanged(cursor_s_);
 }
 
 void Document::step_pings(int pings) {
   const auto at = cursor_ping();
   if (!at) return;
   const auto target = static_cast<long long>(*at) + pings;
-  const auto clamped = std::clamp<long long>(target, 0, static_cast<long long>(index_.size()) - 1);
-  set_cursor(index_.entries()[static_cast<std::size_t>(clamped)].t_s);
+  set_cursor_ping(
+      static_cast<std::size_t>(std::clamp<long long>(target, 0, static_cast<long long>(index_.size()) - 1)));
 }
 
 }  // namespace pipescan::view

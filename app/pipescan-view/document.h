@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include "pipescan/core/sonar/range_extractor.h"
@@ -28,8 +29,13 @@ class Document : public QObject {
   // Opens a Ping360 log or a session folder; base holds the command line's options (the session's
   // values go under them, as in `report`). Returns false with *error set when it cannot be opened.
   bool open(const std::filesystem::path& path, const pipeline::InspectionOptions& base, QString* error);
-  // Analyses again with other options (the tuning panel); the old result stays until the new one is in.
+  // Analyses again with other options (the tuning panel); the old result and its options stay until
+  // the new one is in (a cancel or a failure keeps them).
   void reanalyse(const pipeline::InspectionOptions& options);
+  // The last analysis's failure ("" after a success).
+  QString analysis_error() const { return analysis_error_; }
+  // A problem met by a front end (an export, an open): listed with the document's own.
+  void add_problem(const QString& problem);
   void cancel_analysis();
   // Blocks until both workers are done (scripted runs and tests).
   void wait_until_ready();
@@ -60,8 +66,11 @@ class Document : public QObject {
   double start_s() const;
   double end_s() const;
   double cursor_s() const { return cursor_s_; }
-  std::optional<std::size_t> cursor_ping() const { return index_.at_time(cursor_s_); }
+  // The cursor's ping: the last at or before its time, or the one set (a log's clock may repeat or
+  // step back, so a time alone does not name every ping).
+  std::optional<std::size_t> cursor_ping() const { return cursor_ping_; }
   void set_cursor(double t_s);
+  void set_cursor_ping(std::size_t ping);
   void step_pings(int pings);  // to the ping that many before or after the cursor's
 
  signals:
@@ -82,9 +91,15 @@ class Document : public QObject {
   pipeline::ProfileIndex index_;
   std::unique_ptr<pipeline::ProfileSource> source_;
   std::unique_ptr<core::RangeExtractor> extractor_;
+  // Options and extractor of an analysis still running: they become options_ and extractor_ with its result.
+  std::optional<pipeline::InspectionOptions> pending_options_;
+  std::unique_ptr<core::RangeExtractor> pending_extractor_;
+  std::set<std::size_t> unreadable_;  // pings whose profile could not be read (reported once)
+  QString analysis_error_;
   std::shared_ptr<const reports::InspectionResult> result_, previous_;
   QStringList problems_;
   double cursor_s_ = 0.0;
+  std::optional<std::size_t> cursor_ping_;
   bool indexing_ = false, analysing_ = false;
   std::thread index_worker_, analysis_worker_;
   std::atomic<bool> stop_index_{false}, stop_analysis_{false};

@@ -26,6 +26,19 @@ LabelPanel::LabelPanel(Document& document, QWidget* parent) : QWidget(parent), d
   column->addLayout(row, 1);
   column->addWidget(status_);
   connect(ascan_, &AscanView::rangePicked, this, &LabelPanel::label_range);
+  connect(this, &LabelPanel::failed, this, [this](const QString& message) {
+    status_->setText(tr("NOT SAVED: ") + message);
+    status_->setStyleSheet("color: #b00");
+    document_.add_problem(tr("labels: ") + message);
+  });
+  // Another log opened: this session's pings are not its pings.
+  connect(&document_, &Document::opened, this, [this] {
+    if (!session_) return;
+    session_.reset();
+    ascan_->set_ping(std::nullopt);
+    ascan_->set_marks(std::nullopt, std::nullopt);
+    status_->setText(tr("Labeling ended: another log was opened."));
+  });
   fan_->set_labeling(true);
   connect(fan_, &FanView::rangePicked, this, &LabelPanel::label_range);
   const std::pair<QKeySequence, void (LabelPanel::*)()> keys[] = {
@@ -79,8 +92,9 @@ bool LabelPanel::start(const std::filesystem::path& labels_file, const pipeline:
 double LabelPanel::now_s() const { return static_cast<double>(clock_.elapsed()) / kMsPerS; }
 
 void LabelPanel::check(const io::Result<void>& ok) {
-  if (!ok) emit failed(QString::fromStdString(io::to_string(ok.error())));
   show_current();
+  if (!ok) emit failed(QString::fromStdString(io::to_string(ok.error())));
+  status_->setStyleSheet(ok ? QString() : status_->styleSheet());
   emit labelChanged();
 }
 
@@ -121,7 +135,7 @@ void LabelPanel::show_current() {
     ascan_->set_marks(std::nullopt, std::nullopt);
     return;
   }
-  document_.set_cursor(c->t_s);
+  document_.set_cursor_ping(c->ping_index);
   ascan_->set_ping(c->ping_index);
   const auto label = session_->label_of(c->ping_index);
   ascan_->set_marks(c->suggestion_m, label ? label->range_m : std::nullopt);

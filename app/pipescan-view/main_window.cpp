@@ -205,7 +205,7 @@ bool MainWindow::open_path(const QString& path) {
   QString error;
   if (!document_.open(path.toStdString(), base_, &error)) {
     if (isVisible()) QMessageBox::warning(this, tr("Cannot open"), error);
-    problems_->addItem(error);
+    document_.add_problem(error);
     return false;
   }
   add_recent(path);
@@ -280,19 +280,22 @@ void MainWindow::export_png() {
 
 bool MainWindow::export_png_to(const QString& name, QSize size, const QString& file) {
   const auto written = viz::write_png(render(name, size), file.toStdString());
-  if (!written) problems_->addItem(QString::fromStdString(io::to_string(written.error())));
+  if (!written) document_.add_problem(QString::fromStdString(io::to_string(written.error())));
   return written.has_value();
 }
 
 bool MainWindow::export_csv_to(const QString& folder) {
   const auto* r = document_.result();
-  if (!r) return false;
+  if (!r) {
+    document_.add_problem(tr("CSV export: no analysis yet"));
+    return false;
+  }
   reports::TimeWindow window;
   if (const auto& loop = playback_.loop()) window = {loop->first, loop->second};
   const std::filesystem::path out = folder.toStdString();
   auto ok = reports::write_pings_csv(out / "pings.csv", *r, window);
   if (ok) ok = reports::write_sections_csv(out / "sections.csv", *r, window);
-  if (!ok) problems_->addItem(QString::fromStdString(io::to_string(ok.error())));
+  if (!ok) document_.add_problem(QString::fromStdString(io::to_string(ok.error())));
   return ok.has_value();
 }
 

@@ -48,7 +48,7 @@ void OptionForm::heading(const std::string& path) {
   layout_->addRow(label);
 }
 
-void OptionForm::row(const std::string& key, QWidget* editor, std::function<void()> store_fn,
+void OptionForm::row(const std::string& key, QWidget* editor, std::function<bool()> store_fn,
                      std::function<void()> load_fn) {
   const QString tip = tooltip(key);
   editor->setToolTip(tip);
@@ -63,28 +63,47 @@ void OptionForm::row(const std::string& key, QWidget* editor, std::function<void
 void OptionForm::add(const std::string& key, double& field) {
   auto* box = number_box(-kLimit);
   row(
-      key, box, [box, &field] { field = box->value(); }, [box, &field] { box->setValue(field); });
+      key, box,
+      [box, &field] {
+        field = box->value();
+        return true;
+      },
+      [box, &field] { box->setValue(field); });
 }
 
 void OptionForm::add(const std::string& key, int& field) {
   auto* box = new QSpinBox;
   box->setRange(-kMaxInt, kMaxInt);
   row(
-      key, box, [box, &field] { field = box->value(); }, [box, &field] { box->setValue(field); });
+      key, box,
+      [box, &field] {
+        field = box->value();
+        return true;
+      },
+      [box, &field] { box->setValue(field); });
 }
 
 void OptionForm::add(const std::string& key, std::size_t& field) {
   auto* box = new QSpinBox;
   box->setRange(0, kMaxInt);
   row(
-      key, box, [box, &field] { field = static_cast<std::size_t>(box->value()); },
+      key, box,
+      [box, &field] {
+        field = static_cast<std::size_t>(box->value());
+        return true;
+      },
       [box, &field] { box->setValue(static_cast<int>(std::min<std::size_t>(field, kMaxInt))); });
 }
 
 void OptionForm::add(const std::string& key, bool& field) {
   auto* box = new QCheckBox;
   row(
-      key, box, [box, &field] { field = box->isChecked(); }, [box, &field] { box->setChecked(field); });
+      key, box,
+      [box, &field] {
+        field = box->isChecked();
+        return true;
+      },
+      [box, &field] { box->setChecked(field); });
 }
 
 void OptionForm::add(const std::string& key, std::optional<double>& field) {
@@ -92,7 +111,10 @@ void OptionForm::add(const std::string& key, std::optional<double>& field) {
   box->setSpecialValueText(tr("off"));  // 0 = off, as in the config
   row(
       key, box,
-      [box, &field] { field = box->value() > 0.0 ? std::optional<double>(box->value()) : std::nullopt; },
+      [box, &field] {
+        field = box->value() > 0.0 ? std::optional<double>(box->value()) : std::nullopt;
+        return true;
+      },
       [box, &field] { box->setValue(field.value_or(0.0)); });
 }
 
@@ -100,8 +122,9 @@ void OptionForm::add(const std::string& key, std::vector<double>& field) {
   add_numbers(
       key, [&field] { return field; },
       [&field](const std::vector<double>& v) {
+        if (v.empty()) return false;
         field = v;
-        return !v.empty();
+        return true;
       });
 }
 
@@ -118,7 +141,9 @@ void OptionForm::add_numbers(const std::string& key, std::function<std::vector<d
           v.push_back(part.trimmed().toDouble(&one));
           ok = ok && one && std::isfinite(v.back());
         }
-        edit->setStyleSheet(ok && set(v) ? QString() : "background: #fcc");
+        const bool valid = ok && set(v);
+        edit->setStyleSheet(valid ? QString() : "background: #fcc");
+        return valid;
       },
       [edit, get] {
         QStringList parts;
@@ -132,12 +157,19 @@ void OptionForm::add_choice(const std::string& key, const std::vector<std::strin
   auto* box = new QComboBox;
   for (const auto& n : names) box->addItem(QString::fromStdString(n));
   row(
-      key, box, [box, set] { set(box->currentText().toStdString()); },
+      key, box,
+      [box, set] {
+        set(box->currentText().toStdString());
+        return true;
+      },
       [box, get] { box->setCurrentText(QString::fromStdString(get())); });
 }
 
-void OptionForm::store() {
-  for (auto& b : bindings_) b.store();
+std::vector<std::string> OptionForm::store() {
+  std::vector<std::string> failed;
+  for (auto& b : bindings_)
+    if (!b.store()) failed.push_back(b.key);
+  return failed;
 }
 
 void OptionForm::load() {

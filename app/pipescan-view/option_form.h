@@ -24,8 +24,9 @@ class OptionForm : public QWidget {
   // A table of fields under its dotted config name ("ranges", "inspect.section_fit").
   template <class S>
   void add_table(const std::string& path, S& options, const std::set<std::string>& skip = {});
-  void store();  // editors -> fields
-  void load();   // fields -> editors
+  // Editors -> fields; the keys whose text is not a valid value (those fields keep their value).
+  std::vector<std::string> store();
+  void load();  // fields -> editors
   // The config key of every editor, and its tooltip (tests).
   std::vector<std::pair<std::string, QString>> keys() const;
   QWidget* editor(const std::string& key) const;
@@ -49,12 +50,13 @@ class OptionForm : public QWidget {
                    std::function<bool(const std::vector<double>&)> set);
   void add_choice(const std::string& key, const std::vector<std::string>& names,
                   std::function<std::string()> get, std::function<void(const std::string&)> set);
-  void row(const std::string& key, QWidget* editor, std::function<void()> store, std::function<void()> load);
+  void row(const std::string& key, QWidget* editor, std::function<bool()> store, std::function<void()> load);
   QFormLayout* layout_;
   struct Binding {
     std::string key;
     QWidget* editor;
-    std::function<void()> store, load;
+    std::function<bool()> store;
+    std::function<void()> load;
   };
   std::vector<Binding> bindings_;
 };

@@ -95,9 +95,11 @@ void TuningPanel::reset() {
 }
 
 QStringList TuningPanel::check() {
-  form_->store();
   QStringList problems;
+  for (const auto& key : form_->store())
+    problems << QString::fromStdString(key) + tr(": not a list of numbers");
   add_problems(problems, working_.ranges);
+  add_problems(problems, working_.tracker);
   add_problems(problems, working_.centre_smoothing);
   add_problems(problems, working_.sections);
   add_problems(problems, working_.fit);
@@ -117,6 +119,7 @@ bool TuningPanel::apply() {
     return false;
   }
   status_->setText(tr("Analysing…"));
+  applied_ = true;
   document_.reanalyse(working_);
   return true;
 }
@@ -125,7 +128,13 @@ void TuningPanel::show_comparison() {
   const auto* after = document_.result();
   const auto* before = document_.previous_result();
   if (document_.analysing() || !after) return;
-  status_->setText(tr("Analysed with these options."));
+  if (applied_) {
+    applied_ = false;
+    const QString error = document_.analysis_error();
+    status_->setText(error.isEmpty() ? tr("Analysed with these options.")
+                                     : tr("Not analysed (the result shown is the earlier one): ") + error);
+    if (!error.isEmpty()) return;
+  }
   const QStringList names = {tr("pings with a range"), tr("reliable sections"), tr("defects"),
                              tr("worst area loss %"), tr("worst ovality %")};
   const QStringList a = totals(*after), b = before ? totals(*before) : QStringList();

@@ -33,6 +33,7 @@ class TuningPanel : public QWidget {
   OptionForm* form_ = nullptr;
   QLabel* status_;
   QLabel* comparison_;
+  bool applied_ = false;  // an Apply whose analysis has not reported yet
 };
 
 }  // namespace pipescan::view

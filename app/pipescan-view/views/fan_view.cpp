@@ -43,7 +43,10 @@ FanView::FanView(Document& document, QWidget* parent) : QWidget(parent), documen
   connect(&document_, &Document::cursorChanged, this, [this] { update(); });
   connect(&document_, &Document::opened, this, [this] { fan_.reset(); });
   for (auto signal : {&Document::analysisChanged, &Document::indexChanged})
-    connect(&document_, signal, this, [this] { update(); });
+    connect(&document_, signal, this, [this] {
+      cache_key_ = -1;  // a new result redraws the same ping's turn
+      update();
+    });
 }
 
 // The look button in the corner: palette, gain, contrast, range.

@@ -135,7 +135,7 @@ io::Result<LabelSession> LabelSession::open(const std::filesystem::path& labels_
     if (!rows) return tl::unexpected(rows.error());
     for (auto& l : *rows) {
       if (l.log != s.log_) {
-        if (!unsure) s.foreign_.push_back(std::move(l));
+        (unsure ? s.foreign_unsure_ : s.foreign_).push_back(std::move(l));
       } else if (unsure) {
         s.unsure_.insert(l.ping_index);
       } else {
@@ -191,7 +191,7 @@ io::Result<void> LabelSession::save() const {
   std::vector<io::RangeLabel> rows = foreign_;
   for (const auto& [index, l] : labels_) rows.push_back(l);
   if (auto ok = io::write_range_labels(file_, rows); !ok) return ok;
-  std::vector<io::RangeLabel> unsure;
+  std::vector<io::RangeLabel> unsure = foreign_unsure_;
   for (std::size_t index : unsure_) {
     io::RangeLabel l;
     l.log = log_;

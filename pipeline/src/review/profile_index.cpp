@@ -16,6 +16,7 @@ constexpr std::size_t kLastWindowBytes = 1 << 20;
 constexpr double kGradPerTurn = io::ping::kPing360GradPerTurn;
 // A pause longer than this between pings ends a turn (a stopped head, a paused log).
 constexpr double kTurnMaxGap_s = 5.0;
+constexpr double kMinStepGrad = 1.0;  // the Ping360's finest step
 
 // Head travel from a to b, the short way round (gradians, signed).
 double step_grad(double a, double b) {
@@ -96,8 +97,10 @@ std::size_t ProfileIndex::walk_turn(std::size_t from, int step) const {
     if (std::abs(b.t_s - a.t_s) > kTurnMaxGap_s) break;
     if (d != 0.0 && direction != 0.0 && (d > 0) != (direction > 0)) break;  // a sector's end
     if (d != 0.0) direction = d;
-    if (travel + std::abs(d) >= kGradPerTurn) break;
-    travel += std::abs(d);
+    // A head that pings without moving counts a grad a ping, so a parked head ends a "turn" too.
+    const double moved = std::max(std::abs(d), kMinStepGrad);
+    if (travel + moved >= kGradPerTurn) break;
+    travel += moved;
     at = next;
   }
   return at;

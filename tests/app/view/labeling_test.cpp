@@ -110,6 +110,19 @@ TEST(ViewLabeling, AClickOnTheFanLabelsItsRange) {
   EXPECT_NEAR(*label->range_m, 0.2, 2 * px_m);
 }
 
+// Another log opened while labeling ends the session: no label of one log lands on another's pings.
+TEST(ViewLabeling, OpeningAnotherLogEndsTheSession) {
+  const auto file = fresh_labels("switch.csv");
+  Labeling l = start(file);
+  key(l, Qt::Key_Return);
+  ASSERT_TRUE(l.w->window.open_path(QString::fromStdString((kSim / "dent_and_constriction").string())));
+  EXPECT_EQ(l.panel->session(), nullptr);
+  key(l, Qt::Key_Return);  // nothing to label now
+  const auto rows = io::read_range_labels(file);
+  ASSERT_TRUE(rows);
+  EXPECT_EQ(rows->size(), 1U);
+}
+
 // Two labelers on the same profiles: the app's comparison gives their agreement.
 TEST(ViewLabeling, TwoLabelersAgreementIsShownInTheApp) {
   const auto first = fresh_labels("first.csv"), second = fresh_labels("second.csv");

@@ -5,7 +5,9 @@
 // problems listed.
 #include <QApplication>
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QImage>
+#include <QLineEdit>
 #include <QScreen>
 #include <QSpinBox>
 #include <QTest>
@@ -43,9 +45,13 @@ TEST(ViewApp, OpensASessionWithEveryProfileIndexedAndAnalysed) {
   EXPECT_GT(d.cursor_s(), d.start_s());
   const auto first = d.index().turn_start(*d.cursor_ping());
   EXPECT_EQ(first, 0U);
-  // Every record matches its profile's time.
+  // Every record matches its profile's time; every ping can be the cursor's.
   for (std::size_t i = 0; i < d.index().size(); i += 37)
     EXPECT_EQ(d.record(i)->t_s, d.index().entries()[i].t_s);
+  for (std::size_t i = 0; i < d.index().size(); i += 53) {
+    w->document.set_cursor_ping(i);
+    EXPECT_EQ(d.cursor_ping(), i);
+  }
 }
 
 TEST(ViewApp, KeysStepSeekAndPlayWhereverTheFocusIs) {
@@ -308,6 +314,18 @@ TEST(ViewTuning, AChangedDetectorReanalysesAndTheRangesChange) {
   EXPECT_FALSE(t.apply());
   EXPECT_TRUE(t.status().contains("threshold")) << t.status().toStdString();
   threshold->setValue(250);
+  auto* grades = qobject_cast<QLineEdit*>(t.form().editor("inspect.defects.grade_limits_pct"));
+  ASSERT_NE(grades, nullptr);
+  const QString kept = grades->text();
+  grades->setText("5, ten, 20, 30");
+  EXPECT_FALSE(t.apply());
+  EXPECT_TRUE(t.status().contains("grade_limits_pct")) << t.status().toStdString();
+  grades->setText(kept);
+  auto* gap = qobject_cast<QDoubleSpinBox*>(t.form().editor("track.gap_s"));
+  ASSERT_NE(gap, nullptr);
+  gap->setValue(0.0);
+  EXPECT_FALSE(t.apply()) << "the tracker's own rules are checked";
+  gap->setValue(1.0);
   ASSERT_TRUE(t.apply());
   EXPECT_TRUE(w->document.analysing());
   w->document.wait_until_ready();

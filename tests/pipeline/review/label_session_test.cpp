@@ -107,6 +107,8 @@ TEST(LabelSession, EveryLabelIsOnDiskAtOnceAndUndoRedoRewriteIt) {
 TEST(LabelSession, ReopeningResumesAndKeepsOtherLogsRows) {
   const auto f = fresh_file("resume.csv");
   ASSERT_TRUE(io::write_range_labels(f, {io::RangeLabel{"other.bin", 3, 0.3, 21.0, 0.25, "bob"}}));
+  ASSERT_TRUE(io::write_range_labels(LabelSession::unsure_file(f),
+                                     {io::RangeLabel{"other.bin", 7, 0.7, 49.0, std::nullopt, "bob"}}));
   LabelSessionOptions o;
   {
     auto s = LabelSession::open(f, "ping360.bin", candidates(10), o);
@@ -122,6 +124,10 @@ TEST(LabelSession, ReopeningResumesAndKeepsOtherLogsRows) {
   ASSERT_EQ(rows.size(), 6U);
   EXPECT_EQ(rows[0].log, "other.bin");
   EXPECT_FALSE(rows.back().range_m);
+  ASSERT_TRUE(s->set_unsure(6));
+  const auto unsure = on_disk(LabelSession::unsure_file(f));
+  ASSERT_EQ(unsure.size(), 2U);  // the other log's mark is kept beside ours
+  EXPECT_EQ(unsure[0].log, "other.bin");
 }
 
 TEST(LabelSession, RateAndEtaFollowTheCallersClock) {

@@ -99,8 +99,8 @@ class LabelSession {
   std::vector<LabelCandidate> candidates_;
   std::vector<std::size_t> order_;
   std::size_t position_ = 0;
-  std::map<std::size_t, io::RangeLabel> labels_;  // this log's, by ping index
-  std::vector<io::RangeLabel> foreign_;           // other logs' rows of the same file, kept
+  std::map<std::size_t, io::RangeLabel> labels_;          // this log's, by ping index
+  std::vector<io::RangeLabel> foreign_, foreign_unsure_;  // other logs' rows of the two files, kept
   std::set<std::size_t> unsure_;
   std::vector<Change> undo_, redo_;
   std::vector<double> made_at_s_;
