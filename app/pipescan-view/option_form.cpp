@@ -60,39 +60,34 @@ void OptionForm::row(const std::string& key, QWidget* editor, std::function<bool
   bindings_.back().load();
 }
 
-void OptionForm::add(const std::string& key, double& field) {
-  auto* box = number_box(-kLimit);
+// A spin box bound to a number field: its value stored as the field's type, the field shown clamped.
+template <class Box, class Field>
+void OptionForm::spin_row(const std::string& key, Box* box, Field& field) {
+  using Shown = decltype(box->value());
   row(
       key, box,
       [box, &field] {
-        field = box->value();
+        field = static_cast<Field>(box->value());
         return true;
       },
-      [box, &field] { box->setValue(field); });
+      [box, &field] {
+        box->setValue(static_cast<Shown>(std::clamp<Field>(field, static_cast<Field>(box->minimum()),
+                                                           static_cast<Field>(box->maximum()))));
+      });
 }
+
+void OptionForm::add(const std::string& key, double& field) { spin_row(key, number_box(-kLimit), field); }
 
 void OptionForm::add(const std::string& key, int& field) {
   auto* box = new QSpinBox;
   box->setRange(-kMaxInt, kMaxInt);
-  row(
-      key, box,
-      [box, &field] {
-        field = box->value();
-        return true;
-      },
-      [box, &field] { box->setValue(field); });
+  spin_row(key, box, field);
 }
 
 void OptionForm::add(const std::string& key, std::size_t& field) {
   auto* box = new QSpinBox;
   box->setRange(0, kMaxInt);
-  row(
-      key, box,
-      [box, &field] {
-        field = static_cast<std::size_t>(box->value());
-        return true;
-      },
-      [box, &field] { box->setValue(static_cast<int>(std::min<std::size_t>(field, kMaxInt))); });
+  spin_row(key, box, field);
 }
 
 void OptionForm::add(const std::string& key, bool& field) {

@@ -51,6 +51,8 @@ class OptionForm : public QWidget {
   void add_choice(const std::string& key, const std::vector<std::string>& names,
                   std::function<std::string()> get, std::function<void(const std::string&)> set);
   void row(const std::string& key, QWidget* editor, std::function<bool()> store, std::function<void()> load);
+  template <class Box, class Field>
+  void spin_row(const std::string& key, Box* box, Field& field);
   QFormLayout* layout_;
   struct Binding {
     std::string key;
