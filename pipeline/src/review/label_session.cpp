@@ -127,6 +127,9 @@ io::Result<LabelSession> LabelSession::open(const std::filesystem::path& labels_
   s.options_ = options;
   s.candidates_ = std::move(candidates);
   s.order_ = label_order(s.candidates_, options);
+  s.ordered_.assign(s.candidates_.size(), 0);
+  for (std::size_t i : s.order_) s.ordered_[i] = 1;
+  for (std::size_t i = 0; i < s.candidates_.size(); ++i) s.candidate_of_[s.candidates_[i].ping_index] = i;
   for (const auto& [file, unsure] :
        {std::pair{labels_file, false}, std::pair{unsure_file(labels_file), true}}) {
     std::error_code ec;
@@ -152,10 +155,30 @@ const LabelCandidate* LabelSession::current() const {
   return position_ < order_.size() ? &candidates_[order_[position_]] : nullptr;
 }
 
+bool LabelSession::in_order(std::size_t ping_index) const {
+  const auto it = candidate_of_.find(ping_index);
+  return it != candidate_of_.end() && ordered_[it->second];
+}
+
+// Counted over the marks, not the order: a whole log's order is a million profiles, its marks a few.
 std::size_t LabelSession::done() const {
   std::size_t n = 0;
-  for (std::size_t i : order_) n += state_of(candidates_[i].ping_index).mark != Mark::None ? 1 : 0;
+  for (const auto& [ping, label] : labels_) n += in_order(ping) && !unsure_.count(ping) ? 1 : 0;
+  for (std::size_t ping : unsure_) n += in_order(ping) ? 1 : 0;
   return n;
+}
+
+io::RangeLabel LabelSession::row_of(std::size_t ping_index, std::optional<double> range_m) const {
+  io::RangeLabel l;
+  l.log = log_;
+  l.ping_index = ping_index;
+  if (const auto it = candidate_of_.find(ping_index); it != candidate_of_.end()) {
+    l.time_s = candidates_[it->second].t_s;
+    l.angle_grad = candidates_[it->second].angle_grad;
+  }
+  l.range_m = range_m;
+  l.labeler = options_.labeler;
+  return l;
 }
 
 std::optional<io::RangeLabel> LabelSession::label_of(std::size_t ping_index) const {
@@ -175,16 +198,8 @@ void LabelSession::apply(std::size_t ping_index, const State& s) {
   unsure_.erase(ping_index);
   if (s.mark == Mark::Unsure) unsure_.insert(ping_index);
   if (s.mark != Mark::Range && s.mark != Mark::NoWall) return;
-  const auto it = std::find_if(candidates_.begin(), candidates_.end(),
-                               [&](const LabelCandidate& c) { return c.ping_index == ping_index; });
-  io::RangeLabel l;
-  l.log = log_;
-  l.ping_index = ping_index;
-  l.time_s = it != candidates_.end() ? it->t_s : 0.0;
-  l.angle_grad = it != candidates_.end() ? it->angle_grad : 0.0;
-  if (s.mark == Mark::Range) l.range_m = s.range_m;
-  l.labeler = options_.labeler;
-  labels_[ping_index] = std::move(l);
+  labels_[ping_index] =
+      row_of(ping_index, s.mark == Mark::Range ? std::optional<double>(s.range_m) : std::nullopt);
 }
 
 io::Result<void> LabelSession::save() const {
@@ -192,15 +207,7 @@ io::Result<void> LabelSession::save() const {
   for (const auto& [index, l] : labels_) rows.push_back(l);
   if (auto ok = io::write_range_labels(file_, rows); !ok) return ok;
   std::vector<io::RangeLabel> unsure = foreign_unsure_;
-  for (std::size_t index : unsure_) {
-    io::RangeLabel l;
-    l.log = log_;
-    l.ping_index = index;
-    for (const auto& c : candidates_)
-      if (c.ping_index == index) l.time_s = c.t_s, l.angle_grad = c.angle_grad;
-    l.labeler = options_.labeler;
-    unsure.push_back(std::move(l));
-  }
+  for (std::size_t index : unsure_) unsure.push_back(row_of(index, std::nullopt));
   return io::write_range_labels(unsure_file(file_), unsure);
 }
 

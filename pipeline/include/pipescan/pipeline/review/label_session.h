@@ -10,6 +10,7 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "pipescan/io/io_error.h"
@@ -92,12 +93,17 @@ class LabelSession {
   void apply(std::size_t ping_index, const State& s);
   io::Result<void> change(const State& after, double at_s);
   io::Result<void> save() const;
+  // The file row of a mark on ping_index (no range: no wall, or unsure in the unsure file).
+  io::RangeLabel row_of(std::size_t ping_index, std::optional<double> range_m) const;
+  bool in_order(std::size_t ping_index) const;
   void advance();
   std::filesystem::path file_;
   std::string log_;
   LabelSessionOptions options_;
   std::vector<LabelCandidate> candidates_;
   std::vector<std::size_t> order_;
+  std::unordered_map<std::size_t, std::size_t> candidate_of_;  // ping index -> index in candidates_
+  std::vector<char> ordered_;                                  // by candidate: in order_
   std::size_t position_ = 0;
   std::map<std::size_t, io::RangeLabel> labels_;          // this log's, by ping index
   std::vector<io::RangeLabel> foreign_, foreign_unsure_;  // other logs' rows of the two files, kept
