@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "document.h"
+#include "headless_widgets.h"
 #include "main_window.h"
 #include "pipescan/io/ping_protocol/frame.h"
 #include "pipescan/io/pingviewer/log_reader.h"
@@ -33,16 +34,6 @@ constexpr std::uint64_t kBigLogBytes = std::uint64_t{1} << 30;
 constexpr double kPingRate_hz = 20.0;  // Ping Viewer times stop at 24 h: 1 GB of these frames needs 20 Hz
 constexpr double kFrameRate_hz = 60.0;
 constexpr double kPlaybackSpeed = 16.0;
-
-void ensure_app() {
-  static int argc = 1;
-  static char name[] = "view-bench";
-  static char* argv[] = {name, nullptr};
-  if (QApplication::instance()) return;
-  setenv("QT_QPA_PLATFORM", "offscreen", 0);
-  static QApplication* app = new QApplication(argc, argv);
-  (void)app;
-}
 
 double rss_mib() {
   std::ifstream in("/proc/self/status");
@@ -80,7 +71,7 @@ fs::path big_log() {
 
 // Open, wait for the first index chunk, render the fan of its first turn.
 void first_picture(benchmark::State& state, const fs::path& log) {
-  ensure_app();
+  test::ensure_headless_widgets();
   double rss_before = 0.0, rss_after = 0.0;
   for (auto _ : state) {
     rss_before = rss_mib();
@@ -110,7 +101,7 @@ BENCHMARK(BM_FirstPicture_1GbLog)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // Every frame of 16x playback: the cursor advanced by one frame's time, the whole window repainted.
 void BM_Playback16x_FrameTime(benchmark::State& state) {
-  ensure_app();
+  test::ensure_headless_widgets();
   view::Document document;
   view::MainWindow window(document, {});
   window.open_path(QString::fromStdString((kSim / "dent_and_constriction").string()));
@@ -141,7 +132,7 @@ namespace {
 
 // One view redrawn after the cursor moved by a 16x frame: what each costs in a playback frame.
 void BM_ViewFrame(benchmark::State& state, const char* name, int width, int height) {
-  ensure_app();
+  test::ensure_headless_widgets();
   static view::Document* document = nullptr;
   static view::MainWindow* window = nullptr;
   if (!window) {

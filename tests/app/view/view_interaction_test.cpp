@@ -224,7 +224,7 @@ TEST(ViewApp, ExportsPngAndTheSelectionsCsv) {
 }
 
 TEST(ViewApp, ADamagedLogOpensWithItsProblemsListed) {
-  test::ensure_app();
+  pipescan::test::ensure_headless_widgets();
   const auto dir = std::filesystem::temp_directory_path() / "view_damaged";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
@@ -350,7 +350,7 @@ namespace {
 // File > Open with options: the fields parse as the CLI's options (its validators, its messages) and
 // the log opens with them.
 TEST(ViewOpenDialog, FieldsAreTheCommandLinesOptions) {
-  test::ensure_app();
+  pipescan::test::ensure_headless_widgets();
   OpenDialog dialog;
   dialog.set_field("path", QString::fromStdString((kSim / "straight_clean").string()));
   dialog.set_field("--radius", "-1");
