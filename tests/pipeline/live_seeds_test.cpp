@@ -2,7 +2,8 @@
 // deformations, a bend and a 0.2 m/s current): every seed reaches the end with a centring RMSE within
 // 2 cm. PIPESCAN_LIVE_SEEDS seeds (10 in CI; the documented suite runs 50); it writes live_seeds.csv
 // (one row a seed), live_error_along_pipe.csv and .png (the error's RMS and worst by metre of pipe) into
-// the working folder. Wall contact is counted and written, not yet held to zero (docs/live.md).
+// the working folder, and live_contacts.csv: every contact step, its hull point and the attitude.
+// Wall contact is counted and written, not held to zero (docs/live.md says why).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <string>
 #include <vector>
 
 #include "headless_gui.h"
@@ -34,9 +36,33 @@ struct SeedResult {
   double time_s = 0.0, distance_m = 0.0, rmse_m = 0.0, max_m = 0.0;
   double rmse_x_m = 0.0, rmse_z_m = 0.0;  // lateral and vertical parts
   std::size_t contacts = 0;
+  std::vector<std::string> contact_rows;  // one a contact step: where, which hull point, the attitude
   std::vector<double> bin_sum_sq = std::vector<double>(kBins, 0.0), bin_max = std::vector<double>(kBins, 0.0);
   std::vector<std::size_t> bin_n = std::vector<std::size_t>(kBins, 0);
 };
+
+// The contacts since `seen`: station, the hull point (body x starboard, y forward, z up), the yaw
+// off the pipe axis, pitch, roll and the true centre offset.
+void record_contacts(const std::vector<sim::Contact>& contacts, std::size_t& seen, const sim::PipeModel& pipe,
+                     const sim::VehiclePose& pose, const Eigen::Vector2d& offset,
+                     std::vector<std::string>& rows) {
+  constexpr double kStep_m = 0.05;
+  for (; seen < contacts.size(); ++seen) {
+    const sim::Contact& c = contacts[seen];
+    const Eigen::Vector3d body = pose.body_to_world().transpose() * (c.point_pipe_m - pose.position_world_m);
+    const double s = pose.position_world_m.y();
+    const Eigen::Vector2d slope =
+        (pipe.centreline_m(s + kStep_m) - pipe.centreline_m(s - kStep_m)) / (2 * kStep_m);
+    const Eigen::Vector3d forward = pose.body_to_world() * Eigen::Vector3d::UnitY();
+    const double yaw_off = std::atan2(forward.x(), forward.y()) - std::atan(slope.x());
+    char row[256];
+    std::snprintf(row, sizeof row, "%.3f,%.3f,%.1f,%.0f,%.0f,%.0f,%.2f,%.2f,%.2f,%.1f,%.1f", c.t_s,
+                  c.station_m, 1000 * c.penetration_m, 1000 * body.x(), 1000 * body.y(), 1000 * body.z(),
+                  yaw_off * 180 / M_PI, pose.pitch_rad * 180 / M_PI, pose.roll_rad * 180 / M_PI,
+                  1000 * offset.x(), 1000 * offset.y());
+    rows.emplace_back(row);
+  }
+}
 
 SeedResult traverse(int seed) {
   auto w = sim::load_emulator_options(std::filesystem::path(PIPESCAN_SOURCE_DIR) / "datasets" / "worlds" /
@@ -57,7 +83,7 @@ SeedResult traverse(int seed) {
   SeedResult r;
   r.seed = seed;
   double t = 0.0, sum_sq = 0.0, sum_sq_x = 0.0, sum_sq_z = 0.0;
-  std::size_t n = 0, contacts_at_settle = 0;
+  std::size_t n = 0, contacts_at_settle = 0, seen = 0;
   live->start(t);
   while (emu->world().station_m() - start < kLength_m && t < kLimit_s) {
     emu->receive(t);
@@ -65,10 +91,12 @@ SeedResult traverse(int seed) {
     t += kTick_s;
     emu->advance_to(t);
     if (t < kSettle_s) {
-      contacts_at_settle = emu->world().contacts().size();
+      contacts_at_settle = seen = emu->world().contacts().size();
       continue;
     }
-    const Eigen::Vector2d offset = sim::centre_offset_body_m(emu->pipe(), emu->world().pose());
+    const sim::VehiclePose pose = emu->world().pose();
+    const Eigen::Vector2d offset = sim::centre_offset_body_m(emu->pipe(), pose);
+    record_contacts(emu->world().contacts(), seen, emu->pipe(), pose, offset, r.contact_rows);
     const double e = offset.norm();
     sum_sq += e * e;
     sum_sq_x += offset.x() * offset.x();
@@ -136,6 +164,12 @@ TEST(LiveSeeds, EverySeedReachesTheEndCentredWithin2cm) {
     EXPECT_LE(r.rmse_m, 0.02) << "seed " << seed;
   }
   write_along_pipe(results);
+  std::ofstream contacts_csv("live_contacts.csv");
+  contacts_csv
+      << "seed,t_s,station_m,penetration_mm,hull_x_mm,hull_y_mm,hull_z_mm,yaw_off_axis_deg,pitch_deg,"
+         "roll_deg,centre_x_mm,centre_z_mm\n";
+  for (const auto& r : results)
+    for (const auto& row : r.contact_rows) contacts_csv << r.seed << ',' << row << '\n';
   std::size_t touched = 0;
   for (const auto& r : results) touched += r.contacts > 0 ? 1 : 0;
   std::printf("%d seeds: %zu touched the wall\n", seeds, touched);
