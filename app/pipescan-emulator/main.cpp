@@ -24,7 +24,9 @@ extern "C" void on_signal(int) { g_stop.store(true); }
 
 struct Args {
   std::string world, record;
-  bool no_record = false, realtime = false, quiet = false;
+  bool no_record = false, realtime = false, quiet = false, ping360_serial = false, ping1d_serial = false,
+       discovery = false;
+  unsigned serial_baud = 0;
   double speed = 1.0, duration_s = -1.0;
   int seed = -1;
   std::vector<std::string> faults;
@@ -47,6 +49,20 @@ void print_status(const sim::Emulator& e) {
             << s.mavlink_in << "/" << s.mavlink_out << "  contacts " << s.contacts << "\n";
 }
 
+// "MAVLink on udp 127.0.0.1:14550, Ping360 on serial /dev/pts/3, ...": what to point pipescan-live at.
+std::string ports_line(const sim::Emulator& e) {
+  namespace io = pipescan::io;
+  const std::string baud = std::to_string(e.options().ports.serial_baud);
+  auto where = [&](const std::optional<std::string>& pty, const io::UdpEndpoint& udp) {
+    return pty ? "serial " + *pty + " at " + baud + " baud" : "udp " + io::to_string(udp);
+  };
+  std::string line = "MAVLink on udp " + io::to_string(e.mavlink_endpoint()) + ", Ping360 on " +
+                     where(e.ping360_serial_path(), e.ping360_endpoint()) + ", Ping1D on " +
+                     where(e.ping1d_serial_path(), e.ping1d_endpoint());
+  if (const auto d = e.discovery_endpoint()) line += ", Ethernet discovery on udp " + io::to_string(*d);
+  return line;
+}
+
 int apply(const Args& a, sim::EmulatorOptions& o) {
   if (a.seed >= 0) o.seed = a.seed;
   if (a.duration_s >= 0.0) o.duration_s = a.duration_s;
@@ -55,6 +71,10 @@ int apply(const Args& a, sim::EmulatorOptions& o) {
   if (a.mavlink_port >= 0) o.ports.mavlink = static_cast<std::uint16_t>(a.mavlink_port);
   if (a.ping360_port >= 0) o.ports.ping360 = static_cast<std::uint16_t>(a.ping360_port);
   if (a.ping1d_port >= 0) o.ports.ping1d = static_cast<std::uint16_t>(a.ping1d_port);
+  o.ports.ping360_pty = o.ports.ping360_pty || a.ping360_serial;
+  o.ports.ping1d_pty = o.ports.ping1d_pty || a.ping1d_serial;
+  o.ports.ping360_discovery = o.ports.ping360_discovery || a.discovery;
+  if (a.serial_baud > 0) o.ports.serial_baud = a.serial_baud;
   for (const std::string& spec : a.faults) {
     auto f = sim::parse_fault(spec);
     if (!f) {
@@ -99,10 +119,7 @@ int run(const Args& a) {
     std::cerr << "pipescan-emulator: " << pipescan::io::to_string(emulator.error()) << "\n";
     return kFailure;
   }
-  std::cerr << "pipescan-emulator: MAVLink on udp "
-            << pipescan::io::to_string((*emulator)->mavlink_endpoint()) << ", Ping360 on udp "
-            << pipescan::io::to_string((*emulator)->ping360_endpoint()) << ", Ping1D on udp "
-            << pipescan::io::to_string((*emulator)->ping1d_endpoint()) << "; speed x" << a.speed
+  std::cerr << "pipescan-emulator: " << ports_line(**emulator) << "; speed x" << a.speed
             << (a.no_record ? "" : "; recording into " + folder) << "\n";
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -146,6 +163,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 65535));
   app.add_option("--ping1d-port", a.ping1d_port, "Ping1D UDP port (default 9090)")
       ->check(CLI::Range(0, 65535));
+  app.add_flag(
+      "--ping360-serial", a.ping360_serial,
+      "Serve the Ping360 on a pseudo-terminal (a USB-serial device) instead of UDP; prints its path");
+  app.add_flag("--ping1d-serial", a.ping1d_serial, "Serve the Ping1D on a pseudo-terminal instead of UDP");
+  app.add_option("--serial-baud", a.serial_baud, "The serial lines' rate (default 115200)")
+      ->check(CLI::Range(1200U, 3000000U));
+  app.add_flag("--discovery", a.discovery,
+               "Answer Ping360 Ethernet discovery on UDP 30303 of the bind address");
   app.add_option("--push", a.push, "Also push MAVLink to HOST:PORT (BlueOS's client link)");
   app.add_flag("--quiet", a.quiet, "No status lines");
   return pipescan::app::cli_main(app, argc, argv, "pipescan-emulator", [&] { return run(a); });

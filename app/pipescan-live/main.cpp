@@ -10,7 +10,7 @@
 #include <iostream>
 
 #include "cli_main.h"
-#include "pipescan/io/transport/udp_socket.h"
+#include "pipescan/io/transport/byte_link.h"
 #include "pipescan/pipeline/live_config.h"
 #include "pipescan/pipeline/live_loop.h"
 #include "terminal_ui.h"
@@ -99,8 +99,9 @@ int run(const Args& a) {
     return kUsageError;
   }
   pipescan::app::TerminalUi ui;
-  ui.message("pipescan-live: MAVLink " + options->mavlink + ", Ping360 " + options->ping360 + ", Ping1D " +
-             options->ping1d + (a.arm ? "; will arm" : "; not arming (--arm)") +
+  const pl::LiveStatus& links = (*loop)->status();
+  ui.message("pipescan-live: MAVLink " + options->mavlink + ", Ping360 " + links.ping360_link + ", Ping1D " +
+             links.ping1d_link + (a.arm ? "; will arm" : "; not arming (--arm)") +
              (a.dry_run ? "; dry run" : "") + (a.no_record ? "" : "; recording into " + folder) +
              ". Keys: s stop, p pause, r resume.");
   std::signal(SIGINT, on_signal);
@@ -113,7 +114,7 @@ int run(const Args& a) {
   std::optional<double> finished_at;
   int signals_seen = 0;
   bool stop_file_seen = false;
-  std::vector<pipescan::io::UdpSocket*> sockets = (*loop)->sockets();
+  const std::vector<int> fds = (*loop)->fds();
   for (;;) {
     const double t = now();
     operator_inputs(**loop, ui, a, t, signals_seen, stop_file_seen);
@@ -125,7 +126,7 @@ int run(const Args& a) {
     if ((*loop)->finished() && !finished_at) finished_at = t;
     if (finished_at && t - *finished_at > kDisarmGrace_s) break;  // the disarm and its ack had time
     const double wait_s = std::clamp((*loop)->next_command_s() - now(), 0.0, kMaxWait_s);
-    pipescan::io::wait_readable(sockets, std::chrono::microseconds(static_cast<long>(wait_s * 1e6)));
+    pipescan::io::wait_readable(fds, std::chrono::microseconds(static_cast<long>(wait_s * 1e6)));
   }
   const pipescan::core::LiveReason why = (*loop)->status().decision.reason;
   ui.message("pipescan-live: stopped (" + std::string(pipescan::core::to_string(why)) + ")");
@@ -156,7 +157,11 @@ int main(int argc, char** argv) {
   app.add_option("--stop-file", a.stop_file, "Stop when this file appears");
   app.add_option("--mavlink", a.mavlink,
                  "MAVLink link: udpout:HOST:PORT or udpin:ADDR:PORT (default udpout:127.0.0.1:14550)");
-  app.add_option("--ping360", a.ping360, "Ping360 bridge (default udpout:127.0.0.1:9092)");
-  app.add_option("--ping1d", a.ping1d, "Ping1D bridge (default udpout:127.0.0.1:9090)");
+  app.add_option("--ping360", a.ping360,
+                 "Ping360 link: udpout:HOST:PORT, udpin:ADDR:PORT, serial:PATH[:BAUD] or discover "
+                 "(default udpout:127.0.0.1:9092)");
+  app.add_option("--ping1d", a.ping1d,
+                 "Ping1D link: udpout:HOST:PORT, udpin:ADDR:PORT or serial:PATH[:BAUD] "
+                 "(default udpout:127.0.0.1:9090)");
   return pipescan::app::cli_main(app, argc, argv, "pipescan-live", [&] { return run(a); });
 }

@@ -1,15 +1,28 @@
 #include "pipescan/pipeline/live_config.h"
 
+#include <algorithm>
+#include <array>
+#include <string_view>
+
 #include "pipescan/io/config/pipeline_config.h"
 
 namespace pipescan::pipeline {
 namespace {
 
+// The [live...] tables (docs/live.md); the estimator's are the pipeline config's.
+constexpr std::string_view kLive = "live", kLinks = "live.links", kControl = "live.control",
+                           kSticks = "live.sticks", kWatchdog = "live.watchdog", kPing360 = "live.ping360",
+                           kPing1d = "live.ping1d", kDiscovery = "live.ping360_discovery";
+constexpr std::array<std::string_view, 8> kLiveTables{kLive,     kLinks,   kControl, kSticks,
+                                                      kWatchdog, kPing360, kPing1d,  kDiscovery};
+
 void read_link_section(const io::ConfigFile& config, LiveOptions& o, std::vector<std::string>& errors) {
-  io::ConfigSection s = config.section("live");
-  s.read("mavlink", o.mavlink);
-  s.read("ping360", o.ping360);
-  s.read("ping1d", o.ping1d);
+  io::ConfigSection links = config.section(kLinks);
+  links.read("mavlink", o.mavlink);
+  links.read("ping360", o.ping360);
+  links.read("ping1d", o.ping1d);
+  links.append_errors_to(errors);
+  io::ConfigSection s = config.section(kLive);
   s.read("radius_m", o.estimator.radius_m);
   s.read("speed_of_sound_m_s", o.estimator.timeline.speed_of_sound_m_s);
   s.read("command_rate_hz", o.command_rate_hz);
@@ -24,7 +37,7 @@ void read_link_section(const io::ConfigFile& config, LiveOptions& o, std::vector
 
 void read_control(const io::ConfigFile& config, core::CentringControllerOptions& c,
                   std::vector<std::string>& errors) {
-  io::ConfigSection s = config.section("live.control");
+  io::ConfigSection s = config.section(kControl);
   for (const auto& [key, field] : {std::pair{"kp_x_per_m", &c.kp_x_per_m},
                                    {"kd_x_s_per_m", &c.kd_x_s_per_m},
                                    {"kp_z_per_m", &c.kp_z_per_m},
@@ -45,14 +58,14 @@ void read_control(const io::ConfigFile& config, core::CentringControllerOptions&
 
 void read_sticks_and_watchdog(const io::ConfigFile& config, LiveOptions& o,
                               std::vector<std::string>& errors) {
-  io::ConfigSection sticks = config.section("live.sticks");
+  io::ConfigSection sticks = config.section(kSticks);
   sticks.read("pilot_gain", o.sticks.pilot_gain);
   sticks.read("send_yaw", o.sticks.send_yaw);
   sticks.read("send_heave", o.sticks.send_heave);
   sticks.read("deadband_axis", o.sticks.deadband_axis);
   sticks.add_errors(core::validate(o.sticks));
   sticks.append_errors_to(errors);
-  io::ConfigSection w = config.section("live.watchdog");
+  io::ConfigSection w = config.section(kWatchdog);
   core::LiveSupervisorOptions& v = o.supervisor;
   for (const auto& [key, field] : {std::pair{"ping360_timeout_s", &v.ping360_timeout_s},
                                    {"ping1d_timeout_s", &v.ping1d_timeout_s},
@@ -72,7 +85,7 @@ void read_sticks_and_watchdog(const io::ConfigFile& config, LiveOptions& o,
 }
 
 void read_sonars(const io::ConfigFile& config, LiveOptions& o, std::vector<std::string>& errors) {
-  io::ConfigSection p = config.section("live.ping360");
+  io::ConfigSection p = config.section(kPing360);
   auto& s = o.ping360_link.settings;
   p.read("auto_transmit", o.ping360_link.auto_transmit);
   p.read("request_timeout_s", o.ping360_link.request_timeout_s);
@@ -114,12 +127,21 @@ void read_sonars(const io::ConfigFile& config, LiveOptions& o, std::vector<std::
        static_cast<std::uint8_t>(steps),
        static_cast<std::uint8_t>(delay)};
   p.append_errors_to(errors);
-  io::ConfigSection d = config.section("live.ping1d");
+  io::ConfigSection d = config.section(kPing1d);
   d.read("request_rate_hz", o.ping1d_link.request_rate_hz);
   if (!(o.ping1d_link.request_rate_hz > 0.0 && o.ping1d_link.request_rate_hz <= 50.0))
     d.add_errors({"live.ping1d.request_rate_hz = " + std::to_string(o.ping1d_link.request_rate_hz) +
                   ": must be in (0, 50]"});
   d.append_errors_to(errors);
+  io::ConfigSection f = config.section(kDiscovery);
+  int port = o.ping360_discovery.sonar_port;
+  f.read("broadcast", o.ping360_discovery.broadcast);
+  f.read("sonar_port", port);
+  f.read("timeout_s", o.ping360_discovery.timeout_s);
+  f.read("resend_s", o.ping360_discovery.resend_s);
+  o.ping360_discovery.sonar_port = static_cast<std::uint16_t>(std::clamp(port, 0, 65535));
+  f.add_errors(io::validate(o.ping360_discovery));
+  f.append_errors_to(errors);
 }
 
 }  // namespace
@@ -130,8 +152,8 @@ std::vector<std::string> read_live_options(const io::ConfigFile& config, LiveOpt
   read_control(config, o.control, errors);
   read_sticks_and_watchdog(config, o, errors);
   read_sonars(config, o, errors);
-  for (auto& e :
-       io::read_pipeline_options(config, o.estimator.ranges, o.estimator.tracker, o.estimator.timeline.nav))
+  for (auto& e : io::read_pipeline_options(config, o.estimator.ranges, o.estimator.tracker,
+                                           o.estimator.timeline.nav, kLiveTables))
     errors.push_back(std::move(e));
   if (errors.empty()) {
     o.estimator.config = config;

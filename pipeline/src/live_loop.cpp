@@ -60,8 +60,12 @@ std::vector<std::string> validate(const LiveOptions& o) {
              o.mode == mav::sub_mode::kAltHold || o.mode == mav::sub_mode::kStabilize ||
                  o.mode == mav::sub_mode::kManual,
              "ALT_HOLD (2), STABILIZE (0) or MANUAL (19): modes that need no position");
-  for (const auto* spec : {&o.mavlink, &o.ping360, &o.ping1d})
-    if (auto s = io::parse_udp_link(*spec); !s) check.rule("link", *spec, false, s.error().what);
+  if (auto s = io::parse_udp_link(o.mavlink); !s) check.rule("mavlink", o.mavlink, false, s.error().what);
+  if (o.ping360 == kDiscover)
+    check.add(io::validate(o.ping360_discovery));
+  else if (auto s = io::parse_sonar_link(o.ping360); !s)
+    check.rule("ping360", o.ping360, false, s.error().what + " or discover");
+  if (auto s = io::parse_sonar_link(o.ping1d); !s) check.rule("ping1d", o.ping1d, false, s.error().what);
   return check.messages();
 }
 
@@ -111,12 +115,17 @@ struct LiveLoop::Impl {
 io::Result<std::unique_ptr<LiveLoop>> LiveLoop::create(const LiveOptions& o, LiveRecorder* recorder) {
   if (const auto errors = validate(o); !errors.empty())
     return tl::unexpected(io::located_message(errors.front()));
-  auto link = [](const std::string& spec) { return *io::parse_udp_link(spec); };
-  auto mav = io::AutopilotLink::open(link(o.mavlink), o.autopilot);
+  auto mav = io::AutopilotLink::open(*io::parse_udp_link(o.mavlink), o.autopilot);
   if (!mav) return tl::unexpected(mav.error());
-  auto p360 = io::Ping360Link::open(link(o.ping360), o.ping360_link);
+  std::string ping360 = o.ping360;
+  if (ping360 == kDiscover) {
+    auto found = io::discover_ping360(o.ping360_discovery);
+    if (!found) return tl::unexpected(found.error());
+    ping360 = "udpout:" + io::to_string(found->endpoint);
+  }
+  auto p360 = io::Ping360Link::open(ping360, o.ping360_link);
   if (!p360) return tl::unexpected(p360.error());
-  auto p1d = io::Ping1dLink::open(link(o.ping1d), o.ping1d_link);
+  auto p1d = io::Ping1dLink::open(o.ping1d, o.ping1d_link);
   if (!p1d) return tl::unexpected(p1d.error());
   auto estimator = LiveEstimator::create(o.estimator);
   if (!estimator) return tl::unexpected(estimator.error());
@@ -124,6 +133,8 @@ io::Result<std::unique_ptr<LiveLoop>> LiveLoop::create(const LiveOptions& o, Liv
       std::make_unique<Impl>(o, std::move(*mav), std::move(*p360), std::move(*p1d), std::move(*estimator));
   impl->recorder = recorder;
   Impl* s = impl.get();
+  s->status.ping360_link = s->p360.link().name();
+  s->status.ping1d_link = s->p1d.link().name();
   s->p360.on_message = [s](double t, const ping::Message& m) { s->on_ping360(t, m); };
   s->p1d.on_message = [s](double t, const ping::Message& m) { s->on_ping1d(t, m); };
   if (recorder) {
@@ -353,8 +364,8 @@ bool LiveLoop::finished() const {
 }
 const LiveStatus& LiveLoop::status() const { return impl_->status; }
 double LiveLoop::next_command_s() const { return impl_->next_command_s; }
-std::vector<io::UdpSocket*> LiveLoop::sockets() {
-  return {&impl_->mav.link().socket(), &impl_->p360.link().socket(), &impl_->p1d.link().socket()};
+std::vector<int> LiveLoop::fds() {
+  return {impl_->mav.link().fd(), impl_->p360.link().fd(), impl_->p1d.link().fd()};
 }
 
 }  // namespace pipescan::pipeline

@@ -1,13 +1,16 @@
-// pipescan-live's loop against the emulator over loopback UDP, both on one simulated clock: centred
-// traversals of the closed-loop world, each watchdog bringing the vehicle's thrust to neutral within
-// 200 ms of its fault, the operator's stop (neutral, then disarmed), a dry run that drives nothing.
+// pipescan-live's loop against the emulator over loopback UDP (or its ptys as serial ports), both on
+// one simulated clock: centred traversals of the closed-loop world, each watchdog bringing the thrust
+// to neutral within 200 ms of its fault, the operator's stop (neutral, then disarmed), a dry run that
+// drives nothing, the sonars on serial lines, the Ping360 found by Ethernet discovery.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <thread>
 
 #include "pipescan/pipeline/live_loop.h"
 #include "pipescan/sim/emulator/emulator.h"
@@ -28,6 +31,35 @@ sim::EmulatorOptions world(const char* name, int seed) {
   return *o;
 }
 
+// The live loop's links to whatever the emulator offers: UDP ports, ptys, Ethernet discovery.
+void connect(const sim::Emulator& emu, LiveOptions& o) {
+  o.mavlink = "udpout:" + io::to_string(emu.mavlink_endpoint());
+  const auto path360 = emu.ping360_serial_path(), path1d = emu.ping1d_serial_path();
+  o.ping360 = path360 ? "serial:" + *path360 : "udpout:" + io::to_string(emu.ping360_endpoint());
+  o.ping1d = path1d ? "serial:" + *path1d : "udpout:" + io::to_string(emu.ping1d_endpoint());
+  if (const auto d = emu.discovery_endpoint()) {
+    o.ping360 = std::string(kDiscover);
+    o.ping360_discovery.broadcast = io::to_string(*d);
+    o.ping360_discovery.sonar_port = emu.ping360_endpoint().port;
+  }
+}
+
+// LiveLoop::create, with the emulator answering meanwhile (discovery waits for its reply).
+io::Result<std::unique_ptr<LiveLoop>> create_beside(sim::Emulator& emu, const LiveOptions& o) {
+  std::atomic<bool> created{false};
+  std::thread answer([&] {
+    const std::vector<int> fds = emu.fds();
+    while (!created.load()) {
+      io::wait_readable(fds, std::chrono::milliseconds(5));
+      emu.receive(0.0);
+    }
+  });
+  auto live = LiveLoop::create(o);
+  created.store(true);
+  answer.join();
+  return live;
+}
+
 // The emulator and the live loop, stepped together; the error is the true centring error.
 struct Rig {
   std::unique_ptr<sim::Emulator> emu;
@@ -38,13 +70,11 @@ struct Rig {
   explicit Rig(const sim::EmulatorOptions& w, const std::function<void(LiveOptions&)>& tweak = {}) {
     emu = std::move(*sim::Emulator::create(w));
     LiveOptions o;
-    o.mavlink = "udpout:" + io::to_string(emu->mavlink_endpoint());
-    o.ping360 = "udpout:" + io::to_string(emu->ping360_endpoint());
-    o.ping1d = "udpout:" + io::to_string(emu->ping1d_endpoint());
+    connect(*emu, o);
     o.arm = true;
     o.estimator.radius_m = w.pipe.radius_m;
     if (tweak) tweak(o);
-    auto l = LiveLoop::create(o);
+    auto l = create_beside(*emu, o);
     if (!l) throw std::runtime_error(io::to_string(l.error()));
     live = std::move(*l);
     start_station = emu->world().station_m();
@@ -197,6 +227,47 @@ TEST(LiveClosedLoop, AWallTooCloseBacksAwayThenHoldsNeutral) {
   rig.run_until([&] { return rig.sticks_neutral(); }, rig.t + 0.2);
   EXPECT_TRUE(rig.sticks_neutral());
   EXPECT_EQ(rig.live->status().decision.state, core::LiveState::Holding);
+}
+
+TEST(LiveClosedLoop, CentresWithBothSonarsOnSerialLines) {
+  sim::EmulatorOptions w = world("deformed_bend_flow.toml", 3);
+  w.ports.ping360_pty = w.ports.ping1d_pty = true;
+  w.ports.serial_baud = 115200;  // a Ping360 profile of 690 bytes takes 60 ms on the line
+  Rig rig(w);
+  EXPECT_EQ(rig.live->status().ping360_link, "serial:" + *rig.emu->ping360_serial_path() + ":115200");
+  rig.run_until([&] { return rig.distance() >= 6.0; }, 60.0);
+  EXPECT_GE(rig.distance(), 6.0) << "at " << rig.t << " s";
+  EXPECT_LE(rig.rmse(), 0.02);
+  const LiveStatus& s = rig.live->status();
+  std::printf("serial at 115200: %zu profiles, %zu readings in %.1f s; RMSE %.1f mm\n", s.profiles,
+              s.readings, rig.t, 1000 * rig.rmse());
+  EXPECT_GT(static_cast<double>(s.profiles), 8.0 * rig.t);  // auto-transmit's ~10.6 a second fit the line
+  EXPECT_GT(static_cast<double>(s.readings), 10.0 * rig.t);
+}
+
+TEST(LiveClosedLoop, FindsAnEthernetPing360ByDiscovery) {
+  sim::EmulatorOptions w = world("straight.toml", 1);
+  w.ports.ping360_discovery = true;
+  w.ports.discovery = 0;
+  Rig rig(w);
+  EXPECT_EQ(rig.live->status().ping360_link, "udpout:" + io::to_string(rig.emu->ping360_endpoint()));
+  rig.run_until([&] { return rig.live->status().profiles >= 40; }, 20.0);
+  EXPECT_GE(rig.live->status().profiles, 40U);
+}
+
+TEST(LiveClosedLoop, ADiscoveryNobodyAnswersNamesWhereItAsked) {
+  sim::EmulatorOptions w = world("straight.toml", 1);
+  w.ports.ping360_discovery = true;
+  w.ports.discovery = 0;
+  w.faults = {*sim::parse_fault("dropout:ping360,start=0")};  // a dead sonar answers nothing
+  auto emu = std::move(*sim::Emulator::create(w));
+  LiveOptions o;
+  connect(*emu, o);
+  o.ping360_discovery.timeout_s = 0.5;
+  auto live = create_beside(*emu, o);
+  ASSERT_FALSE(live);
+  EXPECT_NE(live.error().what.find("no Ping360 answered"), std::string::npos) << live.error().what;
+  EXPECT_NE(live.error().what.find(o.ping360_discovery.broadcast), std::string::npos) << live.error().what;
 }
 
 }  // namespace

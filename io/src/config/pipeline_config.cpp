@@ -33,9 +33,11 @@ std::vector<std::string> known_tables() {
 
 }  // namespace
 
-std::vector<std::string> unknown_pipeline_tables(const ConfigFile& file) {
+std::vector<std::string> unknown_pipeline_tables(const ConfigFile& file,
+                                                 std::span<const std::string_view> also_known) {
   std::vector<std::string> errors;
-  const std::vector<std::string> tables = known_tables();
+  std::vector<std::string> tables = known_tables();
+  tables.insert(tables.end(), also_known.begin(), also_known.end());
   for (const auto& t : file.tables_with_keys()) {
     if (std::find(tables.begin(), tables.end(), t.name) != tables.end()) continue;
     std::string known;
@@ -47,16 +49,24 @@ std::vector<std::string> unknown_pipeline_tables(const ConfigFile& file) {
   return errors;
 }
 
-std::vector<std::string> read_pipeline_options(const ConfigFile& file, core::RangeExtractorOptions& ranges) {
-  auto errors = unknown_pipeline_tables(file);
+namespace {
+std::vector<std::string> read_ranges(const ConfigFile& file, core::RangeExtractorOptions& ranges,
+                                     std::span<const std::string_view> also_known) {
+  auto errors = unknown_pipeline_tables(file, also_known);
   for (auto& e : read_range_options(file, ranges)) errors.push_back(std::move(e));
   return errors;
+}
+}  // namespace
+
+std::vector<std::string> read_pipeline_options(const ConfigFile& file, core::RangeExtractorOptions& ranges) {
+  return read_ranges(file, ranges, {});
 }
 
 std::vector<std::string> read_pipeline_options(const ConfigFile& file, core::RangeExtractorOptions& ranges,
                                                core::CentreTrackerOptions& tracker,
-                                               timeline::NavInterpolatorOptions& nav) {
-  auto errors = read_pipeline_options(file, ranges);
+                                               timeline::NavInterpolatorOptions& nav,
+                                               std::span<const std::string_view> also_known) {
+  auto errors = read_ranges(file, ranges, also_known);
   for (auto& e : read_track_options(file, tracker, nav)) errors.push_back(std::move(e));
   return errors;
 }

@@ -99,6 +99,13 @@ Result<void> UdpSocket::send_to(const UdpEndpoint& to, std::span<const std::uint
   }
 }
 
+Result<void> UdpSocket::enable_broadcast() {
+  const int on = 1;
+  if (::setsockopt(fd_, SOL_SOCKET, SO_BROADCAST, &on, sizeof on) != 0)
+    return tl::unexpected(udp_error(local_, "cannot enable broadcast", errno));
+  return {};
+}
+
 std::optional<Datagram> UdpSocket::receive(std::span<std::uint8_t> buffer) {
   for (;;) {
     sockaddr_in from{};
@@ -110,16 +117,6 @@ std::optional<Datagram> UdpSocket::receive(std::span<std::uint8_t> buffer) {
     if (errno == EINTR || errno == ECONNREFUSED) continue;
     return std::nullopt;
   }
-}
-
-bool wait_readable(std::span<UdpSocket* const> sockets, std::chrono::microseconds timeout) {
-  std::array<pollfd, kMaxWaitSockets> fds{};
-  const std::size_t n = std::min(sockets.size(), fds.size());
-  for (std::size_t i = 0; i < n; ++i) fds[i] = {sockets[i]->fd(), POLLIN, 0};
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(timeout.count() / 1'000'000);
-  ts.tv_nsec = static_cast<long>(timeout.count() % 1'000'000) * 1000;
-  return ::ppoll(fds.data(), n, &ts, nullptr) > 0;
 }
 
 }  // namespace pipescan::io

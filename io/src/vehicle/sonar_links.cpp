@@ -7,9 +7,29 @@ namespace {
 constexpr int kGradPerTurn = 400;
 }
 
+Result<SonarLinkSpec> parse_sonar_link(std::string_view spec) {
+  if (spec.starts_with("serial:")) return parse_serial_link(spec);
+  auto s = parse_udp_link(spec);
+  if (!s) return tl::unexpected(located_message(s.error().what + " or serial:PATH[:BAUD]"));
+  return *s;
+}
+
+Result<std::unique_ptr<ByteLink>> open_sonar_link(std::string_view spec) {
+  auto parsed = parse_sonar_link(spec);
+  if (!parsed) return tl::unexpected(parsed.error());
+  if (const auto* serial = std::get_if<SerialSpec>(&*parsed)) {
+    auto port = SerialPort::open(*serial);
+    if (!port) return tl::unexpected(port.error());
+    return std::make_unique<SerialPort>(std::move(*port));
+  }
+  auto link = UdpLink::open(std::get<UdpLinkSpec>(*parsed));
+  if (!link) return tl::unexpected(link.error());
+  return std::make_unique<UdpLink>(std::move(*link));
+}
+
 std::size_t SonarLinkBase::read(double t_s) {
   std::size_t messages = 0;
-  link_.receive([&](std::span<const std::uint8_t> bytes) {
+  link_->receive([&](std::span<const std::uint8_t> bytes) {
     parser_.feed(bytes);
     while (auto e = parser_.next()) {
       if (!e->frame) continue;
@@ -28,11 +48,11 @@ std::size_t SonarLinkBase::read(double t_s) {
 void SonarLinkBase::send(const ping::Message& m) {
   out_.clear();
   ping::append_encoded(out_, m);
-  link_.send(out_);
+  link_->send(out_);
 }
 
-Result<Ping360Link> Ping360Link::open(const UdpLinkSpec& spec, const Ping360LinkOptions& options) {
-  auto link = UdpLink::open(spec);
+Result<Ping360Link> Ping360Link::open(std::string_view spec, const Ping360LinkOptions& options) {
+  auto link = open_sonar_link(spec);
   if (!link) return tl::unexpected(link.error());
   return Ping360Link(std::move(*link), options);
 }
@@ -93,8 +113,8 @@ void Ping360Link::poll(double t_s) {
   }
 }
 
-Result<Ping1dLink> Ping1dLink::open(const UdpLinkSpec& spec, const Ping1dLinkOptions& options) {
-  auto link = UdpLink::open(spec);
+Result<Ping1dLink> Ping1dLink::open(std::string_view spec, const Ping1dLinkOptions& options) {
+  auto link = open_sonar_link(spec);
   if (!link) return tl::unexpected(link.error());
   return Ping1dLink(std::move(*link), options);
 }

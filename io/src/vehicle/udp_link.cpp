@@ -52,7 +52,7 @@ bool UdpLink::send(std::span<const std::uint8_t> bytes) {
   return false;
 }
 
-void UdpLink::receive(const std::function<void(std::span<const std::uint8_t>)>& on_bytes) {
+void UdpLink::receive(const BytesHandler& on_bytes) {
   while (auto d = socket_.receive(buffer_)) {
     if (spec_.listen)
       peer_ = d->from;

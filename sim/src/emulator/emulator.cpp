@@ -8,6 +8,9 @@
 #include "pipescan/io/mavlink/messages.h"
 #include "pipescan/io/mavlink/stream_parser.h"
 #include "pipescan/io/ping_protocol/stream_parser.h"
+#include "pipescan/io/transport/serial_port.h"
+#include "pipescan/io/vehicle/ping360_discovery.h"
+#include "pipescan/io/vehicle/udp_link.h"
 
 namespace pipescan::sim {
 namespace {
@@ -18,6 +21,7 @@ namespace ping = io::ping;
 constexpr std::size_t kReceiveBufferBytes = 65536;
 constexpr double kStepTolerance_s = 1e-9;
 constexpr std::uint8_t kVehicleSysid = 1;
+constexpr const char* kEmulatedMac = "02-50-49-4E-47-33";  // locally administered
 constexpr double kBatteryV = 16.0;
 constexpr std::uint64_t kNavStream = 0x2545f4914f6cdd1dULL, kIncomingLossStream = 77;
 // Seeds of the parts of one run, so that each draws from its own stream.
@@ -34,19 +38,33 @@ std::uint64_t part_seed(int seed, SeedPart part) {
   return static_cast<std::uint64_t>(seed) * 1000003ULL + part;
 }
 
-io::Result<io::UdpSocket> bind_port(const std::string& address, std::uint16_t port) {
-  auto endpoint = io::parse_udp_endpoint(address, port);
+// A device's side: a UDP port that answers its last sender (BlueOS's bridge), or a pty's master.
+io::Result<std::unique_ptr<io::ByteLink>> open_port(const EmulatorPorts& ports, std::uint16_t port,
+                                                    bool pty) {
+  if (pty) {
+    auto master = io::PtyMaster::open();
+    if (!master) return tl::unexpected(master.error());
+    return std::make_unique<io::PtyMaster>(std::move(*master));
+  }
+  auto endpoint = io::parse_udp_endpoint(ports.bind_address, port);
   if (!endpoint) return tl::unexpected(endpoint.error());
-  return io::UdpSocket::bind(*endpoint);
+  auto link = io::UdpLink::open({true, *endpoint});
+  if (!link) return tl::unexpected(link.error());
+  return std::make_unique<io::UdpLink>(std::move(*link));
 }
 
-// A UDP port and its link: the socket, who last sent to it, what waits to go out.
+// A device's port and its link: what waits to go out.
 struct Port {
-  io::UdpSocket socket;
+  std::unique_ptr<io::ByteLink> io;
   LinkShaper link;
-  std::optional<io::UdpEndpoint> last_sender;
   FaultTarget target;
+  io::UdpLink* udp() const { return dynamic_cast<io::UdpLink*>(io.get()); }
 };
+
+LinkOptions line(LinkOptions o, const EmulatorPorts& ports, bool pty) {
+  if (pty) o.baud = static_cast<double>(ports.serial_baud);
+  return o;
+}
 
 // Surge faults act through the water: they become the current's surges.
 EmulatorOptions with_surges(EmulatorOptions o) {
@@ -69,6 +87,7 @@ struct Emulator::Impl {
   Ping1dDevice ping1d;
   Port mav_port, p360_port, p1d_port;
   std::optional<io::UdpEndpoint> push;
+  std::optional<io::UdpSocket> discovery;
   EmulatorRecorder* recorder = nullptr;
   mav::StreamParser mav_parser;
   ping::StreamParser p360_parser, p1d_parser;
@@ -85,7 +104,8 @@ struct Emulator::Impl {
   NavSample last_nav;
   EmulatorStats stats;
 
-  Impl(const EmulatorOptions& o, io::UdpSocket mav, io::UdpSocket p360, io::UdpSocket p1d)
+  Impl(const EmulatorOptions& o, std::unique_ptr<io::ByteLink> mav, std::unique_ptr<io::ByteLink> p360,
+       std::unique_ptr<io::ByteLink> p1d)
       : options(o),
         pipe(o.pipe),
         world(pipe, o.vehicle, part_seed(o.seed, kWorldSeed)),
@@ -94,15 +114,15 @@ struct Emulator::Impl {
         nav(o.nav, part_seed(o.seed, kWorldSeed) ^ kNavStream),
         ping360(o.ping360, o.speed_of_sound_m_s, part_seed(o.seed, kPing360Seed)),
         ping1d(o.ping1d, o.speed_of_sound_m_s, part_seed(o.seed, kPing1dSeed)),
-        mav_port{std::move(mav), LinkShaper({}, part_seed(o.seed, kMavLinkSeed)), {}, FaultTarget::Mavlink},
-        p360_port{std::move(p360),
-                  LinkShaper(o.sonar_link, part_seed(o.seed, kPing360LinkSeed)),
-                  {},
-                  FaultTarget::Ping360},
-        p1d_port{std::move(p1d),
-                 LinkShaper(o.sonar_link, part_seed(o.seed, kPing1dLinkSeed)),
-                 {},
-                 FaultTarget::Ping1d},
+        mav_port{std::move(mav), LinkShaper({}, part_seed(o.seed, kMavLinkSeed)), FaultTarget::Mavlink},
+        p360_port{
+            std::move(p360),
+            LinkShaper(line(o.sonar_link, o.ports, o.ports.ping360_pty), part_seed(o.seed, kPing360LinkSeed)),
+            FaultTarget::Ping360},
+        p1d_port{
+            std::move(p1d),
+            LinkShaper(line(o.sonar_link, o.ports, o.ports.ping1d_pty), part_seed(o.seed, kPing1dLinkSeed)),
+            FaultTarget::Ping1d},
         incoming_loss(part_seed(o.seed, kWorldSeed), kIncomingLossStream) {
     steps_per_record = std::max<std::size_t>(
         1, static_cast<std::size_t>(std::lround(1.0 / (EmulatorRecorder::kVehicleRate_hz * world.step_s()))));
@@ -110,6 +130,7 @@ struct Emulator::Impl {
 
   void send_mavlink(double t_s, const mav::Message& m);
   void receive_port(Port& port, double t_s);
+  void answer_discovery(double t_s);
   void on_mavlink(const mav::FrameView& frame, double t_s);
   void on_ping(Port& port, const ping::FrameView& frame, double t_s);
   void step_once();
@@ -124,17 +145,24 @@ io::Result<std::unique_ptr<Emulator>> Emulator::create(const EmulatorOptions& op
                                                        EmulatorRecorder* recorder) {
   core::detail::throw_if_invalid(validate(options_in));
   const EmulatorOptions options = with_surges(options_in);
-  auto mav = bind_port(options.ports.bind_address, options.ports.mavlink);
+  auto mav = open_port(options.ports, options.ports.mavlink, false);
   if (!mav) return tl::unexpected(mav.error());
-  auto p360 = bind_port(options.ports.bind_address, options.ports.ping360);
+  auto p360 = open_port(options.ports, options.ports.ping360, options.ports.ping360_pty);
   if (!p360) return tl::unexpected(p360.error());
-  auto p1d = bind_port(options.ports.bind_address, options.ports.ping1d);
+  auto p1d = open_port(options.ports, options.ports.ping1d, options.ports.ping1d_pty);
   if (!p1d) return tl::unexpected(p1d.error());
   auto impl = std::make_unique<Impl>(options, std::move(*mav), std::move(*p360), std::move(*p1d));
   if (!options.ports.mavlink_push.empty()) {
     auto push = io::parse_udp_endpoint(options.ports.mavlink_push);
     if (!push) return tl::unexpected(push.error());
     impl->push = *push;
+  }
+  if (options.ports.ping360_discovery) {
+    auto at = io::parse_udp_endpoint(options.ports.bind_address, options.ports.discovery);
+    if (!at) return tl::unexpected(at.error());
+    auto socket = io::UdpSocket::bind(*at);
+    if (!socket) return tl::unexpected(socket.error());
+    impl->discovery = std::move(*socket);
   }
   impl->recorder = recorder;
   return std::unique_ptr<Emulator>(new Emulator(std::move(impl)));
@@ -157,17 +185,32 @@ void Emulator::Impl::send_mavlink(double t_s, const mav::Message& m) {
 void Emulator::receive(double t_s) {
   Impl& s = *impl_;
   for (Port* port : {&s.mav_port, &s.p360_port, &s.p1d_port}) s.receive_port(*port, t_s);
+  s.answer_discovery(t_s);
+}
+
+// An Ethernet Ping360 answers "Discovery" with its name, maker, MAC and IP, unless it is silent.
+void Emulator::Impl::answer_discovery(double t_s) {
+  if (!discovery) return;
+  while (auto d = discovery->receive(rx_buffer)) {
+    const std::string_view text(reinterpret_cast<const char*>(rx_buffer.data()), d->size);
+    if (text != io::kPing360DiscoveryRequest || sensor_silent(options.faults, FaultTarget::Ping360, t_s))
+      continue;
+    const auto address = io::parse_udp_endpoint(options.ports.bind_address, 0);
+    const std::string reply = io::discovery_reply(
+        {"SONAR PING360", "Blue Robotics", kEmulatedMac, address ? *address : io::UdpEndpoint{}});
+    if (!discovery->send_to(d->from,
+                            std::span(reinterpret_cast<const std::uint8_t*>(reply.data()), reply.size())))
+      ++stats.send_failures;
+  }
 }
 
 void Emulator::Impl::receive_port(Port& port, double t_s) {
-  while (auto d = port.socket.receive(rx_buffer)) {
+  port.io->receive([&](std::span<const std::uint8_t> bytes) {
     const LinkFaults faults = link_faults(options.faults, port.target, t_s);
     if (faults.loss_probability > 0.0 && incoming_loss.uniform() < faults.loss_probability) {
       ++stats.datagrams_dropped_in;
-      continue;
+      return;
     }
-    port.last_sender = d->from;
-    const std::span<const std::uint8_t> bytes(rx_buffer.data(), d->size);
     if (&port == &mav_port) {
       mav_parser.feed(bytes);
       while (auto e = mav_parser.next())
@@ -178,7 +221,7 @@ void Emulator::Impl::receive_port(Port& port, double t_s) {
       while (auto e = parser.next())
         if (e->frame) on_ping(port, *e->frame, t_s);
     }
-  }
+  });
 }
 
 void Emulator::Impl::on_mavlink(const mav::FrameView& frame, double t_s) {
@@ -300,10 +343,14 @@ void Emulator::Impl::record(double t_s) {
 }
 
 void Emulator::Impl::flush(Port& port, double t_s) {
+  io::UdpLink* udp = port.udp();
   port.link.pop_due(t_s, [&](std::span<const std::uint8_t> datagram) {
-    for (const auto& to : {port.last_sender, &port == &mav_port ? push : std::nullopt}) {
-      if (to && !port.socket.send_to(*to, datagram)) ++stats.send_failures;
+    if (!udp) {
+      if (!port.io->send(datagram)) ++stats.send_failures;
+      return;
     }
+    if (udp->peer() && !udp->send(datagram)) ++stats.send_failures;  // none before the first request
+    if (&port == &mav_port && push && !udp->socket().send_to(*push, datagram)) ++stats.send_failures;
   });
 }
 
@@ -314,12 +361,29 @@ double Emulator::next_event_s() const {
 }
 
 double Emulator::t_s() const { return impl_->world.t_s(); }
-std::vector<io::UdpSocket*> Emulator::sockets() {
-  return {&impl_->mav_port.socket, &impl_->p360_port.socket, &impl_->p1d_port.socket};
+std::vector<int> Emulator::fds() {
+  std::vector<int> fds{impl_->mav_port.io->fd(), impl_->p360_port.io->fd(), impl_->p1d_port.io->fd()};
+  if (impl_->discovery) fds.push_back(impl_->discovery->fd());
+  return fds;
 }
-io::UdpEndpoint Emulator::mavlink_endpoint() const { return impl_->mav_port.socket.local(); }
-io::UdpEndpoint Emulator::ping360_endpoint() const { return impl_->p360_port.socket.local(); }
-io::UdpEndpoint Emulator::ping1d_endpoint() const { return impl_->p1d_port.socket.local(); }
+namespace {
+io::UdpEndpoint endpoint_of(const Port& port) {
+  const io::UdpLink* udp = port.udp();
+  return udp ? udp->socket().local() : io::UdpEndpoint{};
+}
+std::optional<std::string> serial_of(const Port& port) {
+  const auto* pty = dynamic_cast<const io::PtyMaster*>(port.io.get());
+  return pty ? std::optional<std::string>(pty->slave_path()) : std::nullopt;
+}
+}  // namespace
+io::UdpEndpoint Emulator::mavlink_endpoint() const { return endpoint_of(impl_->mav_port); }
+io::UdpEndpoint Emulator::ping360_endpoint() const { return endpoint_of(impl_->p360_port); }
+io::UdpEndpoint Emulator::ping1d_endpoint() const { return endpoint_of(impl_->p1d_port); }
+std::optional<std::string> Emulator::ping360_serial_path() const { return serial_of(impl_->p360_port); }
+std::optional<std::string> Emulator::ping1d_serial_path() const { return serial_of(impl_->p1d_port); }
+std::optional<io::UdpEndpoint> Emulator::discovery_endpoint() const {
+  return impl_->discovery ? std::optional(impl_->discovery->local()) : std::nullopt;
+}
 const VehicleWorld& Emulator::world() const { return impl_->world; }
 const ArduSubModel& Emulator::autopilot() const { return impl_->autopilot; }
 const PipeModel& Emulator::pipe() const { return impl_->pipe; }

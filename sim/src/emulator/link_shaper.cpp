@@ -6,6 +6,7 @@
 namespace pipescan::sim {
 
 constexpr std::uint64_t kLinkStream = 57;
+constexpr double kBitsPerByte = 10.0;  // 8N1: a start bit, eight data bits, a stop bit
 
 LinkShaper::LinkShaper(const LinkOptions& options, std::uint64_t seed)
     : options_(options), rng_(seed, kLinkStream) {
@@ -16,6 +17,10 @@ LinkShaper::LinkShaper(const LinkOptions& options, std::uint64_t seed)
 void LinkShaper::push(double t_s, std::span<const std::uint8_t> message, const LinkFaults& faults) {
   double due = t_s + faults.delay_s + (faults.jitter_s > 0.0 ? rng_.uniform(0.0, faults.jitter_s) : 0.0);
   if (options_.byte_stream) due = std::max(due, last_due_s_);  // a serial stream never reorders
+  if (options_.baud > 0.0) {
+    due = std::max(due, line_free_s_) + kBitsPerByte * static_cast<double>(message.size()) / options_.baud;
+    line_free_s_ = due;
+  }
   last_due_s_ = due;
   queue_.emplace(due, Pending{{message.begin(), message.end()}, faults});
   ++stats_.messages;

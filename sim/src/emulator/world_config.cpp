@@ -62,6 +62,14 @@ void visit(V&& v, EmulatorPorts& o) {
   v("ping360", ping360);
   v("ping1d", ping1d);
   v("mavlink_push", o.mavlink_push);
+  int discovery = o.discovery, baud = static_cast<int>(o.serial_baud);
+  v("ping360_pty", o.ping360_pty);
+  v("ping1d_pty", o.ping1d_pty);
+  v("serial_baud", baud);
+  v("ping360_discovery", o.ping360_discovery);
+  v("discovery", discovery);
+  o.discovery = static_cast<std::uint16_t>(std::clamp(discovery, 0, 65535));
+  o.serial_baud = static_cast<unsigned>(std::max(0, baud));
   o.mavlink = static_cast<std::uint16_t>(std::clamp(mavlink, 0, 65535));
   o.ping360 = static_cast<std::uint16_t>(std::clamp(ping360, 0, 65535));
   o.ping1d = static_cast<std::uint16_t>(std::clamp(ping1d, 0, 65535));

@@ -1,8 +1,8 @@
 #pragma once
-// pipescan-live's config (TOML, docs/live.md): [live] (links, pipe radius, command rate, mode, RC
-// overrides), [live.control], [live.sticks], [live.watchdog], [live.ping360], [live.ping1d], and
-// the estimator's [ranges...] and [track...] tables as `track` reads them. Keys are the Options
-// field names; every problem comes back at once, naming file, line and key.
+// pipescan-live's config (TOML, docs/live.md): [live] (pipe radius, command rate, mode, RC overrides),
+// [live.links], [live.control], [live.sticks], [live.watchdog], [live.ping360], [live.ping1d],
+// [live.ping360_discovery], and the estimator's [ranges...] and [track...] tables as `track` reads
+// them. Keys are the Options field names; every problem comes back at once, naming file, line, key.
 #include <filesystem>
 #include <string>
 #include <vector>

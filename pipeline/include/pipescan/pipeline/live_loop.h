@@ -13,6 +13,7 @@
 #include "pipescan/core/control/live_supervisor.h"
 #include "pipescan/core/control/stick_mapping.h"
 #include "pipescan/io/vehicle/autopilot_link.h"
+#include "pipescan/io/vehicle/ping360_discovery.h"
 #include "pipescan/io/vehicle/sonar_links.h"
 #include "pipescan/pipeline/inspection_options.h"
 #include "pipescan/pipeline/inspection_pipeline.h"
@@ -24,10 +25,15 @@ namespace pipescan::pipeline {
 // than the 2-D experiment's, since the estimate of a moving centre is a turn old.
 core::CentringControllerOptions live_control_defaults();
 
+inline constexpr std::string_view kDiscover = "discover";  // LiveOptions::ping360: find it on Ethernet
+
 struct LiveOptions {
   std::string mavlink = "udpout:127.0.0.1:14550";  // BlueOS's GCS server link (or udpin: a client link)
+  // Sonars: udpout:/udpin: (a BlueOS bridge) or serial:PATH[:BAUD]; the Ping360 also "discover"
+  // (an Ethernet Ping360 found by ping360_discovery when the loop is created).
   std::string ping360 = "udpout:127.0.0.1:9092";
   std::string ping1d = "udpout:127.0.0.1:9090";
+  io::Ping360DiscoveryOptions ping360_discovery;
   io::AutopilotLinkOptions autopilot;
   io::Ping360LinkOptions ping360_link;
   io::Ping1dLinkOptions ping1d_link;
@@ -59,6 +65,7 @@ struct LiveStatus {
   double distance_m = 0.0;
   std::optional<double> wall_clearance_m;
   std::size_t profiles = 0, readings = 0, commands_sent = 0;
+  std::string ping360_link, ping1d_link;  // what the links are ("discover" resolved)
 };
 
 class LiveLoop {
@@ -73,7 +80,7 @@ class LiveLoop {
   void resume(double t_s);
   bool finished() const;  // stopped and the disarm sent
   const LiveStatus& status() const;
-  std::vector<io::UdpSocket*> sockets();
+  std::vector<int> fds();  // the links' descriptors, to wait on
   double next_command_s() const;
 
  private:

@@ -1,8 +1,7 @@
 #pragma once
 // A non-blocking IPv4 UDP socket: bind to an address and port (0 = any free port), send a datagram
 // to an endpoint, take the datagrams that have arrived. Errors name the address and the errno text.
-// wait_readable() blocks up to a timeout for any of several sockets. Move-only; not thread-safe.
-#include <chrono>
+// Move-only; not thread-safe.
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -40,6 +39,8 @@ class UdpSocket {
   Result<void> send_to(const UdpEndpoint& to, std::span<const std::uint8_t> bytes);
   // The next datagram that has arrived, or nullopt when none is waiting.
   std::optional<Datagram> receive(std::span<std::uint8_t> buffer);
+  // Lets send_to() reach a broadcast address (SO_BROADCAST).
+  Result<void> enable_broadcast();
   int fd() const { return fd_; }
 
  private:
@@ -47,10 +48,5 @@ class UdpSocket {
   int fd_ = -1;
   UdpEndpoint local_;
 };
-
-// Waits until one of the sockets (the first kMaxWaitSockets) has a datagram or the timeout passes;
-// true when one has. Allocates nothing.
-inline constexpr std::size_t kMaxWaitSockets = 8;
-bool wait_readable(std::span<UdpSocket* const> sockets, std::chrono::microseconds timeout);
 
 }  // namespace pipescan::io

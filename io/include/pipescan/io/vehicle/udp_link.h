@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "pipescan/io/transport/byte_link.h"
 #include "pipescan/io/transport/udp_socket.h"
 
 namespace pipescan::io {
@@ -22,16 +23,19 @@ struct UdpLinkSpec {
 Result<UdpLinkSpec> parse_udp_link(std::string_view spec);
 std::string to_string(const UdpLinkSpec& spec);
 
-class UdpLink {
+class UdpLink final : public ByteLink {
  public:
   static Result<UdpLink> open(const UdpLinkSpec& spec);
   // Sends to the peer; false when there is none yet (udpin before the first datagram) or it failed.
-  bool send(std::span<const std::uint8_t> bytes);
+  bool send(std::span<const std::uint8_t> bytes) override;
   // Hands each waiting datagram's bytes to on_bytes (only the peer's, for udpout).
-  void receive(const std::function<void(std::span<const std::uint8_t>)>& on_bytes);
+  void receive(const BytesHandler& on_bytes) override;
+  int fd() const override { return socket_.fd(); }
+  std::string name() const override { return to_string(spec_); }
+  std::uint64_t send_failures() const override { return send_failures_; }
   UdpSocket& socket() { return socket_; }
+  const UdpSocket& socket() const { return socket_; }
   const std::optional<UdpEndpoint>& peer() const { return peer_; }
-  std::uint64_t send_failures() const { return send_failures_; }
 
  private:
   UdpLink(UdpSocket socket, UdpLinkSpec spec);

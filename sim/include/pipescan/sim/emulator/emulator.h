@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "pipescan/io/io_error.h"
@@ -36,11 +37,14 @@ class Emulator {
   // When advance_to next has something to do: a physics step or a datagram.
   double next_event_s() const;
   double t_s() const;
-  // The three sockets, for waiting on them.
-  std::vector<io::UdpSocket*> sockets();
+  // The ports' descriptors, for waiting on them.
+  std::vector<int> fds();
   io::UdpEndpoint mavlink_endpoint() const;
-  io::UdpEndpoint ping360_endpoint() const;
+  io::UdpEndpoint ping360_endpoint() const;  // 0.0.0.0:0 for a sonar on a pty
   io::UdpEndpoint ping1d_endpoint() const;
+  std::optional<std::string> ping360_serial_path() const;  // the pty's slave, when on one
+  std::optional<std::string> ping1d_serial_path() const;
+  std::optional<io::UdpEndpoint> discovery_endpoint() const;  // when it answers Ethernet discovery
 
   const VehicleWorld& world() const;
   const ArduSubModel& autopilot() const;

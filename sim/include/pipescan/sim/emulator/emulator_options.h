@@ -26,6 +26,12 @@ struct EmulatorPorts {
   std::uint16_t ping360 = 9092;
   std::uint16_t ping1d = 9090;
   std::string mavlink_push;  // optional client link, "HOST:PORT" (BlueOS pushes to 192.168.2.1:14550)
+  // A sonar on a pseudo-terminal instead of its UDP bridge, as a USB-serial device: the path is printed.
+  bool ping360_pty = false, ping1d_pty = false;
+  unsigned serial_baud = 115200;  // the ptys' line rate: a frame takes 10 bits a byte to arrive
+  // Answer Ethernet discovery ("Discovery" to this UDP port) as a Ping360 at bind_address would.
+  bool ping360_discovery = false;
+  std::uint16_t discovery = 30303;
 };
 
 struct EmulatorOptions {

@@ -17,6 +17,7 @@ namespace pipescan::sim {
 struct LinkOptions {
   bool byte_stream = false;
   std::size_t min_datagram_bytes = 16, max_datagram_bytes = 512;  // a byte stream's cuts
+  double baud = 0.0;  // a serial line's rate (10 bits a byte, one message after another); 0: none
 };
 
 struct LinkStats {
@@ -43,7 +44,7 @@ class LinkShaper {
   LinkOptions options_;
   Rng rng_;
   std::multimap<double, Pending> queue_;
-  double last_due_s_ = 0.0;
+  double last_due_s_ = 0.0, line_free_s_ = 0.0;
   std::vector<std::uint8_t> joined_, datagram_;
   LinkStats stats_;
 };
