@@ -12,100 +12,15 @@
 #include <optional>
 #include <thread>
 
-#include "pipescan/pipeline/live_loop.h"
-#include "pipescan/sim/emulator/emulator.h"
-#include "pipescan/sim/emulator/world_config.h"
-#include "pipescan/sim/simulation.h"
+#include "live_rig.h"
 
 namespace pipescan::pipeline {
 namespace {
 
-constexpr double kTick_s = 0.005;
-
-sim::EmulatorOptions world(const char* name, int seed) {
-  auto o =
-      sim::load_emulator_options(std::filesystem::path(PIPESCAN_SOURCE_DIR) / "datasets" / "worlds" / name);
-  EXPECT_TRUE(o) << io::to_string(o.error());
-  o->seed = seed;
-  o->ports.mavlink = o->ports.ping360 = o->ports.ping1d = 0;
-  return *o;
-}
-
-// The live loop's links to whatever the emulator offers: UDP ports, ptys, Ethernet discovery.
-void connect(const sim::Emulator& emu, LiveOptions& o) {
-  o.mavlink = "udpout:" + io::to_string(emu.mavlink_endpoint());
-  const auto path360 = emu.ping360_serial_path(), path1d = emu.ping1d_serial_path();
-  o.ping360 = path360 ? "serial:" + *path360 : "udpout:" + io::to_string(emu.ping360_endpoint());
-  o.ping1d = path1d ? "serial:" + *path1d : "udpout:" + io::to_string(emu.ping1d_endpoint());
-  if (const auto d = emu.discovery_endpoint()) {
-    o.ping360 = std::string(kDiscover);
-    o.ping360_discovery.broadcast = io::to_string(*d);
-    o.ping360_discovery.sonar_port = emu.ping360_endpoint().port;
-  }
-}
-
-// LiveLoop::create, with the emulator answering meanwhile (discovery waits for its reply).
-io::Result<std::unique_ptr<LiveLoop>> create_beside(sim::Emulator& emu, const LiveOptions& o) {
-  std::atomic<bool> created{false};
-  std::thread answer([&] {
-    const std::vector<int> fds = emu.fds();
-    while (!created.load()) {
-      io::wait_readable(fds, std::chrono::milliseconds(5));
-      emu.receive(0.0);
-    }
-  });
-  auto live = LiveLoop::create(o);
-  created.store(true);
-  answer.join();
-  return live;
-}
-
-// The emulator and the live loop, stepped together; the error is the true centring error.
-struct Rig {
-  std::unique_ptr<sim::Emulator> emu;
-  std::unique_ptr<LiveLoop> live;
-  double t = 0.0, start_station = 0.0, sum_sq = 0.0, max_error = 0.0;
-  std::size_t samples = 0, contacts_at_start = 0;
-
-  explicit Rig(const sim::EmulatorOptions& w, const std::function<void(LiveOptions&)>& tweak = {}) {
-    emu = std::move(*sim::Emulator::create(w));
-    LiveOptions o;
-    connect(*emu, o);
-    o.arm = true;
-    o.estimator.radius_m = w.pipe.radius_m;
-    if (tweak) tweak(o);
-    auto l = create_beside(*emu, o);
-    if (!l) throw std::runtime_error(io::to_string(l.error()));
-    live = std::move(*l);
-    start_station = emu->world().station_m();
-    live->start(t);
-  }
-  void step(double settle_s = 10.0) {
-    emu->receive(t);
-    live->poll(t);
-    t += kTick_s;
-    emu->advance_to(t);
-    if (t < settle_s) {
-      contacts_at_start = emu->world().contacts().size();
-      return;
-    }
-    const double e = sim::centre_offset_body_m(emu->pipe(), emu->world().pose()).norm();
-    sum_sq += e * e;
-    max_error = std::max(max_error, e);
-    ++samples;
-  }
-  void run_until(const std::function<bool()>& done, double limit_s) {
-    while (!done() && t < limit_s) step();
-  }
-  double distance() const { return emu->world().station_m() - start_station; }
-  double rmse() const { return samples ? std::sqrt(sum_sq / static_cast<double>(samples)) : 0.0; }
-  std::size_t contacts() const { return emu->world().contacts().size() - contacts_at_start; }
-  // ArduSub's channels at neutral: nothing drives the thrusters but its own hold loops.
-  bool sticks_neutral() const {
-    const auto& rc = emu->autopilot().rc_us();
-    return rc[2] == 1500 && rc[4] == 1500 && rc[5] == 1500;
-  }
-};
+using test::connect;
+using test::create_beside;
+using test::Rig;
+using test::world;
 
 TEST(LiveClosedLoop, CentresThroughTheDeformedBentPipeInACurrent) {
   for (int seed : {1, 2, 3}) {

@@ -16,10 +16,7 @@
 #include <vector>
 
 #include "headless_gui.h"
-#include "pipescan/pipeline/live_loop.h"
-#include "pipescan/sim/emulator/emulator.h"
-#include "pipescan/sim/emulator/world_config.h"
-#include "pipescan/sim/simulation.h"
+#include "live_rig.h"
 #include "pipescan/viz/plot.h"
 #include "pipescan/viz/png_file.h"
 
@@ -27,7 +24,7 @@ namespace pipescan::pipeline {
 namespace {
 
 // The error counts from kSettle_s: the arm (0.5 s after the start) and the estimate's first turns.
-constexpr double kTick_s = 0.005, kSettle_s = 5.0, kLength_m = 20.0, kLimit_s = 200.0;
+constexpr double kSettle_s = 5.0, kLength_m = 20.0, kLimit_s = 200.0;
 constexpr int kDefaultSeeds = 10;
 constexpr std::size_t kBins = 20;  // one a metre
 
@@ -65,56 +62,33 @@ void record_contacts(const std::vector<sim::Contact>& contacts, std::size_t& see
 }
 
 SeedResult traverse(int seed) {
-  auto w = sim::load_emulator_options(std::filesystem::path(PIPESCAN_SOURCE_DIR) / "datasets" / "worlds" /
-                                      "deformed_bend_flow.toml");
-  EXPECT_TRUE(w);
-  w->seed = seed;
-  w->ports.mavlink = w->ports.ping360 = w->ports.ping1d = 0;
-  auto emu = std::move(*sim::Emulator::create(*w));
-  LiveOptions o;
-  o.mavlink = "udpout:" + io::to_string(emu->mavlink_endpoint());
-  o.ping360 = "udpout:" + io::to_string(emu->ping360_endpoint());
-  o.ping1d = "udpout:" + io::to_string(emu->ping1d_endpoint());
-  o.arm = true;
-  o.estimator.radius_m = w->pipe.radius_m;
-  o.supervisor.wall_clearance_m = 0.0;  // no operator to resume: contacts are counted instead
-  auto live = std::move(*LiveLoop::create(o));
-  const double start = emu->world().station_m();
+  test::Rig rig(test::world("deformed_bend_flow.toml", seed), [](LiveOptions& o) {
+    o.supervisor.wall_clearance_m = 0.0;  // no operator to resume: contacts are counted instead
+  });
   SeedResult r;
   r.seed = seed;
-  double t = 0.0, sum_sq = 0.0, sum_sq_x = 0.0, sum_sq_z = 0.0;
-  std::size_t n = 0, contacts_at_settle = 0, seen = 0;
-  live->start(t);
-  while (emu->world().station_m() - start < kLength_m && t < kLimit_s) {
-    emu->receive(t);
-    live->poll(t);
-    t += kTick_s;
-    emu->advance_to(t);
-    if (t < kSettle_s) {
-      contacts_at_settle = seen = emu->world().contacts().size();
+  std::size_t seen = 0;
+  while (rig.distance() < kLength_m && rig.t < kLimit_s) {
+    if (!rig.step(kSettle_s)) {
+      seen = rig.emu->world().contacts().size();
       continue;
     }
-    const sim::VehiclePose pose = emu->world().pose();
-    const Eigen::Vector2d offset = sim::centre_offset_body_m(emu->pipe(), pose);
-    record_contacts(emu->world().contacts(), seen, emu->pipe(), pose, offset, r.contact_rows);
-    const double e = offset.norm();
-    sum_sq += e * e;
-    sum_sq_x += offset.x() * offset.x();
-    sum_sq_z += offset.y() * offset.y();
-    r.max_m = std::max(r.max_m, e);
-    ++n;
-    const double along = std::clamp(emu->world().station_m() - start, 0.0, kLength_m - 1e-9);
+    record_contacts(rig.emu->world().contacts(), seen, rig.emu->pipe(), rig.emu->world().pose(), rig.offset,
+                    r.contact_rows);
+    const double e = rig.offset.norm();
+    const double along = std::clamp(rig.distance(), 0.0, kLength_m - 1e-9);
     const auto bin = static_cast<std::size_t>(along / kLength_m * kBins);
     r.bin_sum_sq[bin] += e * e;
     r.bin_max[bin] = std::max(r.bin_max[bin], e);
     ++r.bin_n[bin];
   }
-  r.time_s = t;
-  r.distance_m = emu->world().station_m() - start;
-  r.rmse_m = n ? std::sqrt(sum_sq / static_cast<double>(n)) : 0.0;
-  r.rmse_x_m = n ? std::sqrt(sum_sq_x / static_cast<double>(n)) : 0.0;
-  r.rmse_z_m = n ? std::sqrt(sum_sq_z / static_cast<double>(n)) : 0.0;
-  r.contacts = emu->world().contacts().size() - contacts_at_settle;
+  r.time_s = rig.t;
+  r.distance_m = rig.distance();
+  r.rmse_m = rig.rmse();
+  r.rmse_x_m = rig.rmse_x();
+  r.rmse_z_m = rig.rmse_z();
+  r.max_m = rig.max_error;
+  r.contacts = rig.contacts();
   return r;
 }
 
