@@ -114,7 +114,6 @@ int run(const Args& a) {
   std::optional<double> finished_at;
   int signals_seen = 0;
   bool stop_file_seen = false;
-  const std::vector<int> fds = (*loop)->fds();
   for (;;) {
     const double t = now();
     operator_inputs(**loop, ui, a, t, signals_seen, stop_file_seen);
@@ -126,7 +125,7 @@ int run(const Args& a) {
     if ((*loop)->finished() && !finished_at) finished_at = t;
     if (finished_at && t - *finished_at > kDisarmGrace_s) break;  // the disarm and its ack had time
     const double wait_s = std::clamp((*loop)->next_command_s() - now(), 0.0, kMaxWait_s);
-    pipescan::io::wait_readable(fds, std::chrono::microseconds(static_cast<long>(wait_s * 1e6)));
+    pipescan::io::wait_readable((*loop)->fds(), std::chrono::microseconds(static_cast<long>(wait_s * 1e6)));
   }
   const pipescan::core::LiveReason why = (*loop)->status().decision.reason;
   ui.message("pipescan-live: stopped (" + std::string(pipescan::core::to_string(why)) + ")");

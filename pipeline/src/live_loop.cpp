@@ -364,7 +364,7 @@ bool LiveLoop::finished() const {
 }
 const LiveStatus& LiveLoop::status() const { return impl_->status; }
 double LiveLoop::next_command_s() const { return impl_->next_command_s; }
-std::vector<int> LiveLoop::fds() {
+std::array<int, 3> LiveLoop::fds() {
   return {impl_->mav.link().fd(), impl_->p360.link().fd(), impl_->p1d.link().fd()};
 }
 

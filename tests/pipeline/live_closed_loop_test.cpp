@@ -3,6 +3,7 @@
 // to neutral within 200 ms of its fault, the operator's stop (neutral, then disarmed), a dry run that
 // drives nothing, the sonars on serial lines, the Ping360 found by Ethernet discovery.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <string>
 #include <thread>
 
 #include "live_rig.h"
@@ -158,6 +160,46 @@ TEST(LiveClosedLoop, CentresWithBothSonarsOnSerialLines) {
               s.readings, rig.t, 1000 * rig.rmse());
   EXPECT_GT(static_cast<double>(s.profiles), 8.0 * rig.t);  // auto-transmit's ~10.6 a second fit the line
   EXPECT_GT(static_cast<double>(s.readings), 10.0 * rig.t);
+}
+
+// The Ping360's USB adapter pulled for 2 s and plugged back as another pty, behind the same udev-style
+// link: the watchdog holds neutral, the port opens the link again, the sweep restarts.
+TEST(LiveClosedLoop, ASerialSonarUnpluggedComesBackBehindItsLink) {
+  sim::EmulatorOptions w = world("straight.toml", 1);
+  w.ports.ping360_pty = true;
+  w.faults = {*sim::parse_fault("unplug:ping360,start=12,duration=2")};
+  auto emu = std::move(*sim::Emulator::create(w));
+  const auto dir = std::filesystem::temp_directory_path() / ("pipescan_unplug_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto link = dir / "ttyPING360";
+  auto point_link = [&](const sim::Emulator& e) {
+    const auto path = e.ping360_serial_path();
+    std::error_code ec;
+    if (!path || (std::filesystem::is_symlink(link, ec) && std::filesystem::read_symlink(link, ec) == *path))
+      return;
+    std::filesystem::remove(link, ec);
+    std::filesystem::create_symlink(*path, link);
+  };
+  point_link(*emu);
+  Rig rig(std::move(emu), [&](LiveOptions& o) {
+    o.ping360 = "serial:" + link.string();
+    o.supervisor.wall_clearance_m = 0.0;
+  });
+  rig.run_until([&] { return rig.t > 12.0; }, 60.0);
+  ASSERT_FALSE(rig.sticks_neutral());
+  const std::size_t before = rig.live->status().profiles;
+  rig.run_until([&] { return rig.sticks_neutral(); }, 14.0);
+  EXPECT_TRUE(rig.sticks_neutral());
+  EXPECT_EQ(rig.live->status().decision.reason, core::LiveReason::Ping360Silent);
+  EXPECT_LE(rig.t, 12.0 + 1.0 + 0.2) << "neutral within 200 ms of the watchdog's 1 s";
+  while (rig.t < 20.0) {
+    point_link(*rig.emu);  // udev's part: the link follows the device
+    rig.step();
+  }
+  const std::size_t after = rig.live->status().profiles;
+  std::printf("unplugged at 12 s for 2 s: %zu profiles before, %zu by 20 s\n", before, after);
+  EXPECT_GT(after, before + 40) << "the sweep restarted on the new pty";
+  std::filesystem::remove_all(dir);
 }
 
 TEST(LiveClosedLoop, FindsAnEthernetPing360ByDiscovery) {

@@ -51,9 +51,8 @@ inline void connect(const sim::Emulator& emu, LiveOptions& o) {
 inline io::Result<std::unique_ptr<LiveLoop>> create_beside(sim::Emulator& emu, const LiveOptions& o) {
   std::atomic<bool> created{false};
   std::thread answer([&] {
-    const std::vector<int> fds = emu.fds();
     while (!created.load()) {
-      io::wait_readable(fds, std::chrono::milliseconds(5));
+      io::wait_readable(emu.fds(), std::chrono::milliseconds(5));
       emu.receive(0.0);
     }
   });
@@ -71,12 +70,14 @@ struct Rig {
   Eigen::Vector2d offset = Eigen::Vector2d::Zero();  // the true centre offset at the last step
   std::size_t samples = 0, contacts_at_start = 0;
 
-  explicit Rig(const sim::EmulatorOptions& w, const std::function<void(LiveOptions&)>& tweak = {}) {
-    emu = std::move(*sim::Emulator::create(w));
+  // The live loop armed, connected to the emulator of world w, then tweaked.
+  explicit Rig(const sim::EmulatorOptions& w, const std::function<void(LiveOptions&)>& tweak = {})
+      : Rig(std::move(*sim::Emulator::create(w)), tweak) {}
+  Rig(std::unique_ptr<sim::Emulator> e, const std::function<void(LiveOptions&)>& tweak) : emu(std::move(e)) {
     LiveOptions o;
     connect(*emu, o);
     o.arm = true;
-    o.estimator.radius_m = w.pipe.radius_m;
+    o.estimator.radius_m = emu->options().pipe.radius_m;
     if (tweak) tweak(o);
     auto l = create_beside(*emu, o);
     if (!l) throw std::runtime_error(io::to_string(l.error()));

@@ -107,6 +107,10 @@ FdLink::~FdLink() {
 }
 
 bool FdLink::send(std::span<const std::uint8_t> bytes) {
+  if (fd_ < 0) {
+    ++send_failures_;
+    return false;
+  }
   while (!bytes.empty()) {
     const ssize_t n = ::write(fd_, bytes.data(), bytes.size());
     if (n > 0) {
@@ -123,15 +127,45 @@ bool FdLink::send(std::span<const std::uint8_t> bytes) {
 }
 
 void FdLink::receive(const BytesHandler& on_bytes) {
-  for (;;) {
+  while (fd_ >= 0) {
     const ssize_t n = ::read(fd_, buffer_.data(), buffer_.size());
     if (n > 0) {
       on_bytes(std::span<const std::uint8_t>(buffer_.data(), static_cast<std::size_t>(n)));
       continue;
     }
     if (n < 0 && errno == EINTR) continue;
-    return;  // nothing waiting (EAGAIN), or the other end is gone (EIO, 0)
+    if (n < 0 && errno == EAGAIN) return;  // nothing waiting
+    // A raw tty reads 0 when nothing waits (VMIN = VTIME = 0), and at a hang-up: poll tells which.
+    pollfd p{fd_, POLLIN, 0};
+    if (n == 0 && ::poll(&p, 1, 0) >= 0 && !(p.revents & (POLLHUP | POLLERR | POLLNVAL))) return;
+    close_fd(fd_);  // the other end is gone (EIO, ENXIO, or a hang-up)
   }
+}
+
+namespace {
+// The port opened raw at its rate, or -1 with errno set.
+int open_raw(const SerialSpec& spec, speed_t speed) {
+  const int fd = ::open(spec.path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return -1;
+  if (!make_raw(fd, speed)) {
+    const int e = errno;
+    ::close(fd);
+    errno = e;
+    return -1;
+  }
+  ::tcflush(fd, TCIOFLUSH);  // what waited before we came is not ours
+  return fd;
+}
+}  // namespace
+
+void SerialPort::receive(const BytesHandler& on_bytes) {
+  if (hung_up()) {
+    const int fd = open_raw(spec_, find_rate(spec_.baud)->speed);
+    if (fd < 0) return;
+    adopt(fd);
+    ++reopens_;
+  }
+  FdLink::receive(on_bytes);
 }
 
 Result<SerialPort> SerialPort::open(const SerialSpec& spec) {
@@ -139,15 +173,10 @@ Result<SerialPort> SerialPort::open(const SerialSpec& spec) {
   if (!rate)
     return tl::unexpected(
         file_error(spec.path, kField, "baud " + std::to_string(spec.baud) + " is not one of " + rate_list()));
-  const int fd = ::open(spec.path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) return tl::unexpected(file_error(spec.path, kField, "cannot open the serial port", errno));
-  if (!make_raw(fd, rate->speed)) {
-    const int e = errno;
-    ::close(fd);
-    return tl::unexpected(
-        file_error(spec.path, kField, "cannot set raw 8N1 at " + std::to_string(spec.baud), e));
-  }
-  ::tcflush(fd, TCIOFLUSH);  // what waited before we came is not ours
+  const int fd = open_raw(spec, rate->speed);
+  if (fd < 0)
+    return tl::unexpected(file_error(
+        spec.path, kField, "cannot open the serial port raw at " + std::to_string(spec.baud), errno));
   return SerialPort(fd, spec);
 }
 

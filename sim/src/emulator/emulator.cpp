@@ -130,6 +130,7 @@ struct Emulator::Impl {
 
   void send_mavlink(double t_s, const mav::Message& m);
   void receive_port(Port& port, double t_s);
+  void replug(Port& port, bool pty, double t_s);
   void answer_discovery(double t_s);
   void on_mavlink(const mav::FrameView& frame, double t_s);
   void on_ping(Port& port, const ping::FrameView& frame, double t_s);
@@ -184,8 +185,20 @@ void Emulator::Impl::send_mavlink(double t_s, const mav::Message& m) {
 
 void Emulator::receive(double t_s) {
   Impl& s = *impl_;
+  s.replug(s.p360_port, s.options.ports.ping360_pty, t_s);
+  s.replug(s.p1d_port, s.options.ports.ping1d_pty, t_s);
   for (Port* port : {&s.mav_port, &s.p360_port, &s.p1d_port}) s.receive_port(*port, t_s);
   s.answer_discovery(t_s);
+}
+
+// An unplugged serial sonar's pty is closed (the host's port hangs up); plugged back, it is a new
+// pty at a new path, as a USB adapter comes back as another ttyUSB.
+void Emulator::Impl::replug(Port& port, bool pty, double t_s) {
+  if (!pty) return;
+  const bool unplugged = sensor_unplugged(options.faults, port.target, t_s);
+  if (unplugged && port.io) port.io.reset();
+  if (unplugged || port.io) return;
+  if (auto master = io::PtyMaster::open()) port.io = std::make_unique<io::PtyMaster>(std::move(*master));
 }
 
 // An Ethernet Ping360 answers "Discovery" with its name, maker, MAC and IP, unless it is silent.
@@ -205,6 +218,7 @@ void Emulator::Impl::answer_discovery(double t_s) {
 }
 
 void Emulator::Impl::receive_port(Port& port, double t_s) {
+  if (!port.io) return;
   port.io->receive([&](std::span<const std::uint8_t> bytes) {
     const LinkFaults faults = link_faults(options.faults, port.target, t_s);
     if (faults.loss_probability > 0.0 && incoming_loss.uniform() < faults.loss_probability) {
@@ -346,7 +360,7 @@ void Emulator::Impl::flush(Port& port, double t_s) {
   io::UdpLink* udp = port.udp();
   port.link.pop_due(t_s, [&](std::span<const std::uint8_t> datagram) {
     if (!udp) {
-      if (!port.io->send(datagram)) ++stats.send_failures;
+      if (!port.io || !port.io->send(datagram)) ++stats.send_failures;
       return;
     }
     if (udp->peer() && !udp->send(datagram)) ++stats.send_failures;  // none before the first request
@@ -361,10 +375,10 @@ double Emulator::next_event_s() const {
 }
 
 double Emulator::t_s() const { return impl_->world.t_s(); }
-std::vector<int> Emulator::fds() {
-  std::vector<int> fds{impl_->mav_port.io->fd(), impl_->p360_port.io->fd(), impl_->p1d_port.io->fd()};
-  if (impl_->discovery) fds.push_back(impl_->discovery->fd());
-  return fds;
+std::array<int, 4> Emulator::fds() {
+  const auto fd = [](const Port& p) { return p.io ? p.io->fd() : -1; };
+  return {fd(impl_->mav_port), fd(impl_->p360_port), fd(impl_->p1d_port),
+          impl_->discovery ? impl_->discovery->fd() : -1};
 }
 namespace {
 io::UdpEndpoint endpoint_of(const Port& port) {

@@ -16,7 +16,6 @@ double run_paced(Emulator& emulator, const RunnerOptions& options, const std::at
   const auto start = Clock::now();
   auto next_status = start;
   const double duration_s = emulator.options().duration_s;
-  const std::vector<int> fds = emulator.fds();
   for (;;) {
     const auto now = Clock::now();
     double t_s = std::chrono::duration<double>(now - start).count() * options.speed;
@@ -30,7 +29,7 @@ double run_paced(Emulator& emulator, const RunnerOptions& options, const std::at
     }
     if (stop.load() || (duration_s > 0.0 && t_s >= duration_s)) return t_s;
     const double wait_s = std::clamp((emulator.next_event_s() - t_s) / options.speed, 0.0, kMaxWait_s);
-    io::wait_readable(fds, std::chrono::microseconds(static_cast<long>(wait_s * 1e6)));
+    io::wait_readable(emulator.fds(), std::chrono::microseconds(static_cast<long>(wait_s * 1e6)));
   }
 }
 

@@ -21,8 +21,8 @@ bool parse_double(std::string_view text, double& value) {
 }
 
 bool parse_kind(std::string_view s, FaultKind& k) {
-  for (FaultKind c : {FaultKind::Dropout, FaultKind::Frozen, FaultKind::Loss, FaultKind::Delay,
-                      FaultKind::Corrupt, FaultKind::Thruster, FaultKind::Surge})
+  for (FaultKind c : {FaultKind::Dropout, FaultKind::Frozen, FaultKind::Unplug, FaultKind::Loss,
+                      FaultKind::Delay, FaultKind::Corrupt, FaultKind::Thruster, FaultKind::Surge})
     if (to_string(c) == s) return k = c, true;
   return false;
 }
@@ -65,6 +65,8 @@ std::string to_string(FaultKind k) {
       return "dropout";
     case FaultKind::Frozen:
       return "frozen";
+    case FaultKind::Unplug:
+      return "unplug";
     case FaultKind::Loss:
       return "loss";
     case FaultKind::Delay:
@@ -104,6 +106,7 @@ std::vector<std::string> validate(const Fault& f) {
   switch (f.kind) {
     case FaultKind::Dropout:
     case FaultKind::Frozen:
+    case FaultKind::Unplug:
       check.rule("target", to_string(f.target), sensor, "ping360 or ping1d");
       break;
     case FaultKind::Loss:
@@ -131,7 +134,7 @@ std::vector<std::string> validate(const Fault& f) {
 std::string make_fault(std::string_view kind, std::string_view target,
                        const std::vector<std::pair<std::string, double>>& settings, Fault& f) {
   if (!parse_kind(kind, f.kind))
-    return "kind must be dropout, frozen, loss, delay, corrupt, thruster or surge";
+    return "kind must be dropout, frozen, unplug, loss, delay, corrupt, thruster or surge";
   double motor = 0;
   if (f.kind == FaultKind::Thruster && parse_double(target, motor)) {
     f.target = FaultTarget::Thruster;
@@ -187,7 +190,14 @@ LinkFaults link_faults(const std::vector<Fault>& faults, FaultTarget link, doubl
 
 bool sensor_silent(const std::vector<Fault>& faults, FaultTarget sensor, double t_s) {
   return std::any_of(faults.begin(), faults.end(), [&](const Fault& f) {
-    return f.kind == FaultKind::Dropout && f.target == sensor && f.active(t_s);
+    return (f.kind == FaultKind::Dropout || f.kind == FaultKind::Unplug) && f.target == sensor &&
+           f.active(t_s);
+  });
+}
+
+bool sensor_unplugged(const std::vector<Fault>& faults, FaultTarget sensor, double t_s) {
+  return std::any_of(faults.begin(), faults.end(), [&](const Fault& f) {
+    return f.kind == FaultKind::Unplug && f.target == sensor && f.active(t_s);
   });
 }
 

@@ -1,11 +1,13 @@
-// The serial link: specs and their errors, a port that is not there, and a raw byte path through a
-// pseudo-terminal in both directions (no line discipline: CR, LF, ^C, XON and NUL pass untouched).
+// The serial link: specs and their errors, a port that is not there, a raw byte path through a
+// pseudo-terminal in both directions (no line discipline: CR, LF, ^C, XON and NUL pass untouched),
+// and a port that hangs up and comes back behind the same (udev-style) symlink.
 #include "pipescan/io/transport/serial_port.h"
 
 #include <gtest/gtest.h>
 
 #include <array>
 #include <chrono>
+#include <filesystem>
 #include <vector>
 
 namespace pipescan::io {
@@ -64,6 +66,7 @@ TEST(SerialPort, CarriesRawBytesBothWaysThroughAPty) {
   for (std::size_t i = 0; i < big.size(); ++i) big[i] = static_cast<std::uint8_t>(i * 7);
   ASSERT_TRUE(master->send(big));
   EXPECT_EQ(drain(*port, big.size()), big);
+  EXPECT_GE(port->fd(), 0) << "an empty read is not a hang-up";
   EXPECT_EQ(port->send_failures(), 0U);
 }
 
@@ -77,6 +80,34 @@ TEST(SerialPort, AClientMayComeAndGo) {
     ASSERT_TRUE(port->send(hello));
     EXPECT_EQ(drain(*master, 3), std::vector<std::uint8_t>(hello.begin(), hello.end())) << round;
   }
+}
+
+TEST(SerialPort, OpensItsPathAgainAfterAHangUp) {
+  const auto dir = std::filesystem::temp_directory_path() / "pipescan_serial_replug";
+  std::filesystem::create_directories(dir);
+  const auto link = dir / "ttyPING360";
+  auto first = std::make_unique<PtyMaster>(std::move(*PtyMaster::open()));
+  std::filesystem::remove(link);
+  std::filesystem::create_symlink(first->slave_path(), link);
+  auto port = SerialPort::open({link.string(), 115200});
+  ASSERT_TRUE(port) << to_string(port.error());
+  first.reset();  // the adapter is pulled
+  port->receive([](std::span<const std::uint8_t>) {});
+  EXPECT_EQ(port->fd(), -1) << "the hang-up is seen";
+  port->receive([](std::span<const std::uint8_t>) {});
+  EXPECT_EQ(port->fd(), -1) << "the pty behind the link is gone: nothing to open";
+  const std::array<std::uint8_t, 2> ping{0x42, 0x52};
+  EXPECT_FALSE(port->send(ping));
+  auto second = PtyMaster::open();  // it comes back as another pty; udev moves the link
+  ASSERT_TRUE(second);
+  std::filesystem::remove(link);
+  std::filesystem::create_symlink(second->slave_path(), link);
+  port->receive([](std::span<const std::uint8_t>) {});
+  ASSERT_GE(port->fd(), 0) << "reopened at the next receive";
+  EXPECT_EQ(port->reopens(), 1U);
+  ASSERT_TRUE(port->send(ping));
+  EXPECT_EQ(drain(*second, 2), std::vector<std::uint8_t>(ping.begin(), ping.end()));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // command rate the controller's sticks out (or neutral, or a disarm). Safe order on start: links up,
 // neutral sticks flowing, mode, then arm if asked; on stop: neutral, then disarm. Dry run computes
 // and records every command and sends none. docs/live.md.
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -80,7 +81,8 @@ class LiveLoop {
   void resume(double t_s);
   bool finished() const;  // stopped and the disarm sent
   const LiveStatus& status() const;
-  std::vector<int> fds();  // the links' descriptors, to wait on
+  // The links' descriptors, to wait on; asked anew each wait (a serial port reopened changes its).
+  std::array<int, 3> fds();
   double next_command_s() const;
 
  private:

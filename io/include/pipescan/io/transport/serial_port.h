@@ -1,7 +1,8 @@
 #pragma once
 // A serial port (a USB-serial Ping360 or Ping1D, or a pseudo-terminal) as a ByteLink: raw 8N1, no
 // flow control, non-blocking, at one of the standard rates up to 3 Mbaud. Spec "serial:PATH[:BAUD]",
-// 115200 when no rate is named. Errors name the path, the field and errno's text. Move-only.
+// 115200 when no rate is named. A port that hangs up (a USB adapter pulled) is opened again by its
+// path at each receive() until it is back. Errors name the path, the field and errno's text. Move-only.
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -30,12 +31,14 @@ class FdLink : public ByteLink {
   ~FdLink() override;
   bool send(std::span<const std::uint8_t> bytes) override;
   void receive(const BytesHandler& on_bytes) override;
-  int fd() const override { return fd_; }
+  int fd() const override { return fd_; }  // -1 while hung up
   std::uint64_t send_failures() const override { return send_failures_; }
 
  protected:
   // write_wait_ms: how long a send waits for a full line to drain before it fails.
   FdLink(int fd, int hold_fd, int write_wait_ms);
+  bool hung_up() const { return fd_ < 0; }
+  void adopt(int fd) { fd_ = fd; }  // a reopened descriptor
 
  private:
   int fd_ = -1, hold_fd_ = -1, write_wait_ms_ = 0;
@@ -47,11 +50,15 @@ class SerialPort final : public FdLink {
  public:
   static Result<SerialPort> open(const SerialSpec& spec);
   std::string name() const override { return to_string(spec_); }
+  // Reads what arrived; while hung up, tries the path again first (one open() a call).
+  void receive(const BytesHandler& on_bytes) override;
+  std::uint64_t reopens() const { return reopens_; }
 
  private:
   static constexpr int kWriteWait_ms = 20;  // a full line buffer drains in well under this at 115200
   SerialPort(int fd, SerialSpec spec) : FdLink(fd, -1, kWriteWait_ms), spec_(std::move(spec)) {}
   SerialSpec spec_;
+  std::uint64_t reopens_ = 0;
 };
 
 // A pseudo-terminal's master end: what a program writes to slave_path() arrives here. It keeps the

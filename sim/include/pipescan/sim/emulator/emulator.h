@@ -4,6 +4,7 @@
 // bridges on the others, each answering its last sender. The caller owns time: receive(t) takes
 // what has arrived as of simulated t, advance_to(t) runs the world and sends what is due, so tests
 // drive it faster than real time and the app paces it to the wall clock. docs/emulator.md.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -37,8 +38,8 @@ class Emulator {
   // When advance_to next has something to do: a physics step or a datagram.
   double next_event_s() const;
   double t_s() const;
-  // The ports' descriptors, for waiting on them.
-  std::vector<int> fds();
+  // The ports' descriptors (-1: none), for waiting on them; asked anew each wait (a replugged pty).
+  std::array<int, 4> fds();
   io::UdpEndpoint mavlink_endpoint() const;
   io::UdpEndpoint ping360_endpoint() const;  // 0.0.0.0:0 for a sonar on a pty
   io::UdpEndpoint ping1d_endpoint() const;
