@@ -1,11 +1,12 @@
 #include "pipescan/viz/plot.h"
-#include "pipescan/viz/raster.h"
-
-#include <cmath>
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <string>
+
 #include "headless_gui.h"
+#include "pipescan/viz/raster.h"
 
 namespace pipescan::viz {
 namespace {
@@ -132,6 +133,61 @@ TEST_F(PlotTest, ARasterFillsTheChartAndTheColourBarShowsTheScale) {
   const auto l = plot.limits();
   EXPECT_DOUBLE_EQ(l[0], 0.0);
   EXPECT_DOUBLE_EQ(l[1], 2.0);
+}
+
+// The legend's key colour where the legend's first row would be in a corner (key at 18 x 4 px).
+bool key_near(const QImage& image, QRectF corner_area, QColor key) {
+  for (int y = static_cast<int>(corner_area.top()); y < corner_area.bottom(); ++y)
+    for (int x = static_cast<int>(corner_area.left()); x < corner_area.right(); ++x)
+      if (image.pixelColor(x, y) == key) return true;
+  return false;
+}
+
+TEST_F(PlotTest, TheLegendTakesTheCornerThatHidesTheFewestPoints) {
+  PlotOptions o = ten_by_ten();
+  o.legend = true;
+  Plot plot(o);
+  PlotSeries busy{"rising", {}, {}, QColor(0, 160, 0)};  // fills the top right and the bottom left
+  for (int i = 0; i <= 100; ++i) busy.x.push_back(i / 10.0), busy.y.push_back(i / 10.0);
+  plot.add_series(busy);
+  const QImage image = plot.render();
+  const QPointF top_left = plot.to_pixel(0, 10), top_right = plot.to_pixel(10, 10);
+  EXPECT_TRUE(key_near(image, QRectF(top_left, QSizeF(40, 20)), QColor(0, 160, 0))) << "top left is free";
+  EXPECT_FALSE(key_near(image, QRectF(top_right - QPointF(140, 0), QSizeF(40, 20)), QColor(0, 160, 0)));
+  EXPECT_TRUE(plot.legend_shown());
+}
+
+TEST_F(PlotTest, ASmallPlotLeavesOutALegendThatWouldHideItsData) {
+  PlotOptions o = ten_by_ten();
+  o.legend = true;
+  o.width_px = 220;
+  o.height_px = 160;
+  Plot plot(o);
+  for (int k = 0; k < 6; ++k) {
+    PlotSeries s{"a series with a long name " + std::to_string(k),
+                 {0, 10},
+                 {k + 2.0, k + 2.0},
+                 QColor(10 * k, 0, 200)};
+    plot.add_series(s);
+  }
+  EXPECT_FALSE(plot.legend_shown());
+  EXPECT_EQ(plot.legend_entries().size(), 6U);
+  plot.options().width_px = 1000;
+  plot.options().height_px = 600;
+  EXPECT_TRUE(plot.legend_shown());
+}
+
+TEST_F(PlotTest, ALongTitleStaysRightOfTheInsetAndInsideTheImage) {
+  PlotOptions o = ten_by_ten();
+  o.title = std::string(200, 'W');
+  o.title_inset_left_px = 120;
+  const QImage image = Plot(o).render();
+  int inked_left = 0, inked = 0;
+  for (int y = 4; y < 30; ++y)
+    for (int x = 0; x < image.width(); ++x)
+      if (image.pixelColor(x, y).lightness() < 128) (x < 120 ? inked_left : inked) += 1;
+  EXPECT_EQ(inked_left, 0) << "nothing under the controls";
+  EXPECT_GT(inked, 100) << "the title is drawn, elided";
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "pipescan/viz/plot.h"
 
+#include <QFontMetricsF>
 #include <QPainterPath>
 #include <algorithm>
 #include <array>
@@ -15,6 +16,11 @@ constexpr double kLeftPx = 70, kRightPx = 20, kTopPx = 36, kBottomPx = 50;
 constexpr int kFontPx = 13;
 constexpr double kPointsPerColumn = 4.0;  // a line series over this many points per pixel column is decimated
 constexpr double kColourBarPx = 80;       // room for the colour scale and its labels
+constexpr int kMinTitleFontPx = 10;       // a title shrinks to this before it is elided
+constexpr double kLegendPadPx = 6, kLegendKeyPx = 24, kLegendRowPx = kFontPx + 5;
+constexpr std::size_t kLegendSamples = 2000;  // points a series gives to the legend's placement
+constexpr double kLegendMaxShare = 0.5;       // of the plot area a legend may cover
+constexpr double kLegendMaxHidden = 0.03;     // of the series' points it may hide
 
 bool finite(double v) { return std::isfinite(v); }
 
@@ -279,12 +285,12 @@ void Plot::draw_axes(QPainter& painter, const QRectF& area, const Frame& frame, 
                      Qt::AlignRight | Qt::AlignVCenter, label_of(t, ystep));
   }
   painter.drawText(QRectF(a.left(), a.bottom() + kFontPx + 10, a.width(), kFontPx + 6), Qt::AlignHCenter,
-                   QString::fromStdString(options_.x_label));
+                   elided(painter, options_.x_label, a.width()));
   painter.save();
   painter.translate(area.left() + 14, a.center().y());
   painter.rotate(-90);
   painter.drawText(QRectF(-a.height() / 2, -kFontPx, a.height(), kFontPx + 6), Qt::AlignHCenter,
-                   QString::fromStdString(options_.y_label));
+                   elided(painter, options_.y_label, a.height()));
   painter.restore();
 }
 
@@ -312,53 +318,116 @@ void Plot::draw_colour_bar(QPainter& painter, const Frame& frame) const {
   painter.translate(bar.right() + 66, a.center().y());
   painter.rotate(-90);
   painter.drawText(QRectF(-a.height() / 2, -kFontPx, a.height(), kFontPx + 6), Qt::AlignHCenter,
-                   QString::fromStdString(colour_bar_->label));
+                   elided(painter, colour_bar_->label, a.height()));
   painter.restore();
 }
 
-// The title in bold, a little larger; the painter keeps `font` afterwards.
+// The title in bold, a little larger, centred right of the inset; a long one shrinks, then is
+// elided. The painter keeps `font` afterwards.
 void Plot::draw_title(QPainter& painter, const QRectF& area, const QFont& font) const {
+  const QRectF room(area.left() + options_.title_inset_left_px, area.top() + 6,
+                    std::max(1.0, area.width() - options_.title_inset_left_px - kLegendPadPx), kFontPx + 8);
+  const QString text = QString::fromStdString(options_.title);
   QFont title = font;
   title.setBold(true);
-  title.setPixelSize(kFontPx + 2);
+  for (int px = kFontPx + 2; px >= kMinTitleFontPx; --px) {
+    title.setPixelSize(px);
+    if (QFontMetricsF(title).horizontalAdvance(text) <= room.width()) break;
+  }
   painter.setFont(title);
-  painter.drawText(QRectF(area.left(), area.top() + 6, area.width(), kFontPx + 8), Qt::AlignHCenter,
-                   QString::fromStdString(options_.title));
+  painter.drawText(room, Qt::AlignHCenter,
+                   QFontMetricsF(title).elidedText(text, Qt::ElideRight, room.width()));
   painter.setFont(font);
 }
 
-// Named series, then labelled bands and lines, on a translucent box at the top right.
-void Plot::draw_legend(QPainter& painter, const Frame& frame) const {
+QString Plot::elided(const QPainter& painter, const std::string& text, double width_px) {
+  return QFontMetricsF(painter.font()).elidedText(QString::fromStdString(text), Qt::ElideRight, width_px);
+}
+
+std::vector<PlotLegendEntry> Plot::legend_entries() const {
+  std::vector<PlotLegendEntry> entries;
+  for (const auto& s : series_)
+    if (!s.name.empty()) entries.push_back({s.name, s.colour, PlotLegendEntry::Kind::Series});
+  for (const auto& b : bands_)
+    if (!b.label.empty()) entries.push_back({b.label, b.colour, PlotLegendEntry::Kind::Band});
+  for (const auto& h : hlines_)
+    if (!h.label.empty()) entries.push_back({h.label, h.colour, PlotLegendEntry::Kind::Line});
+  return entries;
+}
+
+// Of the plot area's four corners, the box's place that hides the fewest series points (top right
+// first, where a reader looks, then top left, bottom right, bottom left), and the share it hides.
+std::pair<QRectF, double> Plot::legend_place(const Frame& frame, QSizeF size) const {
   const QRectF& a = frame.area;
-  double y = a.top() + 8;
-  const double x = a.right() - 170;
-  int entries = 0;
-  for (const auto& s : series_) entries += !s.name.empty();
-  for (const auto& b : bands_) entries += !b.label.empty();
-  for (const auto& h : hlines_) entries += !h.label.empty();
-  if (entries > 0) {
-    painter.fillRect(QRectF(x - 6, y - 2, 170, entries * (kFontPx + 5) + 6), QColor(255, 255, 255, 215));
-  }
+  const double left = a.left() + kLegendPadPx, right = a.right() - kLegendPadPx - size.width();
+  const double top = a.top() + kLegendPadPx, bottom = a.bottom() - kLegendPadPx - size.height();
+  const std::array<QRectF, 4> corners{QRectF(QPointF(right, top), size), QRectF(QPointF(left, top), size),
+                                      QRectF(QPointF(right, bottom), size),
+                                      QRectF(QPointF(left, bottom), size)};
+  std::array<std::size_t, 4> hidden{};
+  std::size_t total = 0;
   for (const auto& s : series_) {
-    if (s.name.empty()) continue;
-    painter.fillRect(QRectF(x, y + 4, 18, 4), s.colour);
-    painter.setPen(Qt::black);
-    painter.drawText(QPointF(x + 24, y + kFontPx - 1), QString::fromStdString(s.name));
-    y += kFontPx + 5;
+    const std::size_t n = std::min(s.x.size(), s.y.size()),
+                      step = std::max<std::size_t>(1, n / kLegendSamples);
+    for (std::size_t i = 0; i < n; i += step) {
+      if (!finite(s.x[i]) || !finite(s.y[i])) continue;
+      const QPointF p = frame.px(s.x[i], s.y[i]);
+      ++total;
+      for (std::size_t c = 0; c < corners.size(); ++c) hidden[c] += corners[c].contains(p) ? 1 : 0;
+    }
   }
-  for (const auto& b : bands_) {
-    if (b.label.empty()) continue;
-    painter.fillRect(QRectF(x, y + 1, 18, 10), b.colour);
-    painter.drawText(QPointF(x + 24, y + kFontPx - 1), QString::fromStdString(b.label));
-    y += kFontPx + 5;
-  }
-  for (const auto& h : hlines_) {
-    if (h.label.empty()) continue;
-    painter.setPen(QPen(h.colour, 1.5, Qt::DashLine));
-    painter.drawLine(QPointF(x, y + 6), QPointF(x + 18, y + 6));
+  const auto best = static_cast<std::size_t>(std::min_element(hidden.begin(), hidden.end()) - hidden.begin());
+  return {corners[best], total ? static_cast<double>(hidden[best]) / static_cast<double>(total) : 0.0};
+}
+
+// Rows, in columns when they would not fit the plot's height; none when the box would cover more
+// than kLegendMaxShare of the plot or hide more than kLegendMaxHidden of its points.
+std::optional<Plot::LegendLayout> Plot::legend_layout(const Frame& frame, const QFont& font) const {
+  const auto entries = legend_entries();
+  if (!options_.legend || entries.empty()) return std::nullopt;
+  const QFontMetricsF metrics(font);
+  double text_px = 0.0;
+  for (const auto& e : entries)
+    text_px = std::max(text_px, metrics.horizontalAdvance(QString::fromStdString(e.label)));
+  const QRectF& a = frame.area;
+  const auto n = static_cast<int>(entries.size());
+  const int rows_fit = std::max(1, static_cast<int>((a.height() - 3 * kLegendPadPx) / kLegendRowPx));
+  const int columns = (n + rows_fit - 1) / rows_fit, rows = (n + columns - 1) / columns;
+  const double column_px = kLegendKeyPx + text_px + kLegendPadPx;
+  const QSizeF size(columns * column_px + kLegendPadPx, rows * kLegendRowPx + kLegendPadPx);
+  if (size.width() * size.height() > kLegendMaxShare * a.width() * a.height()) return std::nullopt;
+  const auto [box, hidden] = legend_place(frame, size);
+  if (hidden > kLegendMaxHidden) return std::nullopt;
+  return LegendLayout{box, rows, column_px};
+}
+
+bool Plot::legend_shown() const {
+  QFont font;
+  font.setPixelSize(kFontPx);
+  return legend_layout({limits(), plot_area(QRectF(0, 0, options_.width_px, options_.height_px))}, font)
+      .has_value();
+}
+
+void Plot::draw_legend(QPainter& painter, const Frame& frame) const {
+  const auto layout = legend_layout(frame, painter.font());
+  if (!layout) return;
+  painter.fillRect(layout->box, QColor(255, 255, 255, 215));
+  const auto entries = legend_entries();
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    const PlotLegendEntry& e = entries[k];
+    const auto row = static_cast<int>(k) % layout->rows, column = static_cast<int>(k) / layout->rows;
+    const double x = layout->box.left() + kLegendPadPx + column * layout->column_px;
+    const double y = layout->box.top() + 2 + row * kLegendRowPx;
+    if (e.kind == PlotLegendEntry::Kind::Line) {
+      painter.setPen(QPen(e.colour, 1.5, Qt::DashLine));
+      painter.drawLine(QPointF(x, y + 6), QPointF(x + 18, y + 6));
+    } else {
+      painter.fillRect(
+          e.kind == PlotLegendEntry::Kind::Series ? QRectF(x, y + 4, 18, 4) : QRectF(x, y + 1, 18, 10),
+          e.colour);
+    }
     painter.setPen(Qt::black);
-    painter.drawText(QPointF(x + 24, y + kFontPx - 1), QString::fromStdString(h.label));
-    y += kFontPx + 5;
+    painter.drawText(QPointF(x + kLegendKeyPx, y + kFontPx - 1), QString::fromStdString(e.label));
   }
 }
 

@@ -12,6 +12,16 @@ const QColor kRulerColour(220, 0, 220);
 constexpr double kCursorWidthPx = 2.0;
 constexpr int kChooserMarginPx = 2;
 
+// The legend a plot too small to hold it leaves out, as the view's tooltip: a coloured key a line.
+QString legend_tip(const std::vector<pipescan::viz::PlotLegendEntry>& entries) {
+  if (entries.empty()) return {};
+  QString html = "<b>Legend</b> (enlarge the view to draw it)";
+  for (const auto& e : entries)
+    html += QString("<br><span style=\"color:%1\">&#9632;</span> %2")
+                .arg(e.colour.name(), QString::fromStdString(e.label).toHtmlEscaped());
+  return html;
+}
+
 }  // namespace
 
 PlotView::PlotView(Document& document, QWidget* parent) : QWidget(parent), document_(document) {
@@ -39,6 +49,7 @@ void PlotView::ensure(QSize size) {
   if (image_.size() != size) {
     plot_->options().width_px = std::max(1, size.width() - side_px());
     plot_->options().height_px = size.height();
+    plot_->options().title_inset_left_px = modes_ ? modes_->width() + 2 * kChooserMarginPx : 0;
     image_ = plot_->render();
   }
 }
@@ -90,6 +101,9 @@ void PlotView::paintEvent(QPaintEvent*) {
   }
   painter.drawImage(0, 0, image_);
   draw_overlays(painter, size());
+  // On screen only: an export at another size says nothing about this window's legend.
+  const QString tip = plot_->legend_shown() ? QString() : legend_tip(plot_->legend_entries());
+  if (tip != toolTip()) setToolTip(tip);
 }
 
 void PlotView::resizeEvent(QResizeEvent*) { update(); }
@@ -107,6 +121,8 @@ std::optional<QPointF> PlotView::pixel_of(QPointF at) const {
 void PlotView::set_modes(const QStringList& names) {
   modes_ = new QComboBox(this);
   modes_->addItems(names);
+  modes_->setSizeAdjustPolicy(QComboBox::AdjustToContents);
+  modes_->adjustSize();
   modes_->move(kChooserMarginPx, kChooserMarginPx);
   connect(modes_, &QComboBox::currentIndexChanged, this, [this] { invalidate(); });
 }

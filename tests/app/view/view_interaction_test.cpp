@@ -193,6 +193,15 @@ TEST(ViewApp, TheAscanNamesTheDetectorAndDrawsItsStages) {
   const QImage a = w->window.render("ascan", QSize(700, 400));
   // The smoothed profile's colour.
   EXPECT_GT(test::count_pixels(a, [](QRgb p) { return p == QColor(31, 119, 180).rgb(); }), 100U);
+  // On screen, in a small dock the six stages' legend would hide the profile: it moves to the tooltip.
+  QWidget* ascan = w->window.view("ascan");
+  ascan->resize(420, 170);
+  const QImage small = ascan->grab().toImage();
+  EXPECT_GT(test::count_pixels(small, [](QRgb p) { return p == QColor(31, 119, 180).rgb(); }), 50U);
+  EXPECT_TRUE(ascan->toolTip().contains("candidate threshold")) << ascan->toolTip().toStdString();
+  ascan->resize(900, 500);
+  (void)ascan->grab();
+  EXPECT_TRUE(ascan->toolTip().isEmpty()) << "drawn in the plot again";
 }
 
 TEST(ViewApp, ExportsPngAndTheSelectionsCsv) {

@@ -1,6 +1,7 @@
 #pragma once
 // A plain XY chart for reports and command figures: line or point series, horizontal threshold
-// bands and lines, axes with "nice" ticks (1, 2, 5 x 10^k), axis labels, a title and a legend.
+// bands and lines, axes with "nice" ticks (1, 2, 5 x 10^k), axis labels, a title and a legend in the
+// corner that hides the fewest points; texts too long for a small chart shrink, then are elided.
 // Draws into any QPainter (a QImage for PNG, a QPdfWriter page for PDF) within a given rectangle,
 // so one drawing serves both. Headless; not thread-safe.
 #include <QColor>
@@ -9,6 +10,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "pipescan/viz/colour_map.h"
@@ -38,6 +40,14 @@ struct PlotRaster {
   double x_min = 0.0, x_max = 1.0, y_min = 0.0, y_max = 1.0;
 };
 
+// What the legend lists: a series' name, a band's or a line's label, with its colour.
+struct PlotLegendEntry {
+  enum class Kind { Series, Band, Line };
+  std::string label;
+  QColor colour;
+  Kind kind = Kind::Series;
+};
+
 // A vertical colour scale at the right of the chart for a raster's values.
 struct ColourBar {
   ColourMap map = ColourMap::Viridis;
@@ -54,6 +64,8 @@ struct PlotOptions {
   bool legend = true;
   // Same scale on both axes (for cross-sections: circles stay round).
   bool equal_aspect = false;
+  // Room kept free left of the title, for controls laid over the chart (a viewer's mode chooser).
+  int title_inset_left_px = 0;
 };
 
 // "Nice" tick positions covering [low, high], about `target` of them.
@@ -78,6 +90,9 @@ class Plot {
   QPointF from_pixel(QPointF pixel) const;
   // The options, to resize or zoom a plot already built (a viewer's window).
   PlotOptions& options() { return options_; }
+  std::vector<PlotLegendEntry> legend_entries() const;
+  // Whether the legend fits at the options' size (a small plot leaves it out rather than hide data).
+  bool legend_shown() const;
 
  private:
   // Where data lands: the drawn limits (x_min, x_max, y_min, y_max) and the plot area in pixels.
@@ -98,6 +113,14 @@ class Plot {
   void draw_colour_bar(QPainter& painter, const Frame& frame) const;
   void draw_title(QPainter& painter, const QRectF& area, const QFont& font) const;
   void draw_legend(QPainter& painter, const Frame& frame) const;
+  static QString elided(const QPainter& painter, const std::string& text, double width_px);
+  struct LegendLayout {
+    QRectF box;
+    int rows = 1;
+    double column_px = 0.0;
+  };
+  std::optional<LegendLayout> legend_layout(const Frame& frame, const QFont& font) const;
+  std::pair<QRectF, double> legend_place(const Frame& frame, QSizeF size) const;
   PlotOptions options_;
   std::vector<PlotSeries> series_;
   std::vector<PlotBand> bands_;
