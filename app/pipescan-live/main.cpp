@@ -127,6 +127,8 @@ int run(const Args& a) {
     const double wait_s = std::clamp((*loop)->next_command_s() - now(), 0.0, kMaxWait_s);
     pipescan::io::wait_readable((*loop)->fds(), std::chrono::microseconds(static_cast<long>(wait_s * 1e6)));
   }
+  ui.show((*loop)->status(), a.dry_run);  // the last state stays on the screen
+  ui.keep();
   const pipescan::core::LiveReason why = (*loop)->status().decision.reason;
   ui.message("pipescan-live: stopped (" + std::string(pipescan::core::to_string(why)) + ")");
   if (recorder) {

@@ -133,6 +133,7 @@ io::Result<std::unique_ptr<LiveLoop>> LiveLoop::create(const LiveOptions& o, Liv
       std::make_unique<Impl>(o, std::move(*mav), std::move(*p360), std::move(*p1d), std::move(*estimator));
   impl->recorder = recorder;
   Impl* s = impl.get();
+  s->status.mavlink_link = s->mav.link().name();
   s->status.ping360_link = s->p360.link().name();
   s->status.ping1d_link = s->p1d.link().name();
   s->p360.on_message = [s](double t, const ping::Message& m) { s->on_ping360(t, m); };
@@ -186,10 +187,12 @@ void LiveLoop::Impl::take_telemetry() {
   const io::AutopilotState& v = mav.state();
   if (v.depth_s && v.depth_s != depth_s) {
     depth_s = v.depth_s;
+    ++status.telemetry;
     estimator.add_depth(*v.depth_s, *v.depth_m);
   }
   if (v.attitude_s && v.attitude_s != attitude_s) {
     attitude_s = v.attitude_s;
+    ++status.telemetry;
     estimator.add_attitude(*v.attitude_s, *v.roll_rad, *v.pitch_rad, *v.yaw_rad);
   }
 }
@@ -336,6 +339,10 @@ void LiveLoop::poll(double t_s) {
   r.distance_m = s.status.distance_m;
   r.depth_m = s.mav.state().depth_m;
   s.status.decision = s.supervisor.update(r);
+  s.status.inputs = r;
+  s.status.mavlink_up = s.mav.link().connected() && s.mav.state().heartbeat_s.has_value();
+  s.status.ping360_up = s.p360.link().connected();
+  s.status.ping1d_up = s.p1d.link().connected();
   const core::LiveState state = s.status.decision.state;
   if ((state == core::LiveState::Stopping || state == core::LiveState::Stopped) && !s.sonar_stopped) {
     s.p360.stop(t_s);

@@ -4,11 +4,15 @@
 The live module drives the vehicle for --max-time seconds and stops it; then its recorded session must
 open in `pipescan info` and `pipescan report`, its controller.csv must show the run, and the emulator's
 truth must show the vehicle armed, moved along the pipe and disarmed at the end. Then the operator's
-other stops: SIGINT, and a stop file; each ends in a disarmed vehicle and exit status 0.
+other stops: SIGINT, and a stop file; each ends in a disarmed vehicle and exit status 0. Last, the
+terminal: pipescan-live on a pseudo-terminal draws its status screen (links with rates, vehicle, centre,
+watchdogs, keys) and takes p, r and s without Enter.
 Usage: live_with_emulator.py EMULATOR LIVE PIPESCAN WORK_DIR
 """
 import csv
 import os
+import pty
+import select
 import re
 import shutil
 import signal
@@ -51,6 +55,7 @@ def main():
     assert os.path.getsize(os.path.join(work, "report", "live", "report.pdf")) > 10000
     print(f"live drove {moved:.2f} m in {len(running)} command cycles; the session reports")
     operator_stops(emulator, live, work)
+    terminal_keys(emulator, live, work)
 
 
 def operator_stops(emulator, live, work):
@@ -80,6 +85,51 @@ def operator_stops(emulator, live, work):
             truth = list(csv.DictReader(f))
         assert any(r["armed"] == "1" for r in truth), f"{how}: never armed"
         assert truth[-1]["armed"] == "0", f"{how}: still armed after the stop"
+
+
+def read_for(fd, seconds, out):
+    end = time.time() + seconds
+    while time.time() < end:
+        if select.select([fd], [], [], 0.05)[0]:
+            try:
+                out.append(os.read(fd, 65536))
+            except OSError:  # the live module has gone: the pty is closed
+                return
+
+
+def terminal_keys(emulator, live, work):
+    emu = subprocess.Popen([emulator, "--mavlink-port", "0", "--ping360-port", "0", "--ping1d-port", "0",
+                            "--no-record", "--quiet"], stderr=subprocess.PIPE, text=True)
+    ports = dict(re.findall(r"(MAVLink|Ping360|Ping1D) on udp (127\.0\.0\.1:\d+)", emu.stderr.readline()))
+    master, slave = pty.openpty()
+    try:
+        proc = subprocess.Popen([live, "--arm", "--no-record", "--mavlink", "udpout:" + ports["MAVLink"],
+                                 "--ping360", "udpout:" + ports["Ping360"], "--ping1d", "udpout:" + ports["Ping1D"]],
+                                stdin=slave, stdout=slave, stderr=slave)
+        os.close(slave)
+        chunks = {}
+        for key, wait in ((None, 4.0), (b"p", 1.0), (b"r", 1.0), (b"s", 2.0)):
+            if key:
+                os.write(master, key)
+            got = []
+            read_for(master, wait, got)
+            chunks[key] = re.sub(r"\x1b\[[0-9]*[A-Za-z]", "", b"".join(got).decode(errors="replace"))
+        proc.wait(timeout=10)
+    finally:
+        os.close(master)
+        emu.send_signal(signal.SIGINT)
+        emu.wait(timeout=20)
+    assert proc.returncode == 0, f"terminal run: exit {proc.returncode}: {chunks}"
+    screen = chunks[None]
+    for wanted in ("running", "Ping360", "profiles/s", "readings/s", "telemetry/s", "ARMED", "centre",
+                   "watchdog ok", "keys     s stop   p pause   r resume"):
+        assert wanted in screen, f"the status screen lacks {wanted!r}: {screen[-1500:]}"
+    rate = float(re.findall(r"([0-9.]+) profiles/s", screen)[-1])
+    assert 8.0 < rate < 13.0, f"Ping360 at {rate} profiles/s"
+    assert "paused" in chunks[b"p"], chunks[b"p"][-800:]
+    assert "running" in chunks[b"r"], chunks[b"r"][-800:]
+    assert "stopped (operator)" in chunks[b"s"], chunks[b"s"][-800:]
+    print(f"terminal: status screen at {rate:.1f} profiles/s; p paused, r resumed, s stopped")
 
 
 if __name__ == "__main__":

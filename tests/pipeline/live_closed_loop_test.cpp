@@ -191,6 +191,8 @@ TEST(LiveClosedLoop, ASerialSonarUnpluggedComesBackBehindItsLink) {
   rig.run_until([&] { return rig.sticks_neutral(); }, 14.0);
   EXPECT_TRUE(rig.sticks_neutral());
   EXPECT_EQ(rig.live->status().decision.reason, core::LiveReason::Ping360Silent);
+  EXPECT_FALSE(rig.live->status().ping360_up) << "the hang-up is seen (the fault lasts to 14 s)";
+  EXPECT_TRUE(rig.live->status().ping1d_up);
   EXPECT_LE(rig.t, 12.0 + 1.0 + 0.2) << "neutral within 200 ms of the watchdog's 1 s";
   while (rig.t < 20.0) {
     point_link(*rig.emu);  // udev's part: the link follows the device
@@ -199,6 +201,7 @@ TEST(LiveClosedLoop, ASerialSonarUnpluggedComesBackBehindItsLink) {
   const std::size_t after = rig.live->status().profiles;
   std::printf("unplugged at 12 s for 2 s: %zu profiles before, %zu by 20 s\n", before, after);
   EXPECT_GT(after, before + 40) << "the sweep restarted on the new pty";
+  EXPECT_TRUE(rig.live->status().ping360_up);
   std::filesystem::remove_all(dir);
 }
 

@@ -65,8 +65,10 @@ struct LiveStatus {
   core::Sticks sticks;
   double distance_m = 0.0;
   std::optional<double> wall_clearance_m;
-  std::size_t profiles = 0, readings = 0, commands_sent = 0;
-  std::string ping360_link, ping1d_link;  // what the links are ("discover" resolved)
+  std::size_t profiles = 0, readings = 0, telemetry = 0, commands_sent = 0;  // telemetry: depth, attitude
+  core::LiveReadings inputs;  // what the watchdogs were given: the last profile, reading, telemetry
+  std::string mavlink_link, ping360_link, ping1d_link;             // what the links are ("discover" resolved)
+  bool mavlink_up = false, ping360_up = false, ping1d_up = false;  // ByteLink::connected()
 };
 
 class LiveLoop {

@@ -23,6 +23,8 @@ class ByteLink {
   // What the link is, for messages: "udpout:127.0.0.1:9092", "serial:/dev/ttyUSB0:115200".
   virtual std::string name() const = 0;
   virtual std::uint64_t send_failures() const = 0;
+  // False while the link cannot carry anything: a serial port hung up, a udpin link with no peer yet.
+  virtual bool connected() const = 0;
 };
 
 inline constexpr std::size_t kMaxWaitLinks = 8;

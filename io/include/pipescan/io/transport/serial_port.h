@@ -32,6 +32,7 @@ class FdLink : public ByteLink {
   bool send(std::span<const std::uint8_t> bytes) override;
   void receive(const BytesHandler& on_bytes) override;
   int fd() const override { return fd_; }  // -1 while hung up
+  bool connected() const override { return fd_ >= 0; }
   std::uint64_t send_failures() const override { return send_failures_; }
 
  protected:

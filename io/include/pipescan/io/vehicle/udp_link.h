@@ -31,6 +31,7 @@ class UdpLink final : public ByteLink {
   // Hands each waiting datagram's bytes to on_bytes (only the peer's, for udpout).
   void receive(const BytesHandler& on_bytes) override;
   int fd() const override { return socket_.fd(); }
+  bool connected() const override { return peer_.has_value(); }
   std::string name() const override { return to_string(spec_); }
   std::uint64_t send_failures() const override { return send_failures_; }
   UdpSocket& socket() { return socket_; }
