@@ -17,7 +17,9 @@ namespace {
 namespace mav = io::mavlink;
 namespace ping = io::ping;
 
-constexpr double kArmDelay_s = 0.5;         // neutral sticks flow this long before the arm
+constexpr double kArmDelay_s = 0.5;  // neutral sticks flow this long before the arm
+// Full thrust from rest in 0.2 s at the most; the 50 seeds' commands never step faster (same results).
+constexpr double kLiveCommandRate_per_s = 5.0;
 constexpr double kClearanceWindow_s = 5.0;  // wall points this recent count for the clearance
 constexpr std::size_t kClearanceBins = 40;
 constexpr double kAttitudeRate_hz = 20.0, kDepthRate_hz = 10.0;
@@ -42,6 +44,7 @@ core::CentringControllerOptions live_control_defaults() {
   core::CentringControllerOptions o;
   o.kp_x_per_m = 1.0;
   o.kd_x_s_per_m = 0.5;
+  o.max_command_rate_per_s = kLiveCommandRate_per_s;
   return o;
 }
 
@@ -225,6 +228,7 @@ core::CentringCommand LiveLoop::Impl::control(double dt_s) {
   in.roll_rad = v.roll_rad.value_or(0.0);
   in.pitch_rad = v.pitch_rad.value_or(0.0);
   in.yaw_rate_rad_s = v.yaw_rate_rad_s;
+  in.applied = status.decision.drive;  // held or paused, neutral goes out: the integrals wait
   return controller.update(in, dt_s);
 }
 

@@ -27,6 +27,8 @@ ping1d = "udpout:192.168.2.2:9090"
 
 [live.control]
 kp_x_per_m = 1.5
+ki_x_per_m_s = 0.1
+max_command_rate_per_s = 3
 
 [live.sticks]
 pilot_gain = 0.6
@@ -58,6 +60,8 @@ TEST(LiveConfig, ReadsEveryLiveTableBesideTheEstimators) {
   EXPECT_DOUBLE_EQ(o->estimator.radius_m, 0.3);
   EXPECT_DOUBLE_EQ(o->back_off_effort, 0.2);
   EXPECT_DOUBLE_EQ(o->control.kp_x_per_m, 1.5);
+  EXPECT_DOUBLE_EQ(o->control.ki_x_per_m_s, 0.1);
+  EXPECT_DOUBLE_EQ(o->control.max_command_rate_per_s, 3.0);
   EXPECT_DOUBLE_EQ(o->sticks.pilot_gain, 0.6);
   EXPECT_DOUBLE_EQ(o->supervisor.wall_clearance_m, 0.01);
   EXPECT_FALSE(o->ping360_link.auto_transmit);

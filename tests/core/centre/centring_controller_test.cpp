@@ -110,5 +110,59 @@ TEST(CentringController, CommandsAreClippedAndNonFiniteInputIsSafe) {
   EXPECT_TRUE(std::isfinite(cmd.heave));
 }
 
+// A side load the PD answers with a steady error: the integral adds thrust while the error lasts, up to
+// its limit, and only while the command is applied and the output is not saturated towards the error.
+TEST(CentringController, TheLateralIntegralGrowsOnlyWhileItCanActAndWithinItsLimit) {
+  CentringControllerOptions o;
+  o.kp_x_per_m = 1.0;
+  o.kd_x_s_per_m = 0.0;
+  o.ki_x_per_m_s = 0.5;
+  o.integral_limit = 0.1;
+  CentringController c(o);
+  CentringInput in = centred();
+  in.centre_body_m.x() = 0.02;
+  const double w = 1.0 / (1.0 + 1e-4);
+  double sway = 0.0;
+  for (int i = 0; i < 10; ++i) sway = c.update(in, 0.1).sway;  // 1 s: integral 0.02 m s
+  EXPECT_NEAR(sway, w * (0.02 + 0.5 * 0.02), 1e-9);
+  in.applied = false;  // held: neutral went out instead
+  for (int i = 0; i < 50; ++i) c.update(in, 0.1);
+  EXPECT_NEAR(c.state().integral_x_m_s, 0.02, 1e-9) << "no integration while held";
+  in.applied = true;
+  for (int i = 0; i < 1000; ++i) sway = c.update(in, 0.1).sway;
+  EXPECT_NEAR(sway, w * 0.02 + 0.1, 1e-9) << "the integral's share stops at integral_limit";
+}
+
+TEST(CentringController, NoWindupWhileTheOutputIsSaturated) {
+  CentringControllerOptions o;
+  o.kd_x_s_per_m = 0.0;
+  o.ki_x_per_m_s = 1.0;
+  o.integral_limit = 1.0;
+  CentringController c(o);
+  CentringInput in = centred();
+  in.centre_body_m.x() = 0.5;  // K_P e_x = 2: saturated
+  for (int i = 0; i < 100; ++i) EXPECT_DOUBLE_EQ(c.update(in, 0.1).sway, 1.0);
+  EXPECT_DOUBLE_EQ(c.state().integral_x_m_s, 0.0);
+  in.centre_body_m.x() = -0.01;  // the error reverses: the command follows at once
+  EXPECT_LT(c.update(in, 0.1).sway, 0.0);
+}
+
+TEST(CentringController, TheRateLimitBoundsEachCommandsStep) {
+  CentringControllerOptions o;
+  o.kd_x_s_per_m = 0.0;
+  o.max_command_rate_per_s = 2.0;
+  CentringController c(o);
+  CentringInput in = centred();
+  in.centre_body_m.x() = 0.2;  // K_P e_x = 0.8
+  EXPECT_NEAR(c.update(in, 0.1).sway, 0.2, 1e-12);
+  EXPECT_NEAR(c.update(in, 0.1).sway, 0.4, 1e-12);
+  in.applied = false;  // neutral was sent: the next step starts from zero
+  EXPECT_NEAR(c.update(in, 0.1).sway, 0.2, 1e-12);
+  CentringControllerOptions bad = o;
+  bad.max_command_rate_per_s = -1.0;
+  bad.integral_limit = 2.0;
+  EXPECT_EQ(validate(bad).size(), 2U);
+}
+
 }  // namespace
 }  // namespace pipescan::core

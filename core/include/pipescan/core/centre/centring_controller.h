@@ -6,6 +6,7 @@
 // up, yaw + nose to starboard). Deterministic, noexcept, allocation-free, not thread-safe. The paper
 // publishes no gains: ours are for a BlueROV2 Heavy and the sim2d experiment (docs/centre-estimation.md).
 #include <Eigen/Core>
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,9 +18,15 @@ struct CentringControllerOptions {
   // 46 cm pipe's radius is already close to the wall); K_D damps the vehicle's ~1 s lateral response.
   double kp_x_per_m = 4.0;
   double kd_x_s_per_m = 0.5;
+  // Lateral integral (ours; the paper's is PD), per (m s): a steady side load without a steady error.
+  // Anti-windup: it integrates only while the command is applied, the centre known and the output not
+  // saturated towards the error, and its share of the command stays within integral_limit. >= 0.
+  double ki_x_per_m_s = 0.0;
   // Depth-hold PD (Eq. u_z) on h* - h, same reasoning as lateral. >= 0.
   double kp_z_per_m = 4.0;
   double kd_z_s_per_m = 0.5;
+  double ki_z_per_m_s = 0.0;    // depth integral, as the lateral one (ALT_HOLD has its own: keep 0). >= 0
+  double integral_limit = 0.2;  // the most either integral adds to its command. [0, 1]
   // tau: h* <- h + e_z - h_trg only while w_z > tau (Eq. h*). With the paper's mixture (A = 1 m^2,
   // capped at 1 m^2) 0.5 holds the target only where sigma_z^2 is capped: the colinear peaks
   // themselves. The sim2d sweep: 0.55 costs 0.2-0.8 steps, 0.6 costs 0.5-1 step, 0.9 two steps
@@ -45,6 +52,8 @@ struct CentringControllerOptions {
   double derivative_filter_tau_s = 0.2;
   // Every command is clipped to [-max_command, max_command]. (0, 1].
   double max_command = 1.0;
+  // Each command moves at most this much a second (a jerk-free thrust); 0 = no limit. >= 0.
+  double max_command_rate_per_s = 0.0;
 };
 
 // Empty when valid; otherwise one "CentringControllerOptions::field = value: rule" per broken rule.
@@ -57,8 +66,9 @@ struct CentringInput {
   std::optional<Eigen::Vector2d> centre_rate_body_m_s;           // d e_c / dt if known; else differenced
   double height_m = 0.0;                                         // h = -depth from the pressure sensor
   std::optional<double> vertical_rate_m_s;                       // dh/dt if known; else differenced
-  double roll_rad = 0.0;                                         // + = starboard down
-  double pitch_rad = 0.0;                                        // + = nose up
+  bool applied = true;     // the last command reached the thrusters (false: held, paused: no integration)
+  double roll_rad = 0.0;   // + = starboard down
+  double pitch_rad = 0.0;  // + = nose up
   double roll_rate_rad_s = 0.0;
   double pitch_rate_rad_s = 0.0;
   double yaw_rate_rad_s = 0.0;  // gyro, + = nose to starboard
@@ -89,6 +99,8 @@ struct CentringControllerState {
   bool has_last_height = false;
   double last_height_m = 0.0;
   double height_rate_m_s = 0.0;
+  double integral_x_m_s = 0.0, integral_z_m_s = 0.0;  // of e_x and of h* - h
+  std::array<double, 6> last_command{};  // sway, surge, heave, roll, pitch, yaw: the slew's start
 };
 
 class CentringController {
@@ -105,6 +117,15 @@ class CentringController {
   const CentringControllerOptions& options() const { return options_; }
 
  private:
+  // update()'s steps: the two attitude loops and yaw, the lateral loop and forward gate, depth, slew.
+  void attitude(const CentringInput& input, double dt, CentringCommand& cmd) noexcept;
+  void lateral(const CentringInput& input, double dt, CentringCommand& cmd) noexcept;
+  void depth(const CentringInput& input, double height, double dt, CentringCommand& cmd) noexcept;
+  void slew(bool applied, double dt, CentringCommand& cmd) noexcept;
+  double clip(double v) const noexcept;  // to [-max_command, max_command]; non-finite -> 0
+  // An integral's step with anti-windup; returns its share of the command.
+  double integrate(double& integral, double error, double gain, double other, bool applied,
+                   double dt) const noexcept;
   CentringControllerOptions options_;
   CentringControllerState state_;
 };
