@@ -79,6 +79,7 @@ std::string watchdog_text(const core::LiveDecision& d) {
   switch (d.reason) {
     case R::Ping360Silent:
     case R::Ping1dSilent:
+    case R::NoWallRange:
     case R::TelemetrySilent:
     case R::LowConfidence:
     case R::WallClose:

@@ -72,8 +72,10 @@ void read_sticks_and_watchdog(const io::ConfigFile& config, LiveOptions& o,
   io::ConfigSection w = config.section(kWatchdog);
   core::LiveSupervisorOptions& v = o.supervisor;
   for (const auto& [key, field] : {std::pair{"ping360_timeout_s", &v.ping360_timeout_s},
+                                   {"wall_range_timeout_s", &v.wall_range_timeout_s},
                                    {"ping1d_timeout_s", &v.ping1d_timeout_s},
                                    {"telemetry_timeout_s", &v.telemetry_timeout_s},
+                                   {"confidence_scale_m2", &v.confidence_scale_m2},
                                    {"confidence_floor", &v.confidence_floor},
                                    {"confidence_grace_s", &v.confidence_grace_s},
                                    {"wall_clearance_m", &v.wall_clearance_m},

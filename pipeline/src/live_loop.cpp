@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "pipescan/core/options_check.h"
+#include "pipescan/core/centre/beam_covariance.h"
 #include "pipescan/io/ping_protocol/ping360_units.h"
 #include "pipescan/io/timeline/ping1d_track.h"
 #include "pipescan/pipeline/live_estimator.h"
@@ -82,7 +83,8 @@ struct LiveLoop::Impl {
   core::LiveSupervisor supervisor;
   LiveRecorder* recorder = nullptr;
   LiveStatus status;
-  std::optional<double> last_ping360_s, last_ping1d_s, depth_s, attitude_s, arm_at_s, last_command_s;
+  std::optional<double> last_ping360_s, last_wall_range_s, last_ping1d_s, depth_s, attitude_s, arm_at_s,
+      last_command_s;
   double next_param_request_s = 0.0;
   double ping1d_speed_of_sound_m_s = ping::kDefaultSpeedOfSound_m_s;
   double next_command_s = 0.0;
@@ -162,6 +164,7 @@ void LiveLoop::Impl::on_ping360(double t_s, const ping::Message& m) {
   if (const auto* a = std::get_if<ping::Ping360AutoDeviceData>(&m)) out = estimator.add_ping360(t_s, *a);
   if (!out) return;
   last_ping360_s = t_s;
+  if (out->track_range_m) last_wall_range_s = t_s;
   ++status.profiles;
   if (out->wall_body_m) {
     const double turn = out->beam_clock_rad / (2.0 * M_PI);
@@ -336,9 +339,14 @@ void LiveLoop::poll(double t_s) {
   r.t_s = t_s;
   r.last_ping360_s = s.last_ping360_s;
   r.last_ping1d_s = s.last_ping1d_s;
+  r.last_wall_range_s = s.last_wall_range_s;
   r.last_telemetry_s =
       s.attitude_s && s.depth_s ? std::optional(std::min(*s.attitude_s, *s.depth_s)) : std::nullopt;
-  if (const auto& e = s.estimator.last()) r.confidence = std::min(e->track.weights.x(), e->track.weights.y());
+  if (const auto& e = s.estimator.last()) {
+    const Eigen::Vector2d& var = e->track.output.control_variance_m2;
+    const double scale = s.options.supervisor.confidence_scale_m2;
+    r.confidence = std::min(core::confidence_weight(var.x(), scale), core::confidence_weight(var.y(), scale));
+  }
   r.wall_clearance_m = s.status.wall_clearance_m = s.wall_clearance(t_s);
   r.distance_m = s.status.distance_m;
   r.depth_m = s.mav.state().depth_m;

@@ -63,6 +63,58 @@ TEST(LiveClosedLoop, EachWatchdogBringsTheThrustToNeutralWithin200ms) {
   }
 }
 
+// A blind Ping360 still answers: its profiles have no wall, and 1.5 s after the last range the
+// vehicle is neutral (the first_return track coasts on noise in its gate for a second or so first).
+TEST(LiveClosedLoop, ABlindSonarGoesToNeutralWithin200msOfItsLastWallRange) {
+  sim::EmulatorOptions w = world("straight.toml", 1);
+  w.faults = {*sim::parse_fault("blind:ping360,start=12")};
+  Rig rig(w, [](LiveOptions& o) { o.supervisor.wall_clearance_m = 0.0; });
+  rig.run_until([&] { return rig.t > 12.0; }, 60.0);
+  ASSERT_FALSE(rig.sticks_neutral());
+  rig.run_until([&] { return rig.sticks_neutral(); }, 20.0);
+  ASSERT_TRUE(rig.sticks_neutral());
+  const LiveStatus& s = rig.live->status();
+  EXPECT_EQ(s.decision.reason, core::LiveReason::NoWallRange);
+  ASSERT_TRUE(s.inputs.last_wall_range_s);
+  const double late_s = rig.t - (*s.inputs.last_wall_range_s + 1.5);
+  std::printf("blind from 12 s: last wall range at %.2f s, neutral at %.2f s (%.0f ms after the timeout)\n",
+              *s.inputs.last_wall_range_s, rig.t, 1000 * late_s);
+  EXPECT_LE(late_s, 0.2);
+  EXPECT_GE(late_s, -0.05);
+  EXPECT_LT(rig.t, 12.0 + 4.0);
+}
+
+// A blind Ping360 with the wall-range watchdog out of the way: the estimate's lateral variance grows
+// (the Ping1D sees only the floor) until its confidence is below the floor for the grace: neutral.
+TEST(LiveClosedLoop, AnEstimateBelowTheConfidenceFloorGoesToNeutralAfterItsGrace) {
+  sim::EmulatorOptions w = world("straight.toml", 1);
+  w.faults = {*sim::parse_fault("blind:ping360,start=12")};
+  Rig rig(w, [](LiveOptions& o) {
+    o.supervisor.wall_clearance_m = 0.0;
+    o.supervisor.wall_range_timeout_s = 1000.0;
+  });
+  rig.run_until([&] { return rig.t > 12.0; }, 60.0);
+  ASSERT_FALSE(rig.sticks_neutral());
+  std::optional<double> below_s;
+  const double floor = LiveOptions{}.supervisor.confidence_floor,
+               grace_s = LiveOptions{}.supervisor.confidence_grace_s;
+  rig.run_until(
+      [&] {
+        const auto c = rig.live->status().inputs.confidence;
+        if (!below_s && c && *c < floor) below_s = rig.t;
+        return rig.sticks_neutral();
+      },
+      60.0);
+  ASSERT_TRUE(below_s) << "the confidence never fell below the floor";
+  ASSERT_TRUE(rig.sticks_neutral());
+  EXPECT_EQ(rig.live->status().decision.reason, core::LiveReason::LowConfidence);
+  const double late_s = rig.t - (*below_s + grace_s);
+  std::printf("blind from 12 s: confidence below %.1f at %.1f s, neutral %.0f ms after the grace\n", floor,
+              *below_s, 1000 * late_s);
+  EXPECT_LE(late_s, 0.2);
+  EXPECT_GE(late_s, -0.05);
+}
+
 TEST(LiveClosedLoop, AnOperatorStopIsNeutralThenDisarmedWithin200ms) {
   Rig rig(world("straight.toml", 1), [](LiveOptions& o) { o.supervisor.wall_clearance_m = 0.0; });
   rig.run_until([&] { return rig.t > 8.0; }, 60.0);

@@ -9,9 +9,11 @@ namespace pipescan::core {
 std::vector<std::string> validate(const LiveSupervisorOptions& o) {
   detail::OptionsCheck check("LiveSupervisorOptions");
   for (const auto& [name, v] : {std::pair{"ping360_timeout_s", o.ping360_timeout_s},
+                                {"wall_range_timeout_s", o.wall_range_timeout_s},
                                 {"ping1d_timeout_s", o.ping1d_timeout_s},
                                 {"telemetry_timeout_s", o.telemetry_timeout_s},
                                 {"confidence_grace_s", o.confidence_grace_s},
+                                {"confidence_scale_m2", o.confidence_scale_m2},
                                 {"max_run_s", o.max_run_s},
                                 {"max_distance_m", o.max_distance_m},
                                 {"max_depth_excursion_m", o.max_depth_excursion_m},
@@ -54,6 +56,8 @@ std::string_view to_string(LiveReason r) {
       return "operator";
     case LiveReason::Ping360Silent:
       return "no Ping360 profile";
+    case LiveReason::NoWallRange:
+      return "no wall range in the Ping360 profiles";
     case LiveReason::Ping1dSilent:
       return "no Ping1D reading";
     case LiveReason::TelemetrySilent:
@@ -137,6 +141,7 @@ LiveReason LiveSupervisor::tripped(const LiveReadings& r) {
   if (silent(r.last_telemetry_s, o.telemetry_timeout_s)) return LiveReason::TelemetrySilent;
   if (silent(r.last_ping360_s, o.ping360_timeout_s)) return LiveReason::Ping360Silent;
   if (silent(r.last_ping1d_s, o.ping1d_timeout_s)) return LiveReason::Ping1dSilent;
+  if (silent(r.last_wall_range_s, o.wall_range_timeout_s)) return LiveReason::NoWallRange;
   if (r.wall_clearance_m && *r.wall_clearance_m < o.wall_clearance_m) return LiveReason::WallClose;
   if (!r.confidence || *r.confidence < o.confidence_floor) {
     if (!low_confidence_since_s_) low_confidence_since_s_ = r.t_s;

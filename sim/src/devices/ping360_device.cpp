@@ -19,6 +19,8 @@ constexpr int kMaxTransmitUs = 1000, kMaxGain = 2, kMinFrequencyKhz = 500, kMaxF
 constexpr double kMaxDelay_s = 0.1;
 constexpr double kRayMargin_m = 0.1;
 constexpr std::uint64_t kModelStream = 0x9e3779b97f4a7c15ULL;
+constexpr std::uint64_t kBlindStream = 361;
+constexpr std::uint64_t kBlindNoiseLevels = 12;  // a blind profile: intensities 0-11, no echo
 const ping::ProtocolVersion kProtocolVersion{1, 1, 0, 0};
 constexpr std::uint8_t kDeviceId = 2;  // what real Ping360s send as src_device_id
 
@@ -45,7 +47,10 @@ std::vector<std::string> validate(const Ping360DeviceOptions& o) {
 
 Ping360Device::Ping360Device(const Ping360DeviceOptions& options, double speed_of_sound_m_s,
                              std::uint64_t seed)
-    : options_(options), speed_of_sound_m_s_(speed_of_sound_m_s), seed_(seed) {
+    : options_(options),
+      speed_of_sound_m_s_(speed_of_sound_m_s),
+      seed_(seed),
+      blind_noise_(seed, kBlindStream) {
   core::detail::throw_if_invalid(validate(options));
   use_settings(Settings{});  // the firmware's boot defaults
 }
@@ -183,6 +188,9 @@ void Ping360Device::complete(const PipeModel& pipe, const VehiclePose& pose, std
   std::span<const std::uint8_t> data;
   if (p.transmit) {
     Ping360Truth truth = model_->render(pipe, pose, p.angle_grad, scratch_);
+    if (blind_)
+      for (std::uint8_t& v : scratch_)
+        v = static_cast<std::uint8_t>(blind_noise_.next_u64() % kBlindNoiseLevels);
     if (!frozen_) data_ = scratch_;
     data = data_;
     pings.push_back({p.transmit_s, p.done_s, p.angle_grad, truth, pose});

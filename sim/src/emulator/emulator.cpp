@@ -301,6 +301,7 @@ void Emulator::Impl::step_once() {
 
 void Emulator::Impl::devices(double t_s, const VehiclePose& pose) {
   ping360.set_frozen(sensor_frozen(options.faults, FaultTarget::Ping360, t_s));
+  ping360.set_blind(sensor_blind(options.faults, FaultTarget::Ping360, t_s));
   ping1d.set_frozen(sensor_frozen(options.faults, FaultTarget::Ping1d, t_s));
   replies.clear();
   pings.clear();

@@ -21,8 +21,9 @@ bool parse_double(std::string_view text, double& value) {
 }
 
 bool parse_kind(std::string_view s, FaultKind& k) {
-  for (FaultKind c : {FaultKind::Dropout, FaultKind::Frozen, FaultKind::Unplug, FaultKind::Loss,
-                      FaultKind::Delay, FaultKind::Corrupt, FaultKind::Thruster, FaultKind::Surge})
+  for (FaultKind c :
+       {FaultKind::Dropout, FaultKind::Frozen, FaultKind::Blind, FaultKind::Unplug, FaultKind::Loss,
+        FaultKind::Delay, FaultKind::Corrupt, FaultKind::Thruster, FaultKind::Surge})
     if (to_string(c) == s) return k = c, true;
   return false;
 }
@@ -67,6 +68,8 @@ std::string to_string(FaultKind k) {
       return "frozen";
     case FaultKind::Unplug:
       return "unplug";
+    case FaultKind::Blind:
+      return "blind";
     case FaultKind::Loss:
       return "loss";
     case FaultKind::Delay:
@@ -109,6 +112,9 @@ std::vector<std::string> validate(const Fault& f) {
     case FaultKind::Unplug:
       check.rule("target", to_string(f.target), sensor, "ping360 or ping1d");
       break;
+    case FaultKind::Blind:
+      check.rule("target", to_string(f.target), f.target == FaultTarget::Ping360, "ping360");
+      break;
     case FaultKind::Loss:
     case FaultKind::Corrupt:
       check.rule("target", to_string(f.target), link, "ping360, ping1d or mavlink");
@@ -134,7 +140,7 @@ std::vector<std::string> validate(const Fault& f) {
 std::string make_fault(std::string_view kind, std::string_view target,
                        const std::vector<std::pair<std::string, double>>& settings, Fault& f) {
   if (!parse_kind(kind, f.kind))
-    return "kind must be dropout, frozen, unplug, loss, delay, corrupt, thruster or surge";
+    return "kind must be dropout, frozen, blind, unplug, loss, delay, corrupt, thruster or surge";
   double motor = 0;
   if (f.kind == FaultKind::Thruster && parse_double(target, motor)) {
     f.target = FaultTarget::Thruster;
@@ -192,6 +198,12 @@ bool sensor_silent(const std::vector<Fault>& faults, FaultTarget sensor, double 
   return std::any_of(faults.begin(), faults.end(), [&](const Fault& f) {
     return (f.kind == FaultKind::Dropout || f.kind == FaultKind::Unplug) && f.target == sensor &&
            f.active(t_s);
+  });
+}
+
+bool sensor_blind(const std::vector<Fault>& faults, FaultTarget sensor, double t_s) {
+  return std::any_of(faults.begin(), faults.end(), [&](const Fault& f) {
+    return f.kind == FaultKind::Blind && f.target == sensor && f.active(t_s);
   });
 }
 

@@ -10,7 +10,7 @@ namespace {
 LiveReadings healthy(double t) {
   LiveReadings r;
   r.t_s = t;
-  r.last_ping360_s = r.last_ping1d_s = r.last_telemetry_s = t;
+  r.last_ping360_s = r.last_wall_range_s = r.last_ping1d_s = r.last_telemetry_s = t;
   r.confidence = 0.9;
   r.wall_clearance_m = 0.02;
   r.depth_m = 2.0;
@@ -32,6 +32,7 @@ TEST(LiveSupervisor, EachWatchdogHoldsNeutralWithItsReasonUntilTheOperatorResume
   const Case cases[] = {
       {LiveReason::Ping360Silent, [](LiveReadings& r) { r.last_ping360_s = r.t_s - 1.05; }},
       {LiveReason::Ping1dSilent, [](LiveReadings& r) { r.last_ping1d_s = r.t_s - 1.05; }},
+      {LiveReason::NoWallRange, [](LiveReadings& r) { r.last_wall_range_s = r.t_s - 1.55; }},
       {LiveReason::TelemetrySilent, [](LiveReadings& r) { r.last_telemetry_s = r.t_s - 0.55; }},
       {LiveReason::WallClose, [](LiveReadings& r) { r.wall_clearance_m = 0.001; }},
       {LiveReason::DepthExcursion, [](LiveReadings& r) { r.depth_m = 2.6; }},

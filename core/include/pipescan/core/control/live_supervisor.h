@@ -15,10 +15,15 @@ namespace pipescan::core {
 
 struct LiveSupervisorOptions {
   double ping360_timeout_s = 1.0;    // no Ping360 profile for this long: neutral
+  double wall_range_timeout_s = 1.5;  // profiles, but none with a wall range (a blind sonar): neutral
   double ping1d_timeout_s = 1.0;     // no Ping1D reading
   double telemetry_timeout_s = 0.5;  // no depth or attitude from the autopilot
-  double confidence_floor = 0.2;     // the estimate's smaller weight below this ...
-  double confidence_grace_s = 1.0;   // ... for this long: neutral
+  // The estimate's confidence w = 1 / (1 + sigma^2 / confidence_scale_m2), the smaller of x and z: 4e-4
+  // m^2 gives 0.5 at a 2 cm sd, so the 0.2 floor is a 4 cm sd (the hull clears a 46 cm pipe by 19 mm;
+  // the paper's scale, 1 m^2, never falls below 0.5 in a pipe). Below the floor for the grace: neutral.
+  double confidence_scale_m2 = 4e-4;
+  double confidence_floor = 0.2;
+  double confidence_grace_s = 1.0;
   double wall_clearance_m =
       0.005;  // the nearest wall point closer to the hull than this (a centred Heavy in 46 cm: 19 mm)
   // Held for a close wall, back away from it until the clearance is this much beyond wall_clearance_m
@@ -38,6 +43,7 @@ enum class LiveReason {
   None,
   Operator,
   Ping360Silent,
+  NoWallRange,
   Ping1dSilent,
   TelemetrySilent,
   LowConfidence,
@@ -56,7 +62,8 @@ std::string_view to_string(LiveReason reason);
 struct LiveReadings {
   double t_s = 0.0;
   std::optional<double> last_ping360_s, last_ping1d_s, last_telemetry_s;
-  std::optional<double> confidence;        // min(w_x, w_z) of the latest estimate
+  std::optional<double> last_wall_range_s;  // the last Ping360 profile with a wall range
+  std::optional<double> confidence;        // min(w_x, w_z) of the latest estimate (confidence_weight)
   std::optional<double> wall_clearance_m;  // nearest wall point to the hull
   double distance_m = 0.0;                 // along the pipe since the start
   std::optional<double> depth_m;

@@ -13,6 +13,7 @@
 #include "pipescan/io/ping_protocol/messages.h"
 #include "pipescan/sim/devices/device_reply.h"
 #include "pipescan/sim/ping360_model.h"
+#include "pipescan/sim/random.h"
 
 namespace pipescan::sim {
 
@@ -50,6 +51,8 @@ class Ping360Device {
                std::vector<Ping360Ping>& pings);
   // A frozen device repeats its last profile (a stuck acquisition).
   void set_frozen(bool frozen) { frozen_ = frozen; }
+  // A blind one hears no echo (a fouled window, air on the face): its profiles are low noise only.
+  void set_blind(bool blind) { blind_ = blind; }
   bool auto_transmitting() const { return auto_.has_value(); }
 
  private:
@@ -86,7 +89,9 @@ class Ping360Device {
   std::optional<PendingPing> pending_;
   std::optional<io::ping::Ping360AutoTransmit> auto_;
   int auto_direction_ = 1;
-  bool auto_first_ = true;             // the sweep's first ping is at its start angle
+  bool auto_first_ = true;  // the sweep's first ping is at its start angle
+  bool blind_ = false;
+  Rng blind_noise_;
   double busy_until_s_ = 0.0;          // the last ping's profile leaves the device then
   std::vector<std::uint8_t> data_;     // the last profile sent
   std::vector<std::uint8_t> scratch_;  // a frozen device renders here and sends data_

@@ -1,6 +1,7 @@
 #pragma once
 // The faults an emulator run injects, from the command line ("KIND:TARGET[,key=value...]") or a
-// world's [[emulator.fault]] tables: a sensor that goes silent, freezes or is unplugged (a serial
+// world's [[emulator.fault]] tables: a sensor that goes silent, freezes, goes blind (the Ping360
+// hears no echo) or is unplugged (a serial
 // one's pty goes away and comes back at another path), datagrams lost, delayed with jitter or
 // corrupted on a link, a thruster that fails, a current surge. Each holds over
 // [start_s, start_s + duration_s). Pure; queries are functions of time.
@@ -15,7 +16,7 @@
 
 namespace pipescan::sim {
 
-enum class FaultKind { Dropout, Frozen, Unplug, Loss, Delay, Corrupt, Thruster, Surge };
+enum class FaultKind { Dropout, Frozen, Blind, Unplug, Loss, Delay, Corrupt, Thruster, Surge };
 enum class FaultTarget { Ping360, Ping1d, Mavlink, Thruster, Current };
 std::string to_string(FaultKind kind);
 std::string to_string(FaultTarget target);
@@ -35,7 +36,7 @@ struct Fault {
 };
 std::vector<std::string> validate(const Fault& fault);  // empty = valid
 
-// "dropout:ping360,start=10,duration=2", "unplug:ping360,start=10,duration=2",
+// "dropout:ping360,start=10,duration=2", "blind:ping360,start=10", "unplug:ping360,start=10,duration=2",
 // "loss:mavlink,probability=0.2", "delay:ping1d,delay_ms=80, jitter_ms=20",
 // "corrupt:ping360,probability=0.001", "frozen:ping1d,start=5", "thruster:3,start=10, efficiency=0",
 // "surge:current,start=20,duration=5,speed=0.4". Errors name the key.
@@ -53,5 +54,6 @@ LinkFaults link_faults(const std::vector<Fault>& faults, FaultTarget link, doubl
 bool sensor_silent(const std::vector<Fault>& faults, FaultTarget sensor, double t_s);  // dropout, unplug
 bool sensor_unplugged(const std::vector<Fault>& faults, FaultTarget sensor, double t_s);
 bool sensor_frozen(const std::vector<Fault>& faults, FaultTarget sensor, double t_s);
+bool sensor_blind(const std::vector<Fault>& faults, FaultTarget sensor, double t_s);
 
 }  // namespace pipescan::sim
