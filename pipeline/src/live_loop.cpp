@@ -21,6 +21,9 @@ namespace ping = io::ping;
 constexpr double kArmDelay_s = 0.5;  // neutral sticks flow this long before the arm
 // Full thrust from rest in 0.2 s at the most; the 50 seeds' commands never step faster (same results).
 constexpr double kLiveCommandRate_per_s = 5.0;
+// Lateral gains well under the estimate's rate: it learns the sides twice a 3.8 s turn, a turn late.
+// Ten seeds: K_P 1.0 / 0.8 / 0.6 / 0.4 / 0.2 per m gave 1691 / 1212 / 830 / 565 / 814 contact steps.
+constexpr double kLiveKpX_per_m = 0.4, kLiveKdX_s_per_m = 0.1;
 constexpr double kClearanceWindow_s = 5.0;  // wall points this recent count for the clearance
 constexpr std::size_t kClearanceBins = 40;
 constexpr double kAttitudeRate_hz = 20.0, kDepthRate_hz = 10.0;
@@ -43,8 +46,8 @@ std::string num(double v, int decimals = 4) {
 
 core::CentringControllerOptions live_control_defaults() {
   core::CentringControllerOptions o;
-  o.kp_x_per_m = 1.0;
-  o.kd_x_s_per_m = 0.5;
+  o.kp_x_per_m = kLiveKpX_per_m;
+  o.kd_x_s_per_m = kLiveKdX_s_per_m;
   o.max_command_rate_per_s = kLiveCommandRate_per_s;
   return o;
 }
