@@ -132,6 +132,21 @@ TEST(VehicleWorld, TheCurrentCarriesADriftingVehicleAndTheTetherPullsBack) {
   EXPECT_GT(tethered.world.pose().velocity_world_m_s.y(), 0.0);
 }
 
+TEST(VehicleWorld, ACrossFlowPushesADriftingVehicleToStarboardAgainstTheWall) {
+  VehicleWorldOptions o = untethered();
+  o.current.cross_m_s = 0.05;
+  o.body.buoyancy_n = o.body.weight_n;
+  PipeOptions narrow;  // the 46 cm pipe
+  Flight f(o, {}, narrow);
+  const double x0 = f.world.pose().position_world_m.x();
+  f.fly(1.0);
+  EXPECT_GT(f.world.pose().velocity_world_m_s.x(), 0.005) << "drifting to starboard";
+  f.fly(20.0);
+  EXPECT_GT(f.world.pose().position_world_m.x() - x0, 0.015) << "as far as the wall lets it";
+  EXPECT_FALSE(f.world.contacts().empty());
+  EXPECT_NEAR(f.world.pose().velocity_world_m_s.x(), 0.0, 0.01) << "held by the wall";
+}
+
 TEST(VehicleWorld, AFailedThrusterGivesNoThrust) {
   Flight f(untethered());
   f.mode(mav::sub_mode::kManual);

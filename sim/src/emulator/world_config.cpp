@@ -20,6 +20,7 @@ template <class V>
 void visit(V&& v, WaterCurrentOptions& o) {
   v("along_pipe_m_s", o.along_pipe_m_s);
   v("gust_m_s", o.gust_m_s);
+  v("cross_m_s", o.cross_m_s);
   v("gust_min_period_s", o.gust_min_period_s);
   v("gust_max_period_s", o.gust_max_period_s);
   v("gust_components", o.gust_components);

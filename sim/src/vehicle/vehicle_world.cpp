@@ -71,7 +71,7 @@ void VehicleWorld::step(const std::array<double, kHeavyMotors>& pwm_us) {
   wrench.head<3>() += pull_body;
   wrench.tail<3>() += options_.tether.attachment_body_m.cross(pull_body);
 
-  dynamics_.advance(state_, wrench, dt, current * axis);
+  dynamics_.advance(state_, wrench, dt, current_.velocity_ned(t_s_, state_.pose.head<3>()));
   t_s_ += dt;
 }
 

@@ -28,6 +28,7 @@ std::vector<std::string> validate(const WaterCurrentOptions& o) {
              std::isfinite(o.along_pipe_m_s) && std::abs(o.along_pipe_m_s) <= 5.0, "within +-5 m/s");
   check.rule("gust_m_s", o.gust_m_s, std::isfinite(o.gust_m_s) && o.gust_m_s >= 0.0 && o.gust_m_s <= 5.0,
              "in [0, 5]");
+  check.rule("cross_m_s", o.cross_m_s, std::isfinite(o.cross_m_s) && std::abs(o.cross_m_s) <= 1.0, "within +-1 m/s");
   check.rule("gust_min_period_s", o.gust_min_period_s,
              std::isfinite(o.gust_min_period_s) && o.gust_min_period_s > 0.0, "> 0");
   check.rule("gust_max_period_s", o.gust_max_period_s,
@@ -72,7 +73,9 @@ double WaterCurrent::speed_m_s(double t_s) const {
 }
 
 Eigen::Vector3d WaterCurrent::velocity_ned(double t_s, const Eigen::Vector3d& point_ned_m) const {
-  return speed_m_s(t_s) * axis_direction_ned(pipe_, pipe_from_ned(point_ned_m).y());
+  const Eigen::Vector3d axis = axis_direction_ned(pipe_, pipe_from_ned(point_ned_m).y());
+  const Eigen::Vector3d starboard = Eigen::Vector3d(-axis.y(), axis.x(), 0.0).normalized();  // NED: right of it
+  return speed_m_s(t_s) * axis + options_.cross_m_s * starboard;
 }
 
 Eigen::Vector3d axis_direction_ned(const PipeModel& pipe, double station_m) {

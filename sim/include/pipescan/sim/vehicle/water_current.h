@@ -1,7 +1,8 @@
 #pragma once
 // The water's flow in the pipe: a steady speed along the axis (it follows the bends), seeded gusts
 // (a sum of sinusoids of random periods and phases) and surges (a speed added over an interval, with
-// smooth ramps). Velocity in the vehicle's NED. Pure function of time and position; thread-safe.
+// smooth ramps), and a steady cross flow. Velocity in the vehicle's NED. Pure function of time and
+// position; thread-safe.
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
@@ -21,6 +22,7 @@ struct CurrentSurge {
 struct WaterCurrentOptions {
   double along_pipe_m_s = 0.0;  // + flows from the entry (station 0) towards higher stations
   double gust_m_s = 0.0;        // peak of the gusts' sum, along the axis
+  double cross_m_s = 0.0;       // a steady flow across the pipe, to starboard of the axis (a side load)
   double gust_min_period_s = 2.0, gust_max_period_s = 12.0;
   int gust_components = 3;
   std::vector<CurrentSurge> surge;
