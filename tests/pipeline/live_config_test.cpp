@@ -94,6 +94,11 @@ TEST(LiveConfig, BadLinksAndDiscoveryOptionsAreNamed) {
   EXPECT_NE(links.error().what.find("baud '100000'"), std::string::npos) << links.error().what;
   auto ok = load_live_options(write("discover", "[live.links]\nping360 = \"discover\"\n"));
   EXPECT_TRUE(ok) << io::to_string(ok.error());
+  auto bundled = load_live_options(std::filesystem::path(PIPESCAN_SOURCE_DIR) / "datasets" / "live" /
+                                   "emulator_discovery.toml");
+  ASSERT_TRUE(bundled) << io::to_string(bundled.error());
+  EXPECT_EQ(bundled->ping360, "discover");
+  EXPECT_EQ(bundled->ping360_discovery.sonar_port, 9092);
 }
 
 }  // namespace
