@@ -46,7 +46,12 @@ void print_status(const sim::Emulator& e) {
   std::cerr << "t " << e.t_s() << " s  station " << e.world().station_m() << " m  "
             << (e.autopilot().armed() ? "armed" : "disarmed") << " mode " << e.autopilot().mode()
             << "  pings " << s.ping360_pings << "  readings " << s.ping1d_readings << "  mavlink in/out "
-            << s.mavlink_in << "/" << s.mavlink_out << "  contacts " << s.contacts << "\n";
+            << s.mavlink_in << "/" << s.mavlink_out << "  contacts " << s.contacts;
+  // A replugged pty comes back at another path: say where it is now.
+  if (e.options().ports.ping360_pty)
+    std::cerr << "  Ping360 " << e.ping360_serial_path().value_or("unplugged");
+  if (e.options().ports.ping1d_pty) std::cerr << "  Ping1D " << e.ping1d_serial_path().value_or("unplugged");
+  std::cerr << "\n";
 }
 
 // "MAVLink on udp 127.0.0.1:14550, Ping360 on serial /dev/pts/3, ...": what to point pipescan-live at.

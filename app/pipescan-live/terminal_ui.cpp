@@ -1,6 +1,7 @@
 #include "terminal_ui.h"
 
 #include <poll.h>
+#include <sys/ioctl.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -127,8 +128,10 @@ std::vector<std::string> status_screen(const pipeline::LiveStatus& s, const Rate
   lines.push_back(v.heartbeat_s ? format("vehicle  %s  %s  depth %.2f m", v.armed ? "ARMED" : "disarmed",
                                          mode_name(v.mode).c_str(), v.depth_m.value_or(0.0))
                                 : std::string("vehicle  no heartbeat"));
-  lines.push_back(est ? format("centre   x %+6.3f m  z %+6.3f m  confidence w_x %.2f w_z %.2f", e.x(), e.y(),
-                               s.command.weight_x, s.command.weight_z)
+  const Eigen::Vector2d sd = est ? Eigen::Vector2d(s.estimate->track.output.control_variance_m2.cwiseSqrt())
+                                 : Eigen::Vector2d::Zero();
+  lines.push_back(est ? format("centre   x %+6.3f m  z %+6.3f m  sd %.0f/%.0f mm  confidence %.2f", e.x(),
+                               e.y(), 1000 * sd.x(), 1000 * sd.y(), s.inputs.confidence.value_or(0.0))
                       : std::string("centre   not yet estimated"));
   const auto& c = s.command;
   lines.push_back(
@@ -169,8 +172,11 @@ void TerminalUi::show(const pipeline::LiveStatus& status, bool dry_run) {
     return;
   }
   const auto lines = status_screen(status, rates, dry_run);
+  winsize w{};
+  const std::size_t columns = ::ioctl(STDERR_FILENO, TIOCGWINSZ, &w) == 0 && w.ws_col > 1 ? w.ws_col - 1 : 0;
   if (drawn_lines_ > 0) std::cerr << "\033[" << drawn_lines_ << "F";  // back to the screen's first line
-  for (const auto& l : lines) std::cerr << l << "\033[K\n";
+  // A line a row: one that wrapped would make the next redraw climb too few rows.
+  for (const auto& l : lines) std::cerr << (columns ? l.substr(0, columns) : l) << "\033[K\n";
   std::cerr << std::flush;
   drawn_lines_ = lines.size();
 }

@@ -145,7 +145,9 @@ void read_sonars(const io::ConfigFile& config, LiveOptions& o, std::vector<std::
   f.read("sonar_port", port);
   f.read("timeout_s", o.ping360_discovery.timeout_s);
   f.read("resend_s", o.ping360_discovery.resend_s);
-  o.ping360_discovery.sonar_port = static_cast<std::uint16_t>(std::clamp(port, 0, 65535));
+  if (port < 1 || port > 65535)
+    f.add_errors({"live.ping360_discovery.sonar_port = " + std::to_string(port) + ": must be in [1, 65535]"});
+  o.ping360_discovery.sonar_port = static_cast<std::uint16_t>(std::clamp(port, 1, 65535));
   f.add_errors(io::validate(o.ping360_discovery));
   f.append_errors_to(errors);
 }

@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <limits>
 
-#include "pipescan/core/options_check.h"
 #include "pipescan/core/centre/beam_covariance.h"
+#include "pipescan/core/options_check.h"
 #include "pipescan/io/ping_protocol/ping360_units.h"
 #include "pipescan/io/timeline/ping1d_track.h"
 #include "pipescan/pipeline/live_estimator.h"
@@ -18,7 +18,8 @@ namespace {
 namespace mav = io::mavlink;
 namespace ping = io::ping;
 
-constexpr double kArmDelay_s = 0.5;  // neutral sticks flow this long before the arm
+constexpr double kArmDelay_s = 0.5;      // neutral sticks flow this long before the arm
+constexpr double kHeartbeatAge_s = 3.0;  // the link shows DOWN after this long without a heartbeat
 // Full thrust from rest in 0.2 s at the most; the 50 seeds' commands never step faster (same results).
 constexpr double kLiveCommandRate_per_s = 5.0;
 // Lateral gains well under the estimate's rate: it learns the sides twice a 3.8 s turn, a turn late.
@@ -345,7 +346,7 @@ void LiveLoop::poll(double t_s) {
   r.last_wall_range_s = s.last_wall_range_s;
   r.last_telemetry_s =
       s.attitude_s && s.depth_s ? std::optional(std::min(*s.attitude_s, *s.depth_s)) : std::nullopt;
-  if (const auto& e = s.estimator.last()) {
+  if (const auto& e = s.estimator.last(); e && e->track.output.estimate.initialised) {
     const Eigen::Vector2d& var = e->track.output.control_variance_m2;
     const double scale = s.options.supervisor.confidence_scale_m2;
     r.confidence = std::min(core::confidence_weight(var.x(), scale), core::confidence_weight(var.y(), scale));
@@ -355,7 +356,8 @@ void LiveLoop::poll(double t_s) {
   r.depth_m = s.mav.state().depth_m;
   s.status.decision = s.supervisor.update(r);
   s.status.inputs = r;
-  s.status.mavlink_up = s.mav.link().connected() && s.mav.state().heartbeat_s.has_value();
+  const auto& heartbeat_s = s.mav.state().heartbeat_s;  // ArduSub's come at 1 Hz
+  s.status.mavlink_up = s.mav.link().connected() && heartbeat_s && t_s - *heartbeat_s <= kHeartbeatAge_s;
   s.status.ping360_up = s.p360.link().connected();
   s.status.ping1d_up = s.p1d.link().connected();
   const core::LiveState state = s.status.decision.state;

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "live_rig.h"
+#include "pipescan/io/transport/serial_port.h"
 
 namespace pipescan::pipeline {
 namespace {
@@ -224,15 +225,17 @@ TEST(LiveClosedLoop, ASerialSonarUnpluggedComesBackBehindItsLink) {
   const auto dir = std::filesystem::temp_directory_path() / ("pipescan_unplug_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto link = dir / "ttyPING360";
+  // udev's part: the link goes with the device and comes back pointing at its new node.
   auto point_link = [&](const sim::Emulator& e) {
     const auto path = e.ping360_serial_path();
     std::error_code ec;
-    if (!path || (std::filesystem::is_symlink(link, ec) && std::filesystem::read_symlink(link, ec) == *path))
+    if (path && std::filesystem::is_symlink(link, ec) && std::filesystem::read_symlink(link, ec) == *path)
       return;
     std::filesystem::remove(link, ec);
-    std::filesystem::create_symlink(*path, link);
+    if (path) std::filesystem::create_symlink(*path, link);
   };
   point_link(*emu);
+  const std::optional<std::string> test_path = emu->ping360_serial_path();
   Rig rig(std::move(emu), [&](LiveOptions& o) {
     o.ping360 = "serial:" + link.string();
     o.supervisor.wall_clearance_m = 0.0;
@@ -240,11 +243,19 @@ TEST(LiveClosedLoop, ASerialSonarUnpluggedComesBackBehindItsLink) {
   rig.run_until([&] { return rig.t > 12.0; }, 60.0);
   ASSERT_FALSE(rig.sticks_neutral());
   const std::size_t before = rig.live->status().profiles;
-  rig.run_until([&] { return rig.sticks_neutral(); }, 14.0);
+  rig.run_until(
+      [&] {
+        point_link(*rig.emu);
+        return rig.sticks_neutral();
+      },
+      14.0);
   EXPECT_TRUE(rig.sticks_neutral());
   EXPECT_EQ(rig.live->status().decision.reason, core::LiveReason::Ping360Silent);
   EXPECT_FALSE(rig.live->status().ping360_up) << "the hang-up is seen (the fault lasts to 14 s)";
   EXPECT_TRUE(rig.live->status().ping1d_up);
+  const std::string old_path = *test_path;
+  auto squatter = io::PtyMaster::open();  // takes the freed pty: the sonar comes back at another path
+  ASSERT_TRUE(squatter);
   EXPECT_LE(rig.t, 12.0 + 1.0 + 0.2) << "neutral within 200 ms of the watchdog's 1 s";
   while (rig.t < 20.0) {
     point_link(*rig.emu);  // udev's part: the link follows the device
@@ -253,6 +264,7 @@ TEST(LiveClosedLoop, ASerialSonarUnpluggedComesBackBehindItsLink) {
   const std::size_t after = rig.live->status().profiles;
   std::printf("unplugged at 12 s for 2 s: %zu profiles before, %zu by 20 s\n", before, after);
   EXPECT_GT(after, before + 40) << "the sweep restarted on the new pty";
+  EXPECT_NE(*rig.emu->ping360_serial_path(), old_path) << "the link was moved to another pty";
   EXPECT_TRUE(rig.live->status().ping360_up);
   std::filesystem::remove_all(dir);
 }
@@ -265,6 +277,21 @@ TEST(LiveClosedLoop, FindsAnEthernetPing360ByDiscovery) {
   EXPECT_EQ(rig.live->status().ping360_link, "udpout:" + io::to_string(rig.emu->ping360_endpoint()));
   rig.run_until([&] { return rig.live->status().profiles >= 40; }, 20.0);
   EXPECT_GE(rig.live->status().profiles, 40U);
+}
+
+// Bound to every interface, the emulated sonar answers with the address the asker reaches it by.
+TEST(LiveClosedLoop, ADiscoveryAnsweredOnEveryInterfaceNamesAReachableAddress) {
+  sim::EmulatorOptions w = world("straight.toml", 1);
+  w.ports.bind_address = "0.0.0.0";
+  w.ports.ping360_discovery = true;
+  w.ports.discovery = 0;
+  auto emu = std::move(*sim::Emulator::create(w));
+  io::Ping360DiscoveryOptions d;
+  d.broadcast = "127.0.0.1:" + std::to_string(emu->discovery_endpoint()->port);
+  d.sonar_port = emu->ping360_endpoint().port;
+  auto found = test::beside(*emu, [&] { return io::discover_ping360(d); });
+  ASSERT_TRUE(found) << found.error().what;
+  EXPECT_EQ(io::to_string(found->endpoint), "127.0.0.1:" + std::to_string(d.sonar_port));
 }
 
 TEST(LiveClosedLoop, ADiscoveryNobodyAnswersNamesWhereItAsked) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -24,6 +25,7 @@ using pipeline::LiveLoop;
 using pipeline::LiveOptions;
 
 inline constexpr double kTick_s = 0.005;
+inline constexpr int kSerialWait_ms = 20;  // at most, for a pty's bytes to reach the reader
 
 inline sim::EmulatorOptions world(const char* name, int seed) {
   auto o =
@@ -47,19 +49,24 @@ inline void connect(const sim::Emulator& emu, LiveOptions& o) {
   }
 }
 
-// LiveLoop::create, with the emulator answering meanwhile (discovery waits for its reply).
-inline io::Result<std::unique_ptr<LiveLoop>> create_beside(sim::Emulator& emu, const LiveOptions& o) {
-  std::atomic<bool> created{false};
+// What `blocking` returns, with the emulator answering meanwhile (discovery waits for its reply).
+template <class F>
+auto beside(sim::Emulator& emu, F blocking) {
+  std::atomic<bool> done{false};
   std::thread answer([&] {
-    while (!created.load()) {
+    while (!done.load()) {
       io::wait_readable(emu.fds(), std::chrono::milliseconds(5));
       emu.receive(0.0);
     }
   });
-  auto live = LiveLoop::create(o);
-  created.store(true);
+  auto result = blocking();
+  done.store(true);
   answer.join();
-  return live;
+  return result;
+}
+
+inline io::Result<std::unique_ptr<LiveLoop>> create_beside(sim::Emulator& emu, const LiveOptions& o) {
+  return beside(emu, [&] { return LiveLoop::create(o); });
 }
 
 // The emulator and the live loop, stepped together; the error is the true centring error.
@@ -90,7 +97,9 @@ struct Rig {
     emu->receive(t);
     live->poll(t);
     t += kTick_s;
+    const std::uint64_t written = emu->stats().serial_writes;
     emu->advance_to(t);
+    if (emu->stats().serial_writes != written) await_serial();
     if (t < settle_s) {
       contacts_at_start = emu->world().contacts().size();
       return false;
@@ -113,6 +122,14 @@ struct Rig {
   double rmse_z() const { return root_mean(sum_sq_z); }
   double root_mean(double sum) const { return samples ? std::sqrt(sum / static_cast<double>(samples)) : 0.0; }
   std::size_t contacts() const { return emu->world().contacts().size() - contacts_at_start; }
+  // A pty hands its bytes to the reader a moment later (a kernel worker): wait for them, as a real
+  // clock would, before the next tick takes what arrived.
+  void await_serial() {
+    const auto fds = live->fds();
+    const std::array<int, 2> serial{live->status().ping360_link.starts_with("serial:") ? fds[1] : -1,
+                                    live->status().ping1d_link.starts_with("serial:") ? fds[2] : -1};
+    io::wait_readable(serial, std::chrono::milliseconds(kSerialWait_ms));
+  }
   // ArduSub's channels at neutral: nothing drives the thrusters but its own hold loops.
   bool sticks_neutral() const {
     const auto& rc = emu->autopilot().rc_us();

@@ -395,7 +395,9 @@ std::optional<Plot::LegendLayout> Plot::legend_layout(const Frame& frame, const 
   const int columns = (n + rows_fit - 1) / rows_fit, rows = (n + columns - 1) / columns;
   const double column_px = kLegendKeyPx + text_px + kLegendPadPx;
   const QSizeF size(columns * column_px + kLegendPadPx, rows * kLegendRowPx + kLegendPadPx);
-  if (size.width() * size.height() > kLegendMaxShare * a.width() * a.height()) return std::nullopt;
+  if (size.width() * size.height() > kLegendMaxShare * a.width() * a.height() ||
+      size.width() > a.width() - 2 * kLegendPadPx || size.height() > a.height() - 2 * kLegendPadPx)
+    return std::nullopt;
   const auto [box, hidden] = legend_place(frame, size);
   if (hidden > kLegendMaxHidden) return std::nullopt;
   return LegendLayout{box, rows, column_px};

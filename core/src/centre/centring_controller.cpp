@@ -188,7 +188,7 @@ void CentringController::slew(bool applied, double dt, CentringCommand& cmd) noe
     double& last = state_.last_command[k];
     if (!applied) last = 0.0;
     if (options_.max_command_rate_per_s > 0.0) *axes[k] = std::clamp(*axes[k], last - step, last + step);
-    last = *axes[k];
+    last = applied ? *axes[k] : 0.0;  // held: neutral went out, the next step starts from it
   }
 }
 

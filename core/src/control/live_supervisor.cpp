@@ -143,7 +143,7 @@ LiveReason LiveSupervisor::tripped(const LiveReadings& r) {
   if (silent(r.last_ping1d_s, o.ping1d_timeout_s)) return LiveReason::Ping1dSilent;
   if (silent(r.last_wall_range_s, o.wall_range_timeout_s)) return LiveReason::NoWallRange;
   if (r.wall_clearance_m && *r.wall_clearance_m < o.wall_clearance_m) return LiveReason::WallClose;
-  if (!r.confidence || *r.confidence < o.confidence_floor) {
+  if (r.confidence && *r.confidence < o.confidence_floor) {  // none yet: no estimate to judge
     if (!low_confidence_since_s_) low_confidence_since_s_ = r.t_s;
     if (r.t_s - *low_confidence_since_s_ > o.confidence_grace_s) return LiveReason::LowConfidence;
   } else {

@@ -99,6 +99,20 @@ Result<void> UdpSocket::send_to(const UdpEndpoint& to, std::span<const std::uint
   }
 }
 
+Result<UdpEndpoint> local_address_towards(const UdpEndpoint& peer) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return tl::unexpected(udp_error(peer, "cannot open a socket", errno));
+  const sockaddr_in to = to_sockaddr(peer);
+  sockaddr_in local{};
+  socklen_t length = sizeof local;
+  const bool ok = ::connect(fd, reinterpret_cast<const sockaddr*>(&to), sizeof to) == 0 &&
+                  ::getsockname(fd, reinterpret_cast<sockaddr*>(&local), &length) == 0;
+  const int e = errno;
+  ::close(fd);
+  if (!ok) return tl::unexpected(udp_error(peer, "no route", e));
+  return UdpEndpoint{local.sin_addr.s_addr, 0};
+}
+
 Result<void> UdpSocket::enable_broadcast() {
   const int on = 1;
   if (::setsockopt(fd_, SOL_SOCKET, SO_BROADCAST, &on, sizeof on) != 0)

@@ -15,6 +15,7 @@ namespace {
 constexpr std::string_view kMacLabel = "MAC Address:-", kIpLabel = "IP Address:-";
 constexpr std::size_t kReplyBytes = 1024;
 constexpr std::uint32_t kLoopbackNet = 127;
+constexpr double kMinResend_s = 0.01;
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
@@ -48,7 +49,7 @@ std::vector<std::string> validate(const Ping360DiscoveryOptions& o) {
   check.rule("sonar_port", o.sonar_port, o.sonar_port != 0, "> 0");
   check.rule("timeout_s", o.timeout_s, std::isfinite(o.timeout_s) && o.timeout_s > 0.0 && o.timeout_s <= 60.0,
              "in (0, 60]");
-  check.rule("resend_s", o.resend_s, std::isfinite(o.resend_s) && o.resend_s > 0.0, "> 0");
+  check.rule("resend_s", o.resend_s, std::isfinite(o.resend_s) && o.resend_s >= kMinResend_s, ">= 0.01");
   return check.messages();
 }
 
@@ -100,13 +101,14 @@ Result<DiscoveredPing360> discover_ping360(const Ping360DiscoveryOptions& o) {
   };
   const Clock::time_point deadline = Clock::now() + seconds(o.timeout_s);
   Clock::time_point next_send = Clock::now();
+  std::string last_error;  // of the last failed send, for the message
   std::vector<std::uint8_t> buffer(kReplyBytes);
   const std::span request(reinterpret_cast<const std::uint8_t*>(kPing360DiscoveryRequest.data()),
                           kPing360DiscoveryRequest.size());
   const int fds[] = {socket->fd()};
   while (Clock::now() < deadline) {
     if (Clock::now() >= next_send) {
-      (void)socket->send_to(target, request);  // a failed send is retried at the next resend
+      if (auto sent = socket->send_to(target, request); !sent) last_error = sent.error().what;  // retried
       next_send += seconds(o.resend_s);
     }
     const auto wake = std::min(next_send, deadline);
@@ -119,7 +121,8 @@ Result<DiscoveredPing360> discover_ping360(const Ping360DiscoveryOptions& o) {
   char waited[32];
   std::snprintf(waited, sizeof waited, "%.1f s", o.timeout_s);
   return tl::unexpected(located_message("Ping360 discovery: no Ping360 answered \"Discovery\" at " +
-                                        o.broadcast + " within " + waited));
+                                        o.broadcast + " within " + waited +
+                                        (last_error.empty() ? "" : " (the last send: " + last_error + ")")));
 }
 
 }  // namespace pipescan::io

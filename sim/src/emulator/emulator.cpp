@@ -208,7 +208,9 @@ void Emulator::Impl::answer_discovery(double t_s) {
     const std::string_view text(reinterpret_cast<const char*>(rx_buffer.data()), d->size);
     if (text != io::kPing360DiscoveryRequest || sensor_silent(options.faults, FaultTarget::Ping360, t_s))
       continue;
-    const auto address = io::parse_udp_endpoint(options.ports.bind_address, 0);
+    // Bound to every interface, the sonar is at the address the asker reaches us by.
+    auto address = io::parse_udp_endpoint(options.ports.bind_address, 0);
+    if (address && address->address_be == 0) address = io::local_address_towards(d->from);
     const std::string reply = io::discovery_reply(
         {"SONAR PING360", "Blue Robotics", kEmulatedMac, address ? *address : io::UdpEndpoint{}});
     if (!discovery->send_to(d->from,
@@ -362,6 +364,7 @@ void Emulator::Impl::flush(Port& port, double t_s) {
   port.link.pop_due(t_s, [&](std::span<const std::uint8_t> datagram) {
     if (!udp) {
       if (!port.io || !port.io->send(datagram)) ++stats.send_failures;
+      ++stats.serial_writes;
       return;
     }
     if (udp->peer() && !udp->send(datagram)) ++stats.send_failures;  // none before the first request

@@ -22,6 +22,9 @@ std::vector<std::string> validate(const EmulatorOptions& o) {
   check.add(validate(o.ping360));
   check.add(validate(o.ping1d));
   for (const Fault& f : o.faults) check.add(validate(f));
+  check.rule("ports.ping360_discovery", o.ports.ping360_discovery,
+             !(o.ports.ping360_discovery && o.ports.ping360_pty),
+             "not with ping360_pty: the Ping360 is on a pty");
   check.rule("ports.serial_baud", o.ports.serial_baud,
              o.ports.serial_baud >= 1200 && o.ports.serial_baud <= 3000000, "in [1200, 3000000]");
   return check.messages();

@@ -158,6 +158,9 @@ TEST(CentringController, TheRateLimitBoundsEachCommandsStep) {
   EXPECT_NEAR(c.update(in, 0.1).sway, 0.4, 1e-12);
   in.applied = false;  // neutral was sent: the next step starts from zero
   EXPECT_NEAR(c.update(in, 0.1).sway, 0.2, 1e-12);
+  in.applied = true;
+  EXPECT_NEAR(c.update(in, 0.1).sway, 0.2, 1e-12) << "one step from the neutral that went out";
+  EXPECT_NEAR(c.update(in, 0.1).sway, 0.4, 1e-12);
   CentringControllerOptions bad = o;
   bad.max_command_rate_per_s = -1.0;
   bad.integral_limit = 2.0;

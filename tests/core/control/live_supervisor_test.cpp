@@ -102,6 +102,16 @@ TEST(LiveSupervisor, LowConfidenceTripsAfterItsGrace) {
   EXPECT_EQ(s.update(unsure(2.1)).reason, LiveReason::LowConfidence);
 }
 
+TEST(LiveSupervisor, NoEstimateYetIsNotALowConfidence) {
+  LiveSupervisor s;
+  s.start(0.0);
+  for (double t = 0.5; t < 5.0; t += 0.5) {
+    LiveReadings r = healthy(t);
+    r.confidence.reset();  // a slow first turn: the estimate does not exist yet
+    EXPECT_TRUE(s.update(r).drive) << t;
+  }
+}
+
 TEST(LiveSupervisor, AStopIsNeutralThenOneDisarmAndASecondStopDisarmsAtOnce) {
   LiveSupervisor s;
   s.start(0.0);

@@ -4,10 +4,12 @@
 #include "pipescan/io/transport/serial_port.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <array>
 #include <chrono>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace pipescan::io {
@@ -83,7 +85,8 @@ TEST(SerialPort, AClientMayComeAndGo) {
 }
 
 TEST(SerialPort, OpensItsPathAgainAfterAHangUp) {
-  const auto dir = std::filesystem::temp_directory_path() / "pipescan_serial_replug";
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("pipescan_serial_replug_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto link = dir / "ttyPING360";
   auto first = std::make_unique<PtyMaster>(std::move(*PtyMaster::open()));
@@ -91,6 +94,9 @@ TEST(SerialPort, OpensItsPathAgainAfterAHangUp) {
   std::filesystem::create_symlink(first->slave_path(), link);
   auto port = SerialPort::open({link.string(), 115200});
   ASSERT_TRUE(port) << to_string(port.error());
+  auto second = PtyMaster::open();  // where the adapter will come back: another pty
+  ASSERT_TRUE(second);
+  ASSERT_NE(second->slave_path(), first->slave_path());
   first.reset();  // the adapter is pulled
   port->receive([](std::span<const std::uint8_t>) {});
   EXPECT_EQ(port->fd(), -1) << "the hang-up is seen";
@@ -98,9 +104,7 @@ TEST(SerialPort, OpensItsPathAgainAfterAHangUp) {
   EXPECT_EQ(port->fd(), -1) << "the pty behind the link is gone: nothing to open";
   const std::array<std::uint8_t, 2> ping{0x42, 0x52};
   EXPECT_FALSE(port->send(ping));
-  auto second = PtyMaster::open();  // it comes back as another pty; udev moves the link
-  ASSERT_TRUE(second);
-  std::filesystem::remove(link);
+  std::filesystem::remove(link);  // it comes back; udev moves the link
   std::filesystem::create_symlink(second->slave_path(), link);
   port->receive([](std::span<const std::uint8_t>) {});
   ASSERT_GE(port->fd(), 0) << "reopened at the next receive";

@@ -63,7 +63,7 @@ struct LiveReadings {
   double t_s = 0.0;
   std::optional<double> last_ping360_s, last_ping1d_s, last_telemetry_s;
   std::optional<double> last_wall_range_s;  // the last Ping360 profile with a wall range
-  std::optional<double> confidence;        // min(w_x, w_z) of the latest estimate (confidence_weight)
+  std::optional<double> confidence;  // min(w_x, w_z) of the latest estimate; none before the first one
   std::optional<double> wall_clearance_m;  // nearest wall point to the hull
   double distance_m = 0.0;                 // along the pipe since the start
   std::optional<double> depth_m;

@@ -20,6 +20,8 @@ struct UdpEndpoint {
 std::string to_string(const UdpEndpoint& endpoint);
 Result<UdpEndpoint> parse_udp_endpoint(std::string_view host, std::uint16_t port);
 Result<UdpEndpoint> parse_udp_endpoint(std::string_view host_colon_port);
+// The local address this host sends from to reach `peer` (the routing table's choice; port 0).
+Result<UdpEndpoint> local_address_towards(const UdpEndpoint& peer);
 
 struct Datagram {
   UdpEndpoint from;

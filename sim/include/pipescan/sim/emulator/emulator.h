@@ -21,6 +21,7 @@ namespace pipescan::sim {
 struct EmulatorStats {
   std::uint64_t mavlink_in = 0, mavlink_out = 0, ping360_in = 0, ping360_pings = 0, ping1d_in = 0,
                 ping1d_readings = 0, datagrams_dropped_in = 0, send_failures = 0;
+  std::uint64_t serial_writes = 0;  // chunks written to the ptys (the host reads them a little later)
   std::size_t contacts = 0;
 };
 
