@@ -51,6 +51,7 @@ void PlotView::ensure(QSize size) {
     plot_->options().height_px = size.height();
     plot_->options().title_inset_left_px = modes_ ? modes_->width() + 2 * kChooserMarginPx : 0;
     image_ = plot_->render();
+    legend_tip_ = plot_->legend_shown() ? QString() : legend_tip(plot_->legend_entries());
   }
 }
 
@@ -102,8 +103,7 @@ void PlotView::paintEvent(QPaintEvent*) {
   painter.drawImage(0, 0, image_);
   draw_overlays(painter, size());
   // On screen only: an export at another size says nothing about this window's legend.
-  const QString tip = plot_->legend_shown() ? QString() : legend_tip(plot_->legend_entries());
-  if (tip != toolTip()) setToolTip(tip);
+  if (legend_tip_ != toolTip()) setToolTip(legend_tip_);
 }
 
 void PlotView::resizeEvent(QResizeEvent*) { update(); }

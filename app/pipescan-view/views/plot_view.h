@@ -58,6 +58,7 @@ class PlotView : public QWidget {
   void draw_overlays(QPainter& painter, QSize size);
   std::optional<viz::Plot> plot_;
   QImage image_;
+  QString legend_tip_;  // for image_'s size: empty when the plot draws its legend
   bool stale_ = true;
   long long built_key_ = -1;
   std::optional<QPointF> ruler_from_, ruler_to_;  // data coordinates
