@@ -229,7 +229,10 @@ def run_case(pipescan, work, case, rng, extra):
     shutil.rmtree(out, ignore_errors=True)
     done = subprocess.run([pipescan, "inspect", sim, "--out", out, "--radius", str(meta["radius_m"]), "--station",
                            "truth", "--station-table", os.path.join(sim, "truth_pings.csv")] + extra,
-                          check=True, capture_output=True, text=True)
+                          capture_output=True, text=True)
+    # An inspection that measured nothing fails (exit 1) but writes its files: scored as it is.
+    if done.returncode != 0 and not (done.returncode == 1 and "failed: no reliable section" in done.stderr):
+        raise subprocess.CalledProcessError(done.returncode, done.args, done.stdout, done.stderr)
     with open(os.path.join(sim, "truth_pings.csv")) as f:
         truth_pings = list(csv.DictReader(f))
     hidden = "ring-down" in done.stderr  # the inspection's own warning: the wall is inside it

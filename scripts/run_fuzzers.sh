@@ -16,7 +16,7 @@ fi
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD_DIR:-$root/build-fuzz}
 jobs=${JOBS:-1}
-read -r -a targets <<< "${TARGETS:-stream_parser log_reader mavlink_parser}"
+read -r -a targets <<< "${TARGETS:-stream_parser log_reader mavlink_parser text_readers}"
 
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja \
   -DPIPESCAN_FUZZ=ON -DPIPESCAN_TESTS=OFF -DPIPESCAN_BENCH=OFF >/dev/null

@@ -9,6 +9,8 @@
 
 namespace pipescan::app {
 
+inline constexpr double kHoursOnTheClock = 12.0;  // a clock-hour option lies in [0, 12]
+
 inline CLI::Validator finite_in(double low, double high) {
   std::ostringstream description;
   description << "FINITE in [" << low << ", " << high << "]";

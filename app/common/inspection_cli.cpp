@@ -10,15 +10,17 @@
 #include "pipescan/io/config/pipeline_config.h"
 
 namespace pipescan::app {
+
 namespace {
-constexpr double kHoursOnTheClock = 12.0;
+constexpr double kMaxMountingOffset_m = 5.0;  // a sensor on the vehicle, not beside it
 }  // namespace
 
 std::optional<Eigen::Vector3d> parse_xyz(const std::string& text) {
   Eigen::Vector3d v;
   char c1 = 0, c2 = 0;
   std::istringstream in(text);
-  if (!(in >> v.x() >> c1 >> v.y() >> c2 >> v.z()) || c1 != ',' || c2 != ',' || !v.allFinite())
+  if (!(in >> v.x() >> c1 >> v.y() >> c2 >> v.z()) || c1 != ',' || c2 != ',' || !v.allFinite() ||
+      v.cwiseAbs().maxCoeff() > kMaxMountingOffset_m)
     return std::nullopt;
   in >> std::ws;
   if (!in.eof()) return std::nullopt;
@@ -103,7 +105,8 @@ std::optional<pipeline::InspectionOptions> inspection_options(const InspectionAr
     if (text.empty()) continue;
     const auto p = parse_xyz(text);
     if (!p) {
-      std::cerr << who << name << " " << text << ": expected X,Y,Z in metres\n";
+      std::cerr << who << name << " " << text << ": expected X,Y,Z in metres, each within +-"
+                << kMaxMountingOffset_m << " m\n";
       return std::nullopt;
     }
     *x = p->x(), *y = p->y(), *z = p->z();

@@ -36,7 +36,8 @@ void Document::join_workers() {
 
 bool Document::open(const std::filesystem::path& path, const pipeline::InspectionOptions& base,
                     QString* error) {
-  const auto inputs = reports::discover_inputs({path});
+  auto inputs = reports::discover_inputs({path});
+  std::erase_if(inputs, [](const reports::BatchInput& i) { return i.skipped; });  // nothing to open there
   if (inputs.empty() || !inputs.front().problem.empty()) {
     *error = QString::fromStdString(
         path.string() + ": " +

@@ -55,6 +55,7 @@ Command add_evaluate_command(CLI::App& app) {
     std::vector<std::string> labels;  // the first is scored; the others are compared with it
     double speed_of_sound_m_s = io::ping::kDefaultSpeedOfSound_m_s;
     bool json = false;
+    SpoolLimits spool;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cli = app.add_subcommand(
@@ -67,7 +68,7 @@ Command add_evaluate_command(CLI::App& app) {
       "scored on the first and each other file is compared with it: Cohen's kappa for wall / no wall, the\n"
       "RMSE and mean of the range differences, the largest per-profile differences. Exit status 0, 1 when "
       "an\n"
-      "input cannot be read.");
+      "input cannot be read, 2 for a usage error (an option or the config).");
   cli->add_option("log", args->log, "Ping Viewer .bin log of a Ping360")->required()->check(log_input());
   cli->add_option("--labels", args->labels,
                   "Labels CSV or the simulator's truth_pings.csv (again: another labeler's)")
@@ -81,13 +82,14 @@ Command add_evaluate_command(CLI::App& app) {
       ->check(finite_in(io::ping::kMinSpeedOfSound_m_s, io::ping::kMaxSpeedOfSound_m_s));
   cli->add_flag("--json", args->json, "Print one JSON object instead of the table");
 
+  add_spool_options(*cli, args->spool);
   auto run = [args]() {
-    InputSpool spool;
+    InputSpool spool(args->spool);
     if (!spool.take_in_place(args->log, "pipescan evaluate: ")) return 1;
     core::RangeExtractorOptions base;
     const auto errors = read_range_config(args->config, base);
     for (const auto& e : errors) std::cerr << "pipescan evaluate: " << e << "\n";
-    if (!errors.empty()) return 1;
+    if (!errors.empty()) return 2;  // a config error is a usage error, as in every command
 
     const std::string log_name = std::filesystem::path(args->log).filename().string();
     auto truth = io::read_ground_truth(args->labels.front(), log_name);

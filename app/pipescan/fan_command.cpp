@@ -15,6 +15,11 @@
 #include "pipescan/viz/sonar_fan.h"
 
 namespace pipescan::app {
+namespace {
+// The bounds of the options: a week of log, a million profiles, 1 km, a 16 k picture.
+constexpr double kMaxElapsed_s = 7 * 24 * 3600.0, kMaxRange_m = 1000.0;
+constexpr int kMaxPings = 1000000, kMinSize_px = 16, kMaxSize_px = 16384;
+}  // namespace
 
 Command add_fan_command(CLI::App& app) {
   struct Args {
@@ -24,27 +29,37 @@ Command add_fan_command(CLI::App& app) {
     double speed_of_sound_m_s = io::ping::kDefaultSpeedOfSound_m_s;
     viz::SonarFanOptions fan;
     std::string colour_map = "ocean";
+    SpoolLimits spool;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cli =
       app.add_subcommand("fan", "Draw the Ping360 polar image (fan) of a log's profiles as a PNG.");
   cli->add_option("log", args->log, "Ping Viewer .bin log of a Ping360")->required()->check(log_input());
   cli->add_option("--out", args->out, "PNG file to write")->required();
-  cli->add_option("--from", args->from_s, "Start at this elapsed time (s)")->capture_default_str();
+  cli->add_option("--from", args->from_s, "Start at this elapsed time (s)")
+      ->capture_default_str()
+      ->check(finite_in(0.0, kMaxElapsed_s));
   cli->add_option("--pings", args->pings, "Profiles to draw (400 = a full turn at 1-gradian steps)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(1, kMaxPings));
   cli->add_option("--max-range", args->fan.max_range_m,
                   "Range at the image edge (m); 0 = the profiles' range")
-      ->capture_default_str();
-  cli->add_option("--size", args->fan.size_px, "Image size (px)")->capture_default_str();
+      ->capture_default_str()
+      ->check(finite_in(0.0, kMaxRange_m));
+  cli->add_option("--size", args->fan.size_px, "Image size (px)")
+      ->capture_default_str()
+      ->check(CLI::Range(kMinSize_px, kMaxSize_px));
   cli->add_option("--zero-hour", args->fan.zero_clock_hour, "Clock hour where head angle 0 is drawn")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite_in(0.0, kHoursOnTheClock));
   cli->add_option("--colour-map", args->colour_map, "ocean, thermal, viridis, inferno or gray")
       ->capture_default_str();
   cli->add_option("--speed-of-sound", args->speed_of_sound_m_s, "m/s (not in the log)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite_in(io::ping::kMinSpeedOfSound_m_s, io::ping::kMaxSpeedOfSound_m_s));
+  add_spool_options(*cli, args->spool);
   auto run = [args]() {
-    InputSpool spool;
+    InputSpool spool(args->spool);
     if (!spool.take_in_place(args->log, "pipescan fan: ")) return 1;
     if (!viz::parse(args->colour_map, args->fan.colour_map)) {
       std::cerr << "pipescan fan: --colour-map " << args->colour_map

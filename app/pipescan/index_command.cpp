@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "pipescan/io/output/folder_lock.h"
 #include "pipescan/reports/batch.h"
 
 namespace pipescan::app {
@@ -24,6 +25,11 @@ Command add_index_command(CLI::App& app) {
       ->check(CLI::ExistingDirectory);
   auto run = [args]() {
     const std::vector<std::filesystem::path> dirs(args->dirs.begin(), args->dirs.end());
+    auto lock = io::FolderLock::acquire(args->out);  // as report holds it: one index writer at a time
+    if (!lock) {
+      std::cerr << "pipescan index: " << io::to_string(lock.error()) << "\n";
+      return 1;
+    }
     const auto n = reports::merge_indexes(args->out, dirs);
     if (!n) {
       std::cerr << "pipescan index: " << io::to_string(n.error()) << "\n";

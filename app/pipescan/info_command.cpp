@@ -250,6 +250,7 @@ Command add_info_command(CLI::App& app) {
     bool json = false;
     double speed_of_sound_m_s = io::ping::kDefaultSpeedOfSound_m_s;
     std::size_t max_problems = 20;
+    SpoolLimits spool;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cli =
@@ -271,8 +272,9 @@ Command add_info_command(CLI::App& app) {
       ->check(finite_in(io::ping::kMinSpeedOfSound_m_s, io::ping::kMaxSpeedOfSound_m_s));
   cli->add_option("--max-problems", args->max_problems, "Problems listed per file in the text output")
       ->capture_default_str();
+  add_spool_options(*cli, args->spool);
   auto run = [args]() {
-    InputSpool spool;
+    InputSpool spool(args->spool);
     if (!spool.take_all(args->logs, "pipescan info: ")) return 1;
     int status = 0;
     json all = json::array();

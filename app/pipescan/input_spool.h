@@ -1,7 +1,9 @@
 #pragma once
-// Logs from a pipe: "-" (standard input) or a FIFO is copied once into a private temporary folder,
-// under the FIFO's own name (Ping Viewer names carry the start time), and read from there as often as
-// the readers need; a regular file or a folder is read where it is. The copies go with the spool.
+// Logs from a pipe: "-" (standard input), a FIFO or a character device is copied once into a private
+// temporary folder, under its own name (Ping Viewer names carry the start time), and read from there;
+// a regular file or a folder is read where it is. A copy is bounded in size, total time and idle time,
+// and goes with the spool, at a signal too; a killed run's copy is removed by the next spool.
+#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -10,9 +12,17 @@
 
 namespace pipescan::app {
 
+// Bounds on one copy. An hour's Ping360 log is about 50 MB; a day-long dive fits the defaults.
+struct SpoolLimits {
+  double max_mb = 16384.0;  // a copy past this is an endless device, not a log
+  double max_s = 4 * 3600.0;
+  double idle_s = 60.0;  // no byte for this long: a FIFO with no writer, a silent device
+};
+void add_spool_options(CLI::App& cli, SpoolLimits& limits);
+
 class InputSpool {
  public:
-  InputSpool() = default;
+  explicit InputSpool(SpoolLimits limits = {}) : limits_(limits) {}
   InputSpool(const InputSpool&) = delete;
   InputSpool& operator=(const InputSpool&) = delete;
   ~InputSpool();
@@ -23,9 +33,13 @@ class InputSpool {
   bool take_all(std::vector<std::string>& inputs, const std::string& who);
 
  private:
+  io::Result<void> make_folder();
+  io::Result<void> copy(int fd, const std::string& input, const std::filesystem::path& copy);
+  SpoolLimits limits_;
   std::filesystem::path folder_;  // created on the first copy
 };
 
 inline constexpr const char* kStandardInput = "-";
+inline constexpr const char* kSpoolFolderPrefix = "pipescan-input-";
 
 }  // namespace pipescan::app

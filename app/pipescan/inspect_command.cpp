@@ -1,5 +1,6 @@
 // pipescan inspect LOG|SESSION --out DIR: cross-sections, metrics, defects and the wall as PLY.
 #include <iostream>
+#include <map>
 
 #include "cli_checks.h"
 #include "commands.h"
@@ -19,6 +20,7 @@ Command add_inspect_command(CLI::App& app) {
     std::string out;
     bool ascii = false;
     InspectionArgs inspection;
+    SpoolLimits spool;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cli = app.add_subcommand(
@@ -34,9 +36,12 @@ Command add_inspect_command(CLI::App& app) {
   cli->add_option("--out", args->out, "Folder for the outputs")->required();
   cli->add_flag("--ply-ascii", args->ascii, "Write ASCII PLY (default binary)");
   add_inspection_options(*cli, args->inspection);
+  add_spool_options(*cli, args->spool);
   auto run = [args]() {
     const std::string who = "pipescan inspect: ";
-    InputSpool spool;
+    const std::vector<std::string> original = args->inputs;  // names for messages, before the spool
+    std::map<std::string, std::string> given;                // role -> the argument that filled it
+    InputSpool spool(args->spool);
     if (!spool.take_all(args->inputs, who)) return 1;
     auto options = inspection_options(args->inspection, "inspect");
     if (!options) return 2;
@@ -50,21 +55,31 @@ Command add_inspect_command(CLI::App& app) {
       session = *s;
     } else {
       session.folder = std::filesystem::current_path();
-      for (const auto& input : args->inputs) {
+      for (std::size_t k = 0; k < args->inputs.size(); ++k) {
+        const std::string& input = args->inputs[k];
+        std::optional<std::filesystem::path>* slot = nullptr;
+        const char* role = "";
         switch (io::recording_kind(input)) {
           case io::RecordingKind::Ping360Log:
-            session.ping360 = input;
+            slot = &session.ping360, role = "Ping360";
             break;
           case io::RecordingKind::Ping1dLog:
-            session.ping1d = input;
+            slot = &session.ping1d, role = "Ping1D";
             break;
           case io::RecordingKind::Tlog:
-            session.telemetry = input;
+            slot = &session.telemetry, role = "telemetry";
             break;
           default:
-            std::cerr << who << input << ": not a Ping Viewer log or .tlog\n";
+            std::cerr << who << original[k] << ": not a Ping Viewer log or .tlog\n";
             return 1;
         }
+        if (*slot) {  // never a silent choice between two
+          std::cerr << who << "two " << role << " logs, " << given[role] << " and " << original[k]
+                    << ": give one\n";
+          return 1;
+        }
+        *slot = input;
+        given[role] = original[k];
       }
     }
     pipeline::apply_session(session, *options);
@@ -93,6 +108,10 @@ Command add_inspect_command(CLI::App& app) {
               << result->reliable_sections().size() << " reliable), " << result->defects.size()
               << " defects, length " << result->length_m() << " m, base " << result->base.diameter_m
               << " m\n";
+    if (const std::string nothing = result->measured_nothing(); !nothing.empty()) {
+      std::cerr << who << "failed: " << nothing << "\n";  // the files stay, to show why
+      return 1;
+    }
     return 0;
   };
   return {cli, run};

@@ -1,6 +1,7 @@
 // pipescan: the command-line front end. Each subcommand lives in its own <name>_command.cpp and is
 // registered here; errors are caught once per command and printed as one line.
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -52,6 +53,9 @@ int run(int argc, char** argv, std::string& who) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Past a file size limit (ulimit -f) write(2) then fails with EFBIG, reported with its file,
+  // instead of the signal killing the process with a temporary left.
+  std::signal(SIGXFSZ, SIG_IGN);
   std::cout.rdbuf(pipescan::io::stdout_buffer());  // buffered, and its write errors kept
   std::string who = "pipescan";
   const int rc = run(argc, argv, who);

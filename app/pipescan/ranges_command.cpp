@@ -50,6 +50,7 @@ Command add_ranges_command(CLI::App& app) {
   struct Args {
     std::string log, config, method, mapping, csv;
     double speed_of_sound_m_s = io::ping::kDefaultSpeedOfSound_m_s;
+    SpoolLimits spool;
   };
   auto args = std::make_shared<Args>();
   const core::RangeExtractorOptions defaults;
@@ -62,8 +63,8 @@ Command add_ranges_command(CLI::App& app) {
           std::string(core::to_string(defaults.detector)) + "', mapping '" +
           std::string(core::to_string(defaults.mapping)) +
           "' (the most accurate on the simulated cases, docs/range-extraction.md); --method paper is the\n"
-          "published pipeline exactly (published mapping, Kalman filter). Exit status 0, 1 when the log or\n"
-          "config cannot be read.");
+          "published pipeline exactly (published mapping, Kalman filter). Exit status 0, 1 when the log cannot\n"
+          "be read or holds no usable profile, 2 for a usage error (an option or the config).");
   cli->add_option("log", args->log, "Ping Viewer .bin log of a Ping360")->required()->check(log_input());
   cli->add_option("--config", args->config, "TOML config with [ranges] sections (docs/formats.md)")
       ->check(CLI::ExistingFile);
@@ -80,13 +81,14 @@ Command add_ranges_command(CLI::App& app) {
       ->check(finite_in(io::ping::kMinSpeedOfSound_m_s, io::ping::kMaxSpeedOfSound_m_s));
   cli->add_option("--csv", args->csv, "CSV file to write, - for stdout")->required();
 
+  add_spool_options(*cli, args->spool);
   auto run = [args]() {
-    InputSpool spool;
+    InputSpool spool(args->spool);
     if (!spool.take_in_place(args->log, "pipescan ranges: ")) return 1;
     core::RangeExtractorOptions options;
     const auto errors = read_range_config(args->config, options);
     for (const auto& e : errors) std::cerr << "pipescan ranges: " << e << "\n";
-    if (!errors.empty()) return 1;
+    if (!errors.empty()) return 2;  // a config error is a usage error, as in every command
     if (!args->method.empty()) {
       const auto d = core::parse_detector(args->method);
       if (!d) {
@@ -129,7 +131,9 @@ Command add_ranges_command(CLI::App& app) {
     // The mapping only applies to the edge-response detectors.
     const bool mapped = options.detector == core::Detector::Paper || options.detector == core::Detector::Cwt;
     const std::string mapping = mapped ? std::string(core::to_string(options.mapping)) : std::string();
-    std::size_t usable = 0, messages = 0, ok = 0, problems = 0;
+    // well_formed: data matching its sample count (each gets a ping_index); bad: a fault the
+    // extractor found (no range scale, all zeros); usable = well_formed - bad.
+    std::size_t well_formed = 0, bad = 0, messages = 0, ok = 0, problems = 0;
     auto row = [&](std::optional<std::size_t> ping_index, double t_s, int angle, std::size_t samples,
                    const core::RangeEstimate* e, const std::string& status) {
       out << (ping_index ? std::to_string(*ping_index) : std::string()) << ',' << messages << ','
@@ -143,7 +147,7 @@ Command add_ranges_command(CLI::App& app) {
       out << ',' << detector << ',' << mapping << ',' << io::csv_cell(status) << '\n';
     };
     auto handle = [&](const auto& m, double t_s) {
-      const auto problem = io::ping::ping360_profile_problem(m.number_of_samples, m.data.size());
+      const auto problem = io::ping::ping360_profile_problem(m.angle, m.number_of_samples, m.data.size());
       if (problem) {
         row(std::nullopt, t_s, m.angle, m.data.size(), nullptr, "bad_profile: " + *problem);
       } else {
@@ -152,9 +156,10 @@ Command add_ranges_command(CLI::App& app) {
         std::string status(core::to_string(e.detection.status));
         if (e.detection.status == core::RangeStatus::BadProfile) {
           status += ": " + std::string(core::to_string(e.detection.fault));
+          ++bad;
         }
         ok += e.detection.ok();
-        row(usable++, t_s, m.angle, m.data.size(), &e, status);
+        row(well_formed++, t_s, m.angle, m.data.size(), &e, status);
       }
       ++messages;
     };
@@ -171,18 +176,22 @@ Command add_ranges_command(CLI::App& app) {
         handle(*a, (*item)->t_s);
       }
     }
+    const std::size_t usable = well_formed - bad;
     std::cerr << "pipescan ranges: " << args->log << ": " << messages << " Ping360 profiles (" << usable
-              << " usable), " << ok << " with a range, detector " << detector
+              << " usable, " << messages - usable << " bad), " << ok << " with a range, detector " << detector
               << (mapped ? ", mapping " + mapping : std::string()) << ", " << problems << " parse problems\n";
     if (messages == 0) {
       std::cerr << "pipescan ranges: " << args->log << ": no Ping360 profile in the log\n";
       return 1;
     }
+    if (usable == 0) {  // the CSV is still written: its status column says why each failed
+      std::cerr << "pipescan ranges: " << args->log << ": no usable Ping360 profile\n";
+    }
     if (auto written = target->commit(); !written) {
       std::cerr << "pipescan ranges: " << io::to_string(written.error()) << "\n";
       return 1;
     }
-    return 0;
+    return usable == 0 ? 1 : 0;
   };
   return {cli, run};
 }

@@ -10,6 +10,7 @@
 #include "headless_gui.h"
 #include "inspection_cli.h"
 #include "pipescan/io/output/folder_lock.h"
+#include "pipescan/io/session/session_folder.h"
 #include "pipescan/reports/batch.h"
 #include "pipescan/reports/batch_runner.h"
 
@@ -45,6 +46,20 @@ class Progress {
   bool tty_;
   std::chrono::steady_clock::time_point start_;
 };
+
+// The session folder that --out is, if any: its index and lock would land among its recordings.
+std::optional<std::string> out_inside_a_session(const std::string& out,
+                                                const std::vector<reports::BatchInput>& inputs) {
+  std::error_code ec;
+  const auto target = std::filesystem::weakly_canonical(std::filesystem::absolute(out), ec);
+  for (const auto& input : inputs) {
+    if (!input.session) continue;
+    if (std::filesystem::weakly_canonical(std::filesystem::absolute(input.path), ec) == target)
+      return input.path.string();
+  }
+  if (std::filesystem::exists(target / io::kSessionFileName, ec)) return target.string();
+  return std::nullopt;
+}
 
 }  // namespace
 
@@ -95,6 +110,11 @@ Command add_report_command(CLI::App& app) {
       std::cerr << who << "no inspection found among the inputs\n";
       return 1;
     }
+    if (const auto clash = out_inside_a_session(args->out, inputs)) {
+      std::cerr << who << "--out " << args->out << " is the session folder " << *clash
+                << ": the index and the reports would be written among its recordings\n";
+      return 2;
+    }
     auto lock = io::FolderLock::acquire(args->out);  // held until the index is written
     if (!lock) {
       std::cerr << who << io::to_string(lock.error()) << "\n";
@@ -108,18 +128,23 @@ Command add_report_command(CLI::App& app) {
     batch.version = kVersion;
     batch.inspection = *base_options;
     Progress progress(inputs.size());
-    const auto entries = reports::run_batch(inputs, batch, [&](const reports::IndexEntry& e) {
-      if (e.status == "failed") std::cerr << "\n" << who << e.id << ": " << e.reason << "\n";
+    auto entries = reports::run_batch(inputs, batch, [&](const reports::IndexEntry& e) {
+      if (e.status == "failed" || e.status == "skipped")
+        std::cerr << "\n" << who << e.id << ": " << e.status << ": " << e.reason << "\n";
       progress.done(e.id, e.status);
     });
+    std::size_t failed = 0, skipped = 0;
+    for (const auto& e : entries) failed += e.status == "failed", skipped += e.status == "skipped";
+    const std::size_t ran = entries.size() - skipped;
+    const std::size_t earlier = reports::keep_earlier_entries(args->out, entries);
     if (auto ok = reports::write_index(args->out, entries); !ok) {
       std::cerr << who << io::to_string(ok.error()) << "\n";
       return 1;
     }
-    std::size_t failed = 0;
-    for (const auto& e : entries) failed += e.status == "failed";
-    std::cout << "wrote " << args->out << ": " << entries.size() - failed << " of " << entries.size()
-              << " inspections, index.csv and index.html\n";
+    std::cout << "wrote " << args->out << ": " << ran - failed << " of " << ran << " inspections";
+    if (skipped) std::cout << ", " << skipped << " entries skipped";
+    if (earlier) std::cout << ", " << earlier << " kept from earlier runs";
+    std::cout << "; index.csv and index.html\n";
     return failed == 0 ? 0 : 1;
   };
   return {cli, run};

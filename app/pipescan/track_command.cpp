@@ -87,6 +87,7 @@ Command add_track_command(CLI::App& app) {
     std::string csv = "-";
     std::string range = "filtered";
     InspectionArgs inspection;
+    SpoolLimits spool;
   };
   auto args = std::make_shared<Args>();
   CLI::App* cli = app.add_subcommand(
@@ -113,8 +114,9 @@ Command add_track_command(CLI::App& app) {
       ->check(CLI::IsMember({"filtered", "raw"}));
   cli->add_option("--csv", args->csv, "CSV file to write, - for stdout (default)");
 
+  add_spool_options(*cli, args->spool);
   auto run = [args]() {
-    InputSpool spool;
+    InputSpool spool(args->spool);
     if (!spool.take_all(args->logs, kName)) return 1;
     auto options = inspection_options(args->inspection, "track");
     if (!options) return 2;

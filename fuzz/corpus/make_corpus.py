@@ -94,6 +94,15 @@ def main():
     bad[len(header()) + 32 + len(INFO)] = 0x7F  # a garbage time length in the second record
     write("log_reader", "bad_time_length", bytes(bad))
 
+    # text_readers: the first byte picks the reader (0 config, 1 session.toml, 2 station table, 3 labels).
+    write("text_readers", "config", b"\x00[ranges]\ndetector = \"first_return\"\n[track]\nmin_points = 4\n"
+          b"[inspect.defects]\nseverity_limits_pct = [5.0, 10.0, 20.0, 30.0]\n")
+    write("text_readers", "session", b"\x01[session]\nformat_version = 1\nnominal_diameter_m = 0.46\n"
+          b"[session.files]\nping360 = \"ping360.bin\"\n[session.clock]\nstart_unix_s = 1.5\n")
+    write("text_readers", "stations", b"\x02\xef\xbb\xbft_s,distance_m,note\n# comment\n0,0,a\n1.5,0.2,\"b,c\"\n3,0.4,\n")
+    write("text_readers", "labels", b"\x03log,ping_index,time_s,angle_grad,range_m,labeler\n"
+          b"a.bin,0,0.1,10,0.23,me\na.bin,1,0.2,20,,me\n")
+
 
 if __name__ == "__main__":
     main()

@@ -21,7 +21,8 @@ io::Result<std::optional<core::StationSource>> stations_before_first_ping(const 
       case core::StationSourceKind::KnownLength:
         return core::StationSource::known_length(spec.length_m, spec.entry_time_s, spec.exit_time_s);
       case core::StationSourceKind::Odometer: {
-        auto t = io::read_station_table(spec.table, {"t_s", "time_s"}, {"distance_m", "payout_m"});
+        auto t = io::read_station_table(spec.table, {"t_s", "time_s"},
+                                        {"distance_m", "payout_m", "station_m", "y_m"});
         if (!t) return tl::unexpected(t.error());
         return core::StationSource::odometer(std::move(*t));
       }

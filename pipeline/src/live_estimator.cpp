@@ -21,12 +21,12 @@ LiveEstimator::LiveEstimator(InspectionPipeline pipeline, double speed_of_sound_
     : pipeline_(std::move(pipeline)), speed_of_sound_m_s_(speed_of_sound_m_s), nav_(nav) {}
 
 const PingOutput* LiveEstimator::add_ping360(double t_s, const io::ping::Ping360DeviceData& data) {
-  if (io::ping::ping360_profile_problem(data.number_of_samples, data.data.size())) return nullptr;
+  if (io::ping::ping360_profile_problem(data.angle, data.number_of_samples, data.data.size())) return nullptr;
   return add_profile(log_time_s(t_s), io::ping::to_sonar_profile(data, log_time_s(t_s), speed_of_sound_m_s_));
 }
 
 const PingOutput* LiveEstimator::add_ping360(double t_s, const io::ping::Ping360AutoDeviceData& data) {
-  if (io::ping::ping360_profile_problem(data.number_of_samples, data.data.size())) return nullptr;
+  if (io::ping::ping360_profile_problem(data.angle, data.number_of_samples, data.data.size())) return nullptr;
   return add_profile(log_time_s(t_s), io::ping::to_sonar_profile(data, log_time_s(t_s), speed_of_sound_m_s_));
 }
 

@@ -1,7 +1,9 @@
 #include "pipescan/reports/batch.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
+#include <charconv>
 #include <chrono>
 #include <fstream>
 #include <set>
@@ -13,38 +15,6 @@
 
 namespace pipescan::reports {
 namespace {
-
-std::string id_of(const std::filesystem::path& relative) {
-  std::string id = relative.generic_string();
-  std::replace(id.begin(), id.end(), '/', '_');
-  if (id.empty() || id == ".") id = "inspection";
-  return id;
-}
-
-bool holds_ping360(const std::filesystem::path& folder) {
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
-    if (entry.is_regular_file() && io::recording_kind(entry.path()) == io::RecordingKind::Ping360Log)
-      return true;
-  }
-  return false;
-}
-
-// A session folder that cannot be read is still an input: the index lists it as failed.
-BatchInput session_input(const std::filesystem::path& folder, const std::string& id) {
-  auto session = io::read_session(folder);
-  BatchInput input{id, folder, true, {}, {}};
-  if (!session) {
-    input.problem = io::to_string(session.error());
-    return input;
-  }
-  for (const auto& f : {session->ping360, session->ping1d, session->telemetry}) {
-    if (f) input.files.push_back(*f);
-  }
-  const auto toml = folder / io::kSessionFileName;
-  if (std::filesystem::exists(toml)) input.files.push_back(toml);
-  return input;
-}
 
 std::string html(const std::string& s) {
   std::string out;
@@ -71,65 +41,20 @@ std::string html(const std::string& s) {
 
 }  // namespace
 
-std::vector<BatchInput> discover_inputs(const std::vector<std::filesystem::path>& inputs) {
-  std::vector<BatchInput> found;
-  for (const auto& input : inputs) {
-    std::error_code ec;
-    if (std::filesystem::is_regular_file(input, ec)) {
-      BatchInput log{id_of(input.stem()), input, false, {input}, {}};
-      if (io::recording_kind(input) != io::RecordingKind::Ping360Log)
-        log.problem = io::to_string(io::file_error(input, "input", "not a Ping360 log"));
-      found.push_back(std::move(log));
-      continue;
-    }
-    if (!std::filesystem::is_directory(input, ec)) {
-      found.push_back({id_of(input.stem()),
-                       input,
-                       false,
-                       {},
-                       io::to_string(io::file_error(input, "input", "no such file or folder"))});
-      continue;
-    }
-    if (std::filesystem::exists(input / io::kSessionFileName) || holds_ping360(input)) {
-      found.push_back(session_input(input, id_of(std::filesystem::absolute(input).filename())));
-      continue;
-    }
-    // Search: every folder below that is a session, in sorted order.
-    std::vector<std::filesystem::path> folders;
-    for (const auto& entry : std::filesystem::recursive_directory_iterator(input, ec)) {
-      if (entry.is_directory()) folders.push_back(entry.path());
-    }
-    std::sort(folders.begin(), folders.end());
-    for (const auto& folder : folders) {
-      if (!std::filesystem::exists(folder / io::kSessionFileName) && !holds_ping360(folder)) continue;
-      found.push_back(session_input(folder, id_of(folder.lexically_relative(input))));
-    }
-  }
-  // Unique ids: a repeated id gets -2, -3, ...
-  std::set<std::string> seen;
-  for (auto& f : found) {
-    std::string id = f.id;
-    for (int k = 2; seen.count(id); ++k) id = f.id + "-" + std::to_string(k);
-    f.id = id;
-    seen.insert(id);
-  }
-  return found;
-}
-
 std::optional<Shard> parse_shard(const std::string& text) {
+  // Digits only: no blanks, signs or exponents ("2/8", never " 2/8" or "+2/8").
+  auto whole = [](std::string_view digits, int& value) {
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+    return ec == std::errc() && end == digits.data() + digits.size() && !digits.empty() &&
+           digits.front() != '-';
+  };
   const auto slash = text.find('/');
   if (slash == std::string::npos) return std::nullopt;
-  try {
-    std::size_t used = 0;
-    const int i = std::stoi(text.substr(0, slash), &used);
-    if (used != slash) return std::nullopt;
-    const std::string rest = text.substr(slash + 1);
-    const int n = std::stoi(rest, &used);
-    if (used != rest.size() || n < 1 || i < 1 || i > n) return std::nullopt;
-    return Shard{i - 1, n};
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
+  int i = 0, n = 0;
+  const std::string_view view(text);
+  if (!whole(view.substr(0, slash), i) || !whole(view.substr(slash + 1), n)) return std::nullopt;
+  if (n < 1 || i < 1 || i > n) return std::nullopt;
+  return Shard{i - 1, n};
 }
 
 std::vector<BatchInput> select_shard(std::vector<BatchInput> inputs, const Shard& shard) {
@@ -163,18 +88,55 @@ io::Result<void> remove_stamp(const std::filesystem::path& out_dir) {
 
 namespace {
 
+// A spreadsheet takes a cell that starts with one of these for a formula ("=1+1", "@SUM(...)").
+constexpr std::string_view kFormulaStarts = "=+-@";
+
+// A link target as a URL path: every byte but the unreserved ones and '/' as %XX.
+std::string url_path(const std::string& path) {
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  std::string out;
+  for (unsigned char c : path) {
+    if (std::isalnum(c) || c == '-' || c == '.' || c == '_' || c == '~' || c == '/') {
+      out.push_back(static_cast<char>(c));
+    } else {
+      out += {'%', kHex[c >> 4], kHex[c & 15]};
+    }
+  }
+  return out;
+}
+
+// The report column keeps a line break in a folder name as %0A (and '%' as %25): the link must
+// still lead to the folder, and read_index reads one line an entry.
+std::string link_cell(const std::string& link) {
+  std::string out;
+  for (char c : link) out += c == '%' ? "%25" : c == '\n' ? "%0A" : c == '\r' ? "%0D" : std::string(1, c);
+  return out;
+}
+std::string link_of_cell(const std::string& cell) {
+  std::string out;
+  for (std::size_t k = 0; k < cell.size(); ++k) {
+    const std::string_view code = std::string_view(cell).substr(k, 3);
+    const char c = code == "%25" ? '%' : code == "%0A" ? '\n' : code == "%0D" ? '\r' : 0;
+    if (c) k += 2;
+    out.push_back(c ? c : cell[k]);
+  }
+  return out;
+}
+
 void write_index_csv(std::ostream& csv, const std::vector<IndexEntry>& entries) {
   csv << "id,input,status,reason,length_m,worst_defect,report\n";
-  // One line an entry (read_index reads lines): a line break in a reason becomes a space.
+  // One line an entry (read_index reads lines): a line break in a reason becomes a space. A text
+  // that a spreadsheet would run as a formula gets a leading ' (OWASP's CSV injection rule).
   auto cell = [](std::string text) {
     std::replace_if(
         text.begin(), text.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
+    if (!text.empty() && kFormulaStarts.find(text.front()) != std::string_view::npos) text.insert(0, "'");
     return io::csv_cell(text);
   };
   for (const auto& e : entries) {
     csv << cell(e.id) << ',' << cell(e.input) << ',' << cell(e.status) << ',' << cell(e.reason) << ',';
     if (e.length_m) csv << *e.length_m;
-    csv << ',' << cell(e.worst_defect) << ',' << cell(e.report) << '\n';
+    csv << ',' << cell(e.worst_defect) << ',' << cell(link_cell(e.report)) << '\n';
   }
 }
 
@@ -190,7 +152,7 @@ void write_index_html(std::ostream& page, const std::vector<IndexEntry>& entries
          << html(e.status) << (e.reason.empty() ? "" : ": " + html(e.reason)) << "</td><td>";
     if (e.length_m) page << *e.length_m;
     page << "</td><td>" << html(e.worst_defect) << "</td><td>";
-    if (!e.report.empty()) page << "<a href=\"" << html(e.report) << "\">report.pdf</a>";
+    if (!e.report.empty()) page << "<a href=\"" << html(url_path(e.report)) << "\">report.pdf</a>";
     page << "</td></tr>\n";
   }
   page << "</table>\n</body></html>\n";
@@ -219,10 +181,37 @@ io::Result<std::vector<IndexEntry>> read_index(const std::filesystem::path& dir)
     if (cells.size() != 7)
       return tl::unexpected(io::IoError{file, 0, std::nullopt, "index",
                                         "expected 7 cells, got " + std::to_string(cells.size()), line_no});
-    IndexEntry e{cells[0], cells[1], cells[2], cells[3], io::parse_csv_number(cells[4]), cells[5], cells[6]};
+    auto text = [](std::string cell) {  // write_index_csv's formula guard undone
+      if (cell.size() > 1 && cell.front() == '\'' && kFormulaStarts.find(cell[1]) != std::string_view::npos)
+        cell.erase(0, 1);
+      return cell;
+    };
+    IndexEntry e{text(cells[0]),
+                 text(cells[1]),
+                 text(cells[2]),
+                 text(cells[3]),
+                 io::parse_csv_number(cells[4]),
+                 text(cells[5]),
+                 link_of_cell(text(cells[6]))};
     entries.push_back(std::move(e));
   }
   return entries;
+}
+
+std::size_t keep_earlier_entries(const std::filesystem::path& out_dir, std::vector<IndexEntry>& entries) {
+  if (!std::filesystem::exists(out_dir / "index.csv")) return 0;
+  auto earlier = read_index(out_dir);
+  if (!earlier) return 0;  // an unreadable index is replaced, as before
+  std::set<std::string> ids;
+  for (const auto& e : entries) ids.insert(e.id);
+  std::size_t kept = 0;
+  for (auto& e : *earlier) {
+    std::error_code ec;
+    if (ids.count(e.id) || e.report.empty() || !std::filesystem::exists(out_dir / e.report, ec)) continue;
+    entries.push_back(std::move(e));
+    ++kept;
+  }
+  return kept;
 }
 
 io::Result<std::size_t> merge_indexes(const std::filesystem::path& out_dir,

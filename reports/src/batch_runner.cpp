@@ -48,6 +48,11 @@ IndexEntry run_one(const BatchInput& input, const BatchRunOptions& options) {
   e.id = input.id;
   e.input = input.path.string();
   const auto out = options.out / input.id;
+  if (input.skipped) {
+    e.status = "skipped";
+    e.reason = input.problem;
+    return e;
+  }
   try {
     if (!input.problem.empty()) throw std::runtime_error(input.problem);
     const auto read = session_of(input);
@@ -74,11 +79,17 @@ IndexEntry run_one(const BatchInput& input, const BatchRunOptions& options) {
     ro.ping360_zero_clock_hour = o.tracker.mounting.ping360.zero_clock_hour;
     ro.ping360_clockwise = !o.tracker.mounting.ping360.counter_clockwise;
     check(write_report(out, *result, ro));
-    check(write_stamp(out, stamp));
-    e.status = "ok";
     e.length_m = result->length_m();
     e.worst_defect = worst_defect_text(*result);
     e.report = input.id + "/report.pdf";
+    // A report that measured nothing has failed (and is redone next time: no stamp).
+    if (const std::string nothing = result->measured_nothing(); !nothing.empty()) {
+      e.status = "failed";
+      e.reason = nothing;
+      return e;
+    }
+    check(write_stamp(out, stamp));
+    e.status = "ok";
   } catch (const std::exception& ex) {
     e.status = "failed";
     e.reason = ex.what();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -50,6 +51,22 @@ std::vector<std::size_t> InspectionResult::reliable_sections() const {
   for (std::size_t k = 0; k < sections.size(); ++k)
     if (sections[k].fit.reliable()) out.push_back(k);
   return out;
+}
+
+std::string InspectionResult::measured_nothing() const {
+  if (!reliable_sections().empty()) return {};
+  if (sections.empty()) return "no section measured (" + std::to_string(pings.size()) + " pings)";
+  std::map<std::string, std::size_t> count;  // each reason, over the sections
+  for (const auto& s : sections) {
+    std::istringstream reasons(s.fit.reasons());
+    for (std::string r; std::getline(reasons, r, ';');) ++count[r];
+  }
+  std::ostringstream out;
+  out << "no reliable section:";
+  for (const auto& [reason, n] : count) out << " " << n << " of " << sections.size() << " " << reason << ",";
+  std::string text = out.str();
+  text.pop_back();
+  return text;
 }
 
 double InspectionResult::worst_reliable(double core::SectionFit::*field) const {

@@ -5,6 +5,8 @@
 #include <type_traits>
 
 #include "detail/option_fields.h"
+#include "pipescan/sim/emulator/world_config.h"
+#include "pipescan/sim/emulator/world_config.h"
 
 namespace pipescan::sim {
 
@@ -26,8 +28,12 @@ void read_section(const io::ConfigFile& config, const std::string& name, T& opti
 
 }  // namespace
 
-std::vector<std::string> read_simulation_options(const io::ConfigFile& config, SimulationOptions& options) {
-  std::vector<std::string> errors;
+std::vector<std::string> read_simulation_options(const io::ConfigFile& config, SimulationOptions& options,
+                                                 const std::vector<std::string>& also_known) {
+  std::vector<std::string> tables = {"sim",         "sim.pipe",   "sim.trajectory",
+                                     "sim.ping360", "sim.ping1d", "sim.nav"};
+  tables.insert(tables.end(), also_known.begin(), also_known.end());
+  std::vector<std::string> errors = config.unknown_tables(tables);  // a misspelt table keeps the defaults
   {
     io::ConfigSection top = config.section("sim");
     detail::visit_top([&](const char* key, auto& field) { top.read(key, field); }, options);
@@ -76,7 +82,7 @@ io::Result<SimulationOptions> load_simulation_options(const std::filesystem::pat
   io::Result<io::ConfigFile> config = io::ConfigFile::load(file);
   if (!config) return tl::unexpected(config.error());
   SimulationOptions options;
-  const std::vector<std::string> errors = read_simulation_options(*config, options);
+  const std::vector<std::string> errors = read_simulation_options(*config, options, emulator_tables());
   if (!errors.empty()) {
     io::IoError error;
     error.file = file;

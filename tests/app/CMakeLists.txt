@@ -14,6 +14,8 @@ pipescan_add_app_test(track_command LIBS pipescan::io)
 pipescan_add_app_test(report_command LIBS Qt6::Gui pipescan::io)
 pipescan_add_app_test(auto_transmit LIBS pipescan::io)
 pipescan_add_app_test(fault_injection LIBS pipescan::io)
+pipescan_add_app_test(hostile_input LIBS pipescan::io)
+pipescan_add_app_test(input_checks LIBS pipescan::io)
 pipescan_add_app_test(emulator_session LIBS pipescan::sim)
 pipescan_add_app_test(live_replay LIBS pipescan::sim pipescan::pipeline)
 

@@ -14,12 +14,13 @@
 #include <string>
 #include <vector>
 
-#include "pipescan/io/labels/csv_line.h"
+#include "batch_index.h"
 #include "pipescan_process.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+using pipescan::test::index_rows;
 using pipescan::test::Process;
 using pipescan::test::quote;
 using pipescan::test::run_pipescan;
@@ -63,15 +64,6 @@ fs::path copy_session(const std::string& name) {
   for (const char* f : {"ping360.bin", "ping1d.bin", "telemetry.tlog", "defects.csv", "defects.json"})
     fs::copy_file(kSession / f, dir / f);
   return dir;
-}
-
-std::vector<std::vector<std::string>> index_rows(const fs::path& out) {
-  std::vector<std::vector<std::string>> rows;
-  std::ifstream in(out / "index.csv");
-  std::string line;
-  std::getline(in, line);
-  while (std::getline(in, line)) rows.push_back(pipescan::io::split_csv_line(line));
-  return rows;
 }
 
 std::string report(const fs::path& out, const std::string& extra = "") {

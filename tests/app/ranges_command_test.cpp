@@ -219,7 +219,7 @@ TEST(RangesCommand, ConfigSelectsTheDetectorAndReportsBadKeys) {
   std::ofstream(config) << "[ranges]\ndetector = \"strongest\"\n[ranges.first_return]\ngated_treshold = 1\n";
   const Process bad = run("ranges " + quote((kCase / "ping360.bin").string()) + " --config " +
                           quote(config.string()) + " --csv -");
-  EXPECT_EQ(bad.status, 1);
+  EXPECT_EQ(bad.status, 2);  // a config error is a usage error
   EXPECT_NE(bad.err.find("ranges.first_return.gated_treshold: unknown key"), std::string::npos) << bad.err;
   std::ofstream(config) << "[ranges]\ndetector = \"strongest\"\n";
   const Process good = run("ranges " + quote((kCase / "ping360.bin").string()) + " --config " +

@@ -318,7 +318,9 @@ TEST(InspectCommand, WarnsWhenTheRingDownHidesTheWall) {
   log =
       run(std::string(PIPESCAN_EXE) + " inspect " + (out / "log").string() + " --out " + (out / "a").string(),
           &status);
-  ASSERT_EQ(status, 0) << log;
+  // Nothing measured behind the ring-down: the inspection has failed, and says why.
+  EXPECT_EQ(WEXITSTATUS(status), 1) << log;
+  EXPECT_NE(log.find("failed: no reliable section"), std::string::npos) << log;
   EXPECT_NE(log.find("saturated ring-down (>= 200 counts) reaches the pipe radius (0.23 m)"),
             std::string::npos)
       << log;

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "pipescan/sim/emulator/world_config.h"
+
 namespace pipescan::sim {
 namespace {
 
@@ -77,6 +79,8 @@ radius_mm = 0.2
 depth_m = "deep"
 [sim.ping360]
 gain_setting = 5
+[sim.piep]
+radius_m = 0.3
 )");
   SimulationOptions o;
   const auto errors = read_simulation_options(config, o);
@@ -88,6 +92,13 @@ gain_setting = 5
   EXPECT_TRUE(has("scenario.toml:4: sim.pipe.dent[0].depth_m: expected a number"));
   EXPECT_TRUE(has("Ping360Options::gain_setting = 5: must be 0, 1 or 2"));
   EXPECT_FALSE(has("sim.pipe.dent: unknown key"));
+  EXPECT_TRUE(has("scenario.toml:8: [sim.piep]: unknown table"));  // read as absent, it would keep the defaults
+  // A world's [emulator...] tables are known to the world's reader only.
+  const io::ConfigFile world = parse("[sim]\nseed = 1\n[emulator.vehicle]\nmass_kg = 11\n");
+  SimulationOptions w;
+  EXPECT_FALSE(read_simulation_options(world, w).empty());
+  const auto world_errors = read_simulation_options(world, w, emulator_tables());
+  EXPECT_TRUE(world_errors.empty()) << world_errors.front();
 }
 
 TEST(SimulationConfig, LoadsAFileAndJsonHasTheSameKeys) {

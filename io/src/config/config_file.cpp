@@ -83,6 +83,19 @@ std::vector<ConfigFile::Table> ConfigFile::tables_with_keys() const {
   return out;
 }
 
+std::vector<std::string> ConfigFile::unknown_tables(const std::vector<std::string>& known) const {
+  std::vector<std::string> errors;
+  for (const auto& t : tables_with_keys()) {
+    if (std::find(known.begin(), known.end(), t.name) != known.end()) continue;
+    std::string names;
+    for (const auto& k : known) names += (names.empty() ? "" : ", ") + k;
+    errors.push_back(file().string() + ":" + std::to_string(t.line) + ": [" +
+                     (t.name.empty() ? std::string("top level") : t.name) + "]: unknown table (known: " + names +
+                     ")");
+  }
+  return errors;
+}
+
 ConfigSection::ConfigSection(std::shared_ptr<const ConfigFile::Impl> impl, std::string name)
     : impl_(std::move(impl)), name_(std::move(name)) {}
 

@@ -35,18 +35,9 @@ std::vector<std::string> known_tables() {
 
 std::vector<std::string> unknown_pipeline_tables(const ConfigFile& file,
                                                  std::span<const std::string_view> also_known) {
-  std::vector<std::string> errors;
   std::vector<std::string> tables = known_tables();
   tables.insert(tables.end(), also_known.begin(), also_known.end());
-  for (const auto& t : file.tables_with_keys()) {
-    if (std::find(tables.begin(), tables.end(), t.name) != tables.end()) continue;
-    std::string known;
-    for (const auto& k : tables) known += (known.empty() ? "" : ", ") + k;
-    errors.push_back(file.file().string() + ":" + std::to_string(t.line) + ": [" +
-                     (t.name.empty() ? std::string("top level") : t.name) +
-                     "]: unknown table (known: " + known + ")");
-  }
-  return errors;
+  return file.unknown_tables(tables);
 }
 
 namespace {

@@ -50,7 +50,8 @@ std::optional<Result<GroundTruth>> read_sim_truth(const std::filesystem::path& f
     t.angle_grad = *angle;
     if (!cell("wall_range_m").empty()) {
       t.range_m = parse_csv_number(cell("wall_range_m"));
-      if (!t.range_m) return fail("wall_range_m", "'" + cell("wall_range_m") + "' is not a finite number");
+      if (!t.range_m || *t.range_m < 0.0 || *t.range_m > kMaxLabelRange_m)
+        return fail("wall_range_m", "'" + cell("wall_range_m") + "' is not a range (0 to 100 m)");
     }
     if (cell("dropout") == "1") t.range_m.reset();  // nothing was rendered: no wall to find
     truth.pings[static_cast<std::size_t>(*index)] = t;

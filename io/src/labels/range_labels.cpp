@@ -8,6 +8,7 @@
 
 #include "pipescan/io/labels/csv_line.h"
 #include "pipescan/io/output/output_file.h"
+#include "pipescan/io/ping_protocol/ping360_units.h"
 
 namespace pipescan::io {
 namespace {
@@ -59,11 +60,13 @@ Result<std::vector<RangeLabel>> read_range_labels(const std::filesystem::path& f
       return fail("time_s", "\"" + cell("time_s") + "\" is not a time (finite, >= 0)");
     label.time_s = *time_s;
     const auto angle = parse_csv_number(cell("angle_grad"));
-    if (!angle) return fail("angle_grad", "\"" + cell("angle_grad") + "\" is not a finite number");
+    if (!angle || *angle < 0.0 || *angle >= ping::kPing360GradPerTurn)
+      return fail("angle_grad", "\"" + cell("angle_grad") + "\" is not a head angle (0 <= a < 400)");
     label.angle_grad = *angle;
     if (!cell("range_m").empty()) {
       const auto r = parse_csv_number(cell("range_m"));
-      if (!r || *r < 0.0) return fail("range_m", "\"" + cell("range_m") + "\" is not a range (finite, >= 0)");
+      if (!r || *r < 0.0 || *r > kMaxLabelRange_m)
+        return fail("range_m", "\"" + cell("range_m") + "\" is not a range (0 to 100 m)");
       label.range_m = *r;
     }
     labels.push_back(std::move(label));

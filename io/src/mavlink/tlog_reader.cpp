@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <optional>
+#include <utility>
 
 #include "frame_check.h"
 
@@ -70,6 +72,7 @@ struct TlogReader::Impl {
   TlogReaderStats stats;
   std::map<std::uint16_t, std::uint8_t> last_seq;
   std::optional<std::uint64_t> last_good_timestamp_us;
+  std::optional<Result<TlogRecord>> held;  // a record whose time-goes-back problem went first
   bool done = false;
 
   std::uint64_t offset() const { return win_offset + win_pos; }
@@ -203,6 +206,7 @@ struct TlogReader::Impl {
   }
 
   std::optional<Result<TlogRecord>> next() {
+    if (held) return std::exchange(held, std::nullopt);
     if (done) return std::nullopt;
     const std::size_t avail = ensure(kLookahead);
     if (avail == 0) {
@@ -241,11 +245,25 @@ struct TlogReader::Impl {
     } else {
       stats.unknown_id_frames++;
     }
-    if (stats.last_timestamp_us && record.timestamp_us < *stats.last_timestamp_us) stats.time_backwards++;
+    std::optional<IoError> back;
+    if (stats.last_timestamp_us && record.timestamp_us < *stats.last_timestamp_us) {
+      stats.time_backwards++;
+      stats.problems++;
+      back = time_goes_back(record, *stats.last_timestamp_us);
+    }
     if (!stats.first_timestamp_us) stats.first_timestamp_us = record.timestamp_us;
     stats.last_timestamp_us = record.timestamp_us;
     last_good_timestamp_us = record.timestamp_us;
-    return record;
+    if (!back) return record;
+    held = std::move(record);  // delivered after its problem: the data are intact, the clock is not
+    return tl::unexpected(*back);
+  }
+
+  IoError time_goes_back(const TlogRecord& record, std::uint64_t before_us) const {
+    char text[96];
+    std::snprintf(text, sizeof text, "goes back %.3f s (a clock step, or logs joined)",
+                  static_cast<double>(before_us - record.timestamp_us) * 1e-6);
+    return IoError{file, record.file_offset, record.record, "tlog.record.timestamp", text};
   }
 };
 

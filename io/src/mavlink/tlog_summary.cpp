@@ -1,6 +1,7 @@
 #include "pipescan/io/mavlink/tlog_summary.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace pipescan::io::mavlink {
 
@@ -16,6 +17,7 @@ Result<TlogSummary> summarize_tlog(const std::filesystem::path& file, const Tlog
   TelemetryConverter converter(options.units);
   TlogSummary s;
   s.file = file;
+  double earliest_s = INFINITY, latest_s = -INFINITY;
   while (auto item = (*reader)->next()) {
     if (!*item) {
       s.problems_total++;
@@ -28,6 +30,7 @@ Result<TlogSummary> summarize_tlog(const std::filesystem::path& file, const Tlog
     s.sources[{r.frame.sysid, r.frame.compid}]++;
     if (!s.first_t_s) s.first_t_s = r.t_s;
     s.last_t_s = r.t_s;
+    earliest_s = std::min(earliest_s, r.t_s), latest_s = std::max(latest_s, r.t_s);
     if (const auto* hb = std::get_if<Heartbeat>(&r.message)) {
       const bool from_source =
           (!options.units.source_sysid || r.frame.sysid == *options.units.source_sysid) &&
@@ -49,7 +52,7 @@ Result<TlogSummary> summarize_tlog(const std::filesystem::path& file, const Tlog
     }
   }
   s.stats = (*reader)->stats();
-  if (s.first_t_s && s.last_t_s) s.duration_s = *s.last_t_s - *s.first_t_s;
+  if (s.first_t_s) s.duration_s = latest_s - earliest_s;  // a clock that went back is a problem, not a span
   s.surface_pressure_pa = converter.surface_pressure_pa();
   return s;
 }

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -15,6 +16,7 @@ namespace {
 
 constexpr const char* kField = "lock";
 constexpr std::size_t kPidBytes = 32;
+constexpr mode_t kLockMode = 0666;  // less the umask; share_like_folder() widens it
 
 std::string holder_of(int fd) {
   char text[kPidBytes] = {};
@@ -24,6 +26,35 @@ std::string holder_of(int fd) {
   return pid.empty() ? "another pipescan" : "pipescan pid " + pid;
 }
 
+// The lock file, opened without following a link (one planted there would be written through) and
+// without blocking; another user's lock file is opened read-only, which flock(2) accepts.
+Result<int> open_lock_file(const std::filesystem::path& file) {
+  constexpr int kFlags = O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK;
+  int fd = ::open(file.c_str(), O_RDWR | O_CREAT | kFlags, kLockMode);
+  if (fd < 0 && errno == EACCES) fd = ::open(file.c_str(), O_RDONLY | kFlags);
+  if (fd < 0 && errno == ELOOP)
+    return tl::unexpected(
+        file_error(file, kField, "is a symbolic link; remove it (a lock is never followed)"));
+  if (fd < 0) return tl::unexpected(file_error(file, kField, "cannot open the lock file", errno));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return tl::unexpected(file_error(file, kField, "is not a regular file; remove it"));
+  }
+  return fd;
+}
+
+// Users who may write the folder may take its lock: the lock file gets the folder's group and
+// other write bits (a shared folder's lock is not one user's).
+void share_like_folder(int fd, const std::filesystem::path& folder) {
+  struct stat dir {
+  }, lock{};
+  if (::stat(folder.c_str(), &dir) != 0 || ::fstat(fd, &lock) != 0 || lock.st_uid != ::geteuid()) return;
+  const mode_t wanted = (lock.st_mode & 07777) | (dir.st_mode & (S_IWGRP | S_IWOTH)) |
+                        ((dir.st_mode & S_IWGRP) ? S_IRGRP : 0) | ((dir.st_mode & S_IWOTH) ? S_IROTH : 0);
+  if (wanted != (lock.st_mode & 07777)) (void)::fchmod(fd, wanted);
+}
+
 }  // namespace
 
 Result<FolderLock> FolderLock::acquire(const std::filesystem::path& folder) {
@@ -31,8 +62,10 @@ Result<FolderLock> FolderLock::acquire(const std::filesystem::path& folder) {
   std::filesystem::create_directories(folder, ec);
   if (ec) return tl::unexpected(file_error(folder, kField, "cannot create the folder", ec.value()));
   const auto file = folder / kLockFile;
-  const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-  if (fd < 0) return tl::unexpected(file_error(file, kField, "cannot open the lock file", errno));
+  auto opened = open_lock_file(file);
+  if (!opened) return tl::unexpected(opened.error());
+  const int fd = *opened;
+  share_like_folder(fd, folder);
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     const int e = errno;
     const std::string holder = holder_of(fd);

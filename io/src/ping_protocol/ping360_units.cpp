@@ -33,7 +33,10 @@ double ping360_range_m(std::uint16_t number_of_samples, std::uint16_t sample_per
   return number_of_samples * sample_period_s(sample_period_ticks) * speed_of_sound_m_s / 2.0;
 }
 
-std::optional<std::string> ping360_profile_problem(std::uint16_t number_of_samples, std::size_t data_length) {
+std::optional<std::string> ping360_profile_problem(std::uint16_t angle_grad, std::uint16_t number_of_samples,
+                                                   std::size_t data_length) {
+  if (angle_grad >= kPing360GradPerTurn)
+    return "angle " + std::to_string(angle_grad) + " is not a head angle (0 to 399 gradians)";
   if (data_length == 0) return std::string("no samples (a move-only reply)");
   if (data_length != number_of_samples) {
     return "number_of_samples = " + std::to_string(number_of_samples) +
@@ -51,7 +54,7 @@ core::SonarProfile to_sonar_profile(const Ping360AutoDeviceData& m, double t_s, 
 
 std::optional<Ping360Ping> ping360_ping(const Message& m, double t_s, double c, std::string* problem) {
   auto ping_of = [&](const auto& d) -> std::optional<Ping360Ping> {
-    if (auto why = ping360_profile_problem(d.number_of_samples, d.data.size())) {
+    if (auto why = ping360_profile_problem(d.angle, d.number_of_samples, d.data.size())) {
       if (problem) *problem = std::move(*why);
       return std::nullopt;
     }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdio>
 #include <cstring>
 #include <deque>
 #include <fstream>
@@ -74,6 +75,27 @@ struct LogReader::Impl {
   std::uint64_t data_remaining = 0;
   std::size_t record_index = 0;
   double record_t_s = 0.0;
+  std::optional<double> raw_t_s;  // the last record's time as written
+  double reset_offset_s = 0.0;    // added to written times after clock resets
+
+  // A record time earlier than the last one (logs joined, a clock reset) is damage; the times after
+  // it continue from the last one, so that the log's time never goes back.
+  std::optional<IoError> unwrap_time(std::uint64_t at, double written_s) {
+    std::optional<IoError> problem;
+    if (raw_t_s && written_s < *raw_t_s) {
+      stats.time_resets++;
+      reset_offset_s += *raw_t_s - written_s;
+      char text[160];
+      std::snprintf(
+          text, sizeof text,
+          "time goes back from %.3f s to %.3f s (a clock reset, or logs joined); continued from %.3f s",
+          *raw_t_s, written_s, written_s + reset_offset_s);
+      problem = error(at, "pingviewer.record.time", text);
+    }
+    raw_t_s = written_s;
+    record_t_s = written_s + reset_offset_s;
+    return problem;
+  }
 
   struct RecordSpan {
     std::uint64_t stream_start = 0, stream_end = 0, file_data_offset = 0;
@@ -344,7 +366,7 @@ struct LogReader::Impl {
         return problem;
       }
       if (t) {
-        record_t_s = *t;
+        problem = unwrap_time(start + 4, *t);
       } else {
         problem = error(start + 4, "pingviewer.record.time", "not hh:mm:ss.zzz; keeping the previous time");
       }

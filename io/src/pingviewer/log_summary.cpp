@@ -17,7 +17,7 @@ class Ping360Accumulator {
 
   template <class M>
   void add(const M& m) {
-    if (ping::ping360_profile_problem(m.number_of_samples, m.data.size())) {
+    if (ping::ping360_profile_problem(m.angle, m.number_of_samples, m.data.size())) {
       s_.ping360_bad_profiles++;
       return;
     }

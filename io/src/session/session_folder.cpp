@@ -127,7 +127,8 @@ Result<Session> read_session(const std::filesystem::path& folder) {
     if (session.metadata.start_unix_s && !(*session.metadata.start_unix_s >= 0.0))
       clock.add_errors({"session.clock.start_unix_s = " + std::to_string(*session.metadata.start_unix_s) +
                         ": must be a Unix time >= 0"});
-    std::vector<std::string> errors;
+    std::vector<std::string> errors = config->unknown_tables(
+        {"session", "session.files", "session.sonar", "session.clock"});  // [Session], a lost header
     for (const ConfigSection* section : {&s, &files, &sonar, &clock}) {
       for (auto& e : section->errors()) errors.push_back(std::move(e));
     }
@@ -151,17 +152,21 @@ Result<Session> read_session(const std::filesystem::path& folder) {
   }
   // By content, in name order so that the choice is reproducible.
   std::vector<std::filesystem::path> files;
-  for (const auto& entry : std::filesystem::directory_iterator(folder)) {
-    if (entry.is_regular_file()) files.push_back(entry.path());
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    std::error_code dangling;  // a broken link is no log, and no reason to fail
+    if (entry.is_regular_file(dangling)) files.push_back(entry.path());
   }
+  if (ec) return tl::unexpected(file_error(folder, "session", "cannot read the folder", ec.value()));
   std::sort(files.begin(), files.end());
+  // Two logs for one role are an error: which one was meant is the user's choice, never ours.
+  std::string twice;
   auto take = [&](std::optional<std::filesystem::path>& slot, const std::filesystem::path& file,
                   const char* what) {
     if (!slot) {
       slot = std::filesystem::absolute(file);
-    } else {
-      session.warnings.push_back(std::string("more than one ") + what + " log: using " +
-                                 slot->filename().string() + ", not " + file.filename().string());
+    } else if (twice.empty()) {
+      twice = std::string("two ") + what + " logs, " + slot->filename().string() + " and " +
+              file.filename().string() + ": name one in session.toml's [session.files], or give the logs";
     }
   };
   for (const auto& file : files) {
@@ -180,6 +185,7 @@ Result<Session> read_session(const std::filesystem::path& folder) {
         break;
     }
   }
+  if (!twice.empty()) return tl::unexpected(file_error(folder, "session", twice));
   if (!session.ping360) {
     return tl::unexpected(file_error(folder, "session", "no Ping360 log in the folder"));
   }

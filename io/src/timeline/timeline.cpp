@@ -89,8 +89,8 @@ struct Timeline::Impl {
         if (const auto c = ping1d_speed_of_sound_m_s(m.message)) s.device_speed_of_sound_m_s = *c;
         continue;
       }
-      const auto problem = [&](std::uint16_t n, std::size_t len) {
-        if (auto p = ping::ping360_profile_problem(n, len)) {
+      const auto problem = [&](std::uint16_t angle, std::uint16_t n, std::size_t len) {
+        if (auto p = ping::ping360_profile_problem(angle, n, len)) {
           pending_errors.push_back(IoError{s.input.file, m.file_offset, m.record, "ping360.device_data", *p});
           return true;
         }
@@ -98,10 +98,10 @@ struct Timeline::Impl {
       };
       bool use = false;
       if (const auto* d = std::get_if<ping::Ping360DeviceData>(&m.message)) {
-        use = !problem(d->number_of_samples, d->data.size());
+        use = !problem(d->angle, d->number_of_samples, d->data.size());
         s.head_kind = EventKind::Ping360;
       } else if (const auto* a = std::get_if<ping::Ping360AutoDeviceData>(&m.message)) {
-        use = !problem(a->number_of_samples, a->data.size());
+        use = !problem(a->angle, a->number_of_samples, a->data.size());
         s.head_kind = EventKind::Ping360;
       } else if (ping1d_distance_fields(m.message)) {
         use = true;

@@ -111,6 +111,13 @@ void read_faults(const io::ConfigFile& config, std::vector<Fault>& faults, std::
 
 }  // namespace
 
+const std::vector<std::string>& emulator_tables() {
+  static const std::vector<std::string> tables = {"emulator",        "emulator.vehicle",   "emulator.current",
+                                                  "emulator.tether", "emulator.autopilot", "emulator.ping360",
+                                                  "emulator.ports"};
+  return tables;
+}
+
 std::vector<std::string> read_emulator_options(const io::ConfigFile& config, EmulatorOptions& o) {
   SimulationOptions sim;
   sim.seed = o.seed;
@@ -119,7 +126,7 @@ std::vector<std::string> read_emulator_options(const io::ConfigFile& config, Emu
   sim.nav = o.nav;
   sim.ping360 = o.ping360.acoustic;
   sim.ping1d = o.ping1d.acoustic;
-  std::vector<std::string> errors = read_simulation_options(config, sim);
+  std::vector<std::string> errors = read_simulation_options(config, sim, emulator_tables());
   o.seed = sim.seed;
   o.speed_of_sound_m_s = sim.speed_of_sound_m_s;
   o.pipe = sim.pipe;

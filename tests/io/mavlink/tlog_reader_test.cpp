@@ -179,10 +179,12 @@ TEST(TlogReader, CorruptionAtEveryOffsetLosesOnlyTheDamagedRecord) {
       bytes[i] ^= mask;
       const Read r = read_all(bytes);
       if (in_timestamp) {
-        // No CRC covers the timestamp: the record comes through with the damaged time.
+        // No CRC covers the timestamp: the record comes through with the damaged time, and a time
+        // that now goes back (this record's, or the next one's) is the one problem.
         ASSERT_EQ(r.records.size(), expected.size()) << i;
         EXPECT_NE(r.records[hit].timestamp_us, expected[hit].timestamp_us);
-        EXPECT_TRUE(r.errors.empty()) << i;
+        ASSERT_LE(r.errors.size(), 1U) << i;
+        for (const auto& e : r.errors) EXPECT_EQ(e.field, "tlog.record.timestamp") << i;
         continue;
       }
       std::vector<Expected> want = expected;

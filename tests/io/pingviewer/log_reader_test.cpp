@@ -444,7 +444,7 @@ TEST(LogReader, RecordTimesInPersianAndArabicIndicDigits) {
                  part(1));  // Arabic-Indic
   log.add_record("\u06f1\u06f2:\u06f3\u06f4:\u06f5\u06f6.\u06f7\u06f8\u06f9", 12 * 3600 + 34 * 60 + 56.789,
                  part(2));
-  log.add_record("00:00:09.000", 9.0, part(3));  // times need not increase
+  log.add_record("13:00:00.000", 13 * 3600.0, part(3));
   frames.locate(log);
   const Read r = read_memory(log.bytes);
   EXPECT_TRUE(r.errors.empty());
@@ -454,6 +454,35 @@ TEST(LogReader, RecordTimesInPersianAndArabicIndicDigits) {
   BuiltLog headerless;
   headerless.add_record("\u06f0\u06f0:\u06f0\u06f0:\u06f0\u06f0.\u06f5\u06f0\u06f0", 0.5, part(0));
   EXPECT_TRUE(LogReader::recognises(headerless.bytes));
+}
+
+// Logs joined end to end: the clock resets to 0. That is damage, named at the record's time string,
+// and the times after it continue from the last one, so the log's time never goes back.
+TEST(LogReader, AClockResetIsDamageAndTheTimesContinue) {
+  Frames frames;
+  for (std::uint8_t k = 1; k <= 4; ++k) frames.add(1, {k, 0});
+  BuiltLog log = with_header();
+  const std::size_t size = frames.frames[1].stream_offset;
+  auto part = [&](int i) {
+    return Bytes(frames.stream.begin() + static_cast<std::ptrdiff_t>(i * size),
+                 frames.stream.begin() + static_cast<std::ptrdiff_t>((i + 1) * size));
+  };
+  log.add_record("00:00:01.000", 1.0, part(0));
+  log.add_record("00:00:02.000", 2.0, part(1));
+  const std::size_t reset_at = log.bytes.size();
+  log.add_record("00:00:00.500", 2.0, part(2));  // continued: 2.0 + (0.5 - 0.5)
+  log.add_record("00:00:01.500", 3.0, part(3));
+  frames.locate(log);
+  auto reader = LogReader::open_memory(log.bytes, "joined.bin");
+  ASSERT_TRUE(reader);
+  const Read r = drain(**reader);
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_EQ(r.errors[0].field, "pingviewer.record.time");
+  EXPECT_EQ(r.errors[0].offset, reset_at + 4);
+  EXPECT_NE(r.errors[0].what.find("goes back from 2.000 s to 0.500 s"), std::string::npos) << r.errors[0].what;
+  expect_frames(r, frames.frames);
+  EXPECT_EQ((*reader)->stats().time_resets, 1u);
+  EXPECT_NEAR(*(*reader)->stats().last_t_s, 3.0, 1e-9);
 }
 
 TEST(LogStartTime, ParsedFromPersianAndAsciiFileNames) {

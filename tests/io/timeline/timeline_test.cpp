@@ -95,7 +95,7 @@ fs::path write_tlog(const fs::path& dir, bool heartbeats = false) {
   for (int i = 0; i <= 24; ++i) {
     const double t = 0.025 + 0.05 * i;
     if (heartbeats) {
-      const double hb_t = t + 0.01 + (i == 12 ? 30.0 : 0.0);
+      const double hb_t = t - 0.01;  // before the samples it precedes: the tlog's time never goes back
       EXPECT_TRUE(tlog->write(mavlink::tlog_timestamp_us(kUnixStart + hb_t), mavlink::Heartbeat{}, h));
     }
     if (t > 0.625 + 1e-9 && t < 0.925 - 1e-9) continue;
@@ -106,6 +106,11 @@ fs::path write_tlog(const fs::path& dir, bool heartbeats = false) {
     mavlink::Attitude a;
     a.roll = static_cast<float>(0.1 * t);
     EXPECT_TRUE(tlog->write(stamp, a, h));
+  }
+  // A record far ahead without navigation (a time only); one stamped before the record ahead of it
+  // would be damage (a clock that goes back).
+  if (heartbeats) {
+    EXPECT_TRUE(tlog->write(mavlink::tlog_timestamp_us(kUnixStart + 31.0), mavlink::Heartbeat{}, h));
   }
   EXPECT_TRUE(tlog->close());
   return file;

@@ -129,6 +129,9 @@ struct InspectionResult {
   double length_m() const;                             // station span covered by sections (or pings)
   SectionRecord section(std::size_t k) const;          // sections[k] with its profile
   std::vector<std::size_t> reliable_sections() const;  // indices into sections, in order
+  // Why nothing was measured ("no reliable section: 3 of 3 too_few_points"), or empty when a
+  // section is reliable: such an inspection has failed, whatever it wrote.
+  std::string measured_nothing() const;
   // The largest value of a section metric over the reliable sections (0 when there are none).
   double worst_reliable(double core::SectionFit::*field) const;
 };

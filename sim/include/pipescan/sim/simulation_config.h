@@ -16,8 +16,10 @@
 namespace pipescan::sim {
 
 // Reads the sim sections of config into options; returns the problems ("file:line: key: rule"
-// for wrong types and unknown keys, "file: [section] Struct::field = v: rule" for broken rules).
-std::vector<std::string> read_simulation_options(const io::ConfigFile& config, SimulationOptions& options);
+// for wrong types and unknown keys and tables, "file: [section] Struct::field = v: rule" for broken
+// rules). also_known: the tables a caller reads from the same file (a world's [emulator.*]).
+std::vector<std::string> read_simulation_options(const io::ConfigFile& config, SimulationOptions& options,
+                                                 const std::vector<std::string>& also_known = {});
 
 // Loads a file; the IoError's `what` lists every problem, one per line.
 io::Result<SimulationOptions> load_simulation_options(const std::filesystem::path& file);

@@ -40,6 +40,9 @@ class ConfigFile {
     std::size_t line = 0;
   };
   std::vector<Table> tables_with_keys() const;
+  // "file:line: [name]: unknown table (known: ...)" for each table with keys not in `known` (keys at
+  // the top level are the table "" and read as "top level"): a misspelt table would keep the defaults.
+  std::vector<std::string> unknown_tables(const std::vector<std::string>& known) const;
 
   struct Impl;
 

@@ -14,6 +14,8 @@
 
 namespace pipescan::io {
 
+inline constexpr double kMaxLabelRange_m = 100.0;  // twice the Ping360's 50 m reach: no wall lies beyond
+
 struct RangeLabel {
   std::string log;                 // file name of the log the ping belongs to
   std::size_t ping_index = 0;      // index among the log's usable Ping360 profiles

@@ -42,7 +42,7 @@ struct TlogSummary {
   std::map<std::uint32_t, TlogMessageCount> messages;                      // by msgid
   std::map<std::pair<std::uint8_t, std::uint8_t>, std::uint64_t> sources;  // (sysid, compid) -> frames
   std::optional<double> first_t_s, last_t_s;  // Unix seconds of the first and last record (file order)
-  double duration_s = 0.0;                    // last - first
+  double duration_s = 0.0;                    // latest - earliest (the file's order may go back)
   std::vector<IoError> problems;              // first max_problems
   std::uint64_t problems_total = 0;
   // The vehicle: last HEARTBEAT from the telemetry source (compid per units.source_compid) whose

@@ -2,6 +2,7 @@
 // An output folder held by one run: flock(2) on a lock file in it, released when the FolderLock goes
 // (or the process dies). A second run into a held folder gets an error naming the folder and the
 // holder's pid, never a mix of two runs' files. Taking it also removes temporaries of killed runs.
+// The lock file is never a link (refused, not followed) and is writable by whoever may write the folder.
 #include <filesystem>
 
 #include "pipescan/io/io_error.h"

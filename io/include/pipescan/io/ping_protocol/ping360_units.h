@@ -27,9 +27,11 @@ double sample_period_s(std::uint16_t sample_period_ticks);
 double ping360_range_m(std::uint16_t number_of_samples, std::uint16_t sample_period_ticks,
                        double speed_of_sound_m_s = kDefaultSpeedOfSound_m_s);
 
-// Why a device_data cannot be a profile ("number_of_samples = 1200 but data_length = 1198"), or
-// nullopt when it can. An empty data array (a "move only" reply) is not a profile either.
-std::optional<std::string> ping360_profile_problem(std::uint16_t number_of_samples, std::size_t data_length);
+// Why a device_data cannot be a profile ("number_of_samples = 1200 but data_length = 1198", "angle
+// 65535 is not a head angle"), or nullopt when it can. An empty data array (a "move only" reply) is
+// not a profile either.
+std::optional<std::string> ping360_profile_problem(std::uint16_t angle_grad, std::uint16_t number_of_samples,
+                                                   std::size_t data_length);
 
 // The profile view of a device_data (intensity borrows m.data).
 core::SonarProfile to_sonar_profile(const Ping360DeviceData& m, double t_s,

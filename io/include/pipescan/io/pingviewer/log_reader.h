@@ -5,7 +5,8 @@
 // plus one frame, whatever the file's size. Damage (a truncated record, a garbage length, a cut or
 // corrupted frame) comes out as an IoError naming the file offset; reading goes on after it and
 // every intact message is still delivered. A damaged header is such damage: the records after it are
-// found by scanning. Not thread-safe; one reader per file.
+// found by scanning, and so is a record time that goes back (later times continue from the last one).
+// Not thread-safe; one reader per file.
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -52,7 +53,8 @@ struct LogReaderStats {
   std::uint64_t checksum_failures = 0;
   std::uint64_t bytes_skipped = 0;  // stream bytes that were not in an intact frame
   std::uint64_t problems = 0;
-  std::optional<double> first_t_s, last_t_s;  // record times seen
+  std::uint64_t time_resets = 0;              // record times earlier than the one before (problems too)
+  std::optional<double> first_t_s, last_t_s;  // record times seen (after a reset, continued)
 };
 
 class LogReader {

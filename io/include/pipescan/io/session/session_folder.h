@@ -39,7 +39,7 @@ struct Session {
   bool described = false;  // true when session.toml was there
   SessionMetadata metadata;
   std::optional<std::filesystem::path> ping360, ping1d, telemetry;  // absolute paths
-  std::vector<std::string> warnings;  // e.g. two Ping360 logs found, the first taken
+  std::vector<std::string> warnings;  // what the reader noticed but could work with
 };
 
 // What kind of recording a file is: a Ping Viewer log's sensor from its header, or (headerless or

@@ -13,6 +13,8 @@
 namespace pipescan::sim {
 
 std::vector<std::string> read_emulator_options(const io::ConfigFile& config, EmulatorOptions& options);
+// The [emulator...] tables a world adds to a simulate config (`pipescan simulate` accepts a world).
+const std::vector<std::string>& emulator_tables();
 io::Result<EmulatorOptions> load_emulator_options(const std::filesystem::path& file);
 
 }  // namespace pipescan::sim
