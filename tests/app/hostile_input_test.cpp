@@ -2,8 +2,11 @@
 // signals during a copy, a planted lock link, trees with loops and strays, two logs for one role,
 // inspections that measured nothing, clocks that go back and impossible head angles. Each run is
 // bounded (small spool limits, short idle times).
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -13,10 +16,10 @@
 #include <string>
 #include <vector>
 
+#include "batch_index.h"
 #include "pipescan/io/mavlink/tlog_reader.h"
 #include "pipescan/io/ping_protocol/messages.h"
 #include "pipescan/io/pingviewer/log_writer.h"
-#include "batch_index.h"
 #include "pipescan_process.h"
 
 namespace {
@@ -85,23 +88,47 @@ TEST(HostileInput, AFifoWithNoWriterFailsAfterItsIdleTime) {
   EXPECT_NE(r.err.find("no data from a FIFO for 0.5 s"), std::string::npos) << r.err;
 }
 
-// TERM and INT remove the copy at once; a KILLed run's copy goes at the next run's first spool.
+// `pipescan info -` fed by a pipe that stays open (the copy under way), with TMPDIR set: its pid.
+pid_t start_copy(const fs::path& tmp, int& feed) {
+  int fds[2];
+  if (::pipe(fds) != 0) return -1;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(fds[0], STDIN_FILENO);
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, STDOUT_FILENO), ::dup2(null, STDERR_FILENO);
+    ::close(fds[1]);
+    ::setenv("TMPDIR", tmp.c_str(), 1);
+    ::execl(PIPESCAN_EXE, "pipescan", "info", "-", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(fds[0]);
+  feed = fds[1];
+  const std::vector<char> zeros(200000, 0);
+  if (::write(feed, zeros.data(), zeros.size()) < 0) return -1;  // taken as it comes, into the copy
+  for (int k = 0; k < 100 && spools_in(tmp).empty(); ++k) ::usleep(50000);
+  return pid;
+}
+
+// A signal ends the copy: the process dies of it, as it would have, and what it had copied goes.
+// SIGKILL cannot be caught: that copy goes at the next run's first spool (its pid is dead).
 TEST(HostileInput, ASignalDuringACopyLeavesNothingAndAKilledCopyIsSweptNextTime) {
   const auto tmp = fresh("signal");
-  for (const char* sig : {"TERM", "INT"}) {
-    const Process r = run_script("export TMPDIR=" + quote(tmp) +
-                                 "; { head -c 200000 /dev/zero; sleep 20; } | $PIPESCAN info - & sleep 1; "
-                                 "ls $TMPDIR | grep -c pipescan-input; kill -" +
-                                 std::string(sig) + " $!; wait $!; echo status $?");
-    EXPECT_NE(r.out.find("1\n"), std::string::npos) << "a copy was under way: " << r.out;
-    EXPECT_NE(r.out.find("status 1"), std::string::npos) << sig << ": " << r.out;
-    EXPECT_TRUE(spools_in(tmp).empty()) << sig;
+  for (int sig : {SIGTERM, SIGINT, SIGHUP, SIGKILL}) {
+    int feed = -1;
+    const pid_t pid = start_copy(tmp, feed);
+    ASSERT_GT(pid, 0);
+    EXPECT_EQ(spools_in(tmp).size(), 1u) << "a copy under way, signal " << sig;
+    ::kill(pid, sig);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ::close(feed);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "signal " << sig << ", status " << status;
+    EXPECT_EQ(spools_in(tmp).size(), sig == SIGKILL ? 1u : 0u) << "signal " << sig;
   }
-  run_script(
-      "export TMPDIR=" + quote(tmp) +
-      "; { head -c 200000 /dev/zero; sleep 20; } | $PIPESCAN info - & sleep 1; kill -KILL $!; wait $!");
-  EXPECT_EQ(spools_in(tmp).size(), 1u) << "SIGKILL cannot be caught";
-  run_script("TMPDIR=" + quote(tmp) + " $PIPESCAN info - < " + quote((kSession / "ping360.bin").string()));
+  const Process next = run_script("TMPDIR=" + quote(tmp) + " $PIPESCAN info - < " +
+                                  quote((kSession / "ping360.bin").string()));
+  EXPECT_EQ(next.status, 0) << next.err;
   EXPECT_TRUE(spools_in(tmp).empty()) << "the next spool sweeps a dead run's copy";
 }
 

@@ -124,9 +124,15 @@ TEST(InputChecks, ReportInputsThatAreNoLogSayWhatTheyAre) {
   fs::copy_file(kSession / "ping360.bin", dir / "secret.bin");
   ::chmod((dir / "secret.bin").c_str(), 0);
   ::chmod(dir.c_str(), 0777);
-  const std::string as_user = ::geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
-  const Process r = run_script(as_user + "$PIPESCAN report " + quote((dir / "secret.bin").string()) +
-                               " --out " + quote((dir / "u").string()));
+  // Root reads everything: run as nobody then, from a copy of the executable that nobody can reach.
+  std::string as_user = "$PIPESCAN ";
+  if (::geteuid() == 0) {
+    fs::copy_file(PIPESCAN_EXE, dir / "pipescan");
+    as_user =
+        "setpriv --reuid=65534 --regid=65534 --clear-groups " + quote((dir / "pipescan").string()) + " ";
+  }
+  const Process r = run_script(as_user + "report " + quote((dir / "secret.bin").string()) + " --out " +
+                               quote((dir / "u").string()));
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("cannot read: Permission denied"), std::string::npos) << r.err;
   // An unreadable folder in a tree is a failed row; the rest goes on.
@@ -135,8 +141,8 @@ TEST(InputChecks, ReportInputsThatAreNoLogSayWhatTheyAre) {
   fs::create_directories(tree / "locked");
   ::chmod((tree / "locked").c_str(), 0);
   ::chmod(tree.c_str(), 0777);
-  const Process t = run_script(as_user + "$PIPESCAN report " + quote(tree.string()) + " --out " +
-                               quote((dir / "t").string()));
+  const Process t =
+      run_script(as_user + "report " + quote(tree.string()) + " --out " + quote((dir / "t").string()));
   EXPECT_EQ(t.status, 1) << t.err;
   EXPECT_NE(t.err.find("locked: input: cannot read the folder: Permission denied"), std::string::npos)
       << t.err;
