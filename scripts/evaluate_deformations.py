@@ -231,7 +231,7 @@ def run_case(pipescan, work, case, rng, extra):
                            "truth", "--station-table", os.path.join(sim, "truth_pings.csv")] + extra,
                           capture_output=True, text=True)
     # An inspection that measured nothing fails (exit 1) but writes its files: scored as it is.
-    if done.returncode != 0 and not (done.returncode == 1 and "failed: no reliable section" in done.stderr):
+    if done.returncode != 0 and not (done.returncode == 1 and "failed: no " in done.stderr):
         raise subprocess.CalledProcessError(done.returncode, done.args, done.stdout, done.stderr)
     with open(os.path.join(sim, "truth_pings.csv")) as f:
         truth_pings = list(csv.DictReader(f))

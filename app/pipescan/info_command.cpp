@@ -1,4 +1,5 @@
 // pipescan info LOG...: what each Ping Viewer log holds, as text or JSON.
+#include <algorithm>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -228,6 +229,19 @@ void print_tlog_text(std::ostream& out, const io::mavlink::TlogSummary& s, std::
   }
 }
 
+// The recordings directly in a folder, by content, in name order.
+std::vector<std::filesystem::path> recordings_in(const std::filesystem::path& folder) {
+  std::vector<std::filesystem::path> files;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(folder, ec)) {
+    std::error_code link;
+    if (e.is_regular_file(link) && io::recording_kind(e.path()) != io::RecordingKind::Unknown)
+      files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 json session_json(const io::Session& s) {
   json j{{"folder", s.folder.string()},     {"format", "pipescan session folder"},
          {"described", s.described},        {"pipe_id", s.metadata.pipe_id},
@@ -322,6 +336,12 @@ Command add_info_command(CLI::App& app) {
         continue;
       }
       auto session = io::read_session(input);
+      if (!session && !std::filesystem::exists(std::filesystem::path(input) / io::kSessionFileName)) {
+        // Not one session (two Ping360 logs, none): say why, then describe each recording in it.
+        std::cerr << "pipescan info: " << io::to_string(session.error()) << "; its recordings follow\n";
+        for (const auto& file : recordings_in(input)) one_file(file.string());
+        continue;
+      }
       if (!session) {
         fail(input, session.error());
         continue;

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -48,17 +49,19 @@ std::string what_it_is(const std::string& input) {
   return "the input";
 }
 
-// A spool folder of a process that no longer runs (its pid is in the name), owned by this user.
+// A spool folder whose process has gone: its name is ours, it is this user's, and its flock (held
+// by a live spool for its whole life) can be taken. Safe across PID namespaces sharing $TMPDIR.
 bool stale(const std::filesystem::path& folder) {
   const std::string name = folder.filename().string();
   const std::string prefix = kSpoolFolderPrefix;
   if (name.rfind(prefix, 0) != 0) return false;
-  char* end = nullptr;
-  const long pid = std::strtol(name.c_str() + prefix.size(), &end, 10);
-  if (pid <= 0 || !end || *end != '-' || pid == ::getpid()) return false;
   struct stat st {};
   if (::lstat(folder.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) || st.st_uid != ::geteuid()) return false;
-  return ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC | O_NOFOLLOW);
+  if (fd < 0) return false;
+  const bool free = ::flock(fd, LOCK_EX | LOCK_NB) == 0;
+  ::close(fd);
+  return free;
 }
 
 void remove_stale_spools(const std::filesystem::path& temp) {
@@ -100,6 +103,7 @@ void add_spool_options(CLI::App& cli, SpoolLimits& limits) {
 InputSpool::~InputSpool() {
   std::error_code ec;
   if (!folder_.empty()) std::filesystem::remove_all(folder_, ec);
+  if (lock_fd_ >= 0) ::close(lock_fd_);
   forget_at_signal();
 }
 
@@ -114,6 +118,9 @@ io::Result<void> InputSpool::make_folder() {
     return tl::unexpected(io::file_error(pattern, "input", "cannot create a folder for the copy", errno));
   folder_ = pattern;
   remove_at_signal(folder_);
+  lock_fd_ = ::open(folder_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);  // alive while held
+  if (lock_fd_ < 0 || ::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0)
+    return tl::unexpected(io::file_error(folder_, "input", "cannot lock the folder for the copy", errno));
   return {};
 }
 
@@ -124,6 +131,9 @@ io::Result<std::filesystem::path> InputSpool::take(const std::string& input) {
     const auto status = std::filesystem::status(input, ec);
     if (ec) return tl::unexpected(io::file_error(input, "input", "cannot read", ec.value()));
     if (std::filesystem::is_regular_file(status) || std::filesystem::is_directory(status)) return input;
+    if (std::filesystem::is_block_file(status))
+      return tl::unexpected(
+          io::file_error(input, "input", "a block device, not a log: give a file copied from it"));
   }
   if (folder_.empty()) {
     if (auto ok = make_folder(); !ok) return tl::unexpected(ok.error());
@@ -132,8 +142,15 @@ io::Result<std::filesystem::path> InputSpool::take(const std::string& input) {
   const int fd =
       from_stdin ? STDIN_FILENO : ::open(input.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
   if (fd < 0) return tl::unexpected(io::file_error(input, "input", "cannot open", errno));
-  const auto copy_path = folder_ / (from_stdin ? std::filesystem::path(kStandardInputName)
-                                               : std::filesystem::path(input).filename());
+  // One folder a copy: two inputs of one name (a/x.bin and b/x.bin, "- -") keep their names.
+  const auto own = folder_ / std::to_string(copies_++);
+  if (::mkdir(own.c_str(), 0700) != 0) {
+    if (!from_stdin) ::close(fd);
+    return tl::unexpected(io::file_error(input, "input", "cannot create a folder for the copy", errno));
+  }
+  remove_at_signal(own);
+  const auto copy_path = own / (from_stdin ? std::filesystem::path(kStandardInputName)
+                                           : std::filesystem::path(input).filename());
   auto copied = copy(fd, input, copy_path);
   if (!from_stdin) ::close(fd);
   if (!copied) {
@@ -146,7 +163,9 @@ io::Result<std::filesystem::path> InputSpool::take(const std::string& input) {
 io::Result<void> InputSpool::copy(int fd, const std::string& input, const std::filesystem::path& copy_path) {
   remove_at_signal(copy_path);
   const int out = ::open(copy_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
-  if (out < 0) return tl::unexpected(io::file_error(copy_path, "input", "cannot create the copy", errno));
+  if (out < 0)
+    return tl::unexpected(
+        io::file_error(input, "input", "cannot create its copy " + copy_path.string(), errno));
   const std::string what = what_it_is(input);
   auto fail = [&](const std::string& why, int e = 0) {
     ::close(out);
@@ -174,6 +193,8 @@ io::Result<void> InputSpool::copy(int fd, const std::string& input, const std::f
     }
     const ssize_t n = ::read(fd, buffer.data(), buffer.size());
     if (n == 0) break;
+    if (n < 0 && errno == EAGAIN && seconds_since(last_byte) >= limits_.idle_s)  // readable, yet nothing
+      return fail("no data from " + what + " for " + number(limits_.idle_s) + " s (--spool-idle-s)");
     if (n < 0 && (errno == EINTR || errno == EAGAIN)) continue;
     if (n < 0) return fail("read failed", errno);
     total += static_cast<std::uint64_t>(n);

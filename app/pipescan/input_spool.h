@@ -3,6 +3,7 @@
 // temporary folder, under its own name (Ping Viewer names carry the start time), and read from there;
 // a regular file or a folder is read where it is. A copy is bounded in size, total time and idle time,
 // and goes with the spool, at a signal too; a killed run's copy is removed by the next spool.
+// A block device is refused: a disk is no log.
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <string>
@@ -36,7 +37,9 @@ class InputSpool {
   io::Result<void> make_folder();
   io::Result<void> copy(int fd, const std::string& input, const std::filesystem::path& copy);
   SpoolLimits limits_;
-  std::filesystem::path folder_;  // created on the first copy
+  std::filesystem::path folder_;  // created on the first copy, flocked while this spool lives
+  int lock_fd_ = -1;
+  int copies_ = 0;
 };
 
 inline constexpr const char* kStandardInput = "-";

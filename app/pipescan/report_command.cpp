@@ -47,15 +47,19 @@ class Progress {
   std::chrono::steady_clock::time_point start_;
 };
 
-// The session folder that --out is, if any: its index and lock would land among its recordings.
-std::optional<std::string> out_inside_a_session(const std::string& out,
-                                                const std::vector<reports::BatchInput>& inputs) {
+// The input folder that --out is, if any (a session, or the folder of a log the batch reads): its
+// index, lock and reports would land among the recordings.
+std::optional<std::string> out_among_inputs(const std::string& out,
+                                            const std::vector<reports::BatchInput>& inputs) {
   std::error_code ec;
-  const auto target = std::filesystem::weakly_canonical(std::filesystem::absolute(out), ec);
+  const auto canonical = [&](const std::filesystem::path& p) {
+    return std::filesystem::weakly_canonical(std::filesystem::absolute(p), ec);
+  };
+  const auto target = canonical(out);
   for (const auto& input : inputs) {
-    if (!input.session) continue;
-    if (std::filesystem::weakly_canonical(std::filesystem::absolute(input.path), ec) == target)
-      return input.path.string();
+    if (input.session && canonical(input.path) == target) return input.path.string();
+    for (const auto& file : input.files)
+      if (canonical(file).parent_path() == target) return file.parent_path().string();
   }
   if (std::filesystem::exists(target / io::kSessionFileName, ec)) return target.string();
   return std::nullopt;
@@ -110,8 +114,8 @@ Command add_report_command(CLI::App& app) {
       std::cerr << who << "no inspection found among the inputs\n";
       return 1;
     }
-    if (const auto clash = out_inside_a_session(args->out, inputs)) {
-      std::cerr << who << "--out " << args->out << " is the session folder " << *clash
+    if (const auto clash = out_among_inputs(args->out, inputs)) {
+      std::cerr << who << "--out " << args->out << " is the input folder " << *clash
                 << ": the index and the reports would be written among its recordings\n";
       return 2;
     }
@@ -145,7 +149,8 @@ Command add_report_command(CLI::App& app) {
     if (skipped) std::cout << ", " << skipped << " entries skipped";
     if (earlier) std::cout << ", " << earlier << " kept from earlier runs";
     std::cout << "; index.csv and index.html\n";
-    return failed == 0 ? 0 : 1;
+    if (ran == 0) std::cerr << who << "no inspection found among the inputs (each entry is in the index)\n";
+    return failed == 0 && ran > 0 ? 0 : 1;
   };
   return {cli, run};
 }

@@ -89,7 +89,7 @@ io::Result<void> remove_stamp(const std::filesystem::path& out_dir) {
 namespace {
 
 // A spreadsheet takes a cell that starts with one of these for a formula ("=1+1", "@SUM(...)").
-constexpr std::string_view kFormulaStarts = "=+-@";
+constexpr std::string_view kFormulaStarts = "=+-@\t";
 
 // A link target as a URL path: every byte but the unreserved ones and '/' as %XX.
 std::string url_path(const std::string& path) {

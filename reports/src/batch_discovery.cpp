@@ -93,7 +93,8 @@ BatchInput session_input(const fs::path& folder, const std::string& id) {
 // What one folder holds, each entry followed through links.
 struct Listing {
   std::vector<fs::path> folders, ping360_logs;
-  std::vector<std::pair<fs::path, std::string>> others;  // recordings that are no Ping360 log, and why
+  std::vector<std::pair<fs::path, std::string>> others;      // recordings that are no Ping360 log
+  std::vector<std::pair<fs::path, std::string>> unreadable;  // .bin/.tlog files that cannot be read
 };
 
 class Walk {
@@ -145,6 +146,10 @@ void Walk::input(const fs::path& path) {
   std::error_code ec;
   const auto status = fs::status(path, ec);
   const std::string id = name_of(path.has_filename() ? fs::path(path).replace_extension() : path);
+  if (ec && ec != std::errc::no_such_file_or_directory) {  // a folder on the way without rights
+    found_.push_back(row(id, path, "cannot read: " + ec.message(), false));
+    return;
+  }
   if (ec || !fs::exists(status)) {
     const bool link = fs::is_symlink(fs::symlink_status(path, ec));
     found_.push_back(row(id, path, link ? "a link that leads nowhere" : "no such file or folder", false));
@@ -175,9 +180,10 @@ std::optional<Listing> Walk::list(const fs::path& folder, const fs::path& root) 
         listing.ping360_logs.push_back(path);
       else if (kind != io::RecordingKind::Unknown)
         listing.others.emplace_back(path, kind_text(kind));
+      else if (const std::string why = unreadable(path); !why.empty() && (ext == ".bin" || ext == ".tlog"))
+        listing.unreadable.emplace_back(path, "cannot read: " + why);
       else if (ext == ".bin" || ext == ".tlog")
-        listing.others.emplace_back(
-            path, unreadable(path).empty() ? kind_text(kind) : "cannot read: " + unreadable(path));
+        listing.others.emplace_back(path, kind_text(kind));
     }
   }
   if (ec) {
@@ -187,12 +193,13 @@ std::optional<Listing> Walk::list(const fs::path& folder, const fs::path& root) 
   }
   for (auto* v : {&listing.folders, &listing.ping360_logs}) std::sort(v->begin(), v->end());
   std::sort(listing.others.begin(), listing.others.end());
+  std::sort(listing.unreadable.begin(), listing.unreadable.end());
   return listing;
 }
 
-// A folder with session.toml is a session. Otherwise its subfolders are searched first; a folder
-// with one Ping360 log and no session below is a session; else each of its Ping360 logs is an
-// inspection of its own and its other recordings are skipped rows, as they belong to none.
+// A folder with session.toml is a session. A folder with one Ping360 log is a session too (its
+// Ping1D log and tlog with it), and its subfolders are searched as well. A folder with several is
+// no session: each Ping360 log is an inspection of its own, its other recordings are skipped rows.
 bool Walk::search(const fs::path& folder, const fs::path& root, int depth) {
   const std::string id = id_in(folder, root, false);
   std::error_code ec;  // an unreadable folder is found out by its listing below
@@ -207,14 +214,14 @@ bool Walk::search(const fs::path& folder, const fs::path& root, int depth) {
   }
   const auto listing = list(folder, root);
   if (!listing) return false;
-  const std::size_t mine = found_.size();
+  for (const auto& [file, why] : listing->unreadable)
+    found_.push_back(row(id_in(file, root, true), file, why, false));
+  const bool session = listing->ping360_logs.size() == 1;
+  if (session) found_.push_back(session_input(folder, id));
   bool below = false;
   for (const auto& sub : listing->folders)
     if (first_visit(sub, id_in(sub, root, false))) below |= search(sub, root, depth + 1);
-  if (listing->ping360_logs.size() == 1 && !below) {
-    found_.insert(found_.begin() + static_cast<std::ptrdiff_t>(mine), session_input(folder, id));
-    return true;
-  }
+  if (session) return true;
   for (const auto& log : listing->ping360_logs)
     found_.push_back({id_in(log, root, true), log, false, {log}, {}});
   for (const auto& [file, what] : listing->others)

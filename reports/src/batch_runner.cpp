@@ -86,6 +86,7 @@ IndexEntry run_one(const BatchInput& input, const BatchRunOptions& options) {
     if (const std::string nothing = result->measured_nothing(); !nothing.empty()) {
       e.status = "failed";
       e.reason = nothing;
+      e.worst_defect.clear();  // not "none": nothing was measured, so nothing is known to be clean
       return e;
     }
     check(write_stamp(out, stamp));

@@ -293,6 +293,7 @@ io::Result<InspectionResult> analyse_inspection(const io::Session& session,
                                                 const AnalysisProgress& progress) {
   InspectionResult result;
   result.session = session;
+  result.warnings = session.warnings;  // what reading the session noticed (an unreadable file)
   result.radius_m = options.radius_m;
   result.speed_of_sound_m_s = options.timeline.speed_of_sound_m_s;
   result.estimator = std::string(core::to_string(options.estimator));

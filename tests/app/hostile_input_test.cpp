@@ -141,6 +141,14 @@ TEST(HostileInput, ALockLinkIsRefusedNeverFollowedAndALockIsSharedLikeItsFolder)
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("is a symbolic link"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "victim")) << "nothing written through the link";
+  // A hard link to another file is refused too: the pid would overwrite that file.
+  fs::remove(out / ".pipescan-lock");
+  std::ofstream(dir / "precious") << "keep me";
+  fs::create_hard_link(dir / "precious", out / ".pipescan-lock");
+  const Process hard = run_pipescan("inspect " + quote(kSession.string()) + " --out " + quote(out.string()));
+  EXPECT_EQ(hard.status, 1) << hard.err;
+  EXPECT_NE(hard.err.find("a hard link"), std::string::npos) << hard.err;
+  EXPECT_EQ(read_whole(dir / "precious"), "keep me");
   // A group-writable folder gets a group-writable lock, whatever the umask.
   const auto shared = dir / "shared";
   fs::create_directories(shared);
@@ -189,11 +197,53 @@ TEST(HostileInput, BatchDiscoveryAccountsEveryEntryAndGoesOn) {
   const Process m = run_pipescan("report " + quote(mix.string()) + " --out " + quote((dir / "m").string()));
   EXPECT_EQ(m.status, 0) << m.err;
   EXPECT_EQ(index_rows(dir / "m").size(), 3u);
+  // A session keeps its Ping1D log and tlog when a subfolder holds another Ping360 log.
+  const auto survey = dir / "survey";
+  for (const char* f : {"ping360.bin", "ping1d.bin", "telemetry.tlog"}) {
+    fs::create_directories(survey / "dive1" / "backup");
+    fs::copy_file(kSession / f, survey / "dive1" / f);
+  }
+  fs::copy_file(kSession / "ping360.bin", survey / "dive1" / "backup" / "ping360.bin");
+  const Process sv =
+      run_pipescan("report " + quote(survey.string()) + " --out " + quote((dir / "sv").string()));
+  EXPECT_EQ(sv.status, 0) << sv.err;
+  std::map<std::string, std::string> rows;
+  for (const auto& row : index_rows(dir / "sv")) rows[row.at(0)] = row.at(2);
+  EXPECT_EQ(rows, (std::map<std::string, std::string>{{"dive1", "ok"}, {"dive1_backup", "ok"}}));
+  // Nothing to inspect is a failure, though every entry is in the index.
+  fs::create_directories(dir / "only1d");
+  for (const char* f : {"ping1d.bin", "telemetry.tlog"}) fs::copy_file(kSession / f, dir / "only1d" / f);
+  const Process none =
+      run_pipescan("report " + quote((dir / "only1d").string()) + " --out " + quote((dir / "n").string()));
+  EXPECT_EQ(none.status, 1) << none.err;
+  EXPECT_NE(none.err.find("no inspection found"), std::string::npos) << none.err;
+  // --out the folder of bare logs would write among them.
+  const Process into =
+      run_pipescan("report " + quote((mix / "loose.bin").string()) + " --out " + quote(mix.string()));
+  EXPECT_EQ(into.status, 2) << into.err;
   // A trailing slash names the inspection by its folder.
   const Process slash =
       run_pipescan("report " + quote(kSession.string() + "/") + " --out " + quote((dir / "s").string()));
   EXPECT_EQ(slash.status, 0) << slash.err;
   EXPECT_TRUE(fs::exists(dir / "s" / "straight_clean" / "report.pdf"));
+}
+
+// Two pipes of one name each keep their name (Ping Viewer's names carry the start time).
+TEST(HostileInput, TwoInputsOfOneNameAreBothCopied) {
+  const auto dir = fresh("names");
+  for (const char* s : {"a", "b"}) {
+    fs::create_directories(dir / s);
+    ASSERT_EQ(::mkfifo((dir / s / "x.bin").c_str(), 0600), 0);
+  }
+  const std::string log = quote((kSession / "ping360.bin").string());
+  const Process r = run_script(
+      "TMPDIR=" + quote(dir) + "; export TMPDIR; cat " + log + " > " + quote((dir / "a" / "x.bin").string()) +
+      " & cat " + log + " > " + quote((dir / "b" / "x.bin").string()) + " & $PIPESCAN info --json " +
+      quote((dir / "a" / "x.bin").string()) + " " + quote((dir / "b" / "x.bin").string()));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_EQ(j[0]["ping360"]["profiles"], j[1]["ping360"]["profiles"]);
 }
 
 TEST(HostileInput, TwoLogsForOneRoleAreAnErrorNeverAChoice) {
@@ -207,11 +257,22 @@ TEST(HostileInput, TwoLogsForOneRoleAreAnErrorNeverAChoice) {
                    quote((dir / "B" / "ping360.bin").string()) + " --out " + quote((dir / "o").string()));
   EXPECT_EQ(r.status, 1) << r.err;
   EXPECT_NE(r.err.find("two Ping360 logs"), std::string::npos) << r.err;
+  // A role session.toml names is the user's choice: nothing to contest.
+  for (const char* f : {"ping1d.bin", "telemetry.tlog"}) fs::copy_file(kSession / f, dir / "B" / f);
+  std::ofstream(dir / "B" / "session.toml") << "[session]\nformat_version = 1\n[session.files]\n"
+                                               "telemetry = \"telemetry.tlog\"\n";
+  const Process named = run_pipescan("info " + quote((dir / "B").string()));
+  EXPECT_EQ(named.status, 0) << named.err;
   fs::copy_file(kSession / "ping360.bin", dir / "A" / "second.bin");
   const Process f =
       run_pipescan("inspect " + quote((dir / "A").string()) + " --out " + quote((dir / "o").string()));
   EXPECT_EQ(f.status, 1) << f.err;
   EXPECT_NE(f.err.find("two Ping360 logs, ping360.bin and second.bin"), std::string::npos) << f.err;
+  // info describes such a folder all the same: each of its recordings.
+  const Process info = run_pipescan("info --json " + quote((dir / "A").string()));
+  EXPECT_EQ(info.status, 0) << info.err;
+  EXPECT_EQ(nlohmann::json::parse(info.out).size(), 2u);
+  EXPECT_NE(info.err.find("two Ping360 logs"), std::string::npos) << info.err;
 }
 
 TEST(HostileInput, AnInspectionThatMeasuredNothingHasFailed) {

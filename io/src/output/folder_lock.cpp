@@ -26,8 +26,9 @@ std::string holder_of(int fd) {
   return pid.empty() ? "another pipescan" : "pipescan pid " + pid;
 }
 
-// The lock file, opened without following a link (one planted there would be written through) and
-// without blocking; another user's lock file is opened read-only, which flock(2) accepts.
+// The lock file, opened without following a link (one planted there would be written through), never
+// a hard link to another file, and without blocking; another user's lock file is opened read-only,
+// which flock(2) accepts.
 Result<int> open_lock_file(const std::filesystem::path& file) {
   constexpr int kFlags = O_CLOEXEC | O_NOFOLLOW | O_NONBLOCK;
   int fd = ::open(file.c_str(), O_RDWR | O_CREAT | kFlags, kLockMode);
@@ -40,6 +41,10 @@ Result<int> open_lock_file(const std::filesystem::path& file) {
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);
     return tl::unexpected(file_error(file, kField, "is not a regular file; remove it"));
+  }
+  if (st.st_nlink != 1) {  // a hard link to another file: the pid would overwrite it
+    ::close(fd);
+    return tl::unexpected(file_error(file, kField, "has other names (a hard link); remove it"));
   }
   return fd;
 }

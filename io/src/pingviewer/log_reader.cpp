@@ -75,23 +75,31 @@ struct LogReader::Impl {
   std::uint64_t data_remaining = 0;
   std::size_t record_index = 0;
   double record_t_s = 0.0;
-  std::optional<double> raw_t_s;  // the last record's time as written
-  double reset_offset_s = 0.0;    // added to written times after clock resets
+  std::optional<double> raw_t_s, raw_before_s;  // the last two records' times as written
+  double reset_offset_s = 0.0;                  // added to written times after clock resets
 
-  // A record time earlier than the last one (logs joined, a clock reset) is damage; the times after
-  // it continue from the last one, so that the log's time never goes back.
+  // A record time earlier than the last one is damage. If it is not earlier than the one before the
+  // last, that last time was out of line (a damaged time string): nothing else changes. Otherwise
+  // the clock was reset (logs joined): the times after it continue from the last one, so that the
+  // log's time never goes back.
   std::optional<IoError> unwrap_time(std::uint64_t at, double written_s) {
     std::optional<IoError> problem;
-    if (raw_t_s && written_s < *raw_t_s) {
+    char text[192];
+    if (raw_t_s && written_s < *raw_t_s && raw_before_s && written_s >= *raw_before_s) {
+      std::snprintf(text, sizeof text,
+                    "time goes back from %.3f s to %.3f s: the %.3f s before it was out of line", *raw_t_s,
+                    written_s, *raw_t_s);
+      problem = error(at, "pingviewer.record.time", text);
+    } else if (raw_t_s && written_s < *raw_t_s) {
       stats.time_resets++;
       reset_offset_s += *raw_t_s - written_s;
-      char text[160];
       std::snprintf(
           text, sizeof text,
           "time goes back from %.3f s to %.3f s (a clock reset, or logs joined); continued from %.3f s",
           *raw_t_s, written_s, written_s + reset_offset_s);
       problem = error(at, "pingviewer.record.time", text);
     }
+    raw_before_s = raw_t_s;
     raw_t_s = written_s;
     record_t_s = written_s + reset_offset_s;
     return problem;
@@ -397,9 +405,10 @@ struct LogReader::Impl {
     if (data_length > left) {
       data_remaining = left;
       state = left > 0 ? State::Data : State::Done;
+      const std::string earlier = problem ? "; also " + problem->what : std::string();  // a time reset
       problem = error(start, "pingviewer.record.data",
                       "truncated record: " + std::to_string(data_length) + " bytes claimed, " +
-                          std::to_string(left) + " left in the file");
+                          std::to_string(left) + " left in the file" + earlier);
       problem->record = this_record;
       if (left == 0) state = State::Done;
     }

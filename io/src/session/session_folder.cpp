@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <variant>
@@ -158,10 +160,15 @@ Result<Session> read_session(const std::filesystem::path& folder) {
   }
   if (ec) return tl::unexpected(file_error(folder, "session", "cannot read the folder", ec.value()));
   std::sort(files.begin(), files.end());
-  // Two logs for one role are an error: which one was meant is the user's choice, never ours.
+  // Two logs for one role are an error: which one was meant is the user's choice, never ours. A role
+  // that session.toml names is that choice: other logs of its kind are not contested.
   std::string twice;
+  const std::array named = {session.ping360.has_value(), session.ping1d.has_value(),
+                            session.telemetry.has_value()};
   auto take = [&](std::optional<std::filesystem::path>& slot, const std::filesystem::path& file,
                   const char* what) {
+    const std::size_t role = &slot == &session.ping360 ? 0 : &slot == &session.ping1d ? 1 : 2;
+    if (named[role]) return;
     if (!slot) {
       slot = std::filesystem::absolute(file);
     } else if (twice.empty()) {
@@ -182,12 +189,16 @@ Result<Session> read_session(const std::filesystem::path& folder) {
         take(session.telemetry, file, "telemetry");
         break;
       default:
+        if (std::ifstream probe(file, std::ios::binary); !probe)  // a log may hide behind its rights
+          session.warnings.push_back(file.filename().string() + " cannot be read: " + std::strerror(errno));
         break;
     }
   }
   if (!twice.empty()) return tl::unexpected(file_error(folder, "session", twice));
   if (!session.ping360) {
-    return tl::unexpected(file_error(folder, "session", "no Ping360 log in the folder"));
+    std::string why = "no Ping360 log in the folder";
+    for (const auto& w : session.warnings) why += "; " + w;
+    return tl::unexpected(file_error(folder, "session", why));
   }
   return session;
 }

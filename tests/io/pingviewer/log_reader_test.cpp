@@ -485,6 +485,31 @@ TEST(LogReader, AClockResetIsDamageAndTheTimesContinue) {
   EXPECT_NEAR(*(*reader)->stats().last_t_s, 3.0, 1e-9);
 }
 
+// One damaged time string (no checksum covers it) that jumps ahead is out of line, not a reset: the
+// next record is named, and the times after it stay as written.
+TEST(LogReader, ATimeOutOfLineDoesNotShiftTheRest) {
+  Frames frames;
+  for (std::uint8_t k = 1; k <= 4; ++k) frames.add(1, {k, 0});
+  BuiltLog log = with_header();
+  const std::size_t size = frames.frames[1].stream_offset;
+  auto part = [&](int i) {
+    return Bytes(frames.stream.begin() + static_cast<std::ptrdiff_t>(i * size),
+                 frames.stream.begin() + static_cast<std::ptrdiff_t>((i + 1) * size));
+  };
+  log.add_record("00:00:06.500", 6.5, part(0));
+  log.add_record("08:00:06.600", 8 * 3600 + 6.6, part(1));  // a flipped digit
+  log.add_record("00:00:06.700", 6.7, part(2));
+  log.add_record("00:00:06.800", 6.8, part(3));
+  frames.locate(log);
+  auto reader = LogReader::open_memory(log.bytes, "damaged.bin");
+  ASSERT_TRUE(reader);
+  const Read r = drain(**reader);
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_NE(r.errors[0].what.find("was out of line"), std::string::npos) << r.errors[0].what;
+  expect_frames(r, frames.frames);
+  EXPECT_EQ((*reader)->stats().time_resets, 0u);
+}
+
 TEST(LogStartTime, ParsedFromPersianAndAsciiFileNames) {
   const auto persian = parse_start_time_from_name(
       "\u06f2\u06f0\u06f2\u06f1\u06f0\u06f8\u06f2\u06f9-"
