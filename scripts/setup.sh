@@ -9,7 +9,7 @@ packages=(
   libexpected-dev nlohmann-json3-dev libcli11-dev libtomlplusplus-dev  # io and app: results, JSON, CLI, TOML
   libgtest-dev libgmock-dev libbenchmark-dev                  # tests and benchmarks
   qt6-base-dev libxkbcommon-dev libopencv-dev libpcl-dev      # viz and reports (figures, PDF, point clouds)
-  python3 python3-numpy python3-scipy                         # the reference comparison scripts
+  python3 python3-numpy python3-scipy python3-serial          # the reference scripts; brping needs pyserial
   poppler-utils xvfb xauth fonts-dejavu-core                  # checking PDFs and rendering headless
 )
 

@@ -33,6 +33,13 @@ add_test(NAME EmulatorApp.AClientWithItsOwnMavlinkArmsDrivesTwoMetresAndDisarms
                  $<TARGET_FILE:pipescan> ${CMAKE_CURRENT_BINARY_DIR}/fly_emulator)
 set_tests_properties(EmulatorApp.AClientWithItsOwnMavlinkArmsDrivesTwoMetresAndDisarms PROPERTIES TIMEOUT 60)
 
+# Blue Robotics' own client (brping, in ../shared/clients/python) drives the emulator's two sonars.
+add_test(NAME EmulatorApp.BrpingDrivesBothSonarsAsTheirFirmwareAnswers
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tests/app/brping_conformance.py
+                 $<TARGET_FILE:pipescan-emulator>)
+set_tests_properties(EmulatorApp.BrpingDrivesBothSonarsAsTheirFirmwareAnswers PROPERTIES TIMEOUT 60
+  ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/../shared/clients/python:/usr/lib/python3/dist-packages")
+
 # pipescan-emulator and pipescan-live as two processes in real time: a run the offline tools report on.
 add_test(NAME LiveApp.DrivesTheEmulatorAndRecordsASessionThatReports
          COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tests/app/live_with_emulator.py

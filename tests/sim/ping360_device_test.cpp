@@ -144,16 +144,28 @@ TEST(Ping360Device, AnswersRequestsItKnowsAndNacksTheRest) {
   device.receive(ping::GeneralRequest{ping::id::kProtocolVersion}, 0.0);
   device.receive(ping::GeneralRequest{ping::id::kPing1dDistance}, 0.0);
   device.receive(ping::Ping1dSetRange{0, 1000}, 0.0);
+  device.receive(ping::GeneralRequest{ping::id::kPing360DeviceData}, 0.0);  // before any ping
   std::vector<DeviceReply> out;
   std::vector<Ping360Ping> pings;
   device.advance(0.01, pipe, pose, out, pings);
-  ASSERT_EQ(out.size(), 4U);
+  ASSERT_EQ(out.size(), 5U);
   std::vector<std::uint16_t> ids;
   for (const auto& r : out) ids.push_back(static_cast<std::uint16_t>(r.frame[4] | r.frame[5] << 8));
-  EXPECT_EQ(ids, (std::vector<std::uint16_t>{ping::id::kDeviceInformation, ping::id::kProtocolVersion,
-                                             ping::id::kNack, ping::id::kNack}));
+  EXPECT_EQ(ids,
+            (std::vector<std::uint16_t>{ping::id::kDeviceInformation, ping::id::kProtocolVersion,
+                                        ping::id::kNack, ping::id::kNack, ping::id::kPing360DeviceData}));
   EXPECT_EQ(out[0].frame[8], 2);   // device_type: Ping360
+  EXPECT_EQ(out[0].frame[9], 67);  // device_revision, as real Ping360s report it
   EXPECT_GE(out[0].frame[10], 3);  // firmware >= 3.3: auto_transmit is there
+  // The settings in force, no samples: what brping's initialize() learns them from.
+  const ping::FrameView view{
+      ping::id::kPing360DeviceData, 2, 0,
+      std::span(out[4].frame).subspan(ping::kHeaderSize, out[4].frame.size() - ping::kFrameOverhead)};
+  const auto settings = ping::decode(view);
+  ASSERT_TRUE(settings);
+  const auto& d = std::get<ping::Ping360DeviceData>(*settings);
+  EXPECT_GT(d.number_of_samples, 0);
+  EXPECT_TRUE(d.data.empty());
 }
 
 TEST(Ping360Device, AFrozenDeviceRepeatsItsLastProfileAtEveryAngle) {

@@ -199,6 +199,35 @@ void visit(V& v, ParamRequestRead& m) {
   v("param_id", m.param_id);
 }
 template <class V>
+void visit(V& v, ParamRequestList& m) {
+  v("target_system", m.target_system);
+  v("target_component", m.target_component);
+}
+template <class V>
+void visit(V& v, ParamSet& m) {
+  v("param_value", m.param_value);
+  v("target_system", m.target_system);
+  v("target_component", m.target_component);
+  v("param_id", m.param_id);
+  v("param_type", m.param_type);
+}
+template <class V>
+void visit(V& v, AutopilotVersion& m) {
+  v("capabilities", m.capabilities);
+  v("uid", m.uid);
+  v("flight_sw_version", m.flight_sw_version);
+  v("middleware_sw_version", m.middleware_sw_version);
+  v("os_sw_version", m.os_sw_version);
+  v("board_version", m.board_version);
+  v("vendor_id", m.vendor_id);
+  v("product_id", m.product_id);
+  v("flight_custom_version", m.flight_custom_version);
+  v("middleware_custom_version", m.middleware_custom_version);
+  v("os_custom_version", m.os_custom_version);
+  v.extensions();
+  v("uid2", m.uid2);
+}
+template <class V>
 void visit(V& v, ParamValue& m) {
   v("param_value", m.param_value);
   v("param_count", m.param_count);
@@ -230,7 +259,10 @@ PIPESCAN_MAVLINK_INFO(CommandAck, msgid::kCommandAck)
 PIPESCAN_MAVLINK_INFO(ScaledImu2, msgid::kScaledImu2)
 PIPESCAN_MAVLINK_INFO(Statustext, msgid::kStatustext)
 PIPESCAN_MAVLINK_INFO(ParamRequestRead, msgid::kParamRequestRead)
+PIPESCAN_MAVLINK_INFO(ParamRequestList, msgid::kParamRequestList)
 PIPESCAN_MAVLINK_INFO(ParamValue, msgid::kParamValue)
+PIPESCAN_MAVLINK_INFO(ParamSet, msgid::kParamSet)
+PIPESCAN_MAVLINK_INFO(AutopilotVersion, msgid::kAutopilotVersion)
 #undef PIPESCAN_MAVLINK_INFO
 
 // §1.7 of live-control.md (CRC_EXTRA, min/max length), sorted by id. "decoded" rows have a struct
@@ -242,8 +274,9 @@ constexpr MessageInfo kMessages[] = {
     {msgid::kSystemTime, "SYSTEM_TIME", 137, 12, 12, false},
     {msgid::kSetMode, "SET_MODE", 89, 6, 6, true},
     {msgid::kParamRequestRead, "PARAM_REQUEST_READ", 214, 20, 20, true},
+    {msgid::kParamRequestList, "PARAM_REQUEST_LIST", 159, 2, 2, true},
     {msgid::kParamValue, "PARAM_VALUE", 220, 25, 25, true},
-    {msgid::kParamSet, "PARAM_SET", 168, 23, 23, false},
+    {msgid::kParamSet, "PARAM_SET", 168, 23, 23, true},
     {msgid::kRawImu, "RAW_IMU", 144, 26, 29, true},
     {msgid::kScaledPressure, "SCALED_PRESSURE", 115, 14, 16, true},
     {msgid::kAttitude, "ATTITUDE", 39, 28, 28, true},
@@ -263,6 +296,7 @@ constexpr MessageInfo kMessages[] = {
     {msgid::kDistanceSensor, "DISTANCE_SENSOR", 85, 14, 39, false},
     {msgid::kScaledPressure2, "SCALED_PRESSURE2", 195, 14, 16, true},
     {msgid::kScaledPressure3, "SCALED_PRESSURE3", 131, 14, 16, true},
+    {msgid::kAutopilotVersion, "AUTOPILOT_VERSION", 178, 60, 78, true},
     {msgid::kNamedValueFloat, "NAMED_VALUE_FLOAT", 170, 18, 18, false},
     {msgid::kStatustext, "STATUSTEXT", 83, 51, 54, true},
 };

@@ -36,7 +36,31 @@ template <class V> void visit(V& v, Ping1dSetModeAuto& m) { v("mode_auto", m.mod
 template <class V> void visit(V& v, Ping1dSetPingInterval& m) { v("ping_interval", m.ping_interval); }
 template <class V> void visit(V& v, Ping1dSetGainSetting& m) { v("gain_setting", m.gain_setting); }
 template <class V> void visit(V& v, Ping1dSetPingEnable& m) { v("ping_enabled", m.ping_enabled); }
+template <class V> void visit(V& v, Ping1dFirmwareVersion& m) {
+  v("device_type", m.device_type);
+  v("device_model", m.device_model);
+  v("firmware_version_major", m.firmware_version_major);
+  v("firmware_version_minor", m.firmware_version_minor);
+}
+template <class V> void visit(V& v, Ping1dDeviceId& m) { v("device_id", m.device_id); }
+template <class V> void visit(V& v, Ping1dVoltage5& m) { v("voltage_5", m.voltage_5); }
 template <class V> void visit(V& v, Ping1dSpeedOfSound& m) { v("speed_of_sound", m.speed_of_sound); }
+template <class V> void visit(V& v, Ping1dRange& m) { v("scan_start", m.scan_start); v("scan_length", m.scan_length); }
+template <class V> void visit(V& v, Ping1dModeAuto& m) { v("mode_auto", m.mode_auto); }
+template <class V> void visit(V& v, Ping1dPingInterval& m) { v("ping_interval", m.ping_interval); }
+template <class V> void visit(V& v, Ping1dGainSetting& m) { v("gain_setting", m.gain_setting); }
+template <class V> void visit(V& v, Ping1dTransmitDuration& m) { v("transmit_duration", m.transmit_duration); }
+template <class V> void visit(V& v, Ping1dGeneralInfo& m) {
+  v("firmware_version_major", m.firmware_version_major);
+  v("firmware_version_minor", m.firmware_version_minor);
+  v("voltage_5", m.voltage_5);
+  v("ping_interval", m.ping_interval);
+  v("gain_setting", m.gain_setting);
+  v("mode_auto", m.mode_auto);
+}
+template <class V> void visit(V& v, Ping1dProcessorTemperature& m) { v("processor_temperature", m.processor_temperature); }
+template <class V> void visit(V& v, Ping1dPcbTemperature& m) { v("pcb_temperature", m.pcb_temperature); }
+template <class V> void visit(V& v, Ping1dPingEnable& m) { v("ping_enabled", m.ping_enabled); }
 template <class V> void visit(V& v, Ping1dDistanceSimple& m) { v("distance", m.distance); v("confidence", m.confidence); }
 template <class V> void visit(V& v, Ping1dDistance& m) {
   v("distance", m.distance);
@@ -117,9 +141,21 @@ PIPESCAN_PING_INFO(Ping1dSetModeAuto, id::kPing1dSetModeAuto, "ping1d.set_mode_a
 PIPESCAN_PING_INFO(Ping1dSetPingInterval, id::kPing1dSetPingInterval, "ping1d.set_ping_interval")
 PIPESCAN_PING_INFO(Ping1dSetGainSetting, id::kPing1dSetGainSetting, "ping1d.set_gain_setting")
 PIPESCAN_PING_INFO(Ping1dSetPingEnable, id::kPing1dSetPingEnable, "ping1d.set_ping_enable")
+PIPESCAN_PING_INFO(Ping1dFirmwareVersion, id::kPing1dFirmwareVersion, "ping1d.firmware_version")
+PIPESCAN_PING_INFO(Ping1dDeviceId, id::kPing1dDeviceId, "ping1d.device_id")
+PIPESCAN_PING_INFO(Ping1dVoltage5, id::kPing1dVoltage5, "ping1d.voltage_5")
 PIPESCAN_PING_INFO(Ping1dSpeedOfSound, id::kPing1dSpeedOfSound, "ping1d.speed_of_sound")
+PIPESCAN_PING_INFO(Ping1dRange, id::kPing1dRange, "ping1d.range")
+PIPESCAN_PING_INFO(Ping1dModeAuto, id::kPing1dModeAuto, "ping1d.mode_auto")
+PIPESCAN_PING_INFO(Ping1dPingInterval, id::kPing1dPingInterval, "ping1d.ping_interval")
+PIPESCAN_PING_INFO(Ping1dGainSetting, id::kPing1dGainSetting, "ping1d.gain_setting")
+PIPESCAN_PING_INFO(Ping1dTransmitDuration, id::kPing1dTransmitDuration, "ping1d.transmit_duration")
+PIPESCAN_PING_INFO(Ping1dGeneralInfo, id::kPing1dGeneralInfo, "ping1d.general_info")
 PIPESCAN_PING_INFO(Ping1dDistanceSimple, id::kPing1dDistanceSimple, "ping1d.distance_simple")
 PIPESCAN_PING_INFO(Ping1dDistance, id::kPing1dDistance, "ping1d.distance")
+PIPESCAN_PING_INFO(Ping1dProcessorTemperature, id::kPing1dProcessorTemperature, "ping1d.processor_temperature")
+PIPESCAN_PING_INFO(Ping1dPcbTemperature, id::kPing1dPcbTemperature, "ping1d.pcb_temperature")
+PIPESCAN_PING_INFO(Ping1dPingEnable, id::kPing1dPingEnable, "ping1d.ping_enable")
 PIPESCAN_PING_INFO(Ping1dProfile, id::kPing1dProfile, "ping1d.profile")
 PIPESCAN_PING_INFO(Ping1dContinuousStart, id::kPing1dContinuousStart, "ping1d.continuous_start")
 PIPESCAN_PING_INFO(Ping1dContinuousStop, id::kPing1dContinuousStop, "ping1d.continuous_stop")

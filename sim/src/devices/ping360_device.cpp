@@ -103,12 +103,33 @@ void Ping360Device::receive(const ping::Message& message, double t_s) {
   }
 }
 
+bool Ping360Device::answers(std::uint16_t id) {
+  return id == ping::id::kDeviceInformation || id == ping::id::kProtocolVersion ||
+         id == ping::id::kPing360DeviceData || id == ping::id::kPing360AutoDeviceData;
+}
+
 void Ping360Device::answer_request(std::uint16_t id, double t_s) {
   const double at = t_s + options_.response_s;
   if (id == ping::id::kDeviceInformation) return reply(at, options_.identity, immediate_);
   if (id == ping::id::kProtocolVersion) return reply(at, kProtocolVersion, immediate_);
-  if (id == ping::id::kPing360DeviceData && last_) {
-    ping::Ping360DeviceData d = *last_;
+  if (id == ping::id::kPing360DeviceData) {
+    // Before any host-asked ping (a fresh device, or one that only auto-transmits): the settings in
+    // force at the head's angle, with no samples, as brping's initialize() needs to learn them.
+    const Settings& now = model_settings_;
+    ping::Ping360DeviceData d =
+        last_.value_or(ping::Ping360DeviceData{1,
+                                               now.gain,
+                                               static_cast<std::uint16_t>(head_angle_grad_),
+                                               now.transmit_duration_us,
+                                               now.sample_period_ticks,
+                                               now.frequency_khz,
+                                               now.samples,
+                                               {}});
+    if (last_) d.data = data_;
+    return reply(at, d, immediate_);
+  }
+  if (id == ping::id::kPing360AutoDeviceData && last_auto_) {  // the last profile of a sweep
+    ping::Ping360AutoDeviceData d = *last_auto_;
     d.data = data_;
     return reply(at, d, immediate_);
   }
@@ -209,6 +230,8 @@ void Ping360Device::complete(const PipeModel& pipe, const VehiclePose& pose, std
                                   auto_->delay,
                                   u16(used.number_of_samples),
                                   data};
+    last_auto_ = d;
+    last_auto_->data = {};  // a request is answered with data_, as it is then
     reply(p.done_s, d, out);
   } else {
     last_ = ping::Ping360DeviceData{1,

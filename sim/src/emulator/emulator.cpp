@@ -252,15 +252,25 @@ void Emulator::Impl::on_mavlink(const mav::FrameView& frame, double t_s) {
       return send_mavlink(t_s, *ack);
     }
   }
-  for (const mav::Message& reply : autopilot.handle(m, {frame.sysid, frame.compid}, t_s))
+  for (mav::Message& reply : autopilot.handle(m, {frame.sysid, frame.compid}, t_s)) {
+    if (auto* ack = std::get_if<mav::CommandAck>(&reply)) {  // ArduPilot acks to its sender
+      ack->target_system = frame.sysid;
+      ack->target_component = frame.compid;
+    }
     send_mavlink(t_s, reply);
+  }
 }
 
 void Emulator::Impl::on_ping(Port& port, const ping::FrameView& frame, double t_s) {
   if (sensor_silent(options.faults, port.target, t_s)) return;
-  auto message = ping::decode(frame);
+  const bool p360 = &port == &p360_port;
+  // A legacy request: an empty message of the wanted id (Ping Viewer's and brping's Ping1D getters).
+  const bool legacy = frame.payload.empty() && (p360 ? Ping360Device::answers(frame.message_id)
+                                                     : Ping1dDevice::answers(frame.message_id));
+  auto message =
+      legacy ? io::Result<ping::Message>(ping::GeneralRequest{frame.message_id}) : ping::decode(frame);
   if (!message) return;  // a malformed request: the device ignores it
-  if (&port == &p360_port) {
+  if (p360) {
     ++stats.ping360_in;
     ping360.receive(*message, t_s);
   } else {
@@ -368,7 +378,10 @@ void Emulator::Impl::flush(Port& port, double t_s) {
       return;
     }
     if (udp->peer() && !udp->send(datagram)) ++stats.send_failures;  // none before the first request
-    if (&port == &mav_port && push && !udp->socket().send_to(*push, datagram)) ++stats.send_failures;
+    // The push address, unless the client answers from it: then it is the peer and has the datagram.
+    const bool pushed_already = push && udp->peer() && *udp->peer() == *push;
+    if (&port == &mav_port && push && !pushed_already && !udp->socket().send_to(*push, datagram))
+      ++stats.send_failures;
   });
 }
 

@@ -108,6 +108,10 @@ std::vector<mav::Message> ArduSubModel::handle(const mav::Message& message, cons
     if (from_gcs && m->target == kThisSystem) manual_control(*m, t_s);  // others are dropped in silence
   } else if (const auto* p = std::get_if<mav::ParamRequestRead>(&message)) {
     if (p->target_system == kThisSystem) return parameter(mav::param_name(p->param_id), p->param_index);
+  } else if (const auto* l = std::get_if<mav::ParamRequestList>(&message)) {
+    if (l->target_system == kThisSystem) return all_parameters();
+  } else if (const auto* ps = std::get_if<mav::ParamSet>(&message)) {
+    if (ps->target_system == kThisSystem) return set_parameter(*ps);
   } else if (const auto* o = std::get_if<mav::RcChannelsOverride>(&message)) {
     if (!from_gcs || o->target_system != kThisSystem) return {};
     const std::array<std::uint16_t, 8> in{o->chan1_raw, o->chan2_raw, o->chan3_raw, o->chan4_raw,
@@ -121,25 +125,59 @@ std::vector<mav::Message> ArduSubModel::handle(const mav::Message& message, cons
   return {};
 }
 
-// The few parameters a ground station checks before driving, as ArduSub names them.
-std::vector<mav::Message> ArduSubModel::parameter(std::string_view name, int index) const {
-  constexpr std::uint8_t kInt16 = 4, kInt8 = 2, kReal32 = 9;  // MAV_PARAM_TYPE
-  const std::array<std::tuple<const char*, float, std::uint8_t>, 7> table{{
+// The few parameters a ground station checks before driving.
+std::array<ArduSubModel::Param, ArduSubModel::kParams> ArduSubModel::params() {
+  constexpr std::uint8_t kInt16 = 4, kInt8 = 2, kReal32 = 9;
+  constexpr double kCmPerM = 100.0;
+  return {{
       {"SYSID_MYGCS", static_cast<float>(options_.sysid_mygcs), kInt16},
       {"SYSID_THISMAV", static_cast<float>(kThisSystem), kInt16},
       {"FRAME_CONFIG", 2.0F, kInt8},  // vectored 6DOF: the Heavy
-      {"JS_GAIN_DEFAULT", static_cast<float>(options_.pilot_gain), kReal32},
-      {"JS_THR_GAIN", static_cast<float>(options_.throttle_gain), kReal32},
-      {"FS_PILOT_TIMEOUT", static_cast<float>(options_.pilot_timeout_s), kReal32},
-      {"PILOT_SPEED_UP", static_cast<float>(options_.climb_rate_max_m_s * 100.0), kInt16},  // cm/s
+      {"JS_GAIN_DEFAULT", static_cast<float>(options_.pilot_gain), kReal32, &options_.pilot_gain},
+      {"JS_THR_GAIN", static_cast<float>(options_.throttle_gain), kReal32, &options_.throttle_gain},
+      {"FS_PILOT_TIMEOUT", static_cast<float>(options_.pilot_timeout_s), kReal32, &options_.pilot_timeout_s},
+      {"PILOT_SPEED_UP", static_cast<float>(options_.climb_rate_max_m_s * kCmPerM), kInt16,
+       &options_.climb_rate_max_m_s, kCmPerM},
   }};
+}
+
+mav::Message ArduSubModel::param_value(const Param& p, std::size_t index) const {
+  return mav::ParamValue{p.value, static_cast<std::uint16_t>(kParams), static_cast<std::uint16_t>(index),
+                         mav::to_param_id(p.name), p.type};
+}
+
+std::vector<mav::Message> ArduSubModel::parameter(std::string_view name, int index) {
+  const auto table = params();
   for (std::size_t i = 0; i < table.size(); ++i) {
-    const auto& [id, value, type] = table[i];
-    if (index == static_cast<int>(i) || (index < 0 && name == id))
-      return {mav::ParamValue{value, static_cast<std::uint16_t>(table.size()), static_cast<std::uint16_t>(i),
-                              mav::to_param_id(id), type}};
+    if (index == static_cast<int>(i) || (index < 0 && name == table[i].name))
+      return {param_value(table[i], i)};
   }
   return {};  // ArduPilot does not answer for a name it does not have
+}
+
+std::vector<mav::Message> ArduSubModel::all_parameters() {
+  std::vector<mav::Message> out;
+  const auto table = params();
+  for (std::size_t i = 0; i < table.size(); ++i) out.push_back(param_value(table[i], i));
+  return out;
+}
+
+// ArduPilot stores a known parameter and sends what it now holds with index -1 (65535); a value the
+// options refuse keeps the old one. An unknown name is ignored in silence.
+std::vector<mav::Message> ArduSubModel::set_parameter(const mav::ParamSet& set) {
+  constexpr std::uint16_t kNoIndex = UINT16_MAX;
+  const std::string_view name = mav::param_name(set.param_id);
+  for (const Param& p : params()) {
+    if (name != p.name) continue;
+    if (p.option) {
+      const double before = *p.option;
+      *p.option = set.param_value / p.scale;
+      if (!validate(options_).empty()) *p.option = before;
+    }
+    for (Param& now : params())
+      if (name == now.name) return {param_value(now, kNoIndex)};
+  }
+  return {};
 }
 
 std::vector<mav::Message> ArduSubModel::command(const mav::CommandLong& c, double t_s) {

@@ -28,6 +28,26 @@ std::int16_t to_int16(double v) {
 }
 double interval_of(double hz) { return hz > 0.0 ? 1.0 / hz : 0.0; }
 
+// What the emulated autopilot says of itself: ArduSub 4.1.0, official, on a Pixhawk-class board.
+constexpr std::uint32_t kFirmwareMajor = 4, kFirmwareMinor = 1, kFirmwarePatch = 0, kFirmwareOfficial = 255;
+// MAV_PROTOCOL_CAPABILITY as ArduSub's GCS_MAVLINK_Sub::capabilities() sets them.
+constexpr std::uint64_t kMissionFloat = 1, kParamFloat = 2, kMissionInt = 4, kCommandInt = 8,
+                        kSetAttitudeTarget = 64, kSetPositionTargetLocalNed = 128,
+                        kSetPositionTargetGlobalInt = 256, kFlightTermination = 2048,
+                        kCompassCalibration = 4096, kMavlink2 = 8192;
+
+mav::AutopilotVersion autopilot_version() {
+  mav::AutopilotVersion v;
+  v.capabilities = kMissionFloat | kParamFloat | kMissionInt | kCommandInt | kSetAttitudeTarget |
+                   kSetPositionTargetLocalNed | kSetPositionTargetGlobalInt | kFlightTermination |
+                   kCompassCalibration | kMavlink2;
+  v.flight_sw_version = kFirmwareMajor << 24 | kFirmwareMinor << 16 | kFirmwarePatch << 8 | kFirmwareOfficial;
+  return v;
+}
+
+// Messages sent once on request (REQUEST_MESSAGE) that are no stream.
+bool sent_on_request(std::uint32_t id) { return id == mav::msgid::kAutopilotVersion; }
+
 }  // namespace
 
 std::vector<std::string> validate(const TelemetryRates& r) {
@@ -75,8 +95,14 @@ std::optional<mav::CommandAck> TelemetryStreams::command(const mav::CommandLong&
     return ack;
   }
   if (c.command == mav::mav_cmd::kRequestMessage) {
-    ack.result = stream == streams_.end() ? mav::mav_result::kFailed : mav::mav_result::kAccepted;
-    if (stream != streams_.end()) once_.push_back(id);
+    const bool known = stream != streams_.end() || sent_on_request(id);
+    ack.result = known ? mav::mav_result::kAccepted : mav::mav_result::kFailed;
+    if (known) once_.push_back(id);
+    return ack;
+  }
+  if (c.command == mav::mav_cmd::kRequestAutopilotCapabilities) {  // param1 = 1: send them
+    ack.result = c.param1 == 1.0F ? mav::mav_result::kAccepted : mav::mav_result::kFailed;
+    if (c.param1 == 1.0F) once_.push_back(mav::msgid::kAutopilotVersion);
     return ack;
   }
   return std::nullopt;
@@ -135,6 +161,8 @@ std::optional<mav::Message> telemetry_message(std::uint32_t msgid, const Vehicle
   switch (msgid) {
     case mav::msgid::kHeartbeat:
       return v.heartbeat;
+    case mav::msgid::kAutopilotVersion:
+      return autopilot_version();
     case mav::msgid::kAttitude:
       return attitude_of(v.t_s, v.nav);
     case mav::msgid::kScaledPressure2:

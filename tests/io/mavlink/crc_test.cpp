@@ -83,14 +83,16 @@ TEST(MavlinkCrcExtra, EveryDecodedMessageMatchesTheTableFromItsOwnFields) {
     EXPECT_EQ(min_length, info.min_length) << info.name;
     EXPECT_EQ(max_length, info.max_length) << info.name;
   }
-  EXPECT_EQ(decoded, 17);
+  EXPECT_EQ(decoded, 20);
 }
 
 TEST(MavlinkCrcExtra, TableValuesAreThePublishedOnes) {
-  // Transcribed from live-control.md §1.7 (and SCALED_PRESSURE3 from its "useful extras" line).
+  // Transcribed from live-control.md §1.7 (and SCALED_PRESSURE3 from its "useful extras" line);
+  // PARAM_REQUEST_LIST, PARAM_SET and AUTOPILOT_VERSION from common.xml as pymavlink 2.4.49 has them.
   const std::pair<std::uint32_t, int> expected[] = {{0, 50},   {1, 124},  {11, 89},   {27, 144},  {29, 115},
                                                     {30, 39},  {69, 243}, {70, 124},  {74, 20},   {76, 152},
-                                                    {77, 143}, {116, 76}, {137, 195}, {143, 131}, {253, 83}};
+                                                    {77, 143}, {116, 76}, {137, 195}, {143, 131}, {253, 83},
+                                                    {21, 159}, {23, 168}, {148, 178}};
   for (const auto& [id, crc] : expected) {
     const MessageInfo* info = find_message(id);
     ASSERT_NE(info, nullptr) << id;
@@ -129,12 +131,6 @@ TEST(MavlinkCrcExtra, CrcOnlyExtrasMatchTheirXmlFieldLists) {
   };
   const std::vector<Extra> extras = {
       {msgid::kSystemTime, {{"uint64_t", "time_unix_usec"}, {"uint32_t", "time_boot_ms"}}},
-      {msgid::kParamSet,
-       {{"float", "param_value"},
-        {"uint8_t", "target_system"},
-        {"uint8_t", "target_component"},
-        {"char", "param_id", 16},
-        {"uint8_t", "param_type"}}},
       {msgid::kLocalPositionNed,
        {{"uint32_t", "time_boot_ms"},
         {"float", "x"},

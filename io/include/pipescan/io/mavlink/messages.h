@@ -23,6 +23,7 @@ inline constexpr std::uint32_t kSysStatus = 1;
 inline constexpr std::uint32_t kSystemTime = 2;
 inline constexpr std::uint32_t kSetMode = 11;
 inline constexpr std::uint32_t kParamRequestRead = 20;
+inline constexpr std::uint32_t kParamRequestList = 21;
 inline constexpr std::uint32_t kParamValue = 22;
 inline constexpr std::uint32_t kParamSet = 23;
 inline constexpr std::uint32_t kRawImu = 27;
@@ -43,6 +44,7 @@ inline constexpr std::uint32_t kScaledImu2 = 116;
 inline constexpr std::uint32_t kDistanceSensor = 132;
 inline constexpr std::uint32_t kScaledPressure2 = 137;
 inline constexpr std::uint32_t kScaledPressure3 = 143;
+inline constexpr std::uint32_t kAutopilotVersion = 148;
 inline constexpr std::uint32_t kNamedValueFloat = 251;
 inline constexpr std::uint32_t kStatustext = 253;
 }  // namespace msgid
@@ -73,7 +75,7 @@ inline constexpr std::uint8_t kEmergency = 0, kAlert = 1, kCritical = 2, kError 
 }
 namespace mav_cmd {
 inline constexpr std::uint16_t kDoSetMode = 176, kComponentArmDisarm = 400, kSetMessageInterval = 511,
-                               kRequestMessage = 512;
+                               kRequestMessage = 512, kRequestAutopilotCapabilities = 520;
 }
 namespace sub_mode {  // ArduSub custom_mode (ardupilotmega.xml SUB_MODE)
 inline constexpr std::uint32_t kStabilize = 0, kAcro = 1, kAltHold = 2, kAuto = 3, kGuided = 4, kCircle = 7,
@@ -255,6 +257,38 @@ struct ParamValue {  // 22: ArduPilot sends every parameter as a float
 
   bool operator==(const ParamValue&) const = default;
 };
+struct ParamRequestList {  // 21: every parameter, as PARAM_VALUEs with their index and count
+  std::uint8_t target_system = 0;
+  std::uint8_t target_component = 0;
+
+  bool operator==(const ParamRequestList&) const = default;
+};
+struct ParamSet {  // 23: the vehicle answers with the PARAM_VALUE it now holds
+  float param_value = 0.0F;
+  std::uint8_t target_system = 0;
+  std::uint8_t target_component = 0;
+  std::array<char, 16> param_id{};
+  std::uint8_t param_type = 0;
+
+  bool operator==(const ParamSet&) const = default;
+};
+struct AutopilotVersion {  // 148: what a ground station asks at connect
+  std::uint64_t capabilities = 0;  // MAV_PROTOCOL_CAPABILITY bits
+  std::uint64_t uid = 0;
+  std::uint32_t flight_sw_version = 0;  // major << 24 | minor << 16 | patch << 8 | FIRMWARE_VERSION_TYPE
+  std::uint32_t middleware_sw_version = 0;
+  std::uint32_t os_sw_version = 0;
+  std::uint32_t board_version = 0;
+  std::uint16_t vendor_id = 0;
+  std::uint16_t product_id = 0;
+  std::array<std::uint8_t, 8> flight_custom_version{};  // the git hash's first bytes
+  std::array<std::uint8_t, 8> middleware_custom_version{};
+  std::array<std::uint8_t, 8> os_custom_version{};
+  // extensions
+  std::array<std::uint8_t, 18> uid2{};
+
+  bool operator==(const AutopilotVersion&) const = default;
+};
 // A parameter name as a param_id (at most 16 characters) and back.
 std::array<char, 16> to_param_id(std::string_view name);
 std::string_view param_name(const std::array<char, 16>& id);
@@ -272,7 +306,8 @@ struct UnknownMessage {
 using Message =
     std::variant<Heartbeat, SysStatus, SetMode, RawImu, ScaledPressure, ScaledPressure2, ScaledPressure3,
                  Attitude, ManualControl, RcChannelsOverride, VfrHud, CommandLong, CommandAck, ScaledImu2,
-                 Statustext, ParamRequestRead, ParamValue, UnknownMessage>;
+                 Statustext, ParamRequestRead, ParamRequestList, ParamValue, ParamSet, AutopilotVersion,
+                 UnknownMessage>;
 
 // What the framing needs to know of a message id.
 struct MessageInfo {

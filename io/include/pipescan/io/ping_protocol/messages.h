@@ -1,7 +1,7 @@
 #pragma once
 // Ping protocol messages in device units (the wire's own fields and names), encode and decode.
 // Common: ack 1, nack 2, ascii_text 3, device_information 4, protocol_version 5, general_request 6.
-// Ping1D: set_* 1000-1006, speed_of_sound 1203, distance_simple 1211, distance 1212, profile 1300,
+// Ping1D: set_* 1000-1006, the get replies 1200-1215 (firmware_version ... ping_enable), profile 1300,
 //         continuous_start 1400, continuous_stop 1401.
 // Ping360: device_data 2300, auto_device_data 2301, reset 2600, transducer 2601, auto_transmit 2602,
 //          motor_off 2903.
@@ -33,9 +33,21 @@ inline constexpr std::uint16_t kPing1dSetModeAuto = 1003;
 inline constexpr std::uint16_t kPing1dSetPingInterval = 1004;
 inline constexpr std::uint16_t kPing1dSetGainSetting = 1005;
 inline constexpr std::uint16_t kPing1dSetPingEnable = 1006;
+inline constexpr std::uint16_t kPing1dFirmwareVersion = 1200;
+inline constexpr std::uint16_t kPing1dDeviceId = 1201;
+inline constexpr std::uint16_t kPing1dVoltage5 = 1202;
 inline constexpr std::uint16_t kPing1dSpeedOfSound = 1203;
+inline constexpr std::uint16_t kPing1dRange = 1204;
+inline constexpr std::uint16_t kPing1dModeAuto = 1205;
+inline constexpr std::uint16_t kPing1dPingInterval = 1206;
+inline constexpr std::uint16_t kPing1dGainSetting = 1207;
+inline constexpr std::uint16_t kPing1dTransmitDuration = 1208;
+inline constexpr std::uint16_t kPing1dGeneralInfo = 1210;
 inline constexpr std::uint16_t kPing1dDistanceSimple = 1211;
 inline constexpr std::uint16_t kPing1dDistance = 1212;
+inline constexpr std::uint16_t kPing1dProcessorTemperature = 1213;
+inline constexpr std::uint16_t kPing1dPcbTemperature = 1214;
+inline constexpr std::uint16_t kPing1dPingEnable = 1215;
 inline constexpr std::uint16_t kPing1dProfile = 1300;
 inline constexpr std::uint16_t kPing1dContinuousStart = 1400;
 inline constexpr std::uint16_t kPing1dContinuousStop = 1401;
@@ -74,7 +86,27 @@ struct Ping1dSetModeAuto { std::uint8_t mode_auto = 0; };
 struct Ping1dSetPingInterval { std::uint16_t ping_interval = 0; };  // ms
 struct Ping1dSetGainSetting { std::uint8_t gain_setting = 0; };
 struct Ping1dSetPingEnable { std::uint8_t ping_enabled = 0; };
+struct Ping1dFirmwareVersion {
+  std::uint8_t device_type = 0, device_model = 0;
+  std::uint16_t firmware_version_major = 0, firmware_version_minor = 0;
+};
+struct Ping1dDeviceId { std::uint8_t device_id = 0; };
+struct Ping1dVoltage5 { std::uint16_t voltage_5 = 0; };  // mV
 struct Ping1dSpeedOfSound { std::uint32_t speed_of_sound = 0; };  // mm/s
+struct Ping1dRange { std::uint32_t scan_start = 0, scan_length = 0; };  // mm
+struct Ping1dModeAuto { std::uint8_t mode_auto = 0; };
+struct Ping1dPingInterval { std::uint16_t ping_interval = 0; };  // ms
+struct Ping1dGainSetting { std::uint32_t gain_setting = 0; };  // a u32 here, a u8 in set_gain_setting
+struct Ping1dTransmitDuration { std::uint16_t transmit_duration = 0; };  // us
+struct Ping1dGeneralInfo {
+  std::uint16_t firmware_version_major = 0, firmware_version_minor = 0;
+  std::uint16_t voltage_5 = 0;      // mV
+  std::uint16_t ping_interval = 0;  // ms
+  std::uint8_t gain_setting = 0, mode_auto = 0;
+};
+struct Ping1dProcessorTemperature { std::uint16_t processor_temperature = 0; };  // cdegC
+struct Ping1dPcbTemperature { std::uint16_t pcb_temperature = 0; };  // cdegC
+struct Ping1dPingEnable { std::uint8_t ping_enabled = 0; };
 struct Ping1dDistanceSimple { std::uint32_t distance = 0; std::uint8_t confidence = 0; };
 struct Ping1dDistance {
   std::uint32_t distance = 0;         // mm
@@ -148,8 +180,11 @@ struct Unknown { std::uint16_t message_id = 0; std::span<const std::uint8_t> pay
 using Message =
     std::variant<Ack, Nack, AsciiText, DeviceInformation, ProtocolVersion, GeneralRequest,
                  Ping1dSetDeviceId, Ping1dSetRange, Ping1dSetSpeedOfSound, Ping1dSetModeAuto,
-                 Ping1dSetPingInterval, Ping1dSetGainSetting, Ping1dSetPingEnable, Ping1dSpeedOfSound,
-                 Ping1dDistanceSimple, Ping1dDistance, Ping1dProfile, Ping1dContinuousStart,
+                 Ping1dSetPingInterval, Ping1dSetGainSetting, Ping1dSetPingEnable, Ping1dFirmwareVersion,
+                 Ping1dDeviceId, Ping1dVoltage5, Ping1dSpeedOfSound, Ping1dRange, Ping1dModeAuto,
+                 Ping1dPingInterval, Ping1dGainSetting, Ping1dTransmitDuration, Ping1dGeneralInfo,
+                 Ping1dDistanceSimple, Ping1dDistance, Ping1dProcessorTemperature, Ping1dPcbTemperature,
+                 Ping1dPingEnable, Ping1dProfile, Ping1dContinuousStart,
                  Ping1dContinuousStop, Ping360DeviceData, Ping360AutoDeviceData, Ping360Reset,
                  Ping360Transducer, Ping360AutoTransmit, Ping360MotorOff, Unknown>;
 

@@ -25,7 +25,7 @@ struct Ping360DeviceOptions {
   double overhead_s = 0.034;         // processing and sending a profile, beyond moving and listening
   double response_s = 0.001;         // answering a request that needs no ping
   // Firmware 3.3.1 or later streams auto_transmit; 3.1 (Ping Viewer's "legacy") does not.
-  io::ping::DeviceInformation identity{2, 1, 3, 3, 1, 0};
+  io::ping::DeviceInformation identity{2, 67, 3, 3, 1, 0};  // revision 67, as real Ping360s report
   std::size_t max_queued_requests = 8;  // transducer requests waiting behind a ping in progress
 };
 std::vector<std::string> validate(const Ping360DeviceOptions& options);  // empty = valid
@@ -44,6 +44,8 @@ class Ping360Device {
   Ping360Device(const Ping360DeviceOptions& options, double speed_of_sound_m_s, std::uint64_t seed);
   // A message from the host, arrived at t_s.
   void receive(const io::ping::Message& message, double t_s);
+  // True for the ids a request may ask for: an empty message of such an id is a (legacy) request.
+  static bool answers(std::uint16_t id);
   // The next time advance() has something to do, or +infinity.
   double next_event_s() const;
   // Does what is due by t_s: pings transmitted at or before it are rendered at `pose`.
@@ -96,6 +98,7 @@ class Ping360Device {
   std::vector<std::uint8_t> data_;     // the last profile sent
   std::vector<std::uint8_t> scratch_;  // a frozen device renders here and sends data_
   std::optional<io::ping::Ping360DeviceData> last_;
+  std::optional<io::ping::Ping360AutoDeviceData> last_auto_;  // its data left empty: data_ holds it
   std::vector<DeviceReply> immediate_;  // answers to requests, due at their time
   bool frozen_ = false;
 };

@@ -58,7 +58,20 @@ class ArduSubModel {
 
  private:
   std::vector<io::mavlink::Message> command(const io::mavlink::CommandLong& c, double t_s);
-  std::vector<io::mavlink::Message> parameter(std::string_view name, int index) const;
+  // A parameter as ArduSub names it, and the option it writes (none: read-only here).
+  struct Param {
+    const char* name;
+    float value;
+    std::uint8_t type;  // MAV_PARAM_TYPE
+    double* option = nullptr;
+    double scale = 1.0;  // option = value / scale
+  };
+  static constexpr std::size_t kParams = 7;
+  std::array<Param, kParams> params();
+  io::mavlink::Message param_value(const Param& p, std::size_t index) const;
+  std::vector<io::mavlink::Message> parameter(std::string_view name, int index);
+  std::vector<io::mavlink::Message> all_parameters();
+  std::vector<io::mavlink::Message> set_parameter(const io::mavlink::ParamSet& set);
   std::vector<io::mavlink::Message> set_mode(std::uint32_t mode, std::uint16_t acked_command);
   void manual_control(const io::mavlink::ManualControl& m, double t_s);
   void arm(bool on);
