@@ -84,7 +84,7 @@ std::string watchdog_text(const core::LiveDecision& d) {
     case R::TelemetrySilent:
     case R::LowConfidence:
     case R::WallClose:
-      return "HOLDING: " + std::string(core::to_string(d.reason)) + " (r resumes)";
+      return "HOLDING: " + std::string(core::to_string(d.reason)) + " (resumes once clear; r now)";
     default:
       return "ok";
   }
@@ -125,9 +125,14 @@ std::vector<std::string> status_screen(const pipeline::LiveStatus& s, const Rate
                            age(s.t_s, s.inputs.last_ping360_s)));
   lines.push_back(link_row("Ping1D", s.ping1d_link, s.ping1d_up, rates.readings_hz, "readings",
                            age(s.t_s, s.inputs.last_ping1d_s)));
-  lines.push_back(v.heartbeat_s ? format("vehicle  %s  %s  depth %.2f m", v.armed ? "ARMED" : "disarmed",
-                                         mode_name(v.mode).c_str(), v.depth_m.value_or(0.0))
-                                : std::string("vehicle  no heartbeat"));
+  if (!v.heartbeat_s)
+    lines.push_back("vehicle  no heartbeat");
+  else if (!s.mavlink_up)  // its last state is no longer news: say how old it is
+    lines.push_back(format("vehicle  LOST: no heartbeat for %.0f s (last seen %s)", s.t_s - *v.heartbeat_s,
+                           v.armed ? "armed" : "disarmed"));
+  else
+    lines.push_back(format("vehicle  %s  %s  depth %.2f m", v.armed ? "ARMED" : "disarmed",
+                           mode_name(v.mode).c_str(), v.depth_m.value_or(0.0)));
   const Eigen::Vector2d sd = est ? Eigen::Vector2d(s.estimate->track.output.control_variance_m2.cwiseSqrt())
                                  : Eigen::Vector2d::Zero();
   lines.push_back(est ? format("centre   x %+6.3f m  z %+6.3f m  sd %.0f/%.0f mm  confidence %.2f", e.x(),
@@ -158,7 +163,10 @@ std::string status_line(const pipeline::LiveStatus& s, bool dry_run) {
                 s.decision.reason == core::LiveReason::None
                     ? ""
                     : std::string(core::to_string(s.decision.reason)).c_str(),
-                v.heartbeat_s ? (v.armed ? "ARMED" : "disarmed") : "no vehicle",
+                !v.heartbeat_s  ? "no vehicle"
+                : !s.mavlink_up ? "LOST"
+                : v.armed       ? "ARMED"
+                                : "disarmed",
                 v.heartbeat_s ? std::to_string(v.mode).c_str() : "-", v.depth_m.value_or(0.0),
                 est ? "ok" : "--", e.x(), e.y(), s.command.weight_x, s.command.weight_z, s.sticks.x,
                 s.sticks.y, s.sticks.z, s.sticks.r, s.distance_m, s.profiles, s.readings, s.commands_sent);

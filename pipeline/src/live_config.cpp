@@ -84,7 +84,9 @@ void read_sticks_and_watchdog(const io::ConfigFile& config, LiveOptions& o,
                                    {"max_run_s", &v.max_run_s},
                                    {"max_distance_m", &v.max_distance_m},
                                    {"max_depth_excursion_m", &v.max_depth_excursion_m},
-                                   {"stop_neutral_s", &v.stop_neutral_s}})
+                                   {"stop_neutral_s", &v.stop_neutral_s},
+                                   {"auto_resume_s", &v.auto_resume_s},
+                                   {"vehicle_lost_s", &v.vehicle_lost_s}})
     w.read(key, *field);
   w.add_errors(core::validate(v));
   w.append_errors_to(errors);

@@ -19,7 +19,7 @@ namespace mav = io::mavlink;
 namespace ping = io::ping;
 
 constexpr double kArmDelay_s = 0.5;      // neutral sticks flow this long before the arm
-constexpr double kHeartbeatAge_s = 3.0;  // the link shows DOWN after this long without a heartbeat
+constexpr double kHeartbeatAge_s = 3.0;  // a link shows DOWN after this long without a message
 // Full thrust from rest in 0.2 s at the most; the 50 seeds' commands never step faster (same results).
 constexpr double kLiveCommandRate_per_s = 5.0;
 // Lateral gains well under the estimate's rate: it learns the sides twice a 3.8 s turn, a turn late.
@@ -344,6 +344,7 @@ void LiveLoop::poll(double t_s) {
   r.last_ping360_s = s.last_ping360_s;
   r.last_ping1d_s = s.last_ping1d_s;
   r.last_wall_range_s = s.last_wall_range_s;
+  r.last_heartbeat_s = s.mav.state().heartbeat_s;
   r.last_telemetry_s =
       s.attitude_s && s.depth_s ? std::optional(std::min(*s.attitude_s, *s.depth_s)) : std::nullopt;
   if (const auto& e = s.estimator.last(); e && e->track.output.estimate.initialised) {
@@ -358,8 +359,10 @@ void LiveLoop::poll(double t_s) {
   s.status.inputs = r;
   const auto& heartbeat_s = s.mav.state().heartbeat_s;  // ArduSub's come at 1 Hz
   s.status.mavlink_up = s.mav.link().connected() && heartbeat_s && t_s - *heartbeat_s <= kHeartbeatAge_s;
-  s.status.ping360_up = s.p360.link().connected();
-  s.status.ping1d_up = s.p1d.link().connected();
+  // A link is up while its device speaks: a udpout link is always "connected", a dead sonar is not up.
+  auto speaking = [&](const std::optional<double>& last) { return last && t_s - *last <= kHeartbeatAge_s; };
+  s.status.ping360_up = s.p360.link().connected() && speaking(s.last_ping360_s);
+  s.status.ping1d_up = s.p1d.link().connected() && speaking(s.last_ping1d_s);
   const core::LiveState state = s.status.decision.state;
   if ((state == core::LiveState::Stopping || state == core::LiveState::Stopped) && !s.sonar_stopped) {
     s.p360.stop(t_s);

@@ -64,6 +64,38 @@ TEST(LiveClosedLoop, EachWatchdogBringsTheThrustToNeutralWithin200ms) {
   }
 }
 
+// A hold that the operator did not ask for ends by itself once its cause has cleared for 1 s: a 2 s
+// Ping360 dropout holds from its 1 s timeout and drives again by itself, the hold under 3 s.
+TEST(LiveClosedLoop, AWatchdogHoldEndsByItselfOnceItsCauseClears) {
+  sim::EmulatorOptions w = world("straight.toml", 1);
+  w.faults = {*sim::parse_fault("dropout:ping360,start=12,duration=2")};
+  Rig rig(w, [](LiveOptions& o) { o.supervisor.wall_clearance_m = 0.0; });
+  rig.run_until([&] { return rig.t > 12.0; }, 60.0);
+  rig.run_until([&] { return rig.live->status().decision.state == core::LiveState::Holding; }, 20.0);
+  EXPECT_EQ(rig.live->status().decision.reason, core::LiveReason::Ping360Silent);
+  const double held = rig.t;
+  rig.run_until([&] { return rig.live->status().decision.state == core::LiveState::Running; }, 30.0);
+  std::printf("dropout 12-14 s: held at %.2f s, driving again at %.2f s\n", held, rig.t);
+  EXPECT_EQ(rig.live->status().decision.state, core::LiveState::Running);
+  EXPECT_LT(rig.t - held, 3.0) << "a hold nobody asked for lasted 3 s or more";
+  rig.run_until([&] { return !rig.sticks_neutral(); }, 30.0);
+  EXPECT_FALSE(rig.sticks_neutral());
+}
+
+// The vehicle gone (no MAVLink from 12 s): the links say DOWN, and 5 s after the last heartbeat the
+// run stops by itself, not at its time limit.
+TEST(LiveClosedLoop, ALostVehicleShowsDownAndEndsTheRun) {
+  sim::EmulatorOptions w = world("straight.toml", 1);
+  w.faults = {*sim::parse_fault("loss:mavlink,start=12,probability=1")};
+  Rig rig(w, [](LiveOptions& o) { o.supervisor.wall_clearance_m = 0.0; });
+  rig.run_until([&] { return rig.live->finished(); }, 30.0);
+  std::printf("vehicle silent from 12 s: run ended at %.2f s\n", rig.t);
+  EXPECT_TRUE(rig.live->finished());
+  EXPECT_EQ(rig.live->status().decision.reason, core::LiveReason::VehicleLost);
+  EXPECT_FALSE(rig.live->status().mavlink_up);
+  EXPECT_LT(rig.t, 12.0 + 5.0 + 1.5);
+}
+
 // A blind Ping360 still answers: its profiles have no wall, and 1.5 s after the last range the
 // vehicle is neutral (the first_return track coasts on noise in its gate for a second or so first).
 TEST(LiveClosedLoop, ABlindSonarGoesToNeutralWithin200msOfItsLastWallRange) {

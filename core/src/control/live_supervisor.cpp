@@ -17,8 +17,11 @@ std::vector<std::string> validate(const LiveSupervisorOptions& o) {
                                 {"max_run_s", o.max_run_s},
                                 {"max_distance_m", o.max_distance_m},
                                 {"max_depth_excursion_m", o.max_depth_excursion_m},
-                                {"stop_neutral_s", o.stop_neutral_s}})
+                                {"stop_neutral_s", o.stop_neutral_s},
+                                {"vehicle_lost_s", o.vehicle_lost_s}})
     check.rule(name, v, std::isfinite(v) && v > 0.0, "> 0");
+  check.rule("auto_resume_s", o.auto_resume_s, std::isfinite(o.auto_resume_s) && o.auto_resume_s >= 0.0,
+             ">= 0 (0: only the operator resumes)");
   check.rule("confidence_floor", o.confidence_floor,
              std::isfinite(o.confidence_floor) && o.confidence_floor >= 0.0 && o.confidence_floor < 1.0,
              "in [0, 1)");
@@ -78,6 +81,8 @@ std::string_view to_string(LiveReason r) {
       return "SYSID_MYGCS is not our sysid";
     case LiveReason::NoVehicle:
       return "no autopilot answered";
+    case LiveReason::VehicleLost:
+      return "vehicle lost: no heartbeat";
   }
   return "?";
 }
@@ -156,6 +161,21 @@ LiveReason LiveSupervisor::tripped(const LiveReadings& r) {
   return LiveReason::None;
 }
 
+// A watchdog hold names the cause that holds now, and ends once that has been clear for
+// auto_resume_s (the sensors may come back one after another).
+void LiveSupervisor::hold_or_resume(const LiveReadings& r) {
+  if (const LiveReason why = tripped(r); why != LiveReason::None) {
+    reason_ = why;
+    clear_since_s_.reset();
+    return;
+  }
+  if (!clear_since_s_) clear_since_s_ = r.t_s;
+  if (options_.auto_resume_s > 0.0 && r.t_s - *clear_since_s_ >= options_.auto_resume_s) {
+    state_ = LiveState::Running;
+    reason_ = LiveReason::None;
+  }
+}
+
 LiveDecision LiveSupervisor::update(const LiveReadings& r) {
   // The limits end the run from any driving or held state: neutral, then disarm.
   const bool started =
@@ -165,11 +185,17 @@ LiveDecision LiveSupervisor::update(const LiveReadings& r) {
     stop(r.t_s);
     reason_ = r.t_s - start_s_ > options_.max_run_s ? LiveReason::RunTime : LiveReason::Distance;
   }
+  if (started && r.last_heartbeat_s && r.t_s - *r.last_heartbeat_s > options_.vehicle_lost_s) {
+    stop(r.t_s);
+    reason_ = LiveReason::VehicleLost;
+  }
+  if (state_ == LiveState::Holding) hold_or_resume(r);
   if (state_ == LiveState::Running) {
     if (const LiveReason why = tripped(r); why != LiveReason::None) {
       state_ = LiveState::Holding;
       reason_ = why;
       held_s_ = r.t_s;
+      clear_since_s_.reset();
     }
   }
   if (state_ == LiveState::Stopping && (disarm_pending_ || r.t_s - stop_s_ >= options_.stop_neutral_s)) {

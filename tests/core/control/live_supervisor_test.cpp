@@ -1,5 +1,6 @@
-// The live supervisor: each watchdog sends a running loop to neutral with its reason, only the operator
-// resumes it, the limits stop the run, a stop is neutral then one disarm, a second stop disarms at once.
+// The live supervisor: each watchdog sends a running loop to neutral with its reason until the cause has
+// cleared or the operator resumes, the limits and a lost vehicle stop the run, a stop is neutral then one
+// disarm, a second stop disarms at once.
 #include "pipescan/core/control/live_supervisor.h"
 
 #include <gtest/gtest.h>
@@ -10,7 +11,7 @@ namespace {
 LiveReadings healthy(double t) {
   LiveReadings r;
   r.t_s = t;
-  r.last_ping360_s = r.last_wall_range_s = r.last_ping1d_s = r.last_telemetry_s = t;
+  r.last_ping360_s = r.last_wall_range_s = r.last_ping1d_s = r.last_telemetry_s = r.last_heartbeat_s = t;
   r.confidence = 0.9;
   r.wall_clearance_m = 0.02;
   r.depth_m = 2.0;
@@ -51,6 +52,45 @@ TEST(LiveSupervisor, EachWatchdogHoldsNeutralWithItsReasonUntilTheOperatorResume
     s.resume(6.1);
     EXPECT_TRUE(s.update(healthy(6.2)).drive);
   }
+}
+
+// A watchdog hold ends by itself once its cause has been clear for auto_resume_s, naming meanwhile
+// the cause that holds now; an operator's pause never ends by itself; 0 leaves it to the operator.
+TEST(LiveSupervisor, AWatchdogHoldResumesOnceItsCauseHasCleared) {
+  LiveSupervisor s;  // auto_resume_s 1 s
+  s.start(0.0);
+  LiveReadings blind = healthy(5.0);
+  blind.last_wall_range_s = 3.0;
+  EXPECT_EQ(s.update(blind).reason, LiveReason::NoWallRange);
+  LiveReadings silent = healthy(5.5);
+  silent.last_ping1d_s = 4.0;  // another cause while held: the status names it
+  EXPECT_EQ(s.update(silent).reason, LiveReason::Ping1dSilent);
+  EXPECT_FALSE(s.update(healthy(6.0)).drive);
+  EXPECT_FALSE(s.update(healthy(6.9)).drive);
+  const LiveDecision back = s.update(healthy(7.05));
+  EXPECT_TRUE(back.drive);
+  EXPECT_EQ(back.reason, LiveReason::None);
+  s.pause(8.0);
+  EXPECT_FALSE(s.update(healthy(20.0)).drive) << "an operator's pause resumed by itself";
+  LiveSupervisorOptions manual;
+  manual.auto_resume_s = 0.0;
+  LiveSupervisor m(manual);
+  m.start(0.0);
+  m.update(blind);
+  EXPECT_FALSE(m.update(healthy(30.0)).drive);
+}
+
+// The vehicle gone (no heartbeat for vehicle_lost_s): the run stops, neutral then the disarm.
+TEST(LiveSupervisor, ALostVehicleStopsTheRun) {
+  LiveSupervisor s;
+  s.start(0.0);
+  LiveReadings gone = healthy(10.0);
+  gone.last_heartbeat_s = 4.9;
+  const LiveDecision d = s.update(gone);
+  EXPECT_FALSE(d.drive);
+  EXPECT_EQ(d.reason, LiveReason::VehicleLost);
+  EXPECT_TRUE(s.update(healthy(10.2)).disarm);
+  EXPECT_EQ(s.state(), LiveState::Stopped);
 }
 
 // Held for a close wall: back off while the clearance is within the margin past the watchdog's, for

@@ -68,7 +68,8 @@ struct LiveStatus {
   std::size_t profiles = 0, readings = 0, telemetry = 0, commands_sent = 0;  // telemetry: depth, attitude
   core::LiveReadings inputs;  // what the watchdogs were given: the last profile, reading, telemetry
   std::string mavlink_link, ping360_link, ping1d_link;             // what the links are ("discover" resolved)
-  bool mavlink_up = false, ping360_up = false, ping1d_up = false;  // ByteLink::connected()
+  // connected, and a heartbeat, profile or reading within the last 3 s
+  bool mavlink_up = false, ping360_up = false, ping1d_up = false;
 };
 
 class LiveLoop {

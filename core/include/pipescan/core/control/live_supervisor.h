@@ -1,9 +1,9 @@
 #pragma once
 // What the live module may do at each instant: drive the controller's commands, hold neutral, or
 // disarm. The operator starts, pauses, resumes and stops; watchdogs (a silent sensor or telemetry, an
-// estimate without confidence, a wall too close, the depth excursion) send it to neutral until the
-// operator resumes; the run-time and distance limits stop it. A stop holds neutral briefly, then
-// disarms; a second stop disarms at once. Pure: times and readings in, a decision out.
+// estimate without confidence, a wall too close, the depth excursion) hold neutral, naming the cause
+// that holds now, until it has cleared for auto_resume_s or the operator resumes; the limits and a
+// lost vehicle stop the run. A stop is neutral briefly, then a disarm; a second stop disarms at once.
 #include <optional>
 #include <string>
 #include <string_view>
@@ -14,10 +14,10 @@
 namespace pipescan::core {
 
 struct LiveSupervisorOptions {
-  double ping360_timeout_s = 1.0;    // no Ping360 profile for this long: neutral
+  double ping360_timeout_s = 1.0;     // no Ping360 profile for this long: neutral
   double wall_range_timeout_s = 1.5;  // profiles, but none with a wall range (a blind sonar): neutral
-  double ping1d_timeout_s = 1.0;     // no Ping1D reading
-  double telemetry_timeout_s = 0.5;  // no depth or attitude from the autopilot
+  double ping1d_timeout_s = 1.0;      // no Ping1D reading
+  double telemetry_timeout_s = 0.5;   // no depth or attitude from the autopilot
   // The estimate's confidence w = 1 / (1 + sigma^2 / confidence_scale_m2), the smaller of x and z: 4e-4
   // m^2 gives 0.5 at a 2 cm sd, so the 0.2 floor is a 4 cm sd (the hull clears a 46 cm pipe by 19 mm;
   // the paper's scale, 1 m^2, never falls below 0.5 in a pipe). Below the floor for the grace: neutral.
@@ -35,6 +35,10 @@ struct LiveSupervisorOptions {
   double max_distance_m = 100.0;
   double max_depth_excursion_m = 0.5;  // from the depth at the start
   double stop_neutral_s = 0.1;         // neutral sticks for this long, then disarm
+  // A watchdog hold whose cause has stayed clear this long resumes by itself; 0: only the operator
+  // resumes. An operator's pause never resumes by itself.
+  double auto_resume_s = 1.0;
+  double vehicle_lost_s = 5.0;  // no heartbeat this long: the vehicle is lost and the run stops
 };
 std::vector<std::string> validate(const LiveSupervisorOptions& options);  // empty = valid
 
@@ -53,7 +57,8 @@ enum class LiveReason {
   DepthExcursion,
   SecondStop,
   NotOurGcs,
-  NoVehicle
+  NoVehicle,
+  VehicleLost
 };
 std::string_view to_string(LiveState state);
 std::string_view to_string(LiveReason reason);
@@ -63,9 +68,10 @@ struct LiveReadings {
   double t_s = 0.0;
   std::optional<double> last_ping360_s, last_ping1d_s, last_telemetry_s;
   std::optional<double> last_wall_range_s;  // the last Ping360 profile with a wall range
-  std::optional<double> confidence;  // min(w_x, w_z) of the latest estimate; none before the first one
-  std::optional<double> wall_clearance_m;  // nearest wall point to the hull
-  double distance_m = 0.0;                 // along the pipe since the start
+  std::optional<double> last_heartbeat_s;   // the autopilot's last HEARTBEAT
+  std::optional<double> confidence;         // min(w_x, w_z) of the latest estimate; none before the first one
+  std::optional<double> wall_clearance_m;   // nearest wall point to the hull
+  double distance_m = 0.0;                  // along the pipe since the start
   std::optional<double> depth_m;
 };
 
@@ -101,7 +107,9 @@ class LiveSupervisor {
   LiveReason reason_ = LiveReason::None;
   double start_s_ = 0.0, stop_s_ = 0.0;
   std::optional<double> start_depth_m_, low_confidence_since_s_;
-  double held_s_ = 0.0;  // when the last watchdog tripped
+  double held_s_ = 0.0;                  // when the last watchdog tripped
+  std::optional<double> clear_since_s_;  // a watchdog hold's cause has been clear since then
+  void hold_or_resume(const LiveReadings& r);
   bool disarm_pending_ = false, disarm_sent_ = false;
 };
 
