@@ -86,7 +86,8 @@ void read_sticks_and_watchdog(const io::ConfigFile& config, LiveOptions& o,
                                    {"max_depth_excursion_m", &v.max_depth_excursion_m},
                                    {"stop_neutral_s", &v.stop_neutral_s},
                                    {"auto_resume_s", &v.auto_resume_s},
-                                   {"vehicle_lost_s", &v.vehicle_lost_s}})
+                                   {"vehicle_lost_s", &v.vehicle_lost_s},
+                                   {"no_wall_stop_s", &v.no_wall_stop_s}})
     w.read(key, *field);
   w.add_errors(core::validate(v));
   w.append_errors_to(errors);

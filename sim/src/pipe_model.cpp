@@ -215,6 +215,8 @@ Eigen::Vector3d PipeModel::centre_world_m(double s) const {
 }
 
 double PipeModel::implicit_m(const Eigen::Vector3d& p) const {
+  // Past an open end, water: as far from a wall as the pipe's radius, so the ray march strides on.
+  if (options_.open_far_end && p.y() > options_.length_m) return -options_.radius_m;
   const Eigen::Vector2d c = centreline_m(p.y());
   const double dx = p.x() - c.x();
   const double dz = p.z() - c.y();

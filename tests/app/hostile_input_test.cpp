@@ -48,12 +48,14 @@ std::vector<std::string> spools_in(const fs::path& tmp) {
   return left;
 }
 
-// A Ping360 log of `pings` profiles (1 m, 200 samples), angle k * step, every `bad_every`-th at 65535.
-void write_log(const fs::path& file, int pings, int step, int bad_every = 0, std::uint16_t period = 80) {
+// A Ping360 log of `pings` profiles (1 m, 200 samples), angle k * step, every `bad_every`-th at 65535;
+// silent: every sample 0 (a receiver that hears nothing).
+void write_log(const fs::path& file, int pings, int step, int bad_every = 0, std::uint16_t period = 80,
+               bool silent = false) {
   auto writer = pipescan::io::pingviewer::LogWriter::create(file, {});
   ASSERT_TRUE(writer);
-  std::vector<std::uint8_t> samples(200, 10);
-  for (std::size_t k = 60; k < 70; ++k) samples[k] = 200;  // a wall at 0.3 m
+  std::vector<std::uint8_t> samples(200, silent ? 0 : 10);
+  for (std::size_t k = 60; k < 70 && !silent; ++k) samples[k] = 200;  // a wall at 0.3 m
   for (int k = 0; k < pings; ++k) {
     pipescan::io::ping::Ping360DeviceData d;
     d.angle = bad_every && k % bad_every == 0 ? 65535 : static_cast<std::uint16_t>((k * step) % 400);
@@ -280,7 +282,8 @@ TEST(HostileInput, AnInspectionThatMeasuredNothingHasFailed) {
   write_log(dir / "one.bin", 1, 10);
   write_log(dir / "seven.bin", 7, 10);
   write_log(dir / "period0.bin", 800, 10, 0, 0);
-  for (const char* log : {"one", "seven", "period0"}) {
+  write_log(dir / "zeros.bin", 800, 10, 0, 80, true);
+  for (const char* log : {"one", "seven", "period0", "zeros"}) {
     const Process r = run_pipescan("inspect " + quote((dir / (std::string(log) + ".bin")).string()) +
                                    " --out " + quote((dir / log).string()));
     EXPECT_EQ(r.status, 1) << log << ": " << r.err;

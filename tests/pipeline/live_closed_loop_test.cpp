@@ -96,6 +96,31 @@ TEST(LiveClosedLoop, ALostVehicleShowsDownAndEndsTheRun) {
   EXPECT_LT(rig.t, 12.0 + 5.0 + 1.5);
 }
 
+// Out of the pipe's open end no beam finds a wall: the run stops by itself, not at its time limit.
+// It is late: in open water the detector still finds a "wall" in some noise profiles (0.4-0.7 m), so
+// the 5 s without one come 4 m past the end (measured: past the end at 16.7 s, stopped at 43 s).
+TEST(LiveClosedLoop, StopsByItselfOutOfThePipesEnd) {
+  sim::EmulatorOptions w = world("straight.toml", 1);
+  w.pipe.length_m = 8.0;
+  w.pipe.open_far_end = true;
+  Rig rig(w, [](LiveOptions& o) { o.supervisor.wall_clearance_m = 0.0; });
+  double end_s = -1.0;
+  rig.run_until(
+      [&] {
+        if (end_s < 0.0 && rig.emu->world().station_m() > 8.0) end_s = rig.t;
+        return rig.live->finished();
+      },
+      120.0);
+  const double station = rig.emu->world().station_m();
+  std::printf("an 8 m pipe with an open end: past it at %.1f s, stopped at %.1f s at station %.2f m\n", end_s,
+              rig.t, station);
+  EXPECT_TRUE(rig.live->finished());
+  EXPECT_EQ(rig.live->status().decision.reason, core::LiveReason::NoWallAnywhere);
+  EXPECT_GT(station, 8.0);
+  EXPECT_LT(station, 8.0 + 6.0) << "drove on long past the end";
+  EXPECT_LT(rig.t, 60.0);
+}
+
 // A blind Ping360 still answers: its profiles have no wall, and 1.5 s after the last range the
 // vehicle is neutral (the first_return track coasts on noise in its gate for a second or so first).
 TEST(LiveClosedLoop, ABlindSonarGoesToNeutralWithin200msOfItsLastWallRange) {
@@ -125,6 +150,7 @@ TEST(LiveClosedLoop, AnEstimateBelowTheConfidenceFloorGoesToNeutralAfterItsGrace
   Rig rig(w, [](LiveOptions& o) {
     o.supervisor.wall_clearance_m = 0.0;
     o.supervisor.wall_range_timeout_s = 1000.0;
+    o.supervisor.no_wall_stop_s = 2000.0;
   });
   rig.run_until([&] { return rig.t > 12.0; }, 60.0);
   ASSERT_FALSE(rig.sticks_neutral());

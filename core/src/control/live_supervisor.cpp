@@ -20,6 +20,9 @@ std::vector<std::string> validate(const LiveSupervisorOptions& o) {
                                 {"stop_neutral_s", o.stop_neutral_s},
                                 {"vehicle_lost_s", o.vehicle_lost_s}})
     check.rule(name, v, std::isfinite(v) && v > 0.0, "> 0");
+  check.rule("no_wall_stop_s", o.no_wall_stop_s,
+             std::isfinite(o.no_wall_stop_s) && o.no_wall_stop_s > o.wall_range_timeout_s,
+             "> wall_range_timeout_s (the hold comes first)");
   check.rule("auto_resume_s", o.auto_resume_s, std::isfinite(o.auto_resume_s) && o.auto_resume_s >= 0.0,
              ">= 0 (0: only the operator resumes)");
   check.rule("confidence_floor", o.confidence_floor,
@@ -83,6 +86,8 @@ std::string_view to_string(LiveReason r) {
       return "no autopilot answered";
     case LiveReason::VehicleLost:
       return "vehicle lost: no heartbeat";
+    case LiveReason::NoWallAnywhere:
+      return "no wall in any beam: the pipe's end, or a blind sonar";
   }
   return "?";
 }
@@ -188,6 +193,9 @@ LiveDecision LiveSupervisor::update(const LiveReadings& r) {
   if (started && r.last_heartbeat_s && r.t_s - *r.last_heartbeat_s > options_.vehicle_lost_s) {
     stop(r.t_s);
     reason_ = LiveReason::VehicleLost;
+  } else if (started && r.t_s - r.last_wall_range_s.value_or(start_s_) > options_.no_wall_stop_s) {
+    stop(r.t_s);
+    reason_ = LiveReason::NoWallAnywhere;
   }
   if (state_ == LiveState::Holding) hold_or_resume(r);
   if (state_ == LiveState::Running) {

@@ -53,6 +53,7 @@ template <class V>
 void visit(V&& v, PipeOptions& o) {
   v("radius_m", o.radius_m);
   v("length_m", o.length_m);
+  v("open_far_end", o.open_far_end);
   v("drift_lateral_m_per_m", o.drift_lateral_m_per_m);
   v("drift_vertical_m_per_m", o.drift_vertical_m_per_m);
 }

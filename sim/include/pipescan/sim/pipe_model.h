@@ -60,8 +60,10 @@ struct BendOptions {
 struct PipeOptions {
   // Nominal inner radius. Paper: 46 cm diameter pipe -> 0.23 m.
   double radius_m = 0.23;
-  // Length of the pipe; beyond [0, length] the nominal section continues (no open ends).
+  // Length of the pipe; beyond [0, length] the nominal section continues, unless open_far_end: then
+  // past length_m is open water (a culvert's outlet), no wall in any direction.
   double length_m = 40.0;
+  bool open_far_end = false;
   // Steady drift of the axis per metre of station (slopes; keep below ~0.05 for "gentle").
   double drift_lateral_m_per_m = 0.0;
   double drift_vertical_m_per_m = 0.0;

@@ -2,8 +2,9 @@
 // What the live module may do at each instant: drive the controller's commands, hold neutral, or
 // disarm. The operator starts, pauses, resumes and stops; watchdogs (a silent sensor or telemetry, an
 // estimate without confidence, a wall too close, the depth excursion) hold neutral, naming the cause
-// that holds now, until it has cleared for auto_resume_s or the operator resumes; the limits and a
-// lost vehicle stop the run. A stop is neutral briefly, then a disarm; a second stop disarms at once.
+// that holds now, until it has cleared for auto_resume_s or the operator resumes; the limits, a
+// lost vehicle and no wall anywhere (the pipe's end) stop the run. A stop is neutral briefly, then a disarm;
+// a second stop disarms at once.
 #include <optional>
 #include <string>
 #include <string_view>
@@ -39,6 +40,9 @@ struct LiveSupervisorOptions {
   // resumes. An operator's pause never resumes by itself.
   double auto_resume_s = 1.0;
   double vehicle_lost_s = 5.0;  // no heartbeat this long: the vehicle is lost and the run stops
+  // No wall range in any profile this long: out of the pipe's end (or a sonar gone blind): the run
+  // stops. Longer than wall_range_timeout_s, which holds first.
+  double no_wall_stop_s = 5.0;
 };
 std::vector<std::string> validate(const LiveSupervisorOptions& options);  // empty = valid
 
@@ -58,7 +62,8 @@ enum class LiveReason {
   SecondStop,
   NotOurGcs,
   NoVehicle,
-  VehicleLost
+  VehicleLost,
+  NoWallAnywhere
 };
 std::string_view to_string(LiveState state);
 std::string_view to_string(LiveReason reason);
