@@ -137,9 +137,8 @@ int run(const Args& a) {
       return kFailure;
     }
   }
-  return why == pipescan::core::LiveReason::NotOurGcs || why == pipescan::core::LiveReason::NoVehicle
-             ? kFailure
-             : 0;
+  using R = pipescan::core::LiveReason;  // a run the vehicle ended (never ours, or lost) has failed
+  return why == R::NotOurGcs || why == R::NoVehicle || why == R::VehicleLost ? kFailure : 0;
 }
 
 }  // namespace

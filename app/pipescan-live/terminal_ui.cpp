@@ -75,7 +75,7 @@ std::string link_row(const char* name, const std::string& spec, bool up, double 
 }
 
 // The watchdogs' word: ok, or the one that holds the vehicle (the operator and the limits are not theirs).
-std::string watchdog_text(const core::LiveDecision& d) {
+std::string watchdog_text(const core::LiveDecision& d, bool auto_resume) {
   using R = core::LiveReason;
   switch (d.reason) {
     case R::Ping360Silent:
@@ -84,7 +84,9 @@ std::string watchdog_text(const core::LiveDecision& d) {
     case R::TelemetrySilent:
     case R::LowConfidence:
     case R::WallClose:
-      return "HOLDING: " + std::string(core::to_string(d.reason)) + " (resumes once clear; r now)";
+    case R::DepthExcursion:
+      return "HOLDING: " + std::string(core::to_string(d.reason)) +
+             (auto_resume ? " (resumes once clear; r now)" : " (r resumes)");
     default:
       return "ok";
   }
@@ -145,7 +147,7 @@ std::vector<std::string> status_screen(const pipeline::LiveStatus& s, const Rate
              c.sway, c.surge, c.heave, c.yaw, s.backing_off ? "  BACKING OFF" : "", s.sticks.x, s.sticks.y,
              s.sticks.z, s.sticks.r, rates.commands_hz));
   lines.push_back(
-      format("watchdog %s  wall clearance %s", watchdog_text(d).c_str(),
+      format("watchdog %s  wall clearance %s", watchdog_text(d, s.auto_resume).c_str(),
              s.wall_clearance_m ? format("%.0f mm", 1000 * *s.wall_clearance_m).c_str() : "unknown"));
   lines.push_back("keys     s stop   p pause   r resume");
   return lines;

@@ -143,6 +143,7 @@ io::Result<std::unique_ptr<LiveLoop>> LiveLoop::create(const LiveOptions& o, Liv
   impl->recorder = recorder;
   Impl* s = impl.get();
   s->status.mavlink_link = s->mav.link().name();
+  s->status.auto_resume = o.supervisor.auto_resume_s > 0.0;
   s->status.ping360_link = s->p360.link().name();
   s->status.ping1d_link = s->p1d.link().name();
   s->p360.on_message = [s](double t, const ping::Message& m) { s->on_ping360(t, m); };

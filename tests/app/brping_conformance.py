@@ -68,7 +68,8 @@ def ping1d(port):
     profile = p.get_profile()
     check(len(profile["profile_data"]) > 0, "get_profile carries its samples")
     # Setters whose read-back brping can verify.
-    check(p.set_device_id(1), "set_device_id")
+    check(p.set_device_id(2) and p.get_device_id()["device_id"] == 2, "set_device_id(2)")
+    check(p.set_device_id(1), "set_device_id(1)")
     check(p.set_mode_auto(0) and p.get_mode_auto()["mode_auto"] == 0, "set_mode_auto(0)")
     check(p.set_mode_auto(1), "set_mode_auto(1)")
     check(p.set_ping_enable(0) and p.get_ping_enable()["ping_enabled"] == 0, "set_ping_enable(0)")
@@ -102,12 +103,19 @@ def ping360(port):
     check(data and data.angle == 200 and len(data.data) == 600 and data.gain_setting == 1,
           f"transmitAngle(200): {len(data.data) if data else None} samples")
     check(p.transmit() is not None, "transmit()")
-    p.control_auto_transmit(1, 1, 20, 88, 750, 600, 0, 399, 10, 0)
+    p.control_auto_transmit(1, 1, 20, 88, 750, 200, 0, 399, 10, 0)
     got = p.wait_message([2301], 4.0)
     check(got is not None and got.num_steps == 10, "control_auto_transmit streams auto_device_data")
-    check(p.get_auto_device_data() is not None, "get_auto_device_data while auto-transmitting")
+    auto = p.get_auto_device_data()
+    check(auto is not None and auto["number_of_samples"] == len(auto["data"]) == 200,
+          "get_auto_device_data while auto-transmitting: its own samples")
     p.control_motor_off()
+    check(p.wait_message([1], 1.0) is not None, "control_motor_off is acked")
+    check(p.wait_message([2301], 0.5) is None, "and the sweep has stopped")
+    last = p.get_device_data()  # the last asked ping's header with its own samples, not the sweep's
+    check(last is not None and last["number_of_samples"] == len(last["data"]) == 600, "get_device_data after a sweep")
     p.control_reset(0, 0)
+    check(p.wait_message([1], 1.0) is not None, "control_reset is acked")
 
 
 def main():

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <string>
 #include <tuple>
 #include <vector>
 
@@ -45,17 +46,26 @@ TEST(EmulatorGcs, TheParameterListComesWholeAndASetIsEchoedAsArduPilotDoes) {
   EXPECT_EQ(listed.rbegin()->first, 6U);
   EXPECT_EQ(listed.at(3), "JS_GAIN_DEFAULT");
   h.mavlink.clear();
-  h.send_mavlink(param_set("JS_GAIN_DEFAULT", 0.5F));
+  h.send_mavlink(param_set("JS_GAIN_DEFAULT", 0.75F));
   h.send_mavlink(param_set("JS_GAIN_DEFAULT", 9.0F));  // outside JS_GAIN_MIN/MAX: the old value stays
   h.send_mavlink(param_set("NO_SUCH_PARAM", 1.0F));    // ignored in silence
+  h.send_mavlink(param_set("PILOT_SPEED_UP", 55.7F));  // an INT16: stored rounded
+  h.send_mavlink(param_set("SYSID_MYGCS", 250.0F));    // a station takes the sticks
   h.run_for(0.2);
-  const auto echoes = h.mavlink_of<mav::ParamValue>();
-  ASSERT_EQ(echoes.size(), 2U);
-  for (const auto& e : echoes) {
-    EXPECT_EQ(mav::param_name(e.param_id), "JS_GAIN_DEFAULT");
+  std::vector<std::pair<std::string, float>> echoes;
+  for (const auto& e : h.mavlink_of<mav::ParamValue>()) {
     EXPECT_EQ(e.param_index, 65535U);  // -1: a value sent because it changed, not listed
-    EXPECT_FLOAT_EQ(e.param_value, 0.5F);
+    echoes.emplace_back(std::string(mav::param_name(e.param_id)), e.param_value);
   }
+  using E = decltype(echoes)::value_type;
+  EXPECT_EQ(echoes, (std::vector<E>{{"JS_GAIN_DEFAULT", 0.75F},
+                                    {"JS_GAIN_DEFAULT", 0.75F},
+                                    {"PILOT_SPEED_UP", 56.0F},
+                                    {"SYSID_MYGCS", 250.0F}}));
+  h.mavlink.clear();
+  h.send_mavlink(mav::ParamRequestList{0, 0});  // broadcast: ArduPilot's routing takes it too
+  h.run_for(0.2);
+  EXPECT_EQ(h.mavlink_of<mav::ParamValue>().size(), 7U);
 }
 
 TEST(EmulatorGcs, AutopilotVersionIsSentOnRequestAndAcksGoToTheirSender) {

@@ -5,6 +5,9 @@
 #include "pipescan/core/options_check.h"
 
 namespace pipescan::core {
+namespace {
+constexpr double kMinVehicleLost_s = 2.0;  // two of ArduSub's 1 Hz heartbeats
+}  // namespace
 
 std::vector<std::string> validate(const LiveSupervisorOptions& o) {
   detail::OptionsCheck check("LiveSupervisorOptions");
@@ -17,9 +20,11 @@ std::vector<std::string> validate(const LiveSupervisorOptions& o) {
                                 {"max_run_s", o.max_run_s},
                                 {"max_distance_m", o.max_distance_m},
                                 {"max_depth_excursion_m", o.max_depth_excursion_m},
-                                {"stop_neutral_s", o.stop_neutral_s},
-                                {"vehicle_lost_s", o.vehicle_lost_s}})
+                                {"stop_neutral_s", o.stop_neutral_s}})
     check.rule(name, v, std::isfinite(v) && v > 0.0, "> 0");
+  check.rule("vehicle_lost_s", o.vehicle_lost_s,
+             std::isfinite(o.vehicle_lost_s) && o.vehicle_lost_s >= kMinVehicleLost_s,
+             ">= 2 (ArduSub's heartbeat comes at 1 Hz)");
   check.rule("no_wall_stop_s", o.no_wall_stop_s,
              std::isfinite(o.no_wall_stop_s) && o.no_wall_stop_s > o.wall_range_timeout_s,
              "> wall_range_timeout_s (the hold comes first)");
@@ -103,8 +108,8 @@ void LiveSupervisor::start(double t_s) {
   start_s_ = t_s;
 }
 
-void LiveSupervisor::pause(double) {
-  if (state_ != LiveState::Running) return;
+void LiveSupervisor::pause(double) {  // from a hold too: then it never resumes by itself
+  if (state_ != LiveState::Running && state_ != LiveState::Holding) return;
   state_ = LiveState::Paused;
   reason_ = LiveReason::Operator;
 }
@@ -169,8 +174,12 @@ LiveReason LiveSupervisor::tripped(const LiveReadings& r) {
 // A watchdog hold names the cause that holds now, and ends once that has been clear for
 // auto_resume_s (the sensors may come back one after another).
 void LiveSupervisor::hold_or_resume(const LiveReadings& r) {
-  if (const LiveReason why = tripped(r); why != LiveReason::None) {
-    reason_ = why;
+  const LiveReason why = tripped(r);
+  // An estimate under the floor is no clear cause, whatever its grace (which only delays a trip).
+  const bool low = r.confidence && *r.confidence < options_.confidence_floor;
+  if (why != LiveReason::None || low) {
+    if (why == LiveReason::WallClose && reason_ != LiveReason::WallClose) held_s_ = r.t_s;  // back off anew
+    if (why != LiveReason::None) reason_ = why;
     clear_since_s_.reset();
     return;
   }
@@ -190,10 +199,11 @@ LiveDecision LiveSupervisor::update(const LiveReadings& r) {
     stop(r.t_s);
     reason_ = r.t_s - start_s_ > options_.max_run_s ? LiveReason::RunTime : LiveReason::Distance;
   }
-  if (started && r.last_heartbeat_s && r.t_s - *r.last_heartbeat_s > options_.vehicle_lost_s) {
+  const bool still = state_ != LiveState::Stopping;  // one stop a cycle: its neutral comes first
+  if (started && still && r.last_heartbeat_s && r.t_s - *r.last_heartbeat_s > options_.vehicle_lost_s) {
     stop(r.t_s);
     reason_ = LiveReason::VehicleLost;
-  } else if (started && r.t_s - r.last_wall_range_s.value_or(start_s_) > options_.no_wall_stop_s) {
+  } else if (started && still && r.t_s - r.last_wall_range_s.value_or(start_s_) > options_.no_wall_stop_s) {
     stop(r.t_s);
     reason_ = LiveReason::NoWallAnywhere;
   }

@@ -125,12 +125,12 @@ void Ping360Device::answer_request(std::uint16_t id, double t_s) {
                                                now.frequency_khz,
                                                now.samples,
                                                {}});
-    if (last_) d.data = data_;
+    if (last_) d.data = last_data_;
     return reply(at, d, immediate_);
   }
   if (id == ping::id::kPing360AutoDeviceData && last_auto_) {  // the last profile of a sweep
     ping::Ping360AutoDeviceData d = *last_auto_;
-    d.data = data_;
+    d.data = last_auto_data_;
     return reply(at, d, immediate_);
   }
   reply(at, ping::Nack{id, "unsupported request"}, immediate_);
@@ -231,7 +231,8 @@ void Ping360Device::complete(const PipeModel& pipe, const VehiclePose& pose, std
                                   u16(used.number_of_samples),
                                   data};
     last_auto_ = d;
-    last_auto_->data = {};  // a request is answered with data_, as it is then
+    last_auto_data_.assign(data.begin(), data.end());  // its own samples: data_ moves on
+    last_auto_->data = {};
     reply(p.done_s, d, out);
   } else {
     last_ = ping::Ping360DeviceData{1,
@@ -242,7 +243,9 @@ void Ping360Device::complete(const PipeModel& pipe, const VehiclePose& pose, std
                                     u16(used.transmit_frequency_khz),
                                     u16(used.number_of_samples),
                                     data};
+    last_data_.assign(data.begin(), data.end());
     reply(p.done_s, *last_, out);
+    last_->data = {};
   }
   start_next(p.done_s);
 }

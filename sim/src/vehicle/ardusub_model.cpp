@@ -42,6 +42,9 @@ mav::Message text(std::uint8_t severity, std::string_view s) {
   return t;
 }
 
+// A message for this system: addressed to it, or broadcast (0), which ArduPilot's routing takes too.
+bool for_us(std::uint8_t target_system) { return target_system == kThisSystem || target_system == 0; }
+
 // The modes the emulator flies; those that need a position (no DVL in a pipe) are refused.
 bool flyable(std::uint32_t mode) {
   return mode == mav::sub_mode::kManual || mode == mav::sub_mode::kStabilize ||
@@ -107,11 +110,11 @@ std::vector<mav::Message> ArduSubModel::handle(const mav::Message& message, cons
   } else if (const auto* m = std::get_if<mav::ManualControl>(&message)) {
     if (from_gcs && m->target == kThisSystem) manual_control(*m, t_s);  // others are dropped in silence
   } else if (const auto* p = std::get_if<mav::ParamRequestRead>(&message)) {
-    if (p->target_system == kThisSystem) return parameter(mav::param_name(p->param_id), p->param_index);
+    if (for_us(p->target_system)) return parameter(mav::param_name(p->param_id), p->param_index);
   } else if (const auto* l = std::get_if<mav::ParamRequestList>(&message)) {
-    if (l->target_system == kThisSystem) return all_parameters();
+    if (for_us(l->target_system)) return all_parameters();
   } else if (const auto* ps = std::get_if<mav::ParamSet>(&message)) {
-    if (ps->target_system == kThisSystem) return set_parameter(*ps);
+    if (for_us(ps->target_system)) return set_parameter(*ps);
   } else if (const auto* o = std::get_if<mav::RcChannelsOverride>(&message)) {
     if (!from_gcs || o->target_system != kThisSystem) return {};
     const std::array<std::uint16_t, 8> in{o->chan1_raw, o->chan2_raw, o->chan3_raw, o->chan4_raw,
@@ -166,12 +169,20 @@ std::vector<mav::Message> ArduSubModel::all_parameters() {
 // options refuse keeps the old one. An unknown name is ignored in silence.
 std::vector<mav::Message> ArduSubModel::set_parameter(const mav::ParamSet& set) {
   constexpr std::uint16_t kNoIndex = UINT16_MAX;
+  constexpr std::uint8_t kReal32 = 9;
+  constexpr double kInt16Max = 32767.0;
   const std::string_view name = mav::param_name(set.param_id);
   for (const Param& p : params()) {
     if (name != p.name) continue;
-    if (p.option) {
+    // An integer parameter stores the value rounded into its range, as AP_Param's set_float does.
+    const double value = p.type == kReal32
+                             ? set.param_value
+                             : std::clamp(std::round(double{set.param_value}), -kInt16Max, kInt16Max);
+    if (name == "SYSID_MYGCS") {  // the ground station a vehicle takes sticks from
+      if (value >= 1.0 && value <= 255.0) options_.sysid_mygcs = static_cast<std::uint8_t>(value);
+    } else if (p.option) {
       const double before = *p.option;
-      *p.option = set.param_value / p.scale;
+      *p.option = value / p.scale;
       if (!validate(options_).empty()) *p.option = before;
     }
     for (Param& now : params())

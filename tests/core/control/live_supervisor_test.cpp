@@ -77,7 +77,45 @@ TEST(LiveSupervisor, AWatchdogHoldResumesOnceItsCauseHasCleared) {
   LiveSupervisor m(manual);
   m.start(0.0);
   m.update(blind);
-  EXPECT_FALSE(m.update(healthy(30.0)).drive);
+  m.update(healthy(30.0));
+  EXPECT_FALSE(m.update(healthy(40.0)).drive);
+}
+
+// Not clear while the estimate is under the floor, even within its grace; a pause during a hold is
+// the operator's: it never ends by itself.
+TEST(LiveSupervisor, AHoldStaysWhileTheEstimateIsUnderTheFloorOrTheOperatorPaused) {
+  LiveSupervisor s;
+  s.start(0.0);
+  LiveReadings blind = healthy(5.0);
+  blind.last_wall_range_s = 3.0;
+  s.update(blind);
+  for (double t = 6.0; t < 9.0; t += 0.25) {
+    LiveReadings doubtful = healthy(t);
+    doubtful.confidence = 0.1;
+    EXPECT_FALSE(s.update(doubtful).drive) << t;
+  }
+  EXPECT_FALSE(s.update(healthy(9.5)).drive);
+  EXPECT_TRUE(s.update(healthy(10.6)).drive);
+  LiveReadings later = healthy(15.0);
+  later.last_wall_range_s = 13.0;
+  EXPECT_EQ(s.update(later).state, LiveState::Holding);
+  s.pause(15.1);
+  s.update(healthy(16.0));
+  EXPECT_EQ(s.update(healthy(30.0)).state, LiveState::Paused);
+}
+
+// A limit and a lost vehicle in one cycle: one stop, its neutral first, then the disarm.
+TEST(LiveSupervisor, TwoStopsInOneCycleStillGiveTheNeutralFirst) {
+  LiveSupervisorOptions o;
+  o.max_run_s = 10.0;
+  LiveSupervisor s(o);
+  s.start(0.0);
+  LiveReadings late = healthy(10.5);
+  late.last_heartbeat_s = 4.0;
+  const LiveDecision d = s.update(late);
+  EXPECT_EQ(d.state, LiveState::Stopping);
+  EXPECT_FALSE(d.disarm);
+  EXPECT_TRUE(s.update(healthy(10.7)).disarm);
 }
 
 // The vehicle gone (no heartbeat for vehicle_lost_s): the run stops, neutral then the disarm.

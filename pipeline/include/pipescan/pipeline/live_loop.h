@@ -62,6 +62,7 @@ struct LiveStatus {
   std::optional<PingOutput> estimate;
   core::CentringCommand command;
   bool backing_off = false;  // the last command was the push away from a close wall
+  bool auto_resume = true;   // a watchdog hold ends by itself once clear (auto_resume_s > 0)
   core::Sticks sticks;
   double distance_m = 0.0;
   std::optional<double> wall_clearance_m;

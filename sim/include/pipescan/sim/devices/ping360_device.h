@@ -97,8 +97,10 @@ class Ping360Device {
   double busy_until_s_ = 0.0;          // the last ping's profile leaves the device then
   std::vector<std::uint8_t> data_;     // the last profile sent
   std::vector<std::uint8_t> scratch_;  // a frozen device renders here and sends data_
+  // The last profile of each kind, its samples kept apart (its data span left empty).
   std::optional<io::ping::Ping360DeviceData> last_;
-  std::optional<io::ping::Ping360AutoDeviceData> last_auto_;  // its data left empty: data_ holds it
+  std::optional<io::ping::Ping360AutoDeviceData> last_auto_;
+  std::vector<std::uint8_t> last_data_, last_auto_data_;
   std::vector<DeviceReply> immediate_;  // answers to requests, due at their time
   bool frozen_ = false;
 };
