@@ -56,8 +56,9 @@ void add_inspection_options(CLI::App& cli, InspectionArgs& a, bool stations) {
                  "TOML config with [ranges...], [track...] and [inspect...] tables (docs/formats.md)")
       ->check(CLI::ExistingFile);
   if (!stations) return;
-  cli.add_option("--station", a.station, "Station source: constant_speed, known_length, odometer or truth")
-      ->capture_default_str()
+  cli.add_option("--station", a.station,
+                 "Station source: constant_speed, known_length, odometer or truth (default: the session's\n"
+                 "station table, as a live recording names it, else constant_speed)")
       ->check(CLI::IsMember({"constant_speed", "known_length", "odometer", "truth"}));
   cli.add_option("--speed", a.speed_m_s, "constant_speed: forward speed (m/s) from the first ping")
       ->capture_default_str()
@@ -125,7 +126,8 @@ std::optional<pipeline::InspectionOptions> inspection_options(const InspectionAr
       return std::nullopt;
     }
   }
-  core::parse(a.station, o.station.kind);
+  o.given.station = !a.station.empty();
+  core::parse(a.station.empty() ? std::string("constant_speed") : a.station, o.station.kind);
   o.station.speed_m_s = a.speed_m_s;
   if (o.station.kind == core::StationSourceKind::KnownLength) {
     if (!a.length_m || !a.entry_s || !a.exit_s) {

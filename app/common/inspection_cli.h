@@ -21,7 +21,7 @@ struct InspectionArgs {
   std::string telemetry, ping1d, start_time;
   std::optional<double> telemetry_offset_s, ping1d_time_offset_s;
   std::optional<double> speed_of_sound_m_s;  // default io::ping::kDefaultSpeedOfSound_m_s
-  std::string station = "constant_speed";
+  std::string station;  // empty: the session's station table, else constant_speed
   double speed_m_s = 0.25;
   std::optional<double> length_m, entry_s, exit_s;
   std::string station_table;

@@ -22,6 +22,11 @@ void apply_session(const io::Session& session, InspectionOptions& o) {
     o.timeline.speed_of_sound_m_s = *session.metadata.speed_of_sound_m_s;
   if (!o.timeline.start_time_unix_s && !o.timeline.telemetry_offset_s && session.metadata.start_unix_s)
     o.timeline.start_time_unix_s = session.metadata.start_unix_s;
+  if (!o.given.station && session.station_table) {  // what the session knows beats a constant speed
+    o.station.kind = core::StationSourceKind::Odometer;
+    o.station.table = *session.station_table;
+    o.station.note = session.station_note;
+  }
 }
 
 io::Result<ResolvedOptions> resolve(const InspectionOptions& o, bool depth_known) {

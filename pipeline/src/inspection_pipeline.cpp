@@ -154,7 +154,9 @@ const core::StationSource& InspectionPipeline::stations_at_first_ping(double t_s
 }
 
 std::string InspectionPipeline::station_description() const {
-  return stations_ ? stations_->description() : std::string();
+  if (!stations_) return {};
+  const std::string table = station_spec_.table.empty() ? "" : " from " + station_spec_.table.filename().string();
+  return stations_->description() + table + (station_spec_.note.empty() ? "" : " (" + station_spec_.note + ")");
 }
 
 PipelineTotals InspectionPipeline::finish() {

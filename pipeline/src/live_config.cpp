@@ -31,6 +31,7 @@ void read_link_section(const io::ConfigFile& config, LiveOptions& o, std::vector
   s.read("mode", mode);
   o.mode = static_cast<std::uint32_t>(std::max(0, mode));
   s.read("forward_speed_m_s", o.forward_speed_m_s);
+  s.read("forward_time_constant_s", o.forward_time_constant_s);
   s.read("back_off_effort", o.back_off_effort);
   s.append_errors_to(errors);
 }

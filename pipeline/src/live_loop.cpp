@@ -62,6 +62,8 @@ std::vector<std::string> validate(const LiveOptions& o) {
              "in [5, 50] (ArduSub's pilot failsafe wants a steady stream)");
   check.rule("forward_speed_m_s", o.forward_speed_m_s, o.forward_speed_m_s > 0.0 && o.forward_speed_m_s < 3.0,
              "in (0, 3)");
+  check.rule("forward_time_constant_s", o.forward_time_constant_s,
+             o.forward_time_constant_s >= 0.0 && o.forward_time_constant_s < 10.0, "in [0, 10)");
   check.rule("back_off_effort", o.back_off_effort, o.back_off_effort > 0.0 && o.back_off_effort <= 1.0,
              "in (0, 1]");
   check.rule("mode", o.mode,
@@ -92,6 +94,7 @@ struct LiveLoop::Impl {
   double next_param_request_s = 0.0;
   double ping1d_speed_of_sound_m_s = ping::kDefaultSpeedOfSound_m_s;
   double next_command_s = 0.0;
+  double speed_m_s = 0.0;  // the dead reckoning's along-pipe speed
   bool started = false, disarm_due = false, disarm_sent = false, sonar_stopped = false;
   // The latest wall point per clock bin of the beam, and its clearance to the hull.
   struct WallBin {
@@ -250,7 +253,11 @@ void LiveLoop::Impl::command(double t_s) {
     status.command = core::back_off_command(wall->x(), wall->y(), options.back_off_effort);
   const bool drive = status.decision.drive || status.backing_off;
   status.sticks = drive ? core::to_sticks(status.command, options.sticks) : core::kNeutralSticks;
-  if (drive && status.command.forward_enabled) status.distance_m += options.forward_speed_m_s * dt_s;
+  const double target_m_s = drive && status.command.forward_enabled ? options.forward_speed_m_s : 0.0;
+  const double tau_s = options.forward_time_constant_s;
+  const double before_m_s = speed_m_s;
+  speed_m_s = tau_s > 0.0 ? target_m_s + (speed_m_s - target_m_s) * std::exp(-dt_s / tau_s) : target_m_s;
+  status.distance_m += 0.5 * (before_m_s + speed_m_s) * dt_s;  // the lag's speed, trapezoid in time
   const bool send = started && !options.dry_run;
   if (send) {
     if (options.rc_override) {

@@ -49,6 +49,10 @@ io::Result<std::unique_ptr<LiveRecorder>> LiveRecorder::create(const LiveRecordO
   s.metadata.pipe_id = "live";
   s.metadata.nominal_diameter_m = o.pipe_diameter_m;
   s.metadata.notes = "pipescan-live run; controller.csv holds every command cycle";
+  // Its distance_m is the loop's dead reckoning: no odometer, but no motion invented either (a hold
+  // is no distance). The offline tools take their stations from it.
+  s.station_table = o.folder / "controller.csv";
+  s.station_note = "pipescan-live's dead reckoning of its forward commands, holds at zero: an estimate";
   s.metadata.speed_of_sound_m_s = o.speed_of_sound_m_s;
   s.metadata.start_unix_s = o.start_unix_s;
   s.ping360 = o.folder / "ping360.bin";

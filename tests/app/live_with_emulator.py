@@ -10,6 +10,7 @@ watchdogs, keys) and takes p, r and s without Enter.
 Usage: live_with_emulator.py EMULATOR LIVE PIPESCAN WORK_DIR
 """
 import csv
+import json
 import os
 import pty
 import select
@@ -53,7 +54,15 @@ def main():
         r = subprocess.run([pipescan] + command, capture_output=True, text=True, timeout=120)
         assert r.returncode == 0, f"pipescan {command[0]}: {r.stderr[-2000:]}"
     assert os.path.getsize(os.path.join(work, "report", "live", "report.pdf")) > 10000
-    print(f"live drove {moved:.2f} m in {len(running)} command cycles; the session reports")
+    # Stations from the run's own dead reckoning (holds at zero), marked an estimate, not a constant speed.
+    with open(os.path.join(work, "report", "live", "summary.json")) as f:
+        summary = json.load(f)
+    assert "dead reckoning" in summary["settings"]["station_source"], summary["settings"]["station_source"]
+    reckoned = float(rows[-1]["distance_m"])
+    assert summary["length_m"] <= reckoned + 0.5, f"{summary['length_m']} m reported, {reckoned} m reckoned"
+    assert abs(reckoned - moved) <= 0.15 * moved, f"dead reckoning {reckoned:.2f} m, moved {moved:.2f} m"
+    print(f"live drove {moved:.2f} m in {len(running)} command cycles (dead reckoning {reckoned:.2f} m); "
+          "the session reports")
     operator_stops(emulator, live, work)
     terminal_keys(emulator, live, work)
 

@@ -129,9 +129,13 @@ Result<Session> read_session(const std::filesystem::path& folder) {
     if (session.metadata.start_unix_s && !(*session.metadata.start_unix_s >= 0.0))
       clock.add_errors({"session.clock.start_unix_s = " + std::to_string(*session.metadata.start_unix_s) +
                         ": must be a Unix time >= 0"});
+    ConfigSection stations = config->section("session.stations");
+    std::string station_table;
+    stations.read("table", station_table);
+    stations.read("source", session.station_note);
     std::vector<std::string> errors = config->unknown_tables(
-        {"session", "session.files", "session.sonar", "session.clock"});  // [Session], a lost header
-    for (const ConfigSection* section : {&s, &files, &sonar, &clock}) {
+        {"session", "session.files", "session.sonar", "session.clock", "session.stations"});  // [Session]
+    for (const ConfigSection* section : {&s, &files, &sonar, &clock, &stations}) {
       for (auto& e : section->errors()) errors.push_back(std::move(e));
     }
     if (!errors.empty()) return tl::unexpected(located_message(errors.front()));
@@ -141,15 +145,16 @@ Result<Session> read_session(const std::filesystem::path& folder) {
       const auto path = session.folder / name;
       if (!std::filesystem::exists(path)) {
         return tl::unexpected(IoError{described, kWholeFile, std::nullopt,
-                                      std::string("session.files.") + field,
+                                      std::string("session.") + field,
                                       "\"" + name + "\" does not exist in the folder"});
       }
       out = path;
       return {};
     };
-    if (auto ok = resolve(ping360, session.ping360, "ping360"); !ok) return tl::unexpected(ok.error());
-    if (auto ok = resolve(ping1d, session.ping1d, "ping1d"); !ok) return tl::unexpected(ok.error());
-    if (auto ok = resolve(telemetry, session.telemetry, "telemetry"); !ok) return tl::unexpected(ok.error());
+    if (auto ok = resolve(ping360, session.ping360, "files.ping360"); !ok) return tl::unexpected(ok.error());
+    if (auto ok = resolve(ping1d, session.ping1d, "files.ping1d"); !ok) return tl::unexpected(ok.error());
+    if (auto ok = resolve(telemetry, session.telemetry, "files.telemetry"); !ok) return tl::unexpected(ok.error());
+    if (auto ok = resolve(station_table, session.station_table, "stations.table"); !ok) return tl::unexpected(ok.error());
     if (session.ping360) return session;
   }
   // By content, in name order so that the choice is reproducible.
@@ -225,6 +230,10 @@ Result<void> write_session(const Session& session) {
       char text[32];
       std::snprintf(text, sizeof text, "%.3f", *m.start_unix_s);
       out << "\n[session.clock]\nstart_unix_s = " << text << "\n";
+    }
+    if (session.station_table) {
+      out << "\n[session.stations]\ntable = " << toml_string(rel(session.station_table)) << "\n";
+      out << "source = " << toml_string(session.station_note) << "\n";
     }
   });
 }

@@ -35,6 +35,7 @@ struct StationSpec {
   double length_m = 0.0;    // known_length, between entry and exit times (timeline s)
   double entry_time_s = 0.0, exit_time_s = 0.0;
   std::filesystem::path table;  // odometer CSV (t_s|time_s, distance_m) or truth (time_s, y_m)
+  std::string note;             // what the table is, for the station source's description
 };
 
 // Which range the centre tracker and the sections take from the extractor.
@@ -45,6 +46,7 @@ enum class TrackRange { Filtered, Raw };
 struct GivenValues {
   bool radius_m = false;
   bool speed_of_sound_m_s = false;
+  bool station = false;  // --station: a session's own station table does not replace it
 };
 
 struct InspectionOptions {

@@ -47,8 +47,12 @@ struct LiveOptions {
   bool arm = false;          // never arms without it
   bool dry_run = false;      // compute and record, send no command
   std::uint32_t mode = 2;    // ArduSub ALT_HOLD
-  // The along-pipe distance is dead-reckoned: this speed while the forward command is on (no odometer).
-  double forward_speed_m_s = 0.35;
+  // The along-pipe distance is dead-reckoned (no odometer): the speed follows the command through a
+  // first-order lag to forward_speed_m_s while the forward command drives, to 0 otherwise. Measured in
+  // the emulator (BlueROV2 Heavy dynamics) at the forward command's 0.2 of full surge: 0.456 m/s
+  // steady, 63 % of it 0.6-0.7 s after the command.
+  double forward_speed_m_s = 0.45;
+  double forward_time_constant_s = 0.7;
   Eigen::Vector2d hull_half_size_m{0.169, 0.127};  // half width, half height: the wall clearance
   // Held for a close wall, the push away from it (a share of full thrust; supervisor.back_off_margin_m).
   double back_off_effort = 0.15;

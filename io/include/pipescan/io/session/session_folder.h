@@ -5,6 +5,7 @@
 //   [session.files]      ping360, ping1d, telemetry: file names relative to the folder
 //   [session.sonar]      speed_of_sound_m_s (optional; the Ping360 logs do not hold it)
 //   [session.clock]      start_unix_s (optional): the Unix time of the Ping Viewer logs' zero
+//   [session.stations]   table, source (optional): stations by time, and what they are
 // A folder without session.toml is still a session: its files are found by content (magic bytes,
 // never the extension: Ping Viewer logs by their header and sensor type, MAVLink .tlog by its
 // records) and the metadata stays empty. Errors name the file and the line.
@@ -39,6 +40,10 @@ struct Session {
   bool described = false;  // true when session.toml was there
   SessionMetadata metadata;
   std::optional<std::filesystem::path> ping360, ping1d, telemetry;  // absolute paths
+  // [session.stations]: a table of (time_s, distance_m) the session knows its stations from, and
+  // what they are (a live run's dead reckoning: an estimate).
+  std::optional<std::filesystem::path> station_table;
+  std::string station_note;
   std::vector<std::string> warnings;  // what the reader noticed but could work with
 };
 
