@@ -456,17 +456,26 @@ TEST(LogReader, RecordTimesInPersianAndArabicIndicDigits) {
   EXPECT_TRUE(LogReader::recognises(headerless.bytes));
 }
 
+// Four one-record frames of the same size, each record's data one of them.
+struct FourFrames {
+  Frames frames;
+  FourFrames() {
+    for (std::uint8_t k = 1; k <= 4; ++k) frames.add(1, {k, 0});
+  }
+  Bytes part(int i) const {
+    const std::size_t size = frames.frames[1].stream_offset;
+    return Bytes(frames.stream.begin() + static_cast<std::ptrdiff_t>(i * size),
+                 frames.stream.begin() + static_cast<std::ptrdiff_t>((i + 1) * size));
+  }
+};
+
 // Logs joined end to end: the clock resets to 0. That is damage, named at the record's time string,
 // and the times after it continue from the last one, so the log's time never goes back.
 TEST(LogReader, AClockResetIsDamageAndTheTimesContinue) {
-  Frames frames;
-  for (std::uint8_t k = 1; k <= 4; ++k) frames.add(1, {k, 0});
+  FourFrames f;
+  Frames& frames = f.frames;
   BuiltLog log = with_header();
-  const std::size_t size = frames.frames[1].stream_offset;
-  auto part = [&](int i) {
-    return Bytes(frames.stream.begin() + static_cast<std::ptrdiff_t>(i * size),
-                 frames.stream.begin() + static_cast<std::ptrdiff_t>((i + 1) * size));
-  };
+  auto part = [&](int i) { return f.part(i); };
   log.add_record("00:00:01.000", 1.0, part(0));
   log.add_record("00:00:02.000", 2.0, part(1));
   const std::size_t reset_at = log.bytes.size();
@@ -488,14 +497,10 @@ TEST(LogReader, AClockResetIsDamageAndTheTimesContinue) {
 // One damaged time string (no checksum covers it) that jumps ahead is out of line, not a reset: the
 // next record is named, and the times after it stay as written.
 TEST(LogReader, ATimeOutOfLineDoesNotShiftTheRest) {
-  Frames frames;
-  for (std::uint8_t k = 1; k <= 4; ++k) frames.add(1, {k, 0});
+  FourFrames f;
+  Frames& frames = f.frames;
   BuiltLog log = with_header();
-  const std::size_t size = frames.frames[1].stream_offset;
-  auto part = [&](int i) {
-    return Bytes(frames.stream.begin() + static_cast<std::ptrdiff_t>(i * size),
-                 frames.stream.begin() + static_cast<std::ptrdiff_t>((i + 1) * size));
-  };
+  auto part = [&](int i) { return f.part(i); };
   log.add_record("00:00:06.500", 6.5, part(0));
   log.add_record("08:00:06.600", 8 * 3600 + 6.6, part(1));  // a flipped digit
   log.add_record("00:00:06.700", 6.7, part(2));
