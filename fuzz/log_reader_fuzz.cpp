@@ -38,7 +38,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (*item) {
       const LogMessage& m = **item;
       FUZZ_CHECK(m.file_offset < size && data[m.file_offset] == 0x42);
-      FUZZ_CHECK(m.t_s >= 0.0 && m.t_s < 100.0 * 3600.0);
+      // A record time is < 100 h; each clock reset continues from the last time, adding at most that.
+      FUZZ_CHECK(m.t_s >= 0.0 && m.t_s < 100.0 * 3600.0 * static_cast<double>((*reader)->stats().time_resets + 1));
       ++frames;
     } else {
       FUZZ_CHECK(item->error().offset <= size);

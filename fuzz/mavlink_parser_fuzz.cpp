@@ -6,8 +6,9 @@
 //     skipped; every frame is exactly the input bytes at its offset; a CRC-checked frame of a
 //     decoded id whose payload is as pipescan would send it re-encodes to the same bytes; the
 //     parser ends (no more events than input bytes plus one).
-//   tlog reader - records and errors in file order without overlap; every record's frame is the
-//     input at its offset + 8; file_size = record bytes + bytes skipped; it ends.
+//   tlog reader - records and errors in file order without overlap (a time gone back names the
+//     record it precedes); every record's frame is the input at its offset + 8; file_size = record
+//     bytes + bytes skipped; it ends.
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -92,6 +93,9 @@ void fuzz_tlog(std::span<const std::uint8_t> bytes, TlogReaderOptions options) {
       FUZZ_CHECK(r.frame.offset + r.frame.size() <= bytes.size());
       FUZZ_CHECK(std::memcmp(r.frame.bytes.data(), bytes.data() + r.frame.offset, r.frame.size()) == 0);
       next_offset = r.frame.offset + r.frame.size();
+    } else if (item->error().field == "tlog.record.timestamp") {  // a time gone back: its record follows
+      FUZZ_CHECK(item->error().offset >= next_offset && item->error().offset < bytes.size());
+      next_offset = item->error().offset;
     } else {
       FUZZ_CHECK(item->error().offset >= next_offset && item->error().offset < bytes.size());
       next_offset = item->error().offset + 1;
