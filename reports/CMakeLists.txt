@@ -1,2 +1,2 @@
 # reports: figures, tables, PLY and PDF for one log or a batch.
-pipescan_add_layer(reports DEPS pipescan::pipeline pipescan::viz pipescan::sim Qt6::Gui)
+pipescan_add_layer(reports DEPS pipescan::pipeline pipescan::viz Qt6::Gui)
