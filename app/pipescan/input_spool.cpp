@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "cli_checks.h"
+#include "pipescan/io/output/output_file.h"
 #include "spool_cleanup.h"
 
 namespace pipescan::app {
@@ -36,17 +37,6 @@ std::string number(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
-}
-
-// "a FIFO", "a character device": what the input is, for its messages.
-std::string what_it_is(const std::string& input) {
-  if (input == kStandardInput) return "standard input";
-  struct stat st {};
-  if (::stat(input.c_str(), &st) != 0) return "the input";
-  if (S_ISFIFO(st.st_mode)) return "a FIFO";
-  if (S_ISCHR(st.st_mode)) return "a character device";
-  if (S_ISSOCK(st.st_mode)) return "a socket";
-  return "the input";
 }
 
 // A spool folder whose process has gone: its name is ours, it is this user's, and its flock (held
@@ -71,17 +61,6 @@ void remove_stale_spools(const std::filesystem::path& temp) {
     std::error_code ignored;
     std::filesystem::remove_all(entry.path(), ignored);
   }
-}
-
-int write_all(int fd, const char* data, std::size_t size) {
-  while (size > 0) {
-    const ssize_t n = ::write(fd, data, size);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) return errno;
-    data += n;
-    size -= static_cast<std::size_t>(n);
-  }
-  return 0;
 }
 
 }  // namespace
@@ -127,8 +106,10 @@ io::Result<void> InputSpool::make_folder() {
 io::Result<std::filesystem::path> InputSpool::take(const std::string& input) {
   const bool from_stdin = input == kStandardInput;
   std::error_code ec;
+  std::string what = "standard input";  // what the input is, for its messages
   if (!from_stdin) {
     const auto status = std::filesystem::status(input, ec);
+    what = io::file_type_text(status.type());
     if (ec) return tl::unexpected(io::file_error(input, "input", "cannot read", ec.value()));
     if (std::filesystem::is_regular_file(status) || std::filesystem::is_directory(status)) return input;
     if (std::filesystem::is_block_file(status))
@@ -151,7 +132,7 @@ io::Result<std::filesystem::path> InputSpool::take(const std::string& input) {
   remove_at_signal(own);
   const auto copy_path = own / (from_stdin ? std::filesystem::path(kStandardInputName)
                                            : std::filesystem::path(input).filename());
-  auto copied = copy(fd, input, copy_path);
+  auto copied = copy(fd, input, what, copy_path);
   if (!from_stdin) ::close(fd);
   if (!copied) {
     ::unlink(copy_path.c_str());
@@ -160,15 +141,12 @@ io::Result<std::filesystem::path> InputSpool::take(const std::string& input) {
   return copy_path;
 }
 
-io::Result<void> InputSpool::copy(int fd, const std::string& input, const std::filesystem::path& copy_path) {
+io::Result<void> InputSpool::copy(int fd, const std::string& input, const std::string& what,
+                                  const std::filesystem::path& copy_path) {
   remove_at_signal(copy_path);
-  const int out = ::open(copy_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
-  if (out < 0)
-    return tl::unexpected(
-        io::file_error(input, "input", "cannot create its copy " + copy_path.string(), errno));
-  const std::string what = what_it_is(input);
+  auto out = io::OutputFile::create_growing(copy_path);  // under its own name: the signal handler knows it
+  if (!out) return tl::unexpected(out.error());
   auto fail = [&](const std::string& why, int e = 0) {
-    ::close(out);
     return tl::unexpected(io::file_error(input, "input", why, e));
   };
   const auto max_bytes = static_cast<std::uint64_t>(limits_.max_mb * kBytesPerMb);
@@ -201,13 +179,11 @@ io::Result<void> InputSpool::copy(int fd, const std::string& input, const std::f
     if (total > max_bytes)
       return fail(what + " gave more than " + number(limits_.max_mb) +
                   " MB (--spool-max-mb): an endless device, not a log?");
-    if (const int e = write_all(out, buffer.data(), static_cast<std::size_t>(n)); e != 0)
-      return fail("cannot copy to " + copy_path.string(), e);
+    if (!out->stream().write(buffer.data(), n))
+      return fail("cannot copy to " + copy_path.string() + ": " + out->write_failure());
     last_byte = Clock::now();
   }
-  if (::close(out) != 0)
-    return tl::unexpected(io::file_error(copy_path, "input", "cannot close the copy", errno));
-  return {};
+  return out->commit();
 }
 
 bool InputSpool::take_in_place(std::string& input, const std::string& who) {

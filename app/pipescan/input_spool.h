@@ -35,7 +35,8 @@ class InputSpool {
 
  private:
   io::Result<void> make_folder();
-  io::Result<void> copy(int fd, const std::string& input, const std::filesystem::path& copy);
+  io::Result<void> copy(int fd, const std::string& input, const std::string& what,
+                        const std::filesystem::path& copy);
   SpoolLimits limits_;
   std::filesystem::path folder_;  // created on the first copy, flocked while this spool lives
   int lock_fd_ = -1;

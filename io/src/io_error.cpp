@@ -1,5 +1,9 @@
 #include "pipescan/io/io_error.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
 #include <system_error>
 
@@ -8,6 +12,28 @@ namespace pipescan::io {
 IoError file_error(const std::filesystem::path& file, std::string field, std::string what, int errno_value) {
   if (errno_value != 0) what += ": " + std::generic_category().message(errno_value);
   return IoError{file, kWholeFile, std::nullopt, std::move(field), std::move(what)};
+}
+
+std::string file_type_text(std::filesystem::file_type type) {
+  switch (type) {
+    case std::filesystem::file_type::character:
+      return "a character device";
+    case std::filesystem::file_type::block:
+      return "a block device";
+    case std::filesystem::file_type::fifo:
+      return "a FIFO";
+    case std::filesystem::file_type::socket:
+      return "a socket";
+    default:
+      return "not a regular file";
+  }
+}
+
+std::string unreadable_reason(const std::filesystem::path& file) {
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) return std::generic_category().message(errno);
+  ::close(fd);
+  return {};
 }
 
 std::string to_string(const IoError& error) {

@@ -1,10 +1,5 @@
 // discover_inputs (batch.h): the walk over the inputs, every entry accounted.
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
 #include <set>
 
 #include "pipescan/io/session/session_folder.h"
@@ -31,21 +26,6 @@ std::string name_of(const fs::path& path) {
   return id_of(canonical.filename());
 }
 
-std::string file_type_text(fs::file_type type) {
-  switch (type) {
-    case fs::file_type::character:
-      return "a character device";
-    case fs::file_type::block:
-      return "a block device";
-    case fs::file_type::fifo:
-      return "a FIFO (report reads files; inspect reads pipes)";
-    case fs::file_type::socket:
-      return "a socket";
-    default:
-      return "not a regular file";
-  }
-}
-
 std::string kind_text(io::RecordingKind kind) {
   switch (kind) {
     case io::RecordingKind::Ping1dLog:
@@ -57,14 +37,6 @@ std::string kind_text(io::RecordingKind kind) {
     default:
       return "not a Ping Viewer log or .tlog";
   }
-}
-
-// errno's text when the file cannot be opened for reading, else empty.
-std::string unreadable(const fs::path& file) {
-  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-  if (fd < 0) return std::strerror(errno);
-  ::close(fd);
-  return {};
 }
 
 BatchInput row(const std::string& id, const fs::path& path, const std::string& what, bool skipped) {
@@ -130,7 +102,7 @@ bool Walk::first_visit(const fs::path& path, const std::string& id) {
 }
 
 void Walk::add_log(const fs::path& file, const std::string& id) {
-  if (const std::string why = unreadable(file); !why.empty()) {
+  if (const std::string why = io::unreadable_reason(file); !why.empty()) {
     found_.push_back(row(id, file, "cannot read: " + why, false));
     return;
   }
@@ -157,7 +129,13 @@ void Walk::input(const fs::path& path) {
   }
   if (!first_visit(path, id)) return;
   if (fs::is_regular_file(status)) return add_log(path, id);
-  if (!fs::is_directory(status)) return found_.push_back(row(id, path, file_type_text(status.type()), false));
+  if (!fs::is_directory(status)) {
+    const bool fifo = status.type() == fs::file_type::fifo;
+    return found_.push_back(
+        row(id, path,
+            io::file_type_text(status.type()) + (fifo ? " (report reads files; inspect reads pipes)" : ""),
+            false));
+  }
   search(path, path, 0);
 }
 
@@ -180,7 +158,8 @@ std::optional<Listing> Walk::list(const fs::path& folder, const fs::path& root) 
         listing.ping360_logs.push_back(path);
       else if (kind != io::RecordingKind::Unknown)
         listing.others.emplace_back(path, kind_text(kind));
-      else if (const std::string why = unreadable(path); !why.empty() && (ext == ".bin" || ext == ".tlog"))
+      else if (const std::string why = io::unreadable_reason(path);
+               !why.empty() && (ext == ".bin" || ext == ".tlog"))
         listing.unreadable.emplace_back(path, "cannot read: " + why);
       else if (ext == ".bin" || ext == ".tlog")
         listing.others.emplace_back(path, kind_text(kind));

@@ -2,9 +2,7 @@
 
 #include <algorithm>
 #include <array>
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <variant>
@@ -168,16 +166,20 @@ Result<Session> read_session(const std::filesystem::path& folder) {
   // Two logs for one role are an error: which one was meant is the user's choice, never ours. A role
   // that session.toml names is that choice: other logs of its kind are not contested.
   std::string twice;
-  const std::array named = {session.ping360.has_value(), session.ping1d.has_value(),
-                            session.telemetry.has_value()};
-  auto take = [&](std::optional<std::filesystem::path>& slot, const std::filesystem::path& file,
-                  const char* what) {
-    const std::size_t role = &slot == &session.ping360 ? 0 : &slot == &session.ping1d ? 1 : 2;
-    if (named[role]) return;
-    if (!slot) {
-      slot = std::filesystem::absolute(file);
+  struct Role {
+    std::optional<std::filesystem::path>& slot;
+    const char* what;
+    bool named;  // by session.toml
+  };
+  std::array<Role, 3> roles{{{session.ping360, "Ping360", session.ping360.has_value()},
+                             {session.ping1d, "Ping1D", session.ping1d.has_value()},
+                             {session.telemetry, "telemetry", session.telemetry.has_value()}}};
+  auto take = [&](Role& role, const std::filesystem::path& file) {
+    if (role.named) return;
+    if (!role.slot) {
+      role.slot = std::filesystem::absolute(file);
     } else if (twice.empty()) {
-      twice = std::string("two ") + what + " logs, " + slot->filename().string() + " and " +
+      twice = std::string("two ") + role.what + " logs, " + role.slot->filename().string() + " and " +
               file.filename().string() + ": name one in session.toml's [session.files], or give the logs";
     }
   };
@@ -185,17 +187,17 @@ Result<Session> read_session(const std::filesystem::path& folder) {
     if (file.filename() == kSessionFileName) continue;
     switch (recording_kind(file)) {
       case RecordingKind::Ping360Log:
-        take(session.ping360, file, "Ping360");
+        take(roles[0], file);
         break;
       case RecordingKind::Ping1dLog:
-        take(session.ping1d, file, "Ping1D");
+        take(roles[1], file);
         break;
       case RecordingKind::Tlog:
-        take(session.telemetry, file, "telemetry");
+        take(roles[2], file);
         break;
-      default:
-        if (std::ifstream probe(file, std::ios::binary); !probe)  // a log may hide behind its rights
-          session.warnings.push_back(file.filename().string() + " cannot be read: " + std::strerror(errno));
+      default:  // a log may hide behind its rights
+        if (const std::string why = unreadable_reason(file); !why.empty())
+          session.warnings.push_back(file.filename().string() + " cannot be read: " + why);
         break;
     }
   }

@@ -35,6 +35,12 @@ class EnvironmentError : public std::runtime_error {
 IoError file_error(const std::filesystem::path& file, std::string field, std::string what,
                    int errno_value = 0);
 
+// What a path is that is no regular file or folder ("a FIFO", "a character device"), for messages.
+std::string file_type_text(std::filesystem::file_type type);
+// errno's text when the file cannot be opened for reading ("Permission denied"), else empty. Never
+// blocks (a FIFO with no writer opens at once).
+std::string unreadable_reason(const std::filesystem::path& file);
+
 // A config reader's message, which names its file and line itself.
 inline IoError located_message(std::string what) {
   return IoError{{}, kWholeFile, std::nullopt, {}, std::move(what)};

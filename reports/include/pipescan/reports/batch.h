@@ -2,7 +2,7 @@
 // A batch of inspections: finding them among the inputs, splitting them across machines, deciding
 // what is up to date, and the index over the results.
 // - An input is a Ping360 log (by content), a session folder (session.toml, or a folder with one
-//   Ping360 log and no session below) or a directory searched for those. Each inspection gets an id
+//   Ping360 log; its subfolders are searched too) or a directory searched for those. Each inspection gets an id
 //   (its path relative to the input it came from, '/' -> '_'), unique in the batch.
 // - Every entry met is accounted: what cannot be read, a link loop, a recording outside any session.
 // - --shard i/n keeps the inspections whose position in the id-sorted list is i mod n: with no
