@@ -81,7 +81,8 @@ TEST(LiveReplay, TrackOnTheRecordingGivesTheLiveEstimates) {
     if (live_rows[i][lx].empty()) continue;
     const double cycle_s = std::stod(live_rows[i][lt]);
     while (k + 1 < track.size() && std::stod(track[k + 1][tt]) <= cycle_s + 1e-9) ++k;
-    if (std::stod(track[k][tt]) > cycle_s) continue;
+    // A ping with no estimate (no range yet) has an empty row; the loop holds the one before it.
+    if (std::stod(track[k][tt]) > cycle_s || track[k][tx].empty()) continue;
     EXPECT_NEAR(std::stod(live_rows[i][lx]), std::stod(track[k][tx]), 1.5e-5) << "cycle at " << cycle_s;
     EXPECT_NEAR(std::stod(live_rows[i][lz]), std::stod(track[k][tz]), 1.5e-5) << "cycle at " << cycle_s;
     ++compared;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 #include <numbers>
+#include <span>
 
 #include "pipescan/core/options_check.h"
 #include "pipescan/core/sonar/ring_down.h"
@@ -69,6 +70,7 @@ std::vector<std::string> validate(const FirstReturnDetectorOptions& o) {
              std::isfinite(o.prediction_max_rms_m) && o.prediction_max_rms_m > 0.0, "> 0");
   check.rule("multipath_tolerance_m", o.multipath_tolerance_m,
              std::isfinite(o.multipath_tolerance_m) && o.multipath_tolerance_m >= 0.0, ">= 0");
+  check.add(validate(o.near_field));
   return check.messages();
 }
 
@@ -91,7 +93,7 @@ ScanRangePredictorOptions predictor_options(const FirstReturnDetectorOptions& o)
 
 FirstReturnDetector::FirstReturnDetector(const FirstReturnDetectorOptions& options,
                                          std::size_t capacity_samples)
-    : options_(options), predictor_(predictor_options(options)) {
+    : options_(options), predictor_(predictor_options(options)), near_field_(options.near_field) {
   detail::throw_if_invalid(validate(options));
   size_buffers(capacity_samples);
 }
@@ -123,11 +125,12 @@ void FirstReturnDetector::reset() {
   previous_count_ = {};
   track_age_ = 0;
   last_t_s_.reset();
+  near_field_.reset();
 }
 
 FirstReturnDetectorState FirstReturnDetector::state() const {
   return {track_m_,    track_angle_rad_, slope_m_per_rad_, track_strong_, track_age_,
-          previous_m_, previous_count_,  last_t_s_,        predictor_};
+          previous_m_, previous_count_,  last_t_s_,        predictor_,    near_field_};
 }
 
 void FirstReturnDetector::restore(const FirstReturnDetectorState& s) {
@@ -140,6 +143,7 @@ void FirstReturnDetector::restore(const FirstReturnDetectorState& s) {
   previous_count_ = s.previous_count;
   last_t_s_ = s.last_t_s;
   predictor_ = s.predictor;
+  near_field_ = s.near_field;
 }
 
 void FirstReturnDetector::prepare(const SonarProfile& profile) {
@@ -207,6 +211,7 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
   const std::size_t i = ring_down_end_sample(x, options_.ring_down_level);
   start_ = std::max({detail::first_sample_at(profile, options_.min_range_m), i + options_.guard_bins,
                      static_cast<std::size_t>(options_.background_bins + options_.gap_bins)});
+  near_field_.begin(profile, i);
   compute_floor();
 }
 
@@ -329,6 +334,7 @@ std::optional<FirstReturnDetector::Onset> FirstReturnDetector::first_onset(std::
     // Within the profile's own noise (only where the far half is noise at or under the local floor:
     // a far half full of returns, e.g. a short range setting, says nothing about the noise).
     if (far_median_ <= mu + sd && smoothed_[peak] < far_level_) continue;
+    if (in_near_field(peak)) continue;
     return Onset{rising_edge(peak, i > g ? i - g : 0, mu), (smoothed_[peak] - mu) / sd};
   }
   return std::nullopt;
@@ -350,7 +356,8 @@ std::optional<FirstReturnDetector::Onset> FirstReturnDetector::strongest_in(std:
     const double d =
         std::min(std::abs(at - prior.centre_bin), std::abs(at - prior.other_centre_bin)) * inv_sd;
     const double score = z - 0.5 * d * d;
-    if (score > best_score) {
+    // Inside the gate the near field's own level, without the margin a new return needs.
+    if (score > best_score && !(near_field_in_gate_ && in_near_field(i, options_.near_field.margin_counts))) {
       best = i;
       best_score = score;
       best_z = z;
@@ -413,7 +420,8 @@ RangeDetection FirstReturnDetector::detect(const SonarProfile& profile) {
                                          : acquire(candidates, count, step);
   if (pick.onset) prefer_first_return(pick, step);
   remember_candidates(candidates, count, step);
-  if (!pick.onset) {
+  learn_near_field(pick, step);
+  if (!pick.onset || (pick.tentative && options_.track && !options_.report_lone_returns)) {
     ++track_age_;
     return RangeDetection{};
   }
@@ -508,10 +516,12 @@ FirstReturnDetector::Pick FirstReturnDetector::follow_track(
     const bool predicted = pick.scan_fits && options_.gate_prior_sd_m > 0.0;
     const GatePrior prior{gate.centre, gate.centre_far,
                           options_.gate_prior_sd_m > 0.0 ? gate.prior_sd_m / step : 0.0};
+    near_field_in_gate_ = !pick.scan_fits;
     pick.onset =
         strongest_in(static_cast<std::size_t>(gate.lo),
                      static_cast<std::size_t>(std::max(0.0, gate.centre_far + gate.half_width)) + 1,
                      predicted ? options_.predicted_gated_threshold : options_.gated_threshold, prior);
+    near_field_in_gate_ = false;
     if (pick.onset) {
       ++diagnostics_.gated;
       pick.confirming = pick.onset->peak_z >= options_.candidate_threshold;
@@ -565,6 +575,17 @@ void FirstReturnDetector::prefer_first_return(Pick& pick, double step) {
     pick.confirming = true;
     ++diagnostics_.multipath;
   }
+}
+
+void FirstReturnDetector::learn_near_field(const Pick& pick, double step) {
+  std::size_t from = 0, to = 0;
+  if (pick.onset && pick.scan_fits && pick.confirming) {
+    const double half = options_.gate_m / step;
+    from = static_cast<std::size_t>(std::max(0.0, pick.onset->edge_bin - half));
+    to = static_cast<std::size_t>(std::max(0.0, pick.onset->edge_bin + half)) +
+         static_cast<std::size_t>(options_.peak_window_bins);
+  }
+  near_field_.learn(std::span<const double>(smoothed_.data(), n_), from, to);
 }
 
 void FirstReturnDetector::remember_candidates(const std::array<Onset, kMaxCandidates>& candidates,

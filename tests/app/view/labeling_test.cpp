@@ -86,10 +86,11 @@ TEST(ViewLabeling, ThirtyProfilesByKeysAndClicksScoreAsTheirLabelsSay) {
   const auto e = pipeline::evaluate_ranges(kSim / "straight_clean" / "ping360.bin", *truth, {}, 1500.0);
   ASSERT_TRUE(e) << io::to_string(e.error());
   const auto& def = e->scores.back();  // the default detector, whose picks were the suggestions
-  EXPECT_EQ(def.raw.with_wall, 21U);
+  // The first profile has no suggestion (no ping before it had its return), so Enter said no wall.
+  EXPECT_EQ(def.raw.with_wall, 20U);
   EXPECT_EQ(def.raw.false_detections, 5U);
-  // Eleven labels on the pick, ten one click-offset past it.
-  EXPECT_NEAR(*def.raw.rmse_m, kClickOffset_m * std::sqrt(10.0 / 21.0), 0.002);
+  // Ten labels on the pick, ten one click-offset past it.
+  EXPECT_NEAR(*def.raw.rmse_m, kClickOffset_m * std::sqrt(10.0 / 20.0), 0.002);
   EXPECT_EQ(e->time_mismatches + e->angle_mismatches, 0U);
 }
 

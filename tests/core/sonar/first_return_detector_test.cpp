@@ -97,6 +97,10 @@ TEST(FirstReturnDetector, TheTrackIgnoresInterferenceSpikesBeforeTheWall) {
       samples[500] = samples[501] = samples[502] = 210;
     }
     const RangeDetection d = detector.detect(make_profile(samples));
+    if (k == 0) {
+      EXPECT_FALSE(d.ok()) << "a return no ping had before is not reported";
+      continue;
+    }
     ASSERT_TRUE(d.ok()) << k;
     EXPECT_NEAR(*d.bin, edge, 1.5) << "ping " << k;
   }
@@ -105,24 +109,31 @@ TEST(FirstReturnDetector, TheTrackIgnoresInterferenceSpikesBeforeTheWall) {
 
 TEST(FirstReturnDetector, OnePingAloneStartsNoTrack) {
   // A strong return in one ping (a far echo at start-up, a burst of another source), then only the
-  // faint wall 2 sigmas high at the same place: the first ping's range is reported, but nothing
-  // followed it, so the faint returns after it are no wall (the gate would take noise there). After
-  // two clear pings (AFaintWallIsFollowedInsideTheGateOnly) the same faint wall is followed.
-  FirstReturnDetector detector;
-  int reported = 0;
-  for (int k = 0; k < 12; ++k) {
-    const double height = k == 0 ? 120.0 : 14.0;
-    const RangeDetection d = detector.detect(make_profile(ping(950 + k, {{170.0, height}}, 12)));
-    if (k == 0) {
-      ASSERT_TRUE(d.ok());
-      EXPECT_NEAR(*d.bin, 170.0, 1.5);
-    } else if (d.ok()) {
-      ++reported;
-      EXPECT_GE(d.strength, detector.options().candidate_threshold) << k;  // acquired, not gated
+  // faint wall 2 sigmas high at the same place: the first ping's return is no range (no ping had it
+  // before; with report_lone_returns it is reported), and nothing followed it, so the faint returns
+  // after it are no wall (the gate would take noise there). After two clear pings
+  // (AFaintWallIsFollowedInsideTheGateOnly) the same faint wall is followed.
+  for (const bool report_lone : {false, true}) {
+    FirstReturnDetectorOptions o;
+    o.report_lone_returns = report_lone;
+    FirstReturnDetector detector(o);
+    int reported = 0;
+    for (int k = 0; k < 12; ++k) {
+      const double height = k == 0 ? 120.0 : 14.0;
+      const RangeDetection d = detector.detect(make_profile(ping(950 + k, {{170.0, height}}, 12)));
+      if (k == 0) {
+        ASSERT_EQ(d.ok(), report_lone);
+        if (report_lone) {
+          EXPECT_NEAR(*d.bin, 170.0, 1.5);
+        }
+      } else if (d.ok()) {
+        ++reported;
+        EXPECT_GE(d.strength, detector.options().candidate_threshold) << k;  // acquired, not gated
+      }
     }
+    EXPECT_LE(reported, 2);
+    EXPECT_EQ(detector.diagnostics().gated, 0u);
   }
-  EXPECT_LE(reported, 2);
-  EXPECT_EQ(detector.diagnostics().gated, 0u);
 }
 
 TEST(FirstReturnDetector, AFaintWallIsFollowedInsideTheGateOnly) {
@@ -268,7 +279,7 @@ void scan_two_turns(FirstReturnDetector& detector, int& k) {
   for (; k < 80; ++k) {
     const RangeDetection d =
         detector.detect(scan_ping(k, ping(2000 + k, {{scanned_wall_bin(k), 120.0}}, 10)));
-    ASSERT_TRUE(d.ok()) << k;
+    ASSERT_TRUE(d.ok() || k == 0) << k;  // the first ping's return is no ping's before
   }
   ASSERT_GT(detector.diagnostics().predicted_gates, 30u);
 }
@@ -309,6 +320,9 @@ TEST(FirstReturnDetector, AFadedEchoWhereTheScanExpectsTheWallPassesThePredicted
   auto run = [](double predicted_threshold) {
     FirstReturnDetectorOptions o;
     o.predicted_gated_threshold = predicted_threshold;
+    // Three pings in four add no point to the fit, so it lapses at times; then the learnt near field
+    // (its 98th percentile of this +-10 floor) rejects faded echoes, which this test is not about.
+    o.near_field.enabled = false;
     FirstReturnDetector detector(o);
     Run r;
     int k = 0;
@@ -433,6 +447,7 @@ TEST(FirstReturnDetector, ANearerReturnThatPersistsThreePingsTakesOverTheTrack) 
     std::vector<Echo> echoes{{300.0, 120.0}};
     if (k >= 3) echoes.push_back({170.0, 17.0});
     const RangeDetection d = detector.detect(make_profile(ping(5000 + k, echoes, 6)));
+    if (k == 0) continue;  // a return no ping had before: not reported
     ASSERT_TRUE(d.ok()) << k;
     if (k <= 3) {
       EXPECT_NEAR(*d.bin, 300.0, 1.0) << k;

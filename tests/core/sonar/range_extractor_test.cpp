@@ -34,6 +34,8 @@ TEST(RangeExtractor, EveryDetectorFindsACleanWall) {
     o.mapping = BinMapping::EdgeCentre;
     o.filter_enabled = false;
     RangeExtractor extractor(o);
+    // first_return reports a return once a second ping has it too.
+    if (d == Detector::FirstReturn) extractor.process(make_profile(samples));
     const RangeEstimate e = extractor.process(make_profile(samples));
     ASSERT_TRUE(e.detection.ok()) << to_string(d);
     EXPECT_NEAR(*e.detection.bin, 300.0, 2.0) << to_string(d);

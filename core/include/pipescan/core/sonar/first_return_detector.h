@@ -56,6 +56,7 @@
 #include <string>
 #include <vector>
 
+#include "pipescan/core/sonar/near_field_model.h"
 #include "pipescan/core/sonar/range_detection.h"
 #include "pipescan/core/sonar/scan_range_predictor.h"
 #include "pipescan/core/sonar/sonar_profile.h"
@@ -148,6 +149,13 @@ struct FirstReturnDetectorOptions {
   bool predict_along_scan = true;
   int prediction_min_points = 12;
   double prediction_max_rms_m = 0.015;
+  // The near field learnt from the log (near_field_model.h): a candidate must reach its level, and a
+  // pick inside a gate that no scan fit centres its level less the margin, where it covers the profile.
+  NearFieldModelOptions near_field;
+  // Report a return that no earlier ping had (an acquisition on one ping alone). false: such a ping
+  // is no return (it still counts for the next ping's acquisition): a wall is continuous across
+  // beams, while interference, fish and near-field speckle seldom repeat at one range.
+  bool report_lone_returns = false;
 };
 
 // The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
@@ -183,6 +191,8 @@ void visit_fields(V& v, FirstReturnDetectorOptions& o) {
   v("predict_along_scan", o.predict_along_scan);
   v("prediction_min_points", o.prediction_min_points);
   v("prediction_max_rms_m", o.prediction_max_rms_m);
+  v("report_lone_returns", o.report_lone_returns);
+  v.table("near_field", o.near_field);
 }
 
 std::vector<std::string> validate(const FirstReturnDetectorOptions& options);  // empty = valid
@@ -211,6 +221,7 @@ struct FirstReturnDetectorState {
   std::array<std::size_t, kRememberedPings> previous_count{};
   std::optional<double> last_t_s;
   ScanRangePredictor predictor;
+  NearFieldModel near_field;
 };
 
 // Every intermediate signal of one profile, for the viewer's A-scan (allocates). Counts, per sample
@@ -310,6 +321,12 @@ class FirstReturnDetector {
                            double step);
   RangeDetection report(const SonarProfile& profile, const Pick& pick);  // updates the track
   void move_track(const SonarProfile& profile, double range_m, double peak_z, bool confirming);
+  // Adds this ping to the near-field model, except around a wall the scan fit confirms.
+  void learn_near_field(const Pick& pick, double step);
+  // A return peaking at `peak` that does not stand above the learnt near field (less `relief` counts).
+  bool in_near_field(std::size_t peak, double relief = 0.0) const {
+    return peak < near_field_.bins() && smoothed_[peak] < near_field_.level(peak) - relief;
+  }
 
   FirstReturnDetectorOptions options_;
   FirstReturnDetectorDiagnostics diagnostics_;
@@ -339,6 +356,8 @@ class FirstReturnDetector {
   std::array<std::size_t, kRememberedPings> previous_count_{};
   std::optional<double> last_t_s_;
   ScanRangePredictor predictor_;  // the last turn's confirmed ranges
+  NearFieldModel near_field_;     // what this log's near field holds, per setting
+  bool near_field_in_gate_ = false;  // strongest_in judges against near_field_ (no scan fit)
 };
 
 }  // namespace pipescan::core

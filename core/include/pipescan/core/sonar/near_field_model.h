@@ -1,0 +1,94 @@
+#pragma once
+// What the first metre of a profile holds ping after ping for one sonar setting: the ring-down's
+// tail and the near field's diffuse backscatter, learnt from the log itself (docs/range-extraction.md).
+// Per bin, a quantile of the smoothed intensity over the recent pings of that setting; level() is its
+// running minimum outward from the ring-down, so a wall (a rise) never becomes part of the model.
+// Deterministic; all memory is taken in the constructor.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "pipescan/core/sonar/sonar_profile.h"
+
+namespace pipescan::core {
+
+struct NearFieldModelOptions {
+  // Learn the near field and judge near returns against it. false: no model.
+  bool enabled = true;
+  // Modelled range: at least this far (m), and at least ring_down_factor times the ring-down's end. > 0, >= 1.
+  double extent_m = 1.0;
+  double ring_down_factor = 4.0;
+  // The level a bin of the near field stays under in this share of the pings. (0.5, 1).
+  double quantile = 0.98;
+  // A near return must stand this far above the model's level (counts). >= 0.
+  double margin_counts = 16.0;
+  // Pings of a setting before its model is used. >= 1.
+  int warm_up_pings = 20;
+  // Pings after which the counts are halved: the memory of the model. >= 8.
+  int half_life_pings = 200;
+};
+
+template <class V>
+void visit_fields(V& v, NearFieldModelOptions& o) {
+  v("enabled", o.enabled);
+  v("extent_m", o.extent_m);
+  v("ring_down_factor", o.ring_down_factor);
+  v("quantile", o.quantile);
+  v("margin_counts", o.margin_counts);
+  v("warm_up_pings", o.warm_up_pings);
+  v("half_life_pings", o.half_life_pings);
+}
+
+std::vector<std::string> validate(const NearFieldModelOptions& options);  // empty = valid
+
+class NearFieldModel {
+ public:
+  static constexpr std::size_t kMaxBins = 1024;  // the most bins modelled per setting
+  static constexpr std::size_t kSettings = 2;    // settings remembered at once (least recent replaced)
+  static constexpr int kLevels = 32;             // intensity classes of the histograms
+  static constexpr double kCountsPerLevel = 256.0 / kLevels;
+
+  explicit NearFieldModel(const NearFieldModelOptions& options = {});
+
+  // Selects this profile's setting (a new one replaces the least recent) and computes the levels of
+  // bins ring_down_end..bins(): the model's level + margin, or 0 while the setting warms up.
+  void begin(const SonarProfile& profile, std::size_t ring_down_end);
+  // Bins this profile's model covers (0 when the model is off or still warming up).
+  std::size_t bins() const { return active_bins_; }
+  // What a return peaking at `bin` must reach (counts); 0 past bins().
+  double level(std::size_t bin) const { return bin < active_bins_ ? level_[bin] : 0.0; }
+  // Adds this ping's smoothed samples, except those in [skip_from, skip_to) (a wall the scan confirms).
+  void learn(std::span<const double> smoothed, std::size_t skip_from, std::size_t skip_to);
+  void reset();
+
+ private:
+  struct Setting {
+    std::size_t samples = 0;
+    double sample_period_s = 0.0, transmit_s = 0.0, frequency_hz = 0.0;
+    int gain = -1;
+    std::size_t bins = 0;   // bins modelled
+    int pings = 0;          // pings learnt
+    int since_halving = 0;  // pings since the counts were last halved
+    std::uint64_t last_used = 0;
+    bool matches(const SonarProfile& p) const;
+  };
+  // Histogram counts of bin b of setting s: counts_[(s * kMaxBins + b) * kLevels + level].
+  std::uint16_t* counts(std::size_t s, std::size_t b) { return &counts_[(s * kMaxBins + b) * kLevels]; }
+  void halve(std::size_t s);
+  // The smallest intensity class at or under which the quantile of bin b lies (counts).
+  double quantile_level(std::size_t s, std::size_t b) const;
+
+  NearFieldModelOptions options_;
+  std::vector<std::uint16_t> counts_;
+  std::vector<std::uint16_t> totals_;  // per setting and bin
+  std::vector<double> level_;
+  std::array<Setting, kSettings> settings_{};
+  std::size_t current_ = 0;
+  std::size_t active_bins_ = 0;
+  std::uint64_t clock_ = 0;  // pings seen, for least-recent replacement
+};
+
+}  // namespace pipescan::core
