@@ -209,8 +209,10 @@ void FirstReturnDetector::prepare(const SonarProfile& profile) {
   }
   // Adaptive start: past the saturated ring-down.
   const std::size_t i = ring_down_end_sample(x, options_.ring_down_level);
+  // The first samples get a shorter floor window, from the ring-down's end (compute_floor).
+  ring_down_end_ = i;
   start_ = std::max({detail::first_sample_at(profile, options_.min_range_m), i + options_.guard_bins,
-                     static_cast<std::size_t>(options_.background_bins + options_.gap_bins)});
+                     i + static_cast<std::size_t>(options_.guard_bins + options_.gap_bins) + kMinHeadWindow});
   near_field_.begin(profile, i);
   compute_floor();
 }
@@ -289,13 +291,32 @@ void FirstReturnDetector::compute_floor() {
   const double inv_w = 1.0 / static_cast<double>(options_.smoothing_bins);
   w.inv_mw = inv_m * inv_w;
   w.inv_mww = w.inv_mw * inv_w;
+  const std::size_t full = std::min(n_, std::max(start_, w.m + w.g));
+  floor_head(full);
   if (options_.ring_down_trend)
     floor_trend(sum_.data(), sum_sq_.data(), sum_ky_.data(), sample_index_.data(), floor_mean_.data(),
-                floor_sd_.data(), start_, n_, w);
+                floor_sd_.data(), full, n_, w);
   else
-    floor_plain(sum_.data(), sum_sq_.data(), floor_mean_.data(), floor_sd_.data(), start_, n_, w);
+    floor_plain(sum_.data(), sum_sq_.data(), floor_mean_.data(), floor_sd_.data(), full, n_, w);
   mark_above(smoothed_.data(), floor_mean_.data(), floor_sd_.data(), options_.candidate_threshold,
              above_candidate_.data(), start_, n_);
+}
+
+// Samples start_..to have fewer than background_bins samples between the ring-down's end and their
+// gap (a long range setting, where the ring-down is a few bins): the window is what there is, its
+// plain mean and spread (too few samples for a trend).
+void FirstReturnDetector::floor_head(std::size_t to) {
+  const double inv_w = 1.0 / static_cast<double>(options_.smoothing_bins);
+  const auto g = static_cast<std::size_t>(options_.gap_bins);
+  const auto guard = static_cast<std::size_t>(options_.guard_bins);
+  for (std::size_t i = start_; i < to; ++i) {
+    const std::size_t b = i - g, a = std::min(b - kMinHeadWindow, ring_down_end_ + guard);
+    const double inv_mw = inv_w / static_cast<double>(b - a);
+    const double mean = (sum_[b] - sum_[a]) * inv_mw;
+    const double var = std::max(0.0, (sum_sq_[b] - sum_sq_[a]) * inv_mw * inv_w - mean * mean);
+    floor_mean_[i] = mean;
+    floor_sd_[i] = std::sqrt(var) + options_.noise_floor_counts;
+  }
 }
 
 double FirstReturnDetector::rising_edge(std::size_t peak, std::size_t lowest, double floor) const {

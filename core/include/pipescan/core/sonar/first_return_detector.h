@@ -266,6 +266,10 @@ class FirstReturnDetector {
   // The local floor (floor_mean_, floor_sd_) of every searched sample (start_..n_), from the
   // trailing window (trend-compensated with ring_down_trend).
   void compute_floor();
+  // The shortest floor window of the samples right after the ring-down (samples).
+  static constexpr std::size_t kMinHeadWindow = 4;
+  // The floor of samples start_..to, whose window starts at the ring-down's end (compute_floor).
+  void floor_head(std::size_t to);
   // Every per-sample buffer sized for profiles of up to `samples` (capacity_samples in diagnostics).
   void size_buffers(std::size_t samples);
   static constexpr std::size_t kMaxCandidates = FirstReturnDetectorState::kMaxCandidates;
@@ -342,6 +346,7 @@ class FirstReturnDetector {
   std::vector<double> sample_index_;           // k at index k, for compute_floor's vectorised trend
   std::size_t n_ = 0;                          // samples of the current profile
   std::size_t start_ = 0;                      // first sample searched
+  std::size_t ring_down_end_ = 0;              // first sample below ring_down_level
   double tolerance_bins_ = 0.0;                // multipath_tolerance_m in samples of the current profile
   double far_level_ = 0.0;   // profile-wide noise level a candidate's peak must reach (counts)
   double far_median_ = 0.0;  // median of the far half (counts)
