@@ -34,6 +34,8 @@ json metrics_json(const core::RangeMetrics& m) {
               {"detected", m.detected},
               {"detection_rate", m.detection_rate()},
               {"false_detections", m.false_detections},
+              {"within_tolerance", m.within_tolerance},
+              {"tolerance_m", core::RangeMetrics::kTolerance_m},
               {"rmse_m", opt(m.rmse_m)},
               {"mae_m", opt(m.mae_m)},
               {"p95_abs_error_m", opt(m.p95_abs_error_m)},

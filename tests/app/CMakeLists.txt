@@ -27,6 +27,12 @@ add_test(NAME DeformationEvaluation.EndToEndHoldsEachGoalAtItsMeasuredLevel
                  $<TARGET_FILE:pipescan> --check --work ${CMAKE_CURRENT_BINARY_DIR}/deformation_evaluation)
 set_tests_properties(DeformationEvaluation.EndToEndHoldsEachGoalAtItsMeasuredLevel PROPERTIES TIMEOUT 600)
 
+# Every detector against the hand labels of the public recordings (datasets/labels), the default
+# held at its measured level (BOUNDS in the script).
+add_test(NAME RealLabels.TheDefaultDetectorHoldsItsLevelOnTheHandLabels
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/evaluate_real_labels.py $<TARGET_FILE:pipescan> --check)
+set_tests_properties(RealLabels.TheDefaultDetectorHoldsItsLevelOnTheHandLabels PROPERTIES TIMEOUT 300)
+
 # A ground station written from the protocol alone (no pymavlink) flies the emulator in real time.
 add_test(NAME EmulatorApp.AClientWithItsOwnMavlinkArmsDrivesTwoMetresAndDisarms
          COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tests/app/fly_emulator.py $<TARGET_FILE:pipescan-emulator>

@@ -23,6 +23,7 @@ pipescan_add_test(core/inspect/defect_evaluation LIBS pipescan::core pipescan::s
 pipescan_add_test(core/inspect/station_source LIBS pipescan::core)
 pipescan_add_test(core/inspect/section_fit LIBS pipescan::core)
 pipescan_add_test(core/sonar/first_return_detector LIBS pipescan::core)
+pipescan_add_test(core/sonar/near_field_model LIBS pipescan::core)
 pipescan_add_test(core/sonar/ring_down LIBS pipescan::core)
 pipescan_add_test(core/sonar/window_sums LIBS pipescan::core)
 # A private header of core (the detector's prefix sums), tested on its own.

@@ -16,6 +16,7 @@ void RangeMetricsAccumulator::add(const std::optional<double>& truth_m, const st
     if (estimate_m) {
       counts_.detected++;
       errors_m_.push_back(*estimate_m - *truth_m);
+      if (std::abs(*estimate_m - *truth_m) <= RangeMetrics::kTolerance_m) counts_.within_tolerance++;
     }
   } else if (estimate_m) {
     counts_.false_detections++;

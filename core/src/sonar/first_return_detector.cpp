@@ -126,11 +126,12 @@ void FirstReturnDetector::reset() {
   track_age_ = 0;
   last_t_s_.reset();
   near_field_.reset();
+  track_fitted_ = false;
 }
 
 FirstReturnDetectorState FirstReturnDetector::state() const {
   return {track_m_,    track_angle_rad_, slope_m_per_rad_, track_strong_, track_age_,
-          previous_m_, previous_count_,  last_t_s_,        predictor_,    near_field_};
+          previous_m_, previous_count_,  last_t_s_,        predictor_,    near_field_, track_fitted_};
 }
 
 void FirstReturnDetector::restore(const FirstReturnDetectorState& s) {
@@ -144,6 +145,7 @@ void FirstReturnDetector::restore(const FirstReturnDetectorState& s) {
   last_t_s_ = s.last_t_s;
   predictor_ = s.predictor;
   near_field_ = s.near_field;
+  track_fitted_ = s.track_fitted;
 }
 
 void FirstReturnDetector::prepare(const SonarProfile& profile) {
@@ -378,7 +380,7 @@ std::optional<FirstReturnDetector::Onset> FirstReturnDetector::strongest_in(std:
         std::min(std::abs(at - prior.centre_bin), std::abs(at - prior.other_centre_bin)) * inv_sd;
     const double score = z - 0.5 * d * d;
     // Inside the gate the near field's own level, without the margin a new return needs.
-    if (score > best_score && !(near_field_in_gate_ && in_near_field(i, options_.near_field.margin_counts))) {
+    if (score > best_score && !(near_field_in_gate_ && in_near_field(i, 0.5 * options_.near_field.margin_counts))) {
       best = i;
       best_score = score;
       best_z = z;
@@ -478,6 +480,7 @@ void FirstReturnDetector::begin_ping(const SonarProfile& profile) {
   }
   last_t_s_ = profile.t_s;
   if (track_m_ && track_age_ > options_.max_track_age) track_m_.reset();
+  if (!track_m_) track_fitted_ = false;
 }
 
 FirstReturnDetector::Gate FirstReturnDetector::track_gate(const SonarProfile& profile, double step) {
@@ -537,7 +540,10 @@ FirstReturnDetector::Pick FirstReturnDetector::follow_track(
     const bool predicted = pick.scan_fits && options_.gate_prior_sd_m > 0.0;
     const GatePrior prior{gate.centre, gate.centre_far,
                           options_.gate_prior_sd_m > 0.0 ? gate.prior_sd_m / step : 0.0};
-    near_field_in_gate_ = !pick.scan_fits;
+    // Only a track that no scan fit has held: a pipe wall whose fit lapses for a few pings is not
+    // judged against the near field again (its faint echoes would be lost).
+    track_fitted_ = track_fitted_ || pick.scan_fits;
+    near_field_in_gate_ = !track_fitted_ && near_field_.pings() >= options_.near_field.gate_warm_up_pings;
     pick.onset =
         strongest_in(static_cast<std::size_t>(gate.lo),
                      static_cast<std::size_t>(std::max(0.0, gate.centre_far + gate.half_width)) + 1,

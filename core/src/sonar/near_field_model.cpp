@@ -16,8 +16,10 @@ std::vector<std::string> validate(const NearFieldModelOptions& o) {
   check.rule("margin_counts", o.margin_counts, std::isfinite(o.margin_counts) && o.margin_counts >= 0.0,
              ">= 0");
   check.rule("warm_up_pings", o.warm_up_pings, o.warm_up_pings >= 1, ">= 1");
-  check.rule("half_life_pings", o.half_life_pings, o.half_life_pings >= 8 && o.half_life_pings <= 30000,
-             "in [8, 30000]");
+  check.rule("gate_warm_up_pings", o.gate_warm_up_pings, o.gate_warm_up_pings >= 1, ">= 1");
+  // Two half-lives of a cell's samples must fit its 16-bit counts.
+  check.rule("half_life_pings", o.half_life_pings, o.half_life_pings >= 8 && o.half_life_pings <= 8000,
+             "in [8, 8000]");
   return check.messages();
 }
 
@@ -34,8 +36,8 @@ bool NearFieldModel::Setting::matches(const SonarProfile& p) const {
 
 NearFieldModel::NearFieldModel(const NearFieldModelOptions& options)
     : options_(options),
-      counts_(kSettings * kMaxBins * kLevels, 0),
-      totals_(kSettings * kMaxBins, 0),
+      counts_(kSettings * kMaxCells * kLevels, 0),
+      totals_(kSettings * kMaxCells, 0),
       level_(kMaxBins, 0.0) {}
 
 void NearFieldModel::reset() {
@@ -56,8 +58,8 @@ void NearFieldModel::begin(const SonarProfile& profile, std::size_t ring_down_en
     s = 0;
     for (std::size_t k = 1; k < kSettings; ++k)
       if (settings_[k].last_used < settings_[s].last_used) s = k;
-    std::fill_n(&counts_[s * kMaxBins * kLevels], kMaxBins * kLevels, 0);
-    std::fill_n(&totals_[s * kMaxBins], kMaxBins, 0);
+    std::fill_n(&counts_[s * kMaxCells * kLevels], kMaxCells * kLevels, 0);
+    std::fill_n(&totals_[s * kMaxCells], kMaxCells, 0);
     Setting& fresh = settings_[s];
     fresh = Setting{};
     fresh.samples = profile.intensity.size();
@@ -78,16 +80,16 @@ void NearFieldModel::begin(const SonarProfile& profile, std::size_t ring_down_en
   // The running minimum outward: the tail only ever falls, so a rise (a wall) is never modelled.
   double lowest = 255.0;
   for (std::size_t b = std::min(ring_down_end, set.bins); b < set.bins; ++b) {
-    lowest = std::min(lowest, quantile_level(s, b));
+    if (b % kCellBins == 0 || b == ring_down_end) lowest = std::min(lowest, quantile_level(s, b / kCellBins));
     level_[b] = lowest + options_.margin_counts;
   }
   std::fill_n(level_.begin(), std::min(ring_down_end, set.bins), 0.0);
   active_bins_ = set.bins;
 }
 
-double NearFieldModel::quantile_level(std::size_t s, std::size_t b) const {
-  const std::uint16_t* c = &counts_[(s * kMaxBins + b) * kLevels];
-  const double total = totals_[s * kMaxBins + b];
+double NearFieldModel::quantile_level(std::size_t s, std::size_t cell) const {
+  const std::uint16_t* c = &counts_[(s * kMaxCells + cell) * kLevels];
+  const double total = totals_[s * kMaxCells + cell];
   if (total <= 0.0) return 0.0;
   // From the top: the class holding the (1 - quantile) share of the samples above it.
   const double above = (1.0 - options_.quantile) * total;
@@ -103,20 +105,20 @@ void NearFieldModel::learn(std::span<const double> smoothed, std::size_t skip_fr
   if (!options_.enabled) return;
   Setting& set = settings_[current_];
   const std::size_t n = std::min(set.bins, smoothed.size());
-  std::uint16_t* totals = &totals_[current_ * kMaxBins];
+  std::uint16_t* totals = &totals_[current_ * kMaxCells];
   for (std::size_t b = 0; b < n; ++b) {
     if (b >= skip_from && b < skip_to) continue;
     const auto k = std::clamp(static_cast<int>(smoothed[b] / kCountsPerLevel), 0, kLevels - 1);
-    ++counts(current_, b)[k];
-    ++totals[b];
+    ++counts(current_, b / kCellBins)[k];
+    ++totals[b / kCellBins];
   }
   ++set.pings;
   if (++set.since_halving >= options_.half_life_pings) halve(current_);
 }
 
 void NearFieldModel::halve(std::size_t s) {
-  std::uint16_t* totals = &totals_[s * kMaxBins];
-  for (std::size_t b = 0; b < kMaxBins; ++b) {
+  std::uint16_t* totals = &totals_[s * kMaxCells];
+  for (std::size_t b = 0; b < kMaxCells; ++b) {
     std::uint16_t* c = counts(s, b);
     std::uint16_t sum = 0;
     for (int k = 0; k < kLevels; ++k) {

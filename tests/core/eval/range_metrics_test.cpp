@@ -29,6 +29,17 @@ TEST(RangeMetrics, ComputesRmseMaeP95AndDetectionRate) {
   EXPECT_NEAR(*m.mean_error_m, 0.02 / 3.0, 1e-12);
 }
 
+TEST(RangeMetrics, CountsTheRangesWithinTheTolerance) {
+  RangeMetricsAccumulator acc;
+  acc.add(1.00, 1.02);  // 2 cm: right
+  acc.add(1.00, 0.95);  // 5 cm: wrong
+  acc.add(1.00, 1.0);   // exact
+  acc.add(std::nullopt, 0.3);
+  const RangeMetrics m = acc.result();
+  EXPECT_EQ(m.within_tolerance, 2u);
+  EXPECT_DOUBLE_EQ(RangeMetrics::kTolerance_m, 0.03);
+}
+
 TEST(RangeMetrics, NoDetectionsGivesNoErrorFigures) {
   RangeMetricsAccumulator acc;
   acc.add(1.0, std::nullopt);

@@ -1,54 +1,10 @@
 #pragma once
-// Ours: the first wall return, found on the raw intensity with a noise-adaptive threshold and
-// refined to a sub-bin rising edge, with the previous pings as a track that gates weak returns.
-//
-// Per profile x (N samples, range step dr):
-//   1. Adaptive start: past the transducer's saturated ring-down (the first samples reach 250; the
-//      search starts where x first falls below ring_down_level after that, + guard_bins), and never
-//      nearer than min_range_m.
-//   2. y = x * box(smoothing_bins): a filter about one pulse long.
-//   3. Local noise floor: mean mu[i] and standard deviation sd[i] of y over the background_bins
-//      that end gap_bins before i (a trailing CFAR window; the ring-down tail decays, so the window
-//      only ever over-estimates the floor). z[i] = (y[i] - mu[i]) / (sd[i] + noise_floor_counts).
-//   4. Onset: the first i where z stays above the threshold for min_width_bins samples: the first
-//      return, not the strongest, so multipath copies (double bounce at 2r, far-wall bounce) that
-//      follow it are never taken for the wall.
-//   5. Edge: p = max of y in [i, i + peak_window_bins); the rising edge is where y crosses
-//      mu + edge_fraction (p - mu), linearly interpolated between the two samples around it. That
-//      is the echo onset (half-peak of the rise), not the peak or past it.
-//   6. Track (track = true). Candidates are the returns with z >= candidate_threshold, first
-//      first. After a range r_prev, the next ping takes, in this order: a candidate nearer than the
-//      gate with z >= acquire_threshold that the previous ping also had within gate_m (the track
-//      sat on a multipath copy, or the wall came closer: the first return wins); else the
-//      strongest return inside r_prev +/- (gate_m + gate_growth_m * age) with the low
-//      gated_threshold (predicted_gated_threshold while the scan fit centres and weighs it; a faint
-//      wall continuing the track); else a candidate beyond the gate with z >= strong_threshold
-//      that the previous ping also had (a jump: a bend, a new wall). A return seen in one ping
-//      only is never taken over the track: interference spikes land at random ranges. The age
-//      counts pings since a return of candidate strength; past max_track_age (or after max_gap_s
-//      without pings) the track is dropped. Without a track, the first candidate
-//      with z >= acquire_threshold, or one either of the two previous pings also had, is taken;
-//      only the latter starts a track (one ping alone is reported but followed by nothing: a far
-//      echo at start-up, a burst of another source). The
-//      gate is centred on r_prev carried on along the scan by a fit of the last turn's confirmed
-//      ranges (predict_along_scan, scan_range_predictor.h) when that fit qualifies; then it also
-//      spans the fit's own value, weighs its pick by the distance from the expected range
-//      (gate_prior_sd_m), and no return beyond it is jumped to. A nearer candidate that both
-//      previous pings had takes over the track.
-//   3b. Profile-wide floor: a candidate's peak y must also reach median + far_noise_sigmas * (s +
-//      noise_floor_counts) of the raw far half of the profile, s = max(1.4826 MAD, q84 - median)
-//      (robust: late multipath and the wall itself do not move the median of ~N/2 noise samples;
-//      the upper spread q84 - median keeps s where a floor clipped at 0 makes the MAD 0).
-//      With ring_down_trend, mu[i] is the window's least-squares line extrapolated to i when it
-//      falls (the ring-down tail), and sd[i] the residual spread widened for the extrapolation.
-//   7. Multipath: whatever step 6 chose, if the same profile holds a return of candidate strength at
-//      1/2 or 1/3 of its range (+/- multipath_tolerance_m), the chosen one is the wall-vehicle-wall
-//      copy of that nearer return, which is taken instead (the copy cannot exist without it). While
-//      the gate comes from the scan fit, only if the previous ping had that nearer return too (a
-//      lone return there is interference).
-// Ok: range = edge bin * dr, confidence = peak z / (2 acquire_threshold) clipped to [0, 1].
-// NoReturn when nothing passes. BadProfile per ProfileFault. Not thread-safe (owns scratch and the
-// track); allocation-free per profile up to capacity_samples.
+// Ours: the first wall return of a Ping360 profile, found on the raw intensity against a trailing,
+// ring-down-compensated noise floor and the log's learnt near field, refined to a sub-bin rising edge,
+// with the previous pings as a track whose gate the last turn's scan fit centres.
+// Ok: range = edge bin * dr, confidence = peak z / (2 acquire_threshold) clipped to [0, 1]; NoReturn
+// when nothing passes; BadProfile per ProfileFault. Steps and measurements: docs/range-extraction.md.
+// Not thread-safe (owns scratch and the track); allocation-free per profile up to capacity_samples.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -222,6 +178,7 @@ struct FirstReturnDetectorState {
   std::optional<double> last_t_s;
   ScanRangePredictor predictor;
   NearFieldModel near_field;
+  bool track_fitted = false;
 };
 
 // Every intermediate signal of one profile, for the viewer's A-scan (allocates). Counts, per sample
@@ -362,7 +319,8 @@ class FirstReturnDetector {
   std::optional<double> last_t_s_;
   ScanRangePredictor predictor_;  // the last turn's confirmed ranges
   NearFieldModel near_field_;     // what this log's near field holds, per setting
-  bool near_field_in_gate_ = false;  // strongest_in judges against near_field_ (no scan fit)
+  bool near_field_in_gate_ = false;  // strongest_in judges against near_field_
+  bool track_fitted_ = false;        // a scan fit has held the current track
 };
 
 }  // namespace pipescan::core

@@ -24,10 +24,12 @@ struct NearFieldModelOptions {
   // The level a bin of the near field stays under in this share of the pings. (0.5, 1).
   double quantile = 0.98;
   // A near return must stand this far above the model's level (counts). >= 0.
-  double margin_counts = 16.0;
-  // Pings of a setting before its model is used. >= 1.
+  double margin_counts = 32.0;
+  // Pings of a setting before its model judges new returns, and before it judges a track's picks
+  // inside the gate (a track that started meanwhile has had time to be held by a scan fit). >= 1.
   int warm_up_pings = 20;
-  // Pings after which the counts are halved: the memory of the model. >= 8.
+  int gate_warm_up_pings = 30;
+  // Pings after which the counts are halved: the memory of the model. 8..8000.
   int half_life_pings = 200;
 };
 
@@ -39,6 +41,7 @@ void visit_fields(V& v, NearFieldModelOptions& o) {
   v("quantile", o.quantile);
   v("margin_counts", o.margin_counts);
   v("warm_up_pings", o.warm_up_pings);
+  v("gate_warm_up_pings", o.gate_warm_up_pings);
   v("half_life_pings", o.half_life_pings);
 }
 
@@ -47,6 +50,10 @@ std::vector<std::string> validate(const NearFieldModelOptions& options);  // emp
 class NearFieldModel {
  public:
   static constexpr std::size_t kMaxBins = 1024;  // the most bins modelled per setting
+  // Bins pooled into one histogram: more samples per quantile, so the running minimum of noisy
+  // quantiles is not biased low.
+  static constexpr std::size_t kCellBins = 4;
+  static constexpr std::size_t kMaxCells = kMaxBins / kCellBins;
   static constexpr std::size_t kSettings = 2;    // settings remembered at once (least recent replaced)
   static constexpr int kLevels = 32;             // intensity classes of the histograms
   static constexpr double kCountsPerLevel = 256.0 / kLevels;
@@ -58,6 +65,8 @@ class NearFieldModel {
   void begin(const SonarProfile& profile, std::size_t ring_down_end);
   // Bins this profile's model covers (0 when the model is off or still warming up).
   std::size_t bins() const { return active_bins_; }
+  // Pings learnt of the current setting.
+  int pings() const { return settings_[current_].pings; }
   // What a return peaking at `bin` must reach (counts); 0 past bins().
   double level(std::size_t bin) const { return bin < active_bins_ ? level_[bin] : 0.0; }
   // Adds this ping's smoothed samples, except those in [skip_from, skip_to) (a wall the scan confirms).
@@ -75,15 +84,15 @@ class NearFieldModel {
     std::uint64_t last_used = 0;
     bool matches(const SonarProfile& p) const;
   };
-  // Histogram counts of bin b of setting s: counts_[(s * kMaxBins + b) * kLevels + level].
-  std::uint16_t* counts(std::size_t s, std::size_t b) { return &counts_[(s * kMaxBins + b) * kLevels]; }
+  // Histogram counts of cell c of setting s: counts_[(s * kMaxCells + c) * kLevels + level].
+  std::uint16_t* counts(std::size_t s, std::size_t c) { return &counts_[(s * kMaxCells + c) * kLevels]; }
   void halve(std::size_t s);
-  // The smallest intensity class at or under which the quantile of bin b lies (counts).
-  double quantile_level(std::size_t s, std::size_t b) const;
+  // The upper edge of the intensity class holding the quantile of cell c (counts).
+  double quantile_level(std::size_t s, std::size_t c) const;
 
   NearFieldModelOptions options_;
   std::vector<std::uint16_t> counts_;
-  std::vector<std::uint16_t> totals_;  // per setting and bin
+  std::vector<std::uint16_t> totals_;  // per setting and cell
   std::vector<double> level_;
   std::array<Setting, kSettings> settings_{};
   std::size_t current_ = 0;
