@@ -8,6 +8,7 @@
 #include "inspection_cli.h"
 #include "pipescan/io/output/folder_lock.h"
 #include "pipescan/io/session/session_folder.h"
+#include "session_inputs.h"
 #include "pipescan/pipeline/output_folder.h"
 #include "pipescan/reports/inspection_analysis.h"
 #include "pipescan/reports/inspection_files.h"
@@ -40,50 +41,14 @@ Command add_inspect_command(CLI::App& app) {
   auto run = [args]() {
     const std::string who = "pipescan inspect: ";
     const std::vector<std::string> original = args->inputs;  // names for messages, before the spool
-    std::map<std::string, std::string> given;                // role -> the argument that filled it
     InputSpool spool(args->spool);
     if (!spool.take_all(args->inputs, who)) return 1;
     auto options = inspection_options(args->inspection, "inspect");
     if (!options) return 2;
-    io::Session session;
-    if (args->inputs.size() == 1 && std::filesystem::is_directory(args->inputs[0])) {
-      auto s = io::read_session(args->inputs[0]);
-      if (!s) {
-        std::cerr << who << io::to_string(s.error()) << "\n";
-        return 1;
-      }
-      session = *s;
-    } else {
-      session.folder = std::filesystem::current_path();
-      for (std::size_t k = 0; k < args->inputs.size(); ++k) {
-        const std::string& input = args->inputs[k];
-        std::optional<std::filesystem::path>* slot = nullptr;
-        const char* role = "";
-        switch (io::recording_kind(input)) {
-          case io::RecordingKind::Ping360Log:
-            slot = &session.ping360, role = "Ping360";
-            break;
-          case io::RecordingKind::Ping1dLog:
-            slot = &session.ping1d, role = "Ping1D";
-            break;
-          case io::RecordingKind::Tlog:
-            slot = &session.telemetry, role = "telemetry";
-            break;
-          default:
-            std::cerr << who << original[k] << ": not a Ping Viewer log or .tlog\n";
-            return 1;
-        }
-        if (*slot) {  // never a silent choice between two
-          std::cerr << who << "two " << role << " logs, " << given[role] << " and " << original[k]
-                    << ": give one\n";
-          return 1;
-        }
-        *slot = input;
-        given[role] = original[k];
-      }
-    }
-    pipeline::apply_session(session, *options);
-    auto folder_ok = pipeline::check_output_folder(args->out, session, *options);
+    const auto session = session_of_inputs(args->inputs, original, who);
+    if (!session) return 1;
+    pipeline::apply_session(*session, *options);
+    auto folder_ok = pipeline::check_output_folder(args->out, *session, *options);
     auto lock = folder_ok ? io::FolderLock::acquire(args->out) : tl::unexpected(folder_ok.error());
     if (!lock) {
       std::cerr << who << io::to_string(lock.error()) << "\n";
@@ -91,12 +56,12 @@ Command add_inspect_command(CLI::App& app) {
     }
     reports::FigureDataOptions figures;
     figures.enabled = false;  // no figures here: no waterfall, no kept sweeps
-    auto result = reports::analyse_inspection(session, *options, figures);
+    auto result = reports::analyse_inspection(*session, *options, figures);
     if (!result) {
       std::cerr << who << io::to_string(result.error()) << "\n";
       return 1;
     }
-    result->id = session.ping360 ? session.ping360->stem().string() : "inspection";
+    result->id = session->ping360 ? session->ping360->stem().string() : "inspection";
     for (const auto& w : result->warnings) std::cerr << who << w << "\n";
     if (auto ok = reports::write_inspection_files(
             args->out, *result, args->ascii ? io::PlyEncoding::Ascii : io::PlyEncoding::Binary);

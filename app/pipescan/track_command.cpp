@@ -16,6 +16,7 @@
 #include "inspection_cli.h"
 #include "output_target.h"
 #include "pipescan/pipeline/inspection_run.h"
+#include "session_inputs.h"
 
 namespace pipescan::app {
 namespace {
@@ -83,7 +84,7 @@ class TrackCsv final : public pipeline::PipelineObserver {
 
 Command add_track_command(CLI::App& app) {
   struct Args {
-    std::vector<std::string> logs;
+    std::vector<std::string> inputs;
     std::string csv = "-";
     std::string range = "filtered";
     InspectionArgs inspection;
@@ -102,25 +103,34 @@ Command add_track_command(CLI::App& app) {
       "on\n"
       "logs\"); --estimator two_point_filter is the paper's two-point filter (needs a Ping1D). Warnings go\n"
       "to stderr with times.\n"
+      "Inputs: Ping Viewer logs and a .tlog, or one session folder (as inspect and report take).\n"
       "Exit status 0, 1 when an input cannot be read or aligned or the CSV cannot be written, 2 for usage "
       "errors.");
-  cli->add_option("log", args->logs,
-                  "Ping Viewer .bin logs (Ping360; a Ping1D log is recognised by its header)")
+  cli->add_option("inputs", args->inputs,
+                  "Ping Viewer .bin logs (Ping360; a Ping1D log is recognised by its header) and a .tlog, "
+                  "or a session folder")
       ->required()
       ->check(log_input());
   add_inspection_options(*cli, args->inspection, false);
-  cli->get_option("--radius")->required()->description("Pipe radius (m)");
+  cli->get_option("--radius")->description("Pipe radius (m); needed unless a session folder names the diameter");
   cli->add_option("--range", args->range, "Ping360 range used: filtered (the range filter's, default) or raw")
       ->check(CLI::IsMember({"filtered", "raw"}));
   cli->add_option("--csv", args->csv, "CSV file to write, - for stdout (default)");
 
   add_spool_options(*cli, args->spool);
   auto run = [args]() {
+    const std::vector<std::string> names = args->inputs;  // as given, for messages
     InputSpool spool(args->spool);
-    if (!spool.take_all(args->logs, kName)) return 1;
+    if (!spool.take_all(args->inputs, kName)) return 1;
     auto options = inspection_options(args->inspection, "track");
     if (!options) return 2;
-    options->timeline.logs.assign(args->logs.begin(), args->logs.end());
+    const auto session = session_of_inputs(args->inputs, names, kName);
+    if (!session) return 1;
+    if (!options->given.radius_m && !session->metadata.nominal_diameter_m) {
+      std::cerr << kName << "--radius is needed: no session names the pipe's diameter\n";
+      return 2;
+    }
+    pipeline::apply_session(*session, *options);
     options->track_only = true;
     options->track_range = args->range == "raw" ? pipeline::TrackRange::Raw : pipeline::TrackRange::Filtered;
     auto target = OutputTarget::open(args->csv);

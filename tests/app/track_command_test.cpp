@@ -139,6 +139,29 @@ TEST(TrackCommand, WritesTheDocumentedColumnsOneRowPerPing) {
   EXPECT_FALSE(rows.back().at("depth_m").empty());
 }
 
+// A session folder, as inspect and report take it: the same rows as its logs given one by one, and a
+// .tlog among the logs is the telemetry. Without a radius from anywhere: a usage error.
+TEST(TrackCommand, TakesASessionFolderAsInspectDoes) {
+  const fs::path d = kSim / "dent_and_constriction";
+  const Process logs = run(track_args(d, true, true));
+  ASSERT_EQ(logs.status, 0) << logs.err;
+  const Process folder = run("track " + quote(d.string()) + " --radius 0.23");
+  ASSERT_EQ(folder.status, 0) << folder.err;
+  EXPECT_EQ(folder.out, logs.out);
+  const Process listed = run("track " + quote((d / "ping360.bin").string()) + " " +
+                             quote((d / "ping1d.bin").string()) + " " + quote((d / "telemetry.tlog").string()) +
+                             " --radius 0.23");
+  ASSERT_EQ(listed.status, 0) << listed.err;
+  EXPECT_EQ(listed.out, logs.out);
+  const Process no_radius = run("track " + quote(d.string()));
+  EXPECT_EQ(no_radius.status, 2);
+  EXPECT_NE(no_radius.err.find("--radius"), std::string::npos) << no_radius.err;
+  const Process two = run("track " + quote((d / "ping360.bin").string()) + " " +
+                          quote((kSim / "straight_clean" / "ping360.bin").string()) + " --radius 0.23");
+  EXPECT_EQ(two.status, 1);
+  EXPECT_NE(two.err.find("two Ping360 logs"), std::string::npos) << two.err;
+}
+
 TEST(TrackCommand, OursMeetsTheTwoCentimetreGoalWithAndWithoutThePing1d) {
   // Every bundled case (docs/centre-estimation.md: dent_and_constriction without the Ping1D, 1.54 cm,
   // is the closest; straight_clean without it was 2.58 cm before each Ping360 point updated the filter).
