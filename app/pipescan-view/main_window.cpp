@@ -60,6 +60,7 @@ QStringList MainWindow::view_names() {
 
 void MainWindow::build_views() {
   auto* fan = new FanView(document_, this);
+  fan->setFocusPolicy(Qt::ClickFocus);  // a click on a view takes the focus from a text field
   views_["fan"] = fan;
   auto* centre = new QWidget(this);
   auto* column = new QVBoxLayout(centre);
@@ -85,6 +86,7 @@ void MainWindow::build_views() {
     auto* dock = new QDockWidget(name, this);
     dock->setObjectName(name);
     dock->setWidget(views_[name]);
+    views_[name]->setFocusPolicy(Qt::ClickFocus);  // a click on a view takes the focus from a text field
     addDockWidget(area, dock);
   }
   auto* dock = new QDockWidget(tr("notes and problems"), this);
@@ -168,8 +170,8 @@ void MainWindow::build_menus() {
   for (auto* dock : findChildren<QDockWidget*>()) viewMenu->addAction(dock->toggleViewAction());
   QMenu* play = menuBar()->addMenu(tr("&Playback"));
   play->addAction(tr("Play / pause (Space)"), &playback_, &Playback::toggle);
-  play->addAction(tr("Faster (+0.1×)"), &playback_, &Playback::faster);
-  play->addAction(tr("Slower (−0.1×)"), &playback_, &Playback::slower);
+  play->addAction(tr("Faster (+: 0.25, 0.5, 1, 2 … 16×)"), &playback_, &Playback::faster);
+  play->addAction(tr("Slower (−)"), &playback_, &Playback::slower);
   play->addAction(tr("Loop from here to…"), this, [this] {
     bool ok = false;
     const double to = QInputDialog::getDouble(this, tr("Loop"), tr("Loop until (s)"), document_.end_s(),

@@ -33,8 +33,20 @@ void Playback::pause() {
 
 void Playback::toggle() { playing() ? pause() : play(); }
 
+void Playback::faster() {
+  for (const double v : kSpeedLadder) {
+    if (v > speed_ + 1e-9) return set_speed(v);
+  }
+}
+
+void Playback::slower() {
+  for (auto it = kSpeedLadder.rbegin(); it != kSpeedLadder.rend(); ++it) {
+    if (*it < speed_ - 1e-9) return set_speed(*it);
+  }
+}
+
 void Playback::set_speed(double speed) {
-  speed_ = std::clamp(std::round(speed / kSpeedStep) * kSpeedStep, kMinSpeed, kMaxSpeed);
+  speed_ = std::clamp(std::round(speed / kSpeedResolution) * kSpeedResolution, kMinSpeed, kMaxSpeed);
   emit stateChanged();
 }
 

@@ -8,6 +8,23 @@ namespace pipescan::view {
 namespace {
 
 constexpr int kSliderSteps = 100000;
+constexpr int kSpeedDecimals = 2;
+
+// The speed box's arrows and wheel walk the playback's ladder; typed speeds are taken as they are.
+class SpeedBox final : public QDoubleSpinBox {
+ public:
+  SpeedBox(Playback& playback, QWidget* parent) : QDoubleSpinBox(parent), playback_(playback) {}
+  void stepBy(int steps) override {
+    for (; steps > 0; --steps) playback_.faster();
+    for (; steps < 0; ++steps) playback_.slower();
+  }
+
+ protected:
+  StepEnabled stepEnabled() const override { return StepUpEnabled | StepDownEnabled; }
+
+ private:
+  Playback& playback_;
+};
 constexpr int kMarkHeightPx = 5;
 const QColor kDefectMark(214, 39, 40);
 
@@ -22,10 +39,9 @@ TimelineBar::TimelineBar(Document& document, Playback& playback, QWidget* parent
   slider_ = new QSlider(Qt::Horizontal, this);
   slider_->setRange(0, kSliderSteps);
   slider_->setFocusPolicy(Qt::NoFocus);
-  speed_ = new QDoubleSpinBox(this);
+  speed_ = new SpeedBox(playback_, this);
   speed_->setRange(Playback::kMinSpeed, Playback::kMaxSpeed);
-  speed_->setSingleStep(Playback::kSpeedStep);
-  speed_->setDecimals(1);
+  speed_->setDecimals(kSpeedDecimals);
   speed_->setSuffix("×");
   speed_->setValue(playback_.speed());
   time_ = new QLabel(this);
@@ -42,9 +58,13 @@ TimelineBar::TimelineBar(Document& document, Playback& playback, QWidget* parent
     document_.set_cursor(document_.start_s() + (document_.end_s() - document_.start_s()) * v / kSliderSteps);
   });
   connect(speed_, &QDoubleSpinBox::valueChanged, &playback_, &Playback::set_speed);
+  // A field done with gives the keys back to the window (Space, Home, the arrows).
   connect(jump_, &QLineEdit::returnPressed, this, [this] {
-    if (jump(jump_->text())) jump_->clear();
+    if (!jump(jump_->text())) return;
+    jump_->clear();
+    jump_->clearFocus();
   });
+  connect(speed_, &QDoubleSpinBox::editingFinished, speed_, [this] { speed_->clearFocus(); });
   connect(&playback_, &Playback::stateChanged, this, &TimelineBar::sync);
   connect(&document_, &Document::cursorChanged, this, &TimelineBar::sync);
   for (auto signal : {&Document::indexChanged, &Document::analysisChanged})

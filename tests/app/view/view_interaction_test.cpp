@@ -85,8 +85,13 @@ TEST(ViewApp, KeysStepSeekAndPlayWhereverTheFocusIs) {
   QTest::keyClick(w->window.view("defects"), Qt::Key_Space);
   EXPECT_FALSE(w->window.playback().playing());
   Playback& p = w->window.playback();
-  for (int i = 0; i < 9; ++i) QTest::keyClick(&w->window, Qt::Key_Plus);
-  EXPECT_NEAR(p.speed(), 1.9, 1e-9);
+  // The speed ladder: 1x to 16x in four presses, back down the same way.
+  for (int i = 0; i < 4; ++i) QTest::keyClick(&w->window, Qt::Key_Plus);
+  EXPECT_DOUBLE_EQ(p.speed(), 16.0);
+  QTest::keyClick(&w->window, Qt::Key_Minus);
+  EXPECT_DOUBLE_EQ(p.speed(), 8.0);
+  for (int i = 0; i < 9; ++i) QTest::keyClick(&w->window, Qt::Key_Minus);
+  EXPECT_DOUBLE_EQ(p.speed(), Playback::kMinSpeed);
   p.set_speed(100);
   EXPECT_EQ(p.speed(), Playback::kMaxSpeed);
   p.set_speed(2.0);
@@ -96,6 +101,42 @@ TEST(ViewApp, KeysStepSeekAndPlayWhereverTheFocusIs) {
   p.set_loop(12.0, 14.0);
   p.advance(1.5);
   EXPECT_NEAR(d.cursor_s(), 12.0, 1e-9);  // past the loop's end: back to its start
+}
+
+// After the go-to field or the speed box was used, the window's keys work again; a click on a view
+// takes the focus back from a text field.
+TEST(ViewApp, TextFieldsGiveTheKeysBackWhenDone) {
+  auto w = open_window(kSim / "dent_and_constriction");
+  w->window.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w->window));
+  Document& d = w->document;
+  auto* jump = w->window.findChild<TimelineBar*>()->findChild<QLineEdit*>();
+  auto* speed = w->window.findChild<TimelineBar*>()->findChild<QDoubleSpinBox*>();
+  ASSERT_TRUE(jump && speed);
+  jump->setFocus();
+  QTest::keyClicks(jump, "12");
+  QTest::keyClick(jump, Qt::Key_Return);
+  EXPECT_DOUBLE_EQ(d.cursor_s(), 12.0);
+  EXPECT_FALSE(jump->hasFocus());
+  QTest::keyClick(&w->window, Qt::Key_Home);
+  EXPECT_DOUBLE_EQ(d.cursor_s(), d.start_s());
+  speed->setFocus();
+  speed->selectAll();
+  QTest::keyClicks(speed, "3");
+  QTest::keyClick(speed, Qt::Key_Return);
+  EXPECT_DOUBLE_EQ(w->window.playback().speed(), 3.0);
+  EXPECT_FALSE(speed->hasFocus());
+  QTest::keyClick(&w->window, Qt::Key_End);
+  EXPECT_DOUBLE_EQ(d.cursor_s(), d.end_s());
+  speed->setFocus();
+  QTest::keyClick(speed, Qt::Key_Up);  // the arrows walk the ladder
+  EXPECT_DOUBLE_EQ(w->window.playback().speed(), 4.0);
+  QWidget* fan = w->window.view("fan");
+  ASSERT_NE(fan, nullptr);
+  QTest::mouseClick(fan, Qt::LeftButton, {}, fan->rect().center());
+  EXPECT_FALSE(speed->hasFocus());
+  QTest::keyClick(&w->window, Qt::Key_Home);
+  EXPECT_DOUBLE_EQ(d.cursor_s(), d.start_s());
 }
 
 TEST(ViewApp, TheJumpFieldTakesSecondsOrAStation) {
