@@ -145,7 +145,14 @@ class ResultCollector final : public pipeline::PipelineObserver {
   void on_ping(pipeline::PingOutput& ping, const pipeline::InspectionPipeline& p) override {
     if (progress_ && (++events_ % kProgressEvery) == 0)
       go_on_ = progress_(std::clamp((ping.t_s - result_.waterfall.t0_s) / duration_s_, 0.0, 1.0));
-    if (result_.station_source.empty()) result_.station_source = p.station_description();
+    if (result_.station_source.empty()) {
+      result_.station_source = p.station_description();
+      result_.stations_assumed = p.stations_assumed();
+      if (result_.stations_assumed)
+        add_warning("stations assumed: " + result_.station_source +
+                    "; no distance was measured, so every station and length is an estimate (give a station "
+                    "table, an odometer, or the pipe's length)");
+    }
     for (const auto& w : ping.track.warnings) add_warning(w);
     result_.pings.push_back(record_of(ping));
     const core::CentreEstimate& est = ping.track.output.estimate;

@@ -66,7 +66,7 @@ io::Result<void> write_report(const std::filesystem::path& out, const Inspection
        {"Ping360 log", r.session.ping360 ? r.session.ping360->filename().string() : "-"},
        {"Ping1D log", r.session.ping1d ? r.session.ping1d->filename().string() : "none"},
        {"telemetry", r.session.telemetry ? r.session.telemetry->filename().string() : "none"},
-       {"station source", r.station_source},
+       {"station source", r.stations_assumed ? "ASSUMED, not measured: " + r.station_source : r.station_source},
        {"detector / estimator", r.detector + " / " + r.estimator},
        {"speed of sound", fmt(r.speed_of_sound_m_s, 0) + " m/s"}},
       {0.3, 0.7});
@@ -79,7 +79,7 @@ io::Result<void> write_report(const std::filesystem::path& out, const Inspection
   const std::size_t reliable = r.reliable_sections().size();
   pdf.table(
       {"quantity", "value"},
-      {{"length inspected", fmt(r.length_m(), 2) + " m"},
+      {{"length inspected", fmt(r.length_m(), 2) + (r.stations_assumed ? " m (assumed stations)" : " m")},
        {"base diameter",
         fmt(r.base.diameter_m, 4) + " m (" + std::string(core::to_string(r.base.source)) + ")"},
        {"worst ovality (ASTM F1216 q)", fmt(r.worst_reliable(&core::SectionFit::ovality_pct), 2) + " %"},
@@ -102,7 +102,8 @@ io::Result<void> write_report(const std::filesystem::path& out, const Inspection
       rows.push_back({or_dash(std::string(core::pacp_code(d.kind))), std::string(core::to_string(d.kind)),
                       fmt(d.start_m, 2), fmt(d.end_m, 2),
                       fmt(d.max_value, 1) + " (" + std::string(core::value_name(d.kind)) + ")",
-                      std::to_string(d.clock), std::to_string(d.severity)});
+                      d.kind == core::DefectKind::Constriction ? std::string("all round") : std::to_string(d.clock),
+                      std::to_string(d.severity)});
     }
     pdf.table({"code", "type", "start (m)", "end (m)", "largest value", "clock", "severity"}, rows,
               {0.08, 0.3, 0.1, 0.1, 0.24, 0.08, 0.1});

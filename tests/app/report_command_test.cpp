@@ -52,6 +52,10 @@ TEST(ReportCommand, OneSessionGivesAPdfFiguresPlyAndJsonWithTheRightContent) {
   EXPECT_NE(text.find("Summary"), std::string::npos);
   EXPECT_NE(text.find("base diameter"), std::string::npos);
   EXPECT_NE(text.find("Figure 1:"), std::string::npos);
+  // No station table, no odometer: the constant speed's stations are stated as an assumption.
+  EXPECT_NE(text.find("ASSUMED, not measured: constant_speed"), std::string::npos);
+  EXPECT_NE(text.find("stations assumed: constant_speed"), std::string::npos) << "in the notes";
+  EXPECT_NE(text.find("m (assumed stations)"), std::string::npos);
   const std::string info = run("pdfinfo " + (dir / "report.pdf").string(), &status);
   const int pages = std::stoi(info.substr(info.find("Pages:") + 6));
   EXPECT_GE(pages, 4);
@@ -215,6 +219,7 @@ TEST(InspectCommand, WritesTheInspectionFilesWithTheStationSourceNamed) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   EXPECT_NE(read_whole(out / "sections.csv").find("station source: truth"), std::string::npos);
+  EXPECT_EQ(log.find("stations assumed"), std::string::npos) << "measured stations are no assumption";
   EXPECT_NE(read_whole(out / "cloud.ply").find("format ascii 1.0"), std::string::npos);
   // With the true stations, the 15 % constriction (8.0-9.5 m) is flagged inside its interval.
   const auto defects = nlohmann::json::parse(read_whole(out / "defects.json"));

@@ -3,11 +3,39 @@
 #include <QHeaderView>
 
 namespace pipescan::view {
+namespace {
+
+// What a reader calls it; the output files' name is the tooltip.
+QString kind_label(core::DefectKind kind) {
+  switch (kind) {
+    case core::DefectKind::Constriction:
+      return QObject::tr("ring constriction");
+    case core::DefectKind::Elliptical:
+      return QObject::tr("oval");
+    case core::DefectKind::InwardBulge:
+      return QObject::tr("dent");
+    case core::DefectKind::InsideNotMeasured:
+      return QObject::tr("not measured");
+  }
+  return {};
+}
+
+// A ring takes the whole circumference: no clock. An oval's two minor-axis ends; a dent's centre.
+QString clock_label(const core::Defect& d) {
+  if (d.kind == core::DefectKind::Constriction || d.kind == core::DefectKind::InsideNotMeasured)
+    return QObject::tr("all round");
+  if (d.kind == core::DefectKind::Elliptical && d.clock_opposite > 0)
+    return QObject::tr("%1 and %2 o'clock").arg(d.clock).arg(d.clock_opposite);
+  return QObject::tr("%1 o'clock").arg(d.clock);
+}
+
+}  // namespace
 
 DefectTable::DefectTable(Document& document, QWidget* parent) : QTableWidget(parent), document_(document) {
   setColumnCount(7);
   setHorizontalHeaderLabels(
-      {tr("Kind"), tr("Code"), tr("From (m)"), tr("To (m)"), tr("Worst"), tr("Clock"), tr("Severity")});
+      {tr("Kind"), tr("Code"), tr("Clock"), tr("From (m)"), tr("To (m)"), tr("Worst"), tr("Severity")});
+  horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   horizontalHeader()->setStretchLastSection(true);
   setSelectionBehavior(QAbstractItemView::SelectRows);
   setEditTriggers(QAbstractItemView::NoEditTriggers);
@@ -19,20 +47,27 @@ void DefectTable::refill() {
   const auto* r = document_.result();
   setRowCount(r ? static_cast<int>(r->defects.size()) : 0);
   if (!r) return;
+  // Stations from a constant speed are an assumption: the headers say so, the tooltip says why.
+  const QString unit = r->stations_assumed ? tr("m, assumed") : tr("m");
+  setHorizontalHeaderItem(3, new QTableWidgetItem(tr("From (%1)").arg(unit)));
+  setHorizontalHeaderItem(4, new QTableWidgetItem(tr("To (%1)").arg(unit)));
+  for (const int c : {3, 4})
+    horizontalHeaderItem(c)->setToolTip(QString::fromStdString("stations: " + r->station_source));
   for (int i = 0; i < rowCount(); ++i) {
     const core::Defect& d = r->defects[static_cast<std::size_t>(i)];
     const QStringList cells = {
-        QString::fromStdString(std::string(core::to_string(d.kind))),
+        kind_label(d.kind),
         QString::fromStdString(std::string(core::pacp_code(d.kind))),
+        clock_label(d),
         QString::number(d.start_m, 'f', 2),
         QString::number(d.end_m, 'f', 2),
         QString("%1 %2")
             .arg(d.max_value, 0, 'f', 1)
             .arg(QString::fromStdString(std::string(core::value_name(d.kind)))),
-        QString("%1 o'clock").arg(d.clock),
         QString::number(d.severity),
     };
     for (int c = 0; c < cells.size(); ++c) setItem(i, c, new QTableWidgetItem(cells[c]));
+    item(i, 0)->setToolTip(QString::fromStdString(std::string(core::to_string(d.kind))));
   }
 }
 

@@ -1,5 +1,6 @@
 #include "fan_view.h"
 
+#include <QActionGroup>
 #include <QMenu>
 #include <QMouseEvent>
 #include <QPainter>
@@ -54,41 +55,58 @@ void FanView::build_look_menu() {
   auto* button = new QToolButton(this);
   button->setText(tr("Look"));
   button->setPopupMode(QToolButton::InstantPopup);
-  auto* menu = new QMenu(button);
-  QMenu* palettes = menu->addMenu(tr("Palette"));
-  for (const auto map : viz::kSonarColourMaps)
-    palettes->addAction(QString::fromStdString(viz::to_string(map)), this, [this, map] {
-      FanLook l = look_;
-      l.palette = map;
-      set_look(l);
-    });
-  QMenu* gains = menu->addMenu(tr("Gain"));
-  for (const double g : kGains)
-    gains->addAction(QString("×%1").arg(g), this, [this, g] {
-      FanLook l = look_;
-      l.gain = g;
-      set_look(l);
-    });
-  QMenu* contrasts = menu->addMenu(tr("Contrast (counts off)"));
-  for (const double c : kContrasts)
-    contrasts->addAction(QString::number(c), this, [this, c] {
-      FanLook l = look_;
-      l.contrast = c;
-      set_look(l);
-    });
-  QAction* fit = menu->addAction(tr("Fit the pipe (2.5 radii)"));
+  look_menu_ = new QMenu(button);
+  // Each choice is checkable in an exclusive group, its value in the action's data.
+  const auto choices = [this](const QString& title, const char* key, const auto& values, auto label, auto apply) {
+    QMenu* sub = look_menu_->addMenu(title);
+    auto* group = new QActionGroup(sub);
+    for (const auto v : values) {
+      QAction* a = sub->addAction(label(v), this, [this, v, apply] {
+        FanLook l = look_;
+        apply(l, v);
+        set_look(l);
+      });
+      a->setCheckable(true);
+      a->setData(QVariant::fromValue(static_cast<double>(v)));
+      a->setProperty("look", key);
+      group->addAction(a);
+    }
+  };
+  choices(tr("Palette"), "palette", viz::kSonarColourMaps,
+          [](viz::ColourMap m) { return QString::fromStdString(viz::to_string(m)); },
+          [](FanLook& l, viz::ColourMap m) { l.palette = m; });
+  choices(tr("Gain"), "gain", kGains, [](double g) { return QString("×%1").arg(g); },
+          [](FanLook& l, double g) { l.gain = g; });
+  choices(tr("Contrast (counts off)"), "contrast", kContrasts, [](double c) { return QString::number(c); },
+          [](FanLook& l, double c) { l.contrast = c; });
+  QAction* fit = look_menu_->addAction(tr("Fit the pipe (2.5 radii)"));
   fit->setCheckable(true);
-  connect(fit, &QAction::toggled, this, [this](bool on) {
+  fit->setProperty("look", "fit");
+  connect(fit, &QAction::triggered, this, [this](bool on) {
     FanLook l = look_;
     l.fit_pipe = on;
     set_look(l);
   });
-  button->setMenu(menu);
+  button->setMenu(look_menu_);
   button->move(4, 4);
+  tick_look_menu();
+}
+
+void FanView::tick_look_menu() {
+  if (!look_menu_) return;
+  for (QAction* a : look_menu_->findChildren<QAction*>()) {
+    const QString key = a->property("look").toString();
+    const double v = a->data().toDouble();
+    if (key == "palette") a->setChecked(static_cast<int>(v) == static_cast<int>(look_.palette));
+    if (key == "gain") a->setChecked(v == look_.gain);
+    if (key == "contrast") a->setChecked(v == look_.contrast);
+    if (key == "fit") a->setChecked(look_.fit_pipe);
+  }
 }
 
 void FanView::set_look(const FanLook& look) {
   look_ = look;
+  tick_look_menu();
   fan_.reset();
   cache_key_ = -1;
   update();

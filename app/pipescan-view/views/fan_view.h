@@ -4,6 +4,7 @@
 // circle about the estimated centre, and the centre with its 2-sigma confidence ellipse. Palette,
 // gain and contrast are settable; hover reads angle, range and intensity; a right-drag is a ruler.
 #include <QImage>
+#include <QMenu>
 #include <QWidget>
 #include <optional>
 
@@ -49,6 +50,7 @@ class FanView : public QWidget {
   void draw_centre(QPainter& painter, const viz::SonarFan& fan, const reports::PingRecord& rec) const;
   QPointF offset(QSize size, int side) const;
   void build_look_menu();
+  void tick_look_menu();  // checks the palette, gain, contrast and fit in use
   QString readout(QPointF display_m);
   Document& document_;
   FanLook look_;
@@ -58,6 +60,7 @@ class FanView : public QWidget {
   int fan_side_px_ = 0;
   long long cache_key_ = -1;
   std::optional<QPointF> ruler_from_, ruler_to_;  // display metres
+  QMenu* look_menu_ = nullptr;
 };
 
 }  // namespace pipescan::view

@@ -6,6 +6,7 @@
 #include <QApplication>
 #include <QComboBox>
 #include <QDoubleSpinBox>
+#include <QHeaderView>
 #include <QImage>
 #include <QLineEdit>
 #include <QScreen>
@@ -139,6 +140,34 @@ TEST(ViewApp, TextFieldsGiveTheKeysBackWhenDone) {
   EXPECT_DOUBLE_EQ(d.cursor_s(), d.start_s());
 }
 
+// The fan's Look menu ticks the palette, gain and contrast in use, and moves the tick with a choice.
+TEST(ViewApp, TheLookMenuTicksWhatIsInUse) {
+  auto w = open_window(kSim / "dent_and_constriction");
+  auto* fan = dynamic_cast<FanView*>(w->window.view("fan"));
+  ASSERT_NE(fan, nullptr);
+  const auto checked = [fan](const char* key) {
+    QStringList names;
+    for (QAction* a : fan->findChildren<QAction*>())
+      if (a->property("look").toString() == key && a->isChecked()) names << a->text();
+    return names;
+  };
+  EXPECT_EQ(checked("palette"), QStringList{QString::fromStdString(viz::to_string(fan->look().palette))});
+  EXPECT_EQ(checked("gain").size(), 1);
+  EXPECT_EQ(checked("contrast").size(), 1);
+  for (QAction* a : fan->findChildren<QAction*>()) {
+    if (a->property("look").toString() == "palette" && !a->isChecked()) {
+      a->trigger();
+      EXPECT_EQ(checked("palette"), QStringList{a->text()});
+      EXPECT_EQ(QString::fromStdString(viz::to_string(fan->look().palette)), a->text());
+      break;
+    }
+  }
+  FanLook look = fan->look();
+  look.gain = 2.0;
+  fan->set_look(look);  // set from elsewhere (the settings): the menu follows
+  EXPECT_EQ(checked("gain"), QStringList{"×2"});
+}
+
 TEST(ViewApp, TheJumpFieldTakesSecondsOrAStation) {
   auto w = open_window(kSim / "dent_and_constriction");
   auto* bar = w->window.findChild<TimelineBar*>();
@@ -154,12 +183,28 @@ TEST(ViewApp, ADefectInTheListMovesTheCursorToIt) {
   auto w = open_window(kSim / "dent_and_constriction");
   auto* table = qobject_cast<DefectTable*>(w->window.view("defects"));
   ASSERT_EQ(table->rowCount(), 3);
+  // No station table: the stations are a constant speed's, and the headers say so.
+  EXPECT_EQ(table->horizontalHeaderItem(3)->text(), "From (m, assumed)");
+  EXPECT_NE(table->horizontalHeaderItem(3)->toolTip().indexOf("constant_speed"), -1);
   for (int row = 0; row < 3; ++row) {
     table->go_to(row);
     const core::Defect& d = w->document.result()->defects[static_cast<std::size_t>(row)];
     const double station = *w->document.station_at(w->document.cursor_s());
     EXPECT_NEAR(station, d.max_station_m, 0.7) << row;  // within one section's span
+    // A ring has no clock; a dent has its centre's. The kind reads as a reader says it.
+    const QString clock = table->item(row, 2)->text();
+    if (d.kind == core::DefectKind::Constriction) {
+      EXPECT_EQ(clock, "all round") << row;
+      EXPECT_EQ(table->item(row, 0)->text(), "ring constriction");
+    } else {
+      EXPECT_TRUE(clock.endsWith("o'clock")) << clock.toStdString();
+    }
+    EXPECT_EQ(table->item(row, 0)->toolTip().toStdString(), core::to_string(d.kind));
   }
+  // Every column within the dock's width at the window's default size: nothing cut off.
+  w->window.resize(1600, 1000);
+  table->resizeColumnsToContents();
+  EXPECT_GE(table->horizontalHeader()->sectionSize(2), table->fontMetrics().horizontalAdvance("all round"));
 }
 
 TEST(ViewApp, ThePictureAfterASeekEqualsThePictureReachedByPlaying) {

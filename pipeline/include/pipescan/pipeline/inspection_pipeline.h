@@ -84,6 +84,10 @@ class InspectionPipeline {
 
   const ResolvedOptions& options() const { return resolved_; }
   std::string station_description() const;  // "" before the first ping
+  // The stations come from a constant speed, not from a measurement (false before the first ping).
+  bool stations_assumed() const {
+    return stations_ && stations_->kind() == core::StationSourceKind::ConstantSpeed;
+  }
 
  private:
   InspectionPipeline(const InspectionOptions& options, ResolvedOptions resolved,
