@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "headless_gui.h"
 #include "input_spool.h"
+#include "pipescan/io/ping_protocol/ping360_device.h"
 #include "pipescan/io/ping_protocol/ping360_units.h"
 #include "pipescan/io/pingviewer/log_reader.h"
 #include "pipescan/viz/png_file.h"
@@ -82,7 +83,7 @@ Command add_fan_command(CLI::App& app) {
       if (!ping) continue;
       // The sector a profile fills is the head step since the previous one (1 gradian if unknown).
       const int angle = ping->angle_grad;
-      const int step = last_angle ? std::max(1, std::abs(angle - *last_angle) % 200) : 1;
+      const int step = last_angle ? std::max(1, io::ping::head_step_grad(*last_angle, angle)) : 1;
       last_angle = angle;
       fan.add_profile(ping->profile, io::ping::grad_to_rad(step));
       ++drawn;

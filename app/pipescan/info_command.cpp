@@ -22,7 +22,7 @@ namespace {
 using io::pingviewer::LogSummary;
 using nlohmann::json;
 
-constexpr double kTicksToUs = 0.025;
+constexpr double kTicksToUs = io::ping::kSamplePeriodTick_s * 1e6;
 
 json histogram_json(const std::map<int, std::uint64_t>& h) {
   json out = json::object();

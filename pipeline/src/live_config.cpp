@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "pipescan/io/config/pipeline_config.h"
+#include "pipescan/io/ping_protocol/ping360_device.h"
 
 namespace pipescan::pipeline {
 namespace {
@@ -117,15 +118,16 @@ void read_sonars(const io::ConfigFile& config, LiveOptions& o, std::vector<std::
       p.add_errors({std::string("live.ping360.") + key + " = " + std::to_string(v) + ": must be in [" +
                     std::to_string(lo) + ", " + std::to_string(hi) + "]"});
   };
-  in("gain_setting", gain, 0, 2);
-  in("transmit_duration_us", duration, 1, 1000);
-  in("sample_period_ticks", period, 80, 40000);
-  in("transmit_frequency_khz", frequency, 500, 1000);
-  in("number_of_samples", samples, 200, 1200);
-  in("start_angle_grad", start, 0, 399);
-  in("stop_angle_grad", stop, start, 399);
-  in("step_grad", steps, 1, 10);
-  in("delay_ms", delay, 0, 100);
+  using L = io::ping::Ping360Limits;
+  in("gain_setting", gain, 0, L::kMaxGain);
+  in("transmit_duration_us", duration, L::kMinTransmit_us, L::kMaxTransmit_us);
+  in("sample_period_ticks", period, L::kMinSamplePeriodTicks, L::kMaxSamplePeriodTicks);
+  in("transmit_frequency_khz", frequency, L::kMinFrequency_kHz, L::kMaxFrequency_kHz);
+  in("number_of_samples", samples, L::kMinSamples, L::kMaxSamples);
+  in("start_angle_grad", start, 0, L::kMaxAngleGrad);
+  in("stop_angle_grad", stop, start, L::kMaxAngleGrad);
+  in("step_grad", steps, 1, L::kMaxAutoStepGrad);
+  in("delay_ms", delay, 0, L::kMaxAutoDelay_ms);
   s = {1,
        static_cast<std::uint8_t>(gain),
        static_cast<std::uint16_t>(duration),

@@ -8,16 +8,19 @@
 
 #include "detail/option_text.h"
 #include "pipescan/core/options_check.h"
+#include "pipescan/io/ping_protocol/ping360_device.h"
+#include "pipescan/io/ping_protocol/ping360_units.h"
 
 namespace pipescan::sim {
 
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kTick_s = 25e-9;
-// Ping Viewer / firmware limits (research/ping-formats.md §4).
-constexpr int kMaxSamples = 1200;
-constexpr int kMinSamplePeriodTicks = 80;
+constexpr double kTick_s = io::ping::kSamplePeriodTick_s;
+using Limits = io::ping::Ping360Limits;
+constexpr int kMaxSamples = Limits::kMaxSamples;
+constexpr int kMinSamplePeriodTicks = Limits::kMinSamplePeriodTicks;
+// Ping Viewer's automatic transmit duration (research/ping-formats.md §4).
 constexpr int kMinTransmit_us = 5;
 constexpr int kMaxTransmit_us = 500;
 // Ring-down rise: sample 0 is already at 20 % of the envelope (real logs start at ~70 counts).
@@ -73,21 +76,24 @@ std::vector<std::string> validate(const Ping360Options& o) {
     if (!ok) e.push_back(rule(p + field, v, text));
   };
   need(o.range_m > 0.0 && o.range_m <= 100.0, "range_m", o.range_m, "must be in (0, 100]");
-  need(o.number_of_samples == 0 || (o.number_of_samples >= 200 && o.number_of_samples <= 1200),
+  need(o.number_of_samples == 0 ||
+           (o.number_of_samples >= Limits::kMinSamples && o.number_of_samples <= Limits::kMaxSamples),
        "number_of_samples", o.number_of_samples, "must be 0 (auto) or in [200, 1200]");
-  need(o.sample_period_ticks == 0 || (o.sample_period_ticks >= 80 && o.sample_period_ticks <= 40000),
+  need(o.sample_period_ticks == 0 || (o.sample_period_ticks >= Limits::kMinSamplePeriodTicks &&
+                                      o.sample_period_ticks <= Limits::kMaxSamplePeriodTicks),
        "sample_period_ticks", o.sample_period_ticks, "must be 0 (auto) or in [80, 40000]");
-  need(o.transmit_duration_us >= 0 && o.transmit_duration_us <= 1000, "transmit_duration_us",
+  need(o.transmit_duration_us >= 0 && o.transmit_duration_us <= Limits::kMaxTransmit_us, "transmit_duration_us",
        o.transmit_duration_us, "must be 0 (auto) or in [1, 1000]");
-  need(o.gain_setting >= 0 && o.gain_setting <= 2, "gain_setting", o.gain_setting, "must be 0, 1 or 2");
-  need(o.transmit_frequency_khz >= 500 && o.transmit_frequency_khz <= 1000, "transmit_frequency_khz",
-       o.transmit_frequency_khz, "must be in [500, 1000]");
+  need(o.gain_setting >= 0 && o.gain_setting <= Limits::kMaxGain, "gain_setting", o.gain_setting,
+       "must be 0, 1 or 2");
+  need(o.transmit_frequency_khz >= Limits::kMinFrequency_kHz && o.transmit_frequency_khz <= Limits::kMaxFrequency_kHz,
+       "transmit_frequency_khz", o.transmit_frequency_khz, "must be in [500, 1000]");
   need(o.assumed_speed_of_sound_m_s >= 1300.0 && o.assumed_speed_of_sound_m_s <= 1700.0,
        "assumed_speed_of_sound_m_s", o.assumed_speed_of_sound_m_s, "must be in [1300, 1700]");
   need(o.step_grad >= 1 && o.step_grad <= 200, "step_grad", o.step_grad, "must be in [1, 200]");
-  need(o.start_angle_grad >= 0 && o.start_angle_grad <= 399, "start_angle_grad", o.start_angle_grad,
-       "must be in [0, 399]");
-  need(o.stop_angle_grad > o.start_angle_grad && o.stop_angle_grad <= 399, "stop_angle_grad",
+  need(o.start_angle_grad >= 0 && o.start_angle_grad <= Limits::kMaxAngleGrad, "start_angle_grad",
+       o.start_angle_grad, "must be in [0, 399]");
+  need(o.stop_angle_grad > o.start_angle_grad && o.stop_angle_grad <= Limits::kMaxAngleGrad, "stop_angle_grad",
        o.stop_angle_grad, "must be in (start_angle_grad, 399]");
   need(o.ping_rate_hz > 0.0 && o.ping_rate_hz <= 50.0, "ping_rate_hz", o.ping_rate_hz, "must be in (0, 50]");
   need(o.head_zero_clock_h >= 0.0 && o.head_zero_clock_h <= 12.0, "head_zero_clock_h", o.head_zero_clock_h,
@@ -129,10 +135,10 @@ std::vector<std::string> validate(const Ping360Options& o) {
        o.interference_spikes, "must be in [1, 200]");
   if (e.empty()) {
     const Ping360Settings s = ping360_settings(o);
-    if (s.number_of_samples < 200 || s.sample_period_ticks < kMinSamplePeriodTicks)
+    if (s.number_of_samples < Limits::kMinSamples || s.sample_period_ticks < kMinSamplePeriodTicks)
       e.push_back(
           rule(p + "range_m", o.range_m, "too short for the device (fewer than 200 samples at 80 ticks)"));
-    if (s.sample_period_ticks > 40000)
+    if (s.sample_period_ticks > Limits::kMaxSamplePeriodTicks)
       e.push_back(rule(p + "range_m", o.range_m, "too long for the device (sample period > 40000 ticks)"));
   }
   return e;
@@ -167,18 +173,6 @@ Ping360Model::Ping360Model(const Ping360Options& options, double speed_of_sound_
   speckle_q_.assign(n, 0.0);
   white_i_.assign(n, 0.0);
   white_q_.assign(n, 0.0);
-}
-
-int Ping360Model::angle_for_ping(std::size_t index) const {
-  const int step = options_.step_grad;
-  const int start = options_.start_angle_grad, stop = options_.stop_angle_grad;
-  if (start == 0 && stop == 399) return static_cast<int>((index * static_cast<std::size_t>(step)) % 400);
-  const std::size_t positions = static_cast<std::size_t>((stop - start) / step) + 1;
-  if (positions == 1) return start;
-  const std::size_t period = 2 * (positions - 1);
-  const std::size_t k = index % period;
-  const std::size_t pos = k < positions ? k : period - k;
-  return start + static_cast<int>(pos) * step;
 }
 
 double Ping360Model::head_to_body_clock_rad(double angle_grad) const {

@@ -66,6 +66,7 @@ void Simulation::reset() {
   ping1d_ = Ping1dModel(options_.ping1d, options_.speed_of_sound_m_s, seed);
   nav_ = NavModel(options_.nav, seed);
   next_ping360_ = next_ping1d_ = next_nav_ = 0;
+  sweep_ = {};
 }
 
 std::size_t Simulation::count_for(double rate_hz) const {
@@ -90,7 +91,9 @@ std::optional<SimEvent> Simulation::next() {
     ev.index = next_ping360_++;
     ev.t_s = t360;
     ev.pose = trajectory_.pose(t360);
-    const int angle = ping360_.angle_for_ping(ev.index);
+    const Ping360Options& scan = ping360_.options();
+    const int angle = io::ping::next_sweep_angle_grad(io::ping::SweepRule::PingViewer, scan.start_angle_grad,
+                                                      scan.stop_angle_grad, scan.step_grad, sweep_);
     ev.truth = ping360_.render(pipe_, ev.pose, angle, ping360_buffer_);
     const Ping360Settings& s = ping360_.settings();
     ev.device.mode = 1;

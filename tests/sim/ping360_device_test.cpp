@@ -134,6 +134,13 @@ TEST(Ping360Device, AutoTransmitGoesRoundAFullTurnAndSweepsANarrowSectorBackAndF
   for (int i = 0; i < 45; ++i) EXPECT_EQ(turn[i], (10 * i) % 400);
   const auto sector = auto_angles(100, 140, 10, 10);
   EXPECT_EQ(sector, (std::vector<int>{100, 110, 120, 130, 140, 130, 120, 110, 100, 110}));
+  // 150 gradians is still under half a turn: back and forth (it used to go round from a quarter turn).
+  const auto wider = auto_angles(100, 250, 10, 18);
+  EXPECT_EQ(wider[15], 250);
+  EXPECT_EQ(wider[16], 240);
+  // Over half a turn: one way, wrapping to the sector's start.
+  const auto most = auto_angles(0, 299, 10, 32);
+  EXPECT_EQ(most[30], 0);
 }
 
 TEST(Ping360Device, AnswersRequestsItKnowsAndNacksTheRest) {

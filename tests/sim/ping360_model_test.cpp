@@ -221,22 +221,6 @@ TEST(Ping360Model, GainScalesTheFloorAndTheEcho) {
   EXPECT_NEAR(percentile(tail, 0.99), 80.0, 20.0);
 }
 
-TEST(Ping360Model, HeadStepsWrapAtAFullTurnAndBounceInASector) {
-  Ping360Options o;
-  o.step_grad = 10;
-  const Ping360Model full(o, 1500.0, 1);
-  EXPECT_EQ(full.angle_for_ping(0), 0);
-  EXPECT_EQ(full.angle_for_ping(39), 390);
-  EXPECT_EQ(full.angle_for_ping(40), 0);  // 399 -> 0 wrap
-  EXPECT_EQ(full.angle_for_ping(41), 10);
-  o.start_angle_grad = 150;
-  o.stop_angle_grad = 250;
-  o.step_grad = 25;
-  const Ping360Model sector(o, 1500.0, 1);
-  const std::vector<int> expected{150, 175, 200, 225, 250, 225, 200, 175, 150, 175};
-  for (std::size_t k = 0; k < expected.size(); ++k) EXPECT_EQ(sector.angle_for_ping(k), expected[k]) << k;
-}
-
 TEST(Ping360Model, HeadAngleMapsToTheConfiguredBodyDirection) {
   Ping360Options o;  // zero = 12 o'clock (up), clockwise seen from behind
   const Ping360Model model(o, 1500.0, 1);

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pipescan/io/ping_protocol/ping360_device.h"
 #include "pipescan/io/ping_protocol/ping360_units.h"
 
 namespace pipescan::view {
@@ -21,18 +22,16 @@ constexpr double kGains[] = {0.5, 1.0, 2.0, 4.0};
 constexpr double kContrasts[] = {0.0, 10.0, 20.0, 40.0};
 constexpr double kSigmas = 2.0;  // the confidence ellipse
 constexpr double kMaxCount = 255.0;
-constexpr double kDefaultStepsPerTurn = 400.0;  // a 1-grad step, when the log gives no step
 const QColor kWall(255, 60, 60), kSection(80, 255, 80), kNominal(255, 255, 255, 120), kCentre(255, 220, 0),
     kRuler(255, 0, 255);
 
-// The angle a profile covers: the head's step from the ping before, the short way round (rad).
+// The angle a profile covers: the head's step from the ping before, the short way round; one
+// gradian for the first ping and a parked head (rad).
 double head_step_rad(const pipeline::ProfileIndex& index, std::size_t i) {
-  if (i == 0 || i >= index.size()) return 2.0 * M_PI / kDefaultStepsPerTurn;
-  double d = std::fmod(std::abs(double(index.entries()[i].angle_grad) - index.entries()[i - 1].angle_grad),
-                       io::ping::kPing360GradPerTurn);
-  d = std::min(d, io::ping::kPing360GradPerTurn - d);
-  if (d == 0.0) d = io::ping::kPing360GradPerTurn / kDefaultStepsPerTurn;
-  return d / io::ping::kPing360GradPerTurn * 2.0 * M_PI;
+  if (i == 0 || i >= index.size()) return io::ping::grad_to_rad(1.0);
+  const int d = io::ping::head_step_grad(static_cast<int>(index.entries()[i - 1].angle_grad),
+                                         static_cast<int>(index.entries()[i].angle_grad));
+  return io::ping::grad_to_rad(std::max(1, d));
 }
 
 }  // namespace

@@ -8,7 +8,7 @@
 namespace pipescan::io::pingviewer {
 namespace {
 
-constexpr int kGradPerTurn = 400;
+using ping::kGradPerTurn;
 constexpr double kMmPerM = 1000.0;
 
 class Ping360Accumulator {
@@ -30,8 +30,7 @@ class Ping360Accumulator {
       s_.distinct_angles++;
     }
     if (last_angle_) {
-      int step = (angle - *last_angle_ + kGradPerTurn) % kGradPerTurn;
-      if (step >= kGradPerTurn / 2) step -= kGradPerTurn;
+      const int step = ping::signed_head_step_grad(*last_angle_, angle);
       s_.angle_steps_grad[step]++;
     }
     last_angle_ = angle;

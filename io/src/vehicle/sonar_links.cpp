@@ -2,10 +2,9 @@
 
 #include <algorithm>
 
+#include "pipescan/io/ping_protocol/ping360_device.h"
+
 namespace pipescan::io {
-namespace {
-constexpr int kGradPerTurn = 400;
-}
 
 Result<SonarLinkSpec> parse_sonar_link(std::string_view spec) {
   if (spec.starts_with("serial:")) return parse_serial_link(spec);
@@ -59,7 +58,7 @@ Result<Ping360Link> Ping360Link::open(std::string_view spec, const Ping360LinkOp
 
 void Ping360Link::start(double t_s) {
   running_ = true;
-  next_angle_grad_ = options_.settings.start_angle;
+  sweep_ = {};
   last_heard_s_ = t_s;
   if (options_.auto_transmit)
     send(options_.settings);
@@ -77,25 +76,15 @@ void Ping360Link::request(double) {
   ping::Ping360Transducer t;
   t.mode = s.mode;
   t.gain_setting = s.gain_setting;
-  t.angle = static_cast<std::uint16_t>(next_angle_grad_);
+  // The angle the firmware's own sweep would take next: the emulator and this link cannot disagree.
+  t.angle = static_cast<std::uint16_t>(
+      ping::next_sweep_angle_grad(ping::SweepRule::Firmware, s.start_angle, s.stop_angle, s.num_steps, sweep_));
   t.transmit_duration = s.transmit_duration;
   t.sample_period = s.sample_period;
   t.transmit_frequency = s.transmit_frequency;
   t.number_of_samples = s.number_of_samples;
   t.transmit = 1;
   send(t);
-  // The next angle: round a full turn, back and forth over a sector.
-  const int step = std::max<int>(1, s.num_steps);
-  const bool full_turn = s.stop_angle - s.start_angle >= kGradPerTurn - step;
-  int a = next_angle_grad_ + direction_ * step;
-  if (full_turn) {
-    a %= kGradPerTurn;
-  } else if (a > s.stop_angle || a < s.start_angle) {
-    direction_ = -direction_;
-    a = std::clamp(next_angle_grad_ + direction_ * step, static_cast<int>(s.start_angle),
-                   static_cast<int>(s.stop_angle));
-  }
-  next_angle_grad_ = a;
 }
 
 void Ping360Link::poll(double t_s) {

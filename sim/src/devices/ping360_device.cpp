@@ -5,29 +5,23 @@
 #include <limits>
 
 #include "pipescan/core/options_check.h"
+#include "pipescan/io/ping_protocol/ping360_device.h"
+#include "pipescan/io/ping_protocol/ping360_units.h"
 
 namespace pipescan::sim {
 namespace {
 
 namespace ping = io::ping;
 
-constexpr int kGradPerTurn = 400;
-constexpr double kTick_s = 25e-9;
-constexpr int kMinSamples = 200, kMaxSamples = 1200;
-constexpr int kMinPeriodTicks = 80, kMaxPeriodTicks = 40000;
-constexpr int kMaxTransmitUs = 1000, kMaxGain = 2, kMinFrequencyKhz = 500, kMaxFrequencyKhz = 1000;
-constexpr double kMaxDelay_s = 0.1;
+using ping::kGradPerTurn;
+using Limits = ping::Ping360Limits;
+constexpr double kMaxDelay_s = Limits::kMaxAutoDelay_ms * 1e-3;
 constexpr double kRayMargin_m = 0.1;
 constexpr std::uint64_t kModelStream = 0x9e3779b97f4a7c15ULL;
 constexpr std::uint64_t kBlindStream = 361;
 constexpr std::uint64_t kBlindNoiseLevels = 12;  // a blind profile: intensities 0-11, no echo
 const ping::ProtocolVersion kProtocolVersion{1, 1, 0, 0};
 constexpr std::uint8_t kDeviceId = 2;  // what real Ping360s send as src_device_id
-
-int circular_distance_grad(int a, int b) {
-  const int d = std::abs(a - b) % kGradPerTurn;
-  return std::min(d, kGradPerTurn - d);
-}
 
 }  // namespace
 
@@ -58,13 +52,17 @@ Ping360Device::Ping360Device(const Ping360DeviceOptions& options, double speed_o
 void Ping360Device::use_settings(const Settings& s) {
   if (model_ && s == model_settings_) return;
   Ping360Options o = options_.acoustic;
-  o.number_of_samples = std::clamp<int>(s.samples, kMinSamples, kMaxSamples);
-  o.sample_period_ticks = std::clamp<int>(s.sample_period_ticks, kMinPeriodTicks, kMaxPeriodTicks);
-  o.transmit_duration_us = std::clamp<int>(s.transmit_duration_us, 1, kMaxTransmitUs);
-  o.gain_setting = std::clamp<int>(s.gain, 0, kMaxGain);
-  o.transmit_frequency_khz = std::clamp<int>(s.frequency_khz, kMinFrequencyKhz, kMaxFrequencyKhz);
-  const double listen_range_m =
-      o.number_of_samples * o.sample_period_ticks * kTick_s * speed_of_sound_m_s_ / 2.0;
+  o.number_of_samples = std::clamp<int>(s.samples, Limits::kMinSamples, Limits::kMaxSamples);
+  o.sample_period_ticks =
+      std::clamp<int>(s.sample_period_ticks, Limits::kMinSamplePeriodTicks, Limits::kMaxSamplePeriodTicks);
+  o.transmit_duration_us =
+      std::clamp<int>(s.transmit_duration_us, Limits::kMinTransmit_us, Limits::kMaxTransmit_us);
+  o.gain_setting = std::clamp<int>(s.gain, 0, Limits::kMaxGain);
+  o.transmit_frequency_khz =
+      std::clamp<int>(s.frequency_khz, Limits::kMinFrequency_kHz, Limits::kMaxFrequency_kHz);
+  const double listen_range_m = ping::ping360_range_m(static_cast<std::uint16_t>(o.number_of_samples),
+                                                      static_cast<std::uint16_t>(o.sample_period_ticks),
+                                                      speed_of_sound_m_s_);
   o.max_ray_range_m = std::max(o.max_ray_range_m, listen_range_m + kRayMargin_m);
   model_.emplace(o, speed_of_sound_m_s_, seed_ + kModelStream * ++model_builds_);
   model_settings_ = s;
@@ -153,23 +151,10 @@ void Ping360Device::start_next(double t_s) {
 }
 
 int Ping360Device::next_auto_angle() {
-  const int start = auto_->start_angle % kGradPerTurn,
-            stop = std::max<int>(start, auto_->stop_angle % kGradPerTurn);
-  if (auto_first_) {
-    auto_first_ = false;
-    return start;
-  }
-  const int steps = std::max<int>(1, auto_->num_steps);
-  // Wider than half a turn the head goes round one way; narrower, it sweeps back and forth.
-  if (2 * (stop - start) > kGradPerTurn / 2) {
-    const int a = head_angle_grad_ + steps;
-    return a > stop ? start + (a - stop - 1) % (stop - start + 1) : a;
-  }
-  int a = head_angle_grad_ + auto_direction_ * steps;
-  if (a > stop || a < start) {
-    auto_direction_ = -auto_direction_;
-    a = std::clamp(head_angle_grad_ + auto_direction_ * steps, start, stop);
-  }
+  ping::SweepState sweep{head_angle_grad_, auto_direction_, auto_first_};
+  const int a = ping::next_sweep_angle_grad(ping::SweepRule::Firmware, auto_->start_angle, auto_->stop_angle, auto_->num_steps, sweep);
+  auto_direction_ = sweep.direction;
+  auto_first_ = sweep.first;
   return a;
 }
 
@@ -178,10 +163,11 @@ void Ping360Device::schedule(const Settings& s, int angle_grad, bool transmit, d
   p.settings = s;
   p.angle_grad = angle_grad;
   p.transmit = transmit;
-  p.transmit_s = start_s + circular_distance_grad(head_angle_grad_, angle_grad) * options_.motor_s_per_grad;
+  p.transmit_s = start_s + ping::head_step_grad(head_angle_grad_, angle_grad) * options_.motor_s_per_grad;
   const double listen_s =
-      transmit ? std::clamp<int>(s.samples, kMinSamples, kMaxSamples) *
-                     std::clamp<int>(s.sample_period_ticks, kMinPeriodTicks, kMaxPeriodTicks) * kTick_s
+      transmit ? std::clamp<int>(s.samples, Limits::kMinSamples, Limits::kMaxSamples) *
+                     ping::sample_period_s(static_cast<std::uint16_t>(std::clamp<int>(
+                         s.sample_period_ticks, Limits::kMinSamplePeriodTicks, Limits::kMaxSamplePeriodTicks)))
                : 0.0;
   p.done_s = p.transmit_s + listen_s + options_.overhead_s;
   pending_ = p;

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "pipescan/io/ping_protocol/ping360_units.h"
 #include "pipescan/sim/pipe_model.h"
 #include "pipescan/sim/random.h"
 #include "pipescan/sim/trajectory.h"
@@ -116,7 +117,9 @@ struct Ping360Settings {
   int transmit_duration_us = 0;
   int gain_setting = 0;
   int transmit_frequency_khz = 0;
-  double sample_period_s() const { return sample_period_ticks * 25e-9; }
+  double sample_period_s() const {
+    return io::ping::sample_period_s(static_cast<std::uint16_t>(sample_period_ticks));
+  }
 };
 // Ping Viewer's choice of N and sample period for a range, and the firmware's transmit rule.
 Ping360Settings ping360_settings_for_range(double range_m, double speed_of_sound_m_s);
@@ -141,8 +144,7 @@ class Ping360Model {
 
   const Ping360Settings& settings() const { return settings_; }
   const Ping360Options& options() const { return options_; }
-  // Head angle (gradians) of the ping with this index in the scan pattern.
-  int angle_for_ping(std::size_t index) const;
+
   // Beam-centre direction in the body frame for a head angle.
   Eigen::Vector3d beam_body(double angle_grad) const;
 

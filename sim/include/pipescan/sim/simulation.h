@@ -16,6 +16,7 @@
 
 #include "pipescan/core/sonar/sonar_profile.h"
 #include "pipescan/io/ping_protocol/messages.h"
+#include "pipescan/io/ping_protocol/ping360_device.h"
 #include "pipescan/sim/nav_model.h"
 #include "pipescan/sim/ping1d_model.h"
 #include "pipescan/sim/ping360_model.h"
@@ -98,6 +99,7 @@ class Simulation {
   Ping1dModel ping1d_;
   NavModel nav_;
   std::size_t next_ping360_ = 0, next_ping1d_ = 0, next_nav_ = 0;
+  io::ping::SweepState sweep_;  // the head's sweep, Ping Viewer's rule
   std::vector<std::uint8_t> ping360_buffer_;
   std::vector<std::uint8_t> ping1d_buffer_;
 };

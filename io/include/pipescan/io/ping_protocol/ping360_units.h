@@ -9,10 +9,11 @@
 
 #include "pipescan/core/sonar/sonar_profile.h"
 #include "pipescan/io/ping_protocol/messages.h"
+#include "pipescan/io/ping_protocol/ping360_device.h"
 
 namespace pipescan::io::ping {
 
-inline constexpr double kPing360GradPerTurn = 400.0;
+inline constexpr double kPing360GradPerTurn = kGradPerTurn;
 inline constexpr double kSamplePeriodTick_s = 25e-9;
 inline constexpr double kDefaultSpeedOfSound_m_s = 1500.0;
 // Water of any salinity and temperature a pipe holds lies well inside these bounds; outside them

@@ -13,6 +13,7 @@
 #include <variant>
 
 #include "pipescan/io/ping_protocol/messages.h"
+#include "pipescan/io/ping_protocol/ping360_device.h"
 #include "pipescan/io/ping_protocol/stream_parser.h"
 #include "pipescan/io/transport/serial_port.h"
 #include "pipescan/io/vehicle/udp_link.h"
@@ -70,7 +71,7 @@ class Ping360Link : public SonarLinkBase {
   void request(double t_s);
   Ping360LinkOptions options_;
   bool running_ = false;
-  int next_angle_grad_ = 0, direction_ = 1;
+  ping::SweepState sweep_;  // where transducer requests are in the sweep
   double last_heard_s_ = 0.0;
 };
 
