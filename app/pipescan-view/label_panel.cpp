@@ -23,6 +23,9 @@ LabelPanel::LabelPanel(Document& document, QWidget* parent) : QWidget(parent), d
   row->addWidget(fan_, kFanShare);
   status_ = new QLabel(this);
   status_->setTextFormat(Qt::PlainText);
+  // Wrapped, and never wider than the window: one long line made the labeling window 1900 px wide.
+  status_->setWordWrap(true);
+  status_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
   column->addLayout(row, 1);
   column->addWidget(status_);
   connect(ascan_, &AscanView::rangePicked, this, &LabelPanel::label_range);
@@ -144,8 +147,8 @@ void LabelPanel::show_current() {
              .arg(c->angle_grad)
              .arg(c->t_s, 0, 'f', 2)
              .arg(c->suggestion_m ? QString("%1 m").arg(*c->suggestion_m, 0, 'f', 3) : tr("none")) +
-         text +
-         tr("   Enter accept · click/drag label · N no wall · U unsure · Backspace back · Ctrl+Z undo");
+         text + "\n" +
+         tr("Enter accept · click/drag label · N no wall · U unsure · Backspace back · Ctrl+Z undo");
   status_->setText(text);
 }
 

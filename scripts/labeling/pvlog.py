@@ -5,7 +5,8 @@ An independent reader in Python: the profiles it yields are numbered as `pipesca
 """
 import struct
 
-TICK_S = 25e-9
+TICK_S = 25e-9      # io::ping::kSamplePeriodTick_s
+GRAD_PER_TURN = 400  # io::ping::kGradPerTurn
 
 
 def _qstring(buf, pos):
@@ -93,7 +94,8 @@ def profiles(path, speed_of_sound=1500.0):
             data = p[20:20 + dlen]
         else:
             continue
-        if dlen == 0 or dlen != nsamp or len(data) != dlen:
+        # What ping360_profile_problem() refuses is no profile here either (the numbering must agree).
+        if dlen == 0 or dlen != nsamp or len(data) != dlen or angle >= GRAD_PER_TURN:
             continue
         yield {"time_s": t, "angle_grad": angle, "gain": gain, "transmit_us": tx, "frequency_khz": freq,
                "samples": data, "step_m": speed_of_sound * period * TICK_S / 2.0}

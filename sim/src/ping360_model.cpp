@@ -177,7 +177,7 @@ Ping360Model::Ping360Model(const Ping360Options& options, double speed_of_sound_
 
 double Ping360Model::head_to_body_clock_rad(double angle_grad) const {
   const double sense = options_.head_clockwise ? 1.0 : -1.0;
-  return clock_to_rad(options_.head_zero_clock_h) + sense * angle_grad * kPi / 200.0;
+  return clock_to_rad(options_.head_zero_clock_h) + sense * io::ping::grad_to_rad(angle_grad);
 }
 
 Eigen::Vector3d Ping360Model::beam_body(double angle_grad) const {

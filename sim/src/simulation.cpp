@@ -105,7 +105,7 @@ std::optional<SimEvent> Simulation::next() {
     ev.device.number_of_samples = static_cast<std::uint16_t>(s.number_of_samples);
     ev.device.data = ping360_buffer_;
     ev.profile.t_s = t360;
-    ev.profile.angle_rad = angle * std::numbers::pi / 200.0;
+    ev.profile.angle_rad = io::ping::grad_to_rad(angle);
     ev.profile.sample_period_s = s.sample_period_s();
     ev.profile.speed_of_sound_m_s = options_.ping360.assumed_speed_of_sound_m_s;
     ev.profile.transmit_duration_s = s.transmit_duration_us * 1e-6;

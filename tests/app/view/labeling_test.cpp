@@ -1,6 +1,7 @@
 // Labeling in the app, by keys and clicks as a labeler works: 30 profiles labelled with Enter,
 // clicks on the A-scan, N and U, Backspace, undo and redo; the file then scores in the evaluation as
 // its labels say; 100 profiles by keyboard alone at far more than 20 a minute.
+#include <QApplication>
 #include <QElapsedTimer>
 #include <QTest>
 #include <cmath>
@@ -95,6 +96,16 @@ TEST(ViewLabeling, ThirtyProfilesByKeysAndClicksScoreAsTheirLabelsSay) {
 }
 
 // A click on the fan labels the range from the sonar to the clicked point.
+// The labeling window fits a 1600 px screen: its status line wraps instead of widening the window.
+TEST(ViewLabeling, TheWindowFitsASixteenHundredPixelScreen) {
+  const auto file = fresh_labels("narrow.csv");
+  Labeling l = start(file);
+  l.w->window.resize(1600, 900);
+  QApplication::processEvents();
+  EXPECT_LE(l.w->window.width(), 1600);
+  EXPECT_LE(l.w->window.minimumSizeHint().width(), 1600);
+}
+
 TEST(ViewLabeling, AClickOnTheFanLabelsItsRange) {
   const auto file = fresh_labels("fan_click.csv");
   Labeling l = start(file);

@@ -18,7 +18,6 @@ namespace {
 using testing::make_profile;
 using testing::SplitMix64;
 
-constexpr double kStep = 0.0015;  // make_profile's range step (m)
 
 // A saturated ring-down over samples 0..39, an exponential tail, +-6 counts of noise, and a bump of
 // `height` counts (a rise over 2 samples, flat 4) at `at`, when height > 0.
