@@ -108,6 +108,9 @@ void MainWindow::build_views() {
   auto* progress = new QProgressBar(this);
   progress->setRange(0, kProgressSteps);
   progress->setMaximumWidth(220);
+  problem_count_ = new QLabel(this);
+  problem_count_->setStyleSheet("color: #b00");
+  statusBar()->addPermanentWidget(problem_count_);
   statusBar()->addPermanentWidget(progress);
   connect(&document_, &Document::progressChanged, this, [progress](const QString& what, double f) {
     progress->setFormat(what + " %p%");
@@ -118,9 +121,12 @@ void MainWindow::build_views() {
     progress->setFormat(document_.result() ? tr("Ready") : tr("No analysis"));
     progress->setValue(kProgressSteps);
   });
+  problems_->setWordWrap(true);
   connect(&document_, &Document::problemsChanged, this, [this] {
     problems_->clear();
     problems_->addItems(document_.problems());
+    const auto n = document_.problems().size();
+    problem_count_->setText(n == 0 ? QString() : tr("%n note(s) and problem(s): see their tab", "", n));
   });
   for (auto* v : views_) {
     if (auto* p = qobject_cast<PlotView*>(v)) connect(p, &PlotView::hovered, hover_, &QLabel::setText);
@@ -206,8 +212,9 @@ void MainWindow::build_keys() {
 bool MainWindow::open_path(const QString& path) {
   QString error;
   if (!document_.open(path.toStdString(), base_, &error)) {
-    if (isVisible()) QMessageBox::warning(this, tr("Cannot open"), error);
     document_.add_problem(error);
+    open_error_ = error;
+    if (isVisible()) showEvent(nullptr);  // else when the window is shown
     return false;
   }
   add_recent(path);
@@ -326,5 +333,17 @@ LabelPanel& MainWindow::enter_labeling() {
 }
 
 QString MainWindow::status_text() const { return hover_->text(); }
+
+QString MainWindow::problems_text() const { return problem_count_->text(); }
+
+void MainWindow::showEvent(QShowEvent* event) {
+  if (event) QMainWindow::showEvent(event);
+  if (open_error_.isEmpty()) return;
+  // Not modal-blocking (open(), not exec()): the window stays usable behind it, and tests go on.
+  auto* box = new QMessageBox(QMessageBox::Warning, tr("Cannot open"), open_error_, QMessageBox::Ok, this);
+  box->setAttribute(Qt::WA_DeleteOnClose);
+  box->open();
+  open_error_.clear();
+}
 
 }  // namespace pipescan::view

@@ -33,6 +33,8 @@ class MainWindow : public QMainWindow {
   // Turns the window into labeling mode (the label panel replaces the fan in the middle).
   LabelPanel& enter_labeling();
   QString status_text() const;
+  // The status bar's count of notes and problems ("" when there are none).
+  QString problems_text() const;
   TuningPanel& tuning() { return *tuning_; }
   // The exports without their dialogs: the selection's pings.csv and sections.csv into a folder (the
   // loop range, else everything), and one view as a PNG. False with the error in the problems list.
@@ -47,6 +49,7 @@ class MainWindow : public QMainWindow {
  protected:
   void dragEnterEvent(QDragEnterEvent* event) override;
   void dropEvent(QDropEvent* event) override;
+  void showEvent(QShowEvent* event) override;  // shows an open error from before the window was
 
  private:
   void build_views();
@@ -61,6 +64,8 @@ class MainWindow : public QMainWindow {
   QMap<QString, QWidget*> views_;
   QListWidget* problems_ = nullptr;
   QLabel* hover_ = nullptr;
+  QLabel* problem_count_ = nullptr;  // in the status bar: nothing reads "Ready" over a damaged log
+  QString open_error_;               // an open that failed before the window was shown
   QMenu* recent_ = nullptr;
   LabelPanel* label_panel_ = nullptr;
   TuningPanel* tuning_ = nullptr;

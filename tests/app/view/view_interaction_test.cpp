@@ -9,12 +9,14 @@
 #include <QHeaderView>
 #include <QImage>
 #include <QLineEdit>
+#include <QMessageBox>
 #include <QScreen>
 #include <QSpinBox>
 #include <QTest>
 #include <cmath>
 #include <fstream>
 
+#include "main_window.h"
 #include "open_dialog.h"
 #include "playback.h"
 #include "timeline_bar.h"
@@ -334,10 +336,23 @@ TEST(ViewApp, ADamagedLogOpensWithItsProblemsListed) {
   EXPECT_TRUE(std::any_of(problems.begin(), problems.end(), [](const QString& p) {
     return p.contains("@ 0x");
   })) << problems.join("\n").toStdString();
+  // The status bar says there are problems: "Ready" alone would hide them.
+  EXPECT_TRUE(w->window.problems_text().contains("see their tab")) << w->window.problems_text().toStdString();
   QString error;
   Document other;
   EXPECT_FALSE(other.open(dir / "missing.bin", {}, &error));
   EXPECT_TRUE(error.contains("missing.bin")) << error.toStdString();
+  // A file that is no log, opened before the window is shown: a dialog says why once it is.
+  std::ofstream(dir / "notes.txt") << "not a sonar log\n";
+  Document d2;
+  MainWindow window(d2, {});
+  EXPECT_FALSE(window.open_path(QString::fromStdString((dir / "notes.txt").string())));
+  EXPECT_EQ(window.findChild<QMessageBox*>(), nullptr);
+  window.show();
+  auto* box = window.findChild<QMessageBox*>();
+  ASSERT_NE(box, nullptr);
+  EXPECT_TRUE(box->text().contains("notes.txt")) << box->text().toStdString();
+  box->close();
 }
 
 }  // namespace
