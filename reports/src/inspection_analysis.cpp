@@ -72,6 +72,7 @@ class SweepKeeper {
 };
 
 constexpr std::size_t kMaxListedWarnings = 200;  // see add_warning in analyse_inspection
+constexpr double kMinWaterfallRange_m = 0.1;
 
 // Max-pooled intensity grid over time and range for the waterfall figure.
 void add_to_waterfall(Waterfall& w, const core::SonarProfile& p) {
@@ -93,8 +94,7 @@ void add_to_waterfall(Waterfall& w, const core::SonarProfile& p) {
 
 // The waterfall's grid (and the progress fraction) need the time span and the range before the
 // pass: a quick first look at the first Ping360 log.
-void size_waterfall(Waterfall& w, const io::timeline::SonarLogInput& log, double speed_of_sound_m_s,
-                    double diameter_m) {
+void size_waterfall(Waterfall& w, const io::timeline::SonarLogInput& log, double speed_of_sound_m_s) {
   std::optional<double> first, last;
   double max_range_m = 0.0;
   if (auto reader = io::pingviewer::LogReader::open(log.file)) {
@@ -111,8 +111,9 @@ void size_waterfall(Waterfall& w, const io::timeline::SonarLogInput& log, double
   }
   w.t0_s = first.value_or(0.0) + log.offset_s;
   w.t1_s = std::max(last.value_or(1.0) + log.offset_s, w.t0_s + 1e-3);
-  // The wall of a pipe of this radius is at most a diameter away: show a little beyond it.
-  w.max_range_m = std::clamp(max_range_m, 0.1, std::max(0.1, 2.5 * diameter_m));
+  // Every profile's whole range: clamping it to the pipe's size hid everything a long-range log holds
+  // beyond it, under an axis that still went that far.
+  w.max_range_m = std::max(max_range_m, kMinWaterfallRange_m);
 }
 
 // Collects the pipeline's outputs into an InspectionResult.
@@ -132,8 +133,7 @@ class ResultCollector final : public pipeline::PipelineObserver {
     result_.section_bins = p.options().fit.bins;
     result_.section_profiles = SectionProfiles(p.options().fit.bins);
     if (figures_.enabled || progress_)
-      size_waterfall(result_.waterfall, setup.sonar.front(), options_.timeline.speed_of_sound_m_s,
-                     2.0 * options_.radius_m);
+      size_waterfall(result_.waterfall, setup.sonar.front(), options_.timeline.speed_of_sound_m_s);
     duration_s_ = std::max(result_.waterfall.t1_s - result_.waterfall.t0_s, 1e-3);
   }
 

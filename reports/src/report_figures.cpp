@@ -15,6 +15,7 @@ const QColor kBlue(31, 119, 180), kOrange(255, 127, 14), kGreen(44, 160, 44), kG
 const QColor kBand(255, 0, 0, 35);
 constexpr int kFanSizePx = 640;
 constexpr std::size_t kEllipsePoints = 180;
+constexpr int kHeldColumns = 3;  // waterfall columns a ping fills after it, when no ping follows
 
 std::string fmt(double v, int decimals) { return QString::number(v, 'f', decimals).toStdString(); }
 
@@ -59,11 +60,21 @@ viz::Plot waterfall_plot(const InspectionResult& r) {
   o.legend = false;
   viz::Plot plot(o);
   std::vector<double> v(w.cells.size());
-  // Rows of the image run from the far range (top) to 0 (bottom).
+  // Rows of the image run from the far range (top) to 0 (bottom). A column no ping fell in (fewer
+  // pings than columns) shows the ping before it, up to kHeldColumns: a longer gap stays black.
   for (int row = 0; row < Waterfall::kRangeBins; ++row) {
+    double held = NAN;
+    int held_for = 0;
     for (int col = 0; col < Waterfall::kTimeBins; ++col) {
-      v[static_cast<std::size_t>(Waterfall::kRangeBins - 1 - row) * Waterfall::kTimeBins + col] =
-          w.cells[static_cast<std::size_t>(row) * Waterfall::kTimeBins + col];
+      double cell = w.cells[static_cast<std::size_t>(row) * Waterfall::kTimeBins + col];
+      if (std::isnan(cell) && held_for < kHeldColumns) {
+        cell = held;
+        ++held_for;
+      } else if (!std::isnan(cell)) {
+        held = cell;
+        held_for = 0;
+      }
+      v[static_cast<std::size_t>(Waterfall::kRangeBins - 1 - row) * Waterfall::kTimeBins + col] = cell;
     }
   }
   plot.set_raster({viz::colourise(v, Waterfall::kRangeBins, Waterfall::kTimeBins, viz::ColourMap::Ocean, 0,

@@ -17,6 +17,8 @@
 namespace pipescan::view::test {
 
 inline const std::filesystem::path kSim = std::filesystem::path(PIPESCAN_SOURCE_DIR) / "datasets" / "sim";
+// The public recordings (the tests fail, never skip, without them).
+inline const std::filesystem::path kPublic = std::filesystem::path(PIPESCAN_SHARED_DIR) / "datasets" / "public";
 
 struct OpenWindow {
   Document document;

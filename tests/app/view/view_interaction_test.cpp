@@ -32,6 +32,7 @@
 namespace pipescan::view {
 namespace {
 
+using test::kPublic;
 using test::kSim;
 using test::open_window;
 using test::OpenWindow;
@@ -493,6 +494,30 @@ namespace {
 
 // The waterfall's second mode (range by angle over time) and the track's (confidence weights) draw
 // data, not an empty frame.
+// The waterfall over range and time: fewer pings than columns leave no black columns (each ping
+// fills the columns up to the next), and a long-range log shows its echoes out to its full range.
+TEST(ViewApp, TheWaterfallHasNoEmptyColumnsAndTheLogsWholeRange) {
+  auto w = open_window(kSim / "straight_clean");
+  auto* waterfall = qobject_cast<WaterfallView*>(w->window.view("waterfall"));
+  const QSize size(1200, 400);
+  const QImage a = waterfall->render_image(size);
+  int black = 0, checked = 0;
+  const int x0 = static_cast<int>(waterfall->pixel_of({1.0, 0.0})->x());
+  const int x1 = static_cast<int>(waterfall->pixel_of({29.0, 0.0})->x());
+  for (int x = x0; x <= x1; ++x) {  // a column with nothing bright in the lower half is empty
+    bool lit = false;
+    for (int y = size.height() / 2; y < size.height() * 9 / 10 && !lit; ++y) lit = qGray(a.pixel(x, y)) > 60;
+    ++checked;
+    black += lit ? 0 : 1;
+  }
+  EXPECT_EQ(black, 0) << "of " << checked;
+  // A 50 m range log: the grid reaches the longest profile, not 2.5 pipe diameters.
+  auto far = open_window(kPublic / "Ping-Reader" / "\u06f2\u06f0\u06f2\u06f1\u06f0\u06f8\u06f2\u06f9-"
+                                                   "\u06f0\u06f0\u06f2\u06f0\u06f2\u06f3\u06f9\u06f7\u06f5.bin");
+  ASSERT_NE(far->document.result(), nullptr);
+  EXPECT_GT(far->document.result()->waterfall.max_range_m, 49.0);
+}
+
 TEST(ViewApp, TheWaterfallByAngleAndTheWeightsShowData) {
   auto w = open_window(kSim / "oval_and_bend");
   auto* waterfall = qobject_cast<WaterfallView*>(w->window.view("waterfall"));
