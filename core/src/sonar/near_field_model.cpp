@@ -38,7 +38,8 @@ NearFieldModel::NearFieldModel(const NearFieldModelOptions& options)
     : options_(options),
       counts_(kSettings * kMaxCells * kLevels, 0),
       totals_(kSettings * kMaxCells, 0),
-      level_(kMaxBins, 0.0) {}
+      level_(kMaxCells, 0.0),
+      quantile_(kSettings * kMaxCells, 0.0) {}
 
 void NearFieldModel::reset() {
   std::fill(counts_.begin(), counts_.end(), 0);
@@ -77,13 +78,19 @@ void NearFieldModel::begin(const SonarProfile& profile, std::size_t ring_down_en
   set.bins = std::min({kMaxBins, profile.intensity.size(),
                        static_cast<std::size_t>(std::ceil(extent_m / step))});
   if (set.pings < options_.warm_up_pings) return;
-  // The running minimum outward: the tail only ever falls, so a rise (a wall) is never modelled.
-  double lowest = 255.0;
-  for (std::size_t b = std::min(ring_down_end, set.bins); b < set.bins; ++b) {
-    if (b % kCellBins == 0 || b == ring_down_end) lowest = std::min(lowest, quantile_level(s, b / kCellBins));
-    level_[b] = lowest + options_.margin_counts;
+  double* q = &quantile_[s * kMaxCells];
+  if (set.since_refresh >= kRefreshPings) {
+    for (std::size_t c = 0; c * kCellBins < set.bins; ++c) q[c] = quantile_level(s, c);
+    set.since_refresh = 0;
   }
-  std::fill_n(level_.begin(), std::min(ring_down_end, set.bins), 0.0);
+  // The running minimum outward, cell by cell: the tail only ever falls, so a rise (a wall) is never
+  // modelled.
+  first_bin_ = std::min(ring_down_end, set.bins);
+  double lowest = 255.0;
+  for (std::size_t c = first_bin_ / kCellBins; c * kCellBins < set.bins; ++c) {
+    lowest = std::min(lowest, q[c]);
+    level_[c] = lowest + options_.margin_counts;
+  }
   active_bins_ = set.bins;
 }
 
@@ -106,13 +113,20 @@ void NearFieldModel::learn(std::span<const double> smoothed, std::size_t skip_fr
   Setting& set = settings_[current_];
   const std::size_t n = std::min(set.bins, smoothed.size());
   std::uint16_t* totals = &totals_[current_ * kMaxCells];
-  for (std::size_t b = 0; b < n; ++b) {
-    if (b >= skip_from && b < skip_to) continue;
-    const auto k = std::clamp(static_cast<int>(smoothed[b] / kCountsPerLevel), 0, kLevels - 1);
-    ++counts(current_, b / kCellBins)[k];
-    ++totals[b / kCellBins];
-  }
+  std::uint16_t* counts0 = counts(current_, 0);
+  const auto add = [&](std::size_t from, std::size_t to) {
+    for (std::size_t b = from; b < to; ++b) {
+      // kCountsPerLevel is a power of two: the product is the quotient exactly.
+      const auto k = std::clamp(static_cast<int>(smoothed[b] * (1.0 / kCountsPerLevel)), 0, kLevels - 1);
+      const std::size_t c = b / kCellBins;
+      ++counts0[c * kLevels + static_cast<std::size_t>(k)];
+      ++totals[c];
+    }
+  };
+  add(0, std::min(n, skip_from));
+  add(std::min(n, std::max(skip_from, skip_to)), n);
   ++set.pings;
+  ++set.since_refresh;
   if (++set.since_halving >= options_.half_life_pings) halve(current_);
 }
 

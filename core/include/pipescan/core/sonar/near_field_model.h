@@ -56,6 +56,9 @@ class NearFieldModel {
   static constexpr std::size_t kMaxCells = kMaxBins / kCellBins;
   static constexpr std::size_t kSettings = 2;    // settings remembered at once (least recent replaced)
   static constexpr int kLevels = 32;             // intensity classes of the histograms
+  // Pings between two computations of the cells' quantiles (the model moves slowly; the running
+  // minimum from each ping's ring-down end is taken every ping).
+  static constexpr int kRefreshPings = 8;
   static constexpr double kCountsPerLevel = 256.0 / kLevels;
 
   explicit NearFieldModel(const NearFieldModelOptions& options = {});
@@ -68,7 +71,9 @@ class NearFieldModel {
   // Pings learnt of the current setting.
   int pings() const { return settings_[current_].pings; }
   // What a return peaking at `bin` must reach (counts); 0 past bins().
-  double level(std::size_t bin) const { return bin < active_bins_ ? level_[bin] : 0.0; }
+  double level(std::size_t bin) const {
+    return bin < active_bins_ && bin >= first_bin_ ? level_[bin / kCellBins] : 0.0;
+  }
   // Adds this ping's smoothed samples, except those in [skip_from, skip_to) (a wall the scan confirms).
   void learn(std::span<const double> smoothed, std::size_t skip_from, std::size_t skip_to);
   void reset();
@@ -81,6 +86,7 @@ class NearFieldModel {
     std::size_t bins = 0;   // bins modelled
     int pings = 0;          // pings learnt
     int since_halving = 0;  // pings since the counts were last halved
+    int since_refresh = kRefreshPings;  // pings since quantile_ was computed
     std::uint64_t last_used = 0;
     bool matches(const SonarProfile& p) const;
   };
@@ -93,10 +99,12 @@ class NearFieldModel {
   NearFieldModelOptions options_;
   std::vector<std::uint16_t> counts_;
   std::vector<std::uint16_t> totals_;  // per setting and cell
-  std::vector<double> level_;
+  std::vector<double> level_;     // per cell of the current setting, from first_bin_ on
+  std::vector<double> quantile_;  // per setting and cell: quantile_level, refreshed every kRefreshPings
   std::array<Setting, kSettings> settings_{};
   std::size_t current_ = 0;
   std::size_t active_bins_ = 0;
+  std::size_t first_bin_ = 0;  // this ping's ring-down end: no level before it
   std::uint64_t clock_ = 0;  // pings seen, for least-recent replacement
 };
 
