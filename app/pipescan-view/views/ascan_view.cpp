@@ -1,5 +1,7 @@
 #include "ascan_view.h"
 
+#include "pipescan/io/ping_protocol/ping360_units.h"
+
 #include <QPainter>
 #include <QWheelEvent>
 #include <algorithm>
@@ -57,13 +59,21 @@ std::optional<viz::Plot> AscanView::build() {
   const core::DetectorStages st = document_.stages(*p);
   viz::PlotOptions o;
   o.title =
-      tr("Ping %1 at %2 s, head %3 grad: detector %4")
+      tr("Ping %1 at %2 s, head %3 grad (%4°): detector %5")
           .arg(*p)
           .arg(view.t_s, 0, 'f', 3)
           .arg(profile->angle_grad)
+          .arg(io::ping::grad_to_rad(profile->angle_grad) * 180.0 / M_PI, 0, 'f', 1)
           .arg(QString::fromStdString(std::string(core::to_string(document_.options().ranges.detector))))
           .toStdString();
-  o.x_label = "range (m)";
+  // What the sonar was set to for this ping, as recorded (nowhere else on screen).
+  settings_ = tr("%1 m range, %2 samples, gain %3, %4 kHz, %5 µs")
+                  .arg(view.max_range_m(), 0, 'f', 2)
+                  .arg(view.intensity.size())
+                  .arg(view.gain_setting)
+                  .arg(view.frequency_hz / 1e3, 0, 'f', 0)
+                  .arg(view.transmit_duration_s * 1e6, 0, 'f', 0);
+  o.x_label = (tr("range (m); ") + settings_).toStdString();
   o.y_label = "intensity (counts)";
   o.y_min = 0.0;
   o.y_max = kMaxCount * 1.05;

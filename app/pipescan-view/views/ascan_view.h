@@ -18,6 +18,8 @@ class AscanView : public PlotView {
   void set_labeling(bool on) { labeling_ = on; }
   void set_marks(std::optional<double> suggestion_m, std::optional<double> label_m);
   std::optional<std::size_t> ping() const;
+  // The recorded settings of the profile shown: range, samples, gain, frequency, transmit ("" when none).
+  QString settings_text() const { return settings_; }
 
  signals:
   void rangePicked(double range_m);
@@ -34,6 +36,7 @@ class AscanView : public PlotView {
   void mouseReleaseEvent(QMouseEvent* event) override;
 
  private:
+  QString settings_;
   void vertical(QPainter& painter, double range_m, const QColor& colour, const QString& label);
   std::optional<std::size_t> ping_;
   bool labeling_ = false;

@@ -23,6 +23,7 @@
 #include "tuning_panel.h"
 #include "view_fixture.h"
 #include "views/along_pipe_view.h"
+#include "views/ascan_view.h"
 #include "views/cloud_view.h"
 #include "views/defect_table.h"
 #include "views/fan_view.h"
@@ -276,6 +277,13 @@ TEST(ViewApp, TheAlongPipePlotShadesEachDefectAndThe3dViewIsNotBlank) {
 TEST(ViewApp, TheAscanNamesTheDetectorAndDrawsItsStages) {
   auto w = open_window(kSim / "straight_clean");
   w->document.set_cursor(20.0);
+  // The recorded settings of the ping are on screen (the bundled case: 1 m, gain 0, 750 kHz).
+  (void)w->window.render("ascan", QSize(700, 400));
+  auto* av = qobject_cast<AscanView*>(w->window.view("ascan"));
+  ASSERT_NE(av, nullptr);
+  EXPECT_TRUE(av->settings_text().contains("gain 0")) << av->settings_text().toStdString();
+  EXPECT_TRUE(av->settings_text().contains("750 kHz")) << av->settings_text().toStdString();
+  EXPECT_TRUE(av->settings_text().contains("1.00 m range")) << av->settings_text().toStdString();
   const auto stages = w->document.stages(*w->document.cursor_ping());
   EXPECT_FALSE(stages.smoothed.empty());
   EXPECT_FALSE(stages.candidate_bins.empty());
