@@ -379,8 +379,8 @@ std::optional<FirstReturnDetector::Onset> FirstReturnDetector::strongest_in(std:
     const double d =
         std::min(std::abs(at - prior.centre_bin), std::abs(at - prior.other_centre_bin)) * inv_sd;
     const double score = z - 0.5 * d * d;
-    // Inside the gate the near field's own level, without the margin a new return needs.
-    if (score > best_score && !(near_field_in_gate_ && in_near_field(i, 0.5 * options_.near_field.margin_counts))) {
+    // Inside the gate a smaller margin over the near field than a new return needs.
+    if (score > best_score && !(near_field_in_gate_ && in_near_field(i, true))) {
       best = i;
       best_score = score;
       best_z = z;

@@ -15,6 +15,8 @@ std::vector<std::string> validate(const NearFieldModelOptions& o) {
   check.rule("quantile", o.quantile, o.quantile > 0.5 && o.quantile < 1.0, "in (0.5, 1)");
   check.rule("margin_counts", o.margin_counts, std::isfinite(o.margin_counts) && o.margin_counts >= 0.0,
              ">= 0");
+  check.rule("gate_margin_counts", o.gate_margin_counts,
+             std::isfinite(o.gate_margin_counts) && o.gate_margin_counts >= 0.0, ">= 0");
   check.rule("warm_up_pings", o.warm_up_pings, o.warm_up_pings >= 1, ">= 1");
   check.rule("gate_warm_up_pings", o.gate_warm_up_pings, o.gate_warm_up_pings >= 1, ">= 1");
   // Two half-lives of a cell's samples must fit its 16-bit counts.
@@ -38,7 +40,7 @@ NearFieldModel::NearFieldModel(const NearFieldModelOptions& options)
     : options_(options),
       counts_(kSettings * kMaxCells * kLevels, 0),
       totals_(kSettings * kMaxCells, 0),
-      level_(kMaxCells, 0.0),
+      tail_(kMaxCells, 0.0),
       quantile_(kSettings * kMaxCells, 0.0) {}
 
 void NearFieldModel::reset() {
@@ -89,7 +91,7 @@ void NearFieldModel::begin(const SonarProfile& profile, std::size_t ring_down_en
   double lowest = 255.0;
   for (std::size_t c = first_bin_ / kCellBins; c * kCellBins < set.bins; ++c) {
     lowest = std::min(lowest, q[c]);
-    level_[c] = lowest + options_.margin_counts;
+    tail_[c] = lowest;
   }
   active_bins_ = set.bins;
 }

@@ -106,7 +106,7 @@ struct FirstReturnDetectorOptions {
   int prediction_min_points = 12;
   double prediction_max_rms_m = 0.015;
   // The near field learnt from the log (near_field_model.h): a candidate must reach its level, and a
-  // pick inside a gate that no scan fit centres its level less the margin, where it covers the profile.
+  // pick inside the gate of a track no scan fit has held its gate level, where it covers the profile.
   NearFieldModelOptions near_field;
   // Report a return that no earlier ping had (an acquisition on one ping alone). false: such a ping
   // is no return (it still counts for the next ping's acquisition): a wall is continuous across
@@ -284,9 +284,11 @@ class FirstReturnDetector {
   void move_track(const SonarProfile& profile, double range_m, double peak_z, bool confirming);
   // Adds this ping to the near-field model, except around a wall the scan fit confirms.
   void learn_near_field(const Pick& pick, double step);
-  // A return peaking at `peak` that does not stand above the learnt near field (less `relief` counts).
-  bool in_near_field(std::size_t peak, double relief = 0.0) const {
-    return peak < near_field_.bins() && smoothed_[peak] < near_field_.level(peak) - relief;
+  // A return peaking at `peak` that does not stand above the learnt near field (a new return's level,
+  // or a gated pick's).
+  bool in_near_field(std::size_t peak, bool gated = false) const {
+    return peak < near_field_.bins() &&
+           smoothed_[peak] < (gated ? near_field_.gate_level(peak) : near_field_.level(peak));
   }
 
   FirstReturnDetectorOptions options_;

@@ -1,8 +1,8 @@
 #pragma once
 // What the first metre of a profile holds ping after ping for one sonar setting: the ring-down's
 // tail and the near field's diffuse backscatter, learnt from the log itself (docs/range-extraction.md).
-// Per bin, a quantile of the smoothed intensity over the recent pings of that setting; level() is its
-// running minimum outward from the ring-down, so a wall (a rise) never becomes part of the model.
+// Per cell of 4 bins, a quantile of the smoothed intensity over the recent pings of that setting; the
+// levels stand on its running minimum outward from the ring-down, so a wall (a rise) is never learnt.
 // Deterministic; all memory is taken in the constructor.
 #include <array>
 #include <cstddef>
@@ -23,8 +23,10 @@ struct NearFieldModelOptions {
   double ring_down_factor = 4.0;
   // The level a bin of the near field stays under in this share of the pings. (0.5, 1).
   double quantile = 0.98;
-  // A near return must stand this far above the model's level (counts). >= 0.
+  // A new near return must stand this far above the model's running minimum (counts), and a pick
+  // inside a track's gate gate_margin_counts. >= 0 each.
   double margin_counts = 32.0;
+  double gate_margin_counts = 16.0;
   // Pings of a setting before its model judges new returns, and before it judges a track's picks
   // inside the gate (a track that started meanwhile has had time to be held by a scan fit). >= 1.
   int warm_up_pings = 20;
@@ -40,6 +42,7 @@ void visit_fields(V& v, NearFieldModelOptions& o) {
   v("ring_down_factor", o.ring_down_factor);
   v("quantile", o.quantile);
   v("margin_counts", o.margin_counts);
+  v("gate_margin_counts", o.gate_margin_counts);
   v("warm_up_pings", o.warm_up_pings);
   v("gate_warm_up_pings", o.gate_warm_up_pings);
   v("half_life_pings", o.half_life_pings);
@@ -63,16 +66,18 @@ class NearFieldModel {
 
   explicit NearFieldModel(const NearFieldModelOptions& options = {});
 
-  // Selects this profile's setting (a new one replaces the least recent) and computes the levels of
-  // bins ring_down_end..bins(): the model's level + margin, or 0 while the setting warms up.
+  // Selects this profile's setting (a new one replaces the least recent) and computes the running
+  // minimum of bins ring_down_end..bins() (none while the setting warms up).
   void begin(const SonarProfile& profile, std::size_t ring_down_end);
   // Bins this profile's model covers (0 when the model is off or still warming up).
   std::size_t bins() const { return active_bins_; }
   // Pings learnt of the current setting.
   int pings() const { return settings_[current_].pings; }
-  // What a return peaking at `bin` must reach (counts); 0 past bins().
-  double level(std::size_t bin) const {
-    return bin < active_bins_ && bin >= first_bin_ ? level_[bin / kCellBins] : 0.0;
+  // What a new return peaking at `bin` must reach (counts), and a pick inside a gate (gate_level);
+  // 0 where the model does not cover the profile.
+  double level(std::size_t bin) const { return covers(bin) ? tail_[bin / kCellBins] + options_.margin_counts : 0.0; }
+  double gate_level(std::size_t bin) const {
+    return covers(bin) ? tail_[bin / kCellBins] + options_.gate_margin_counts : 0.0;
   }
   // Adds this ping's smoothed samples, except those in [skip_from, skip_to) (a wall the scan confirms).
   void learn(std::span<const double> smoothed, std::size_t skip_from, std::size_t skip_to);
@@ -95,11 +100,12 @@ class NearFieldModel {
   void halve(std::size_t s);
   // The upper edge of the intensity class holding the quantile of cell c (counts).
   double quantile_level(std::size_t s, std::size_t c) const;
+  bool covers(std::size_t bin) const { return bin < active_bins_ && bin >= first_bin_; }
 
   NearFieldModelOptions options_;
   std::vector<std::uint16_t> counts_;
   std::vector<std::uint16_t> totals_;  // per setting and cell
-  std::vector<double> level_;     // per cell of the current setting, from first_bin_ on
+  std::vector<double> tail_;      // the running minimum, per cell of the current setting from first_bin_
   std::vector<double> quantile_;  // per setting and cell: quantile_level, refreshed every kRefreshPings
   std::array<Setting, kSettings> settings_{};
   std::size_t current_ = 0;
