@@ -22,8 +22,16 @@ GRAD_PER_TURN = 400.0
 MAX_PITCH_M = 1.2  # the longest helix pitch (pipe per head turn) a traversal is planned with
 
 
-def ping_rate_hz(range_m):
-    # The Ping360 pings slower at longer ranges (more samples to wait for): about 15 Hz at 1 m.
+PACE = "quick"  # "quick" or "real" (main sets it from --pace)
+# The emulator's calibrated Ping360 timing (sim/devices/ping360_device.h): the head's motion per
+# grad, the listening time there and back, and the device's overhead per ping.
+MOTOR_S_PER_GRAD, OVERHEAD_S, SOUND_M_S = 0.0059, 0.034, 1500.0
+
+
+def ping_rate_hz(range_m, step_grad):
+    if PACE == "real":
+        return 1.0 / (MOTOR_S_PER_GRAD * step_grad + 2.0 * range_m / SOUND_M_S + OVERHEAD_S)
+    # Quick turns: about 15 Hz at 1 m whatever the step (slower at longer ranges).
     return {1.0: 15.0, 2.0: 10.0, 3.0: 7.0}[range_m]
 
 
@@ -36,7 +44,7 @@ def scenario(case, rng):
     samples = rng.choice([666, 1200]) if range_m == 1.0 else 1200
     step = rng.choice([2, 4, 5, 8, 10, 20])
     # An inspection sweeps at least a turn per MAX_PITCH_M of pipe: the speed is capped by the turn time.
-    turn_s = (GRAD_PER_TURN / step) / ping_rate_hz(range_m)
+    turn_s = (GRAD_PER_TURN / step) / ping_rate_hz(range_m, step)
     speed = min(rng.choice([0.1, 0.2, 0.3, 0.4, 0.5]), round(MAX_PITCH_M / turn_s, 3))
     kind = ["oval", "dent", "constriction"][case % 3]
     length = 16.0
@@ -74,7 +82,7 @@ def scenario(case, rng):
               f"vertical_wander_m = {0.75 * wander:.3f}", f"max_offset_m = {min(0.08, 2 * wander):.3f}",
               "roll_wander_rad = 0.03", "pitch_wander_rad = 0.02", "yaw_wander_rad = 0.02", "",
               "[sim.ping360]", f"range_m = {range_m}", f"number_of_samples = {samples}", f"step_grad = {step}",
-              f"ping_rate_hz = {ping_rate_hz(range_m)}", f"gain_setting = {rng.choice([0, 1])}", ""]
+              f"ping_rate_hz = {ping_rate_hz(range_m, step):.3f}", f"gain_setting = {rng.choice([0, 1])}", ""]
     meta = {"case": case, "kind": kind, "radius_m": radius, "range_m": range_m, "samples": samples,
             "step_grad": step, "speed_m_s": speed, "pitch_m": speed * turn_s, "bend": bend, "wander_m": wander, "defect": defects[0],
             "travel_m": speed * duration}
@@ -129,13 +137,28 @@ def grade(value_pct):
     return 1 + sum(value_pct >= limit for limit in (5.0, 10.0, 20.0, 30.0))
 
 
-def round_errors(meta, reliable):
-    """D_mean error (%) of the reliable sections away from the seeded defect: the round-pipe goal."""
-    d, r = meta["defect"], meta["radius_m"]
+def round_sections(meta, reliable):
+    """The reliable sections away from the seeded defect: round pipe."""
+    d = meta["defect"]
     lo = d.get("start_m", d.get("station_m", 0) - d.get("axial_width_m", 0) / 2)
     hi = d.get("end_m", d.get("station_m", 0) + d.get("axial_width_m", 0) / 2)
-    return [100 * (float(s["d_mean_m"]) / (2 * r) - 1) for s in reliable
-            if float(s["station_end_m"]) < lo - 0.5 or float(s["station_start_m"]) > hi + 0.5]
+    return [s for s in reliable if float(s["station_end_m"]) < lo - 0.5 or float(s["station_start_m"]) > hi + 0.5]
+
+
+def round_errors(meta, reliable):
+    """D_mean error (%) of the round sections: the round-pipe goal."""
+    return [100 * (float(s["d_mean_m"]) / (2 * meta["radius_m"]) - 1) for s in round_sections(meta, reliable)]
+
+
+def z_scores(sections, column, truth):
+    """(value - truth) / its standard uncertainty, for the sections that state one."""
+    return [(float(s[column]) - truth) / float(s[SD_COLUMN[column]]) for s in sections
+            if s.get(SD_COLUMN[column]) and float(s[SD_COLUMN[column]]) > 0]
+
+
+# Each scored figure's uncertainty column in sections.csv.
+SD_COLUMN = {"d_mean_m": "d_mean_sd_m", "d_min_m": "d_min_sd_m", "d_max_m": "d_max_sd_m",
+             "ovality_pct": "ovality_sd_pct", "area_loss_pct": "area_loss_sd_pct"}
 
 
 def score_oval(row, meta, inside):
@@ -143,6 +166,8 @@ def score_oval(row, meta, inside):
     d, r = meta["defect"], meta["radius_m"]
     d_min, d_max, q = ellipse_truth(r, d["aspect_ratio"])
     plateau = inside(d["start_m"] + d["ramp_m"] + 0.5, d["end_m"] - d["ramp_m"] - 0.5)
+    row["z"].update(d_min=z_scores(plateau, "d_min_m", d_min), d_max=z_scores(plateau, "d_max_m", d_max),
+                    ovality=z_scores(plateau, "ovality_pct", q))
     row.update(truth=f"q {q:.1f} % Dmin {d_min:.3f} Dmax {d_max:.3f}",
                d_min_err_pct=100 * (median([float(s["d_min_m"]) for s in plateau]) / d_min - 1),
                d_max_err_pct=100 * (median([float(s["d_max_m"]) for s in plateau]) / d_max - 1),
@@ -173,15 +198,22 @@ def score_constriction(row, meta, inside):
     d = meta["defect"]
     loss = 100 * (1 - (1 - d["radius_loss_fraction"]) ** 2)
     plateau = inside(d["start_m"] + d["ramp_m"] + 0.3, d["end_m"] - d["ramp_m"] - 0.3)
+    row["z"]["area_loss"] = z_scores(plateau, "area_loss_pct", loss)
     row.update(truth=f"area loss {loss:.1f} %",
                area_loss_err_pp=median([float(s["area_loss_pct"]) for s in plateau]) - loss,
                plateau_sections=len(plateau))
     return {"constriction"}, d["start_m"], d["end_m"]
 
 
-def score_flags(row, meta, flagged, kinds, lo, hi):
-    """Detection, the flagged extent and clock, the grade, and the flags away from the defect."""
+def score_flags(row, meta, defects, kinds, lo, hi):
+    """Detection, the flagged extent and clock, the grade, and the flags away from the defect. A
+    "possible" defect (within its uncertainty of the threshold) is counted apart, never as a flag."""
     d, r = meta["defect"], meta["radius_m"]
+    flagged = [f for f in defects if f.get("status", "flagged") != "possible"]
+    possible = [f for f in defects if f.get("status") == "possible"]
+    row["possible_near"] = sum(1 for f in possible if f["type"] in kinds and f["start_m"] <= hi + 0.5
+                               and f["end_m"] >= lo - 0.5)
+    row["possible_away"] = sum(1 for f in possible if f["end_m"] < lo - 1.0 or f["start_m"] > hi + 1.0)
     hits = [f for f in flagged if f["type"] in kinds and f["start_m"] <= hi + 0.5 and f["end_m"] >= lo - 0.5]
     row["detected"] = bool(hits)
     if meta["kind"] == "constriction" and hits:
@@ -202,7 +234,9 @@ def score(meta, sections, flagged, truth_pings, wall_hidden):
     row = {"case": meta["case"], "kind": meta["kind"], "r": meta["radius_m"], "step": meta["step_grad"],
            "v": meta["speed_m_s"], "pitch": meta["pitch_m"], "range": meta["range_m"], "samples": meta["samples"],
            "sections": len(sections), "reliable": len(reliable), "wall_hidden": wall_hidden,
-           "round_d_mean_err_pct": round_errors(meta, reliable)}
+           "round_d_mean_err_pct": round_errors(meta, reliable),
+           "z": {"d_mean": z_scores(round_sections(meta, reliable), "d_mean_m", 2 * meta["radius_m"]),
+                 "ovality": z_scores(round_sections(meta, reliable), "ovality_pct", 0.0)}}
 
     def inside(lo, hi):
         return [s for s in reliable if lo <= float(s["station_m"]) <= hi]
@@ -289,12 +323,30 @@ def summarise(rows, travel_m):
     detected = sum(r["detected"] for r in measured)
     out.append(("missed defects", 100 * (1 - detected / max(1, len(measured))), 5.0, "%", len(measured)))
     out.append(("false flags per 100 m", 100 * sum(r["false_flags"] for r in measured) / travel_m, 1.0, "", len(measured)))
+    out.append(("possible, away from defects, per 100 m", 100 * sum(r["possible_away"] for r in measured) / travel_m,
+                float("inf"), "", len(measured)))
     dents = goal_rows(rows, "dent3")
     out.append(("dents off depth goal", 100 * sum(not dent_within_goal(r) for r in dents) / max(1, len(dents)),
                 5.0, "%", len(dents)))
     out.append(("dents graded wrong", 100 * sum(not r["grade_right"] for r in dents) / max(1, len(dents)), 5.0, "%",
                 len(dents)))
     return out
+
+
+def coverage(rows):
+    """Per figure: the share of sections whose error is within 2 standard uncertainties (goal 90-98 %)."""
+    out = []
+    for figure in ("d_mean", "d_min", "d_max", "ovality", "area_loss"):
+        z = [v for r in rows if not r["wall_hidden"] for v in r["z"].get(figure, [])]
+        within = sum(abs(v) <= 2.0 for v in z)
+        out.append((figure, 100.0 * within / len(z) if z else float("nan"), len(z)))
+    return out
+
+
+def print_coverage(rows):
+    print(f"\n{'2-sigma coverage (goal 90-98 %)':38s} {'%':>9s}  sections")
+    for figure, share, n in coverage(rows):
+        print(f"{figure:38s} {fmt(share):>9s}  {n:8d}")
 
 
 def print_goals(summary, rows):
@@ -309,13 +361,33 @@ def print_goals(summary, rows):
         print(f"not measurable (wall inside the ring-down, the inspection warns): cases {hidden}")
 
 
-# What the CI test holds (--check): each goal's bound, the goal itself where it is met, else the level
-# measured when it was last changed plus a margin (docs/inspection.md has the measured table).
-BOUNDS = {"oval D_min": 2.2, "oval D_max": 3.6, "oval ovality": 1.6, "oval clock": 1.0,
-          "dent depth (>= 3 beams)": 80.0, "dent depth vs sampled (>= 3 beams)": 80.0, "dent clock (>= 3 beams)": 2.0,
-          "constriction area loss": 2.0, "constriction start": 0.45, "constriction end": 1.8, "round D_mean": 2.6,
-          "missed defects": 18.0, "false flags per 100 m": 2.0, "dents off depth goal": 75.0,
-          "dents graded wrong": 86.0}
+# What the CI test holds (--check), per pace: each goal's bound, the goal itself where it is met, else
+# the level measured when it was last changed plus a margin (docs/inspection.md has the measured table).
+BOUNDS = {
+    "quick": {"oval D_min": 2.2, "oval D_max": 3.6, "oval ovality": 1.6, "oval clock": 1.0,
+              "dent depth (>= 3 beams)": 80.0, "dent depth vs sampled (>= 3 beams)": 80.0,
+              "dent clock (>= 3 beams)": 2.0, "constriction area loss": 2.0, "constriction start": 0.45,
+              "constriction end": 1.8, "round D_mean": 2.6, "missed defects": 18.0, "false flags per 100 m": 1.0,
+              "dents off depth goal": 75.0, "dents graded wrong": 86.0},
+    "real": {"oval D_min": 2.5, "oval D_max": 7.0, "oval ovality": 4.5, "oval clock": 1.0,
+             "dent depth (>= 3 beams)": 95.0, "dent depth vs sampled (>= 3 beams)": 95.0,
+             "dent clock (>= 3 beams)": 1.0, "constriction area loss": 4.8, "constriction start": 0.45,
+             "constriction end": 1.4, "round D_mean": 2.5, "missed defects": 14.0, "false flags per 100 m": 1.5,
+             "dents off depth goal": 86.0, "dents graded wrong": 100.0},
+}
+# Every figure's 2-sigma coverage is held inside this band (%); the goal is 90-98.
+COVERAGE_BOUNDS = {"quick": (85.0, 99.5), "real": (80.0, 99.5)}
+
+
+def check(summary, rows, pace):
+    """The goals and coverages past their bounds, as messages."""
+    bounds = BOUNDS[pace]
+    broken = [f"{label} = {fmt(value)}, bound {bounds[label]}" for label, value, _, _, _ in summary
+              if label in bounds and not value <= bounds[label]]
+    lo, hi = COVERAGE_BOUNDS[pace]
+    broken += [f"2-sigma coverage of {figure} = {fmt(share)} %, bounds {lo}-{hi}"
+               for figure, share, n in coverage(rows) if n > 0 and not lo <= share <= hi]
+    return broken
 
 
 def main():
@@ -325,8 +397,12 @@ def main():
     parser.add_argument("--work", default=None)
     parser.add_argument("--json", default=None)
     parser.add_argument("--config", default=None, help="a pipescan config for inspect (to compare settings)")
+    parser.add_argument("--pace", choices=["quick", "real"], default="quick",
+                        help="quick turns, or the Ping360's real timing (the emulator's calibrated model)")
     parser.add_argument("--check", action="store_true", help="exit 1 if a goal is worse than its bound (BOUNDS)")
     args = parser.parse_args()
+    global PACE
+    PACE = args.pace
     work = args.work or tempfile.mkdtemp(prefix="pipescan-deform-")
     rng = random.Random(20261218)
     rows, travel = [], 0.0
@@ -334,18 +410,18 @@ def main():
         row, meta = run_case(args.pipescan, work, case, rng, ["--config", args.config] if args.config else [])
         rows.append(row)
         travel += meta["travel_m"]
-        print(" ".join(f"{k}={fmt(v)}" for k, v in row.items() if k != "round_d_mean_err_pct"), flush=True)
+        print(" ".join(f"{k}={fmt(v)}" for k, v in row.items() if k not in ("round_d_mean_err_pct", "z")), flush=True)
     summary = summarise(rows, travel)
     print_goals(summary, rows)
+    print_coverage(rows)
     print(f"\n{travel:.0f} m traversed; work folder {work}")
     if args.json:
         with open(args.json, "w") as f:
-            json.dump({"rows": rows, "travel_m": travel, "summary": summary}, f, indent=1)
+            json.dump({"rows": rows, "travel_m": travel, "summary": summary, "coverage": coverage(rows)}, f, indent=1)
     if args.check:
-        broken = [(label, value, BOUNDS[label]) for label, value, _, _, _ in summary
-                  if label in BOUNDS and not value <= BOUNDS[label]]
-        for label, value, bound in broken:
-            print(f"CHECK FAILED: {label} = {fmt(value)}, bound {bound}", file=sys.stderr)
+        broken = check(summary, rows, args.pace)
+        for message in broken:
+            print(f"CHECK FAILED: {message}", file=sys.stderr)
         return 1 if broken else 0
     return 0
 

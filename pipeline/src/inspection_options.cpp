@@ -44,6 +44,7 @@ io::Result<ResolvedOptions> resolve(const InspectionOptions& o, bool depth_known
   r.fit.nominal_diameter_m = diameter_m;
   r.base.nominal_diameter_m = diameter_m;
   r.base.bins = r.fit.bins;
+  r.base.sections_per_window = std::max(1.0, r.sections.window_rad / r.sections.stride_rad);
   return r;
 }
 

@@ -45,7 +45,13 @@ json defect_json(const core::Defect& d) {
           {"severity", d.severity},
           {"max_deflection_pct", d.max_deflection_pct},
           {"max_area_loss_pct", d.max_area_loss_pct},
-          {"sections", d.sections}};
+          {"sections", d.sections},
+          {"status", std::string(core::status(d))},
+          {"max_value_sd", d.max_value_sd},
+          {"start_sd_m", d.start_sd_m},
+          {"end_sd_m", d.end_sd_m},
+          {"clock_sd_h", d.clock_sd_h},
+          {"margin_sigmas", d.margin_sigmas}};
 }
 
 json defects_json(const InspectionResult& r) {
@@ -57,9 +63,17 @@ json defects_json(const InspectionResult& r) {
 json summary_json(const InspectionResult& r) {
   const std::size_t reliable = r.reliable_sections().size();
   json by_type = json::object();
-  for (const auto& d : r.defects)
+  std::size_t possible = 0;
+  for (const auto& d : r.defects) {
     by_type[std::string(core::to_string(d.kind))] =
         by_type.value(std::string(core::to_string(d.kind)), 0) + 1;
+    possible += d.possible ? 1 : 0;
+  }
+  // The worst reliable value of a figure and its standard uncertainty there.
+  auto worst_sd = [&](double core::SectionFit::*field, double core::SectionUncertainty::*sd) {
+    const SectionRecord* s = r.worst_reliable_section(field);
+    return s ? s->fit.sd.*sd : 0.0;
+  };
   const auto& m = r.session.metadata;
   json j{{"schema", "pipescan.summary/1"},
          {"id", r.id},
@@ -69,11 +83,19 @@ json summary_json(const InspectionResult& r) {
          {"location", m.location},
          {"length_m", r.length_m()},
          {"base_diameter_m", r.base.diameter_m},
+         {"base_diameter_sd_m", r.base.diameter_sd_m},
          {"base_source", std::string(core::to_string(r.base.source))},
          {"worst_ovality_pct", r.worst_reliable(&core::SectionFit::ovality_pct)},
          {"worst_area_loss_pct", r.worst_reliable(&core::SectionFit::area_loss_pct)},
          {"worst_deflection_pct", r.worst_reliable(&core::SectionFit::deflection_pct)},
+         {"worst_ovality_sd_pct", worst_sd(&core::SectionFit::ovality_pct, &core::SectionUncertainty::ovality_pct)},
+         {"worst_area_loss_sd_pct",
+          worst_sd(&core::SectionFit::area_loss_pct, &core::SectionUncertainty::area_loss_pct)},
+         {"worst_deflection_sd_pct",
+          worst_sd(&core::SectionFit::deflection_pct, &core::SectionUncertainty::deflection_pct)},
          {"defects", defects_json(r)},
+         {"defects_flagged", r.defects.size() - possible},
+         {"defects_possible", possible},
          {"defects_by_type", by_type},
          {"sections", r.sections.size()},
          {"reliable_sections", reliable},
@@ -110,6 +132,8 @@ io::Result<void> write_sections_csv(const std::filesystem::path& file, const Ins
            "ovality_pct,out_of_roundness_pct,deflection_pct,area_m2,area_loss_pct,"
            "circle_x_m,circle_z_m,circle_radius_m,residual_sigma_m,"
            "max_inward_deviation_m,max_inward_clock,"
+           "d_mean_sd_m,d_min_sd_m,d_max_sd_m,ovality_sd_pct,deflection_sd_pct,area_loss_sd_pct,"
+           "max_inward_deviation_sd_m,"
            "constricted,elliptical,inward_bulge,reliable,reasons\n";
     for (const auto& s : r.sections) {
       const core::SectionFit& f = s.fit;
@@ -123,6 +147,9 @@ io::Result<void> write_sections_csv(const std::filesystem::path& file, const Ins
           << ',' << fixed(f.circle.centre_m.x(), 4) << ',' << fixed(f.circle.centre_m.y(), 4) << ','
           << fixed(f.circle.radius_m, 4) << ',' << fixed(f.residual_sigma_m, 4) << ','
           << fixed(f.max_inward_deviation_m, 4) << ',' << core::clock_hour(f.max_inward_clock_rad) << ','
+          << fixed(f.sd.d_mean_m, 4) << ',' << fixed(f.sd.d_min_m, 4) << ',' << fixed(f.sd.d_max_m, 4) << ','
+          << fixed(f.sd.ovality_pct, 2) << ',' << fixed(f.sd.deflection_pct, 2) << ','
+          << fixed(f.sd.area_loss_pct, 2) << ',' << fixed(f.sd.max_inward_deviation_m, 4) << ','
           << int{s.verdict.constricted} << ',' << int{s.verdict.elliptical} << ','
           << int{s.verdict.inward_bulge} << ',' << int{f.reliable()} << ',' << f.reasons() << '\n';
     }
@@ -154,13 +181,15 @@ io::Result<void> write_defects_files(const std::filesystem::path& csv, const std
   auto written = io::write_file_with(csv, [&](std::ostream& out) {
     out << "# pipescan defects of " << r.id << "; station source: " << r.station_source << "\n";
     out << "type,code,start_m,end_m,max_station_m,max_value,value_name,clock,clock_opposite,severity,"
-           "max_deflection_pct,max_area_loss_pct,sections\n";
+           "max_deflection_pct,max_area_loss_pct,sections,status,max_value_sd,start_sd_m,end_sd_m,clock_sd_h,"
+           "margin_sigmas\n";
     for (const auto& d : r.defects) {
       out << core::to_string(d.kind) << ',' << core::pacp_code(d.kind) << ',' << fixed(d.start_m, 3) << ','
           << fixed(d.end_m, 3) << ',' << fixed(d.max_station_m, 3) << ',' << fixed(d.max_value, 2) << ','
           << core::value_name(d.kind) << ',' << d.clock << ',' << d.clock_opposite << ',' << d.severity << ','
           << fixed(d.max_deflection_pct, 2) << ',' << fixed(d.max_area_loss_pct, 2) << ',' << d.sections
-          << '\n';
+          << ',' << core::status(d) << ',' << fixed(d.max_value_sd, 2) << ',' << fixed(d.start_sd_m, 3) << ','
+          << fixed(d.end_sd_m, 3) << ',' << fixed(d.clock_sd_h, 1) << ',' << fixed(d.margin_sigmas, 1) << '\n';
     }
   });
   if (!written) return written;

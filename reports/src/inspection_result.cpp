@@ -69,11 +69,16 @@ std::string InspectionResult::measured_nothing() const {
   return text;
 }
 
-double InspectionResult::worst_reliable(double core::SectionFit::*field) const {
-  double w = 0.0;
+const SectionRecord* InspectionResult::worst_reliable_section(double core::SectionFit::*field) const {
+  const SectionRecord* worst = nullptr;
   for (const auto& s : sections)
-    if (s.fit.reliable()) w = std::max(w, s.fit.*field);
-  return w;
+    if (s.fit.reliable() && s.fit.*field > 0.0 && (!worst || s.fit.*field > worst->fit.*field)) worst = &s;
+  return worst;
+}
+
+double InspectionResult::worst_reliable(double core::SectionFit::*field) const {
+  const SectionRecord* worst = worst_reliable_section(field);
+  return worst ? worst->fit.*field : 0.0;
 }
 
 SectionProfiles::SectionProfiles(std::size_t bins)

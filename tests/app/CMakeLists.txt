@@ -26,6 +26,12 @@ add_test(NAME DeformationEvaluation.EndToEndHoldsEachGoalAtItsMeasuredLevel
          COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/evaluate_deformations.py
                  $<TARGET_FILE:pipescan> --check --work ${CMAKE_CURRENT_BINARY_DIR}/deformation_evaluation)
 set_tests_properties(DeformationEvaluation.EndToEndHoldsEachGoalAtItsMeasuredLevel PROPERTIES TIMEOUT 600)
+# The same traversals at the Ping360's real pace (the emulator's calibrated timing), and the 2-sigma
+# coverage of every figure's stated uncertainty.
+add_test(NAME DeformationEvaluation.AtTheRealPaceEachGoalAndCoverageHoldsItsLevel
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/evaluate_deformations.py
+                 $<TARGET_FILE:pipescan> --check --pace real --work ${CMAKE_CURRENT_BINARY_DIR}/deformation_evaluation_real)
+set_tests_properties(DeformationEvaluation.AtTheRealPaceEachGoalAndCoverageHoldsItsLevel PROPERTIES TIMEOUT 600)
 
 # Every detector against the hand labels of the public recordings (datasets/labels), the default
 # held at its measured level (BOUNDS in the script).

@@ -1,5 +1,6 @@
 #include "pipescan/core/inspect/base_diameter.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -31,6 +32,8 @@ std::vector<std::string> validate(const BaseDiameterOptions& o) {
     add_error(e, "BaseDiameterOptions", "max_inward_fraction", o.max_inward_fraction, "must be >= 0");
   if (!(o.bins >= 8 && o.bins <= SectionFitOptions::kMaxBins))
     add_error(e, "BaseDiameterOptions", "bins", o.bins, "must be in [8, 360]");
+  if (!(o.sections_per_window >= 1.0))
+    add_error(e, "BaseDiameterOptions", "sections_per_window", o.sections_per_window, "must be >= 1");
   return e;
 }
 
@@ -47,22 +50,28 @@ BaseDiameterTracker::BaseDiameterTracker(const BaseDiameterOptions& options) : o
 
 void BaseDiameterTracker::reset() {
   state_.clean = 0;
-  state_.sum_diameter_m = state_.sum_area_m2 = 0.0;
+  state_.sum_diameter_m = state_.sum_area_m2 = state_.sum_diameter_sq_m2 = 0.0;
+}
+
+// The clean sections' mean, its uncertainty from their scatter over the independent ones among them.
+SectionBase BaseDiameterTracker::clean_mean(BaseSource source) const {
+  const double n = static_cast<double>(state_.clean);
+  const double mean = state_.sum_diameter_m / n;
+  const double scatter = std::max(0.0, state_.sum_diameter_sq_m2 / n - mean * mean);
+  const double independent = std::max(1.0, n / options_.sections_per_window);
+  SectionBase base{mean, state_.sum_area_m2 / n, source};
+  base.diameter_sd_m = std::sqrt(scatter / independent);
+  base.area_sd_m2 = base.area_m2 * 2.0 * base.diameter_sd_m / mean;
+  return base;
 }
 
 SectionBase BaseDiameterTracker::current() const {
   const bool enough = state_.clean >= options_.min_clean_sections;
-  if (options_.use_clean_sections && enough) {
-    const double n = static_cast<double>(state_.clean);
-    return {state_.sum_diameter_m / n, state_.sum_area_m2 / n, BaseSource::CleanSections};
-  }
+  if (options_.use_clean_sections && enough) return clean_mean(BaseSource::CleanSections);
   if (options_.nominal_diameter_m)
     return {*options_.nominal_diameter_m, polygon_area_m2(*options_.nominal_diameter_m, options_.bins),
             BaseSource::Nominal};
-  if (state_.clean > 0) {
-    const double n = static_cast<double>(state_.clean);
-    return {state_.sum_diameter_m / n, state_.sum_area_m2 / n, BaseSource::Provisional};
-  }
+  if (state_.clean > 0) return clean_mean(BaseSource::Provisional);
   return {};
 }
 
@@ -77,6 +86,7 @@ bool BaseDiameterTracker::add(const SectionFit& fit) {
   ++state_.clean;
   state_.sum_diameter_m += fit.d_mean_m;
   state_.sum_area_m2 += fit.area_m2;
+  state_.sum_diameter_sq_m2 += fit.d_mean_m * fit.d_mean_m;
   return true;
 }
 

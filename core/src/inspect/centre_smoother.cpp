@@ -154,6 +154,7 @@ void CentreSmoother::apply(SmootherEntry& e, const SmootherVector& h, double inn
   u.jacobian = h;
   u.gain = ph / s_total;
   u.weighted_innovation = innovation / s_total;
+  u.inverse_s = 1.0 / s_total;
   state_.mean += u.gain * innovation;
   const SmootherVector g = ph / std::sqrt(s_total);  // g g' is symmetric to the last bit
   pm.noalias() -= g * g.transpose();
@@ -194,35 +195,67 @@ void CentreSmoother::update_wall(SmootherEntry& e) {
   apply(e, h, innovation, noise);
 }
 
-// Modified Bryson-Frazier: the adjoint runs back from the newest ping (0 there), through each
-// measurement and transition; the smoothed state is the prior plus its covariance times the adjoint.
+// Modified Bryson-Frazier: the adjoint (and its information matrix) run back from the newest ping
+// (0 there), through each measurement and transition; the smoothed state is the prior plus its
+// covariance times the adjoint, the smoothed covariance the prior's less P Lambda P.
 std::size_t CentreSmoother::release(std::size_t n, std::size_t at) {
   SmootherVector adjoint = SmootherVector::Zero();
+  SmootherMatrix information = SmootherMatrix::Zero();
   for (std::size_t k = state_.count; k-- > 0;) {
     const SmootherEntry& e = entry(k);
     if (!e.started) {
       adjoint.setZero();
+      information.setZero();
       continue;
     }
     for (int i = e.update_count; i-- > 0;) {
       const SmootherUpdate& u = e.updates[static_cast<std::size_t>(i)];
       adjoint += u.jacobian * (u.weighted_innovation - u.gain.dot(adjoint));
+      back_through_update(u, information);
     }
-    if (k < n) smoothed_[k] = e.predicted + e.predicted_cov * adjoint;
-    for (int axis = 0; axis < 2; ++axis) {  // adjoint <- F' adjoint
-      const double lc = adjoint(kCx + axis), lv = adjoint(kVx + axis);
-      adjoint(kCx + axis) = e.transition(0, 0) * lc + e.transition(1, 0) * lv;
-      adjoint(kVx + axis) = e.transition(0, 1) * lc + e.transition(1, 1) * lv;
+    if (k < n) {
+      smoothed_[k] = e.predicted + e.predicted_cov * adjoint;
+      const Eigen::Matrix<double, 2, kSmootherStates> rows = e.predicted_cov.topRows<2>();
+      const Eigen::Matrix2d cov = e.predicted_cov.topLeftCorner<2, 2>() - rows * information * rows.transpose();
+      smoothed_cov_[k] = 0.5 * (cov + cov.transpose());
     }
+    back_through_transition(e.transition, adjoint, information);
   }
   for (std::size_t k = 0; k < n; ++k) {
     const SmootherEntry& e = entry(k);
     SectionPing& out = out_[at + k];
     out = e.ping;
-    if (e.started) out.centre_body_m = level_to_body(offset(smoothed_[k]), e.ping.roll_rad);
+    if (!e.started) continue;
+    out.centre_body_m = level_to_body(offset(smoothed_[k]), e.ping.roll_rad);
+    out.centre_cov_level_m2 = smoothed_cov_[k];
   }
   state_.count -= n;
   return at + n;
+}
+
+// Lambda <- (I - K h')' Lambda (I - K h') + h h' / S, expanded so that it costs O(n^2).
+void CentreSmoother::back_through_update(const SmootherUpdate& u, SmootherMatrix& information) {
+  const SmootherVector lk = information * u.gain;
+  const double klk = u.gain.dot(lk);
+  information.noalias() -= u.jacobian * lk.transpose() + lk * u.jacobian.transpose();
+  information.noalias() += (klk + u.inverse_s) * u.jacobian * u.jacobian.transpose();
+}
+
+// adjoint <- F' adjoint, Lambda <- F' Lambda F: F mixes only each axis's (offset, velocity) pair.
+void CentreSmoother::back_through_transition(const Eigen::Matrix2d& t, SmootherVector& adjoint,
+                                             SmootherMatrix& information) {
+  for (int axis = 0; axis < 2; ++axis) {
+    const int c = kCx + axis, v = kVx + axis;
+    const double lc = adjoint(c), lv = adjoint(v);
+    adjoint(c) = t(0, 0) * lc + t(1, 0) * lv;
+    adjoint(v) = t(0, 1) * lc + t(1, 1) * lv;
+    const SmootherVector col_c = information.col(c), col_v = information.col(v);
+    information.col(c) = t(0, 0) * col_c + t(1, 0) * col_v;
+    information.col(v) = t(0, 1) * col_c + t(1, 1) * col_v;
+    const Eigen::Matrix<double, 1, kSmootherStates> row_c = information.row(c), row_v = information.row(v);
+    information.row(c) = t(0, 0) * row_c + t(1, 0) * row_v;
+    information.row(v) = t(0, 1) * row_c + t(1, 1) * row_v;
+  }
 }
 
 std::size_t CentreSmoother::add(const SectionPing& ping) {

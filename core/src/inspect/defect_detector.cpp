@@ -37,7 +37,20 @@ double span_gap_m(const DefectRun& run, const SectionFit& f) {
   return std::max({0.0, lo - run.last_end_m, run.last_start_m - hi});
 }
 
+// Hours in a radian of clock angle.
+constexpr double kHoursPerRad = 6.0 / std::numbers::pi;
+// The standard deviation of a uniform spread over a width: width / sqrt 12.
+const double kUniformSdPerWidth = 1.0 / std::sqrt(12.0);
+// A margin reported for a section with no uncertainty (JSON has no infinity).
+constexpr double kUnboundedMargin = 1e6;
+
+double margin(double value, double threshold, double sd) {
+  return sd > 0.0 ? std::min(kUnboundedMargin, (value - threshold) / sd) : kUnboundedMargin;
+}
+
 }  // namespace
+
+std::string_view status(const Defect& defect) { return defect.possible ? "possible" : "flagged"; }
 
 std::string_view to_string(DefectKind kind) {
   switch (kind) {
@@ -109,6 +122,8 @@ std::vector<std::string> validate(const DefectDetectorOptions& o) {
               "must be in [0, 100]");
   if (!(o.merge_gap_m >= 0.0))
     add_error(e, "DefectDetectorOptions", "merge_gap_m", o.merge_gap_m, "must be >= 0");
+  if (!(o.flag_margin_sigmas >= 0.0))
+    add_error(e, "DefectDetectorOptions", "flag_margin_sigmas", o.flag_margin_sigmas, "must be >= 0");
   for (std::size_t i = 1; i < o.grade_limits_pct.size(); ++i)
     if (!(o.grade_limits_pct[i] > o.grade_limits_pct[i - 1]))
       add_error(e, "DefectDetectorOptions", "grade_limits_pct", o.grade_limits_pct[i], "must be increasing");
@@ -131,7 +146,8 @@ std::string describe_rules(const DefectDetectorOptions& o) {
          "coverage to fit whose points' median radius is inside the base by the constriction's area loss; "
          "severity 1..5 at "
       << o.grade_limits_pct[0] << "/" << o.grade_limits_pct[1] << "/" << o.grade_limits_pct[2] << "/"
-      << o.grade_limits_pct[3] << " %";
+      << o.grade_limits_pct[3] << " %; graded where a section passes its threshold by >= "
+      << o.flag_margin_sigmas << " sigma, else possible";
   return out.str();
 }
 
@@ -166,10 +182,7 @@ SectionVerdict DefectDetector::judge(const SectionFit& f) const {
     v.inside_not_measured = inside_not_measured(f);
     return v;
   }
-  const double d_ref = f.base.diameter_m > 0.0 ? f.base.diameter_m : f.d_mean_m;
-  const double inward_threshold = std::max(options_.inward_min_depth_pct / 100.0 * d_ref,
-                                           options_.inward_noise_sigmas * f.residual_sigma_m);
-  v.inward_bulge = f.inward_depth_m >= inward_threshold;
+  v.inward_bulge = f.inward_depth_m >= inward_threshold_m(f);
 
   if (f.ellipse_ok && f.ovality_pct >= options_.elliptical_ovality_pct) {
     const double r_mean = 0.5 * f.d_mean_m;
@@ -199,30 +212,55 @@ SectionVerdict DefectDetector::judge(const SectionFit& f) const {
   return v;
 }
 
+double DefectDetector::inward_threshold_m(const SectionFit& f) const {
+  const double d_ref = f.base.diameter_m > 0.0 ? f.base.diameter_m : f.d_mean_m;
+  return std::max(options_.inward_min_depth_pct / 100.0 * d_ref, options_.inward_noise_sigmas * f.residual_sigma_m);
+}
+
+DefectDetector::Measure DefectDetector::measure(DefectKind kind, const SectionFit& f) const {
+  Measure m;
+  const double d_ref = f.base.diameter_m > 0.0 ? f.base.diameter_m : f.d_mean_m;
+  switch (kind) {
+    case DefectKind::Constriction: {
+      m.value = f.area_loss_pct;
+      m.sd = f.sd.area_loss_pct;
+      m.clock = clock_hour(f.max_inward_clock_rad);
+      const double by_area = margin(f.area_loss_pct, options_.constriction_area_loss_pct, m.sd);
+      const double by_deflection =
+          margin(f.deflection_pct, options_.constriction_deflection_pct, f.sd.deflection_pct);
+      m.margin_sigmas = std::max(by_area, by_deflection);
+      break;
+    }
+    case DefectKind::Elliptical:
+      m.value = f.ovality_pct;
+      m.sd = f.sd.ovality_pct;
+      m.clock = clock_hour(f.minor_axis_clock_rad);
+      m.opposite = opposite_hour(m.clock);
+      m.clock_sd_h = kHoursPerRad * f.sd.minor_axis_clock_rad;
+      m.margin_sigmas = margin(m.value, options_.elliptical_ovality_pct, m.sd);
+      break;
+    case DefectKind::InwardBulge:
+      m.value = 100.0 * f.inward_depth_m / d_ref;
+      m.sd = 100.0 * f.sd.inward_depth_m / d_ref;
+      m.clock = clock_hour(f.inward_clock_rad);
+      // The dent's centre is known to a point spacing.
+      m.clock_sd_h = f.points > 0 ? 12.0 / static_cast<double>(f.points) * kUniformSdPerWidth : 0.0;
+      m.margin_sigmas = margin(m.value, 100.0 * inward_threshold_m(f) / d_ref, m.sd);
+      break;
+    case DefectKind::InsideNotMeasured:
+      m.value = 100.0 * (1.0 - 2.0 * f.points_median_radius_m / f.base.diameter_m);
+      m.margin_sigmas = kUnboundedMargin;  // a stretch not measured is always said
+      break;
+  }
+  return m;
+}
+
 void DefectDetector::extend(DefectKind kind, const SectionFit& f) {
   Run& run = state_.runs[slot(kind)];
   const double station = kind == DefectKind::InwardBulge ? f.inward_station_m : f.station_m;
   if (run.open && span_gap_m(run, f) > options_.merge_gap_m) close(kind);
-  double value = 0.0;
-  int clock = 12, opposite = 0;
-  switch (kind) {
-    case DefectKind::Constriction:
-      value = f.area_loss_pct;
-      clock = clock_hour(f.max_inward_clock_rad);
-      break;
-    case DefectKind::Elliptical:
-      value = f.ovality_pct;
-      clock = clock_hour(f.minor_axis_clock_rad);
-      opposite = opposite_hour(clock);
-      break;
-    case DefectKind::InwardBulge:
-      value = 100.0 * f.inward_depth_m / (f.base.diameter_m > 0.0 ? f.base.diameter_m : f.d_mean_m);
-      clock = clock_hour(f.inward_clock_rad);
-      break;
-    case DefectKind::InsideNotMeasured:
-      value = 100.0 * (1.0 - 2.0 * f.points_median_radius_m / f.base.diameter_m);
-      break;
-  }
+  const Measure m = measure(kind, f);
+  const double span = std::abs(f.station_end_m - f.station_start_m);
   Defect& d = run.defect;
   if (!run.open) {
     run.open = true;
@@ -230,18 +268,23 @@ void DefectDetector::extend(DefectKind kind, const SectionFit& f) {
     d.kind = kind;
     d.start_m = d.end_m = station;
     d.max_value = -1.0;
+    d.margin_sigmas = -kUnboundedMargin;
     run.span_sum_m = 0.0;
+    run.first_span_m = span;
   }
   d.start_m = std::min(d.start_m, station);
   d.end_m = std::max(d.end_m, station);
   ++d.sections;
   d.max_deflection_pct = std::max(d.max_deflection_pct, f.deflection_pct);
   d.max_area_loss_pct = std::max(d.max_area_loss_pct, f.area_loss_pct);
-  if (value > d.max_value) {
-    d.max_value = value;
+  d.margin_sigmas = std::max(d.margin_sigmas, m.margin_sigmas);
+  if (m.value > d.max_value) {
+    d.max_value = m.value;
+    d.max_value_sd = m.sd;
     d.max_station_m = station;
-    d.clock = clock;
-    d.clock_opposite = opposite;
+    d.clock = m.clock;
+    d.clock_opposite = m.opposite;
+    d.clock_sd_h = m.clock_sd_h;
   }
   run.last_start_m = std::min(f.station_start_m, f.station_end_m);
   run.last_end_m = std::max(f.station_start_m, f.station_end_m);
@@ -261,7 +304,11 @@ void DefectDetector::close(DefectKind kind) {
           ? std::max(options_.elliptical_min_length_m, options_.elliptical_min_turns * turn_m)
           : 0.0;
   if (d.end_m - d.start_m < min_length) return;
-  d.severity = grade(d.max_value);
+  // An end lies somewhere within the helix pitch of the section that found it.
+  d.start_sd_m = kUniformSdPerWidth * run.first_span_m;
+  d.end_sd_m = kUniformSdPerWidth * (run.last_end_m - run.last_start_m);
+  d.possible = d.margin_sigmas < options_.flag_margin_sigmas;
+  d.severity = d.possible ? 0 : grade(d.max_value);
   if (closed_count_ < closed_.size()) closed_[closed_count_++] = d;
 }
 

@@ -159,6 +159,7 @@ void SectionBuilder::build() {
     }
     SectionPoint& q = s.points[s.point_count++];
     q.pipe_m = body_to_level(*p.wall_body_m - *p.centre_body_m, p.roll_rad);
+    q.centre_cov_m2 = p.centre_cov_level_m2;
     q.station_m = p.station_m;
     q.t_s = p.t_s;
     station_sum += p.station_m;

@@ -95,6 +95,8 @@ constexpr std::pair<std::string_view, std::string_view> kConventions[] = {
      "pipe"},
     {"local_deviation_m", "r_k - ellipse radius at the bin's clock angle (the section's own shape removed)"},
     {"clock", "clock hour 1..12 looking down the pipe (direction of travel), 12 = up, 3 = starboard"},
+    {"*_sd", "standard uncertainty (1 sigma) of the figure: fit noise and the centre's posterior, propagated "
+             "through harmonics 0..2 of the profile (docs/inspection.md, \"Uncertainty\")"},
 };
 }  // namespace
 
@@ -259,10 +261,27 @@ void SectionFit::resize_bins(std::size_t n) {
   for (auto* v : {&radius_m, &bin_station_m, &local_deviation_m, &deviation_m}) v->assign(n, 0.0);
 }
 
+namespace {
+
+// A ratio's uncertainty: 100 (b - x) / b with x and b independent.
+double loss_sd_pct(double x, double x_sd, double b, double b_sd) {
+  if (!(b > 0.0)) return 0.0;
+  return 100.0 / b * std::hypot(x_sd, x / b * b_sd);
+}
+
+void apply_base_uncertainty(SectionFit& f, const SectionBase& base) {
+  f.sd.deflection_pct = loss_sd_pct(f.d_min_m, f.sd.d_min_m, base.diameter_m, base.diameter_sd_m);
+  f.sd.area_loss_pct = loss_sd_pct(f.area_m2, f.sd.area_m2, base.area_m2, base.area_sd_m2);
+  f.sd.max_inward_deviation_m = std::hypot(f.sd.profile_radius_m, 0.5 * base.diameter_sd_m);
+}
+
+}  // namespace
+
 void apply_base(SectionFit& f, const SectionBase& base, std::optional<double> nominal_diameter_m) {
   f.base = base;
   f.d_nominal_m = nominal_diameter_m.value_or(base.diameter_m);
   f.out_of_roundness_pct = f.deflection_pct = f.area_loss_pct = 0.0;
+  f.sd.deflection_pct = f.sd.area_loss_pct = f.sd.max_inward_deviation_m = 0.0;
   f.max_inward_deviation_m = f.max_inward_clock_rad = 0.0;
   std::fill(f.deviation_m.begin(), f.deviation_m.end(), 0.0);
   if (!f.fitted) return;
@@ -270,6 +289,7 @@ void apply_base(SectionFit& f, const SectionBase& base, std::optional<double> no
   if (!(base.diameter_m > 0.0)) return;
   f.deflection_pct = 100.0 * (base.diameter_m - f.d_min_m) / base.diameter_m;
   if (base.area_m2 > 0.0) f.area_loss_pct = 100.0 * (base.area_m2 - f.area_m2) / base.area_m2;
+  apply_base_uncertainty(f, base);
   const double r_base = 0.5 * base.diameter_m;
   double worst = 0.0;
   for (std::size_t k = 0; k < f.bins; ++k) {
@@ -442,6 +462,8 @@ SectionFit SectionFitter::fit(const Section& section, const SectionBase& base) {
   profile_diameters(options_.bins, result);
   axis_diameters(shape.ellipse, options_.debias_axes, result);
   measure_dent(section, shape, profile_count, result);
+  result.sd = propagate_uncertainty({section, {order_.data(), profile_count}, angle_, shape.centre_m},
+                                    result.residual_sigma_m, scratch_);
   flag_reliability(circle->radius_m, point_count, result);
   result.fitted = true;
   apply_base(result, base, options_.nominal_diameter_m);

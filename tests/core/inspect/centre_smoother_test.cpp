@@ -3,6 +3,7 @@
 // after a turn of look-ahead; the depth sensor carries the vertical motion; lag 0 passes through.
 #include "pipescan/core/inspect/centre_smoother.h"
 
+#include <Eigen/LU>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -154,6 +155,50 @@ TEST(CentreSmoother, RestoredStateContinuesIdentically) {
     ASSERT_EQ(b.add(w.ping(k)), n);
     for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(*a.ready(i).centre_body_m, *b.ready(i).centre_body_m);
   }
+}
+
+// The smoothed centre states its own uncertainty: the truth lies within 2 sigma nearly everywhere; a
+// slow sweep (the wall seen sideways less often) is less sure than a quick one, and the depth sensor
+// makes the vertical offset surer.
+struct CentreSpread {
+  double covered = 0.0;                 // share of pings with |error x| <= 2 sigma
+  double mean_sd_x_m = 0.0, mean_sd_z_m = 0.0;
+};
+
+CentreSpread spread(const World& w, bool with_depth) {
+  CentreSmoother s;
+  std::vector<SectionPing> out;
+  for (int k = 0; k < 2000; ++k) {
+    SectionPing p = w.ping(k);
+    if (!with_depth) p.depth_m.reset();
+    const std::size_t n = s.add(p);
+    for (std::size_t i = 0; i < n; ++i) out.push_back(s.ready(i));
+  }
+  CentreSpread r;
+  int counted = 0;
+  for (std::size_t k = 400; k < out.size(); ++k, ++counted) {
+    const Eigen::Matrix2d& p = out[k].centre_cov_level_m2;
+    EXPECT_GT(p.determinant(), 0.0) << k;
+    const double error = (*out[k].centre_body_m - w.centre(out[k].t_s)).x();
+    r.covered += std::abs(error) <= 2.0 * std::sqrt(p(0, 0));
+    r.mean_sd_x_m += std::sqrt(p(0, 0));
+    r.mean_sd_z_m += std::sqrt(p(1, 1));
+  }
+  r.covered /= counted;
+  r.mean_sd_x_m /= counted;
+  r.mean_sd_z_m /= counted;
+  return r;
+}
+
+TEST(CentreSmoother, TheCentreCovarianceCoversTheTruthAndGrowsWithASlowerSweep) {
+  World quick, slow;
+  slow.step_rad = 2.0 * kPi / 200.0;  // 2 gradians: a turn every 13 s, longer than the 9 s wander
+  const CentreSpread q = spread(quick, true), s = spread(slow, true), blind = spread(slow, false);
+  EXPECT_GT(q.covered, 0.9);
+  EXPECT_GT(s.covered, 0.9);
+  EXPECT_GT(blind.covered, 0.9);
+  EXPECT_GT(s.mean_sd_x_m, 1.5 * q.mean_sd_x_m);
+  EXPECT_LT(s.mean_sd_z_m, 0.8 * blind.mean_sd_z_m);
 }
 
 TEST(CentreSmoother, RefusesALagOverTwoTurnsAndNonPositiveNoise) {

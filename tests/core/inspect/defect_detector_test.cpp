@@ -250,6 +250,54 @@ TEST(BaseDiameter, CleanSectionsReplaceTheNominalOnceEnoughWereSeen) {
   EXPECT_EQ(to_string(b.source), "clean_sections");
 }
 
+// A defect just over its threshold, within its uncertainty, is listed as possible and not graded; the
+// same defect well over it is flagged with a grade; each states its value's uncertainty.
+TEST(DefectDetector, ADefectWithinItsUncertaintyOfTheThresholdIsPossibleAndUngraded) {
+  // The ring loses 19 % of its area, 1 pp over the threshold: 2 mm noise on 40 points gives an area
+  // loss sd of ~0.3 pp, so a margin of 3-4 sigma.
+  auto ring_with_margin = [](double flag_margin_sigmas) {
+    DefectDetectorOptions o;
+    o.constriction_area_loss_pct = 18.0;
+    o.constriction_deflection_pct = 10.5;  // its 10 % deflection: under this rule
+    o.flag_margin_sigmas = flag_margin_sigmas;
+    DefectDetector det(o);
+    const auto defects = run(det, 2.0, 3.0, round(0.23 * 0.9));
+    EXPECT_EQ(defects.size(), 1u);
+    return defects.empty() ? Defect{} : defects[0];
+  };
+  const Defect possible = ring_with_margin(10.0);
+  EXPECT_TRUE(possible.possible);
+  EXPECT_EQ(status(possible), "possible");
+  EXPECT_EQ(possible.severity, 0);
+  EXPECT_GT(possible.max_value_sd, 0.1);
+  EXPECT_LT(possible.max_value_sd, 1.0);
+  EXPECT_GT(possible.margin_sigmas, 1.0);
+  EXPECT_LT(possible.margin_sigmas, 10.0);
+  const Defect flagged = ring_with_margin(1.0);
+  EXPECT_FALSE(flagged.possible);
+  EXPECT_EQ(status(flagged), "flagged");
+  EXPECT_EQ(flagged.severity, 3);
+}
+
+// The clean sections' mean states its uncertainty from their scatter, counting the overlapping
+// sections of one window as one.
+TEST(BaseDiameter, TheCleanMeanCarriesItsScatterOverTheIndependentSections) {
+  BaseDiameterOptions o;
+  o.min_clean_sections = 8;
+  o.sections_per_window = 2.0;
+  BaseDiameterTracker base(o);
+  const double diameters[] = {0.452, 0.456};  // scatter sd 2 mm
+  for (int i = 0; i < 8; ++i) {
+    SectionFit f = fitted(0.1 * i, round(0.227), static_cast<unsigned>(i + 1));
+    f.d_mean_m = diameters[i % 2];
+    ASSERT_TRUE(base.add(f));
+  }
+  const SectionBase b = base.current();
+  EXPECT_NEAR(b.diameter_m, 0.454, 1e-12);
+  EXPECT_NEAR(b.diameter_sd_m, 0.002 / 2.0, 1e-9);  // 8 sections, 2 a window: 4 independent
+  EXPECT_NEAR(b.area_sd_m2 / b.area_m2, 2.0 * b.diameter_sd_m / b.diameter_m, 1e-12);
+}
+
 TEST(BaseDiameter, PolygonAreaIsTheRegularPolygonOnTheCircle) {
   // 72-gon: 1/2 * 72 * r^2 * sin(5 deg) = 0.99873 pi r^2.
   EXPECT_NEAR(polygon_area_m2(0.46, 72) / (kPi * 0.23 * 0.23), 0.998731, 1e-6);

@@ -135,6 +135,8 @@ struct InspectionResult {
   std::string measured_nothing() const;
   // The largest value of a section metric over the reliable sections (0 when there are none).
   double worst_reliable(double core::SectionFit::*field) const;
+  // The reliable section holding that largest value (nullptr when none is above 0).
+  const SectionRecord* worst_reliable_section(double core::SectionFit::*field) const;
 };
 
 }  // namespace pipescan::reports

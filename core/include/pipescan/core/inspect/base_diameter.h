@@ -1,10 +1,11 @@
 #pragma once
 // The base diameter sections are compared with (deflection, area loss, radial deviation): the mean
 // D_mean and area of clean sections so far (FDOT's "representative diameter" of a defect-free barrel),
-// or the nominal diameter until enough clean sections were seen (or always, if so configured).
+// or the nominal diameter until enough clean sections were seen (or always, if so configured), with
+// its standard uncertainty from the clean sections' scatter.
 // In: SectionFit values in station order. Out: a SectionBase naming its source. Allocation-free,
-// deterministic, not thread-safe. A traversal that starts inside a defect and has no nominal
-// diameter gets a wrong provisional base until clean pipe follows: give the nominal when known.
+// not thread-safe. A traversal starting inside a defect without a nominal diameter gets a wrong
+// provisional base until clean pipe follows: give the nominal when known.
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -32,6 +33,9 @@ struct BaseDiameterOptions {
   double max_inward_fraction = 0.015;
   // Bins of the sections' polygons (SectionFitOptions::bins): the nominal area uses the same polygon.
   std::size_t bins = 72;
+  // Sections sharing one point (window / stride of the builder): the clean sections' mean counts
+  // this many as one independent measurement in its uncertainty. >= 1.
+  double sections_per_window = 4.0;
 };
 
 // The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
@@ -45,6 +49,7 @@ void visit_fields(V& v, BaseDiameterOptions& o) {
   v("max_diameter_deviation_pct", o.max_diameter_deviation_pct);
   v("max_inward_fraction", o.max_inward_fraction);
   v.derived("bins", o.bins);  // the section fit's
+  v.derived("sections_per_window", o.sections_per_window);  // the section builder's
 }
 
 std::vector<std::string> validate(const BaseDiameterOptions& options);  // empty = valid
@@ -58,6 +63,7 @@ struct BaseDiameterState {
   std::size_t clean = 0;
   double sum_diameter_m = 0.0;
   double sum_area_m2 = 0.0;
+  double sum_diameter_sq_m2 = 0.0;  // for the scatter, hence the base's uncertainty
 };
 
 class BaseDiameterTracker {
@@ -74,6 +80,7 @@ class BaseDiameterTracker {
   const BaseDiameterOptions& options() const { return options_; }
 
  private:
+  SectionBase clean_mean(BaseSource source) const;
   BaseDiameterOptions options_;
   BaseDiameterState state_;
 };

@@ -2,8 +2,8 @@
 // Offline centre for the sections: a fixed-lag Kalman smoother of the vehicle's offset in the pipe and
 // the wall's low orders (mean radius, harmonics 2..5), so that the shape stays in the wall states and
 // the centre explains only a rigid shift. Pings come out `lag_rad` of head rotation late, in order;
-// finish() flushes the rest. lag 0 passes the causal centre through (the live module). Fixed
-// capacity, no allocation per ping, deterministic, not thread-safe. Model: docs/inspection.md.
+// finish() flushes the rest, each with its centre's posterior covariance. lag 0 passes the causal
+// centre through (the live module). Fixed capacity, no allocation per ping. Model: docs/inspection.md.
 #include <Eigen/Core>
 #include <array>
 #include <cstddef>
@@ -67,10 +67,11 @@ struct SmootherUpdate {
   SmootherVector jacobian = SmootherVector::Zero();  // h
   SmootherVector gain = SmootherVector::Zero();      // K = P h / S
   double weighted_innovation = 0.0;                  // innovation / S
+  double inverse_s = 0.0;                            // 1 / S
 };
 
 // One ping waiting for its look-ahead: the filter's prior, its measurements and the step that led to
-// it, for the modified Bryson-Frazier backward pass (no matrix inversion).
+// it, for the modified Bryson-Frazier backward pass of the mean and covariance (no matrix inversion).
 struct SmootherEntry {
   SectionPing ping;
   double rotation_rad = 0.0;  // cumulative head rotation at this ping
@@ -118,9 +119,13 @@ class CentreSmoother {
   void apply(SmootherEntry& e, const SmootherVector& h, double innovation, double noise_var);
   // Backward pass over the whole ring, then the oldest `n` pings out at out_[at..]; returns at + n.
   std::size_t release(std::size_t n, std::size_t at);
+  static void back_through_update(const SmootherUpdate& u, SmootherMatrix& information);
+  static void back_through_transition(const Eigen::Matrix2d& t, SmootherVector& adjoint,
+                                      SmootherMatrix& information);
   CentreSmootherOptions options_;
   CentreSmootherState state_;
   std::vector<SmootherVector> smoothed_ = std::vector<SmootherVector>(CentreSmootherState::kCapacity);
+  std::vector<Eigen::Matrix2d> smoothed_cov_ = std::vector<Eigen::Matrix2d>(CentreSmootherState::kCapacity);
   std::vector<SectionPing> out_ = std::vector<SectionPing>(CentreSmootherState::kCapacity);
 };
 

@@ -3,8 +3,8 @@
 // time in station order: constriction (area loss, or deflection of a round section, beyond a threshold
 // over a minimum length), elliptical deformation (PACP DFE: ovality with two symmetric opposite lobes)
 // and a local inward bulge / dent (PACP DFBI). Neighbours of one type are merged; a defect is emitted
-// when it closes (or at finish()). Unreliable sections neither extend nor break a defect. Thresholds
-// and grades: DefectDetectorOptions, docs/inspection.md. Allocation-free per update, not thread-safe.
+// when it closes, graded or "possible" by its margin over the threshold in standard uncertainties.
+// Unreliable sections neither extend nor break one. Rules: docs/inspection.md. Allocation-free.
 #include <array>
 #include <cstddef>
 #include <span>
@@ -65,6 +65,9 @@ struct DefectDetectorOptions {
   // (PACP publishes no deformation-% grade table): < 5 -> 1, 5-10 -> 2, 10-20 -> 3, 20-30 -> 4, >= 30 -> 5.
   // Increasing.
   std::array<double, 4> grade_limits_pct = {5.0, 10.0, 20.0, 30.0};
+  // A defect is graded only where some section exceeds its threshold by this many of its standard
+  // uncertainties; a shallower one is listed as possible, ungraded (severity 0). >= 0.
+  double flag_margin_sigmas = 1.0;
 };
 
 // The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
@@ -82,6 +85,7 @@ void visit_fields(V& v, DefectDetectorOptions& o) {
   v("inward_noise_sigmas", o.inward_noise_sigmas);
   v("merge_gap_m", o.merge_gap_m);
   v("grade_limits_pct", o.grade_limits_pct);
+  v("flag_margin_sigmas", o.flag_margin_sigmas);
 }
 
 std::vector<std::string> validate(const DefectDetectorOptions& options);  // empty = valid
@@ -94,11 +98,21 @@ struct Defect {
   double max_value = 0.0;      // in value_name(kind)
   int clock = 12;          // 1..12: largest inward deviation (constriction), minor axis (DFE), dent centre
   int clock_opposite = 0;  // DFE: the other minor-axis end; 0 otherwise
-  int severity = 1;        // 1..5 from grade_limits_pct
+  int severity = 1;        // 1..5 from grade_limits_pct; 0 when possible
   double max_deflection_pct = 0.0;  // over the defect's sections, for every kind
   double max_area_loss_pct = 0.0;
   std::size_t sections = 0;  // flagged sections merged into it
+  // Standard uncertainties: of max_value, of the ends (a helix pitch's sampling), of the clock (h;
+  // 0 for a constriction, which has none).
+  double max_value_sd = 0.0;
+  double start_sd_m = 0.0, end_sd_m = 0.0;
+  double clock_sd_h = 0.0;
+  // The largest (value - threshold) / sd over its sections; below flag_margin_sigmas: possible.
+  double margin_sigmas = 0.0;
+  bool possible = false;
 };
+// "flagged" or "possible".
+std::string_view status(const Defect& defect);
 
 // The rule each kind followed, for output headers.
 std::string describe_rules(const DefectDetectorOptions& options);
@@ -117,6 +131,7 @@ struct DefectRun {
   Defect defect;
   double last_start_m = 0.0, last_end_m = 0.0;  // the last flagged section's station span
   double span_sum_m = 0.0;                      // of the flagged sections' station spans
+  double first_span_m = 0.0;                    // the first flagged section's station span
 };
 // Everything the detector remembers between sections; state() and restore() for playback seeks.
 struct DefectDetectorState {
@@ -141,6 +156,13 @@ class DefectDetector {
 
  private:
   using Run = DefectRun;
+  // This section's value of a kind's metric, its uncertainty, clock and margin over the threshold.
+  struct Measure {
+    double value = 0.0, sd = 0.0, margin_sigmas = 0.0, clock_sd_h = 0.0;
+    int clock = 12, opposite = 0;
+  };
+  Measure measure(DefectKind kind, const SectionFit& fit) const;
+  double inward_threshold_m(const SectionFit& fit) const;
   void extend(DefectKind kind, const SectionFit& fit);
   bool inside_not_measured(const SectionFit& fit) const;
   void close(DefectKind kind);

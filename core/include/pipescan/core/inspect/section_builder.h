@@ -46,6 +46,9 @@ struct SectionPing {
   std::optional<Eigen::Vector2d> centre_body_m;  // pipe centre relative to the body (e_x, e_z); nullopt = gap
   double roll_rad = 0.0;                         // + = starboard down (IMU)
   std::optional<double> depth_m;                 // vehicle depth, + down (the offline centre's input)
+  // Posterior covariance of the centre (level frame x, z), m^2, from the offline smoother; zero when
+  // no smoother estimated it (the causal centre). The sections' uncertainties read it.
+  Eigen::Matrix2d centre_cov_level_m2 = Eigen::Matrix2d::Zero();
 };
 
 // A motion-compensated wall point: pipe frame (level, origin = the centre track's centre), m.
@@ -53,6 +56,7 @@ struct SectionPoint {
   Eigen::Vector2d pipe_m = Eigen::Vector2d::Zero();
   double station_m = 0.0;
   double t_s = 0.0;
+  Eigen::Matrix2d centre_cov_m2 = Eigen::Matrix2d::Zero();  // the ping's centre_cov_level_m2
 };
 
 struct SectionBuilderOptions {

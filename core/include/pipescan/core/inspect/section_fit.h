@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "pipescan/core/inspect/section_builder.h"
+#include "pipescan/core/inspect/section_uncertainty.h"
 
 namespace pipescan::core {
 
@@ -123,6 +124,8 @@ struct SectionBase {
   double diameter_m = 0.0;  // D_base
   double area_m2 = 0.0;     // A_base (same polygon convention as the section's area)
   BaseSource source = BaseSource::None;
+  double diameter_sd_m = 0.0;  // standard uncertainty of D_base (0 for a given nominal)
+  double area_sd_m2 = 0.0;
 };
 
 struct SectionFit {
@@ -185,6 +188,9 @@ struct SectionFit {
   double area_loss_pct = 0.0;           // 100 (A_base - A) / A_base
   double max_inward_deviation_m = 0.0;  // -min_k deviation_m (>= 0 when some bin is inside the base circle)
   double max_inward_clock_rad = 0.0;
+
+  // Standard uncertainty of the figures above (section_uncertainty.h).
+  SectionUncertainty sd;
 };
 
 // (field, convention) pairs for output headers: every metric's definition and standard.
