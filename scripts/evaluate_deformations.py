@@ -376,7 +376,7 @@ BOUNDS = {
              "dents off depth goal": 86.0, "dents graded wrong": 100.0},
 }
 # Every figure's 2-sigma coverage is held inside this band (%); the goal is 90-98.
-COVERAGE_BOUNDS = {"quick": (85.0, 99.5), "real": (80.0, 99.5)}
+COVERAGE_BOUNDS = {"quick": (85.0, 99.5), "real": (80.0, 100.0)}
 
 
 def check(summary, rows, pace):

@@ -27,6 +27,14 @@ void remove_other_figures(const std::filesystem::path& out, const std::vector<Fi
   }
 }
 
+// "12.30 ± 0.45 %": a section figure's worst reliable value with its standard uncertainty there.
+std::string worst_with_sd(const InspectionResult& r, double core::SectionFit::*field,
+                          double core::SectionUncertainty::*sd) {
+  const SectionRecord* s = r.worst_reliable_section(field);
+  if (!s) return "0.00 %";
+  return fmt(s->fit.*field, 2) + " ± " + fmt(s->fit.sd.*sd, 2) + " % at " + fmt(s->fit.station_m, 2) + " m";
+}
+
 }  // namespace
 
 std::string worst_defect_text(const InspectionResult& r) {
@@ -37,6 +45,9 @@ std::string worst_defect_text(const InspectionResult& r) {
       worst = &d;
   }
   if (!worst) return "none";
+  if (worst->possible)
+    return "possible " + or_dash(std::string(core::pacp_code(worst->kind))) + " at " + fmt(worst->max_station_m, 2) +
+           " m (within its uncertainty)";
   if (worst->kind == core::DefectKind::InsideNotMeasured)
     return std::string(core::to_string(worst->kind)) + " " + fmt(worst->max_value, 1) + " % at " +
            fmt(worst->start_m, 2) + "-" + fmt(worst->end_m, 2) + " m";
@@ -72,7 +83,11 @@ io::Result<void> write_report(const std::filesystem::path& out, const Inspection
       {0.3, 0.7});
   pdf.heading("Summary", 2);
   std::map<std::string, int> by_code;
-  for (const auto& d : r.defects) by_code[or_dash(std::string(core::pacp_code(d.kind)))]++;
+  std::size_t possible = 0;
+  for (const auto& d : r.defects) {
+    if (d.possible) ++possible;
+    else by_code[or_dash(std::string(core::pacp_code(d.kind)))]++;
+  }
   std::string counts;
   for (const auto& [code, n] : by_code)
     counts += (counts.empty() ? "" : ", ") + code + ": " + std::to_string(n);
@@ -80,12 +95,17 @@ io::Result<void> write_report(const std::filesystem::path& out, const Inspection
   pdf.table(
       {"quantity", "value"},
       {{"length inspected", fmt(r.length_m(), 2) + (r.stations_assumed ? " m (assumed stations)" : " m")},
-       {"base diameter",
-        fmt(r.base.diameter_m, 4) + " m (" + std::string(core::to_string(r.base.source)) + ")"},
-       {"worst ovality (ASTM F1216 q)", fmt(r.worst_reliable(&core::SectionFit::ovality_pct), 2) + " %"},
-       {"worst area loss", fmt(r.worst_reliable(&core::SectionFit::area_loss_pct), 2) + " %"},
-       {"worst deflection", fmt(r.worst_reliable(&core::SectionFit::deflection_pct), 2) + " %"},
-       {"defects", std::to_string(r.defects.size()) + (counts.empty() ? "" : " (" + counts + ")")},
+       {"base diameter", fmt(r.base.diameter_m, 4) + " ± " + fmt(r.base.diameter_sd_m, 4) + " m (" +
+                             std::string(core::to_string(r.base.source)) + ")"},
+       {"worst ovality (ASTM F1216 q)",
+        worst_with_sd(r, &core::SectionFit::ovality_pct, &core::SectionUncertainty::ovality_pct)},
+       {"worst area loss",
+        worst_with_sd(r, &core::SectionFit::area_loss_pct, &core::SectionUncertainty::area_loss_pct)},
+       {"worst deflection",
+        worst_with_sd(r, &core::SectionFit::deflection_pct, &core::SectionUncertainty::deflection_pct)},
+       {"defects", std::to_string(r.defects.size() - possible) + " flagged" +
+                       (counts.empty() ? "" : " (" + counts + ")") + ", " + std::to_string(possible) +
+                       " possible (within their uncertainty of the threshold)"},
        {"sections", std::to_string(r.sections.size()) + " (" + std::to_string(reliable) + " reliable)"},
        {"pings", std::to_string(r.pings.size())},
        {"parse problems", std::to_string(r.parse_problems)}},
@@ -100,13 +120,17 @@ io::Result<void> write_report(const std::filesystem::path& out, const Inspection
     std::vector<std::vector<std::string>> rows;
     for (const auto& d : r.defects) {
       rows.push_back({or_dash(std::string(core::pacp_code(d.kind))), std::string(core::to_string(d.kind)),
-                      fmt(d.start_m, 2), fmt(d.end_m, 2),
-                      fmt(d.max_value, 1) + " (" + std::string(core::value_name(d.kind)) + ")",
+                      fmt(d.start_m, 2) + " ± " + fmt(d.start_sd_m, 2), fmt(d.end_m, 2) + " ± " + fmt(d.end_sd_m, 2),
+                      fmt(d.max_value, 1) + " ± " + fmt(d.max_value_sd, 1) + " (" +
+                          std::string(core::value_name(d.kind)) + ")",
                       d.kind == core::DefectKind::Constriction ? std::string("all round") : std::to_string(d.clock),
-                      std::to_string(d.severity)});
+                      d.possible ? std::string("possible") : std::to_string(d.severity)});
     }
-    pdf.table({"code", "type", "start (m)", "end (m)", "largest value", "clock", "severity"}, rows,
-              {0.08, 0.3, 0.1, 0.1, 0.24, 0.08, 0.1});
+    pdf.table({"code", "type", "start (m)", "end (m)", "largest value ± 1 sd", "clock", "severity"}, rows,
+              {0.07, 0.25, 0.12, 0.12, 0.26, 0.08, 0.1});
+    pdf.paragraph("Each ± is one standard uncertainty (docs/inspection.md, \"Uncertainty\"). A possible defect "
+                  "exceeds its threshold by less than " + fmt(o.rules.flag_margin_sigmas, 1) +
+                  " standard uncertainties: it is listed, not graded.");
   }
   pdf.paragraph(core::describe_rules(o.rules));
   pdf.paragraph(resolution_note(r.resolution));

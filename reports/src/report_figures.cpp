@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "pipescan/viz/raster.h"
 #include "pipescan/viz/sonar_fan.h"
@@ -13,6 +14,8 @@ namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 const QColor kBlue(31, 119, 180), kOrange(255, 127, 14), kGreen(44, 160, 44), kGrey(120, 120, 120);
 const QColor kBand(255, 0, 0, 35);
+// The along-pipe figures' uncertainty lines: the value +- this many standard uncertainties.
+constexpr double kBandSigmas = 2.0;
 constexpr int kFanSizePx = 640;
 constexpr std::size_t kEllipsePoints = 180;
 constexpr int kHeldColumns = 3;  // waterfall columns a ping fills after it, when no ping follows
@@ -245,26 +248,32 @@ viz::Plot section_plot(const InspectionResult& r, const SectionRecord& s, const 
   return plot;
 }
 
+// A section's value of an along-pipe metric and its standard uncertainty.
+std::pair<double, double> metric_value(const core::SectionFit& f, const std::string& metric) {
+  if (metric == "d_mean_m") return {f.d_mean_m, f.sd.d_mean_m};
+  if (metric == "ovality_pct") return {f.ovality_pct, f.sd.ovality_pct};
+  return {f.area_loss_pct, f.sd.area_loss_pct};
+}
+
 viz::Plot metric_plot(const InspectionResult& r, const std::string& metric,
                       const core::DefectDetectorOptions& rules) {
   viz::PlotOptions o;
   o.x_label = "station (m, " + r.station_source + ")";
   viz::Plot plot(o);
   viz::PlotSeries s{metric, {}, {}, kBlue, viz::PlotSeries::Style::Line, 1.8};
+  viz::PlotSeries lo{"", {}, {}, kBlue.lighter(160), viz::PlotSeries::Style::Line, 0.8};
+  viz::PlotSeries hi{"2-sigma band", {}, {}, kBlue.lighter(160), viz::PlotSeries::Style::Line, 0.8};
   viz::PlotSeries bad{"unreliable section", {}, {}, kGrey, viz::PlotSeries::Style::Points, 2.5};
   double threshold = 0.0;
   for (const auto& sec : r.sections) {
     const core::SectionFit& f = sec.fit;
-    double v = NAN;
-    if (metric == "d_mean_m") v = f.d_mean_m;
-    if (metric == "ovality_pct") v = f.ovality_pct;
-    if (metric == "area_loss_pct") v = f.area_loss_pct;
-    if (f.reliable()) {
-      s.x.push_back(f.station_m);
-      s.y.push_back(v);
-    } else {
-      s.x.push_back(f.station_m);
-      s.y.push_back(NAN);  // break the line at unreliable sections
+    const auto [v, sd] = metric_value(f, metric);
+    for (auto* line : {&s, &lo, &hi}) line->x.push_back(f.station_m);
+    // Unreliable sections break the lines.
+    s.y.push_back(f.reliable() ? v : NAN);
+    lo.y.push_back(f.reliable() ? v - kBandSigmas * sd : NAN);
+    hi.y.push_back(f.reliable() ? v + kBandSigmas * sd : NAN);
+    if (!f.reliable()) {
       bad.x.push_back(f.station_m);
       bad.y.push_back(metric == "d_mean_m" ? r.base.diameter_m : 0.0);
     }
@@ -298,6 +307,8 @@ viz::Plot metric_plot(const InspectionResult& r, const std::string& metric,
     }
     plot.add_band({threshold, top, kBand, "defect threshold (" + fmt(threshold, 1) + " %)"});
   }
+  plot.add_series(lo);
+  plot.add_series(hi);
   plot.add_series(s);
   if (!bad.x.empty()) plot.add_series(bad);
   return plot;
@@ -393,8 +404,9 @@ std::vector<Figure> all_figures(const InspectionResult& r, const core::DefectDet
   const auto shown = sections_to_show(r, 4);
   for (std::size_t i = 0; i < shown.size(); ++i) {
     const auto& f = r.sections[shown[i]].fit;
-    const std::string title = "Section at " + fmt(f.station_m, 2) + " m: D_mean " +
-                              fmt(f.d_mean_m * 1000, 0) + " mm, ovality " + fmt(f.ovality_pct, 1) + " %";
+    const std::string title = "Section at " + fmt(f.station_m, 2) + " m: D_mean " + fmt(f.d_mean_m * 1000, 0) +
+                              " ± " + fmt(f.sd.d_mean_m * 1000, 0) + " mm, ovality " + fmt(f.ovality_pct, 1) +
+                              " ± " + fmt(f.sd.ovality_pct, 1) + " %";
     figures.push_back({"section_" + std::to_string(i + 1) + ".png",
                        "Cross-section at station " + fmt(f.station_m, 2) +
                            " m against the nominal circle (grey): the wall's radial profile (blue) and the "
@@ -402,15 +414,17 @@ std::vector<Figure> all_figures(const InspectionResult& r, const core::DefectDet
                        section_plot(r, r.section(shown[i]), title).render()});
   }
   figures.push_back({"d_mean.png",
-                     "Mean diameter along the pipe against the base and nominal diameters; grey points are "
-                     "unreliable sections.",
+                     "Mean diameter along the pipe against the base and nominal diameters, with its 2-sigma "
+                     "band (light); grey points are unreliable sections.",
                      metric_plot(r, "d_mean_m", rules).render()});
   figures.push_back(
       {"ovality.png",
-       "Ovality along the pipe; the shaded band is beyond the elliptical-deformation threshold.",
+       "Ovality along the pipe with its 2-sigma band (light); the shaded band is beyond the "
+       "elliptical-deformation threshold.",
        metric_plot(r, "ovality_pct", rules).render()});
   figures.push_back({"area_loss.png",
-                     "Area loss along the pipe; the shaded band is beyond the constriction threshold.",
+                     "Area loss along the pipe with its 2-sigma band (light); the shaded band is beyond the "
+                     "constriction threshold.",
                      metric_plot(r, "area_loss_pct", rules).render()});
   figures.push_back(
       {"deviation_map.png",

@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "pipescan/io/labels/csv_line.h"
 #include "pipescan/io/ply/wall_ply.h"
@@ -36,6 +38,30 @@ using pipescan::test::fresh_dir;
 using pipescan::test::read_whole;
 
 fs::path fresh(const std::string& name) { return fresh_dir(name); }
+
+// In one pixel column: is there a light blue pixel above and one below the dark blue series line?
+std::pair<bool, bool> band_around_line(const QImage& image, int x) {
+  auto near = [](QColor c, QColor to, int tolerance) {
+    return std::abs(c.red() - to.red()) + std::abs(c.green() - to.green()) + std::abs(c.blue() - to.blue()) <
+           tolerance;
+  };
+  const QColor dark(31, 119, 180);
+  std::vector<int> line, light;
+  for (int y = 0; y < image.height(); ++y) {
+    const QColor c = image.pixelColor(x, y);
+    if (near(c, dark, 40)) line.push_back(y);
+    else if (c.blue() > 200 && c.red() > 60 && c.red() < 200 && c.green() > c.red() && c.blue() > c.green())
+      light.push_back(y);
+  }
+  if (line.empty()) return {false, false};
+  const int y_line = line[line.size() / 2];
+  bool above = false, below = false;
+  for (const int y : light) {
+    above |= y < y_line - 3;
+    below |= y > y_line + 3;
+  }
+  return {above, below};
+}
 
 TEST(ReportCommand, OneSessionGivesAPdfFiguresPlyAndJsonWithTheRightContent) {
   const auto out = fresh("pipescan_report_one");
@@ -64,10 +90,18 @@ TEST(ReportCommand, OneSessionGivesAPdfFiguresPlyAndJsonWithTheRightContent) {
   ASSERT_TRUE(defects.is_array());
   for (const auto& d : defects) {
     EXPECT_NE(text.find(d["code"].get<std::string>()), std::string::npos);
-    for (const char* key : {"type", "code", "start_m", "end_m", "max_value", "clock", "severity"}) {
+    for (const char* key : {"type", "code", "start_m", "end_m", "max_value", "clock", "severity", "status",
+                            "max_value_sd", "start_sd_m", "end_sd_m", "clock_sd_h", "margin_sigmas"}) {
       EXPECT_TRUE(d.contains(key)) << key;
     }
+    // Each figure with its standard uncertainty, in the files and in the PDF's table.
+    EXPECT_GT(d["max_value_sd"].get<double>(), 0.0);
+    EXPECT_LT(d["max_value_sd"].get<double>(), 0.5 * d["max_value"].get<double>());
+    const std::string value = QString::number(d["max_value"].get<double>(), 'f', 1).toStdString() + " ± " +
+                              QString::number(d["max_value_sd"].get<double>(), 'f', 1).toStdString();
+    EXPECT_NE(text.find(value), std::string::npos) << value;
   }
+  EXPECT_NE(text.find("largest value ± 1 sd"), std::string::npos);
   // summary.json: the schema's fields and the same defects.
   const auto summary = nlohmann::json::parse(read_whole(dir / "summary.json"));
   for (const char* key :
@@ -75,6 +109,11 @@ TEST(ReportCommand, OneSessionGivesAPdfFiguresPlyAndJsonWithTheRightContent) {
     EXPECT_TRUE(summary.contains(key)) << key;
   }
   EXPECT_EQ(summary["defects"], defects);
+  EXPECT_EQ(summary["defects_flagged"].get<std::size_t>() + summary["defects_possible"].get<std::size_t>(),
+            defects.size());
+  EXPECT_GT(summary["base_diameter_sd_m"].get<double>(), 0.0);  // the clean sections' mean
+  EXPECT_LT(summary["base_diameter_sd_m"].get<double>(), 0.005);
+  EXPECT_GT(summary["worst_area_loss_sd_pct"].get<double>(), 0.0);
   EXPECT_NEAR(summary["base_diameter_m"].get<double>(), 0.46, 0.46 * 0.02);
   EXPECT_GT(summary["length_m"].get<double>(), 5.0);
   // The constriction of this case (8.0-9.5 m of pipe; the traversal starts at 1.0 m, constant speed from
@@ -106,6 +145,11 @@ TEST(ReportCommand, OneSessionGivesAPdfFiguresPlyAndJsonWithTheRightContent) {
   // The area-loss chart shades its threshold band (5 %) in light red above the line's level.
   const QImage area(QString::fromStdString((dir / "area_loss.png").string()));
   EXPECT_EQ(area.size(), QSize(800, 450));
+  // The mean-diameter chart draws its 2-sigma band: light blue lines above and below the dark line.
+  const QImage d_mean(QString::fromStdString((dir / "d_mean.png").string()));
+  ASSERT_EQ(d_mean.size(), QSize(800, 450));
+  const auto [above, below] = band_around_line(d_mean, d_mean.width() / 2);
+  EXPECT_TRUE(above && below) << "2-sigma band lines above " << above << ", below " << below;
   // PLY: read back with PCL; one point per ping with a wall point in the pipe frame.
   auto cloud = pipescan::io::read_wall_cloud(dir / "cloud.ply");
   ASSERT_TRUE(cloud);
@@ -116,8 +160,8 @@ TEST(ReportCommand, OneSessionGivesAPdfFiguresPlyAndJsonWithTheRightContent) {
   EXPECT_NE(read_whole(dir / "mesh.ply").find("element face"), std::string::npos);
   // sections.csv: the documented columns.
   const std::string sections = read_whole(dir / "sections.csv");
-  for (const char* column :
-       {"station_m", "d_mean_m", "d_min_m", "d_max_m", "ovality_pct", "area_loss_pct", "reliable"}) {
+  for (const char* column : {"station_m", "d_mean_m", "d_min_m", "d_max_m", "ovality_pct", "area_loss_pct",
+                             "reliable", "d_mean_sd_m", "ovality_sd_pct", "area_loss_sd_pct"}) {
     EXPECT_NE(sections.find(column), std::string::npos) << column;
   }
 }

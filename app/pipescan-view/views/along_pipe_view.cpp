@@ -55,12 +55,15 @@ QString AlongPipeView::readout(QPointF at) const {
   if (!r || !t) return tr("station %1 m").arg(at.x(), 0, 'f', 2);
   const auto k = document_.section_at(*t);
   const auto& f = r->sections[*k].fit;
-  return tr("station %1 m: section %2, D_mean %3 mm, ovality %4 %, area loss %5 %%6")
+  return tr("station %1 m: section %2, D_mean %3 ± %4 mm, ovality %5 ± %6 %, area loss %7 ± %8 %%9")
       .arg(f.station_m, 0, 'f', 2)
       .arg(f.index)
       .arg(f.d_mean_m * 1e3, 0, 'f', 1)
+      .arg(f.sd.d_mean_m * 1e3, 0, 'f', 1)
       .arg(f.ovality_pct, 0, 'f', 2)
+      .arg(f.sd.ovality_pct, 0, 'f', 2)
       .arg(f.area_loss_pct, 0, 'f', 2)
+      .arg(f.sd.area_loss_pct, 0, 'f', 2)
       .arg(f.reliable() ? QString() : tr(" (unreliable: %1)").arg(QString::fromStdString(f.reasons())));
 }
 

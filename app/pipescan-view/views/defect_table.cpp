@@ -61,13 +61,20 @@ void DefectTable::refill() {
         clock_label(d),
         QString::number(d.start_m, 'f', 2),
         QString::number(d.end_m, 'f', 2),
-        QString("%1 %2")
+        QString("%1 ± %2 %3")
             .arg(d.max_value, 0, 'f', 1)
+            .arg(d.max_value_sd, 0, 'f', 1)
             .arg(QString::fromStdString(std::string(core::value_name(d.kind)))),
-        QString::number(d.severity),
+        d.possible ? tr("possible") : QString::number(d.severity),
     };
     for (int c = 0; c < cells.size(); ++c) setItem(i, c, new QTableWidgetItem(cells[c]));
     item(i, 0)->setToolTip(QString::fromStdString(std::string(core::to_string(d.kind))));
+    item(i, 3)->setToolTip(tr("± %1 m (1 sd)").arg(d.start_sd_m, 0, 'f', 2));
+    item(i, 4)->setToolTip(tr("± %1 m (1 sd)").arg(d.end_sd_m, 0, 'f', 2));
+    item(i, 5)->setToolTip(tr("± one standard uncertainty; %1 sd over the threshold").arg(d.margin_sigmas, 0, 'f', 1));
+    if (d.possible)
+      item(i, 6)->setToolTip(
+          tr("within its uncertainty of the threshold: listed, not graded (docs/inspection.md, Uncertainty)"));
   }
 }
 

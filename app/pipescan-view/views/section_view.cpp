@@ -10,7 +10,7 @@ namespace {
 
 constexpr int kCirclePoints = 180;
 constexpr double kMm = 1e3;
-constexpr int kTablePx = 170, kMarginPx = 6;
+constexpr int kTablePx = 200, kMarginPx = 6;
 const QColor kCircleColour(44, 160, 44);
 
 }  // namespace
@@ -62,11 +62,11 @@ void SectionView::decorate(QPainter& painter, QSize size) {
   if (!r || !k) return;
   const core::SectionFit& f = r->sections[*k].fit;
   const QStringList rows = {
-      tr("D_mean %1 mm").arg(f.d_mean_m * kMm, 0, 'f', 1),
-      tr("D_min %1 mm").arg(f.d_min_m * kMm, 0, 'f', 1),
-      tr("D_max %1 mm").arg(f.d_max_m * kMm, 0, 'f', 1),
-      tr("ovality %1 %").arg(f.ovality_pct, 0, 'f', 2),
-      tr("area loss %1 %").arg(f.area_loss_pct, 0, 'f', 2),
+      tr("D_mean %1 ± %2 mm").arg(f.d_mean_m * kMm, 0, 'f', 1).arg(f.sd.d_mean_m * kMm, 0, 'f', 1),
+      tr("D_min %1 ± %2 mm").arg(f.d_min_m * kMm, 0, 'f', 1).arg(f.sd.d_min_m * kMm, 0, 'f', 1),
+      tr("D_max %1 ± %2 mm").arg(f.d_max_m * kMm, 0, 'f', 1).arg(f.sd.d_max_m * kMm, 0, 'f', 1),
+      tr("ovality %1 ± %2 %").arg(f.ovality_pct, 0, 'f', 2).arg(f.sd.ovality_pct, 0, 'f', 2),
+      tr("area loss %1 ± %2 %").arg(f.area_loss_pct, 0, 'f', 2).arg(f.sd.area_loss_pct, 0, 'f', 2),
       tr("circle r %1 mm").arg(f.circle.radius_m * kMm, 0, 'f', 1),
       tr("residual %1 mm").arg(f.residual_sigma_m * kMm, 0, 'f', 1),
       tr("points %1 (%2 in)").arg(f.points).arg(f.inliers),

@@ -463,7 +463,7 @@ SectionFit SectionFitter::fit(const Section& section, const SectionBase& base) {
   axis_diameters(shape.ellipse, options_.debias_axes, result);
   measure_dent(section, shape, profile_count, result);
   result.sd = propagate_uncertainty({section, {order_.data(), profile_count}, angle_, shape.centre_m},
-                                    result.residual_sigma_m, scratch_);
+                                    result.residual_sigma_m, scratch_, gain_);
   flag_reliability(circle->radius_m, point_count, result);
   result.fitted = true;
   apply_base(result, base, options_.nominal_diameter_m);

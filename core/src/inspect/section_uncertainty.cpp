@@ -14,9 +14,12 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 using Basis = detail::Harmonics;  // 1, sin, cos, sin 2, cos 2 of the clock angle
 using Covariance = Eigen::Matrix<double, 5, 5>;
 constexpr int kMean = 0, kSin2 = 3, kCos2 = 4;
-// Centre errors are shared by the points of this much head rotation: the lateral (vertical) offset
-// is seen afresh twice a turn, at 3 and 9 (12 and 6) o'clock.
-constexpr double kSharedRotation_rad = std::numbers::pi;
+// Centre errors are shared by the points of this much head rotation: the smoothed offset's error is
+// dominated by its ambiguity with the wall's slowly walking radius, resolved over a turn.
+constexpr double kSharedRotation_rad = 2.0 * std::numbers::pi;
+// The blocks' boundaries are averaged over this many evenly spaced phases, so that the result does not
+// depend on where a window starts (the average of shifted blocks is a triangular correlation).
+constexpr int kBlockPhases = 4;
 // Below this second-harmonic amplitude (relative to the radius) the axes have no direction.
 constexpr double kRoundFraction = 1e-9;
 
@@ -47,8 +50,35 @@ struct HarmonicFit {
   double mean_centre_var_m2 = 0.0;  // of the points' radial centre errors, share-weighted
 };
 
+// The centre's part of the coefficients' covariance for blocks starting `phase_rad` into the window.
+Covariance shared_centre_part(const ProfilePoints& profile, std::span<const Basis> gain,
+                              std::span<const double> weight, double phase_rad) {
+  const auto& points = profile.section.points;
+  Covariance out = Covariance::Zero();
+  Eigen::Matrix<double, 5, 2> shared = Eigen::Matrix<double, 5, 2>::Zero();
+  double rotation_rad = 0.0, last_clock = 0.0;
+  int block = 0;
+  bool first = true;
+  for (std::size_t i = 0; i < profile.section.point_count; ++i) {
+    if (weight[i] <= 0.0) continue;
+    const double clock = profile.clock_rad[i];
+    if (!first) rotation_rad += std::abs(std::remainder(clock - last_clock, kTwoPi));
+    first = false;
+    last_clock = clock;
+    const int this_block = static_cast<int>(std::floor((rotation_rad + phase_rad) / kSharedRotation_rad));
+    if (this_block != block) {
+      out += shared * shared.transpose();
+      shared.setZero();
+      block = this_block;
+    }
+    const Eigen::Vector2d u = (points[i].pipe_m - profile.centre_m).normalized();
+    shared += gain[i] * (u.transpose() * sqrt_psd(points[i].centre_cov_m2));
+  }
+  return out + shared * shared.transpose();
+}
+
 bool fit_harmonics(const ProfilePoints& profile, double noise_sd_m, std::span<const double> weight,
-                   HarmonicFit& out) {
+                   std::span<Basis> gain, HarmonicFit& out) {
   const auto& points = profile.section.points;
   const std::size_t count = profile.section.point_count;
   Covariance normal = Covariance::Zero();
@@ -59,41 +89,31 @@ bool fit_harmonics(const ProfilePoints& profile, double noise_sd_m, std::span<co
   }
   const Eigen::LDLT<Covariance> ldlt(normal);
   if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0)) return false;
-  // Points in ping order; the centre errors of one block of head rotation move together.
-  Eigen::Matrix<double, 5, 2> shared = Eigen::Matrix<double, 5, 2>::Zero();
-  double block_rad = 0.0, last_clock = 0.0;
-  bool first = true;
   for (std::size_t i = 0; i < count; ++i) {
     if (weight[i] <= 0.0) continue;
     const double clock = profile.clock_rad[i];
-    const Basis g = ldlt.solve(weight[i] * detail::harmonics(std::sin(clock), std::cos(clock)));
+    gain[i] = ldlt.solve(weight[i] * detail::harmonics(std::sin(clock), std::cos(clock)));
     const Eigen::Vector2d d = points[i].pipe_m - profile.centre_m;
-    out.coefficients += g * d.norm();
-    out.covariance += noise_sd_m * noise_sd_m * g * g.transpose();
-    if (!first) block_rad += std::abs(std::remainder(clock - last_clock, kTwoPi));
-    if (block_rad >= kSharedRotation_rad) {
-      out.covariance += shared * shared.transpose();
-      shared.setZero();
-      block_rad = 0.0;
-    }
-    first = false;
-    last_clock = clock;
+    out.coefficients += gain[i] * d.norm();
+    out.covariance += noise_sd_m * noise_sd_m * gain[i] * gain[i].transpose();
     const Eigen::Vector2d u = d.normalized();
-    shared += g * (u.transpose() * sqrt_psd(points[i].centre_cov_m2));
     out.mean_centre_var_m2 += weight[i] * u.dot(points[i].centre_cov_m2 * u);
   }
-  out.covariance += shared * shared.transpose();
+  for (int k = 0; k < kBlockPhases; ++k)
+    out.covariance += shared_centre_part(profile, gain, weight, kSharedRotation_rad * k / kBlockPhases) /
+                      static_cast<double>(kBlockPhases);
   return true;
 }
 
 }  // namespace
 
 SectionUncertainty propagate_uncertainty(const ProfilePoints& profile, double noise_sd_m,
-                                         std::span<double> weight_scratch) {
+                                         std::span<double> weight_scratch,
+                                         std::span<SectionUncertaintyBasis> gain_scratch) {
   SectionUncertainty u;
   angular_shares(profile, weight_scratch);
   HarmonicFit fit;
-  if (!fit_harmonics(profile, noise_sd_m, weight_scratch, fit)) return u;
+  if (!fit_harmonics(profile, noise_sd_m, weight_scratch, gain_scratch, fit)) return u;
   const double radius = fit.coefficients(kMean);
   const Eigen::Vector2d second(fit.coefficients(kSin2), fit.coefficients(kCos2));
   const Eigen::Matrix2d c22 = fit.covariance.block<2, 2>(kSin2, kSin2);

@@ -204,6 +204,11 @@ TEST(ViewApp, ADefectInTheListMovesTheCursorToIt) {
       EXPECT_TRUE(clock.endsWith("o'clock")) << clock.toStdString();
     }
     EXPECT_EQ(table->item(row, 0)->toolTip().toStdString(), core::to_string(d.kind));
+    // The worst value with its standard uncertainty; the grade, or "possible" within it.
+    EXPECT_TRUE(table->item(row, 5)->text().contains(QString("± %1").arg(d.max_value_sd, 0, 'f', 1)))
+        << table->item(row, 5)->text().toStdString();
+    EXPECT_GT(d.max_value_sd, 0.0) << row;
+    EXPECT_EQ(table->item(row, 6)->text(), d.possible ? QString("possible") : QString::number(d.severity));
   }
   // Every column within the dock's width at the window's default size: nothing cut off.
   w->window.resize(1600, 1000);

@@ -35,12 +35,13 @@ Section ring(const Eigen::Matrix2d& cov) {
 SectionUncertainty propagate(const Section& s, double noise_m) {
   std::vector<std::size_t> order(kN);
   std::vector<double> clock(kN), scratch(kN);
+  std::vector<SectionUncertaintyBasis> gain(kN);
   for (std::size_t i = 0; i < kN; ++i) {
     order[i] = i;
     clock[i] = std::atan2(s.points[i].pipe_m.x(), s.points[i].pipe_m.y());
   }
   // by_angle in clock order: the points start at the first clock past 0.
-  return propagate_uncertainty({s, order, clock, Eigen::Vector2d::Zero()}, noise_m, scratch);
+  return propagate_uncertainty({s, order, clock, Eigen::Vector2d::Zero()}, noise_m, scratch, gain);
 }
 
 TEST(SectionUncertainty, IndependentNoiseGivesTheLeastSquaresClosedForms) {
@@ -54,7 +55,7 @@ TEST(SectionUncertainty, IndependentNoiseGivesTheLeastSquaresClosedForms) {
 }
 
 TEST(SectionUncertainty, ACentreErrorSharedByTheWholeTurnMovesTheCentreNotTheDiameter) {
-  // Half a turn per block: two blocks, each sharing one offset error of 1 cm.
+  // Half a turn per block (over phases): each block shares one offset error of 1 cm.
   const Eigen::Matrix2d cov = 1e-4 * Eigen::Matrix2d::Identity();
   const SectionUncertainty u = propagate(ring(cov), 0.0);
   EXPECT_GT(u.d_mean_m, 0.0);

@@ -278,6 +278,7 @@ class SectionFitter {
   std::array<Eigen::Vector2d, SectionBuilderOptions::kMaxPings> raw_{};
   std::array<double, SectionBuilderOptions::kMaxPings> ds_{};
   std::array<double, SectionBuilderOptions::kMaxPings> ds_perp_{};
+  std::array<SectionUncertaintyBasis, SectionBuilderOptions::kMaxPings> gain_{};  // propagate_uncertainty's
   std::vector<Eigen::Vector2d> bin_direction_;  // unit (x, z) at each bin's clock angle
 };
 

@@ -1,7 +1,7 @@
 #pragma once
 // Standard uncertainties of a section's figures by linear propagation through harmonics 0..2 of its
 // profile: each wall point carries the fit's noise (independent) and the centre's posterior error along
-// its beam (shared within half a head turn). In: the profile's points and their centre covariances.
+// its beam (correlated over a head turn). In: the profile's points and their centre covariances.
 // Out: 1-sigma values, 0 where nothing was estimated. Model: docs/inspection.md. Allocation-free.
 #include <Eigen/Core>
 #include <cstddef>
@@ -37,8 +37,10 @@ struct ProfilePoints {
   Eigen::Vector2d centre_m = Eigen::Vector2d::Zero();
 };
 
-// The shape-only part (up to inward_depth_m). weight_scratch holds one double per section point.
+// The shape-only part (up to profile_radius_m). The scratch spans hold one entry per section point.
+using SectionUncertaintyBasis = Eigen::Matrix<double, 5, 1>;
 SectionUncertainty propagate_uncertainty(const ProfilePoints& profile, double noise_sd_m,
-                                         std::span<double> weight_scratch);
+                                         std::span<double> weight_scratch,
+                                         std::span<SectionUncertaintyBasis> gain_scratch);
 
 }  // namespace pipescan::core
