@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "pipescan/core/centre/mounting.h"
+#include "pipescan/core/nav/level_acceleration.h"
 #include "pipescan/core/sonar/ring_down.h"
 #include "pipescan/io/session/station_table.h"
 
@@ -133,6 +134,11 @@ void InspectionPipeline::add_to_sections(const io::timeline::TimelineEvent& e) {
   if (est.initialised) sp.centre_body_m = est.centre_body_m;
   sp.roll_rad = out_.nav.roll_rad.value_or(0.0);
   sp.depth_m = out_.nav.depth_m;
+  if (e.nav.accel_mean_frd_m_s2 && e.nav.attitude) {
+    const auto& f = *e.nav.accel_mean_frd_m_s2;
+    sp.accel_level_m_s2 = core::level_acceleration({f[0], f[1], f[2]}, e.nav.attitude->roll_rad,
+                                                   e.nav.attitude->pitch_rad);
+  }
   build_sections(smoother_.add(sp), out_.sections, out_.closed_defects);
 }
 

@@ -39,8 +39,8 @@ constexpr double kHeartbeatInterval_s = 1.0;
 std::string num(double v) { return truth_number(v); }
 
 // The three messages ArduSub streams that the timeline uses, for one nav sample: SCALED_PRESSURE2
-// (the Bar30, hPa), ATTITUDE (rad, NED) and RAW_IMU (ArduPilot's scaled mG and mrad/s, FRD; the
-// accelerometer gets gravity only, the simulator has no accelerations).
+// (the Bar30, hPa), ATTITUDE (rad, NED) and RAW_IMU (ArduPilot's scaled mG and mrad/s, FRD: the
+// specific force of the vehicle's motion with the accelerometer's noise and bias).
 io::Result<void> write_nav_telemetry(io::mavlink::TlogWriter& tlog, std::uint8_t& seq,
                                      std::uint64_t timestamp_us, double t_s, const NavSample& s) {
   namespace mav = io::mavlink;

@@ -2,6 +2,7 @@
 pipescan_add_test(sim/pipe_model LIBS pipescan::sim)
 pipescan_add_test(sim/ping360_model LIBS pipescan::sim)
 pipescan_add_test(sim/trajectory LIBS pipescan::sim)
+pipescan_add_test(sim/nav_model LIBS pipescan::sim)
 pipescan_add_test(sim/simulation LIBS pipescan::sim)
 pipescan_add_test(sim/dataset_writer LIBS pipescan::sim)
 pipescan_add_test(sim/simulation_config LIBS pipescan::sim)

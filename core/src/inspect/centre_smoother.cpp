@@ -1,5 +1,6 @@
 #include "pipescan/core/inspect/centre_smoother.h"
 
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -17,9 +18,16 @@ constexpr double kMinRadius_m = 1e-6;
 // Pings come out in blocks of this fraction of the lag: the backward pass then runs over
 // (1 + fraction) / fraction pings per ping out.
 constexpr double kBlockFraction = 0.5;
-// State indices: offset (x, z), its velocity, axis depth, mean radius, then (cos, sin) of orders 2...
-constexpr int kCx = 0, kCz = 1, kVx = 2, kVz = 3, kAxisDepth = 4, kRadius = 5, kShape = 6;
-static_assert(kCz == kCx + 1 && kVz == kVx + 1, "the loops over the two axes step by one");
+// State indices: offset (x, z), its velocity, the IMU's bias, the previous ping's velocity, axis depth,
+// mean radius, then (cos, sin) of orders 2... The first kMotion move with time, the rest with station.
+constexpr int kCx = 0, kCz = 1, kVx = 2, kVz = 3, kBx = 4, kBz = 5, kPx = 6, kPz = 7;
+constexpr int kAxisDepth = 8, kRadius = 9, kShape = 10;
+constexpr int kMotion = 8;
+static_assert(kCz == kCx + 1 && kVz == kVx + 1 && kBz == kBx + 1 && kPz == kPx + 1,
+              "the loops over the two axes step by one");
+// One axis's motion states, in the order of MotionStep's matrices.
+constexpr int axis_index(int axis, int k) { return std::array{kCx, kVx, kBx, kPx}[k] + axis; }
+using MotionMatrix = Eigen::Matrix<double, kMotion, kMotion>;
 
 bool finite_point(const SectionPing& p) {
   return p.wall_body_m && p.wall_body_m->allFinite() && std::isfinite(p.roll_rad);
@@ -37,6 +45,12 @@ bool finite_depth(const SectionPing& p) { return p.depth_m && std::isfinite(*p.d
 
 // The pipe centre relative to the body origin, level frame.
 Eigen::Vector2d offset(const SmootherVector& x) { return {x(kCx), x(kCz)}; }
+
+// One axis's step on (offset, velocity, bias, previous velocity).
+struct MotionStep {
+  Eigen::Matrix4d transition = Eigen::Matrix4d::Identity();
+  Eigen::Matrix4d noise = Eigen::Matrix4d::Zero();
+};
 
 struct OscillatorStep {
   Eigen::Matrix2d transition = Eigen::Matrix2d::Identity();  // (offset, velocity)
@@ -63,6 +77,19 @@ OscillatorStep oscillator_step(double dt, double period_s, double sd) {
   return out;
 }
 
+// The offset a damped oscillator (the wander model), the bias a random walk, and the velocity kept
+// as the next step's previous one (the IMU measures the change between the two).
+MotionStep motion_step(const CentreSmootherOptions& o, double dt_s) {
+  MotionStep m;
+  const OscillatorStep wander = oscillator_step(dt_s, o.wander_period_s, o.offset_sd_m);
+  m.transition.topLeftCorner<2, 2>() = wander.transition;
+  m.transition.row(3).setZero();
+  m.transition(3, 1) = 1.0;
+  m.noise.topLeftCorner<2, 2>() = wander.noise;
+  m.noise(2, 2) = o.accel_bias_walk_m_s2 * o.accel_bias_walk_m_s2 * dt_s;
+  return m;
+}
+
 }  // namespace
 
 std::vector<std::string> validate(const CentreSmootherOptions& o) {
@@ -80,6 +107,9 @@ std::vector<std::string> validate(const CentreSmootherOptions& o) {
   positive("shape_walk_m", o.shape_walk_m);
   positive("gate_sigmas", o.gate_sigmas);
   positive("initial_sd_m", o.initial_sd_m);
+  positive("accel_noise_m_s2", o.accel_noise_m_s2);
+  positive("accel_bias_sd_m_s2", o.accel_bias_sd_m_s2);
+  positive("accel_bias_walk_m_s2", o.accel_bias_walk_m_s2);
   return check.messages();
 }
 
@@ -106,44 +136,52 @@ void CentreSmoother::start(SmootherEntry& e) {
   if (finite_depth(p)) x(kAxisDepth) = *p.depth_m - x(kCz);
   x(kRadius) = (body_to_level(*p.wall_body_m, p.roll_rad) - offset(x)).norm();
   e.predicted_cov = SmootherMatrix::Identity() * (options_.initial_sd_m * options_.initial_sd_m);
+  for (const int b : {kBx, kBz}) e.predicted_cov(b, b) = options_.accel_bias_sd_m_s2 * options_.accel_bias_sd_m_s2;
   e.transition.setIdentity();
   e.started = state_.started = true;
 }
 
-// The wander as a damped oscillator per axis, wall states as random walks in station: the newest
-// posterior moved to `to`'s time. Only the (offset, velocity) block of the transition is not identity.
+// The motion states moved by time, the wall states as random walks in station: the newest posterior
+// moved to `to`'s time. Only the motion block of the transition is not identity.
 void CentreSmoother::predict(SmootherEntry& to, double dt_s, double ds_m) {
-  const OscillatorStep step = oscillator_step(dt_s, options_.wander_period_s, options_.offset_sd_m);
-  const Eigen::Matrix2d& t = step.transition;
-  Eigen::Matrix4d a = Eigen::Matrix4d::Zero();  // on (x, z, vx, vz)
-  for (int axis = 0; axis < 2; ++axis) {
-    a(kCx + axis, kCx + axis) = t(0, 0);
-    a(kCx + axis, kVx + axis) = t(0, 1);
-    a(kVx + axis, kCx + axis) = t(1, 0);
-    a(kVx + axis, kVx + axis) = t(1, 1);
-  }
-  constexpr int kRest = kSmootherStates - 4;
+  const MotionStep step = motion_step(options_, dt_s);
+  MotionMatrix a = MotionMatrix::Zero(), q = MotionMatrix::Zero();
+  for (int axis = 0; axis < 2; ++axis)
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) {
+        a(axis_index(axis, i), axis_index(axis, j)) = step.transition(i, j);
+        q(axis_index(axis, i), axis_index(axis, j)) = step.noise(i, j);
+      }
+  constexpr int kRest = kSmootherStates - kMotion;
   const SmootherMatrix& pf = state_.covariance;
   SmootherMatrix& pp = to.predicted_cov;
   pp = pf;
-  const Eigen::Matrix4d top = a * pf.topLeftCorner<4, 4>() * a.transpose();
-  pp.topLeftCorner<4, 4>() = 0.5 * (top + top.transpose());
-  pp.topRightCorner<4, kRest>() = a * pf.topRightCorner<4, kRest>();
-  pp.bottomLeftCorner<kRest, 4>() = pp.topRightCorner<4, kRest>().transpose();
-  for (int axis = 0; axis < 2; ++axis) {
-    const int c = kCx + axis, v = kVx + axis;
-    pp(c, c) += step.noise(0, 0);
-    pp(c, v) += step.noise(0, 1);
-    pp(v, c) += step.noise(1, 0);
-    pp(v, v) += step.noise(1, 1);
-  }
+  const MotionMatrix top = a * pf.topLeftCorner<kMotion, kMotion>() * a.transpose() + q;
+  pp.topLeftCorner<kMotion, kMotion>() = 0.5 * (top + top.transpose());
+  pp.topRightCorner<kMotion, kRest>() = a * pf.topRightCorner<kMotion, kRest>();
+  pp.bottomLeftCorner<kRest, kMotion>() = pp.topRightCorner<kMotion, kRest>().transpose();
   pp(kAxisDepth, kAxisDepth) += options_.axis_depth_walk_m * options_.axis_depth_walk_m * ds_m;
   pp(kRadius, kRadius) += options_.radius_walk_m * options_.radius_walk_m * ds_m;
   for (int i = kShape; i < kSmootherStates; ++i)
     pp(i, i) += options_.shape_walk_m * options_.shape_walk_m * ds_m;
   to.predicted = state_.mean;
-  to.predicted.head<4>() = a * state_.mean.head<4>();
-  to.transition = t;
+  to.predicted.head<kMotion>() = a * state_.mean.head<kMotion>();
+  to.transition = step.transition;
+}
+
+// The IMU's velocity change since the previous ping: the pipe centre stays, so the offset's velocity
+// changes by minus the vehicle's, v - v_previous - b dt = -u dt.
+void CentreSmoother::update_accel(SmootherEntry& e, double dt_s) {
+  const Eigen::Vector2d& u = *e.ping.accel_level_m_s2;
+  const double noise = options_.accel_noise_m_s2 * options_.accel_noise_m_s2 * dt_s;
+  for (int axis = 0; axis < 2; ++axis) {
+    SmootherVector h = SmootherVector::Zero();
+    h(kVx + axis) = 1.0;
+    h(kPx + axis) = -1.0;
+    h(kBx + axis) = -dt_s;
+    const double predicted = state_.mean(kVx + axis) - state_.mean(kPx + axis) - dt_s * state_.mean(kBx + axis);
+    apply(e, h, -u(axis) * dt_s - predicted, noise);
+  }
 }
 
 void CentreSmoother::apply(SmootherEntry& e, const SmootherVector& h, double innovation, double noise_var) {
@@ -233,28 +271,48 @@ std::size_t CentreSmoother::release(std::size_t n, std::size_t at) {
   return at + n;
 }
 
-// Lambda <- (I - K h')' Lambda (I - K h') + h h' / S, expanded so that it costs O(n^2).
+// Lambda <- (I - K h')' Lambda (I - K h') + h h' / S, expanded: Lambda - h v' - v h' + (K'v + 1/S) h h'
+// with v = Lambda K. h has few nonzeros (2 for the depth, 3 for the IMU, 11 for a wall point): only
+// their rows and columns change.
 void CentreSmoother::back_through_update(const SmootherUpdate& u, SmootherMatrix& information) {
   const SmootherVector lk = information * u.gain;
-  const double klk = u.gain.dot(lk);
-  information.noalias() -= u.jacobian * lk.transpose() + lk * u.jacobian.transpose();
-  information.noalias() += (klk + u.inverse_s) * u.jacobian * u.jacobian.transpose();
+  const double c = u.gain.dot(lk) + u.inverse_s;
+  std::array<int, kSmootherStates> nonzero{};
+  int count = 0;
+  for (int i = 0; i < kSmootherStates; ++i)
+    if (u.jacobian(i) != 0.0) nonzero[static_cast<std::size_t>(count++)] = i;
+  for (int a = 0; a < count; ++a) {
+    const int i = nonzero[static_cast<std::size_t>(a)];
+    const double hi = u.jacobian(i);
+    information.row(i) -= hi * lk.transpose();
+    information.col(i) -= hi * lk;
+  }
+  for (int a = 0; a < count; ++a)
+    for (int b = 0; b < count; ++b) {
+      const int i = nonzero[static_cast<std::size_t>(a)], j = nonzero[static_cast<std::size_t>(b)];
+      information(i, j) += c * u.jacobian(i) * u.jacobian(j);
+    }
 }
 
-// adjoint <- F' adjoint, Lambda <- F' Lambda F: F mixes only each axis's (offset, velocity) pair.
-void CentreSmoother::back_through_transition(const Eigen::Matrix2d& t, SmootherVector& adjoint,
+// adjoint <- F' adjoint, Lambda <- F' Lambda F. Per axis F (motion_step) mixes offset and velocity by
+// the wander's 2 x 2, keeps the bias, and copies the velocity into the previous one: with columns c, v,
+// b, p, (X F) is (t00 X_c + t10 X_v, t01 X_c + t11 X_v + X_p, X_b, 0).
+void CentreSmoother::back_through_transition(const Eigen::Matrix4d& t, SmootherVector& adjoint,
                                              SmootherMatrix& information) {
   for (int axis = 0; axis < 2; ++axis) {
-    const int c = kCx + axis, v = kVx + axis;
+    const int c = kCx + axis, v = kVx + axis, p = kPx + axis;
     const double lc = adjoint(c), lv = adjoint(v);
     adjoint(c) = t(0, 0) * lc + t(1, 0) * lv;
-    adjoint(v) = t(0, 1) * lc + t(1, 1) * lv;
+    adjoint(v) = t(0, 1) * lc + t(1, 1) * lv + adjoint(p);
+    adjoint(p) = 0.0;
     const SmootherVector col_c = information.col(c), col_v = information.col(v);
     information.col(c) = t(0, 0) * col_c + t(1, 0) * col_v;
-    information.col(v) = t(0, 1) * col_c + t(1, 1) * col_v;
+    information.col(v) = t(0, 1) * col_c + t(1, 1) * col_v + information.col(p);
+    information.col(p).setZero();
     const Eigen::Matrix<double, 1, kSmootherStates> row_c = information.row(c), row_v = information.row(v);
     information.row(c) = t(0, 0) * row_c + t(1, 0) * row_v;
-    information.row(v) = t(0, 1) * row_c + t(1, 1) * row_v;
+    information.row(v) = t(0, 1) * row_c + t(1, 1) * row_v + information.row(p);
+    information.row(p).setZero();
   }
 }
 
@@ -275,9 +333,11 @@ std::size_t CentreSmoother::add(const SectionPing& ping) {
   e.rotation_rad = state_.cumulative_rad;
   e.started = false;
   e.update_count = 0;
+  double dt_s = 0.0;
   if (state_.started && state_.count > 0) {
     const SectionPing& previous = entry(state_.count - 1).ping;
-    predict(e, std::max(0.0, ping.t_s - previous.t_s), std::abs(ping.station_m - previous.station_m));
+    dt_s = std::max(0.0, ping.t_s - previous.t_s);
+    predict(e, dt_s, std::abs(ping.station_m - previous.station_m));
     e.started = true;
   } else if (!state_.started && finite_point(ping)) {
     start(e);
@@ -289,6 +349,8 @@ std::size_t CentreSmoother::add(const SectionPing& ping) {
     state_.covariance = e.predicted_cov;
     if (finite_depth(ping)) update_depth(e);
     if (finite_point(ping)) update_wall(e);
+    if (options_.use_accel && dt_s > 0.0 && ping.accel_level_m_s2 && ping.accel_level_m_s2->allFinite())
+      update_accel(e, dt_s);
   }
   // Out in blocks: once the oldest has seen lag + a block, every ping that has seen the lag.
   const double lag = options_.lag_rad - kRotationTolerance_rad;

@@ -84,15 +84,15 @@ bool fit_harmonics(const ProfilePoints& profile, double noise_sd_m, std::span<co
   Covariance normal = Covariance::Zero();
   for (std::size_t i = 0; i < count; ++i) {
     if (weight[i] <= 0.0) continue;
-    const Basis h = detail::harmonics(std::sin(profile.clock_rad[i]), std::cos(profile.clock_rad[i]));
-    normal += weight[i] * h * h.transpose();
+    gain[i] = detail::harmonics(std::sin(profile.clock_rad[i]), std::cos(profile.clock_rad[i]));
+    normal += weight[i] * gain[i] * gain[i].transpose();
   }
   const Eigen::LDLT<Covariance> ldlt(normal);
   if (ldlt.info() != Eigen::Success || !(ldlt.vectorD().minCoeff() > 0.0)) return false;
+  const Covariance inverse = ldlt.solve(Covariance::Identity());
   for (std::size_t i = 0; i < count; ++i) {
     if (weight[i] <= 0.0) continue;
-    const double clock = profile.clock_rad[i];
-    gain[i] = ldlt.solve(weight[i] * detail::harmonics(std::sin(clock), std::cos(clock)));
+    gain[i] = inverse * (weight[i] * gain[i]);
     const Eigen::Vector2d d = points[i].pipe_m - profile.centre_m;
     out.coefficients += gain[i] * d.norm();
     out.covariance += noise_sd_m * noise_sd_m * gain[i] * gain[i].transpose();

@@ -72,13 +72,13 @@ void NavInterpolator::Ring::pop_front() {
 }
 
 NavInterpolator::NavInterpolator(const NavInterpolatorOptions& options) : options_(checked(options)) {
-  depth_.data.resize(options_.capacity);
-  attitude_.data.resize(options_.capacity);
+  for (Ring* r : {&depth_, &attitude_, &accel_}) r->data.resize(options_.capacity);
 }
 
 void NavInterpolator::reset() {
-  depth_.head = depth_.count = 0;
-  attitude_.head = attitude_.count = 0;
+  for (Ring* r : {&depth_, &attitude_, &accel_}) r->head = r->count = 0;
+  accel_instance_.reset();
+  last_accel_.reset();
   dropped_ = 0;
 }
 
@@ -101,10 +101,40 @@ bool NavInterpolator::push_attitude(double t_s, const AttitudeRad& a) {
   return push(attitude_, Sample{t_s, {a.roll_rad, a.pitch_rad, a.yaw_rad}});
 }
 
+bool NavInterpolator::push_accel(double t_s, int instance, const std::array<double, 3>& f) {
+  if (accel_instance_ && *accel_instance_ != instance) return false;
+  const Sample raw{t_s, f};
+  std::array<double, 3> integral{};
+  if (accel_.count > 0) {
+    integral = accel_[accel_.count - 1].v;
+    const double dt = t_s - last_accel_->t_s;
+    // Across a gap the integral stands still: no interval spanning it is interpolated.
+    if (dt > 0.0 && dt <= options_.max_interpolation_gap_s)
+      for (std::size_t k = 0; k < 3; ++k) integral[k] += 0.5 * (last_accel_->v[k] + f[k]) * dt;
+  }
+  const bool finite = std::all_of(f.begin(), f.end(), [](double v) { return std::isfinite(v); });
+  if (!finite || !push(accel_, Sample{t_s, integral})) return false;
+  accel_instance_ = instance;
+  last_accel_ = raw;
+  return true;
+}
+
+const NavInterpolator::Ring& NavInterpolator::ring(NavChannel channel) const {
+  switch (channel) {
+    case NavChannel::Depth:
+      return depth_;
+    case NavChannel::Attitude:
+      return attitude_;
+    case NavChannel::Accel:
+      return accel_;
+  }
+  return depth_;
+}
+
 std::optional<double> NavInterpolator::newest_t_s(NavChannel channel) const {
-  const Ring& ring = channel == NavChannel::Depth ? depth_ : attitude_;
-  if (ring.count == 0) return std::nullopt;
-  return ring[ring.count - 1].t_s;
+  const Ring& r = ring(channel);
+  if (r.count == 0) return std::nullopt;
+  return r[r.count - 1].t_s;
 }
 
 bool NavInterpolator::covers(NavChannel channel, double t_s) const {
@@ -117,7 +147,7 @@ double NavInterpolator::look_ahead_s() const {
 }
 
 void NavInterpolator::discard_before(double t_s) {
-  for (Ring* ring : {&depth_, &attitude_}) {
+  for (Ring* ring : {&depth_, &attitude_, &accel_}) {
     // Keep the newest sample before t_s: it is the left neighbour of t_s.
     while (ring->count >= 2 && (*ring)[1].t_s <= t_s) ring->pop_front();
   }
@@ -183,6 +213,8 @@ NavAtTime NavInterpolator::at(double t_s) const {
   if (out.depth_status != SampleStatus::Missing) out.depth_m = v[0];
   out.attitude_status = lookup(attitude_, t_s, true, v, out.attitude_age_s);
   if (out.attitude_status != SampleStatus::Missing) out.attitude = AttitudeRad{v[0], v[1], v[2]};
+  double accel_age_s = 0.0;
+  if (lookup(accel_, t_s, false, v, accel_age_s) == SampleStatus::Interpolated) out.accel_integral_frd_m_s = v;
   return out;
 }
 

@@ -8,14 +8,23 @@
 namespace pipescan::io::timeline {
 
 std::optional<NavTrackSample> nav_track_sample(const mavlink::TelemetrySample& sample) {
-  if (!sample.depth_m && !sample.attitude) return std::nullopt;
+  if (!sample.depth_m && !sample.attitude && !sample.accel_body_m_s2) return std::nullopt;
   NavTrackSample out;
   out.t_s = sample.t_s;
   out.depth_m = sample.depth_m;
+  if (sample.accel_body_m_s2) {
+    const Eigen::Vector3d& f = *sample.accel_body_m_s2;
+    out.accel_frd_m_s2 = std::array<double, 3>{f.x(), f.y(), f.z()};
+    out.imu_instance = sample.imu_instance.value_or(0);
+  }
   if (sample.attitude)
     out.attitude =
         AttitudeRad{sample.attitude->roll_rad, sample.attitude->pitch_rad, sample.attitude->yaw_rad};
   return out;
+}
+
+TelemetryTrack::Packed TelemetryTrack::time_only_sample(double t_s) {
+  return Packed{t_s, 0.0, 0.0, 0.0, 0.0, {0.0, 0.0, 0.0}, 0, 0, 0, 0};
 }
 
 Result<TelemetryTrack> TelemetryTrack::read(const std::filesystem::path& tlog,
@@ -48,10 +57,17 @@ Result<TelemetryTrack> TelemetryTrack::read(const std::filesystem::path& tlog,
       }
       continue;
     }
-    if (time_only) push(Packed{time_only_t_s, 0.0, 0.0, 0.0, 0.0, 0, 0});
+    if (time_only) push(time_only_sample(time_only_t_s));
     time_only = false;
-    Packed p{
-        s->t_s, s->depth_m.value_or(0.0), 0.0, 0.0, 0.0, s->depth_m.has_value(), s->attitude.has_value()};
+    Packed p = time_only_sample(s->t_s);
+    p.depth_m = s->depth_m.value_or(0.0);
+    p.has_depth = s->depth_m.has_value();
+    p.has_attitude = s->attitude.has_value();
+    if (s->accel_frd_m_s2) {
+      p.accel_frd_m_s2 = *s->accel_frd_m_s2;
+      p.has_accel = 1;
+      p.imu_instance = static_cast<std::uint8_t>(s->imu_instance);
+    }
     if (s->attitude) {
       p.roll_rad = s->attitude->roll_rad;
       p.pitch_rad = s->attitude->pitch_rad;
@@ -59,7 +75,7 @@ Result<TelemetryTrack> TelemetryTrack::read(const std::filesystem::path& tlog,
     }
     push(p);
   }
-  if (time_only) push(Packed{time_only_t_s, 0.0, 0.0, 0.0, 0.0, 0, 0});
+  if (time_only) push(time_only_sample(time_only_t_s));
   return track;
 }
 
@@ -70,6 +86,10 @@ std::optional<NavTrackSample> TelemetryTrack::Cursor::next() {
   s.t_s = p->t_s;
   if (p->has_depth) s.depth_m = p->depth_m;
   if (p->has_attitude) s.attitude = AttitudeRad{p->roll_rad, p->pitch_rad, p->yaw_rad};
+  if (p->has_accel) {
+    s.accel_frd_m_s2 = p->accel_frd_m_s2;
+    s.imu_instance = p->imu_instance;
+  }
   return s;
 }
 

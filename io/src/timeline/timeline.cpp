@@ -1,10 +1,12 @@
 #include "pipescan/io/timeline/timeline.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 #include <limits>
 #include <sstream>
+#include <utility>
 #include <variant>
 
 #include "pipescan/io/mavlink/tlog_reader.h"
@@ -12,6 +14,10 @@
 #include "pipescan/io/pingviewer/log_reader.h"
 
 namespace pipescan::io::timeline {
+namespace {
+// Two times this close are the same (a tlog's microseconds, sums of float steps).
+constexpr double kSameTime_s = 1e-6;
+}  // namespace
 
 std::vector<std::string> validate(const TimelineOptions& options) {
   std::vector<std::string> errors;
@@ -57,6 +63,8 @@ struct Timeline::Impl {
   NavInterpolator nav;
   std::deque<IoError> pending_errors;
   std::optional<double> last_emitted_t_s;
+  // The accelerometer integral at the last Ping360 ping (time, value), for the next ping's mean.
+  std::optional<std::pair<double, std::array<double, 3>>> last_ping_integral;
   TimelineStats stats;
 
   explicit Impl(const TimelineOptions& o) : options(o), nav(o.nav) {}
@@ -141,11 +149,31 @@ struct Timeline::Impl {
     return converted ? nav_track_sample(*converted) : std::nullopt;
   }
 
+  // The mean specific force since the previous Ping360 ping, from the two integrals; none across a
+  // hole in the accelerometer's samples (its integral stands still there) or a longer interval.
+  void mean_accel_since_last_ping(NavAtTime& at) {
+    const auto previous = last_ping_integral;
+    last_ping_integral.reset();
+    if (!at.accel_integral_frd_m_s) return;
+    last_ping_integral = std::pair{at.t_s, *at.accel_integral_frd_m_s};
+    if (!previous) return;
+    const double dt = at.t_s - previous->first;
+    // An interval longer than the gap limit may hide a hole (where the integral stands still).
+    if (!(dt > 0.0 && dt <= nav.options().max_interpolation_gap_s + kSameTime_s)) return;
+    std::array<double, 3> mean{};
+    for (std::size_t k = 0; k < 3; ++k) mean[k] = ((*at.accel_integral_frd_m_s)[k] - previous->second[k]) / dt;
+    at.accel_mean_frd_m_s2 = mean;
+  }
+
   // Telemetry until both channels cover t_s, or the stream is past t_s + look-ahead, or it ends.
   void read_telemetry_until(double t_s) {
     const double limit = t_s + nav.look_ahead_s();
-    while (!tlog_ended && !(nav.covers(NavChannel::Depth, t_s) && nav.covers(NavChannel::Attitude, t_s)) &&
-           tlog_last_t_s <= limit) {
+    // The accelerometer is waited for only in a log that has one.
+    auto covered = [&] {
+      return nav.covers(NavChannel::Depth, t_s) && nav.covers(NavChannel::Attitude, t_s) &&
+             (!nav.newest_t_s(NavChannel::Accel) || nav.covers(NavChannel::Accel, t_s));
+    };
+    while (!tlog_ended && !covered() && tlog_last_t_s <= limit) {
       const auto sample = next_nav_sample();
       if (!sample) break;
       if (!*sample) continue;
@@ -158,6 +186,8 @@ struct Timeline::Impl {
         nav.push_attitude(t, *(*sample)->attitude);
         ++stats.telemetry_samples;
       }
+      if ((*sample)->accel_frd_m_s2 && nav.push_accel(t, (*sample)->imu_instance, *(*sample)->accel_frd_m_s2))
+        ++stats.telemetry_samples;
     }
     stats.nav_out_of_order = nav.dropped_out_of_order();
     stats.max_nav_buffered = std::max(stats.max_nav_buffered, nav.size());
@@ -263,6 +293,7 @@ std::optional<Result<TimelineEvent>> Timeline::next() {
     m.read_telemetry_until(event.t_s);
     event.nav = m.nav.at(event.t_s);
     m.nav.discard_before(event.t_s);
+    if (event.kind == EventKind::Ping360) m.mean_accel_since_last_ping(event.nav);
   } else {
     event.nav.t_s = event.t_s;
   }

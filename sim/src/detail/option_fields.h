@@ -160,6 +160,9 @@ void visit(V&& v, NavOptions& o) {
   v("gyro_noise_rad_s", o.gyro_noise_rad_s);
   v("gyro_bias_rad_s", o.gyro_bias_rad_s);
   v("yaw_drift_rad_s", o.yaw_drift_rad_s);
+  v("accel_noise_m_s2", o.accel_noise_m_s2);
+  v("accel_bias_m_s2", o.accel_bias_m_s2);
+  v("attitude_bias_rad", o.attitude_bias_rad);
 }
 
 // [sim] itself.

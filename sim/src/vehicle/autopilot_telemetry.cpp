@@ -147,10 +147,10 @@ mav::Attitude attitude_of(double t_s, const NavSample& s) {
 mav::RawImu raw_imu_of(double t_s, const NavSample& s) {
   mav::RawImu imu;
   imu.time_usec = static_cast<std::uint64_t>(boot_ms(t_s)) * 1000U;
-  // Specific force at rest in FRD: -g expressed in the body, (sin p, -sin r cos p, -cos r cos p) g.
-  imu.xacc = to_int16(kMilliGPerG * std::sin(s.pitch_rad));
-  imu.yacc = to_int16(-kMilliGPerG * std::sin(s.roll_rad) * std::cos(s.pitch_rad));
-  imu.zacc = to_int16(-kMilliGPerG * std::cos(s.roll_rad) * std::cos(s.pitch_rad));
+  // The specific force in FRD, in ArduPilot's scaled mG (1 mG steps).
+  imu.xacc = to_int16(kMilliGPerG * s.accel_frd_m_s2.x() / mav::kStandardGravity_m_s2);
+  imu.yacc = to_int16(kMilliGPerG * s.accel_frd_m_s2.y() / mav::kStandardGravity_m_s2);
+  imu.zacc = to_int16(kMilliGPerG * s.accel_frd_m_s2.z() / mav::kStandardGravity_m_s2);
   imu.xgyro = to_int16(kMradPerRad * s.gyro_frd_rad_s.x());
   imu.ygyro = to_int16(kMradPerRad * s.gyro_frd_rad_s.y());
   imu.zgyro = to_int16(kMradPerRad * s.gyro_frd_rad_s.z());

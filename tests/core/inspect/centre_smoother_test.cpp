@@ -201,6 +201,40 @@ TEST(CentreSmoother, TheCentreCovarianceCoversTheTruthAndGrowsWithASlowerSweep) 
   EXPECT_LT(s.mean_sd_z_m, 0.8 * blind.mean_sd_z_m);
 }
 
+// With the IMU's acceleration (here exact, with a constant bias, and trusted so) the lateral wander
+// between the side looks of a slow sweep is followed: the error is a fraction of the wander model's.
+TEST(CentreSmoother, TheImuCarriesTheLateralWanderBetweenTheSideLooks) {
+  World w;
+  w.step_rad = 2.0 * kPi / 100.0;  // 4 gradians at 15 Hz: a turn every 6.7 s
+  w.wander_period_s = 4.0;
+  const Eigen::Vector2d bias(0.02, -0.03);  // m/s^2, estimated on the way
+  auto worst = [&](bool with_imu) {
+    CentreSmootherOptions o;
+    o.use_accel = with_imu;
+    o.accel_noise_m_s2 = 0.005;  // an exact IMU: trusted as a good one
+    CentreSmoother s(o);
+    std::vector<SectionPing> out;
+    for (int k = 0; k < 1500; ++k) {
+      SectionPing p = w.ping(k);
+      const double dt = 1.0 / kRate_hz;
+      // The vehicle's mean acceleration over the last interval: minus the offset's velocity change.
+      const Eigen::Vector2d dv = (w.centre(p.t_s + 1e-3) - w.centre(p.t_s - 1e-3)) / 2e-3 -
+                                 (w.centre(p.t_s - dt + 1e-3) - w.centre(p.t_s - dt - 1e-3)) / 2e-3;
+      p.accel_level_m_s2 = -dv / dt + bias;
+      const std::size_t n = s.add(p);
+      for (std::size_t i = 0; i < n; ++i) out.push_back(s.ready(i));
+    }
+    // After three turns (the bias learnt) and before the last (no look-ahead there).
+    double worst_m = 0.0;
+    for (std::size_t k = 300; k + 100 < out.size(); ++k)
+      worst_m = std::max(worst_m, std::abs((*out[k].centre_body_m - w.centre(out[k].t_s)).x()));
+    return worst_m;
+  };
+  const double without = worst(false), with = worst(true);
+  EXPECT_LT(with, 0.006) << "without " << without;
+  EXPECT_LT(with, 0.3 * without);
+}
+
 TEST(CentreSmoother, RefusesALagOverTwoTurnsAndNonPositiveNoise) {
   CentreSmootherOptions o;
   o.lag_rad = 13.0;

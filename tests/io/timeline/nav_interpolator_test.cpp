@@ -97,4 +97,28 @@ TEST(NavInterpolator, ValidateNamesTheField) {
 }
 
 }  // namespace
+// The accelerometer's channel is its specific force's running integral (trapezoid): the mean over an
+// interval is the difference over the length; one instance only; a hole leaves the integral standing.
+TEST(NavInterpolator, TheAccelerometerIsIntegratedOneInstanceAndNotAcrossAHole) {
+  NavInterpolatorOptions o;
+  o.max_interpolation_gap_s = 0.2;
+  NavInterpolator nav(o);
+  for (int i = 0; i <= 10; ++i) {
+    const double t = 0.1 * i;
+    EXPECT_TRUE(nav.push_accel(t, 0, {1.0 + t, 2.0, -9.8}));
+    EXPECT_FALSE(nav.push_accel(t, 1, {50.0, 50.0, 50.0}));  // a second IMU is ignored
+  }
+  const auto a = nav.at(0.3), b = nav.at(0.7);
+  ASSERT_TRUE(a.accel_integral_frd_m_s && b.accel_integral_frd_m_s);
+  // x = 1 + t is linear: the trapezoid is exact, (0.7 + 0.49 / 2) - (0.3 + 0.09 / 2).
+  EXPECT_NEAR((*b.accel_integral_frd_m_s)[0] - (*a.accel_integral_frd_m_s)[0], 0.4 + 0.2, 1e-12);
+  EXPECT_NEAR((*b.accel_integral_frd_m_s)[1] - (*a.accel_integral_frd_m_s)[1], 0.8, 1e-12);
+  // A second of silence: the integral does not grow across it, and inside it nothing is interpolated.
+  EXPECT_TRUE(nav.push_accel(2.0, 0, {1.0, 2.0, -9.8}));
+  EXPECT_FALSE(nav.at(1.5).accel_integral_frd_m_s.has_value());
+  const auto after = nav.at(2.0);
+  ASSERT_TRUE(after.accel_integral_frd_m_s);
+  EXPECT_NEAR((*after.accel_integral_frd_m_s)[1], 2.0 * 1.0, 1e-12);  // 2 m/s^2 over the first second
+}
+
 }  // namespace pipescan::io::timeline

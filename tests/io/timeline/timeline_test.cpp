@@ -85,8 +85,9 @@ fs::path write_ping1d(const fs::path& dir) {
 // except a hole between 0.625 and 0.925 s.
 // heartbeats: a HEARTBEAT (no navigation) after every 0.05 s step, also inside the gap, one of them
 // stamped 30 s ahead (a jumped clock): the look-ahead must stop on them as on any record.
-fs::path write_tlog(const fs::path& dir, bool heartbeats = false) {
-  const fs::path file = dir / (heartbeats ? "telemetry_hb.tlog" : "telemetry.tlog");
+// imu: a SCALED_IMU2 with each sample, 100 mG starboard and -1 g down (a steady sideways push).
+fs::path write_tlog(const fs::path& dir, bool heartbeats = false, bool imu = false) {
+  const fs::path file = dir / (heartbeats ? "telemetry_hb.tlog" : imu ? "telemetry_imu.tlog" : "telemetry.tlog");
   auto tlog = mavlink::TlogWriter::create(file);
   EXPECT_TRUE(tlog);
   mavlink::FrameHeader h;
@@ -106,6 +107,12 @@ fs::path write_tlog(const fs::path& dir, bool heartbeats = false) {
     mavlink::Attitude a;
     a.roll = static_cast<float>(0.1 * t);
     EXPECT_TRUE(tlog->write(stamp, a, h));
+    if (imu) {
+      mavlink::ScaledImu2 m;
+      m.yacc = 100;
+      m.zacc = -1000;
+      EXPECT_TRUE(tlog->write(stamp, m, h));
+    }
   }
   // A record far ahead without navigation (a time only); one stamped before the record ahead of it
   // would be damage (a clock that goes back).
@@ -192,6 +199,33 @@ TEST(Timeline, InterpolatesHoldsAndMissesTelemetryAtEachPing) {
   }
   EXPECT_GT((*timeline)->stats().telemetry_samples, 0u);
   EXPECT_LT((*timeline)->stats().max_nav_buffered, 64u);
+}
+
+// The accelerometer's mean specific force since the previous Ping360 ping: the file's constant push at
+// every ping whose interval the samples cover, none for the first ping or across the hole.
+TEST(Timeline, EachPingGetsTheAccelerometersMeanSinceThePreviousPing) {
+  const fs::path dir = temp_dir();
+  TimelineOptions options;
+  options.nav.max_interpolation_gap_s = 0.1;
+  auto timeline = Timeline::open({{write_ping360(dir), 0.0}},
+                                 TelemetryInput{write_tlog(dir, false, true), -kUnixStart, nullptr}, options);
+  ASSERT_TRUE(timeline) << to_string(timeline.error());
+  const Collected c = collect(**timeline);
+  ASSERT_EQ(c.events.size(), 11u);
+  int with_mean = 0;
+  for (std::size_t k = 0; k < c.events.size(); ++k) {
+    const auto& e = c.events[k];
+    // Covered: the ping and the previous one inside the samples (0.025 s on), neither in the hole.
+    const bool covered = k > 0 && c.events[k - 1].t_s > 0.025 && (e.t_s < 0.625 || c.events[k - 1].t_s > 0.925);
+    EXPECT_EQ(e.nav.accel_mean_frd_m_s2.has_value(), covered) << e.t_s;
+    if (!e.nav.accel_mean_frd_m_s2) continue;
+    ++with_mean;
+    const auto& f = *e.nav.accel_mean_frd_m_s2;
+    EXPECT_NEAR(f[0], 0.0, 1e-9);
+    EXPECT_NEAR(f[1], 0.1 * mavlink::kStandardGravity_m_s2, 1e-9) << e.t_s;
+    EXPECT_NEAR(f[2], -mavlink::kStandardGravity_m_s2, 1e-9);
+  }
+  EXPECT_EQ(with_mean, 5);  // 0.2 to 0.6 s
 }
 
 // The clock alignment's decoded samples (TelemetryTrack) stand in for the file: every ping gets the

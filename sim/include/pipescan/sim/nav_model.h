@@ -2,10 +2,12 @@
 // Depth (pressure sensor) and IMU samples of the simulated vehicle: depth from the body origin's
 // world z under a surface at axis_depth_m above the pipe axis at station 0, pressure from fluid
 // statics (p = p_atm + rho g depth, Pa); roll, pitch, yaw (rad, conventions of trajectory.h) and
-// FRD gyro rates (rad/s), each with Gaussian noise; the gyro has a constant random bias and the
-// yaw, having no magnetometer to hold it, drifts linearly. Deterministic per seed; not thread-safe.
+// FRD gyro rates (rad/s) and specific force (m/s^2, the body's acceleration less gravity), each with
+// Gaussian noise and a constant random bias; the attitude has a constant bias, and the yaw, with no
+// magnetometer to hold it, drifts linearly. Deterministic per seed; not thread-safe.
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +27,11 @@ struct NavOptions {
   double gyro_noise_rad_s = 0.005;    // per axis, 1 sigma
   double gyro_bias_rad_s = 0.002;     // bias per axis drawn once in [-b, b]
   double yaw_drift_rad_s = 0.0005;    // heading drift without a magnetometer
+  // The accelerometer (ArduSub's IMU, 1 mG steps in RAW_IMU): white noise and a bias per axis drawn
+  // once in [-b, b], m/s^2 (3 mG and 4 mG); roll and pitch a bias drawn once in [-b, b] (0.2 deg).
+  double accel_noise_m_s2 = 0.0294;
+  double accel_bias_m_s2 = 0.0392;
+  double attitude_bias_rad = 0.0035;
 };
 std::vector<std::string> validate(const NavOptions& options);  // empty = valid
 
@@ -34,6 +41,7 @@ struct NavSample {
   double pressure_pa = 0.0;
   double roll_rad = 0.0, pitch_rad = 0.0, yaw_rad = 0.0;
   Eigen::Vector3d gyro_frd_rad_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_frd_m_s2 = Eigen::Vector3d::Zero();  // specific force, ~(0, 0, -g) at rest
   double true_depth_m = 0.0;
 };
 
@@ -45,8 +53,13 @@ class NavModel {
 
  private:
   NavOptions options_;
-  Rng rng_;
+  // The body's acceleration in the world frame: velocity differences between samples.
+  Eigen::Vector3d acceleration_world(const VehiclePose& pose);
+  Rng rng_, accel_rng_;
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_bias_ = Eigen::Vector3d::Zero();
+  double roll_bias_rad_ = 0.0, pitch_bias_rad_ = 0.0;
+  std::optional<VehiclePose> last_pose_;
 };
 
 }  // namespace pipescan::sim

@@ -57,5 +57,6 @@ inline constexpr std::uint64_t kStreamTrajectory = 1;
 inline constexpr std::uint64_t kStreamPing360 = 2;
 inline constexpr std::uint64_t kStreamPing1d = 3;
 inline constexpr std::uint64_t kStreamNav = 4;
+inline constexpr std::uint64_t kStreamAccel = 5;  // the accelerometer and the attitude's bias
 
 }  // namespace pipescan::sim

@@ -1,9 +1,9 @@
 #pragma once
-// Offline centre for the sections: a fixed-lag Kalman smoother of the vehicle's offset in the pipe and
-// the wall's low orders (mean radius, harmonics 2..5), so that the shape stays in the wall states and
-// the centre explains only a rigid shift. Pings come out `lag_rad` of head rotation late, in order;
-// finish() flushes the rest, each with its centre's posterior covariance. lag 0 passes the causal
-// centre through (the live module). Fixed capacity, no allocation per ping. Model: docs/inspection.md.
+// Offline centre for the sections: a fixed-lag Kalman smoother of the vehicle's offset in the pipe
+// (with the IMU's velocity changes when there is one) and the wall's low orders (mean radius,
+// harmonics 2..5): the centre explains only a rigid shift. Pings come out `lag_rad` of head rotation
+// late, in order, each with its centre's posterior covariance; finish() flushes the rest. lag 0 passes
+// the causal centre through (the live module). Fixed capacity, no allocation per ping. docs/inspection.md.
 #include <Eigen/Core>
 #include <array>
 #include <cstddef>
@@ -38,6 +38,15 @@ struct CentreSmootherOptions {
   double gate_sigmas = 2.5;
   // Prior sd of the first offset and mean radius, m. > 0.
   double initial_sd_m = 0.1;
+  // With the IMU (SectionPing::accel_level_m_s2): each ping's velocity change is measured, with the
+  // noise of this density (the accelerometer's, the attitude's times g, and the turning frame's terms
+  // the model leaves out), m/s^2/sqrt(Hz), less a
+  // bias per axis (the sensor's and gravity through an attitude error) that starts at
+  // accel_bias_sd_m_s2 and walks by accel_bias_walk_m_s2 per sqrt(s). false: the IMU is ignored. > 0.
+  bool use_accel = true;
+  double accel_noise_m_s2 = 0.03;
+  double accel_bias_sd_m_s2 = 0.06;
+  double accel_bias_walk_m_s2 = 0.002;
 };
 std::vector<std::string> validate(const CentreSmootherOptions& options);  // empty = valid
 
@@ -53,12 +62,17 @@ void visit_fields(V& v, CentreSmootherOptions& o) {
   v("shape_walk_m", o.shape_walk_m);
   v("gate_sigmas", o.gate_sigmas);
   v("initial_sd_m", o.initial_sd_m);
+  v("use_accel", o.use_accel);
+  v("accel_noise_m_s2", o.accel_noise_m_s2);
+  v("accel_bias_sd_m_s2", o.accel_bias_sd_m_s2);
+  v("accel_bias_walk_m_s2", o.accel_bias_walk_m_s2);
 }
 
 // The filter's state: offset of the pipe centre from the body origin in the level frame (x, z), its
-// velocity, the pipe axis's depth, the mean radius and the (cos, sin) pairs of harmonics 2..kMaxOrder.
+// velocity, the IMU's bias, the velocity at the previous ping, the pipe axis's depth, the mean radius
+// and the (cos, sin) pairs of harmonics 2..kMaxOrder.
 inline constexpr int kSmootherMaxOrder = 5;
-inline constexpr int kSmootherStates = 6 + 2 * (kSmootherMaxOrder - 1);
+inline constexpr int kSmootherStates = 10 + 2 * (kSmootherMaxOrder - 1);
 using SmootherVector = Eigen::Matrix<double, kSmootherStates, 1>;
 using SmootherMatrix = Eigen::Matrix<double, kSmootherStates, kSmootherStates>;
 
@@ -78,13 +92,13 @@ struct SmootherEntry {
   bool started = false;       // false: before the first wall point (passed through)
   SmootherVector predicted = SmootherVector::Zero();
   SmootherMatrix predicted_cov = SmootherMatrix::Zero();
-  Eigen::Matrix2d transition = Eigen::Matrix2d::Identity();  // (offset, velocity) from the previous ping
-  std::array<SmootherUpdate, 2> updates{};
+  Eigen::Matrix4d transition = Eigen::Matrix4d::Identity();  // each axis's (offset, velocity, bias, previous)
+  std::array<SmootherUpdate, 4> updates{};  // depth, wall, the IMU's two axes
   int update_count = 0;
 };
 
 // Everything the smoother remembers: the pings not yet out and the filter's newest posterior. The ring
-// (about 2.7 MB) is on the heap, allocated once by the constructor.
+// (about 4.5 MB) is on the heap, allocated once by the constructor.
 struct CentreSmootherState {
   static constexpr std::size_t kCapacity = SectionBuilderOptions::kMaxPings;
   std::vector<SmootherEntry> ring = std::vector<SmootherEntry>(kCapacity);
@@ -113,6 +127,7 @@ class CentreSmoother {
   std::size_t index(std::size_t k) const;  // ring position of the k-th oldest ping
   void start(SmootherEntry& e);
   void predict(SmootherEntry& to, double dt_s, double ds_m);
+  void update_accel(SmootherEntry& e, double dt_s);
   void update_wall(SmootherEntry& e);
   void update_depth(SmootherEntry& e);
   // A scalar measurement (Jacobian h, innovation, noise variance) into the newest posterior; kept in e.
@@ -120,7 +135,7 @@ class CentreSmoother {
   // Backward pass over the whole ring, then the oldest `n` pings out at out_[at..]; returns at + n.
   std::size_t release(std::size_t n, std::size_t at);
   static void back_through_update(const SmootherUpdate& u, SmootherMatrix& information);
-  static void back_through_transition(const Eigen::Matrix2d& t, SmootherVector& adjoint,
+  static void back_through_transition(const Eigen::Matrix4d& t, SmootherVector& adjoint,
                                       SmootherMatrix& information);
   CentreSmootherOptions options_;
   CentreSmootherState state_;

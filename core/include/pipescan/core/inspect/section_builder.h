@@ -49,6 +49,9 @@ struct SectionPing {
   // Posterior covariance of the centre (level frame x, z), m^2, from the offline smoother; zero when
   // no smoother estimated it (the causal centre). The sections' uncertainties read it.
   Eigen::Matrix2d centre_cov_level_m2 = Eigen::Matrix2d::Zero();
+  // The vehicle's mean acceleration since the previous ping, level frame (x starboard, z up), m/s^2,
+  // from the IMU (level_acceleration.h); nullopt without one. The offline centre's motion input.
+  std::optional<Eigen::Vector2d> accel_level_m_s2;
 };
 
 // A motion-compensated wall point: pipe frame (level, origin = the centre track's centre), m.

@@ -1,5 +1,5 @@
 #pragma once
-// Depth and attitude at an arbitrary time from time-ordered telemetry samples (issue 4, "One timeline").
+// Depth, attitude and the accelerometer's integral at any time from time-ordered telemetry samples.
 // In: TelemetrySample-like parts pushed in time order (depth m down; roll, pitch, yaw rad, NED). Out: each
 // channel interpolated between the samples around t, or the nearest sample held when it lies within
 // hold_limit_s (flagged Held), or Missing: never extrapolated. A fixed-capacity ring per channel, no
@@ -39,7 +39,7 @@ void visit_fields(V& v, NavInterpolatorOptions& o) {
 // Empty when valid; otherwise one "NavInterpolatorOptions::field = value: rule" per broken rule.
 std::vector<std::string> validate(const NavInterpolatorOptions& options);
 
-enum class NavChannel { Depth, Attitude };
+enum class NavChannel { Depth, Attitude, Accel };
 
 enum class SampleStatus {
   Interpolated,  // between two samples at most max_interpolation_gap_s apart
@@ -62,6 +62,11 @@ struct NavAtTime {
   SampleStatus attitude_status = SampleStatus::Missing;
   std::optional<AttitudeRad> attitude;
   double attitude_age_s = 0.0;
+  // The accelerometer's specific force (FRD, m/s^2) integrated from its first sample, m/s: the mean over
+  // an interval is the difference over its length. Interpolated only: held or missing is nullopt.
+  std::optional<std::array<double, 3>> accel_integral_frd_m_s;
+  // The mean specific force since the previous Ping360 ping (the timeline's), FRD, m/s^2.
+  std::optional<std::array<double, 3>> accel_mean_frd_m_s2;
 };
 
 class NavInterpolator {
@@ -73,6 +78,9 @@ class NavInterpolator {
   // ordered, and a late sample would make interpolation non-causal. A full ring drops its oldest.
   bool push_depth(double t_s, double depth_m);
   bool push_attitude(double t_s, const AttitudeRad& attitude);
+  // One accelerometer (the first `instance` pushed; others are ignored, false): its specific force is
+  // integrated (trapezoid) between samples at most max_interpolation_gap_s apart.
+  bool push_accel(double t_s, int instance, const std::array<double, 3>& specific_force_frd_m_s2);
 
   // Newest sample time of a channel, or nullopt if it has none.
   std::optional<double> newest_t_s(NavChannel channel) const;
@@ -89,7 +97,7 @@ class NavInterpolator {
   void reset();
 
   std::size_t dropped_out_of_order() const { return dropped_; }
-  std::size_t size() const { return depth_.count + attitude_.count; }  // samples held, both channels
+  std::size_t size() const { return depth_.count + attitude_.count + accel_.count; }  // samples held
   const NavInterpolatorOptions& options() const { return options_; }
 
  private:
@@ -111,8 +119,12 @@ class NavInterpolator {
   SampleStatus lookup_causal(const Ring& ring, double t_s, std::size_t first_at_or_after,
                              std::array<double, 3>& value, double& age_s) const;
 
+  const Ring& ring(NavChannel channel) const;
+
   NavInterpolatorOptions options_;
-  Ring depth_, attitude_;
+  Ring depth_, attitude_, accel_;  // accel_ holds the running integral
+  std::optional<int> accel_instance_;
+  std::optional<Sample> last_accel_;  // the raw specific force of the newest accel sample
   std::size_t dropped_ = 0;
 };
 

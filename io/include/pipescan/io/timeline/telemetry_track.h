@@ -1,10 +1,11 @@
 #pragma once
-// A .tlog's navigation samples (depth, attitude) decoded once, in file order, on the tlog's own clock
+// A .tlog's navigation samples (depth, attitude, accelerometer) decoded once, in file order, on the tlog's own clock
 // (Unix s), held on a record spool (io/spool: flat memory, the samples go to a scratch file): the
 // clock alignment's depth series and the timeline's navigation then read the same decoded samples
 // instead of parsing the file twice. complete() is false when the file had damage (an IoError from
 // the reader): the timeline then reads the file itself, so that the damage is reported where it is.
 // Move-only; a const track may be read by several cursors at once.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -18,20 +19,24 @@
 
 namespace pipescan::io::timeline {
 
-// Depth and attitude at a time; neither for a record that only moves the latest time read on.
+// Depth, attitude or the accelerometer at a time; none for a record that only moves the latest time
+// read on.
 struct NavTrackSample {
   double t_s = 0.0;  // the tlog's clock
   std::optional<double> depth_m;
   std::optional<AttitudeRad> attitude;
+  std::optional<std::array<double, 3>> accel_frd_m_s2;  // specific force
+  int imu_instance = 0;
 };
 
-// The navigation part of a converted message, or nullopt when it carries neither depth nor attitude.
+// The navigation part of a converted message, or nullopt when it carries none of the three.
 std::optional<NavTrackSample> nav_track_sample(const mavlink::TelemetrySample& sample);
 
 class TelemetryTrack {
   struct Packed {  // a sample as spooled (trivially copyable)
     double t_s, depth_m, roll_rad, pitch_rad, yaw_rad;
-    std::uint8_t has_depth, has_attitude;
+    std::array<double, 3> accel_frd_m_s2;
+    std::uint8_t has_depth, has_attitude, has_accel, imu_instance;
   };
 
  public:
@@ -57,6 +62,7 @@ class TelemetryTrack {
  private:
   TelemetryTrack(std::filesystem::path file, const mavlink::TelemetryUnitsOptions& units)
       : file_(std::move(file)), units_(units) {}
+  static Packed time_only_sample(double t_s);  // a record that only moves the time on
 
   std::filesystem::path file_;
   mavlink::TelemetryUnitsOptions units_;
