@@ -89,6 +89,143 @@ def scenario(case, rng):
     return "\n".join(lines), meta
 
 
+# The named traversals at the real pace (--suite named): the paper's pool set-up, a slow fine scan and a
+# wobbly vehicle, each run with the tlog and the Ping1D, without the tlog, and without the Ping1D.
+NAMED = {
+    # 46 cm pipe, 10-gradian steps at 8.89 Hz (a 4.5 s turn), 0.1 m/s, 4 cm sway of 2-4 s periods; a
+    # 90-degree-wide inward bend at 9 o'clock, 25 % of r (58 mm) deep, 2 m long.
+    "paper_dent": {"radius": 0.23, "step": 10, "rate": 8.89, "speed": 0.1, "wander": 0.04, "periods": (2.0, 4.0),
+                   "attitude": (0.03, 0.02, 0.02),
+                   "defect": {"table": "dent", "station_m": 8.0, "depth_m": 0.058, "axial_width_m": 2.0,
+                              "angular_width_rad": 1.5708, "clock_h": 9.0}},
+    # r 0.30 m, 4-gradian steps, 8.3 s a turn, 0.08 m/s; a 10 % oval at 2 o'clock over 7 m.
+    "fine_oval": {"radius": 0.30, "step": 4, "rate": 12.05, "speed": 0.08, "wander": 0.04, "periods": (2.0, 8.0),
+                  "attitude": (0.03, 0.02, 0.02),
+                  "defect": {"table": "ellipse", "start_m": 4.0, "end_m": 11.0, "ramp_m": 1.0,
+                             "aspect_ratio": round(1.10 ** 2, 4), "major_axis_clock_h": 5.0}},
+    # The same scan through a 15 % ring (27.75 % area) over 2 m.
+    "fine_ring": {"radius": 0.30, "step": 4, "rate": 12.05, "speed": 0.08, "wander": 0.04, "periods": (2.0, 8.0),
+                  "attitude": (0.03, 0.02, 0.02),
+                  "defect": {"table": "constriction", "start_m": 6.0, "end_m": 8.0, "ramp_m": 0.3,
+                             "radius_loss_fraction": 0.15}},
+    # A wobbly vehicle: 6 cm wander, 4-5 degrees of roll and pitch, at the Ping360's real pace (10 grad,
+    # 1 m), through a 10 % ring.
+    "wobbly_ring": {"radius": 0.23, "step": 10, "rate": None, "speed": 0.15, "wander": 0.06, "periods": (2.0, 6.0),
+                    "attitude": (0.08, 0.07, 0.03),
+                    "defect": {"table": "constriction", "start_m": 6.0, "end_m": 8.0, "ramp_m": 0.3,
+                               "radius_loss_fraction": 0.10}},
+}
+VARIANTS = ("all sensors", "no tlog", "no Ping1D")
+# What the CI test holds of the named suite (--check): (traversal, sensors) -> bounds on its row, at the
+# goal where met, else the measured level plus a margin (docs/inspection.md).
+NAMED_BOUNDS = {
+    ("paper_dent", "all sensors"): {"false_per_100m": 1.0, "p95": 35.0, "coverage_pct": 88.0},
+    ("fine_oval", "all sensors"): {"false_per_100m": 1.0, "p95": 1.0, "coverage_pct": 90.0},
+    ("fine_ring", "all sensors"): {"false_per_100m": 1.0, "p95": 2.5, "coverage_pct": 90.0},
+    ("wobbly_ring", "all sensors"): {"false_per_100m": 6.0, "p95": 2.5, "coverage_pct": 75.0},
+}
+
+
+def check_named(table):
+    """The named rows past their bounds, as messages (coverage is a lower bound, the rest upper)."""
+    broken = []
+    for row in table:
+        for key, bound in NAMED_BOUNDS.get((row["traversal"], row["sensors"]), {}).items():
+            value = row[key]
+            ok = value >= bound if key == "coverage_pct" else value <= bound
+            if not ok:
+                broken.append(f"{row['traversal']} ({row['sensors']}): {key} = {fmt(value)}, bound {bound}")
+    return broken
+
+
+def named_scenario(name, seed):
+    n = NAMED[name]
+    kind = {"dent": "dent", "ellipse": "oval", "constriction": "constriction"}[n["defect"]["table"]]
+    rate = n["rate"] or ping_rate_hz(1.0, n["step"])
+    length, start = 16.0, 1.0
+    duration = (length - 2.5 - start) / n["speed"]
+    roll, pitch, yaw = n["attitude"]
+    lines = ["[sim]", f"seed = {seed}", f"duration_s = {duration:.1f}", "", "[sim.pipe]",
+             f"radius_m = {n['radius']}", f"length_m = {length}", "", f"[[sim.pipe.{n['defect']['table']}]]"]
+    lines += [f"{k} = {v}" for k, v in n["defect"].items() if k != "table"]
+    lines += ["", "[sim.trajectory]", f"start_station_m = {start}", f"forward_speed_m_s = {n['speed']}",
+              f"speed_wander_m_s = {0.1 * n['speed']:.3f}", f"lateral_wander_m = {n['wander']}",
+              f"vertical_wander_m = {0.75 * n['wander']:.3f}", f"max_offset_m = {2 * n['wander']:.3f}",
+              f"wander_min_period_s = {n['periods'][0]}", f"wander_max_period_s = {n['periods'][1]}",
+              f"roll_wander_rad = {roll}", f"pitch_wander_rad = {pitch}", f"yaw_wander_rad = {yaw}", "",
+              "[sim.ping360]", "range_m = 1.0", "number_of_samples = 666", f"step_grad = {n['step']}",
+              f"ping_rate_hz = {rate:.3f}", "", "[sim.nav]", "rate_hz = 10.0", "depth_noise_m = 0.002", ""]
+    turn_s = GRAD_PER_TURN / n["step"] / rate
+    meta = {"case": seed, "kind": kind, "radius_m": n["radius"], "range_m": 1.0, "samples": 666,
+            "step_grad": n["step"], "speed_m_s": n["speed"], "pitch_m": n["speed"] * turn_s, "bend": False,
+            "wander_m": n["wander"], "defect": dict(n["defect"]), "travel_m": n["speed"] * duration}
+    return "\n".join(lines), meta
+
+
+def run_named(pipescan, work, name, seed, extra):
+    """One named traversal simulated once and inspected with each sensor variant: rows per variant."""
+    text, meta = named_scenario(name, seed)
+    folder = os.path.join(work, f"{name}_{seed}")
+    os.makedirs(folder, exist_ok=True)
+    with open(os.path.join(folder, "scenario.toml"), "w") as f:
+        f.write(text)
+    sim = os.path.join(folder, "sim")
+    subprocess.run([pipescan, "simulate", os.path.join(folder, "scenario.toml"), "--out", sim], check=True,
+                   capture_output=True)
+    rows = {}
+    for variant in VARIANTS:
+        source = os.path.join(folder, "sim_" + variant.replace(" ", "_"))
+        shutil.rmtree(source, ignore_errors=True)
+        shutil.copytree(sim, source)
+        dropped = {"no tlog": "telemetry.tlog", "no Ping1D": "ping1d.bin"}.get(variant)
+        if dropped:
+            os.remove(os.path.join(source, dropped))
+        out = os.path.join(folder, "inspect_" + variant.replace(" ", "_"))
+        shutil.rmtree(out, ignore_errors=True)
+        done = subprocess.run([pipescan, "inspect", source, "--out", out, "--radius", str(meta["radius_m"]),
+                               "--station", "truth", "--station-table", os.path.join(sim, "truth_pings.csv")] + extra,
+                              capture_output=True, text=True)
+        if done.returncode != 0 and not (done.returncode == 1 and "failed: no " in done.stderr):
+            raise subprocess.CalledProcessError(done.returncode, done.args, done.stdout, done.stderr)
+        with open(os.path.join(sim, "truth_pings.csv")) as f:
+            truth_pings = list(csv.DictReader(f))
+        rows[variant] = score(meta, read_sections(out), read_defects(out), truth_pings, "ring-down" in done.stderr)
+    return rows, meta
+
+
+def named_suite(pipescan, work, extra, seeds):
+    """Each named traversal x variant over the seeds: its figure's p95 error, flags and coverage."""
+    figure = {"dent": ("depth_err_pct", "%"), "oval": ("ovality_err_pp", "pp"),
+              "constriction": ("area_loss_err_pp", "pp")}
+    print(f"{'traversal':12s} {'sensors':12s} {'figure':18s} {'p95':>7s} {'D_mean p95':>10s} {'found':>6s} "
+          f"{'false/100m':>10s} {'possible':>8s} {'2-sigma cov.':>12s}")
+    table = []
+    for name in NAMED:
+        per_variant = {v: [] for v in VARIANTS}
+        travel = 0.0
+        for seed in seeds:
+            rows, meta = run_named(pipescan, work, name, seed, extra)
+            travel += meta["travel_m"]
+            for v in VARIANTS:
+                per_variant[v].append(rows[v])
+        for v in VARIANTS:
+            rs = per_variant[v]
+            column, unit = figure[rs[0]["kind"]]
+            z = [x for r in rs for f in ("d_mean", "d_min", "d_max", "ovality", "area_loss") for x in r["z"].get(f, [])]
+            entry = {"traversal": name, "sensors": v, "figure": column, "p95": p95_abs([r.get(column, float("nan")) for r in rs]),
+                     "round_d_mean_p95_pct": p95_abs([e for r in rs for e in r["round_d_mean_err_pct"]]),
+                     "found": sum(r["detected"] for r in rs), "runs": len(rs),
+                     "false_per_100m": 100 * sum(r["false_flags"] for r in rs) / travel,
+                     "possible_away": sum(r["possible_away"] for r in rs),
+                     "coverage_pct": 100 * sum(abs(x) <= 2 for x in z) / len(z) if z else float("nan")}
+            table.append(entry)
+            print(f"{name:12s} {v:12s} {column[:14] + ' ' + unit:18s} {fmt(entry['p95']):>7s} "
+                  f"{fmt(entry['round_d_mean_p95_pct']):>10s} {entry['found']:3d}/{entry['runs']:<2d} "
+                  f"{fmt(entry['false_per_100m']):>10s} {entry['possible_away']:8d} {fmt(entry['coverage_pct']):>12s}",
+                  flush=True)
+    return table
+
+
 def read_sections(folder):
     with open(os.path.join(folder, "sections.csv")) as f:
         return list(csv.DictReader(line for line in f if not line.startswith("#")))
@@ -399,11 +536,25 @@ def main():
     parser.add_argument("--config", default=None, help="a pipescan config for inspect (to compare settings)")
     parser.add_argument("--pace", choices=["quick", "real"], default="quick",
                         help="quick turns, or the Ping360's real timing (the emulator's calibrated model)")
+    parser.add_argument("--suite", choices=["seeded", "named"], default="seeded",
+                        help="the 24 seeded traversals, or the named ones at the real pace with sensor variants")
+    parser.add_argument("--seeds", type=int, default=3, help="seeds per named traversal")
     parser.add_argument("--check", action="store_true", help="exit 1 if a goal is worse than its bound (BOUNDS)")
     args = parser.parse_args()
     global PACE
     PACE = args.pace
     work = args.work or tempfile.mkdtemp(prefix="pipescan-deform-")
+    if args.suite == "named":
+        PACE = "real"
+        table = named_suite(args.pipescan, work, ["--config", args.config] if args.config else [],
+                            [2000 + k for k in range(args.seeds)])
+        if args.json:
+            with open(args.json, "w") as f:
+                json.dump(table, f, indent=1)
+        broken = check_named(table) if args.check else []
+        for message in broken:
+            print(f"CHECK FAILED: {message}", file=sys.stderr)
+        return 1 if broken else 0
     rng = random.Random(20261218)
     rows, travel = [], 0.0
     for case in range(args.cases):

@@ -32,6 +32,12 @@ add_test(NAME DeformationEvaluation.AtTheRealPaceEachGoalAndCoverageHoldsItsLeve
          COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/evaluate_deformations.py
                  $<TARGET_FILE:pipescan> --check --pace real --work ${CMAKE_CURRENT_BINARY_DIR}/deformation_evaluation_real)
 set_tests_properties(DeformationEvaluation.AtTheRealPaceEachGoalAndCoverageHoldsItsLevel PROPERTIES TIMEOUT 600)
+# The named traversals at the real pace (the paper's pool set-up, a slow fine scan, a wobbly vehicle),
+# each with all sensors, without the tlog and without the Ping1D.
+add_test(NAME DeformationEvaluation.TheNamedTraversalsHoldTheirLevelsWithEverySensor
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/evaluate_deformations.py
+                 $<TARGET_FILE:pipescan> --suite named --check --work ${CMAKE_CURRENT_BINARY_DIR}/deformation_evaluation_named)
+set_tests_properties(DeformationEvaluation.TheNamedTraversalsHoldTheirLevelsWithEverySensor PROPERTIES TIMEOUT 600)
 
 # Every detector against the hand labels of the public recordings (datasets/labels), the default
 # held at its measured level (BOUNDS in the script).
