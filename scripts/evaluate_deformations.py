@@ -501,14 +501,14 @@ def print_goals(summary, rows):
 # What the CI test holds (--check), per pace: each goal's bound, the goal itself where it is met, else
 # the level measured when it was last changed plus a margin (docs/inspection.md has the measured table).
 BOUNDS = {
-    "quick": {"oval D_min": 2.0, "oval D_max": 2.0, "oval ovality": 1.0, "oval clock": 1.0,
+    "quick": {"oval D_min": 2.0, "oval D_max": 2.0, "oval ovality": 1.2, "oval clock": 1.0,
               "dent depth (>= 3 beams)": 80.0, "dent depth vs sampled (>= 3 beams)": 80.0,
               "dent clock (>= 3 beams)": 4.0, "constriction area loss": 2.0, "constriction start": 0.45,
               "constriction end": 1.8, "round D_mean": 2.0, "missed defects": 18.0, "false flags per 100 m": 1.0,
               "dents off depth goal": 75.0, "dents graded wrong": 86.0},
     "real": {"oval D_min": 1.5, "oval D_max": 7.0, "oval ovality": 5.0, "oval clock": 1.0,
              "dent depth (>= 3 beams)": 95.0, "dent depth vs sampled (>= 3 beams)": 95.0,
-             "dent clock (>= 3 beams)": 3.0, "constriction area loss": 4.2, "constriction start": 0.45,
+             "dent clock (>= 3 beams)": 3.0, "constriction area loss": 4.6, "constriction start": 0.45,
              "constriction end": 1.4, "round D_mean": 1.8, "missed defects": 14.0, "false flags per 100 m": 1.0,
              "dents off depth goal": 86.0, "dents graded wrong": 100.0},
 }

@@ -29,7 +29,8 @@ void apply_session(const io::Session& session, InspectionOptions& o) {
   }
 }
 
-io::Result<ResolvedOptions> resolve(const InspectionOptions& o, bool depth_known) {
+io::Result<ResolvedOptions> resolve(const InspectionOptions& o, const TelemetryFacts& telemetry) {
+  const bool depth_known = telemetry.depth_known;
   ResolvedOptions r{o.ranges, o.tracker, o.centre_smoothing, o.sections, o.fit, o.base, o.defects};
   r.tracker.estimator = o.estimator == core::CentreMethod::TwoPointFilter
                             ? core::paper_estimator_options(o.radius_m)
@@ -44,6 +45,8 @@ io::Result<ResolvedOptions> resolve(const InspectionOptions& o, bool depth_known
   r.fit.nominal_diameter_m = diameter_m;
   r.base.nominal_diameter_m = diameter_m;
   r.base.bins = r.fit.bins;
+  if (telemetry.wander_period_s && r.centre_smoothing.wander_period_from_depth)
+    r.centre_smoothing.wander_period_s = *telemetry.wander_period_s;
   r.base.sections_per_window = std::max(1.0, r.sections.window_rad / r.sections.stride_rad);
   return r;
 }

@@ -51,8 +51,8 @@ core::TrackNav track_nav(const io::timeline::NavAtTime& nav) {
 }  // namespace
 
 io::Result<InspectionPipeline> InspectionPipeline::create(const InspectionOptions& options,
-                                                          bool depth_known) {
-  auto resolved = resolve(options, depth_known);
+                                                          const TelemetryFacts& telemetry) {
+  auto resolved = resolve(options, telemetry);
   if (!resolved) return tl::unexpected(resolved.error());
   std::optional<core::StationSource> stations;
   if (!options.track_only) {

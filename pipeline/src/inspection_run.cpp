@@ -9,7 +9,7 @@ io::Result<void> run_inspection(const InspectionOptions& options, PipelineObserv
     return tl::unexpected(io::file_error(setup->sonar.front().file, "--estimator",
                                          "the two-point filter needs a Ping1D log (--ping1d, or one in the "
                                          "session); without one it gives no centre"));
-  auto pipeline = InspectionPipeline::create(options, setup->telemetry.has_value());
+  auto pipeline = InspectionPipeline::create(options, {setup->telemetry.has_value(), setup->wander_period_s});
   if (!pipeline) return tl::unexpected(pipeline.error());
 
   io::timeline::TimelineOptions timeline_options;

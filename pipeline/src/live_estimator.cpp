@@ -11,7 +11,7 @@ io::Result<LiveEstimator> LiveEstimator::create(InspectionOptions options) {
   options.track_only = true;
   options.timeline.nav.causal = true;     // what `track` replays with [track] causal = true
   options.tracker.text_warnings = false;  // no allocation per ping; the recording keeps the flags
-  auto pipeline = InspectionPipeline::create(options, true);
+  auto pipeline = InspectionPipeline::create(options, TelemetryFacts{true, std::nullopt});
   if (!pipeline) return tl::unexpected(pipeline.error());
   return LiveEstimator(std::move(*pipeline), options.timeline.speed_of_sound_m_s, options.timeline.nav);
 }

@@ -86,7 +86,7 @@ json inputs_json(const InspectionOptions& o) {
 }  // namespace
 
 json options_json(const InspectionOptions& o) {
-  const auto r = resolve(o, o.timeline.telemetry.has_value());
+  const auto r = resolve(o, TelemetryFacts{o.timeline.telemetry.has_value(), std::nullopt});
   if (r) return options_json(o, *r);
   return json{{"inputs", inputs_json(o)}, {"error", io::to_string(r.error())}};
 }

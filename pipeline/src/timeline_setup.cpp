@@ -9,12 +9,20 @@
 
 #include "pipescan/io/pingviewer/log_reader.h"
 #include "pipescan/io/session/session_folder.h"
+#include "pipescan/core/nav/wander_period.h"
 #include "pipescan/io/timeline/clock_alignment.h"
 
 namespace pipescan::pipeline {
 namespace {
 
 constexpr double kSeriesBin_s = 0.1;  // alignment series are averaged into 0.1 s bins
+
+// The wander period of a binned depth series (bins without samples leave it uneven: taken as even).
+std::optional<double> wander_period_of(const std::vector<io::timeline::TimedValue>& depth) {
+  std::vector<double> values(depth.size());
+  for (std::size_t i = 0; i < depth.size(); ++i) values[i] = depth[i].value;
+  return core::wander_period_s(values, kSeriesBin_s);
+}
 constexpr double kSecondsPerDay = 86400.0;
 
 std::string seconds(double v) {
@@ -114,6 +122,14 @@ io::Result<TimelineSetup> set_up_timeline(const TimelineInputs& in) {
     return setup;
   }
   io::timeline::TelemetryInput t{*in.telemetry, 0.0};
+  // Decoded once: the main pass reads these samples instead of the file (TelemetryInput::decoded).
+  auto track = io::timeline::TelemetryTrack::read(t.file, in.telemetry_units);
+  if (!track) return tl::unexpected(track.error());
+  t.decoded = std::make_shared<const io::timeline::TelemetryTrack>(std::move(*track));
+  const auto depth = io::timeline::depth_series(*t.decoded, kSeriesBin_s);
+  setup.wander_period_s = wander_period_of(depth);
+  if (setup.wander_period_s)
+    setup.notes.push_back("wander period from the depth: " + seconds(*setup.wander_period_s));
   if (in.telemetry_offset_s) {
     t.offset_s = *in.telemetry_offset_s;
     setup.notes.push_back("telemetry offset " + seconds(t.offset_s) + " (given)");
@@ -121,11 +137,6 @@ io::Result<TimelineSetup> set_up_timeline(const TimelineInputs& in) {
     t.offset_s = -*in.start_time_unix_s;
     setup.notes.push_back("telemetry offset " + seconds(t.offset_s) + " (from the given start time)");
   } else {
-    // Decoded once: the main pass reads these samples instead of the file (TelemetryInput::decoded).
-    auto track = io::timeline::TelemetryTrack::read(t.file, in.telemetry_units);
-    if (!track) return tl::unexpected(track.error());
-    t.decoded = std::make_shared<const io::timeline::TelemetryTrack>(std::move(*track));
-    const auto depth = io::timeline::depth_series(*t.decoded, kSeriesBin_s);
     std::vector<io::timeline::TimedValue> down;
     for (std::size_t i = setup.ping360_logs; i < setup.sonar.size(); ++i) {
       // Decoded once, like the telemetry: the main pass reads these readings (SonarLogInput::decoded).

@@ -87,9 +87,19 @@ struct ResolvedOptions {
   core::DefectDetectorOptions defects;
 };
 
+// What the telemetry says before the run: whether there is depth, and the vehicle's wander period
+// from it (core/nav/wander_period.h), when it could be measured.
+struct TelemetryFacts {
+  TelemetryFacts(bool depth = false, std::optional<double> period_s = std::nullopt)  // NOLINT: from a bool
+      : depth_known(depth), wander_period_s(period_s) {}
+  bool depth_known;
+  std::optional<double> wander_period_s;
+};
+
 // The estimator's tuned options for the radius; with depth in the pose (telemetry) only the pipe's own
-// slope is left as vertical drift. Then the config's [track.estimator] tables on top, and the nominal
-// diameter into the fit and the base.
-io::Result<ResolvedOptions> resolve(const InspectionOptions& options, bool depth_known);
+// slope is left as vertical drift, and the offline centre's wander period is the depth's (unless
+// wander_period_from_depth is off). Then the config's [track.estimator] tables on top, and the
+// nominal diameter into the fit and the base.
+io::Result<ResolvedOptions> resolve(const InspectionOptions& options, const TelemetryFacts& telemetry);
 
 }  // namespace pipescan::pipeline

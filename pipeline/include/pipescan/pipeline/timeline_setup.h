@@ -33,6 +33,7 @@ struct TimelineSetup {
   std::size_t ping360_logs = 0;
   std::optional<io::timeline::TelemetryInput> telemetry;
   std::vector<std::string> notes;  // how each offset was found, and warnings
+  std::optional<double> wander_period_s;  // the vehicle's, from the telemetry's depth (none: too few swings)
 };
 
 // Fails when a log cannot be read, no Ping360 log is among the inputs, or telemetry is given but no

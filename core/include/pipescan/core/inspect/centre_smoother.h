@@ -25,6 +25,9 @@ struct CentreSmootherOptions {
   // m, and its period, s. > 0.
   double offset_sd_m = 0.05;
   double wander_period_s = 10.0;
+  // true: a log's depth record sets wander_period_s (core/nav/wander_period.h) when it can be measured;
+  // the vertical sway is taken to have the lateral's time scale.
+  bool wander_period_from_depth = true;
   // Noise of the depth sensor at a ping, m; the depth sees the vertical wander at every ping. > 0.
   double depth_sd_m = 0.003;
   // Change of the pipe axis's depth over 1 m of pipe, m (slopes and vertical bends). > 0.
@@ -56,6 +59,7 @@ void visit_fields(V& v, CentreSmootherOptions& o) {
   v("range_sd_m", o.range_sd_m);
   v("offset_sd_m", o.offset_sd_m);
   v("wander_period_s", o.wander_period_s);
+  v("wander_period_from_depth", o.wander_period_from_depth);
   v("depth_sd_m", o.depth_sd_m);
   v("axis_depth_walk_m", o.axis_depth_walk_m);
   v("radius_walk_m", o.radius_walk_m);
