@@ -96,6 +96,9 @@ PingOutput* InspectionPipeline::add(const io::timeline::TimelineEvent& e) {
 void InspectionPipeline::add_ping360(const io::timeline::TimelineEvent& e) {
   if (!first_ping_t_s_) first_ping_t_s_ = e.t_s;
   ++ping360_;
+  nav_sources_.depth += e.nav.depth_m.has_value();
+  nav_sources_.attitude += e.nav.attitude.has_value();
+  nav_sources_.imu += e.nav.accel_mean_frd_m_s2.has_value() && e.nav.attitude.has_value();
   out_.t_s = e.t_s;
   out_.profile = &e.profile;
   out_.range = extractor_.process(e.profile);
@@ -172,6 +175,7 @@ PipelineTotals InspectionPipeline::finish() {
     for (const auto& d : detector_.finish()) t.closed_defects.push_back(d);
   }
   t.ping360 = ping360_;
+  t.nav_sources = nav_sources_;
   t.pings_wall_hidden = pings_wall_hidden_;
   t.sections_closed = sections_closed_;
   if (ping360_ > 0 && static_cast<double>(pings_wall_hidden_) >=
@@ -204,6 +208,7 @@ PipelineSnapshot InspectionPipeline::snapshot() const {
   s.defects = detector_.state();
   s.first_ping_t_s = first_ping_t_s_;
   s.ping360 = ping360_;
+  s.nav_sources = nav_sources_;
   s.pings_wall_hidden = pings_wall_hidden_;
   s.sections_closed = sections_closed_;
   return s;
@@ -218,6 +223,7 @@ void InspectionPipeline::restore(const PipelineSnapshot& s) {
   detector_.restore(s.defects);
   first_ping_t_s_ = s.first_ping_t_s;
   ping360_ = s.ping360;
+  nav_sources_ = s.nav_sources;
   pings_wall_hidden_ = s.pings_wall_hidden;
   sections_closed_ = s.sections_closed;
   if (station_spec_.kind == core::StationSourceKind::ConstantSpeed) {

@@ -131,6 +131,11 @@ class ResultCollector final : public pipeline::PipelineObserver {
     for (const auto& n : setup.notes) result_.warnings.push_back(n);
     result_.options = pipeline::options_json(options_, p.options());  // what the stages were built with
     result_.section_bins = p.options().fit.bins;
+    const auto& smoothing = p.options().centre_smoothing;
+    result_.wander_period_s = smoothing.wander_period_s;
+    result_.wander_period_from =
+        setup.wander_period_s && smoothing.wander_period_from_depth ? "depth" : "option";
+    result_.imu_used = smoothing.use_accel;
     result_.section_profiles = SectionProfiles(p.options().fit.bins);
     if (figures_.enabled || progress_)
       size_waterfall(result_.waterfall, setup.sonar.front(), options_.timeline.speed_of_sound_m_s);
@@ -181,6 +186,10 @@ class ResultCollector final : public pipeline::PipelineObserver {
                                  " further warnings not listed (the first " +
                                  std::to_string(kMaxListedWarnings) + " are)");
     result_.base = totals.base;
+    result_.pings_with_depth = totals.nav_sources.depth;
+    result_.pings_with_attitude = totals.nav_sources.attitude;
+    result_.pings_with_imu = totals.nav_sources.imu;
+    result_.imu_used = result_.imu_used && totals.nav_sources.imu > 0;
     measure_resolution();
     result_.sweeps = sweeps_.take();
     match_sweeps_to_sections();

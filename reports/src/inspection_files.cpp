@@ -112,6 +112,12 @@ json summary_json(const InspectionResult& r) {
   j["resolution"] = {{"helix_pitch_m", r.resolution.helix_pitch_m},
                      {"angular_step_deg", r.resolution.angular_step_rad * 180.0 / std::numbers::pi},
                      {"note", resolution_note(r.resolution)}};
+  j["estimate"] = {{"pings_with_depth", r.pings_with_depth},
+                   {"pings_with_attitude", r.pings_with_attitude},
+                   {"pings_with_imu", r.pings_with_imu},
+                   {"imu_used", r.imu_used},
+                   {"wander_period_s", r.wander_period_s},
+                   {"wander_period_from", r.wander_period_from}};
   j["options"] = r.options;
   json conventions = json::object();
   for (const auto& [field, convention] : core::section_conventions())

@@ -108,6 +108,11 @@ io::Result<void> write_report(const std::filesystem::path& out, const Inspection
                        " possible (within their uncertainty of the threshold)"},
        {"sections", std::to_string(r.sections.size()) + " (" + std::to_string(reliable) + " reliable)"},
        {"pings", std::to_string(r.pings.size())},
+       {"estimate used", "depth " + std::to_string(r.pings_with_depth) + ", attitude " +
+                             std::to_string(r.pings_with_attitude) + ", IMU " +
+                             (r.imu_used ? std::to_string(r.pings_with_imu) : std::string("not used")) +
+                             " pings; wander period " + fmt(r.wander_period_s, 1) + " s (" +
+                             r.wander_period_from + ")"},
        {"parse problems", std::to_string(r.parse_problems)}},
       {0.4, 0.6});
   pdf.heading("Defects", 2);

@@ -123,6 +123,17 @@ TEST(ReportCommand, OneSessionGivesAPdfFiguresPlyAndJsonWithTheRightContent) {
   EXPECT_EQ(summary["defects_by_type"].value("deformation_inward_bulge", 0), 2);
   EXPECT_EQ(summary["defects_by_type"].value("constriction", 0), 1);
   // The scan's resolution: 10-gradian steps, a turn in 2.67 s at the default 0.25 m/s stations.
+  // What the estimate used: the session's tlog gives depth, attitude and the IMU at (nearly) every ping,
+  // and its depth the wander period.
+  const auto& estimate = summary["estimate"];
+  const auto pings = summary["pings"].get<std::size_t>();
+  EXPECT_EQ(estimate["pings_with_depth"].get<std::size_t>(), pings);
+  EXPECT_GE(estimate["pings_with_imu"].get<std::size_t>() + 2, pings);
+  EXPECT_TRUE(estimate["imu_used"].get<bool>());
+  EXPECT_EQ(estimate["wander_period_from"], "depth");
+  EXPECT_GT(estimate["wander_period_s"].get<double>(), 1.5);
+  EXPECT_LT(estimate["wander_period_s"].get<double>(), 30.0);
+  EXPECT_NE(text.find("wander period"), std::string::npos);
   EXPECT_NEAR(summary["resolution"]["angular_step_deg"].get<double>(), 9.0, 1e-9);
   EXPECT_NEAR(summary["resolution"]["helix_pitch_m"].get<double>(), 0.25 * 39.0 / 15.0, 0.02);
   EXPECT_NE(text.find("Scan resolution: one head turn covers 0.65 m"), std::string::npos);

@@ -50,6 +50,11 @@ struct PingOutput {
 };
 
 // Everything the pipeline remembers: restore() it and replay the events after it to seek.
+// Ping360 pings that had each navigation source: what the estimate could use.
+struct NavSourceCounts {
+  std::size_t depth = 0, attitude = 0, imu = 0;
+};
+
 struct PipelineSnapshot {
   core::RangeExtractorState ranges;
   core::CentreTrackerState tracker;
@@ -59,6 +64,7 @@ struct PipelineSnapshot {
   core::DefectDetectorState defects;
   std::optional<double> first_ping_t_s;
   std::size_t ping360 = 0, pings_wall_hidden = 0, sections_closed = 0;
+  NavSourceCounts nav_sources;
 };
 
 // What finish() adds after the last event.
@@ -68,6 +74,7 @@ struct PipelineTotals {
   std::vector<std::string> warnings;         // the hidden-wall warning, the tracker's short episodes
   core::SectionBase base;                    // the final base diameter
   std::size_t ping360 = 0, pings_wall_hidden = 0, sections_closed = 0;  // sections in all
+  NavSourceCounts nav_sources;
 };
 
 class InspectionPipeline {
@@ -116,6 +123,7 @@ class InspectionPipeline {
   std::optional<core::StationSource> stations_;  // tables from create(), constant speed at the first ping
   std::optional<double> first_ping_t_s_;
   std::size_t ping360_ = 0, pings_wall_hidden_ = 0, sections_closed_ = 0;
+  NavSourceCounts nav_sources_;
   PingOutput out_;
 };
 

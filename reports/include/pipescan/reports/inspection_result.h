@@ -126,6 +126,12 @@ struct InspectionResult {
   std::vector<SweepSnapshot> sweeps;
   Waterfall waterfall;
   ScanResolution resolution;
+  // What the offline estimate used: Ping360 pings with depth, attitude and the IMU, the wander period
+  // and where it came from ("depth" or "option").
+  std::size_t pings_with_depth = 0, pings_with_attitude = 0, pings_with_imu = 0;
+  bool imu_used = false;
+  double wander_period_s = 0.0;
+  std::string wander_period_from;
 
   double length_m() const;                             // station span covered by sections (or pings)
   SectionRecord section(std::size_t k) const;          // sections[k] with its profile
