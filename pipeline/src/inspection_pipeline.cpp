@@ -139,8 +139,8 @@ void InspectionPipeline::add_to_sections(const io::timeline::TimelineEvent& e) {
   sp.depth_m = out_.nav.depth_m;
   if (e.nav.accel_mean_frd_m_s2 && e.nav.attitude) {
     const auto& f = *e.nav.accel_mean_frd_m_s2;
-    sp.accel_level_m_s2 = core::level_acceleration({f[0], f[1], f[2]}, e.nav.attitude->roll_rad,
-                                                   e.nav.attitude->pitch_rad);
+    sp.accel_level_m_s2 =
+        core::level_acceleration({f[0], f[1], f[2]}, e.nav.attitude->roll_rad, e.nav.attitude->pitch_rad);
   }
   build_sections(smoother_.add(sp), out_.sections, out_.closed_defects);
 }
@@ -164,8 +164,10 @@ const core::StationSource& InspectionPipeline::stations_at_first_ping(double t_s
 
 std::string InspectionPipeline::station_description() const {
   if (!stations_) return {};
-  const std::string table = station_spec_.table.empty() ? "" : " from " + station_spec_.table.filename().string();
-  return stations_->description() + table + (station_spec_.note.empty() ? "" : " (" + station_spec_.note + ")");
+  const std::string table =
+      station_spec_.table.empty() ? "" : " from " + station_spec_.table.filename().string();
+  return stations_->description() + table +
+         (station_spec_.note.empty() ? "" : " (" + station_spec_.note + ")");
 }
 
 PipelineTotals InspectionPipeline::finish() {

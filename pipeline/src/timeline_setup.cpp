@@ -7,9 +7,9 @@
 #include <memory>
 #include <sstream>
 
+#include "pipescan/core/nav/wander_period.h"
 #include "pipescan/io/pingviewer/log_reader.h"
 #include "pipescan/io/session/session_folder.h"
-#include "pipescan/core/nav/wander_period.h"
 #include "pipescan/io/timeline/clock_alignment.h"
 
 namespace pipescan::pipeline {

@@ -88,7 +88,8 @@ json summary_json(const InspectionResult& r) {
          {"worst_ovality_pct", r.worst_reliable(&core::SectionFit::ovality_pct)},
          {"worst_area_loss_pct", r.worst_reliable(&core::SectionFit::area_loss_pct)},
          {"worst_deflection_pct", r.worst_reliable(&core::SectionFit::deflection_pct)},
-         {"worst_ovality_sd_pct", worst_sd(&core::SectionFit::ovality_pct, &core::SectionUncertainty::ovality_pct)},
+         {"worst_ovality_sd_pct",
+          worst_sd(&core::SectionFit::ovality_pct, &core::SectionUncertainty::ovality_pct)},
          {"worst_area_loss_sd_pct",
           worst_sd(&core::SectionFit::area_loss_pct, &core::SectionUncertainty::area_loss_pct)},
          {"worst_deflection_sd_pct",
@@ -112,12 +113,9 @@ json summary_json(const InspectionResult& r) {
   j["resolution"] = {{"helix_pitch_m", r.resolution.helix_pitch_m},
                      {"angular_step_deg", r.resolution.angular_step_rad * 180.0 / std::numbers::pi},
                      {"note", resolution_note(r.resolution)}};
-  j["estimate"] = {{"pings_with_depth", r.pings_with_depth},
-                   {"pings_with_attitude", r.pings_with_attitude},
-                   {"pings_with_imu", r.pings_with_imu},
-                   {"imu_used", r.imu_used},
-                   {"wander_period_s", r.wander_period_s},
-                   {"wander_period_from", r.wander_period_from}};
+  j["estimate"] = {{"pings_with_depth", r.pings_with_depth}, {"pings_with_attitude", r.pings_with_attitude},
+                   {"pings_with_imu", r.pings_with_imu},     {"imu_used", r.imu_used},
+                   {"wander_period_s", r.wander_period_s},   {"wander_period_from", r.wander_period_from}};
   j["options"] = r.options;
   json conventions = json::object();
   for (const auto& [field, convention] : core::section_conventions())
@@ -195,7 +193,8 @@ io::Result<void> write_defects_files(const std::filesystem::path& csv, const std
           << core::value_name(d.kind) << ',' << d.clock << ',' << d.clock_opposite << ',' << d.severity << ','
           << fixed(d.max_deflection_pct, 2) << ',' << fixed(d.max_area_loss_pct, 2) << ',' << d.sections
           << ',' << core::status(d) << ',' << fixed(d.max_value_sd, 2) << ',' << fixed(d.start_sd_m, 3) << ','
-          << fixed(d.end_sd_m, 3) << ',' << fixed(d.clock_sd_h, 1) << ',' << fixed(d.margin_sigmas, 1) << '\n';
+          << fixed(d.end_sd_m, 3) << ',' << fixed(d.clock_sd_h, 1) << ',' << fixed(d.margin_sigmas, 1)
+          << '\n';
     }
   });
   if (!written) return written;

@@ -46,8 +46,8 @@ std::string worst_defect_text(const InspectionResult& r) {
   }
   if (!worst) return "none";
   if (worst->possible)
-    return "possible " + or_dash(std::string(core::pacp_code(worst->kind))) + " at " + fmt(worst->max_station_m, 2) +
-           " m (within its uncertainty)";
+    return "possible " + or_dash(std::string(core::pacp_code(worst->kind))) + " at " +
+           fmt(worst->max_station_m, 2) + " m (within its uncertainty)";
   if (worst->kind == core::DefectKind::InsideNotMeasured)
     return std::string(core::to_string(worst->kind)) + " " + fmt(worst->max_value, 1) + " % at " +
            fmt(worst->start_m, 2) + "-" + fmt(worst->end_m, 2) + " m";
@@ -77,7 +77,8 @@ io::Result<void> write_report(const std::filesystem::path& out, const Inspection
        {"Ping360 log", r.session.ping360 ? r.session.ping360->filename().string() : "-"},
        {"Ping1D log", r.session.ping1d ? r.session.ping1d->filename().string() : "none"},
        {"telemetry", r.session.telemetry ? r.session.telemetry->filename().string() : "none"},
-       {"station source", r.stations_assumed ? "ASSUMED, not measured: " + r.station_source : r.station_source},
+       {"station source",
+        r.stations_assumed ? "ASSUMED, not measured: " + r.station_source : r.station_source},
        {"detector / estimator", r.detector + " / " + r.estimator},
        {"speed of sound", fmt(r.speed_of_sound_m_s, 0) + " m/s"}},
       {0.3, 0.7});
@@ -85,8 +86,10 @@ io::Result<void> write_report(const std::filesystem::path& out, const Inspection
   std::map<std::string, int> by_code;
   std::size_t possible = 0;
   for (const auto& d : r.defects) {
-    if (d.possible) ++possible;
-    else by_code[or_dash(std::string(core::pacp_code(d.kind)))]++;
+    if (d.possible)
+      ++possible;
+    else
+      by_code[or_dash(std::string(core::pacp_code(d.kind)))]++;
   }
   std::string counts;
   for (const auto& [code, n] : by_code)
@@ -124,18 +127,20 @@ io::Result<void> write_report(const std::filesystem::path& out, const Inspection
   } else {
     std::vector<std::vector<std::string>> rows;
     for (const auto& d : r.defects) {
-      rows.push_back({or_dash(std::string(core::pacp_code(d.kind))), std::string(core::to_string(d.kind)),
-                      fmt(d.start_m, 2) + " ± " + fmt(d.start_sd_m, 2), fmt(d.end_m, 2) + " ± " + fmt(d.end_sd_m, 2),
-                      fmt(d.max_value, 1) + " ± " + fmt(d.max_value_sd, 1) + " (" +
-                          std::string(core::value_name(d.kind)) + ")",
-                      d.kind == core::DefectKind::Constriction ? std::string("all round") : std::to_string(d.clock),
-                      d.possible ? std::string("possible") : std::to_string(d.severity)});
+      rows.push_back(
+          {or_dash(std::string(core::pacp_code(d.kind))), std::string(core::to_string(d.kind)),
+           fmt(d.start_m, 2) + " ± " + fmt(d.start_sd_m, 2), fmt(d.end_m, 2) + " ± " + fmt(d.end_sd_m, 2),
+           fmt(d.max_value, 1) + " ± " + fmt(d.max_value_sd, 1) + " (" +
+               std::string(core::value_name(d.kind)) + ")",
+           d.kind == core::DefectKind::Constriction ? std::string("all round") : std::to_string(d.clock),
+           d.possible ? std::string("possible") : std::to_string(d.severity)});
     }
     pdf.table({"code", "type", "start (m)", "end (m)", "largest value ± 1 sd", "clock", "severity"}, rows,
               {0.07, 0.25, 0.12, 0.12, 0.26, 0.08, 0.1});
-    pdf.paragraph("Each ± is one standard uncertainty (docs/inspection.md, \"Uncertainty\"). A possible defect "
-                  "exceeds its threshold by less than " + fmt(o.rules.flag_margin_sigmas, 1) +
-                  " standard uncertainties: it is listed, not graded.");
+    pdf.paragraph(
+        "Each ± is one standard uncertainty (docs/inspection.md, \"Uncertainty\"). A possible defect "
+        "exceeds its threshold by less than " +
+        fmt(o.rules.flag_margin_sigmas, 1) + " standard uncertainties: it is listed, not graded.");
   }
   pdf.paragraph(core::describe_rules(o.rules));
   pdf.paragraph(resolution_note(r.resolution));

@@ -404,9 +404,10 @@ std::vector<Figure> all_figures(const InspectionResult& r, const core::DefectDet
   const auto shown = sections_to_show(r, 4);
   for (std::size_t i = 0; i < shown.size(); ++i) {
     const auto& f = r.sections[shown[i]].fit;
-    const std::string title = "Section at " + fmt(f.station_m, 2) + " m: D_mean " + fmt(f.d_mean_m * 1000, 0) +
-                              " ± " + fmt(f.sd.d_mean_m * 1000, 0) + " mm, ovality " + fmt(f.ovality_pct, 1) +
-                              " ± " + fmt(f.sd.ovality_pct, 1) + " %";
+    const std::string title = "Section at " + fmt(f.station_m, 2) + " m: D_mean " +
+                              fmt(f.d_mean_m * 1000, 0) + " ± " + fmt(f.sd.d_mean_m * 1000, 0) +
+                              " mm, ovality " + fmt(f.ovality_pct, 1) + " ± " + fmt(f.sd.ovality_pct, 1) +
+                              " %";
     figures.push_back({"section_" + std::to_string(i + 1) + ".png",
                        "Cross-section at station " + fmt(f.station_m, 2) +
                            " m against the nominal circle (grey): the wall's radial profile (blue) and the "
@@ -417,11 +418,10 @@ std::vector<Figure> all_figures(const InspectionResult& r, const core::DefectDet
                      "Mean diameter along the pipe against the base and nominal diameters, with its 2-sigma "
                      "band (light); grey points are unreliable sections.",
                      metric_plot(r, "d_mean_m", rules).render()});
-  figures.push_back(
-      {"ovality.png",
-       "Ovality along the pipe with its 2-sigma band (light); the shaded band is beyond the "
-       "elliptical-deformation threshold.",
-       metric_plot(r, "ovality_pct", rules).render()});
+  figures.push_back({"ovality.png",
+                     "Ovality along the pipe with its 2-sigma band (light); the shaded band is beyond the "
+                     "elliptical-deformation threshold.",
+                     metric_plot(r, "ovality_pct", rules).render()});
   figures.push_back({"area_loss.png",
                      "Area loss along the pipe with its 2-sigma band (light); the shaded band is beyond the "
                      "constriction threshold.",

@@ -64,7 +64,8 @@ NavSample NavModel::sample(const VehiclePose& pose) {
   const Eigen::Vector3d up(0.0, 0.0, o.gravity_m_s2);
   const Eigen::Vector3d f = pose.body_to_world().transpose() * (acceleration_world(pose) + up);
   const Eigen::Vector3d frd(f.y(), f.x(), -f.z());
-  for (int k = 0; k < 3; ++k) s.accel_frd_m_s2[k] = frd[k] + accel_bias_[k] + accel_rng_.normal(o.accel_noise_m_s2);
+  for (int k = 0; k < 3; ++k)
+    s.accel_frd_m_s2[k] = frd[k] + accel_bias_[k] + accel_rng_.normal(o.accel_noise_m_s2);
   return s;
 }
 

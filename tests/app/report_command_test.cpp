@@ -49,7 +49,8 @@ std::pair<bool, bool> band_around_line(const QImage& image, int x) {
   std::vector<int> line, light;
   for (int y = 0; y < image.height(); ++y) {
     const QColor c = image.pixelColor(x, y);
-    if (near(c, dark, 40)) line.push_back(y);
+    if (near(c, dark, 40))
+      line.push_back(y);
     else if (c.blue() > 200 && c.red() > 60 && c.red() < 200 && c.green() > c.red() && c.blue() > c.green())
       light.push_back(y);
   }

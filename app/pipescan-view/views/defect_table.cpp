@@ -71,10 +71,11 @@ void DefectTable::refill() {
     item(i, 0)->setToolTip(QString::fromStdString(std::string(core::to_string(d.kind))));
     item(i, 3)->setToolTip(tr("± %1 m (1 sd)").arg(d.start_sd_m, 0, 'f', 2));
     item(i, 4)->setToolTip(tr("± %1 m (1 sd)").arg(d.end_sd_m, 0, 'f', 2));
-    item(i, 5)->setToolTip(tr("± one standard uncertainty; %1 sd over the threshold").arg(d.margin_sigmas, 0, 'f', 1));
+    item(i, 5)->setToolTip(
+        tr("± one standard uncertainty; %1 sd over the threshold").arg(d.margin_sigmas, 0, 'f', 1));
     if (d.possible)
-      item(i, 6)->setToolTip(
-          tr("within its uncertainty of the threshold: listed, not graded (docs/inspection.md, Uncertainty)"));
+      item(i, 6)->setToolTip(tr(
+          "within its uncertainty of the threshold: listed, not graded (docs/inspection.md, Uncertainty)"));
   }
 }
 

@@ -136,7 +136,8 @@ void CentreSmoother::start(SmootherEntry& e) {
   if (finite_depth(p)) x(kAxisDepth) = *p.depth_m - x(kCz);
   x(kRadius) = (body_to_level(*p.wall_body_m, p.roll_rad) - offset(x)).norm();
   e.predicted_cov = SmootherMatrix::Identity() * (options_.initial_sd_m * options_.initial_sd_m);
-  for (const int b : {kBx, kBz}) e.predicted_cov(b, b) = options_.accel_bias_sd_m_s2 * options_.accel_bias_sd_m_s2;
+  for (const int b : {kBx, kBz})
+    e.predicted_cov(b, b) = options_.accel_bias_sd_m_s2 * options_.accel_bias_sd_m_s2;
   e.transition.setIdentity();
   e.started = state_.started = true;
 }
@@ -179,7 +180,8 @@ void CentreSmoother::update_accel(SmootherEntry& e, double dt_s) {
     h(kVx + axis) = 1.0;
     h(kPx + axis) = -1.0;
     h(kBx + axis) = -dt_s;
-    const double predicted = state_.mean(kVx + axis) - state_.mean(kPx + axis) - dt_s * state_.mean(kBx + axis);
+    const double predicted =
+        state_.mean(kVx + axis) - state_.mean(kPx + axis) - dt_s * state_.mean(kBx + axis);
     apply(e, h, -u(axis) * dt_s - predicted, noise);
   }
 }
@@ -254,7 +256,8 @@ std::size_t CentreSmoother::release(std::size_t n, std::size_t at) {
     if (k < n) {
       smoothed_[k] = e.predicted + e.predicted_cov * adjoint;
       const Eigen::Matrix<double, 2, kSmootherStates> rows = e.predicted_cov.topRows<2>();
-      const Eigen::Matrix2d cov = e.predicted_cov.topLeftCorner<2, 2>() - rows * information * rows.transpose();
+      const Eigen::Matrix2d cov =
+          e.predicted_cov.topLeftCorner<2, 2>() - rows * information * rows.transpose();
       smoothed_cov_[k] = 0.5 * (cov + cov.transpose());
     }
     back_through_transition(e.transition, adjoint, information);

@@ -146,8 +146,9 @@ std::string describe_rules(const DefectDetectorOptions& o) {
          "coverage to fit whose points' median radius is inside the base by the constriction's area loss; "
          "severity 1..5 at "
       << o.grade_limits_pct[0] << "/" << o.grade_limits_pct[1] << "/" << o.grade_limits_pct[2] << "/"
-      << o.grade_limits_pct[3] << " %; graded where a section passes its threshold by >= "
-      << o.flag_margin_sigmas << " sigma, else possible";
+      << o.grade_limits_pct[3]
+      << " %; graded where a section passes its threshold by >= " << o.flag_margin_sigmas
+      << " sigma, else possible";
   return out.str();
 }
 
@@ -214,7 +215,8 @@ SectionVerdict DefectDetector::judge(const SectionFit& f) const {
 
 double DefectDetector::inward_threshold_m(const SectionFit& f) const {
   const double d_ref = f.base.diameter_m > 0.0 ? f.base.diameter_m : f.d_mean_m;
-  return std::max(options_.inward_min_depth_pct / 100.0 * d_ref, options_.inward_noise_sigmas * f.residual_sigma_m);
+  return std::max(options_.inward_min_depth_pct / 100.0 * d_ref,
+                  options_.inward_noise_sigmas * f.residual_sigma_m);
 }
 
 DefectDetector::Measure DefectDetector::measure(DefectKind kind, const SectionFit& f) const {

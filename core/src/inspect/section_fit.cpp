@@ -95,8 +95,9 @@ constexpr std::pair<std::string_view, std::string_view> kConventions[] = {
      "pipe"},
     {"local_deviation_m", "r_k - ellipse radius at the bin's clock angle (the section's own shape removed)"},
     {"clock", "clock hour 1..12 looking down the pipe (direction of travel), 12 = up, 3 = starboard"},
-    {"*_sd", "standard uncertainty (1 sigma) of the figure: fit noise and the centre's posterior, propagated "
-             "through harmonics 0..2 of the profile (docs/inspection.md, \"Uncertainty\")"},
+    {"*_sd",
+     "standard uncertainty (1 sigma) of the figure: fit noise and the centre's posterior, propagated "
+     "through harmonics 0..2 of the profile (docs/inspection.md, \"Uncertainty\")"},
 };
 }  // namespace
 

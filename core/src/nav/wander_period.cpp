@@ -10,7 +10,8 @@ namespace {
 
 // Depth less its centred running mean over `half` samples each side (a prefix sum: O(n), no copy of
 // the record beyond the residual itself is kept by the caller).
-double residual_at(std::span<const double> depth, std::span<const double> prefix, std::size_t i, std::size_t half) {
+double residual_at(std::span<const double> depth, std::span<const double> prefix, std::size_t i,
+                   std::size_t half) {
   const std::size_t lo = i >= half ? i - half : 0, hi = std::min(depth.size(), i + half + 1);
   return depth[i] - (prefix[hi] - prefix[lo]) / static_cast<double>(hi - lo);
 }

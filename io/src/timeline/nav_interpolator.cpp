@@ -214,7 +214,8 @@ NavAtTime NavInterpolator::at(double t_s) const {
   out.attitude_status = lookup(attitude_, t_s, true, v, out.attitude_age_s);
   if (out.attitude_status != SampleStatus::Missing) out.attitude = AttitudeRad{v[0], v[1], v[2]};
   double accel_age_s = 0.0;
-  if (lookup(accel_, t_s, false, v, accel_age_s) == SampleStatus::Interpolated) out.accel_integral_frd_m_s = v;
+  if (lookup(accel_, t_s, false, v, accel_age_s) == SampleStatus::Interpolated)
+    out.accel_integral_frd_m_s = v;
   return out;
 }
 

@@ -161,7 +161,8 @@ struct Timeline::Impl {
     // An interval longer than the gap limit may hide a hole (where the integral stands still).
     if (!(dt > 0.0 && dt <= nav.options().max_interpolation_gap_s + kSameTime_s)) return;
     std::array<double, 3> mean{};
-    for (std::size_t k = 0; k < 3; ++k) mean[k] = ((*at.accel_integral_frd_m_s)[k] - previous->second[k]) / dt;
+    for (std::size_t k = 0; k < 3; ++k)
+      mean[k] = ((*at.accel_integral_frd_m_s)[k] - previous->second[k]) / dt;
     at.accel_mean_frd_m_s2 = mean;
   }
 

@@ -525,8 +525,9 @@ TEST(ViewApp, TheWaterfallHasNoEmptyColumnsAndTheLogsWholeRange) {
   }
   EXPECT_EQ(black, 0) << "of " << checked;
   // A 50 m range log: the grid reaches the longest profile, not 2.5 pipe diameters.
-  auto far = open_window(kPublic / "Ping-Reader" / "\u06f2\u06f0\u06f2\u06f1\u06f0\u06f8\u06f2\u06f9-"
-                                                   "\u06f0\u06f0\u06f2\u06f0\u06f2\u06f3\u06f9\u06f7\u06f5.bin");
+  auto far = open_window(kPublic / "Ping-Reader" /
+                         "\u06f2\u06f0\u06f2\u06f1\u06f0\u06f8\u06f2\u06f9-"
+                         "\u06f0\u06f0\u06f2\u06f0\u06f2\u06f3\u06f9\u06f7\u06f5.bin");
   ASSERT_NE(far->document.result(), nullptr);
   EXPECT_GT(far->document.result()->waterfall.max_range_m, 49.0);
 }

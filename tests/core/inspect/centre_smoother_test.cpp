@@ -3,9 +3,9 @@
 // after a turn of look-ahead; the depth sensor carries the vertical motion; lag 0 passes through.
 #include "pipescan/core/inspect/centre_smoother.h"
 
-#include <Eigen/LU>
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -161,7 +161,7 @@ TEST(CentreSmoother, RestoredStateContinuesIdentically) {
 // slow sweep (the wall seen sideways less often) is less sure than a quick one, and the depth sensor
 // makes the vertical offset surer.
 struct CentreSpread {
-  double covered = 0.0;                 // share of pings with |error x| <= 2 sigma
+  double covered = 0.0;  // share of pings with |error x| <= 2 sigma
   double mean_sd_x_m = 0.0, mean_sd_z_m = 0.0;
 };
 

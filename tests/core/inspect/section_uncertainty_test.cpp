@@ -84,8 +84,7 @@ TEST(SectionUncertainty, TheFitReportsItAndTheBaseAddsItsOwn) {
   const SectionFit doubtful = fitter.fit(s, base);
   EXPECT_GT(doubtful.sd.area_loss_pct, 2.0 * sure.sd.area_loss_pct);
   EXPECT_GT(doubtful.sd.deflection_pct, 2.0 * sure.sd.deflection_pct);
-  EXPECT_NEAR(doubtful.sd.max_inward_deviation_m,
-              std::hypot(doubtful.sd.profile_radius_m, 0.0025), 1e-12);
+  EXPECT_NEAR(doubtful.sd.max_inward_deviation_m, std::hypot(doubtful.sd.profile_radius_m, 0.0025), 1e-12);
 }
 
 }  // namespace

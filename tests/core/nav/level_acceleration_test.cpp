@@ -22,7 +22,8 @@ Eigen::Vector3d specific_force(double roll, double pitch, const Eigen::Vector3d&
 TEST(LevelAcceleration, AtRestItIsZeroInAnyAttitude) {
   for (const double roll : {0.0, 0.3, -0.5})
     for (const double pitch : {0.0, 0.2, -0.4}) {
-      const Eigen::Vector2d a = level_acceleration(specific_force(roll, pitch, Eigen::Vector3d::Zero()), roll, pitch);
+      const Eigen::Vector2d a =
+          level_acceleration(specific_force(roll, pitch, Eigen::Vector3d::Zero()), roll, pitch);
       EXPECT_NEAR(a.norm(), 0.0, 1e-12) << roll << " " << pitch;
     }
 }

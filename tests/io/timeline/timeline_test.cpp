@@ -87,7 +87,9 @@ fs::path write_ping1d(const fs::path& dir) {
 // stamped 30 s ahead (a jumped clock): the look-ahead must stop on them as on any record.
 // imu: a SCALED_IMU2 with each sample, 100 mG starboard and -1 g down (a steady sideways push).
 fs::path write_tlog(const fs::path& dir, bool heartbeats = false, bool imu = false) {
-  const fs::path file = dir / (heartbeats ? "telemetry_hb.tlog" : imu ? "telemetry_imu.tlog" : "telemetry.tlog");
+  const fs::path file = dir / (heartbeats ? "telemetry_hb.tlog"
+                               : imu      ? "telemetry_imu.tlog"
+                                          : "telemetry.tlog");
   auto tlog = mavlink::TlogWriter::create(file);
   EXPECT_TRUE(tlog);
   mavlink::FrameHeader h;
@@ -216,7 +218,8 @@ TEST(Timeline, EachPingGetsTheAccelerometersMeanSinceThePreviousPing) {
   for (std::size_t k = 0; k < c.events.size(); ++k) {
     const auto& e = c.events[k];
     // Covered: the ping and the previous one inside the samples (0.025 s on), neither in the hole.
-    const bool covered = k > 0 && c.events[k - 1].t_s > 0.025 && (e.t_s < 0.625 || c.events[k - 1].t_s > 0.925);
+    const bool covered =
+        k > 0 && c.events[k - 1].t_s > 0.025 && (e.t_s < 0.625 || c.events[k - 1].t_s > 0.925);
     EXPECT_EQ(e.nav.accel_mean_frd_m_s2.has_value(), covered) << e.t_s;
     if (!e.nav.accel_mean_frd_m_s2) continue;
     ++with_mean;

@@ -80,7 +80,8 @@ struct PipelineTotals {
 class InspectionPipeline {
  public:
   // Resolves the options (inspection_options.h) and reads the station table, if any.
-  static io::Result<InspectionPipeline> create(const InspectionOptions& options, const TelemetryFacts& telemetry);
+  static io::Result<InspectionPipeline> create(const InspectionOptions& options,
+                                               const TelemetryFacts& telemetry);
 
   // A Ping1D reading: nullptr. A Ping360 ping: its output, valid until the next call.
   PingOutput* add(const io::timeline::TimelineEvent& event);

@@ -32,7 +32,7 @@ struct TimelineSetup {
   std::vector<io::timeline::SonarLogInput> sonar;  // Ping360 logs first, then the Ping1D logs
   std::size_t ping360_logs = 0;
   std::optional<io::timeline::TelemetryInput> telemetry;
-  std::vector<std::string> notes;  // how each offset was found, and warnings
+  std::vector<std::string> notes;         // how each offset was found, and warnings
   std::optional<double> wander_period_s;  // the vehicle's, from the telemetry's depth (none: too few swings)
 };
 

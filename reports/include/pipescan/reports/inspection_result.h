@@ -112,7 +112,7 @@ struct InspectionResult {
   double radius_m = 0.23;
   double speed_of_sound_m_s = io::ping::kDefaultSpeedOfSound_m_s;
   std::string detector, estimator, station_source;
-  bool stations_assumed = false;  // a constant speed gave the stations: every distance is an assumption
+  bool stations_assumed = false;      // a constant speed gave the stations: every distance is an assumption
   nlohmann::json options;             // every parameter it was made with (pipeline/options_json.h)
   std::vector<std::string> warnings;  // parse problems and tracker episodes, with times/offsets
   std::size_t parse_problems = 0;

@@ -48,7 +48,7 @@ void visit_fields(V& v, BaseDiameterOptions& o) {
   v("max_ovality_pct", o.max_ovality_pct);
   v("max_diameter_deviation_pct", o.max_diameter_deviation_pct);
   v("max_inward_fraction", o.max_inward_fraction);
-  v.derived("bins", o.bins);  // the section fit's
+  v.derived("bins", o.bins);                                // the section fit's
   v.derived("sections_per_window", o.sections_per_window);  // the section builder's
 }
 

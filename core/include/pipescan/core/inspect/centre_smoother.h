@@ -97,7 +97,7 @@ struct SmootherEntry {
   SmootherVector predicted = SmootherVector::Zero();
   SmootherMatrix predicted_cov = SmootherMatrix::Zero();
   Eigen::Matrix4d transition = Eigen::Matrix4d::Identity();  // each axis's (offset, velocity, bias, previous)
-  std::array<SmootherUpdate, 4> updates{};  // depth, wall, the IMU's two axes
+  std::array<SmootherUpdate, 4> updates{};                   // depth, wall, the IMU's two axes
   int update_count = 0;
 };
 

@@ -1,6 +1,6 @@
 #pragma once
-// A .tlog's navigation samples (depth, attitude, accelerometer) decoded once, in file order, on the tlog's own clock
-// (Unix s), held on a record spool (io/spool: flat memory, the samples go to a scratch file): the
+// A .tlog's navigation samples (depth, attitude, accelerometer) decoded once, in file order, on the tlog's
+// own clock (Unix s), held on a record spool (io/spool: flat memory, the samples go to a scratch file): the
 // clock alignment's depth series and the timeline's navigation then read the same decoded samples
 // instead of parsing the file twice. complete() is false when the file had damage (an IoError from
 // the reader): the timeline then reads the file itself, so that the damage is reported where it is.
