@@ -138,7 +138,7 @@ void CentreSmoother::start(SmootherEntry& e) {
   e.predicted_cov = SmootherMatrix::Identity() * (options_.initial_sd_m * options_.initial_sd_m);
   for (const int b : {kBx, kBz})
     e.predicted_cov(b, b) = options_.accel_bias_sd_m_s2 * options_.accel_bias_sd_m_s2;
-  e.transition.setIdentity();
+  e.wander.setIdentity();
   e.started = state_.started = true;
 }
 
@@ -167,7 +167,7 @@ void CentreSmoother::predict(SmootherEntry& to, double dt_s, double ds_m) {
     pp(i, i) += options_.shape_walk_m * options_.shape_walk_m * ds_m;
   to.predicted = state_.mean;
   to.predicted.head<kMotion>() = a * state_.mean.head<kMotion>();
-  to.transition = step.transition;
+  to.wander = step.transition.topLeftCorner<2, 2>();
 }
 
 // The IMU's velocity change since the previous ping: the pipe centre stays, so the offset's velocity
@@ -260,7 +260,7 @@ std::size_t CentreSmoother::release(std::size_t n, std::size_t at) {
           e.predicted_cov.topLeftCorner<2, 2>() - rows * information * rows.transpose();
       smoothed_cov_[k] = 0.5 * (cov + cov.transpose());
     }
-    back_through_transition(e.transition, adjoint, information);
+    back_through_transition(e.wander, adjoint, information);
   }
   for (std::size_t k = 0; k < n; ++k) {
     const SmootherEntry& e = entry(k);
@@ -298,9 +298,9 @@ void CentreSmoother::back_through_update(const SmootherUpdate& u, SmootherMatrix
 }
 
 // adjoint <- F' adjoint, Lambda <- F' Lambda F. Per axis F (motion_step) mixes offset and velocity by
-// the wander's 2 x 2, keeps the bias, and copies the velocity into the previous one: with columns c, v,
-// b, p, (X F) is (t00 X_c + t10 X_v, t01 X_c + t11 X_v + X_p, X_b, 0).
-void CentreSmoother::back_through_transition(const Eigen::Matrix4d& t, SmootherVector& adjoint,
+// the wander's 2 x 2 t, keeps the bias, and copies the velocity into the previous one: with columns c,
+// v, b, p, (X F) is (t00 X_c + t10 X_v, t01 X_c + t11 X_v + X_p, X_b, 0).
+void CentreSmoother::back_through_transition(const Eigen::Matrix2d& t, SmootherVector& adjoint,
                                              SmootherMatrix& information) {
   for (int axis = 0; axis < 2; ++axis) {
     const int c = kCx + axis, v = kVx + axis, p = kPx + axis;

@@ -44,6 +44,11 @@ const double kUniformSdPerWidth = 1.0 / std::sqrt(12.0);
 // A margin reported for a section with no uncertainty (JSON has no infinity).
 constexpr double kUnboundedMargin = 1e6;
 
+// The diameter a dent's depth is a share of: the base's, else the section's own.
+double reference_diameter_m(const SectionFit& f) {
+  return f.base.diameter_m > 0.0 ? f.base.diameter_m : f.d_mean_m;
+}
+
 double margin(double value, double threshold, double sd) {
   return sd > 0.0 ? std::min(kUnboundedMargin, (value - threshold) / sd) : kUnboundedMargin;
 }
@@ -214,14 +219,13 @@ SectionVerdict DefectDetector::judge(const SectionFit& f) const {
 }
 
 double DefectDetector::inward_threshold_m(const SectionFit& f) const {
-  const double d_ref = f.base.diameter_m > 0.0 ? f.base.diameter_m : f.d_mean_m;
-  return std::max(options_.inward_min_depth_pct / 100.0 * d_ref,
+  return std::max(options_.inward_min_depth_pct / 100.0 * reference_diameter_m(f),
                   options_.inward_noise_sigmas * f.residual_sigma_m);
 }
 
 DefectDetector::Measure DefectDetector::measure(DefectKind kind, const SectionFit& f) const {
   Measure m;
-  const double d_ref = f.base.diameter_m > 0.0 ? f.base.diameter_m : f.d_mean_m;
+  const double d_ref = reference_diameter_m(f);
   switch (kind) {
     case DefectKind::Constriction: {
       m.value = f.area_loss_pct;

@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -50,14 +51,19 @@ struct HarmonicFit {
   double mean_centre_var_m2 = 0.0;  // of the points' radial centre errors, share-weighted
 };
 
-// The centre's part of the coefficients' covariance for blocks starting `phase_rad` into the window.
-Covariance shared_centre_part(const ProfilePoints& profile, std::span<const Basis> gain,
-                              std::span<const double> weight, double phase_rad) {
+// The centre's part of the coefficients' covariance, added to `covariance` once per block phase
+// (each phase's blocks start kSharedRotation_rad / kBlockPhases later) divided by the phases: each
+// point's contribution g u' L is computed once and goes to its block in every phase.
+void add_shared_centre_part(const ProfilePoints& profile, std::span<const Basis> gain,
+                            std::span<const double> weight, Covariance& covariance) {
+  using Shared = Eigen::Matrix<double, 5, 2>;
   const auto& points = profile.section.points;
-  Covariance out = Covariance::Zero();
-  Eigen::Matrix<double, 5, 2> shared = Eigen::Matrix<double, 5, 2>::Zero();
+  std::array<Covariance, kBlockPhases> part;
+  std::array<Shared, kBlockPhases> shared;
+  part.fill(Covariance::Zero());
+  shared.fill(Shared::Zero());
+  std::array<int, kBlockPhases> block{};
   double rotation_rad = 0.0, last_clock = 0.0;
-  int block = 0;
   bool first = true;
   for (std::size_t i = 0; i < profile.section.point_count; ++i) {
     if (weight[i] <= 0.0) continue;
@@ -65,16 +71,21 @@ Covariance shared_centre_part(const ProfilePoints& profile, std::span<const Basi
     if (!first) rotation_rad += std::abs(std::remainder(clock - last_clock, kTwoPi));
     first = false;
     last_clock = clock;
-    const int this_block = static_cast<int>(std::floor((rotation_rad + phase_rad) / kSharedRotation_rad));
-    if (this_block != block) {
-      out += shared * shared.transpose();
-      shared.setZero();
-      block = this_block;
-    }
     const Eigen::Vector2d u = (points[i].pipe_m - profile.centre_m).normalized();
-    shared += gain[i] * (u.transpose() * sqrt_psd(points[i].centre_cov_m2));
+    const Shared contribution = gain[i] * (u.transpose() * sqrt_psd(points[i].centre_cov_m2));
+    for (int k = 0; k < kBlockPhases; ++k) {
+      const double phase_rad = kSharedRotation_rad * k / kBlockPhases;
+      const int this_block = static_cast<int>(std::floor((rotation_rad + phase_rad) / kSharedRotation_rad));
+      if (this_block != block[k]) {
+        part[k] += shared[k] * shared[k].transpose();
+        shared[k].setZero();
+        block[k] = this_block;
+      }
+      shared[k] += contribution;
+    }
   }
-  return out + shared * shared.transpose();
+  for (int k = 0; k < kBlockPhases; ++k)
+    covariance += (part[k] + shared[k] * shared[k].transpose()) / static_cast<double>(kBlockPhases);
 }
 
 bool fit_harmonics(const ProfilePoints& profile, double noise_sd_m, std::span<const double> weight,
@@ -99,9 +110,7 @@ bool fit_harmonics(const ProfilePoints& profile, double noise_sd_m, std::span<co
     const Eigen::Vector2d u = d.normalized();
     out.mean_centre_var_m2 += weight[i] * u.dot(points[i].centre_cov_m2 * u);
   }
-  for (int k = 0; k < kBlockPhases; ++k)
-    out.covariance += shared_centre_part(profile, gain, weight, kSharedRotation_rad * k / kBlockPhases) /
-                      static_cast<double>(kBlockPhases);
+  add_shared_centre_part(profile, gain, weight, out.covariance);
   return true;
 }
 

@@ -96,8 +96,9 @@ struct SmootherEntry {
   bool started = false;       // false: before the first wall point (passed through)
   SmootherVector predicted = SmootherVector::Zero();
   SmootherMatrix predicted_cov = SmootherMatrix::Zero();
-  Eigen::Matrix4d transition = Eigen::Matrix4d::Identity();  // each axis's (offset, velocity, bias, previous)
-  std::array<SmootherUpdate, 4> updates{};                   // depth, wall, the IMU's two axes
+  Eigen::Matrix2d wander =
+      Eigen::Matrix2d::Identity();          // each axis's (offset, velocity) step; see motion_step
+  std::array<SmootherUpdate, 4> updates{};  // depth, wall, the IMU's two axes
   int update_count = 0;
 };
 
@@ -139,7 +140,7 @@ class CentreSmoother {
   // Backward pass over the whole ring, then the oldest `n` pings out at out_[at..]; returns at + n.
   std::size_t release(std::size_t n, std::size_t at);
   static void back_through_update(const SmootherUpdate& u, SmootherMatrix& information);
-  static void back_through_transition(const Eigen::Matrix4d& t, SmootherVector& adjoint,
+  static void back_through_transition(const Eigen::Matrix2d& t, SmootherVector& adjoint,
                                       SmootherMatrix& information);
   CentreSmootherOptions options_;
   CentreSmootherState state_;
