@@ -166,12 +166,7 @@ def run_named(pipescan, work, name, seed, extra):
     """One named traversal simulated once and inspected with each sensor variant: rows per variant."""
     text, meta = named_scenario(name, seed)
     folder = os.path.join(work, f"{name}_{seed}")
-    os.makedirs(folder, exist_ok=True)
-    with open(os.path.join(folder, "scenario.toml"), "w") as f:
-        f.write(text)
-    sim = os.path.join(folder, "sim")
-    subprocess.run([pipescan, "simulate", os.path.join(folder, "scenario.toml"), "--out", sim], check=True,
-                   capture_output=True)
+    sim = simulate(pipescan, folder, text)
     rows = {}
     for variant in VARIANTS:
         source = os.path.join(folder, "sim_" + variant.replace(" ", "_"))
@@ -181,15 +176,7 @@ def run_named(pipescan, work, name, seed, extra):
         if dropped:
             os.remove(os.path.join(source, dropped))
         out = os.path.join(folder, "inspect_" + variant.replace(" ", "_"))
-        shutil.rmtree(out, ignore_errors=True)
-        done = subprocess.run([pipescan, "inspect", source, "--out", out, "--radius", str(meta["radius_m"]),
-                               "--station", "truth", "--station-table", os.path.join(sim, "truth_pings.csv")] + extra,
-                              capture_output=True, text=True)
-        if done.returncode != 0 and not (done.returncode == 1 and "failed: no " in done.stderr):
-            raise subprocess.CalledProcessError(done.returncode, done.args, done.stdout, done.stderr)
-        with open(os.path.join(sim, "truth_pings.csv")) as f:
-            truth_pings = list(csv.DictReader(f))
-        rows[variant] = score(meta, read_sections(out), read_defects(out), truth_pings, "ring-down" in done.stderr)
+        rows[variant] = inspect_and_score(pipescan, source, out, sim, meta, extra)
     return rows, meta
 
 
@@ -387,27 +374,37 @@ def score(meta, sections, flagged, truth_pings, wall_hidden):
     return row
 
 
-def run_case(pipescan, work, case, rng, extra):
-    text, meta = scenario(case, rng)
-    folder = os.path.join(work, f"case_{case:02d}")
+def simulate(pipescan, folder, text):
+    """The scenario written into folder and simulated there: the sim folder's path."""
     os.makedirs(folder, exist_ok=True)
     config = os.path.join(folder, "scenario.toml")
     with open(config, "w") as f:
         f.write(text)
     sim = os.path.join(folder, "sim")
     subprocess.run([pipescan, "simulate", config, "--out", sim], check=True, capture_output=True)
-    out = os.path.join(folder, "inspect")
+    return sim
+
+
+def inspect_and_score(pipescan, source, out, truth_sim, meta, extra):
+    """`pipescan inspect` of source into out, stations from truth_sim's table, scored against meta."""
     shutil.rmtree(out, ignore_errors=True)
-    done = subprocess.run([pipescan, "inspect", sim, "--out", out, "--radius", str(meta["radius_m"]), "--station",
-                           "truth", "--station-table", os.path.join(sim, "truth_pings.csv")] + extra,
-                          capture_output=True, text=True)
+    truth_table = os.path.join(truth_sim, "truth_pings.csv")
+    done = subprocess.run([pipescan, "inspect", source, "--out", out, "--radius", str(meta["radius_m"]), "--station",
+                           "truth", "--station-table", truth_table] + extra, capture_output=True, text=True)
     # An inspection that measured nothing fails (exit 1) but writes its files: scored as it is.
     if done.returncode != 0 and not (done.returncode == 1 and "failed: no " in done.stderr):
         raise subprocess.CalledProcessError(done.returncode, done.args, done.stdout, done.stderr)
-    with open(os.path.join(sim, "truth_pings.csv")) as f:
+    with open(truth_table) as f:
         truth_pings = list(csv.DictReader(f))
     hidden = "ring-down" in done.stderr  # the inspection's own warning: the wall is inside it
-    return score(meta, read_sections(out), read_defects(out), truth_pings, hidden), meta
+    return score(meta, read_sections(out), read_defects(out), truth_pings, hidden)
+
+
+def run_case(pipescan, work, case, rng, extra):
+    text, meta = scenario(case, rng)
+    folder = os.path.join(work, f"case_{case:02d}")
+    sim = simulate(pipescan, folder, text)
+    return inspect_and_score(pipescan, sim, os.path.join(folder, "inspect"), sim, meta, extra), meta
 
 
 def fmt(v):
