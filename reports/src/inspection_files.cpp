@@ -51,7 +51,12 @@ json defect_json(const core::Defect& d) {
           {"start_sd_m", d.start_sd_m},
           {"end_sd_m", d.end_sd_m},
           {"clock_sd_h", d.clock_sd_h},
-          {"margin_sigmas", d.margin_sigmas}};
+          {"margin_sigmas", d.margin_sigmas},
+          {"height_m", d.height_m},
+          {"height_pct", d.height_pct},
+          {"height_sd_pct", d.height_sd_pct},
+          {"volume_m3", d.volume_m3},
+          {"volume_sd_m3", d.volume_sd_m3}};
 }
 
 json defects_json(const InspectionResult& r) {
@@ -138,7 +143,9 @@ io::Result<void> write_sections_csv(const std::filesystem::path& file, const Ins
            "max_inward_deviation_m,max_inward_clock,"
            "d_mean_sd_m,d_min_sd_m,d_max_sd_m,ovality_sd_pct,deflection_sd_pct,area_loss_sd_pct,"
            "max_inward_deviation_sd_m,"
-           "constricted,elliptical,inward_bulge,reliable,reasons\n";
+           "deposit_height_m,deposit_height_pct,deposit_area_m2,flow_area_m2,flow_area_pct,"
+           "deposit_height_sd_m,flow_area_sd_pct,"
+           "constricted,elliptical,inward_bulge,deposit,reliable,reasons\n";
     for (const auto& s : r.sections) {
       const core::SectionFit& f = s.fit;
       if (f.t_end_s < window.from_s || f.t_start_s > window.to_s) continue;
@@ -154,8 +161,12 @@ io::Result<void> write_sections_csv(const std::filesystem::path& file, const Ins
           << fixed(f.sd.d_mean_m, 4) << ',' << fixed(f.sd.d_min_m, 4) << ',' << fixed(f.sd.d_max_m, 4) << ','
           << fixed(f.sd.ovality_pct, 2) << ',' << fixed(f.sd.deflection_pct, 2) << ','
           << fixed(f.sd.area_loss_pct, 2) << ',' << fixed(f.sd.max_inward_deviation_m, 4) << ','
-          << int{s.verdict.constricted} << ',' << int{s.verdict.elliptical} << ','
-          << int{s.verdict.inward_bulge} << ',' << int{f.reliable()} << ',' << f.reasons() << '\n';
+          << fixed(f.deposit_height_m, 4) << ',' << fixed(f.deposit_height_pct, 2) << ','
+          << fixed(f.deposit_area_m2, 5) << ',' << fixed(f.flow_area_m2, 5) << ','
+          << fixed(f.flow_area_pct, 2) << ',' << fixed(f.sd.deposit_height_m, 4) << ','
+          << fixed(f.sd.flow_area_pct, 2) << ',' << int{s.verdict.constricted} << ','
+          << int{s.verdict.elliptical} << ',' << int{s.verdict.inward_bulge} << ',' << int{s.verdict.deposit}
+          << ',' << int{f.reliable()} << ',' << f.reasons() << '\n';
     }
   });
 }
@@ -186,15 +197,16 @@ io::Result<void> write_defects_files(const std::filesystem::path& csv, const std
     out << "# pipescan defects of " << r.id << "; station source: " << r.station_source << "\n";
     out << "type,code,start_m,end_m,max_station_m,max_value,value_name,clock,clock_opposite,severity,"
            "max_deflection_pct,max_area_loss_pct,sections,status,max_value_sd,start_sd_m,end_sd_m,clock_sd_h,"
-           "margin_sigmas\n";
+           "margin_sigmas,height_m,height_pct,height_sd_pct,volume_m3,volume_sd_m3\n";
     for (const auto& d : r.defects) {
       out << core::to_string(d.kind) << ',' << core::pacp_code(d.kind) << ',' << fixed(d.start_m, 3) << ','
           << fixed(d.end_m, 3) << ',' << fixed(d.max_station_m, 3) << ',' << fixed(d.max_value, 2) << ','
           << core::value_name(d.kind) << ',' << d.clock << ',' << d.clock_opposite << ',' << d.severity << ','
           << fixed(d.max_deflection_pct, 2) << ',' << fixed(d.max_area_loss_pct, 2) << ',' << d.sections
           << ',' << core::status(d) << ',' << fixed(d.max_value_sd, 2) << ',' << fixed(d.start_sd_m, 3) << ','
-          << fixed(d.end_sd_m, 3) << ',' << fixed(d.clock_sd_h, 1) << ',' << fixed(d.margin_sigmas, 1)
-          << '\n';
+          << fixed(d.end_sd_m, 3) << ',' << fixed(d.clock_sd_h, 1) << ',' << fixed(d.margin_sigmas, 1) << ','
+          << fixed(d.height_m, 4) << ',' << fixed(d.height_pct, 2) << ',' << fixed(d.height_sd_pct, 2) << ','
+          << fixed(d.volume_m3, 4) << ',' << fixed(d.volume_sd_m3, 4) << '\n';
     }
   });
   if (!written) return written;

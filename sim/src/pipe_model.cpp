@@ -69,13 +69,15 @@ std::string to_string(DefectType type) {
       return "corrugation";
     case DefectType::Bend:
       return "bend";
+    case DefectType::Deposit:
+      return "deposit";
   }
   return "unknown";
 }
 
 bool parse(std::string_view text, DefectType& type) {
   for (DefectType t : {DefectType::Dent, DefectType::Constriction, DefectType::Ellipse,
-                       DefectType::Corrugation, DefectType::Bend}) {
+                       DefectType::Corrugation, DefectType::Bend, DefectType::Deposit}) {
     if (text == to_string(t)) {
       type = t;
       return true;
@@ -148,6 +150,15 @@ std::vector<std::string> validate(const PipeOptions& o) {
       e.push_back(rule(p + "lateral_offset_m", b.lateral_offset_m,
                        "bend too sharp: 1.875 * offset / (end_m - start_m) must be <= 0.06"));
   }
+  for (std::size_t i = 0; i < o.deposit.size(); ++i) {
+    const DepositOptions& d = o.deposit[i];
+    const std::string p = "DepositOptions[" + std::to_string(i) + "]::";
+    if (!(d.end_m > d.start_m)) e.push_back(rule(p + "end_m", d.end_m, "must be > start_m"));
+    if (!(d.ramp_m >= 0.0 && d.ramp_m <= 0.5 * (d.end_m - d.start_m)))
+      e.push_back(rule(p + "ramp_m", d.ramp_m, "must be in [0, (end_m - start_m) / 2]"));
+    if (!(d.height_m > 0.0 && d.height_m < o.radius_m))
+      e.push_back(rule(p + "height_m", d.height_m, "must be in (0, radius_m)"));
+  }
   return e;
 }
 
@@ -171,11 +182,30 @@ PipeModel::PipeModel(const PipeOptions& options) : options_(options) {
     defects_.push_back(
         {DefectType::Bend, b.start_m, b.end_m, std::hypot(b.lateral_offset_m, b.vertical_offset_m), clock});
   }
+  for (const DepositOptions& d : options_.deposit)
+    defects_.push_back({DefectType::Deposit, d.start_m, d.end_m, d.height_m, 6.0});
   std::stable_sort(defects_.begin(), defects_.end(),
                    [](const Defect& a, const Defect& b) { return a.start_m < b.start_m; });
 }
 
 double PipeModel::wall_radius_m(double s, double clock_rad) const {
+  const double r = pipe_radius_m(s, clock_rad);
+  const double h = deposit_height_m(s);
+  const double down = -std::cos(clock_rad);  // the direction's downward component
+  if (h <= 0.0 || down <= 0.0) return r;
+  // The top is level, h above the lowest wall point (6 o'clock's radius below the axis).
+  const double top_below_axis_m = pipe_radius_m(s, kPi) - h;
+  return std::min(r, top_below_axis_m / down);
+}
+
+double PipeModel::deposit_height_m(double s) const {
+  double h = 0.0;
+  for (const DepositOptions& d : options_.deposit)
+    h = std::max(h, d.height_m * plateau(s, d.start_m, d.end_m, d.ramp_m));
+  return h;
+}
+
+double PipeModel::pipe_radius_m(double s, double clock_rad) const {
   double r = options_.radius_m;
   for (const EllipseOptions& c : options_.ellipse) {
     const double w = plateau(s, c.start_m, c.end_m, c.ramp_m);

@@ -6,14 +6,14 @@
 
 #include "detail/option_fields.h"
 #include "pipescan/sim/emulator/world_config.h"
-#include "pipescan/sim/emulator/world_config.h"
 
 namespace pipescan::sim {
 
 namespace {
 
 // Keys of [sim.pipe] that are arrays of tables, read element by element (not unknown keys).
-constexpr const char* kDeformationKeys[] = {"dent", "constriction", "ellipse", "corrugation", "bend"};
+constexpr const char* kDeformationKeys[] = {"dent",        "constriction", "ellipse",
+                                            "corrugation", "bend",         "deposit"};
 
 template <class T>
 void read_section(const io::ConfigFile& config, const std::string& name, T& options,

@@ -183,6 +183,34 @@ TEST(PipeModel, BendMovesTheCentrelineSmoothlyAndTheWallWithIt) {
   EXPECT_NEAR(pipe.defects()[0].magnitude, std::hypot(0.3, 0.1), 1e-12);
 }
 
+TEST(PipeModel, DepositIsALevelTopThatTheDownwardRaysMeet) {
+  PipeOptions o;
+  o.radius_m = 0.3;
+  o.deposit.push_back({.start_m = 4.0, .end_m = 10.0, .ramp_m = 0.5, .height_m = 0.09});
+  const PipeModel pipe(o);
+  const double top_z = -(0.3 - 0.09);
+  // Every direction below the chord's ends meets the level top; the others the round wall.
+  const double half_chord_rad = std::acos(0.21 / 0.3);
+  for (double off : {0.0, 0.3, -0.5, 0.7}) {
+    const double clock = kPi + off;
+    const double r = pipe.wall_radius_m(7.0, clock);
+    EXPECT_NEAR(r * std::cos(clock), top_z, 1e-12) << off;
+    EXPECT_NEAR(pipe.pipe_radius_m(7.0, clock), 0.3, 1e-12);
+  }
+  EXPECT_NEAR(pipe.wall_radius_m(7.0, kPi + half_chord_rad + 0.05), 0.3, 1e-12);
+  EXPECT_NEAR(pipe.wall_radius_m(7.0, 0.0), 0.3, 1e-12);
+  EXPECT_NEAR(pipe.wall_radius_m(3.9, kPi), 0.3, 1e-12);   // before the deposit
+  EXPECT_NEAR(pipe.deposit_height_m(4.25), 0.045, 1e-12);  // half-way up the ramp
+  // The echosounder's ray straight down from the axis ends on the top.
+  const auto hit = pipe.intersect({0.0, 7.0, 0.0}, {0.0, 0.0, -1.0}, 2.0);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_NEAR(hit->range_m, 0.21, kRayTolerance_m);
+  EXPECT_NEAR(hit->normal.z(), -1.0, 1e-6);  // out of the water: into the deposit
+  ASSERT_EQ(pipe.defects().size(), 1u);
+  EXPECT_EQ(pipe.defects()[0].type, DefectType::Deposit);
+  EXPECT_DOUBLE_EQ(pipe.defects()[0].magnitude, 0.09);
+}
+
 TEST(PipeModel, DefectsAreSortedByStartStation) {
   PipeOptions o;
   o.constriction.push_back({.start_m = 20.0, .end_m = 22.0, .ramp_m = 0.5, .radius_loss_fraction = 0.1});

@@ -16,6 +16,8 @@ QString kind_label(core::DefectKind kind) {
       return QObject::tr("dent");
     case core::DefectKind::InsideNotMeasured:
       return QObject::tr("not measured");
+    case core::DefectKind::Deposit:
+      return QObject::tr("settled deposit");
   }
   return {};
 }

@@ -67,6 +67,8 @@ std::string_view to_string(DefectKind kind) {
       return "deformation_inward_bulge";
     case DefectKind::InsideNotMeasured:
       return "wall_inside_not_measured";
+    case DefectKind::Deposit:
+      return "deposit_settled";
   }
   return "unknown";
 }
@@ -81,6 +83,8 @@ std::string_view pacp_code(DefectKind kind) {
       return "DFBI";
     case DefectKind::InsideNotMeasured:
       return "";
+    case DefectKind::Deposit:
+      return "DSZ";
   }
   return "";
 }
@@ -95,6 +99,8 @@ std::string_view value_name(DefectKind kind) {
       return "local_deflection_pct";
     case DefectKind::InsideNotMeasured:
       return "median_radius_loss_pct";
+    case DefectKind::Deposit:
+      return "deposit_area_pct";
   }
   return "";
 }
@@ -129,6 +135,14 @@ std::vector<std::string> validate(const DefectDetectorOptions& o) {
     add_error(e, "DefectDetectorOptions", "merge_gap_m", o.merge_gap_m, "must be >= 0");
   if (!(o.flag_margin_sigmas >= 0.0))
     add_error(e, "DefectDetectorOptions", "flag_margin_sigmas", o.flag_margin_sigmas, "must be >= 0");
+  if (!(o.deposit_min_height_pct > 0.0))
+    add_error(e, "DefectDetectorOptions", "deposit_min_height_pct", o.deposit_min_height_pct, "must be > 0");
+  if (!(o.deposit_merge_gap_m >= 0.0))
+    add_error(e, "DefectDetectorOptions", "deposit_merge_gap_m", o.deposit_merge_gap_m, "must be >= 0");
+  if (!(o.deposit_edge_m >= 0.0))
+    add_error(e, "DefectDetectorOptions", "deposit_edge_m", o.deposit_edge_m, "must be >= 0");
+  if (!(o.deposit_min_length_m >= 0.0))
+    add_error(e, "DefectDetectorOptions", "deposit_min_length_m", o.deposit_min_length_m, "must be >= 0");
   for (std::size_t i = 1; i < o.grade_limits_pct.size(); ++i)
     if (!(o.grade_limits_pct[i] > o.grade_limits_pct[i - 1]))
       add_error(e, "DefectDetectorOptions", "grade_limits_pct", o.grade_limits_pct[i], "must be increasing");
@@ -146,8 +160,11 @@ std::string describe_rules(const DefectDetectorOptions& o) {
       << " head turns of pipe); deformation_inward_bulge (DFBI): two neighbouring points inside the "
          "section's shape by >= max("
       << o.inward_min_depth_pct << " % of D_base, " << o.inward_noise_sigmas << " sigma); merged within "
-      << o.merge_gap_m
-      << " m of the last section's span; wall_inside_not_measured: sections too thin in "
+      << o.merge_gap_m << " m of the last section's span; deposit_settled (DSZ): a level deposit top >= "
+      << o.deposit_min_height_pct << " % of D_nominal high, length >= " << o.deposit_min_length_m
+      << " m, merged within " << o.deposit_merge_gap_m
+      << " m, graded by the cross-section it takes; wall flags at the invert within " << o.deposit_edge_m
+      << " m of a deposit are its ends; wall_inside_not_measured: sections too thin in "
          "coverage to fit whose points' median radius is inside the base by the constriction's area loss; "
          "severity 1..5 at "
       << o.grade_limits_pct[0] << "/" << o.grade_limits_pct[1] << "/" << o.grade_limits_pct[2] << "/"
@@ -163,7 +180,7 @@ DefectDetector::DefectDetector(const DefectDetectorOptions& options) : options_(
 }
 
 void DefectDetector::reset() {
-  state_.runs = {};
+  state_ = {};
   closed_count_ = 0;
 }
 
@@ -189,6 +206,7 @@ SectionVerdict DefectDetector::judge(const SectionFit& f) const {
     return v;
   }
   v.inward_bulge = f.inward_depth_m >= inward_threshold_m(f);
+  v.deposit = f.deposit && f.deposit_height_pct >= options_.deposit_min_height_pct;
 
   if (f.ellipse_ok && f.ovality_pct >= options_.elliptical_ovality_pct) {
     const double r_mean = 0.5 * f.d_mean_m;
@@ -257,6 +275,14 @@ DefectDetector::Measure DefectDetector::measure(DefectKind kind, const SectionFi
       m.value = 100.0 * (1.0 - 2.0 * f.points_median_radius_m / f.base.diameter_m);
       m.margin_sigmas = kUnboundedMargin;  // a stretch not measured is always said
       break;
+    case DefectKind::Deposit: {
+      m.value = f.deposit_area_pct;
+      m.sd = f.sd.deposit_area_pct;
+      m.clock = 6;
+      m.margin_sigmas =
+          margin(f.deposit_height_pct, options_.deposit_min_height_pct, f.sd.deposit_height_pct);
+      break;
+    }
   }
   return m;
 }
@@ -264,7 +290,7 @@ DefectDetector::Measure DefectDetector::measure(DefectKind kind, const SectionFi
 void DefectDetector::extend(DefectKind kind, const SectionFit& f) {
   Run& run = state_.runs[slot(kind)];
   const double station = kind == DefectKind::InwardBulge ? f.inward_station_m : f.station_m;
-  if (run.open && span_gap_m(run, f) > options_.merge_gap_m) close(kind);
+  if (run.open && span_gap_m(run, f) > merge_gap_m(kind)) close(kind);
   const Measure m = measure(kind, f);
   const double span = std::abs(f.station_end_m - f.station_start_m);
   Defect& d = run.defect;
@@ -277,6 +303,9 @@ void DefectDetector::extend(DefectKind kind, const SectionFit& f) {
     d.margin_sigmas = -kUnboundedMargin;
     run.span_sum_m = 0.0;
     run.first_span_m = span;
+    run.volume_var_m6 = 0.0;
+    run.height_sum_m = run.height_sum_pct = run.height_sd_sum_pct = 0.0;
+    run.first_area_m2 = f.deposit_area_m2;
   }
   d.start_m = std::min(d.start_m, station);
   d.end_m = std::max(d.end_m, station);
@@ -295,6 +324,25 @@ void DefectDetector::extend(DefectKind kind, const SectionFit& f) {
   run.last_start_m = std::min(f.station_start_m, f.station_end_m);
   run.last_end_m = std::max(f.station_start_m, f.station_end_m);
   run.span_sum_m += run.last_end_m - run.last_start_m;
+  if (kind == DefectKind::Deposit) add_deposit(run, f);
+}
+
+// The deposit's height and its volume: the trapezoid of the areas from the run's previous section.
+void DefectDetector::add_deposit(Run& run, const SectionFit& f) {
+  Defect& d = run.defect;
+  run.height_sum_m += f.deposit_height_m;
+  run.height_sum_pct += f.deposit_height_pct;
+  run.height_sd_sum_pct += f.sd.deposit_height_pct;
+  if (d.sections > 1) {
+    const double step_m = std::max(0.0, f.station_m - run.last_station_m);
+    d.volume_m3 += 0.5 * (f.deposit_area_m2 + run.last_area_m2) * step_m;
+    // Sections a quarter turn apart share their points: their errors add, not in quadrature.
+    const double sd = 0.5 * (f.sd.deposit_area_m2 + run.last_area_sd_m2) * step_m;
+    run.volume_var_m6 += sd * sd;
+  }
+  run.last_station_m = f.station_m;
+  run.last_area_m2 = f.deposit_area_m2;
+  run.last_area_sd_m2 = f.sd.deposit_area_m2;
 }
 
 void DefectDetector::close(DefectKind kind) {
@@ -306,6 +354,7 @@ void DefectDetector::close(DefectKind kind) {
   const double min_length =
       kind == DefectKind::Constriction || kind == DefectKind::InsideNotMeasured
           ? options_.constriction_min_length_m
+      : kind == DefectKind::Deposit ? options_.deposit_min_length_m
       : kind == DefectKind::Elliptical
           ? std::max(options_.elliptical_min_length_m, options_.elliptical_min_turns * turn_m)
           : 0.0;
@@ -313,30 +362,104 @@ void DefectDetector::close(DefectKind kind) {
   // An end lies somewhere within the helix pitch of the section that found it.
   d.start_sd_m = kUniformSdPerWidth * run.first_span_m;
   d.end_sd_m = kUniformSdPerWidth * (run.last_end_m - run.last_start_m);
+  if (kind == DefectKind::Deposit) close_deposit(run, d);
   d.possible = d.margin_sigmas < options_.flag_margin_sigmas;
   d.severity = d.possible ? 0 : grade(d.max_value);
+  publish(d);
+}
+
+double DefectDetector::merge_gap_m(DefectKind kind) const {
+  return kind == DefectKind::Deposit ? options_.deposit_merge_gap_m : options_.merge_gap_m;
+}
+
+bool DefectDetector::at_invert(const Defect& d) const {
+  auto near_six = [](int hour) { return hour >= 5 && hour <= 7; };
+  switch (d.kind) {
+    case DefectKind::Constriction:
+    case DefectKind::InwardBulge:
+      return near_six(d.clock);
+    case DefectKind::Elliptical:
+      return near_six(d.clock) || near_six(d.clock_opposite);
+    case DefectKind::InsideNotMeasured:
+      return true;
+    case DefectKind::Deposit:
+      return false;
+  }
+  return false;
+}
+
+void DefectDetector::publish(const Defect& d) {
+  if (d.kind == DefectKind::Deposit) {
+    drop_explained(d);
+    state_.deposit_seen = true;
+    state_.deposit_end_m = std::max(state_.deposit_end_m, d.end_m);
+  } else if (at_invert(d)) {
+    if (state_.deposit_seen && d.start_m <= state_.deposit_end_m + options_.deposit_edge_m) return;
+    for (HeldDefect& h : state_.held)
+      if (!h.held) {
+        h = {d, true};
+        return;
+      }
+  }
   if (closed_count_ < closed_.size()) closed_[closed_count_++] = d;
+}
+
+void DefectDetector::drop_explained(const Defect& deposit) {
+  for (HeldDefect& h : state_.held)
+    if (h.held && h.defect.end_m >= deposit.start_m - options_.deposit_edge_m &&
+        h.defect.start_m <= deposit.end_m + options_.deposit_edge_m)
+      h.held = false;
+}
+
+void DefectDetector::release_held(double station_m, bool all) {
+  const Run& deposit = state_.runs[slot(DefectKind::Deposit)];
+  for (HeldDefect& h : state_.held) {
+    if (!h.held) continue;
+    const double decided_m = h.defect.end_m + options_.deposit_edge_m;
+    const bool deposit_may_explain = deposit.open && deposit.defect.start_m <= decided_m;
+    if (!all && (station_m <= decided_m || deposit_may_explain)) continue;
+    h.held = false;
+    if (closed_count_ < closed_.size()) closed_[closed_count_++] = h.defect;
+  }
+}
+
+// The volume's ends: half a section step of the end sections' areas beyond the first and last.
+void DefectDetector::close_deposit(const Run& run, Defect& d) const {
+  const double step_m = d.sections > 1 ? (d.end_m - d.start_m) / static_cast<double>(d.sections - 1) : 0.0;
+  d.volume_m3 += 0.5 * step_m * (run.last_area_m2 + run.first_area_m2);
+  const double overlap = step_m > 0.0 ? std::max(1.0, run.first_span_m / step_m) : 1.0;
+  d.volume_sd_m3 = std::sqrt(run.volume_var_m6 * overlap);
+  // The mean height; its sd is a section's over the independent turns it averages.
+  const double n = static_cast<double>(d.sections);
+  d.height_m = run.height_sum_m / n;
+  d.height_pct = run.height_sum_pct / n;
+  d.height_sd_pct = run.height_sd_sum_pct / n / std::sqrt(std::max(1.0, n / overlap));
 }
 
 std::span<const Defect> DefectDetector::update(const SectionFit& fit, SectionVerdict* verdict) {
   closed_count_ = 0;
   const SectionVerdict v = judge(fit);
   if (verdict) *verdict = v;
-  const bool flagged[kDefectKinds] = {v.constricted, v.elliptical, v.inward_bulge, v.inside_not_measured};
-  for (std::size_t k = 0; k < kDefectKinds; ++k) {
+  const bool flagged[kDefectKinds] = {v.constricted, v.elliptical, v.inward_bulge, v.inside_not_measured,
+                                      v.deposit};
+  // The deposit first, so that a wall flag closing with this section sees it open.
+  for (std::size_t k :
+       {slot(DefectKind::Deposit), std::size_t{0}, std::size_t{1}, std::size_t{2}, std::size_t{3}}) {
     const auto kind = static_cast<DefectKind>(k);
     if (flagged[k]) {
       extend(kind, fit);
-    } else if (state_.runs[k].open && span_gap_m(state_.runs[k], fit) > options_.merge_gap_m) {
+    } else if (state_.runs[k].open && span_gap_m(state_.runs[k], fit) > merge_gap_m(kind)) {
       close(kind);
     }
   }
+  release_held(fit.station_m, false);
   return {closed_.data(), closed_count_};
 }
 
 std::span<const Defect> DefectDetector::finish() {
   closed_count_ = 0;
   for (std::size_t k = 0; k < kDefectKinds; ++k) close(static_cast<DefectKind>(k));
+  release_held(0.0, true);
   return {closed_.data(), closed_count_};
 }
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "fit_statistics.h"
 #include "harmonics.h"
 #include "pipescan/core/options_check.h"
 
@@ -16,9 +17,11 @@ namespace pipescan::core {
 namespace {
 
 using detail::add_error;
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-// 1.4826 MAD is the standard deviation of Gaussian noise.
-constexpr double kMadToSigma = 1.4826;
+using detail::clock_of;
+using detail::kTwoPi;
+using detail::median;
+using detail::robust_scale;
+using detail::tukey;
 // Ridge on the taper g (m/m), as if the window spanned 1 cm of station: keeps g defined when the
 // vehicle hovers, and negligible once it moves a few centimetres per turn.
 constexpr double kTaperRidge_m2 = 1e-4;
@@ -38,41 +41,6 @@ constexpr double kMaxCentreShiftFraction = 0.5;  // centre within 0.5 r of the c
 constexpr double kSingularConicDeterminant = 1e-300;
 // Noise part of E[(a - b)^2]: 16 sigma^2 / N (axis_diameters).
 constexpr double kAxisNoiseFactor = 16.0;
-
-double clock_of(const Eigen::Vector2d& d) {
-  double a = std::atan2(d.x(), d.y());
-  if (a < 0.0) a += kTwoPi;
-  return a;
-}
-
-// Median of values[0..n) using scratch (n entries); n > 0.
-double median(const double* values, std::size_t n, double* scratch) {
-  std::copy(values, values + n, scratch);
-  std::nth_element(scratch, scratch + n / 2, scratch + n);
-  double m = scratch[n / 2];
-  if (n % 2 == 0) m = 0.5 * (m + *std::max_element(scratch, scratch + n / 2));
-  return m;
-}
-
-// Robust scale 1.4826 MAD of residuals with weight > 0 (all when none has), floored.
-double robust_scale(const double* r, const double* w, std::size_t n, double* scratch, double floor_m) {
-  std::size_t m = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (!w || w[i] > 0.0) scratch[m++] = r[i];
-  if (m == 0) return floor_m;
-  std::nth_element(scratch, scratch + m / 2, scratch + m);
-  const double med = scratch[m / 2];
-  for (std::size_t i = 0; i < m; ++i) scratch[i] = std::abs(scratch[i] - med);
-  std::nth_element(scratch, scratch + m / 2, scratch + m);
-  return std::max(kMadToSigma * scratch[m / 2], floor_m);
-}
-
-double tukey(double r, double c_scale) {
-  const double u = r / c_scale;
-  if (std::abs(u) >= 1.0) return 0.0;
-  const double v = 1.0 - u * u;
-  return v * v;
-}
 
 constexpr std::pair<std::string_view, std::string_view> kConventions[] = {
     {"station_m", "mean station of the section's wall points (StationSource named in the output)"},
@@ -132,6 +100,21 @@ std::vector<std::string> validate(const SectionFitOptions& o) {
     add_error(e, "SectionFitOptions", "max_residual_fraction", o.max_residual_fraction, "must be > 0");
   if (!(o.min_inlier_fraction > 0.0 && o.min_inlier_fraction <= 1.0))
     add_error(e, "SectionFitOptions", "min_inlier_fraction", o.min_inlier_fraction, "must be in (0, 1]");
+  if (!(o.deposit_sector_half_angle_rad > 0.0 && o.deposit_sector_half_angle_rad < 0.5 * std::numbers::pi))
+    add_error(e, "SectionFitOptions", "deposit_sector_half_angle_rad", o.deposit_sector_half_angle_rad,
+              "must be in (0, pi / 2)");
+  if (!(o.deposit_min_points >= 3))
+    add_error(e, "SectionFitOptions", "deposit_min_points", o.deposit_min_points, "must be >= 3");
+  if (!(o.deposit_flatness_sigmas > 0.0))
+    add_error(e, "SectionFitOptions", "deposit_flatness_sigmas", o.deposit_flatness_sigmas, "must be > 0");
+  if (!(o.deposit_min_cover > 0.0 && o.deposit_min_cover <= 1.0))
+    add_error(e, "SectionFitOptions", "deposit_min_cover", o.deposit_min_cover, "must be in (0, 1]");
+  if (!(o.deposit_min_height_fraction > 0.0 && o.deposit_min_height_fraction < 1.0))
+    add_error(e, "SectionFitOptions", "deposit_min_height_fraction", o.deposit_min_height_fraction,
+              "must be in (0, 1)");
+  if (!(o.deposit_min_height_sigmas >= 0.0))
+    add_error(e, "SectionFitOptions", "deposit_min_height_sigmas", o.deposit_min_height_sigmas,
+              "must be >= 0");
   return e;
 }
 
@@ -276,6 +259,20 @@ void apply_base_uncertainty(SectionFit& f, const SectionBase& base) {
   f.sd.max_inward_deviation_m = std::hypot(f.sd.profile_radius_m, 0.5 * base.diameter_sd_m);
 }
 
+// The deposit's height and the free area against the nominal section.
+void apply_nominal_capacity(SectionFit& f, const SectionBase& base) {
+  if (!(f.d_nominal_m > 0.0)) return;
+  f.deposit_height_pct = 100.0 * f.deposit_height_m / f.d_nominal_m;
+  f.sd.deposit_height_pct = 100.0 * f.sd.deposit_height_m / f.d_nominal_m;
+  if (!(base.diameter_m > 0.0 && base.area_m2 > 0.0)) return;
+  const double ratio = f.d_nominal_m / base.diameter_m;
+  const double nominal_area_m2 = base.area_m2 * ratio * ratio;
+  f.flow_area_pct = 100.0 * f.flow_area_m2 / nominal_area_m2;
+  f.sd.flow_area_pct = 100.0 * std::hypot(f.sd.area_m2, f.sd.deposit_area_m2) / nominal_area_m2;
+  f.deposit_area_pct = 100.0 * f.deposit_area_m2 / nominal_area_m2;
+  f.sd.deposit_area_pct = 100.0 * f.sd.deposit_area_m2 / nominal_area_m2;
+}
+
 }  // namespace
 
 void apply_base(SectionFit& f, const SectionBase& base, std::optional<double> nominal_diameter_m) {
@@ -283,10 +280,13 @@ void apply_base(SectionFit& f, const SectionBase& base, std::optional<double> no
   f.d_nominal_m = nominal_diameter_m.value_or(base.diameter_m);
   f.out_of_roundness_pct = f.deflection_pct = f.area_loss_pct = 0.0;
   f.sd.deflection_pct = f.sd.area_loss_pct = f.sd.max_inward_deviation_m = 0.0;
+  f.deposit_height_pct = f.flow_area_pct = f.deposit_area_pct = 0.0;
+  f.sd.deposit_height_pct = f.sd.flow_area_pct = f.sd.deposit_area_pct = 0.0;
   f.max_inward_deviation_m = f.max_inward_clock_rad = 0.0;
   std::fill(f.deviation_m.begin(), f.deviation_m.end(), 0.0);
   if (!f.fitted) return;
   if (f.d_nominal_m > 0.0) f.out_of_roundness_pct = 100.0 * (f.d_max_m - f.d_min_m) / f.d_nominal_m;
+  apply_nominal_capacity(f, base);
   if (!(base.diameter_m > 0.0)) return;
   f.deflection_pct = 100.0 * (base.diameter_m - f.d_min_m) / base.diameter_m;
   if (base.area_m2 > 0.0) f.area_loss_pct = 100.0 * (base.area_m2 - f.area_m2) / base.area_m2;
@@ -426,16 +426,7 @@ SectionFit SectionFitter::fit(const Section& section, const SectionBase& base) {
     apply_base(result, base, options_.nominal_diameter_m);
     return result;
   }
-  std::fill_n(excluded_.begin(), point_count, false);
-  std::optional<ShapeFit> fitted = fit_shape(section);
-  if (fitted && exclude_dent(Shape(fitted->ellipse.ellipse, fitted->circle), point_count)) {
-    std::optional<ShapeFit> refit = fit_shape(section);
-    if (!refit) {  // the rest cannot hold the shape: keep the first fit
-      std::fill_n(excluded_.begin(), point_count, false);
-      refit = fit_shape(section);
-    }
-    fitted = refit;
-  }
+  std::optional<ShapeFit> fitted = fit_without_features(section);
   if (!fitted) {
     result.flags |= static_cast<SectionFlags>(SectionFlag::FitFailed);
     apply_base(result, base, options_.nominal_diameter_m);
@@ -460,15 +451,50 @@ SectionFit SectionFitter::fit(const Section& section, const SectionBase& base) {
     return result;
   }
   resample_profile(section, shape, profile_count, result);
+  result.deposit = std::any_of(deposit_.begin(), deposit_.begin() + static_cast<std::ptrdiff_t>(point_count),
+                               [](bool d) { return d; });
+  const double top_sd_m = result.deposit ? measure_deposit(shape, point_count, result) : 0.0;
   profile_diameters(options_.bins, result);
   axis_diameters(shape.ellipse, options_.debias_axes, result);
   measure_dent(section, shape, profile_count, result);
   result.sd = propagate_uncertainty({section, {order_.data(), profile_count}, angle_, shape.centre_m},
                                     result.residual_sigma_m, scratch_, gain_);
+  if (result.deposit) {
+    result.deposit_area_m2 = std::max(0.0, result.area_m2 - result.flow_area_m2);
+    deposit_uncertainty(top_sd_m, result);
+  } else {
+    result.flow_area_m2 = result.area_m2;
+  }
   flag_reliability(circle->radius_m, point_count, result);
   result.fitted = true;
   apply_base(result, base, options_.nominal_diameter_m);
   return result;
+}
+
+std::optional<SectionFitter::ShapeFit> SectionFitter::fit_without_features(const Section& section) {
+  const std::size_t point_count = section.point_count;
+  std::fill_n(excluded_.begin(), point_count, false);
+  std::fill_n(deposit_.begin(), point_count, false);
+  // Fit without the points just excluded; when the rest cannot hold the shape, undo that exclusion
+  // and fit again (the scratch arrays follow the last fit).
+  auto fit_or_undo = [&](auto undo) {
+    std::optional<ShapeFit> without = fit_shape(section);
+    if (without) return without;
+    undo();
+    return fit_shape(section);
+  };
+  std::optional<ShapeFit> fitted;
+  if (options_.find_deposits && find_deposit(section)) {
+    fitted = fit_or_undo([&] {
+      std::fill_n(deposit_.begin(), point_count, false);
+      std::fill_n(excluded_.begin(), point_count, false);
+    });
+  } else {
+    fitted = fit_shape(section);
+  }
+  if (fitted && exclude_dent(Shape(fitted->ellipse.ellipse, fitted->circle), point_count))
+    fitted = fit_or_undo([&] { std::copy_n(deposit_.begin(), point_count, excluded_.begin()); });
+  return fitted;
 }
 
 std::optional<SectionFitter::ShapeFit> SectionFitter::fit_shape(const Section& section) {
@@ -488,7 +514,7 @@ bool SectionFitter::exclude_dent(const Shape& shape, std::size_t point_count) {
   double* residual = residual_.data();
   for (std::size_t i = 0; i < point_count; ++i) {
     const Eigen::Vector2d d = xy_[i] - shape.centre_m;
-    residual[i] = d.norm() - shape.radius_toward(d);
+    residual[i] = deposit_[i] ? 0.0 : d.norm() - shape.radius_toward(d);
     angle_[i] = clock_of(d);
     order_[i] = i;
   }
@@ -784,7 +810,8 @@ void SectionFitter::measure_dent(const Section& section, const Shape& shape, std
                                  SectionFit& result) {
   for (std::size_t q = 0; q < count; ++q) {
     const std::size_t a = order_[q];
-    residual_[q] = (xy_[a] - shape.centre_m).norm() - shape.radius_toward(xy_[a] - shape.centre_m);
+    residual_[q] =
+        deposit_[a] ? 0.0 : (xy_[a] - shape.centre_m).norm() - shape.radius_toward(xy_[a] - shape.centre_m);
   }
   const std::size_t support = std::min(options_.inward_support_points, count);
   double deepest = 0.0;
@@ -810,7 +837,10 @@ void SectionFitter::flag_reliability(double radius, std::size_t point_count, Sec
   }
   if (result.residual_sigma_m > options_.max_residual_fraction * radius)
     result.flags |= static_cast<SectionFlags>(SectionFlag::HighResidual);
-  if (static_cast<double>(result.inliers) < options_.min_inlier_fraction * static_cast<double>(point_count))
+  const auto on_deposit = static_cast<std::size_t>(
+      std::count(deposit_.begin(), deposit_.begin() + static_cast<std::ptrdiff_t>(point_count), true));
+  if (static_cast<double>(result.inliers) <
+      options_.min_inlier_fraction * static_cast<double>(point_count - on_deposit))
     result.flags |= static_cast<SectionFlags>(SectionFlag::TooManyOutliers);
 }
 

@@ -9,17 +9,21 @@ namespace pipescan::core {
 
 std::string_view to_string(StationSourceKind kind) {
   switch (kind) {
-    case StationSourceKind::ConstantSpeed: return "constant_speed";
-    case StationSourceKind::KnownLength: return "known_length";
-    case StationSourceKind::Odometer: return "odometer";
-    case StationSourceKind::Truth: return "truth";
+    case StationSourceKind::ConstantSpeed:
+      return "constant_speed";
+    case StationSourceKind::KnownLength:
+      return "known_length";
+    case StationSourceKind::Odometer:
+      return "odometer";
+    case StationSourceKind::Truth:
+      return "truth";
   }
   return "unknown";
 }
 
 bool parse(std::string_view text, StationSourceKind& kind) {
-  for (auto k : {StationSourceKind::ConstantSpeed, StationSourceKind::KnownLength, StationSourceKind::Odometer,
-                 StationSourceKind::Truth}) {
+  for (auto k : {StationSourceKind::ConstantSpeed, StationSourceKind::KnownLength,
+                 StationSourceKind::Odometer, StationSourceKind::Truth}) {
     if (text == to_string(k)) {
       kind = k;
       return true;
@@ -30,17 +34,22 @@ bool parse(std::string_view text, StationSourceKind& kind) {
 
 std::string_view to_string(StationStatus status) {
   switch (status) {
-    case StationStatus::Ok: return "ok";
-    case StationStatus::Extrapolated: return "extrapolated";
-    case StationStatus::OutsideTable: return "outside_table";
-    case StationStatus::NoData: return "no_data";
+    case StationStatus::Ok:
+      return "ok";
+    case StationStatus::Extrapolated:
+      return "extrapolated";
+    case StationStatus::OutsideTable:
+      return "outside_table";
+    case StationStatus::NoData:
+      return "no_data";
   }
   return "unknown";
 }
 
 StationSource StationSource::constant_speed(double speed_m_s, double start_time_s, double start_station_m) {
   if (!std::isfinite(speed_m_s) || !std::isfinite(start_time_s) || !std::isfinite(start_station_m))
-    throw std::invalid_argument("StationSource::constant_speed: speed, start time and start station must be finite");
+    throw std::invalid_argument(
+        "StationSource::constant_speed: speed, start time and start station must be finite");
   StationSource s;
   s.kind_ = StationSourceKind::ConstantSpeed;
   s.speed_m_s_ = speed_m_s;
@@ -52,7 +61,8 @@ StationSource StationSource::constant_speed(double speed_m_s, double start_time_
 StationSource StationSource::known_length(double length_m, double entry_time_s, double exit_time_s) {
   if (!(length_m > 0.0) || !std::isfinite(length_m) || !std::isfinite(entry_time_s) ||
       !std::isfinite(exit_time_s) || !(exit_time_s > entry_time_s))
-    throw std::invalid_argument("StationSource::known_length: need length_m > 0 and exit_time_s > entry_time_s");
+    throw std::invalid_argument(
+        "StationSource::known_length: need length_m > 0 and exit_time_s > entry_time_s");
   StationSource s;
   s.kind_ = StationSourceKind::KnownLength;
   s.length_m_ = length_m;
@@ -71,7 +81,8 @@ void check_table(const std::vector<DistanceSample>& table, const char* who) {
     }
     if (i > 0 && !(table[i].t_s > table[i - 1].t_s)) {
       std::ostringstream m;
-      m << who << ": row " << i << " t_s = " << table[i].t_s << ": must be > the previous row's " << table[i - 1].t_s;
+      m << who << ": row " << i << " t_s = " << table[i].t_s << ": must be > the previous row's "
+        << table[i - 1].t_s;
       throw std::invalid_argument(m.str());
     }
   }

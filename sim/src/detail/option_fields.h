@@ -48,6 +48,14 @@ void visit(V&& v, BendOptions& o) {
   v("vertical_offset_m", o.vertical_offset_m);
 }
 
+template <class V>
+void visit(V&& v, DepositOptions& o) {
+  v("start_m", o.start_m);
+  v("end_m", o.end_m);
+  v("ramp_m", o.ramp_m);
+  v("height_m", o.height_m);
+}
+
 // Scalars only; the deformation arrays are visited by the callers (they are arrays of tables).
 template <class V>
 void visit(V&& v, PipeOptions& o) {
@@ -181,6 +189,7 @@ void visit_deformations(F&& f, PipeOptions& o) {
   f("ellipse", o.ellipse);
   f("corrugation", o.corrugation);
   f("bend", o.bend);
+  f("deposit", o.deposit);
 }
 
 }  // namespace pipescan::sim::detail

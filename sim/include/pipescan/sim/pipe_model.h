@@ -57,6 +57,15 @@ struct BendOptions {
   double vertical_offset_m = 0.0;  // +z shift of the axis reached at end_m
 };
 
+// A settled deposit on the invert: the section below a level line (height_m above the lowest wall
+// point) is solid, with smooth ramps of its height at both ends. Ping1D and Ping360 see its top.
+struct DepositOptions {
+  double start_m = 10.0;
+  double end_m = 16.0;
+  double ramp_m = 0.5;     // length of each ramp of the height (<= half the interval)
+  double height_m = 0.09;  // in the flat middle, above the invert (0 < height < radius)
+};
+
 struct PipeOptions {
   // Nominal inner radius. Paper: 46 cm diameter pipe -> 0.23 m.
   double radius_m = 0.23;
@@ -72,10 +81,11 @@ struct PipeOptions {
   std::vector<EllipseOptions> ellipse;
   std::vector<CorrugationOptions> corrugation;
   std::vector<BendOptions> bend;
+  std::vector<DepositOptions> deposit;
 };
 std::vector<std::string> validate(const PipeOptions& options);  // empty = valid
 
-enum class DefectType { Dent, Constriction, Ellipse, Corrugation, Bend };
+enum class DefectType { Dent, Constriction, Ellipse, Corrugation, Bend, Deposit };
 std::string to_string(DefectType type);
 bool parse(std::string_view text, DefectType& type);
 
@@ -85,7 +95,7 @@ struct Defect {
   double start_m = 0.0;
   double end_m = 0.0;
   // Dent: depth (m). Constriction: radius loss fraction. Ellipse: aspect ratio. Corrugation:
-  // amplitude (m). Bend: axis displacement (m).
+  // amplitude (m). Bend: axis displacement (m). Deposit: height above the invert (m).
   double magnitude = 0.0;
   std::optional<double> clock_h;  // dent deepest point, ellipse major axis, bend direction
 };
@@ -100,8 +110,12 @@ class PipeModel {
  public:
   explicit PipeModel(const PipeOptions& options);  // throws std::invalid_argument on invalid options
 
-  // Wall distance from the axis at a station and clock angle (m).
+  // Wall distance from the axis at a station and clock angle (m): the pipe's, or a deposit's top.
   double wall_radius_m(double station_m, double clock_rad) const;
+  // The pipe's own wall, deposits left out (m).
+  double pipe_radius_m(double station_m, double clock_rad) const;
+  // Height of the deposits' top above the invert at a station (m, 0 where there is none).
+  double deposit_height_m(double station_m) const;
   // Axis position (x, z) at a station (m, world).
   Eigen::Vector2d centreline_m(double station_m) const;
   // Axis point at a station in world coordinates (x_c, s, z_c).

@@ -18,17 +18,20 @@ namespace pipescan::core {
 
 // InsideNotMeasured: sections too thin in coverage to fit whose points lie inside the base circle; the
 // stretch is flagged (where, how far) rather than dropped.
-enum class DefectKind { Constriction, Elliptical, InwardBulge, InsideNotMeasured };
-constexpr std::size_t kDefectKinds = 4;
+// Deposit: a settled deposit on the invert (the section fit's), not a deformation of the wall.
+enum class DefectKind { Constriction, Elliptical, InwardBulge, InsideNotMeasured, Deposit };
+constexpr std::size_t kDefectKinds = 5;
 
-// "constriction", "deformation_elliptical", "deformation_inward_bulge", "wall_inside_not_measured"
+// "constriction", "deformation_elliptical", "deformation_inward_bulge", "wall_inside_not_measured",
+// "deposit_settled"
 std::string_view to_string(DefectKind kind);
 // PACP code: DFE (deformed flexible, elliptical), DFBI (bulging, inverse curvature), MSC (shape/size
-// change: PACP has no deformation code for a round, uniform reduction; see docs/inspection.md); none
-// ("") for a stretch not measured.
+// change: PACP has no deformation code for a round, uniform reduction; see docs/inspection.md), DSZ
+// (settled deposit, other: a sonar does not tell the material); none ("") for a stretch not measured.
 std::string_view pacp_code(DefectKind kind);
 // The metric max_value holds: "area_loss_pct", "ovality_pct", "local_deflection_pct",
-// "median_radius_loss_pct" (100 (r_base - median point radius) / r_base).
+// "median_radius_loss_pct" (100 (r_base - median point radius) / r_base), "deposit_area_pct" (100
+// deposit area / nominal area: PACP records a deposit as the cross-section it takes).
 std::string_view value_name(DefectKind kind);
 
 struct DefectDetectorOptions {
@@ -68,6 +71,18 @@ struct DefectDetectorOptions {
   // A defect is graded only where some section exceeds its threshold by this many of its standard
   // uncertainties; a shallower one is listed as possible, ungraded (severity 0). >= 0.
   double flag_margin_sigmas = 1.0;
+  // Deposit: a section's deposit at least this high (% of D_nominal), over at least this length (m).
+  // A settled deposit lies over metres; a shorter flat run is one window's noise. > 0; >= 0.
+  double deposit_min_height_pct = 2.0;
+  double deposit_min_length_m = 0.3;
+  // Deposit sections closer than this (m) are one deposit, its volume interpolated across: a deposit
+  // lies over metres, and a window or two that missed its top does not end it. >= 0.
+  double deposit_merge_gap_m = 1.0;
+  // A wall flag at the invert (a dent at 5-7 o'clock, an oval with a vertical minor axis, a
+  // constriction deepest there) within this distance (m) of a deposit is the deposit's end, where
+  // its top slopes and the beam's footprint meets its ramp: it is dropped. So is a stretch not
+  // measured inside a deposit. >= 0.
+  double deposit_edge_m = 1.0;
 };
 
 // The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
@@ -86,6 +101,10 @@ void visit_fields(V& v, DefectDetectorOptions& o) {
   v("merge_gap_m", o.merge_gap_m);
   v("grade_limits_pct", o.grade_limits_pct);
   v("flag_margin_sigmas", o.flag_margin_sigmas);
+  v("deposit_min_height_pct", o.deposit_min_height_pct);
+  v("deposit_min_length_m", o.deposit_min_length_m);
+  v("deposit_merge_gap_m", o.deposit_merge_gap_m);
+  v("deposit_edge_m", o.deposit_edge_m);
 }
 
 std::vector<std::string> validate(const DefectDetectorOptions& options);  // empty = valid
@@ -110,6 +129,11 @@ struct Defect {
   // The largest (value - threshold) / sd over its sections; below flag_margin_sigmas: possible.
   double margin_sigmas = 0.0;
   bool possible = false;
+  // Deposit: its top's mean height over its sections (m, % of D_nominal) and its volume along the pipe
+  // (m^3, the sections' deposit areas integrated over station), with standard uncertainties. 0 for
+  // other kinds.
+  double height_m = 0.0, height_pct = 0.0, height_sd_pct = 0.0;
+  double volume_m3 = 0.0, volume_sd_m3 = 0.0;
 };
 // "flagged" or "possible".
 std::string_view status(const Defect& defect);
@@ -123,6 +147,7 @@ struct SectionVerdict {
   bool elliptical = false;
   bool inward_bulge = false;
   bool inside_not_measured = false;
+  bool deposit = false;
 };
 
 // A defect being extended, section by section, until the rule stops holding.
@@ -132,18 +157,33 @@ struct DefectRun {
   double last_start_m = 0.0, last_end_m = 0.0;  // the last flagged section's station span
   double span_sum_m = 0.0;                      // of the flagged sections' station spans
   double first_span_m = 0.0;                    // the first flagged section's station span
+  // The last flagged section's station, deposit area and its sd (the volume's trapezoid), and the
+  // sum of the squared area-sd steps.
+  double last_station_m = 0.0, last_area_m2 = 0.0, last_area_sd_m2 = 0.0;
+  double first_area_m2 = 0.0;
+  double volume_var_m6 = 0.0;
+  double height_sum_m = 0.0, height_sum_pct = 0.0, height_sd_sum_pct = 0.0;  // over its sections
 };
+// A closed wall flag at the invert, held until the sections are deposit_edge_m past it.
+struct HeldDefect {
+  Defect defect;
+  bool held = false;
+};
+constexpr std::size_t kMaxHeldDefects = 8;
 // Everything the detector remembers between sections; state() and restore() for playback seeks.
 struct DefectDetectorState {
   std::array<DefectRun, kDefectKinds> runs{};
+  std::array<HeldDefect, kMaxHeldDefects> held{};
+  bool deposit_seen = false;   // a deposit was reported
+  double deposit_end_m = 0.0;  // the last reported deposit's end
 };
 
 class DefectDetector {
  public:
   explicit DefectDetector(const DefectDetectorOptions& options = {});  // throws std::invalid_argument
   void reset();
-  // One section in (station order). Returns the defects that closed with it (at most kDefectKinds),
-  // valid until the next call. verdict, if given, receives this section's per-rule flags.
+  // One section in (station order). Returns the defects that closed with it (at most kDefectKinds +
+  // kMaxHeldDefects), valid until the next call. verdict, if given, receives this section's per-rule flags.
   std::span<const Defect> update(const SectionFit& fit, SectionVerdict* verdict = nullptr);
   // Close every open defect (end of traversal).
   std::span<const Defect> finish();
@@ -164,11 +204,22 @@ class DefectDetector {
   Measure measure(DefectKind kind, const SectionFit& fit) const;
   double inward_threshold_m(const SectionFit& fit) const;
   void extend(DefectKind kind, const SectionFit& fit);
+  void add_deposit(Run& run, const SectionFit& fit);
+  void close_deposit(const Run& run, Defect& defect) const;
+  // A closed defect out, or held while a deposit may still explain it.
+  void publish(const Defect& defect);
+  bool at_invert(const Defect& defect) const;
+  double merge_gap_m(DefectKind kind) const;
+  // A reported deposit drops the held defects within deposit_edge_m of it.
+  void drop_explained(const Defect& deposit);
+  // Held defects go out once the sections are deposit_edge_m past them and no deposit that began
+  // that near is still open (all: at the end).
+  void release_held(double station_m, bool all);
   bool inside_not_measured(const SectionFit& fit) const;
   void close(DefectKind kind);
   DefectDetectorOptions options_;
   DefectDetectorState state_;
-  std::array<Defect, kDefectKinds> closed_{};
+  std::array<Defect, kDefectKinds + kMaxHeldDefects> closed_{};
   std::size_t closed_count_ = 0;
 };
 

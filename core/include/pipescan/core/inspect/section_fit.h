@@ -68,6 +68,19 @@ struct SectionFitOptions {
   // refitted; the dent stays in the profile. > 0.
   double dent_exclusion_sigmas = 4.0;
   double dent_edge_sigmas = 1.0;
+  // A settled deposit: in the lower sector (this half-angle about 6 o'clock) of a circle fitted to the
+  // rest, at least deposit_min_points inside it that lie on one level line, rising or falling along
+  // the pipe (their vertical spread within deposit_flatness_sigmas of the wall's noise), covering
+  // deposit_min_cover of the points below that line, as high as the larger of deposit_min_height_fraction of
+  // the diameter and deposit_min_height_sigmas of the noise. Its points are left out of the shape.
+  // docs/inspection.md.
+  bool find_deposits = true;
+  double deposit_sector_half_angle_rad = 1.3;  // 75 deg: tops up to 37 % of D
+  std::size_t deposit_min_points = 4;
+  double deposit_flatness_sigmas = 3.0;
+  double deposit_min_cover = 0.7;
+  double deposit_min_height_fraction = 0.02;
+  double deposit_min_height_sigmas = 4.0;
 };
 
 // The fields as config keys (docs/formats.md): v(key, field) for each, v.table(name, nested) for a
@@ -88,6 +101,13 @@ void visit_fields(V& v, SectionFitOptions& o) {
   v("min_inlier_fraction", o.min_inlier_fraction);
   v("dent_exclusion_sigmas", o.dent_exclusion_sigmas);
   v("dent_edge_sigmas", o.dent_edge_sigmas);
+  v("find_deposits", o.find_deposits);
+  v("deposit_sector_half_angle_rad", o.deposit_sector_half_angle_rad);
+  v("deposit_min_points", o.deposit_min_points);
+  v("deposit_flatness_sigmas", o.deposit_flatness_sigmas);
+  v("deposit_min_cover", o.deposit_min_cover);
+  v("deposit_min_height_fraction", o.deposit_min_height_fraction);
+  v("deposit_min_height_sigmas", o.deposit_min_height_sigmas);
 }
 
 std::vector<std::string> validate(const SectionFitOptions& options);  // empty = valid
@@ -179,6 +199,13 @@ struct SectionFit {
   double inward_depth_m = 0.0;
   double inward_clock_rad = 0.0;
   double inward_station_m = 0.0;
+  // A settled deposit on the invert (find_deposits); zeros without one. The profile above is then
+  // the wall's: the deposit's bins hold the shape's radius, and area_m2 is the pipe's own area.
+  bool deposit = false;
+  double deposit_height_m = 0.0;            // its level top above the wall's lowest point
+  double deposit_top_below_centre_m = 0.0;  // the top's depth below the fitted centre
+  double deposit_area_m2 = 0.0;             // the wall's cross-section below the top
+  double flow_area_m2 = 0.0;                // free cross-section: area_m2 - deposit_area_m2
 
   // Base-relative (apply_base).
   SectionBase base;
@@ -188,6 +215,9 @@ struct SectionFit {
   double area_loss_pct = 0.0;           // 100 (A_base - A) / A_base
   double max_inward_deviation_m = 0.0;  // -min_k deviation_m (>= 0 when some bin is inside the base circle)
   double max_inward_clock_rad = 0.0;
+  double deposit_height_pct = 0.0;  // 100 deposit_height_m / D_nominal
+  double flow_area_pct = 0.0;       // 100 flow_area_m2 / A_nominal (the base's area scaled to D_nominal)
+  double deposit_area_pct = 0.0;    // 100 deposit_area_m2 / A_nominal
 
   // Standard uncertainty of the figures above (section_uncertainty.h).
   SectionUncertainty sd;
@@ -236,8 +266,38 @@ class SectionFitter {
   // Each step reads and writes the scratch arrays below, in the order fit() calls them.
   // Circle, then the ellipse (and taper) about it; nullopt when the circle fails.
   std::optional<ShapeFit> fit_shape(const Section& section);
+  // fit_shape without a deposit's and then a dent's points, where there are; nullopt when it fails.
+  std::optional<ShapeFit> fit_without_features(const Section& section);
   // Marks the deepest inward run of points in excluded_ (true) when it is a dent by the options.
   bool exclude_dent(const Shape& shape, std::size_t point_count);
+  // Marks a deposit's points in deposit_ and excluded_ (true when one is found); section_deposit.cpp.
+  bool find_deposit(const Section& section);
+  // The top's level at the section's mean station, its slope along the pipe and its points' robust
+  // spread about it, from the points flagged in `on` (xy_ and ds_); nullopt: too few.
+  struct DepositTop {
+    double z_m = 0.0, slope = 0.0, spread_m = 0.0;
+    std::size_t points = 0;
+    double at(double ds_m) const { return z_m + slope * ds_m; }
+  };
+  // The wall a deposit is measured against: an ellipse where one holds, else a circle.
+  struct Reference {
+    Eigen::Vector2d centre_m = Eigen::Vector2d::Zero();
+    double radius_m = 0.0;
+    std::optional<FittedEllipse> ellipse;
+    Eigen::Vector2d major_axis = Eigen::Vector2d::UnitY();
+    double radius_toward(const Eigen::Vector2d& d) const {
+      return ellipse ? ellipse->radius_toward(d, major_axis) : radius_m;
+    }
+  };
+  std::optional<Reference> deposit_reference(const Section& section);
+  bool level_across(const DepositTop& top, double centre_x_m, double noise_m, std::size_t point_count) const;
+  std::optional<DepositTop> fit_deposit_top(const std::array<bool, SectionBuilderOptions::kMaxPings>& on,
+                                            std::size_t point_count);
+  // Its top, height and area on the final shape; the profile's deposit bins set to the wall's
+  // radius. Returns the top's own standard uncertainty (m).
+  double measure_deposit(const Shape& shape, std::size_t point_count, SectionFit& result);
+  // The height's and area's standard uncertainties from the top's and the profile's.
+  static void deposit_uncertainty(double top_sd_m, SectionFit& result);
   // nullopt: the Gauss-Newton failed or the circle leaves the vehicle outside.
   std::optional<FittedCircle> fit_circle(const Section& section);
   // One Tukey-weighted Gauss-Newton step (centre, radius); nullopt when singular.
@@ -273,7 +333,9 @@ class SectionFitter {
   std::array<double, SectionBuilderOptions::kMaxPings> angle_{};
   std::array<std::size_t, SectionBuilderOptions::kMaxPings> order_{};
   std::array<bool, SectionBuilderOptions::kMaxPings> keep_{};
-  std::array<bool, SectionBuilderOptions::kMaxPings> excluded_{};  // a dent's points: no weight
+  std::array<bool, SectionBuilderOptions::kMaxPings> excluded_{};     // a dent's points: no weight
+  std::array<bool, SectionBuilderOptions::kMaxPings> deposit_{};      // a deposit's points (also excluded_)
+  std::array<bool, SectionBuilderOptions::kMaxPings> deposit_top_{};  // those on its top
   std::array<bool, SectionBuilderOptions::kMaxPings> keep_profile_{};
   std::array<Eigen::Vector2d, SectionBuilderOptions::kMaxPings> raw_{};
   std::array<double, SectionBuilderOptions::kMaxPings> ds_{};

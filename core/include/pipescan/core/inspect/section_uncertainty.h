@@ -22,10 +22,16 @@ struct SectionUncertainty {
   // with the points, so the fit's noise alone.
   double inward_depth_m = 0.0;
   double profile_radius_m = 0.0;  // of one profile radius about the fitted centre (noise and centre)
+  // Of the deposit's height (its top's noise and the invert's) and of its area (the chord times it).
+  double deposit_height_m = 0.0;
+  double deposit_area_m2 = 0.0;
   // Base-relative (apply_base), with the base's own uncertainty.
   double deflection_pct = 0.0;
   double area_loss_pct = 0.0;
   double max_inward_deviation_m = 0.0;
+  double deposit_height_pct = 0.0;
+  double flow_area_pct = 0.0;
+  double deposit_area_pct = 0.0;
 };
 
 // The points a profile was made of: `by_angle` indexes section.points in clock order about centre_m,
