@@ -35,6 +35,39 @@ std::string worst_with_sd(const InspectionResult& r, double core::SectionFit::*f
   return fmt(s->fit.*field, 2) + " ± " + fmt(s->fit.sd.*sd, 2) + " % at " + fmt(s->fit.station_m, 2) + " m";
 }
 
+// The deposits' count, total volume and largest height.
+std::string deposits_text(const InspectionResult& r) {
+  double volume = 0.0, var = 0.0, height = 0.0;
+  int count = 0;
+  for (const auto& d : r.defects) {
+    if (d.kind != core::DefectKind::Deposit || d.possible) continue;
+    ++count;
+    volume += d.volume_m3;
+    var += d.volume_sd_m3 * d.volume_sd_m3;
+    height = std::max(height, d.height_pct);
+  }
+  if (count == 0) return "none";
+  return std::to_string(count) + ", " + fmt(volume, 3) + " ± " + fmt(std::sqrt(var), 3) +
+         " m3 in all, up to " + fmt(height, 1) + " % of D high";
+}
+
+// A defect's largest value for the table; a deposit's height and volume with it.
+std::string value_text(const core::Defect& d) {
+  std::string text = fmt(d.max_value, 1) + " ± " + fmt(d.max_value_sd, 1) + " (" +
+                     std::string(core::value_name(d.kind)) + ")";
+  if (d.kind == core::DefectKind::Deposit)
+    text += "; height " + fmt(d.height_pct, 1) + " ± " + fmt(d.height_sd_pct, 1) + " % of D (" +
+            fmt(d.height_m, 3) + " m), " + fmt(d.volume_m3, 3) + " ± " + fmt(d.volume_sd_m3, 3) + " m3";
+  return text;
+}
+
+std::string clock_text(const core::Defect& d) {
+  if (d.kind == core::DefectKind::Constriction || d.kind == core::DefectKind::InsideNotMeasured)
+    return "all round";
+  if (d.kind == core::DefectKind::Deposit) return "6 (invert)";
+  return std::to_string(d.clock);
+}
+
 }  // namespace
 
 std::string worst_defect_text(const InspectionResult& r) {
@@ -51,6 +84,10 @@ std::string worst_defect_text(const InspectionResult& r) {
   if (worst->kind == core::DefectKind::InsideNotMeasured)
     return std::string(core::to_string(worst->kind)) + " " + fmt(worst->max_value, 1) + " % at " +
            fmt(worst->start_m, 2) + "-" + fmt(worst->end_m, 2) + " m";
+  if (worst->kind == core::DefectKind::Deposit)
+    return "DSZ severity " + std::to_string(worst->severity) + " at " + fmt(worst->start_m, 2) + "-" +
+           fmt(worst->end_m, 2) + " m, " + fmt(worst->height_pct, 1) + " % of D high, " +
+           fmt(worst->volume_m3, 3) + " m3";
   return std::string(core::pacp_code(worst->kind)) + " severity " + std::to_string(worst->severity) + " at " +
          fmt(worst->max_station_m, 2) + " m, " + std::to_string(worst->clock) + " o'clock";
 }
@@ -100,8 +137,13 @@ io::Result<void> write_report(const std::filesystem::path& out, const Inspection
       {{"length inspected", fmt(r.length_m(), 2) + (r.stations_assumed ? " m (assumed stations)" : " m")},
        {"base diameter", fmt(r.base.diameter_m, 4) + " ± " + fmt(r.base.diameter_sd_m, 4) + " m (" +
                              std::string(core::to_string(r.base.source)) + ")"},
-       {"worst ovality (ASTM F1216 q)",
+       {"worst ovality (ASTM F1216: 100 (D_mean - D_min) / D_mean)",
         worst_with_sd(r, &core::SectionFit::ovality_pct, &core::SectionUncertainty::ovality_pct)},
+       {"worst out-of-roundness (ISO 3162 / DNV: 100 (D_max - D_min) / D_nominal)",
+        fmt(r.worst_reliable(&core::SectionFit::out_of_roundness_pct), 2) + " %"},
+       {"least flow area (capacity lost, % of the nominal section)",
+        worst_with_sd(r, &core::SectionFit::capacity_loss_pct, &core::SectionUncertainty::capacity_loss_pct)},
+       {"settled deposits", deposits_text(r)},
        {"worst area loss",
         worst_with_sd(r, &core::SectionFit::area_loss_pct, &core::SectionUncertainty::area_loss_pct)},
        {"worst deflection",
@@ -123,17 +165,15 @@ io::Result<void> write_report(const std::filesystem::path& out, const Inspection
     pdf.paragraph("No defect beyond the thresholds: constriction " +
                   fmt(o.rules.constriction_area_loss_pct, 1) + " % area loss, elliptical deformation " +
                   fmt(o.rules.elliptical_ovality_pct, 1) + " % ovality, inward bulge " +
-                  fmt(o.rules.inward_min_depth_pct, 1) + " % of the diameter.");
+                  fmt(o.rules.inward_min_depth_pct, 1) + " % of the diameter, settled deposit " +
+                  fmt(o.rules.deposit_min_height_pct, 1) + " % of the diameter high.");
   } else {
     std::vector<std::vector<std::string>> rows;
     for (const auto& d : r.defects) {
       rows.push_back(
           {or_dash(std::string(core::pacp_code(d.kind))), std::string(core::to_string(d.kind)),
            fmt(d.start_m, 2) + " ± " + fmt(d.start_sd_m, 2), fmt(d.end_m, 2) + " ± " + fmt(d.end_sd_m, 2),
-           fmt(d.max_value, 1) + " ± " + fmt(d.max_value_sd, 1) + " (" +
-               std::string(core::value_name(d.kind)) + ")",
-           d.kind == core::DefectKind::Constriction ? std::string("all round") : std::to_string(d.clock),
-           d.possible ? std::string("possible") : std::to_string(d.severity)});
+           value_text(d), clock_text(d), d.possible ? std::string("possible") : std::to_string(d.severity)});
     }
     pdf.table({"code", "type", "start (m)", "end (m)", "largest value ± 1 sd", "clock", "severity"}, rows,
               {0.07, 0.25, 0.12, 0.12, 0.26, 0.08, 0.1});

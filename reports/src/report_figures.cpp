@@ -14,6 +14,7 @@ namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 const QColor kBlue(31, 119, 180), kOrange(255, 127, 14), kGreen(44, 160, 44), kGrey(120, 120, 120);
 const QColor kBand(255, 0, 0, 35);
+const QColor kDeposit(140, 86, 40);  // sediment brown
 // The along-pipe figures' uncertainty lines: the value +- this many standard uncertainties.
 constexpr double kBandSigmas = 2.0;
 constexpr int kFanSizePx = 640;
@@ -207,6 +208,17 @@ viz::Plot confidence_plot(const InspectionResult& r) {
   return plot;
 }
 
+// A deposit's level top: the chord between the wall's points at its height (the profile's wall).
+viz::PlotSeries deposit_top(const core::SectionFit& f, const Eigen::Vector2d& centre) {
+  viz::PlotSeries top{"deposit top", {}, {}, kDeposit, viz::PlotSeries::Style::Line, 2.5};
+  const double z = centre.y() - f.deposit_top_below_centre_m;
+  const double r = 0.5 * f.d_mean_m;
+  const double half = std::sqrt(std::max(0.0, r * r - f.deposit_top_below_centre_m * f.deposit_top_below_centre_m));
+  top.x = {centre.x() - half, centre.x() + half};
+  top.y = {z, z};
+  return top;
+}
+
 viz::Plot section_plot(const InspectionResult& r, const SectionRecord& s, const std::string& title) {
   const core::SectionFit& f = s.fit;
   viz::PlotOptions o;
@@ -245,6 +257,7 @@ viz::Plot section_plot(const InspectionResult& r, const SectionRecord& s, const 
   plot.add_series(nominal);
   if (f.ellipse_ok) plot.add_series(ellipse);
   plot.add_series(profile);
+  if (f.deposit) plot.add_series(deposit_top(f, c));
   return plot;
 }
 
@@ -252,6 +265,8 @@ viz::Plot section_plot(const InspectionResult& r, const SectionRecord& s, const 
 std::pair<double, double> metric_value(const core::SectionFit& f, const std::string& metric) {
   if (metric == "d_mean_m") return {f.d_mean_m, f.sd.d_mean_m};
   if (metric == "ovality_pct") return {f.ovality_pct, f.sd.ovality_pct};
+  if (metric == "deposit_height_pct") return {f.deposit_height_pct, f.sd.deposit_height_pct};
+  if (metric == "flow_area_pct") return {f.flow_area_pct, f.sd.flow_area_pct};
   return {f.area_loss_pct, f.sd.area_loss_pct};
 }
 
@@ -290,10 +305,21 @@ viz::Plot metric_plot(const InspectionResult& r, const std::string& metric,
     plot.add_hline(2 * r.radius_m, kGrey, "nominal diameter");
   } else if (metric == "ovality_pct") {
     o.y_label = "ovality (%)";
-    o.title = "Ovality (ASTM F1216 q) along the pipe";
+    o.title = "Ovality along the pipe (ASTM F1216: 100 (D_mean - D_min) / D_mean)";
     o.y_min = 0.0;
     plot = viz::Plot(o);
     threshold = rules.elliptical_ovality_pct;
+  } else if (metric == "deposit_height_pct") {
+    o.y_label = "deposit height (% of D)";
+    o.title = "Settled deposit height along the pipe (level top above the invert, % of D_nominal)";
+    o.y_min = 0.0;
+    plot = viz::Plot(o);
+    threshold = rules.deposit_min_height_pct;
+  } else if (metric == "flow_area_pct") {
+    o.y_label = "flow area (% of nominal)";
+    o.title = "Remaining flow area (capacity) along the pipe, % of the nominal section";
+    plot = viz::Plot(o);
+    plot.add_hline(100.0, kGrey, "nominal section");
   } else {
     o.y_label = "area loss (%)";
     o.title = "Cross-sectional area loss along the pipe";
@@ -407,11 +433,12 @@ std::vector<Figure> all_figures(const InspectionResult& r, const core::DefectDet
     const std::string title = "Section at " + fmt(f.station_m, 2) + " m: D_mean " +
                               fmt(f.d_mean_m * 1000, 0) + " ± " + fmt(f.sd.d_mean_m * 1000, 0) +
                               " mm, ovality " + fmt(f.ovality_pct, 1) + " ± " + fmt(f.sd.ovality_pct, 1) +
-                              " %";
+                              " %" +
+                              (f.deposit ? ", deposit " + fmt(f.deposit_height_pct, 1) + " % of D" : "");
     figures.push_back({"section_" + std::to_string(i + 1) + ".png",
                        "Cross-section at station " + fmt(f.station_m, 2) +
-                           " m against the nominal circle (grey): the wall's radial profile (blue) and the "
-                           "ellipse fit (orange).",
+                           " m against the nominal circle (grey): the wall's radial profile (blue), the "
+                           "ellipse fit (orange) and a settled deposit's level top (brown).",
                        section_plot(r, r.section(shown[i]), title).render()});
   }
   figures.push_back({"d_mean.png",
@@ -426,6 +453,18 @@ std::vector<Figure> all_figures(const InspectionResult& r, const core::DefectDet
                      "Area loss along the pipe with its 2-sigma band (light); the shaded band is beyond the "
                      "constriction threshold.",
                      metric_plot(r, "area_loss_pct", rules).render()});
+  figures.push_back({"capacity.png",
+                     "Remaining flow area (the free cross-section: the wall's area less any deposit) along the "
+                     "pipe, % of the nominal section, with its 2-sigma band (light).",
+                     metric_plot(r, "flow_area_pct", rules).render()});
+  const bool any_deposit =
+      std::any_of(r.sections.begin(), r.sections.end(), [](const SectionRecord& s) { return s.fit.deposit; });
+  if (any_deposit)
+    figures.push_back({"deposit.png",
+                       "Settled deposit height along the pipe (% of D_nominal) with its 2-sigma band (light); "
+                       "the shaded band is at or beyond the deposit threshold. Its volume is in the defect "
+                       "table.",
+                       metric_plot(r, "deposit_height_pct", rules).render()});
   figures.push_back(
       {"deviation_map.png",
        "Unrolled radial deviation from the base circle, station by clock angle (blue inward, red outward).",

@@ -223,10 +223,15 @@ double SectionFitter::measure_deposit(const Shape& shape, std::size_t point_coun
   double flow2 = 0.0;
   for (std::size_t k = 0; k < bins; ++k) flow2 += result.radius_m[k] * result.radius_m[(k + 1) % bins];
   result.flow_area_m2 = 0.5 * flow2 * std::sin(detail::kTwoPi / static_cast<double>(bins));
+  // The wall's profile: the shape's radius across the deposit's points (its top and the footprint's
+  // returns beside it) and wherever the wall lies below the top.
+  double extent = 0.0;
+  for (std::size_t i = 0; i < point_count; ++i)
+    if (deposit_[i]) extent = std::max(extent, from_down(xy_[i] - shape.centre_m));
   for (std::size_t k = 0; k < bins; ++k) {
     const Eigen::Vector2d& u = bin_direction_[k];
     const double wall_r = shape.radius_toward(u);
-    if (shape.centre_m.y() + wall_r * u.y() >= top_z) continue;
+    if (shape.centre_m.y() + wall_r * u.y() >= top_z && from_down(u) > extent) continue;
     result.radius_m[k] = wall_r;
     result.local_deviation_m[k] = 0.0;
   }

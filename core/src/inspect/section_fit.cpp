@@ -271,6 +271,8 @@ void apply_nominal_capacity(SectionFit& f, const SectionBase& base) {
   f.sd.flow_area_pct = 100.0 * std::hypot(f.sd.area_m2, f.sd.deposit_area_m2) / nominal_area_m2;
   f.deposit_area_pct = 100.0 * f.deposit_area_m2 / nominal_area_m2;
   f.sd.deposit_area_pct = 100.0 * f.sd.deposit_area_m2 / nominal_area_m2;
+  f.capacity_loss_pct = 100.0 - f.flow_area_pct;
+  f.sd.capacity_loss_pct = f.sd.flow_area_pct;
 }
 
 }  // namespace
@@ -280,8 +282,8 @@ void apply_base(SectionFit& f, const SectionBase& base, std::optional<double> no
   f.d_nominal_m = nominal_diameter_m.value_or(base.diameter_m);
   f.out_of_roundness_pct = f.deflection_pct = f.area_loss_pct = 0.0;
   f.sd.deflection_pct = f.sd.area_loss_pct = f.sd.max_inward_deviation_m = 0.0;
-  f.deposit_height_pct = f.flow_area_pct = f.deposit_area_pct = 0.0;
-  f.sd.deposit_height_pct = f.sd.flow_area_pct = f.sd.deposit_area_pct = 0.0;
+  f.deposit_height_pct = f.flow_area_pct = f.deposit_area_pct = f.capacity_loss_pct = 0.0;
+  f.sd.deposit_height_pct = f.sd.flow_area_pct = f.sd.deposit_area_pct = f.sd.capacity_loss_pct = 0.0;
   f.max_inward_deviation_m = f.max_inward_clock_rad = 0.0;
   std::fill(f.deviation_m.begin(), f.deviation_m.end(), 0.0);
   if (!f.fitted) return;

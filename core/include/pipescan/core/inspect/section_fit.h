@@ -218,6 +218,7 @@ struct SectionFit {
   double deposit_height_pct = 0.0;  // 100 deposit_height_m / D_nominal
   double flow_area_pct = 0.0;       // 100 flow_area_m2 / A_nominal (the base's area scaled to D_nominal)
   double deposit_area_pct = 0.0;    // 100 deposit_area_m2 / A_nominal
+  double capacity_loss_pct = 0.0;   // 100 - flow_area_pct: the nominal section's share not free
 
   // Standard uncertainty of the figures above (section_uncertainty.h).
   SectionUncertainty sd;

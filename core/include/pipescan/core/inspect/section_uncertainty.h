@@ -32,6 +32,7 @@ struct SectionUncertainty {
   double deposit_height_pct = 0.0;
   double flow_area_pct = 0.0;
   double deposit_area_pct = 0.0;
+  double capacity_loss_pct = 0.0;
 };
 
 // The points a profile was made of: `by_angle` indexes section.points in clock order about centre_m,
