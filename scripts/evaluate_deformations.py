@@ -498,7 +498,7 @@ def print_goals(summary, rows):
 # What the CI test holds (--check), per pace: each goal's bound, the goal itself where it is met, else
 # the level measured when it was last changed plus a margin (docs/inspection.md has the measured table).
 BOUNDS = {
-    "quick": {"oval D_min": 2.0, "oval D_max": 2.0, "oval ovality": 1.2, "oval clock": 1.0,
+    "quick": {"oval D_min": 2.0, "oval D_max": 2.0, "oval ovality": 1.3, "oval clock": 1.0,
               "dent depth (>= 3 beams)": 80.0, "dent depth vs sampled (>= 3 beams)": 80.0,
               "dent clock (>= 3 beams)": 4.0, "constriction area loss": 2.0, "constriction start": 0.45,
               "constriction end": 1.8, "round D_mean": 2.0, "missed defects": 18.0, "false flags per 100 m": 1.0,

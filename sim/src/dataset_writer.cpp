@@ -14,6 +14,7 @@
 #include "pipescan/io/output/output_file.h"
 #include "pipescan/io/ping_protocol/messages.h"
 #include "pipescan/io/pingviewer/log_writer.h"
+#include "pipescan/io/session/session_folder.h"
 #include "pipescan/sim/simulation_config.h"
 #include "pipescan/sim/truth_tables.h"
 #include "pipescan/sim/vehicle/autopilot_telemetry.h"
@@ -83,6 +84,20 @@ std::string scenario_json(const SimulationOptions& options) {
   recording["telemetry"] = "telemetry.tlog: Unix time in us = (start_unix_s + t_s) * 1e6";
   root["recording"] = recording;
   return root.dump(2) + "\n";
+}
+
+// session.toml: the pipe's diameter, the clock and the true stations, so that inspect and report
+// measure a simulated session as its own; the logs are found by content (a copy may drop one).
+io::Result<void> write_session_file(const std::filesystem::path& out_dir, const SimulationOptions& options) {
+  io::Session session;
+  session.folder = out_dir;
+  session.metadata.nominal_diameter_m = 2.0 * options.pipe.radius_m;
+  session.metadata.notes = "simulated by pipescan simulate (scenario.json)";
+  session.metadata.speed_of_sound_m_s = options.speed_of_sound_m_s;
+  session.metadata.start_unix_s = kRecordingStartUnix_s;
+  session.station_table = out_dir / "truth_pings.csv";
+  session.station_note = "the simulator's ground truth: the vehicle's true along-pipe position";
+  return io::write_session(session);
 }
 
 constexpr const char* kTruthNavHeader =
@@ -258,6 +273,8 @@ io::Result<DatasetSummary> write_dataset(const SimulationOptions& options,
     summary.files.push_back(out_dir / name);
     if (auto ok = io::write_file(summary.files.back(), text); !ok) return tl::unexpected(ok.error());
   }
+  summary.files.push_back(out_dir / io::kSessionFileName);
+  if (auto ok = write_session_file(out_dir, options); !ok) return tl::unexpected(ok.error());
   return summary;
 }
 

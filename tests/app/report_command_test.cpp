@@ -79,10 +79,10 @@ TEST(ReportCommand, OneSessionGivesAPdfFiguresPlyAndJsonWithTheRightContent) {
   EXPECT_NE(text.find("Summary"), std::string::npos);
   EXPECT_NE(text.find("base diameter"), std::string::npos);
   EXPECT_NE(text.find("Figure 1:"), std::string::npos);
-  // No station table, no odometer: the constant speed's stations are stated as an assumption.
-  EXPECT_NE(text.find("ASSUMED, not measured: constant_speed"), std::string::npos);
-  EXPECT_NE(text.find("stations assumed: constant_speed"), std::string::npos) << "in the notes";
-  EXPECT_NE(text.find("m (assumed stations)"), std::string::npos);
+  // The simulator's session names its true stations: measured, not assumed.
+  EXPECT_NE(text.find("ground truth"), std::string::npos);
+  EXPECT_EQ(text.find("ASSUMED"), std::string::npos);
+  EXPECT_EQ(text.find("m (assumed stations)"), std::string::npos);
   const std::string info = run("pdfinfo " + (dir / "report.pdf").string(), &status);
   const int pages = std::stoi(info.substr(info.find("Pages:") + 6));
   EXPECT_GE(pages, 4);
@@ -136,8 +136,9 @@ TEST(ReportCommand, OneSessionGivesAPdfFiguresPlyAndJsonWithTheRightContent) {
   EXPECT_LT(estimate["wander_period_s"].get<double>(), 30.0);
   EXPECT_NE(text.find("wander period"), std::string::npos);
   EXPECT_NEAR(summary["resolution"]["angular_step_deg"].get<double>(), 9.0, 1e-9);
-  EXPECT_NEAR(summary["resolution"]["helix_pitch_m"].get<double>(), 0.25 * 39.0 / 15.0, 0.02);
-  EXPECT_NE(text.find("Scan resolution: one head turn covers 0.65 m"), std::string::npos);
+  // 0.15 m/s over a 39-ping turn at 15 Hz.
+  EXPECT_NEAR(summary["resolution"]["helix_pitch_m"].get<double>(), 0.15 * 39.0 / 15.0, 0.02);
+  EXPECT_NE(text.find("Scan resolution: one head turn covers 0.39 m"), std::string::npos);
   // PNGs: sizes, and the polar image of a round pipe puts the detected wall points (red) on a ring at
   // the wall's pixel radius: 640 px image, 2.5 r range at the edge -> r at 320 / 2.5 = 128 px.
   const QImage waterfall(QString::fromStdString((dir / "waterfall.png").string()));
@@ -184,6 +185,64 @@ std::size_t count_of(const std::string& text, const std::string& what) {
   return n;
 }
 
+// Logs without a session file, a station table or an odometer: a constant speed's stations, stated as
+// an assumption in the PDF, its notes and its length.
+TEST(ReportCommand, AssumedStationsAreSaidToBeAssumed) {
+  const auto in = fresh("pipescan_report_bare_in"), out = fresh("pipescan_report_bare");
+  fs::create_directories(in);
+  for (const char* f : {"ping360.bin", "ping1d.bin", "telemetry.tlog"})
+    fs::copy_file(kSim / "straight_clean" / f, in / f);
+  int status = 0;
+  const std::string log = run(
+      std::string(PIPESCAN_EXE) + " report " + in.string() + " --radius 0.23 --out " + out.string(), &status);
+  ASSERT_EQ(status, 0) << log;
+  const auto pdf = out / in.filename() / "report.pdf";
+  const std::string text = run("pdftotext -layout " + pdf.string() + " -", &status);
+  ASSERT_EQ(status, 0);
+  EXPECT_NE(text.find("ASSUMED, not measured: constant_speed"), std::string::npos);
+  EXPECT_NE(text.find("stations assumed: constant_speed"), std::string::npos) << "in the notes";
+  EXPECT_NE(text.find("m (assumed stations)"), std::string::npos);
+}
+
+// A silted culvert: one settled deposit with its height and volume, no wall flag, and its figures.
+TEST(ReportCommand, ASiltedCulvertIsReportedAsOneDeposit) {
+  const auto out = fresh("pipescan_report_silt");
+  int status = 0;
+  const std::string log = run(
+      std::string(PIPESCAN_EXE) + " report " + (kSim / "silted_culvert").string() + " --out " + out.string(),
+      &status);
+  ASSERT_EQ(status, 0) << log;
+  const auto dir = out / "silted_culvert";
+  const auto defects = nlohmann::json::parse(read_whole(dir / "defects.json"));
+  ASSERT_EQ(defects.size(), 1u) << defects.dump(1);
+  const auto& d = defects[0];
+  EXPECT_EQ(d["type"], "deposit_settled");
+  EXPECT_EQ(d["code"], "DSZ");
+  EXPECT_NEAR(d["height_pct"].get<double>(), 15.0, 3.0);  // 9 cm of 0.60 m
+  // The truth: a circular segment 9 cm high over 5.5 m plus its two 0.5 m ramps (0.1446 m^3).
+  EXPECT_NEAR(d["volume_m3"].get<double>(), 0.1446, 0.2 * 0.1446);
+  EXPECT_GT(d["volume_sd_m3"].get<double>(), 0.0);
+  const auto summary = nlohmann::json::parse(read_whole(dir / "summary.json"));
+  EXPECT_EQ(summary["deposits"]["count"], 1);
+  EXPECT_GT(summary["worst_capacity_loss_pct"].get<double>(), 5.0);
+  const std::string text = run("pdftotext -layout " + (dir / "report.pdf").string() + " -", &status);
+  EXPECT_NE(text.find("settled deposits"), std::string::npos);
+  EXPECT_NE(text.find("DSZ"), std::string::npos);
+  EXPECT_NE(text.find("ASTM F1216"), std::string::npos);
+  EXPECT_NE(text.find("ISO 3162"), std::string::npos);
+  // The deposit figure: its line (dark blue) rises above the threshold band in the deposit's stretch.
+  const QImage deposit(QString::fromStdString((dir / "deposit.png").string()));
+  ASSERT_FALSE(deposit.isNull());
+  int line_pixels = 0;
+  for (int y = 0; y < deposit.height(); ++y)
+    for (int x = 0; x < deposit.width(); ++x) {
+      const QColor c = deposit.pixelColor(x, y);
+      line_pixels += std::abs(c.red() - 31) + std::abs(c.green() - 119) + std::abs(c.blue() - 180) < 40;
+    }
+  EXPECT_GT(line_pixels, 200);
+  EXPECT_FALSE(QImage(QString::fromStdString((dir / "capacity.png").string())).isNull());
+}
+
 TEST(ReportCommand, BatchIndexSkipsUpToDateInputsAndShardsSplitTheWork) {
   const auto out = fresh("pipescan_report_batch");
   int status = 0;
@@ -191,13 +250,13 @@ TEST(ReportCommand, BatchIndexSkipsUpToDateInputsAndShardsSplitTheWork) {
   run(exe + " report " + kSim.string() + " --out " + out.string() + " -j 2", &status);
   ASSERT_EQ(status, 0);
   const std::string index = read_whole(out / "index.csv");
-  EXPECT_EQ(std::count(index.begin(), index.end(), '\n'), 6);  // header + the 5 bundled cases
+  EXPECT_EQ(std::count(index.begin(), index.end(), '\n'), 7);  // header + the 6 bundled cases
   EXPECT_NE(read_whole(out / "index.html").find("<a href=\"straight_clean/report.pdf\">"), std::string::npos);
   // Again: nothing to do.
   run(exe + " report " + kSim.string() + " --out " + out.string(), &status);
   ASSERT_EQ(status, 0);
   const std::string skipped = read_whole(out / "index.csv");
-  EXPECT_EQ(count_of(skipped, "skipped (up to date)"), 5u) << skipped;
+  EXPECT_EQ(count_of(skipped, "skipped (up to date)"), 6u) << skipped;
   // A skipped row keeps its summary columns: the same length and worst defect as when it was made.
   auto row_of = [](const std::string& csv, const std::string& id) {
     std::istringstream lines(csv);
@@ -226,13 +285,13 @@ TEST(ReportCommand, BatchIndexSkipsUpToDateInputsAndShardsSplitTheWork) {
   run(exe + " report " + kSim.string() + " --out " + b.string() + " --shard 2/2", &status);
   ASSERT_EQ(status, 0);
   const std::string ia = read_whole(a / "index.csv"), ib = read_whole(b / "index.csv");
-  EXPECT_EQ(std::count(ia.begin(), ia.end(), '\n') + std::count(ib.begin(), ib.end(), '\n'), 7);
+  EXPECT_EQ(std::count(ia.begin(), ia.end(), '\n') + std::count(ib.begin(), ib.end(), '\n'), 8);
   // pipescan index joins the shards' indexes into one, linking each report from the joined folder.
   const auto joined = fresh("pipescan_report_shard_joined");
   run(exe + " index " + joined.string() + " " + a.string() + " " + b.string(), &status);
   ASSERT_EQ(status, 0);
   const std::string ij = read_whole(joined / "index.csv");
-  EXPECT_EQ(std::count(ij.begin(), ij.end(), '\n'), 6) << ij;
+  EXPECT_EQ(std::count(ij.begin(), ij.end(), '\n'), 7) << ij;
   EXPECT_NE(ij.find("../pipescan_report_shard_a/"), std::string::npos) << ij;
   EXPECT_NE(ij.find("../pipescan_report_shard_b/"), std::string::npos) << ij;
   EXPECT_NE(read_whole(joined / "index.html").find("report.pdf</a>"), std::string::npos);

@@ -140,22 +140,29 @@ TEST(TrackCommand, WritesTheDocumentedColumnsOneRowPerPing) {
 }
 
 // A session folder, as inspect and report take it: the same rows as its logs given one by one, and a
-// .tlog among the logs is the telemetry. Without a radius from anywhere: a usage error.
+// .tlog among the logs is the telemetry. The radius may come from session.toml; without one from
+// anywhere: a usage error.
 TEST(TrackCommand, TakesASessionFolderAsInspectDoes) {
-  const fs::path d = kSim / "dent_and_constriction";
+  const fs::path bundled = kSim / "dent_and_constriction";
+  const fs::path d = pipescan::test::fresh_dir("pipescan_track_bare_session");
+  fs::create_directories(d);
+  for (const char* f : {"ping360.bin", "ping1d.bin", "telemetry.tlog"}) fs::copy_file(bundled / f, d / f);
   const Process logs = run(track_args(d, true, true));
   ASSERT_EQ(logs.status, 0) << logs.err;
   const Process folder = run("track " + quote(d.string()) + " --radius 0.23");
   ASSERT_EQ(folder.status, 0) << folder.err;
   EXPECT_EQ(folder.out, logs.out);
-  const Process listed = run("track " + quote((d / "ping360.bin").string()) + " " +
-                             quote((d / "ping1d.bin").string()) + " " + quote((d / "telemetry.tlog").string()) +
-                             " --radius 0.23");
+  const Process listed =
+      run("track " + quote((d / "ping360.bin").string()) + " " + quote((d / "ping1d.bin").string()) + " " +
+          quote((d / "telemetry.tlog").string()) + " --radius 0.23");
   ASSERT_EQ(listed.status, 0) << listed.err;
   EXPECT_EQ(listed.out, logs.out);
   const Process no_radius = run("track " + quote(d.string()));
   EXPECT_EQ(no_radius.status, 2);
   EXPECT_NE(no_radius.err.find("--radius"), std::string::npos) << no_radius.err;
+  // The simulator's session names its pipe's diameter.
+  const Process described = run("track " + quote(bundled.string()));
+  EXPECT_EQ(described.status, 0) << described.err;
   const Process two = run("track " + quote((d / "ping360.bin").string()) + " " +
                           quote((kSim / "straight_clean" / "ping360.bin").string()) + " --radius 0.23");
   EXPECT_EQ(two.status, 1);

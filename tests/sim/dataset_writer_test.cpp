@@ -121,7 +121,7 @@ TEST(DatasetWriter, SameOptionsGiveByteIdenticalFiles) {
   const auto sa = write_dataset(short_run(), a);
   const auto sb = write_dataset(short_run(), b);
   ASSERT_TRUE(sa && sb);
-  ASSERT_EQ(sa->files.size(), 9u);
+  ASSERT_EQ(sa->files.size(), 10u);  // the logs, the truth tables, scenario.json and session.toml
   for (const fs::path& file : sa->files) {
     const std::string name = file.filename().string();
     EXPECT_EQ(slurp(a / name), slurp(b / name)) << name;

@@ -373,7 +373,9 @@ double DefectDetector::merge_gap_m(DefectKind kind) const {
 }
 
 bool DefectDetector::at_invert(const Defect& d) const {
-  auto near_six = [](int hour) { return hour >= 5 && hour <= 7; };
+  auto near_six = [](int hour) {
+    return hour >= 4 && hour <= 8;
+  };  // the top's span: 25 % of D reaches 4 and 8
   switch (d.kind) {
     case DefectKind::Constriction:
     case DefectKind::InwardBulge:

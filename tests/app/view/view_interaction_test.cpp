@@ -178,8 +178,8 @@ TEST(ViewApp, TheJumpFieldTakesSecondsOrAStation) {
   ASSERT_NE(bar, nullptr);
   EXPECT_TRUE(bar->jump("33.5"));
   EXPECT_DOUBLE_EQ(w->document.cursor_s(), 33.5);
-  EXPECT_TRUE(bar->jump("12 m"));
-  EXPECT_NEAR(*w->document.station_at(w->document.cursor_s()), 12.0, 0.7);
+  EXPECT_TRUE(bar->jump("8 m"));
+  EXPECT_NEAR(*w->document.station_at(w->document.cursor_s()), 8.0, 0.7);
   EXPECT_FALSE(bar->jump("soon"));
 }
 
@@ -187,9 +187,8 @@ TEST(ViewApp, ADefectInTheListMovesTheCursorToIt) {
   auto w = open_window(kSim / "dent_and_constriction");
   auto* table = qobject_cast<DefectTable*>(w->window.view("defects"));
   ASSERT_EQ(table->rowCount(), 3);
-  // No station table: the stations are a constant speed's, and the headers say so.
-  EXPECT_EQ(table->horizontalHeaderItem(3)->text(), "From (m, assumed)");
-  EXPECT_NE(table->horizontalHeaderItem(3)->toolTip().indexOf("constant_speed"), -1);
+  // The session's true stations: measured, so the headers say no assumption.
+  EXPECT_EQ(table->horizontalHeaderItem(3)->text(), "From (m)");
   for (int row = 0; row < 3; ++row) {
     table->go_to(row);
     const core::Defect& d = w->document.result()->defects[static_cast<std::size_t>(row)];

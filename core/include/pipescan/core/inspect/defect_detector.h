@@ -78,7 +78,7 @@ struct DefectDetectorOptions {
   // Deposit sections closer than this (m) are one deposit, its volume interpolated across: a deposit
   // lies over metres, and a window or two that missed its top does not end it. >= 0.
   double deposit_merge_gap_m = 1.0;
-  // A wall flag at the invert (a dent at 5-7 o'clock, an oval with a vertical minor axis, a
+  // A wall flag at the invert (a dent at 4-8 o'clock, an oval with a vertical minor axis, a
   // constriction deepest there) within this distance (m) of a deposit is the deposit's end, where
   // its top slopes and the beam's footprint meets its ramp: it is dropped. So is a stretch not
   // measured inside a deposit. >= 0.
