@@ -11,13 +11,15 @@ namespace {
 
 const QColor kDefectBand(214, 39, 40, 50);
 // The modes' metrics, in the chooser's order (reports::metric_plot's names, then the map).
-const std::string kMetrics[] = {"d_mean_m", "ovality_pct", "area_loss_pct", "deviation_map"};
+const std::string kMetrics[] = {"d_mean_m",      "ovality_pct",        "area_loss_pct",
+                                "flow_area_pct", "deposit_height_pct", "deviation_map"};
 constexpr double kMinBandPx = 3.0;
 
 }  // namespace
 
 AlongPipeView::AlongPipeView(Document& document, QWidget* parent) : PlotView(document, parent) {
-  set_modes({tr("Mean diameter"), tr("Ovality"), tr("Area loss"), tr("Deviation map")});
+  set_modes({tr("Mean diameter"), tr("Ovality (ASTM F1216)"), tr("Area loss"), tr("Flow area (capacity)"),
+             tr("Deposit height"), tr("Deviation map")});
 }
 
 void AlongPipeView::set_metric_name(const QString& metric) {
@@ -55,7 +57,12 @@ QString AlongPipeView::readout(QPointF at) const {
   if (!r || !t) return tr("station %1 m").arg(at.x(), 0, 'f', 2);
   const auto k = document_.section_at(*t);
   const auto& f = r->sections[*k].fit;
-  return tr("station %1 m: section %2, D_mean %3 ± %4 mm, ovality %5 ± %6 %, area loss %7 ± %8 %%9")
+  const QString deposit = f.deposit ? tr(", deposit %1 ± %2 % of D")
+                                          .arg(f.deposit_height_pct, 0, 'f', 1)
+                                          .arg(f.sd.deposit_height_pct, 0, 'f', 1)
+                                    : QString();
+  return tr("station %1 m: section %2, D_mean %3 ± %4 mm, ovality %5 ± %6 %, area loss %7 ± %8 %, flow area "
+            "%9 % of nominal%10%11")
       .arg(f.station_m, 0, 'f', 2)
       .arg(f.index)
       .arg(f.d_mean_m * 1e3, 0, 'f', 1)
@@ -64,6 +71,8 @@ QString AlongPipeView::readout(QPointF at) const {
       .arg(f.sd.ovality_pct, 0, 'f', 2)
       .arg(f.area_loss_pct, 0, 'f', 2)
       .arg(f.sd.area_loss_pct, 0, 'f', 2)
+      .arg(f.flow_area_pct, 0, 'f', 1)
+      .arg(deposit)
       .arg(f.reliable() ? QString() : tr(" (unreliable: %1)").arg(QString::fromStdString(f.reasons())));
 }
 

@@ -10,7 +10,8 @@ class AlongPipeView : public PlotView {
   Q_OBJECT
  public:
   AlongPipeView(Document& document, QWidget* parent = nullptr);
-  // "d_mean_m", "ovality_pct", "area_loss_pct" or "deviation_map".
+  // "d_mean_m", "ovality_pct", "area_loss_pct", "flow_area_pct", "deposit_height_pct" or
+  // "deviation_map".
   void set_metric_name(const QString& metric);
   QString metric_name() const;
 

@@ -1,11 +1,11 @@
 #include "ascan_view.h"
 
-#include "pipescan/io/ping_protocol/ping360_units.h"
-
 #include <QPainter>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
+
+#include "pipescan/io/ping_protocol/ping360_units.h"
 
 namespace pipescan::view {
 namespace {

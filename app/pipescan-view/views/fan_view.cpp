@@ -56,7 +56,8 @@ void FanView::build_look_menu() {
   button->setPopupMode(QToolButton::InstantPopup);
   look_menu_ = new QMenu(button);
   // Each choice is checkable in an exclusive group, its value in the action's data.
-  const auto choices = [this](const QString& title, const char* key, const auto& values, auto label, auto apply) {
+  const auto choices = [this](const QString& title, const char* key, const auto& values, auto label,
+                              auto apply) {
     QMenu* sub = look_menu_->addMenu(title);
     auto* group = new QActionGroup(sub);
     for (const auto v : values) {
@@ -71,13 +72,16 @@ void FanView::build_look_menu() {
       group->addAction(a);
     }
   };
-  choices(tr("Palette"), "palette", viz::kSonarColourMaps,
-          [](viz::ColourMap m) { return QString::fromStdString(viz::to_string(m)); },
-          [](FanLook& l, viz::ColourMap m) { l.palette = m; });
-  choices(tr("Gain"), "gain", kGains, [](double g) { return QString("×%1").arg(g); },
-          [](FanLook& l, double g) { l.gain = g; });
-  choices(tr("Contrast (counts off)"), "contrast", kContrasts, [](double c) { return QString::number(c); },
-          [](FanLook& l, double c) { l.contrast = c; });
+  choices(
+      tr("Palette"), "palette", viz::kSonarColourMaps,
+      [](viz::ColourMap m) { return QString::fromStdString(viz::to_string(m)); },
+      [](FanLook& l, viz::ColourMap m) { l.palette = m; });
+  choices(
+      tr("Gain"), "gain", kGains, [](double g) { return QString("×%1").arg(g); },
+      [](FanLook& l, double g) { l.gain = g; });
+  choices(
+      tr("Contrast (counts off)"), "contrast", kContrasts, [](double c) { return QString::number(c); },
+      [](FanLook& l, double c) { l.contrast = c; });
   QAction* fit = look_menu_->addAction(tr("Fit the pipe (2.5 radii)"));
   fit->setCheckable(true);
   fit->setProperty("look", "fit");

@@ -61,17 +61,26 @@ void SectionView::decorate(QPainter& painter, QSize size) {
   const auto k = section();
   if (!r || !k) return;
   const core::SectionFit& f = r->sections[*k].fit;
-  const QStringList rows = {
+  QStringList rows = {
       tr("D_mean %1 ± %2 mm").arg(f.d_mean_m * kMm, 0, 'f', 1).arg(f.sd.d_mean_m * kMm, 0, 'f', 1),
       tr("D_min %1 ± %2 mm").arg(f.d_min_m * kMm, 0, 'f', 1).arg(f.sd.d_min_m * kMm, 0, 'f', 1),
       tr("D_max %1 ± %2 mm").arg(f.d_max_m * kMm, 0, 'f', 1).arg(f.sd.d_max_m * kMm, 0, 'f', 1),
-      tr("ovality %1 ± %2 %").arg(f.ovality_pct, 0, 'f', 2).arg(f.sd.ovality_pct, 0, 'f', 2),
+      tr("D_x %1, D_y %2 mm").arg(f.d_horizontal_m * kMm, 0, 'f', 1).arg(f.d_vertical_m * kMm, 0, 'f', 1),
+      tr("ovality (ASTM) %1 ± %2 %").arg(f.ovality_pct, 0, 'f', 2).arg(f.sd.ovality_pct, 0, 'f', 2),
+      tr("out-of-round (ISO) %1 %").arg(f.out_of_roundness_pct, 0, 'f', 2),
       tr("area loss %1 ± %2 %").arg(f.area_loss_pct, 0, 'f', 2).arg(f.sd.area_loss_pct, 0, 'f', 2),
       tr("circle r %1 mm").arg(f.circle.radius_m * kMm, 0, 'f', 1),
       tr("residual %1 mm").arg(f.residual_sigma_m * kMm, 0, 'f', 1),
       tr("points %1 (%2 in)").arg(f.points).arg(f.inliers),
+      tr("flow area %1 ± %2 %").arg(f.flow_area_pct, 0, 'f', 1).arg(f.sd.flow_area_pct, 0, 'f', 1),
       tr("nominal D %1 mm").arg(2 * r->radius_m * kMm, 0, 'f', 1),
   };
+  if (f.deposit)
+    rows.insert(rows.size() - 1, tr("deposit %1 ± %2 mm (%3 %)")
+                                     .arg(f.deposit_height_m * kMm, 0, 'f', 0)
+                                     .arg(f.sd.deposit_height_m * kMm, 0, 'f', 0)
+                                     .arg(f.deposit_height_pct, 0, 'f', 1));
+  rows_ = rows;
   const QFontMetrics m(painter.font());
   const int h = m.height() * static_cast<int>(rows.size()) + 2 * kMarginPx;
   const QRect box(size.width() - kTablePx, (size.height() - h) / 2, kTablePx - kMarginPx, h);

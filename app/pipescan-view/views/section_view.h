@@ -1,7 +1,7 @@
 #pragma once
-// The cross-section at the cursor: the wall's radial profile, the circle and ellipse fits and the
-// nominal circle (the report's figure), with the section's metrics in a table beside it; a
-// right-drag measures distance and angle.
+// The cross-section at the cursor: the wall's radial profile, the circle and ellipse fits, a deposit's
+// top and the nominal circle (the report's figure), with the section's metrics in a table beside
+// it; a right-drag measures distance and angle.
 #include "plot_view.h"
 
 namespace pipescan::view {
@@ -11,6 +11,8 @@ class SectionView : public PlotView {
  public:
   using PlotView::PlotView;
   std::optional<std::size_t> section() const;
+  // The metrics table as last drawn (diameters, ovality by both formulas, flow area, a deposit).
+  const QStringList& rows() const { return rows_; }
 
  protected:
   std::optional<viz::Plot> build() override;
@@ -20,6 +22,9 @@ class SectionView : public PlotView {
   QString readout(QPointF at) const override;
   void decorate(QPainter& painter, QSize size) override;
   int side_px() const override;
+
+ private:
+  QStringList rows_;
 };
 
 }  // namespace pipescan::view

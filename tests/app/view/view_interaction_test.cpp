@@ -27,6 +27,7 @@
 #include "views/cloud_view.h"
 #include "views/defect_table.h"
 #include "views/fan_view.h"
+#include "views/section_view.h"
 #include "views/track_view.h"
 #include "views/waterfall_view.h"
 
@@ -276,6 +277,35 @@ TEST(ViewApp, TheAlongPipePlotShadesEachDefectAndThe3dViewIsNotBlank) {
   EXPECT_GT(test::count_pixels(
                 c, [](QRgb p) { return qGray(p) > 100; }, below_title),
             500U);
+}
+
+// A silted culvert: the section at the deposit draws its top and lists its height, the flow area and
+// both ovality formulas; the along-pipe view plots the deposit's height; the list names it.
+TEST(ViewApp, ADepositIsDrawnListedAndPlottedAlongThePipe) {
+  auto w = open_window(kSim / "silted_culvert");
+  const auto& defects = w->document.result()->defects;
+  ASSERT_EQ(defects.size(), 1u);
+  const core::Defect& d = defects.front();
+  ASSERT_EQ(d.kind, core::DefectKind::Deposit);
+  auto* table = qobject_cast<DefectTable*>(w->window.view("defects"));
+  ASSERT_EQ(table->rowCount(), 1);
+  EXPECT_EQ(table->item(0, 0)->text(), "settled deposit");
+  table->go_to(0);
+  const QImage section = w->window.render("section", QSize(700, 520));
+  auto* sv = qobject_cast<SectionView*>(w->window.view("section"));
+  ASSERT_NE(sv, nullptr);
+  const QString rows = sv->rows().join("\n");
+  EXPECT_TRUE(rows.contains("deposit")) << rows.toStdString();
+  EXPECT_TRUE(rows.contains("flow area")) << rows.toStdString();
+  EXPECT_TRUE(rows.contains("ovality (ASTM)") && rows.contains("out-of-round (ISO)")) << rows.toStdString();
+  EXPECT_TRUE(rows.contains("D_x")) << rows.toStdString();
+  // The deposit's top: a brown line.
+  EXPECT_GT(test::count_pixels(section, [](QRgb p) { return p == QColor(140, 86, 40).rgb(); }), 50U);
+  auto* along = qobject_cast<AlongPipeView*>(w->window.view("along"));
+  along->set_metric_name("deposit_height_pct");
+  EXPECT_EQ(along->metric_name(), "deposit_height_pct");
+  const QImage plot = along->render_image(QSize(900, 400));
+  EXPECT_GT(test::count_pixels(plot, [](QRgb p) { return p == QColor(31, 119, 180).rgb(); }), 100U);
 }
 
 TEST(ViewApp, TheAscanNamesTheDetectorAndDrawsItsStages) {
