@@ -5,6 +5,7 @@
 #include <numbers>
 #include <utility>
 
+#include "pipescan/reports/pipe_surface.h"
 #include "pipescan/viz/raster.h"
 #include "pipescan/viz/sonar_fan.h"
 
@@ -15,6 +16,9 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 const QColor kBlue(31, 119, 180), kOrange(255, 127, 14), kGreen(44, 160, 44), kGrey(120, 120, 120);
 const QColor kBand(255, 0, 0, 35);
 const QColor kDeposit(140, 86, 40);  // sediment brown
+// The report's 3D picture: its size, the view, and the longest pipe drawn in diameters.
+constexpr int kPipe3dWidthPx = 1000, kPipe3dHeightPx = 420;
+constexpr double kPipe3dYaw_rad = 1.1, kPipe3dPitch_rad = 0.3, kPipe3dDiameters = 8.0;
 // The along-pipe figures' uncertainty lines: the value +- this many standard uncertainties.
 constexpr double kBandSigmas = 2.0;
 constexpr int kFanSizePx = 640;
@@ -213,7 +217,8 @@ viz::PlotSeries deposit_top(const core::SectionFit& f, const Eigen::Vector2d& ce
   viz::PlotSeries top{"deposit top", {}, {}, kDeposit, viz::PlotSeries::Style::Line, 2.5};
   const double z = centre.y() - f.deposit_top_below_centre_m;
   const double r = 0.5 * f.d_mean_m;
-  const double half = std::sqrt(std::max(0.0, r * r - f.deposit_top_below_centre_m * f.deposit_top_below_centre_m));
+  const double half =
+      std::sqrt(std::max(0.0, r * r - f.deposit_top_below_centre_m * f.deposit_top_below_centre_m));
   top.x = {centre.x() - half, centre.x() + half};
   top.y = {z, z};
   return top;
@@ -402,6 +407,30 @@ std::vector<std::size_t> sections_to_show(const InspectionResult& r, std::size_t
   return shown;
 }
 
+// The whole pipe in 3D, its length drawn at most kPipe3dDiameters diameters long (stated).
+Figure pipe_3d_figure(const InspectionResult& r) {
+  PipeSurfaceView v;
+  const auto fits = r.reliable_sections();
+  const double length =
+      fits.empty() ? 0.0 : r.sections[fits.back()].fit.station_m - r.sections[fits.front()].fit.station_m;
+  const double d = r.base.diameter_m > 0.0 ? r.base.diameter_m : 2.0 * r.radius_m;
+  v.along_scale = length > 0.0 ? std::min(1.0, kPipe3dDiameters * d / length) : 1.0;
+  v.yaw_rad = kPipe3dYaw_rad;
+  v.pitch_rad = kPipe3dPitch_rad;
+  const std::string scale = v.along_scale < 1.0
+                                ? "along-pipe distance drawn at 1:" + fmt(1.0 / v.along_scale, 1)
+                                : std::string("true scale");
+  v.title = "Reconstructed pipe, " + fmt(length, 2) + " m (" + scale + ")";
+  QImage image = render_pipe_surface(r, v, QSize(kPipe3dWidthPx, kPipe3dHeightPx)).image;
+  return {
+      "pipe_3d.png",
+      "The reconstructed wall in 3D: every reliable section's profile joined into a surface, coloured by "
+      "its deviation from the base radius (blue inward, red outward), with each defect's code at its worst "
+      "station; " +
+          scale + ".",
+      image};
+}
+
 std::vector<Figure> all_figures(const InspectionResult& r, const core::DefectDetectorOptions& rules,
                                 double zero_clock_hour, bool clockwise) {
   std::vector<Figure> figures;
@@ -453,18 +482,21 @@ std::vector<Figure> all_figures(const InspectionResult& r, const core::DefectDet
                      "Area loss along the pipe with its 2-sigma band (light); the shaded band is beyond the "
                      "constriction threshold.",
                      metric_plot(r, "area_loss_pct", rules).render()});
-  figures.push_back({"capacity.png",
-                     "Remaining flow area (the free cross-section: the wall's area less any deposit) along the "
-                     "pipe, % of the nominal section, with its 2-sigma band (light).",
-                     metric_plot(r, "flow_area_pct", rules).render()});
+  figures.push_back(
+      {"capacity.png",
+       "Remaining flow area (the free cross-section: the wall's area less any deposit) along the "
+       "pipe, % of the nominal section, with its 2-sigma band (light).",
+       metric_plot(r, "flow_area_pct", rules).render()});
   const bool any_deposit =
       std::any_of(r.sections.begin(), r.sections.end(), [](const SectionRecord& s) { return s.fit.deposit; });
   if (any_deposit)
-    figures.push_back({"deposit.png",
-                       "Settled deposit height along the pipe (% of D_nominal) with its 2-sigma band (light); "
-                       "the shaded band is at or beyond the deposit threshold. Its volume is in the defect "
-                       "table.",
-                       metric_plot(r, "deposit_height_pct", rules).render()});
+    figures.push_back(
+        {"deposit.png",
+         "Settled deposit height along the pipe (% of D_nominal) with its 2-sigma band (light); "
+         "the shaded band is at or beyond the deposit threshold. Its volume is in the defect "
+         "table.",
+         metric_plot(r, "deposit_height_pct", rules).render()});
+  figures.push_back(pipe_3d_figure(r));
   figures.push_back(
       {"deviation_map.png",
        "Unrolled radial deviation from the base circle, station by clock angle (blue inward, red outward).",

@@ -241,6 +241,15 @@ TEST(ReportCommand, ASiltedCulvertIsReportedAsOneDeposit) {
     }
   EXPECT_GT(line_pixels, 200);
   EXPECT_FALSE(QImage(QString::fromStdString((dir / "capacity.png").string())).isNull());
+  // The 3D picture: the pipe's surface covers a good part of it (not the background), and its
+  // title states the along-pipe compression.
+  const QImage pipe(QString::fromStdString((dir / "pipe_3d.png").string()));
+  ASSERT_FALSE(pipe.isNull());
+  int surface = 0;
+  for (int y = 0; y < pipe.height(); ++y)
+    for (int x = 0; x < pipe.width(); ++x) surface += QColor(pipe.pixel(x, y)) != QColor(24, 24, 32);
+  EXPECT_GT(surface, pipe.width() * pipe.height() / 10);
+  EXPECT_NE(text.find("distance drawn at 1:"), std::string::npos);  // the caption states the compression
 }
 
 TEST(ReportCommand, BatchIndexSkipsUpToDateInputsAndShardsSplitTheWork) {

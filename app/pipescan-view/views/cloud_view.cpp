@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pipescan/reports/pipe_surface.h"
 #include "pipescan/viz/colour_map.h"
 
 namespace pipescan::view {
@@ -46,6 +47,28 @@ void CloudView::reload() {
 }
 
 QImage CloudView::render_image(QSize size) const {
+  const auto* result = document_.result();
+  if (result) {
+    // The wall as a surface from the sections; the points where no section is reliable.
+    reports::PipeSurfaceView v;
+    const double centre = document_.station_at(document_.cursor_s()).value_or(0.0);
+    const double half_m = kHalfWindowDiameters * 2.0 * result->radius_m / zoom_;
+    v.station_from_m = centre - half_m;
+    v.station_to_m = centre + half_m;
+    v.yaw_rad = yaw_rad_;
+    v.pitch_rad = pitch_rad_;
+    v.cursor_station_m = centre;
+    v.title = tr("Wall surface ±%1 m about the cursor (true scale); yellow: the cursor's section")
+                  .arg(half_m, 0, 'f', 1)
+                  .toStdString();
+    reports::PipeSurfaceImage surface = reports::render_pipe_surface(*result, v, size);
+    surfaces_ = surface.patches;
+    if (surface.patches > 0) return surface.image;
+  }
+  return render_points(size);
+}
+
+QImage CloudView::render_points(QSize size) const {
   QImage image(size, QImage::Format_RGB32);
   image.fill(kBackground);
   const auto* r = document_.result();

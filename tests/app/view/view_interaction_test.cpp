@@ -273,6 +273,11 @@ TEST(ViewApp, TheAlongPipePlotShadesEachDefectAndThe3dViewIsNotBlank) {
   auto* cloud = qobject_cast<CloudView*>(w->window.view("3d"));
   EXPECT_GT(cloud->points(), 500U);
   const QImage c = cloud->render_image(QSize(400, 300));
+  // A surface of the sections, not a helix of points: patches, the colour bar's ends, the cursor ring.
+  EXPECT_GT(cloud->patches(), 300U);  // the faces toward the camera of ±4 diameters of sections
+  EXPECT_GT(test::count_pixels(c, [](QRgb p) { return qRed(p) > 200 && qGreen(p) < 40 && qBlue(p) < 40; }),
+            20U);
+  EXPECT_GT(test::count_pixels(c, [](QRgb p) { return p == QColor(255, 220, 0).rgb(); }), 30U);
   const QRect below_title(0, 30, c.width(), c.height() - 30);
   EXPECT_GT(test::count_pixels(
                 c, [](QRgb p) { return qGray(p) > 100; }, below_title),
