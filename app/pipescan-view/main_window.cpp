@@ -40,6 +40,8 @@ constexpr double kBigStep_s = 10.0, kSmallStep_s = 1.0;
 constexpr int kProgressSteps = 1000;
 // The first layout: side docks' share of the width, top and bottom docks' of the height.
 constexpr double kSideShare = 0.3, kTopShare = 0.18, kBottomShare = 0.24;
+// The left docks (defects, 3D) against the right: wide enough for a defect's kind, worst and grade.
+constexpr double kDefectsShare = 0.9;
 
 }  // namespace
 
@@ -246,10 +248,10 @@ void MainWindow::dropEvent(QDropEvent* event) {
 void MainWindow::arrange(QSize size) {
   resize(size);
   const auto dock = [this](const char* name) { return findChild<QDockWidget*>(name); };
-  resizeDocks(
-      {dock("ascan"), dock("defects")},
-      {static_cast<int>(size.width() * kSideShare), static_cast<int>(size.width() * kSideShare * 0.7)},
-      Qt::Horizontal);
+  resizeDocks({dock("ascan"), dock("defects")},
+              {static_cast<int>(size.width() * kSideShare),
+               static_cast<int>(size.width() * kSideShare * kDefectsShare)},
+              Qt::Horizontal);
   resizeDocks({dock("waterfall"), dock("track")},
               {static_cast<int>(size.height() * kTopShare), static_cast<int>(size.height() * kBottomShare)},
               Qt::Vertical);

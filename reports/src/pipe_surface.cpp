@@ -96,11 +96,6 @@ void colour_bar(QPainter& p, QSize size, double span_mm) {
   p.drawText(tx, top + 10, QString("+%1 mm").arg(span_mm, 0, 'f', 0));
   p.drawText(tx, top + h / 2 + 4, "0");
   p.drawText(tx, top + h, QString("-%1 mm").arg(span_mm, 0, 'f', 0));
-  p.save();
-  p.translate(x - 4, top + h / 2);
-  p.rotate(-90);
-  p.drawText(QRect(-h / 2, -14, h, 14), Qt::AlignCenter, "deviation from the base (outward +)");
-  p.restore();
 }
 
 }  // namespace

@@ -420,7 +420,8 @@ Figure pipe_3d_figure(const InspectionResult& r) {
   const std::string scale = v.along_scale < 1.0
                                 ? "along-pipe distance drawn at 1:" + fmt(1.0 / v.along_scale, 1)
                                 : std::string("true scale");
-  v.title = "Reconstructed pipe, " + fmt(length, 2) + " m (" + scale + ")";
+  v.title =
+      "Reconstructed pipe, " + fmt(length, 2) + " m (" + scale + "); colour: deviation from the base radius";
   QImage image = render_pipe_surface(r, v, QSize(kPipe3dWidthPx, kPipe3dHeightPx)).image;
   return {
       "pipe_3d.png",

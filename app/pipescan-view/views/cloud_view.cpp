@@ -58,7 +58,8 @@ QImage CloudView::render_image(QSize size) const {
     v.yaw_rad = yaw_rad_;
     v.pitch_rad = pitch_rad_;
     v.cursor_station_m = centre;
-    v.title = tr("Wall surface ±%1 m about the cursor (true scale); yellow: the cursor's section")
+    v.title = tr("Wall ±%1 m about the cursor, true scale; colour: deviation from the base; yellow: the "
+                 "cursor's section")
                   .arg(half_m, 0, 'f', 1)
                   .toStdString();
     reports::PipeSurfaceImage surface = reports::render_pipe_surface(*result, v, size);

@@ -33,10 +33,14 @@ QString clock_label(const core::Defect& d) {
 
 }  // namespace
 
+// The columns, what a reader looks for first leftmost: in a narrow dock kind, worst value and grade
+// stay on screen; the code and the stations' sds are in tooltips too.
+enum Column { kKind, kWorst, kSeverity, kClock, kFrom, kTo, kCode, kColumns };
+
 DefectTable::DefectTable(Document& document, QWidget* parent) : QTableWidget(parent), document_(document) {
-  setColumnCount(7);
+  setColumnCount(kColumns);
   setHorizontalHeaderLabels(
-      {tr("Kind"), tr("Code"), tr("Clock"), tr("From (m)"), tr("To (m)"), tr("Worst"), tr("Severity")});
+      {tr("Kind"), tr("Worst"), tr("Severity"), tr("Clock"), tr("From (m)"), tr("To (m)"), tr("Code")});
   horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   horizontalHeader()->setStretchLastSection(true);
   setSelectionBehavior(QAbstractItemView::SelectRows);
@@ -51,33 +55,39 @@ void DefectTable::refill() {
   if (!r) return;
   // Stations from a constant speed are an assumption: the headers say so, the tooltip says why.
   const QString unit = r->stations_assumed ? tr("m, assumed") : tr("m");
-  setHorizontalHeaderItem(3, new QTableWidgetItem(tr("From (%1)").arg(unit)));
-  setHorizontalHeaderItem(4, new QTableWidgetItem(tr("To (%1)").arg(unit)));
-  for (const int c : {3, 4})
+  setHorizontalHeaderItem(kFrom, new QTableWidgetItem(tr("From (%1)").arg(unit)));
+  setHorizontalHeaderItem(kTo, new QTableWidgetItem(tr("To (%1)").arg(unit)));
+  for (const int c : {kFrom, kTo})
     horizontalHeaderItem(c)->setToolTip(QString::fromStdString("stations: " + r->station_source));
   for (int i = 0; i < rowCount(); ++i) {
     const core::Defect& d = r->defects[static_cast<std::size_t>(i)];
-    const QStringList cells = {
-        kind_label(d.kind),
-        QString::fromStdString(std::string(core::pacp_code(d.kind))),
-        clock_label(d),
-        QString::number(d.start_m, 'f', 2),
-        QString::number(d.end_m, 'f', 2),
-        QString("%1 ± %2 %3")
-            .arg(d.max_value, 0, 'f', 1)
-            .arg(d.max_value_sd, 0, 'f', 1)
-            .arg(QString::fromStdString(std::string(core::value_name(d.kind)))),
-        d.possible ? tr("possible") : QString::number(d.severity),
-    };
-    for (int c = 0; c < cells.size(); ++c) setItem(i, c, new QTableWidgetItem(cells[c]));
-    item(i, 0)->setToolTip(QString::fromStdString(std::string(core::to_string(d.kind))));
-    item(i, 3)->setToolTip(tr("± %1 m (1 sd)").arg(d.start_sd_m, 0, 'f', 2));
-    item(i, 4)->setToolTip(tr("± %1 m (1 sd)").arg(d.end_sd_m, 0, 'f', 2));
-    item(i, 5)->setToolTip(
-        tr("± one standard uncertainty; %1 sd over the threshold").arg(d.margin_sigmas, 0, 'f', 1));
+    QStringList cells(kColumns);
+    cells[kKind] = kind_label(d.kind);
+    cells[kWorst] = QString("%1 ± %2 %").arg(d.max_value, 0, 'f', 1).arg(d.max_value_sd, 0, 'f', 1);
+    cells[kSeverity] = d.possible ? tr("possible") : QString::number(d.severity);
+    cells[kClock] = clock_label(d);
+    cells[kFrom] = QString::number(d.start_m, 'f', 2);
+    cells[kTo] = QString::number(d.end_m, 'f', 2);
+    cells[kCode] = QString::fromStdString(std::string(core::pacp_code(d.kind)));
+    for (int c = 0; c < kColumns; ++c) setItem(i, c, new QTableWidgetItem(cells[c]));
+    item(i, kKind)->setToolTip(QString::fromStdString(std::string(core::to_string(d.kind))));
+    item(i, kFrom)->setToolTip(tr("± %1 m (1 sd)").arg(d.start_sd_m, 0, 'f', 2));
+    item(i, kTo)->setToolTip(tr("± %1 m (1 sd)").arg(d.end_sd_m, 0, 'f', 2));
+    QString worst = tr("%1; ± one standard uncertainty; %2 sd over the threshold")
+                        .arg(QString::fromStdString(std::string(core::value_name(d.kind))))
+                        .arg(d.margin_sigmas, 0, 'f', 1);
+    if (d.kind == core::DefectKind::Deposit)
+      worst += tr("; height %1 ± %2 % of D (%3 m), volume %4 ± %5 m³")
+                   .arg(d.height_pct, 0, 'f', 1)
+                   .arg(d.height_sd_pct, 0, 'f', 1)
+                   .arg(d.height_m, 0, 'f', 3)
+                   .arg(d.volume_m3, 0, 'f', 3)
+                   .arg(d.volume_sd_m3, 0, 'f', 3);
+    item(i, kWorst)->setToolTip(worst);
     if (d.possible)
-      item(i, 6)->setToolTip(tr(
-          "within its uncertainty of the threshold: listed, not graded (docs/inspection.md, Uncertainty)"));
+      item(i, kSeverity)
+          ->setToolTip(tr("within its uncertainty of the threshold: listed, not graded (docs/inspection.md, "
+                          "Uncertainty)"));
   }
 }
 

@@ -189,14 +189,14 @@ TEST(ViewApp, ADefectInTheListMovesTheCursorToIt) {
   auto* table = qobject_cast<DefectTable*>(w->window.view("defects"));
   ASSERT_EQ(table->rowCount(), 3);
   // The session's true stations: measured, so the headers say no assumption.
-  EXPECT_EQ(table->horizontalHeaderItem(3)->text(), "From (m)");
+  EXPECT_EQ(table->horizontalHeaderItem(4)->text(), "From (m)");
   for (int row = 0; row < 3; ++row) {
     table->go_to(row);
     const core::Defect& d = w->document.result()->defects[static_cast<std::size_t>(row)];
     const double station = *w->document.station_at(w->document.cursor_s());
     EXPECT_NEAR(station, d.max_station_m, 0.7) << row;  // within one section's span
     // A ring has no clock; a dent has its centre's. The kind reads as a reader says it.
-    const QString clock = table->item(row, 2)->text();
+    const QString clock = table->item(row, 3)->text();
     if (d.kind == core::DefectKind::Constriction) {
       EXPECT_EQ(clock, "all round") << row;
       EXPECT_EQ(table->item(row, 0)->text(), "ring constriction");
@@ -205,15 +205,19 @@ TEST(ViewApp, ADefectInTheListMovesTheCursorToIt) {
     }
     EXPECT_EQ(table->item(row, 0)->toolTip().toStdString(), core::to_string(d.kind));
     // The worst value with its standard uncertainty; the grade, or "possible" within it.
-    EXPECT_TRUE(table->item(row, 5)->text().contains(QString("± %1").arg(d.max_value_sd, 0, 'f', 1)))
-        << table->item(row, 5)->text().toStdString();
+    EXPECT_TRUE(table->item(row, 1)->text().contains(QString("± %1").arg(d.max_value_sd, 0, 'f', 1)))
+        << table->item(row, 1)->text().toStdString();
     EXPECT_GT(d.max_value_sd, 0.0) << row;
-    EXPECT_EQ(table->item(row, 6)->text(), d.possible ? QString("possible") : QString::number(d.severity));
+    EXPECT_EQ(table->item(row, 2)->text(), d.possible ? QString("possible") : QString::number(d.severity));
   }
-  // Every column within the dock's width at the window's default size: nothing cut off.
-  w->window.resize(1600, 1000);
+  // The clock's column fits its text; at the README's window size, kind, worst value and grade are
+  // on screen without scrolling (the dock is narrow: the stations and code may need it).
+  w->window.show();
+  w->window.arrange(QSize(1400, 900));
   table->resizeColumnsToContents();
-  EXPECT_GE(table->horizontalHeader()->sectionSize(2), table->fontMetrics().horizontalAdvance("all round"));
+  EXPECT_GE(table->horizontalHeader()->sectionSize(3), table->fontMetrics().horizontalAdvance("all round"));
+  EXPECT_LE(table->columnViewportPosition(2) + table->columnWidth(2), table->viewport()->width())
+      << "the Severity column is off-screen";
 }
 
 TEST(ViewApp, ThePictureAfterASeekEqualsThePictureReachedByPlaying) {
