@@ -50,6 +50,37 @@ TEST(SonarFan, RangeRingsStandAtRoundRangesAndClearStartsAfresh) {
   EXPECT_EQ(fan.render(), image);
 }
 
+// A wall of markers just inside the 0.2 m ring's top, where its label used to be: the label moves to
+// a clear place on its ring, and no label box holds a marker.
+TEST(SonarFan, RingLabelsAvoidTheWallPoints) {
+  test::ensure_headless_gui();
+  SonarFanOptions options;
+  options.size_px = 400;
+  options.max_range_m = 0.575;
+  options.ring_count = 4;
+  SonarFan fan(options);
+  (void)fan.render();
+  ASSERT_FALSE(fan.ring_label_boxes().empty());
+  const QRectF free_place = fan.ring_label_boxes().front();
+  for (int k = -20; k <= 20; ++k)
+    for (double r : {0.16, 0.17, 0.18, 0.19}) fan.add_point(0.01 * k, r);  // head 0 at 12 o'clock
+  (void)fan.render();
+  std::vector<QPointF> markers;
+  for (int k = -20; k <= 20; ++k)
+    for (double r : {0.16, 0.17, 0.18, 0.19}) {
+      double x = 0, z = 0, px = 0, py = 0;
+      fan.to_display(0.01 * k, r, x, z);
+      fan.to_pixel(x, z, px, py);
+      markers.emplace_back(px, py);
+    }
+  bool moved = false;
+  for (const QRectF& box : fan.ring_label_boxes()) {
+    for (const QPointF& m : markers) EXPECT_FALSE(box.contains(m)) << m.x() << "," << m.y();
+    moved = moved || box != free_place;
+  }
+  EXPECT_TRUE(moved) << "the 0.2 m label stayed under the markers";
+}
+
 TEST(SonarFan, AFullTurnWithOneEchoDrawsARingAtThatRange) {
   SonarFanOptions options;
   options.size_px = 400;

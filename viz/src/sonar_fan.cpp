@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include "pipescan/core/options_check.h"
@@ -16,6 +17,24 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kRadPerClockHour = kTwoPi / 12.0;
 constexpr double kPointRadiusPx = 3.0;
 constexpr double kLabelMarginPx = 4.0;
+// Where a ring's label may sit, clockwise from 12 o'clock (deg): the first clear of every marker.
+constexpr double kLabelClockDeg[] = {0.0, 45.0, -45.0, 90.0, -90.0, 135.0, -135.0, 180.0};
+
+// Just inside the ring at one of kLabelClockDeg, clear of the markers (and their radius); none: no label.
+std::optional<QRectF> free_label_box(QPointF centre, double r_px, QSizeF text,
+                                     const std::vector<QPointF>& markers) {
+  for (const double deg : kLabelClockDeg) {
+    const double a = deg * std::numbers::pi / 180.0;
+    const double inside = r_px - kLabelMarginPx - 0.5 * std::hypot(text.width(), text.height());
+    if (inside <= 0.0) return std::nullopt;
+    const QPointF at(centre.x() + inside * std::sin(a), centre.y() - inside * std::cos(a));
+    const QRectF box(at.x() - 0.5 * text.width(), at.y() - 0.5 * text.height(), text.width(), text.height());
+    const QRectF keep_out = box.adjusted(-kPointRadiusPx, -kPointRadiusPx, kPointRadiusPx, kPointRadiusPx);
+    if (std::none_of(markers.begin(), markers.end(), [&](const QPointF& p) { return keep_out.contains(p); }))
+      return box;
+  }
+  return std::nullopt;
+}
 
 }  // namespace
 
@@ -54,6 +73,7 @@ struct SonarFan::Impl {
     QColor colour;
   };
   std::vector<Circle> circles;
+  mutable std::vector<QRectF> label_boxes;  // render()'s, for ring_label_boxes()
   // Each pixel's polar bin and range (m; negative outside the disc), for the range limit they were
   // made at: the atan2 and hypot of a pixel are paid once, not per render.
   std::vector<std::uint32_t> pixel_bin;
@@ -173,18 +193,32 @@ QImage SonarFan::render() const {
   painter.setRenderHint(QPainter::Antialiasing);
   double cx = 0, cy = 0;
   to_pixel(0, 0, cx, cy);
+  // The markers' pixels first: a ring's label goes where none of them is.
+  std::vector<QPointF> marker_px;
+  for (const auto& p : impl_->points) {
+    double x = 0, z = 0, px = 0, py = 0;
+    to_display(p.angle_rad, p.range_m, x, z);
+    to_pixel(x, z, px, py);
+    marker_px.emplace_back(px, py);
+  }
+  impl_->label_boxes.clear();
   if (limit > 0.0 && o.ring_count > 0) {
     painter.setPen(QPen(QColor(255, 255, 255, 110), 1.0));
     QFont font = painter.font();
     font.setPixelSize(std::max(10, o.size_px / 48));
     painter.setFont(font);
+    const QFontMetricsF metrics(font);
     // Rings at round ranges (1, 2, 5 x 10^k m), about ring_count of them.
     for (const double r_m : nice_ticks(0.0, limit, o.ring_count)) {
       if (r_m <= 0.0) continue;
       const double r_px = (o.size_px / 2.0) * r_m / limit;
       painter.drawEllipse(QPointF(cx, cy), r_px, r_px);
-      painter.drawText(QPointF(cx + kLabelMarginPx, cy - r_px + font.pixelSize() + kLabelMarginPx),
-                       QString::number(r_m, 'g', 3) + " m");
+      const QString text = QString::number(r_m, 'g', 3) + " m";
+      if (const auto box =
+              free_label_box(QPointF(cx, cy), r_px, metrics.boundingRect(text).size(), marker_px)) {
+        painter.drawText(*box, Qt::AlignCenter, text);
+        impl_->label_boxes.push_back(*box);
+      }
     }
   }
   for (const auto& c : impl_->circles) {
@@ -196,14 +230,13 @@ QImage SonarFan::render() const {
     painter.drawEllipse(QPointF(px, py), r_px, r_px);
   }
   painter.setPen(Qt::NoPen);
-  for (const auto& p : impl_->points) {
-    double x = 0, z = 0, px = 0, py = 0;
-    to_display(p.angle_rad, p.range_m, x, z);
-    to_pixel(x, z, px, py);
-    painter.setBrush(p.colour);
-    painter.drawEllipse(QPointF(px, py), kPointRadiusPx, kPointRadiusPx);
+  for (std::size_t k = 0; k < impl_->points.size(); ++k) {
+    painter.setBrush(impl_->points[k].colour);
+    painter.drawEllipse(marker_px[k], kPointRadiusPx, kPointRadiusPx);
   }
   return image;
 }
+
+const std::vector<QRectF>& SonarFan::ring_label_boxes() const { return impl_->label_boxes; }
 
 }  // namespace pipescan::viz

@@ -7,6 +7,7 @@
 // Headless (QImage, no display). Not thread-safe.
 #include <QColor>
 #include <QImage>
+#include <QRectF>
 #include <memory>
 #include <vector>
 
@@ -55,6 +56,8 @@ class SonarFan {
 
   QImage render() const;
   double max_range_m() const;
+  // Where the last render() put the rings' labels (pixels): clear of every marker, or left out.
+  const std::vector<QRectF>& ring_label_boxes() const;
 
  private:
   struct Impl;
