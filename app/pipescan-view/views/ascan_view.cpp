@@ -15,6 +15,7 @@ const QColor kRaw(150, 150, 150), kSmoothed(31, 119, 180), kFloor(44, 160, 44), 
 const QColor kPick(214, 39, 40), kFiltered(140, 86, 75), kSuggestion(255, 127, 14), kLabel(0, 160, 0);
 constexpr double kZoomStep = 1.25;
 constexpr double kMaxCount = 255.0;
+constexpr double kMarkLabelPx = 4.0;  // a mark's label, right of and below its top
 
 viz::PlotSeries series(const std::string& name, const QColor& colour, double width = 1.2) {
   return viz::PlotSeries{name, {}, {}, colour, viz::PlotSeries::Style::Line, width};
@@ -122,10 +123,19 @@ void AscanView::vertical(QPainter& painter, double range_m, const QColor& colour
   if (!top || !bottom) return;
   painter.setPen(QPen(colour, 2.0, Qt::DashLine));
   painter.drawLine(*top, *bottom);
-  painter.drawText(*top + QPointF(4, 14), label);
+  // Below the marks already labelled where it would overlap one (the pick and the suggestion are often
+  // the same range).
+  const QFontMetricsF m(painter.font());
+  QRectF box(*top + QPointF(kMarkLabelPx, kMarkLabelPx), m.size(0, label));
+  while (std::any_of(mark_labels_.begin(), mark_labels_.end(),
+                     [&](const QRectF& b) { return b.intersects(box); }))
+    box.translate(0.0, m.height());
+  painter.drawText(box, Qt::AlignLeft | Qt::AlignTop, label);
+  mark_labels_.push_back(box);
 }
 
 void AscanView::decorate(QPainter& painter, QSize) {
+  mark_labels_.clear();
   const auto p = ping();
   if (!p) return;
   if (const auto rec = document_.record(*p)) {

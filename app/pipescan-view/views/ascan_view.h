@@ -3,7 +3,9 @@
 // thresholds or the edge response, the candidates, the pick and the filtered range), the detector
 // named. The wheel zooms the range axis, a double-click resets it. In labeling mode a click picks a
 // range (rangePicked) instead of seeking, and the suggestion and the label are drawn.
+#include <QRectF>
 #include <optional>
+#include <vector>
 
 #include "plot_view.h"
 
@@ -20,6 +22,8 @@ class AscanView : public PlotView {
   std::optional<std::size_t> ping() const;
   // The recorded settings of the profile shown: range, samples, gain, frequency, transmit ("" when none).
   QString settings_text() const { return settings_; }
+  // Where the last paint put the marks' labels (pick, filtered, suggestion, label): never on each other.
+  const std::vector<QRectF>& mark_label_boxes() const { return mark_labels_; }
 
  signals:
   void rangePicked(double range_m);
@@ -44,6 +48,7 @@ class AscanView : public PlotView {
   std::optional<double> dragged_m_;  // the range under a press or drag, picked on release
   std::optional<double> zoom_min_m_, zoom_max_m_;
   long long zoom_key_ = 0;  // bumped by each zoom, so the plot is rebuilt
+  std::vector<QRectF> mark_labels_;
 };
 
 }  // namespace pipescan::view

@@ -96,6 +96,23 @@ TEST(ViewLabeling, ThirtyProfilesByKeysAndClicksScoreAsTheirLabelsSay) {
 }
 
 // A click on the fan labels the range from the sonar to the clicked point.
+// The pick and the suggestion are the same range for the default detector: their labels do not
+// overlap (one is moved below the other).
+TEST(ViewLabeling, ThePicksAndTheSuggestionsLabelsAreNotOnEachOther) {
+  const auto file = fresh_labels("marks.csv");
+  Labeling l = start(file);
+  key(l, Qt::Key_Return);  // the first profile has no suggestion
+  AscanView& ascan = l.panel->ascan();
+  ascan.resize(700, 300);
+  ascan.repaint();
+  (void)ascan.grab();
+  const auto& boxes = ascan.mark_label_boxes();
+  ASSERT_GE(boxes.size(), 2U);
+  for (std::size_t i = 0; i < boxes.size(); ++i)
+    for (std::size_t j = i + 1; j < boxes.size(); ++j)
+      EXPECT_FALSE(boxes[i].intersects(boxes[j])) << i << " " << j;
+}
+
 // The labeling window fits a 1600 px screen: its status line wraps instead of widening the window.
 TEST(ViewLabeling, TheWindowFitsASixteenHundredPixelScreen) {
   const auto file = fresh_labels("narrow.csv");
