@@ -149,6 +149,11 @@ void LabelPanel::show_current() {
              .arg(c->suggestion_m ? QString("%1 m").arg(*c->suggestion_m, 0, 'f', 3) : tr("none")) +
          text + "\n" +
          tr("Enter accept · click/drag label · N no wall · U unsure · Backspace back · Ctrl+Z undo");
+  if (session_->not_this_log() > 0)
+    text +=
+        "\n" + tr("%1 rows of the labels file name this log's file but not its pings (another log of that "
+                  "name): kept, not resumed")
+                   .arg(session_->not_this_log());
   status_->setText(text);
 }
 

@@ -16,6 +16,9 @@ constexpr std::array<std::pair<LabelOrder, std::string_view>, 4> kOrderNames{{
     {LabelOrder::Uncertainty, "uncertainty"},
 }};
 constexpr double kSecondsPerMinute = 60.0;
+// A label row is this log's ping when its time and head angle agree to within these (the rows keep 9
+// significant digits; a ping is ~70 ms and a head step at least 1 grad from the next).
+constexpr double kSamePingTime_s = 0.01, kSamePingAngle_grad = 0.5;
 // The rate is taken over the last labels made, so a pause long ago does not weigh on the ETA.
 constexpr std::size_t kRateWindowLabels = 30;
 
@@ -137,7 +140,9 @@ io::Result<LabelSession> LabelSession::open(const std::filesystem::path& labels_
     auto rows = io::read_range_labels(file);
     if (!rows) return tl::unexpected(rows.error());
     for (auto& l : *rows) {
-      if (l.log != s.log_) {
+      const bool same_name = l.log == s.log_;
+      if (same_name && !s.matches_a_ping(l)) ++s.not_this_log_;
+      if (!same_name || !s.matches_a_ping(l)) {
         (unsure ? s.foreign_unsure_ : s.foreign_).push_back(std::move(l));
       } else if (unsure) {
         s.unsure_.insert(l.ping_index);
@@ -149,6 +154,15 @@ io::Result<LabelSession> LabelSession::open(const std::filesystem::path& labels_
   s.position_ = 0;
   if (s.current() && s.state_of(s.current()->ping_index).mark != Mark::None) s.advance();
   return s;
+}
+
+// A row is this log's when its ping is one of the candidates at the same time and head angle.
+bool LabelSession::matches_a_ping(const io::RangeLabel& l) const {
+  const auto it = candidate_of_.find(l.ping_index);
+  if (it == candidate_of_.end()) return false;
+  const LabelCandidate& c = candidates_[it->second];
+  return std::abs(c.t_s - l.time_s) <= kSamePingTime_s &&
+         std::abs(c.angle_grad - l.angle_grad) <= kSamePingAngle_grad;
 }
 
 const LabelCandidate* LabelSession::current() const {

@@ -130,6 +130,30 @@ TEST(LabelSession, ReopeningResumesAndKeepsOtherLogsRows) {
   EXPECT_EQ(unsure[0].log, "other.bin");
 }
 
+// Labels of another recording that happens to have the same file name (every session's ping360.bin)
+// are not resumed on this one: their pings' times and head angles are not this log's.
+TEST(LabelSession, LabelsOfAnotherLogOfTheSameNameAreKeptNotResumed) {
+  const auto f = fresh_file("same_name.csv");
+  // Pings 0..3 of another ping360.bin: 2 s later and a different head angle than ours.
+  std::vector<io::RangeLabel> theirs;
+  for (std::size_t i = 0; i < 4; ++i)
+    theirs.push_back({"ping360.bin", i, 2.0 + 0.1 * static_cast<double>(i), 123.0, 0.25, "bob"});
+  ASSERT_TRUE(io::write_range_labels(f, theirs));
+  auto s = LabelSession::open(f, "ping360.bin", candidates(10), {});
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->not_this_log(), 4U);
+  EXPECT_EQ(s->done(), 0U);
+  EXPECT_EQ(s->current()->ping_index, 0U);
+  EXPECT_FALSE(s->label_of(0));
+  ASSERT_TRUE(s->accept_suggestion(1.0));
+  EXPECT_EQ(on_disk(f).size(), 5U);  // theirs kept beside ours
+  // Ours resume: the same name, times and angles.
+  auto again = LabelSession::open(f, "ping360.bin", candidates(10), {});
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->done(), 1U);
+  EXPECT_EQ(again->not_this_log(), 4U);
+}
+
 TEST(LabelSession, RateAndEtaFollowTheCallersClock) {
   const auto f = fresh_file("rate.csv");
   auto s = LabelSession::open(f, "ping360.bin", candidates(100), {});

@@ -50,7 +50,9 @@ class LabelSession {
   // The unsure profiles' file beside the labels file.
   static std::filesystem::path unsure_file(const std::filesystem::path& labels_file);
   // Reads labels_file (and its unsure file) when present and resumes at the first unlabelled profile.
-  // Fails on an unreadable file or invalid options; labels of another log are kept as they are.
+  // Fails on an unreadable file or invalid options; labels of another log are kept as they are, and so
+  // are rows of this log's name whose ping's time or head angle is not this log's (another log of the
+  // same name: not_this_log() counts them).
   static io::Result<LabelSession> open(const std::filesystem::path& labels_file, std::string log_name,
                                        std::vector<LabelCandidate> candidates,
                                        const LabelSessionOptions& options);
@@ -61,6 +63,7 @@ class LabelSession {
   std::size_t done() const;  // labelled or unsure, among the order's profiles
   std::optional<io::RangeLabel> label_of(std::size_t ping_index) const;
   bool is_unsure(std::size_t ping_index) const { return unsure_.count(ping_index) > 0; }
+  std::size_t not_this_log() const { return not_this_log_; }
 
   // Each writes the files and moves on to the next profile not yet done; at_s dates it for the rate.
   io::Result<void> set_range(double range_m, double at_s);
@@ -92,6 +95,7 @@ class LabelSession {
   State state_of(std::size_t ping_index) const;
   void apply(std::size_t ping_index, const State& s);
   io::Result<void> change(const State& after, double at_s);
+  bool matches_a_ping(const io::RangeLabel& row) const;
   io::Result<void> save() const;
   // The file row of a mark on ping_index (no range: no wall, or unsure in the unsure file).
   io::RangeLabel row_of(std::size_t ping_index, std::optional<double> range_m) const;
@@ -108,6 +112,7 @@ class LabelSession {
   std::map<std::size_t, io::RangeLabel> labels_;          // this log's, by ping index
   std::vector<io::RangeLabel> foreign_, foreign_unsure_;  // other logs' rows of the two files, kept
   std::set<std::size_t> unsure_;
+  std::size_t not_this_log_ = 0;
   std::vector<Change> undo_, redo_;
   std::vector<double> made_at_s_;
 };
