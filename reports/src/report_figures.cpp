@@ -16,6 +16,8 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 const QColor kBlue(31, 119, 180), kOrange(255, 127, 14), kGreen(44, 160, 44), kGrey(120, 120, 120);
 const QColor kBand(255, 0, 0, 35);
 const QColor kDeposit(140, 86, 40);  // sediment brown
+// Positions round the section are given in clock hours everywhere (the defect list's and PACP's unit).
+constexpr double kClockHours = 12.0;
 // The report's 3D picture: its size, the view, and the longest pipe drawn in diameters.
 constexpr int kPipe3dWidthPx = 1000, kPipe3dHeightPx = 420;
 constexpr double kPipe3dYaw_rad = 1.1, kPipe3dPitch_rad = 0.3, kPipe3dDiameters = 8.0;
@@ -373,7 +375,7 @@ viz::Plot deviation_map_plot(const InspectionResult& r) {
   viz::PlotOptions o;
   o.title = "Unrolled radial deviation from the base circle (+ outward)";
   o.x_label = "station (m)";
-  o.y_label = "clock angle (deg from 12 o'clock, clockwise)";
+  o.y_label = "clock position (o'clock; 3 starboard, 6 invert)";
   o.legend = false;
   viz::Plot plot(o);
   const double scale_mm = std::max(5.0, 0.1 * r.radius_m * 1000.0);  // +-10 % of the radius
@@ -381,7 +383,7 @@ viz::Plot deviation_map_plot(const InspectionResult& r) {
   if (g.columns == 0) return plot;
   plot.set_raster(
       {viz::colourise(g.values_mm, g.rows, g.columns, viz::ColourMap::Diverging, -scale_mm, scale_mm),
-       g.station_first_m, std::max(g.station_last_m, g.station_first_m + 1e-3), 0.0, 360.0});
+       g.station_first_m, std::max(g.station_last_m, g.station_first_m + 1e-3), 0.0, kClockHours});
   plot.set_colour_bar({viz::ColourMap::Diverging, -scale_mm, scale_mm, "deviation (mm)"});
   return plot;
 }

@@ -59,12 +59,21 @@ std::optional<viz::Plot> AscanView::build() {
   const double step = view.range_step_m();
   const core::DetectorStages st = document_.stages(*p);
   viz::PlotOptions o;
+  // The head's device angle, and where the beam points in the section in the defect list's unit.
+  const auto rec = document_.record(*p);
+  QString beam;
+  if (rec) {
+    double hour = std::fmod(rec->beam_clock_rad / (2 * M_PI) * 12.0, 12.0);
+    if (hour < 0.0) hour += 12.0;
+    if (hour < 0.05) hour += 12.0;  // 12 o'clock, not 0
+    beam = tr(", beam at %1 o'clock").arg(hour, 0, 'f', 1);
+  }
   o.title =
-      tr("Ping %1 at %2 s, head %3 grad (%4°): detector %5")
+      tr("Ping %1 at %2 s, head %3 grad%4: detector %5")
           .arg(*p)
           .arg(view.t_s, 0, 'f', 3)
           .arg(profile->angle_grad)
-          .arg(io::ping::grad_to_rad(profile->angle_grad) * 180.0 / M_PI, 0, 'f', 1)
+          .arg(beam)
           .arg(QString::fromStdString(std::string(core::to_string(document_.options().ranges.detector))))
           .toStdString();
   // What the sonar was set to for this ping, as recorded (nowhere else on screen).
