@@ -40,10 +40,10 @@ add_test(NAME DeformationEvaluation.TheNamedTraversalsHoldTheirLevelsWithEverySe
 set_tests_properties(DeformationEvaluation.TheNamedTraversalsHoldTheirLevelsWithEverySensor PROPERTIES TIMEOUT 600)
 # Silted culverts (deposits of 5-25 % of D, round and oval, with and without the Ping1D) at the real
 # pace: found as deposits with height and volume within their goals and no other flag, at the measured
-# 18 of 20 (docs/inspection.md).
+# 20 of 20 (docs/inspection.md).
 add_test(NAME DepositEvaluation.SiltedCulvertsAreReportedAsDepositsOnly
          COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/evaluate_deposits.py
-                 $<TARGET_FILE:pipescan> --check 18 --work ${CMAKE_CURRENT_BINARY_DIR}/deposit_evaluation)
+                 $<TARGET_FILE:pipescan> --check 20 --work ${CMAKE_CURRENT_BINARY_DIR}/deposit_evaluation)
 set_tests_properties(DepositEvaluation.SiltedCulvertsAreReportedAsDepositsOnly PROPERTIES TIMEOUT 300)
 
 # Every detector against the hand labels of the public recordings (datasets/labels), the default

@@ -397,6 +397,11 @@ void DefectDetector::publish(const Defect& d) {
     state_.deposit_end_m = std::max(state_.deposit_end_m, d.end_m);
   } else if (at_invert(d)) {
     if (state_.deposit_seen && d.start_m <= state_.deposit_end_m + options_.deposit_edge_m) return;
+    // Inside or beside an open deposit already long enough to be reported: its end or its wall.
+    const Run& deposit = state_.runs[slot(DefectKind::Deposit)];
+    if (deposit.open && deposit.defect.end_m - deposit.defect.start_m >= options_.deposit_min_length_m &&
+        d.end_m >= deposit.defect.start_m - options_.deposit_edge_m)
+      return;
     for (HeldDefect& h : state_.held)
       if (!h.held) {
         h = {d, true};
