@@ -165,6 +165,7 @@ void Plot::render(QPainter& painter, const QRectF& area) const {
   draw_axes(painter, area, frame, xt, yt);
   if (colour_bar_) draw_colour_bar(painter, frame);
   draw_title(painter, area, font);
+  legend_box_.reset();
   if (options_.legend) draw_legend(painter, frame);
   painter.restore();
 }
@@ -412,7 +413,9 @@ bool Plot::legend_shown() const {
 
 void Plot::draw_legend(QPainter& painter, const Frame& frame) const {
   const auto layout = legend_layout(frame, painter.font());
+  legend_box_.reset();
   if (!layout) return;
+  legend_box_ = layout->box;
   painter.fillRect(layout->box, QColor(255, 255, 255, 215));
   const auto entries = legend_entries();
   for (std::size_t k = 0; k < entries.size(); ++k) {

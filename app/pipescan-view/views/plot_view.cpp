@@ -60,8 +60,16 @@ void PlotView::draw_overlays(QPainter& painter, QSize size) {
   if (const auto x = cursor_x()) {
     const auto l = plot_->limits();
     const double px = plot_->to_pixel(*x, l[2]).x();
+    const double top = plot_->to_pixel(*x, l[3]).y(), bottom = plot_->to_pixel(*x, l[2]).y();
     painter.setPen(QPen(kCursorColour, kCursorWidthPx));
-    painter.drawLine(QPointF(px, plot_->to_pixel(*x, l[3]).y()), QPointF(px, plot_->to_pixel(*x, l[2]).y()));
+    // Around the legend, never through its text.
+    const auto box = plot_->legend_box();
+    if (box && px >= box->left() && px <= box->right()) {
+      if (box->top() > top) painter.drawLine(QPointF(px, top), QPointF(px, box->top()));
+      if (box->bottom() < bottom) painter.drawLine(QPointF(px, box->bottom()), QPointF(px, bottom));
+    } else {
+      painter.drawLine(QPointF(px, top), QPointF(px, bottom));
+    }
   }
   if (ruler_from_ && ruler_to_) {
     const QPointF a = plot_->to_pixel(ruler_from_->x(), ruler_from_->y());

@@ -22,6 +22,8 @@ class PlotView : public QWidget {
   // Data coordinates of a widget pixel, when a plot is shown.
   std::optional<QPointF> data_at(QPointF pixel) const;
   std::optional<QPointF> pixel_of(QPointF at) const;
+  // The legend's box in the last image (none: left out); the cursor line goes round it.
+  std::optional<QRectF> legend_box() const { return plot_ ? plot_->legend_box() : std::nullopt; }
 
  signals:
   void hovered(const QString& readout);

@@ -317,6 +317,32 @@ TEST(ViewApp, ADepositIsDrawnListedAndPlottedAlongThePipe) {
   EXPECT_GT(test::count_pixels(plot, [](QRgb p) { return p == QColor(31, 119, 180).rgb(); }), 100U);
 }
 
+// The cursor's line goes round a plot's legend, never through its text.
+TEST(ViewApp, TheCursorLineDoesNotCrossALegend) {
+  auto w = open_window(kSim / "dent_and_constriction");
+  auto* track = qobject_cast<TrackView*>(w->window.view("track"));
+  ASSERT_NE(track, nullptr);
+  const QSize size(700, 260);
+  track->resize(size);
+  (void)track->render_image(size);
+  const auto box = track->legend_box();
+  ASSERT_TRUE(box) << "the track plot has a legend at this size";
+  const auto at = track->data_at(box->center());
+  ASSERT_TRUE(at);
+  w->document.set_cursor(at->x());  // the cursor's time under the legend's middle
+  const QImage image = track->render_image(size);
+  const QRect inside = box->toRect().adjusted(1, 1, -1, -1);
+  EXPECT_EQ(test::count_pixels(
+                image, [](QRgb p) { return p == QColor(255, 140, 0).rgb(); }, inside),
+            0U);
+  // The line is there above or below the legend.
+  const int x = static_cast<int>(std::lround(track->pixel_of({at->x(), 0.0})->x()));
+  EXPECT_GT(
+      test::count_pixels(
+          image, [](QRgb p) { return p == QColor(255, 140, 0).rgb(); }, QRect(x - 1, 0, 3, size.height())),
+      10U);
+}
+
 TEST(ViewApp, TheAscanNamesTheDetectorAndDrawsItsStages) {
   auto w = open_window(kSim / "straight_clean");
   w->document.set_cursor(20.0);

@@ -7,6 +7,7 @@
 #include <QColor>
 #include <QImage>
 #include <QPainter>
+#include <QRectF>
 #include <array>
 #include <optional>
 #include <string>
@@ -93,6 +94,9 @@ class Plot {
   std::vector<PlotLegendEntry> legend_entries() const;
   // Whether the legend fits at the options' size (a small plot leaves it out rather than hide data).
   bool legend_shown() const;
+  // Where the last render() drew the legend (pixels; none when it was left out): an overlay drawn
+  // over the plot, such as a viewer's cursor, keeps out of it.
+  std::optional<QRectF> legend_box() const { return legend_box_; }
 
  private:
   // Where data lands: the drawn limits (x_min, x_max, y_min, y_max) and the plot area in pixels.
@@ -122,6 +126,7 @@ class Plot {
   std::optional<LegendLayout> legend_layout(const Frame& frame, const QFont& font) const;
   std::pair<QRectF, double> legend_place(const Frame& frame, QSizeF size) const;
   PlotOptions options_;
+  mutable std::optional<QRectF> legend_box_;
   std::vector<PlotSeries> series_;
   std::vector<PlotBand> bands_;
   std::optional<PlotRaster> raster_;
