@@ -68,14 +68,14 @@ std::optional<viz::Plot> AscanView::build() {
     if (hour < 0.05) hour += 12.0;  // 12 o'clock, not 0
     beam = tr(", beam at %1 o'clock").arg(hour, 0, 'f', 1);
   }
-  o.title =
+  title_ =
       tr("Ping %1 at %2 s, head %3 grad%4: detector %5")
           .arg(*p)
           .arg(view.t_s, 0, 'f', 3)
           .arg(profile->angle_grad)
           .arg(beam)
-          .arg(QString::fromStdString(std::string(core::to_string(document_.options().ranges.detector))))
-          .toStdString();
+          .arg(QString::fromStdString(std::string(core::to_string(document_.options().ranges.detector))));
+  o.title = title_.toStdString();
   // What the sonar was set to for this ping, as recorded (nowhere else on screen).
   settings_ = tr("%1 m range, %2 samples, gain %3, %4 kHz, %5 µs")
                   .arg(view.max_range_m(), 0, 'f', 2)

@@ -22,6 +22,8 @@ class AscanView : public PlotView {
   std::optional<std::size_t> ping() const;
   // The recorded settings of the profile shown: range, samples, gain, frequency, transmit ("" when none).
   QString settings_text() const { return settings_; }
+  // The plot's title: the ping, the head's device angle, the beam's clock position, the detector.
+  QString title_text() const { return title_; }
   // Where the last paint put the marks' labels (pick, filtered, suggestion, label): never on each other.
   const std::vector<QRectF>& mark_label_boxes() const { return mark_labels_; }
 
@@ -40,7 +42,7 @@ class AscanView : public PlotView {
   void mouseReleaseEvent(QMouseEvent* event) override;
 
  private:
-  QString settings_;
+  QString settings_, title_;
   void vertical(QPainter& painter, double range_m, const QColor& colour, const QString& label);
   std::optional<std::size_t> ping_;
   bool labeling_ = false;

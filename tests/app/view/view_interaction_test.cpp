@@ -18,6 +18,7 @@
 
 #include "main_window.h"
 #include "open_dialog.h"
+#include "pipescan/reports/report_figures.h"
 #include "playback.h"
 #include "timeline_bar.h"
 #include "tuning_panel.h"
@@ -353,6 +354,11 @@ TEST(ViewApp, TheAscanNamesTheDetectorAndDrawsItsStages) {
   EXPECT_TRUE(av->settings_text().contains("gain 0")) << av->settings_text().toStdString();
   EXPECT_TRUE(av->settings_text().contains("750 kHz")) << av->settings_text().toStdString();
   EXPECT_TRUE(av->settings_text().contains("1.00 m range")) << av->settings_text().toStdString();
+  // Positions round the section in one unit, o'clock: the beam's in the A-scan, the deviation map's axis.
+  EXPECT_TRUE(av->title_text().contains("o'clock")) << av->title_text().toStdString();
+  EXPECT_FALSE(av->title_text().contains("°")) << av->title_text().toStdString();
+  EXPECT_NE(reports::deviation_map_plot(*w->document.result()).options().y_label.find("o'clock"),
+            std::string::npos);
   const auto stages = w->document.stages(*w->document.cursor_ping());
   EXPECT_FALSE(stages.smoothed.empty());
   EXPECT_FALSE(stages.candidate_bins.empty());
