@@ -79,15 +79,7 @@ json summary_json(const InspectionResult& r) {
     const SectionRecord* s = r.worst_reliable_section(field);
     return s ? s->fit.sd.*sd : 0.0;
   };
-  double volume = 0.0, volume_var = 0.0, height = 0.0;
-  std::size_t deposits = 0;
-  for (const auto& d : r.defects) {
-    if (d.kind != core::DefectKind::Deposit || d.possible) continue;
-    ++deposits;
-    volume += d.volume_m3;
-    volume_var += d.volume_sd_m3 * d.volume_sd_m3;
-    height = std::max(height, d.height_pct);
-  }
+  const InspectionResult::DepositTotals deposits = r.deposit_totals();
   const auto& m = r.session.metadata;
   json j{{"schema", "pipescan.summary/1"},
          {"id", r.id},
@@ -113,10 +105,10 @@ json summary_json(const InspectionResult& r) {
          {"worst_capacity_loss_sd_pct",
           worst_sd(&core::SectionFit::capacity_loss_pct, &core::SectionUncertainty::capacity_loss_pct)},
          {"deposits",
-          {{"count", deposits},
-           {"volume_m3", volume},
-           {"volume_sd_m3", std::sqrt(volume_var)},
-           {"largest_height_pct", height}}},
+          {{"count", deposits.count},
+           {"volume_m3", deposits.volume_m3},
+           {"volume_sd_m3", deposits.volume_sd_m3},
+           {"largest_height_pct", deposits.largest_height_pct}}},
          {"defects", defects_json(r)},
          {"defects_flagged", r.defects.size() - possible},
          {"defects_possible", possible},

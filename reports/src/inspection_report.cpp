@@ -37,18 +37,10 @@ std::string worst_with_sd(const InspectionResult& r, double core::SectionFit::*f
 
 // The deposits' count, total volume and largest height.
 std::string deposits_text(const InspectionResult& r) {
-  double volume = 0.0, var = 0.0, height = 0.0;
-  int count = 0;
-  for (const auto& d : r.defects) {
-    if (d.kind != core::DefectKind::Deposit || d.possible) continue;
-    ++count;
-    volume += d.volume_m3;
-    var += d.volume_sd_m3 * d.volume_sd_m3;
-    height = std::max(height, d.height_pct);
-  }
-  if (count == 0) return "none";
-  return std::to_string(count) + ", " + fmt(volume, 3) + " ± " + fmt(std::sqrt(var), 3) +
-         " m3 in all, up to " + fmt(height, 1) + " % of D high";
+  const InspectionResult::DepositTotals t = r.deposit_totals();
+  if (t.count == 0) return "none";
+  return std::to_string(t.count) + ", " + fmt(t.volume_m3, 3) + " ± " + fmt(t.volume_sd_m3, 3) +
+         " m3 in all, up to " + fmt(t.largest_height_pct, 1) + " % of D high";
 }
 
 // A defect's largest value for the table; a deposit's height and volume with it.
@@ -170,10 +162,10 @@ io::Result<void> write_report(const std::filesystem::path& out, const Inspection
   } else {
     std::vector<std::vector<std::string>> rows;
     for (const auto& d : r.defects) {
-      rows.push_back(
-          {or_dash(std::string(core::pacp_code(d.kind))), std::string(core::to_string(d.kind)),
-           fmt(d.start_m, 2) + " ± " + fmt(d.start_sd_m, 2), fmt(d.end_m, 2) + " ± " + fmt(d.end_sd_m, 2),
-           value_text(d), clock_text(d), d.possible ? std::string("possible") : std::to_string(d.severity)});
+      rows.push_back({or_dash(std::string(core::pacp_code(d.kind))), std::string(core::to_string(d.kind)),
+                      fmt(d.start_m, 2) + " ± " + fmt(d.start_sd_m, 2),
+                      fmt(d.end_m, 2) + " ± " + fmt(d.end_sd_m, 2), value_text(d), clock_text(d),
+                      d.possible ? std::string("possible") : std::to_string(d.severity)});
     }
     pdf.table({"code", "type", "start (m)", "end (m)", "largest value ± 1 sd", "clock", "severity"}, rows,
               {0.07, 0.25, 0.12, 0.12, 0.26, 0.08, 0.1});

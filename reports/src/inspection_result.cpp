@@ -76,6 +76,20 @@ const SectionRecord* InspectionResult::worst_reliable_section(double core::Secti
   return worst;
 }
 
+InspectionResult::DepositTotals InspectionResult::deposit_totals() const {
+  DepositTotals t;
+  double var = 0.0;
+  for (const auto& d : defects) {
+    if (d.kind != core::DefectKind::Deposit || d.possible) continue;
+    ++t.count;
+    t.volume_m3 += d.volume_m3;
+    var += d.volume_sd_m3 * d.volume_sd_m3;
+    t.largest_height_pct = std::max(t.largest_height_pct, d.height_pct);
+  }
+  t.volume_sd_m3 = std::sqrt(var);
+  return t;
+}
+
 double InspectionResult::worst_reliable(double core::SectionFit::*field) const {
   const SectionRecord* worst = worst_reliable_section(field);
   return worst ? worst->fit.*field : 0.0;

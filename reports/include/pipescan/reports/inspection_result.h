@@ -143,6 +143,12 @@ struct InspectionResult {
   double worst_reliable(double core::SectionFit::*field) const;
   // The reliable section holding that largest value (nullptr when none is above 0).
   const SectionRecord* worst_reliable_section(double core::SectionFit::*field) const;
+  // The flagged deposits: how many, their volume in all (sd in quadrature) and the largest height.
+  struct DepositTotals {
+    std::size_t count = 0;
+    double volume_m3 = 0.0, volume_sd_m3 = 0.0, largest_height_pct = 0.0;
+  };
+  DepositTotals deposit_totals() const;
 };
 
 }  // namespace pipescan::reports
